@@ -1,0 +1,32 @@
+# Every dependency is a Debian 12 package (scripts/install-deps lists them).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+
+# nanoflann is header-only; Debian ships no CMake config for it.
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+add_library(posebench_nanoflann INTERFACE)
+target_include_directories(posebench_nanoflann SYSTEM INTERFACE ${NANOFLANN_INCLUDE_DIR})
+
+# Only three OpenCV modules are needed (Debian's libopencv-{core,imgproc,imgcodecs}-dev ship
+# no CMake config of their own, the full libopencv-dev pulls in ~1 GB).
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+add_library(posebench_opencv INTERFACE)
+target_include_directories(posebench_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+foreach(module core imgproc imgcodecs)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  target_link_libraries(posebench_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
+endforeach()
+
+if(POSEBENCH_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(POSEBENCH_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

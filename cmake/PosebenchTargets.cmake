@@ -1,0 +1,57 @@
+# One helper per target kind: posebench_library, posebench_test, posebench_bench.
+
+set(POSEBENCH_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion)
+if(POSEBENCH_WERROR)
+  list(APPEND POSEBENCH_WARNINGS -Werror)
+endif()
+if(POSEBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Test data locations: the environment wins; otherwise ../shared next to the source tree.
+if(DEFINED ENV{POSEBENCH_DATA})
+  set(POSEBENCH_TEST_DATA "$ENV{POSEBENCH_DATA}")
+else()
+  get_filename_component(POSEBENCH_TEST_DATA "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+endif()
+if(DEFINED ENV{POSEBENCH_FIXTURES})
+  set(POSEBENCH_TEST_FIXTURES "$ENV{POSEBENCH_FIXTURES}")
+else()
+  get_filename_component(POSEBENCH_TEST_FIXTURES "${CMAKE_SOURCE_DIR}/../shared/fixtures" ABSOLUTE)
+endif()
+
+# posebench_library(NAME SRCS a.cc b.cc DEPS dep1 dep2)
+function(posebench_library name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SRCS})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${POSEBENCH_WARNINGS})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+# posebench_test(NAME SRCS foo_test.cc DEPS lib [LABELS unit|e2e])
+function(posebench_test name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS;LABELS" ${ARGN})
+  if(NOT POSEBENCH_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SRCS})
+  target_compile_options(${name} PRIVATE ${POSEBENCH_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${ARG_LABELS}"
+    ENVIRONMENT "POSEBENCH_DATA=${POSEBENCH_TEST_DATA};POSEBENCH_FIXTURES=${POSEBENCH_TEST_FIXTURES};POSEBENCH_BIN=${PROJECT_BINARY_DIR}/tools/posebench")
+endfunction()
+
+# posebench_bench(NAME SRCS foo_bench.cc DEPS lib)
+function(posebench_bench name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SRCS})
+  target_compile_options(${name} PRIVATE ${POSEBENCH_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+endfunction()

@@ -1,0 +1,3 @@
+posebench_library(posebench_loaders
+  SRCS point_set.cc
+  DEPS posebench_core)

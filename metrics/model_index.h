@@ -1,0 +1,56 @@
+// A model's points with a nearest-neighbour index, built once in the model frame (never per
+// pose). Hides the KD-tree library (nanoflann) from public headers, like Open3D's KDTreeFlann.
+//
+// Thread safety: construction is not thread-safe; all const queries are (nanoflann's queries are
+// const), so one ModelIndex serves every thread of an evaluation.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/rigid3.h"
+
+namespace posebench {
+
+struct ModelIndexOptions {
+  // Points per KD-tree leaf (see docs/performance.md for the measured effect).
+  int leaf_size = 8;
+  bool Check(std::string* error) const;
+};
+
+class ModelIndex {
+ public:
+  // `points_in_model` must be non-empty and finite (POSEBENCH_CHECK; loaders validate files).
+  static std::unique_ptr<ModelIndex> Create(std::vector<Eigen::Vector3d> points_in_model,
+                                            const ModelIndexOptions& options = {});
+  ~ModelIndex();
+  ModelIndex(const ModelIndex&) = delete;
+  ModelIndex& operator=(const ModelIndex&) = delete;
+
+  // The points in the order given to Create().
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  size_t size() const { return points_.size(); }
+
+  // Exact mean over model points p of min_q ||a_from_b * p - q|| (q over the model points).
+  // With a_from_b = est^-1 * gt this is ADD-S:
+  //   min_q ||(R_g p + t_g) - (R_e q + t_e)|| = min_q ||R_e^T (R_g p + t_g - t_e) - q||.
+  double MeanNearestDistance(const Rigid3& a_from_b) const;
+
+  // Index of the model point nearest to `x` and the squared distance to it (dist2).
+  std::pair<size_t, double> Nearest(const Eigen::Vector3d& x) const;
+
+ private:
+  ModelIndex() = default;
+  struct Tree;
+  std::vector<Eigen::Vector3d> points_;
+  std::unique_ptr<Tree> tree_;
+};
+
+// Reference implementation for tests and benchmarks: the same quantity by brute force, O(n^2).
+double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
+                                     const Rigid3& a_from_b);
+
+}  // namespace posebench

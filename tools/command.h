@@ -1,0 +1,35 @@
+// The posebench CLI: one binary, an explicit command table (tools/main.cc), one file per command.
+// A command's Setup adds its options to its CLI11 subcommand and returns the function that runs
+// it; that function returns the exit code (0 ok, 1 gate regression / incomplete verify) and
+// throws InputError / UsageError for exit code 2.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace posebench::cli {
+
+using RunFunction = std::function<int()>;
+
+struct Command {
+  const char* name;
+  const char* summary;
+  std::function<RunFunction(CLI::App&)> setup;
+};
+
+// The command line as typed, for provenance in output files.
+const std::string& CommandLine();
+
+Command EvaluateCommand();
+Command VerifyCommand();
+Command SynthCommand();
+Command DemoCommand();
+Command TableCommand();
+Command CompareCommand();
+Command PlotCommand();
+Command ReportCommand();
+Command GateCommand();
+
+}  // namespace posebench::cli

@@ -1,0 +1,103 @@
+// posebench: offline benchmark and evaluation suite for 6D object pose estimation in video.
+// Exit codes: 0 ok, 1 gate regression (or incomplete data for verify), 2 input or usage error,
+// 3 internal error.
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/version.h"
+#include "tools/command.h"
+
+namespace posebench::cli {
+namespace {
+
+std::string& MutableCommandLine() {
+  static std::string line;
+  return line;
+}
+
+// The command table: the order here is the order of `posebench help`.
+std::vector<Command> Commands() {
+  return {EvaluateCommand(), VerifyCommand(), SynthCommand(),  DemoCommand(), TableCommand(),
+          CompareCommand(),  PlotCommand(),   ReportCommand(), GateCommand()};
+}
+
+void PrintHelp(const std::vector<Command>& commands, std::ostream& out) {
+  out << "posebench " << kVersion
+      << " - exact, fast evaluation of 6D object pose estimation on YCB-Video\n\n"
+         "usage: posebench COMMAND [options]   (posebench COMMAND --help for its options)\n\n"
+         "commands:\n";
+  for (const Command& c : commands) out << fmt::format("  {:<10} {}\n", c.name, c.summary);
+  out << fmt::format("  {:<10} {}\n", "help", "show this list");
+  out << fmt::format("  {:<10} {}\n", "version", "print the version");
+  out << "\nexit codes: 0 ok, 1 regression (gate) or incomplete data (verify), 2 input or usage "
+         "error, 3 internal error\ndocs: docs/cli.md\n";
+}
+
+int Main(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i) MutableCommandLine() += (i ? " " : "") + std::string(argv[i]);
+  const std::vector<Command> commands = Commands();
+  if (argc < 2 || std::string(argv[1]) == "help" || std::string(argv[1]) == "--help" ||
+      std::string(argv[1]) == "-h") {
+    if (argc >= 3 && std::string(argv[1]) == "help") {
+      // `posebench help COMMAND` is `posebench COMMAND --help`.
+      std::vector<char*> args = {argv[0], argv[2], const_cast<char*>("--help")};
+      return Main(3, args.data());
+    }
+    PrintHelp(commands, std::cout);
+    return argc < 2 ? 2 : 0;
+  }
+  if (std::string(argv[1]) == "version" || std::string(argv[1]) == "--version") {
+    std::cout << "posebench " << kVersion << "\n";
+    return 0;
+  }
+  bool known = false;
+  for (const Command& c : commands) known = known || std::string(argv[1]) == c.name;
+  if (!known) {
+    std::cerr << "posebench: unknown command '" << argv[1] << "' (see posebench help)\n";
+    return 2;
+  }
+  CLI::App app{"posebench", "posebench"};
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, RunFunction>> runs;
+  for (const Command& c : commands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.summary);
+    runs.emplace_back(sub, c.setup(*sub));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "posebench: " << e.what() << "\n(see posebench " << (argc > 1 ? argv[1] : "")
+              << " --help)\n";
+    return 2;
+  }
+  for (auto& [sub, run] : runs) {
+    if (sub->parsed()) return run();
+  }
+  return 3;
+}
+
+}  // namespace
+const std::string& CommandLine() { return MutableCommandLine(); }
+}  // namespace posebench::cli
+
+int main(int argc, char** argv) {
+  try {
+    return posebench::cli::Main(argc, argv);
+  } catch (const posebench::InputError& e) {
+    std::cerr << "posebench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const posebench::UsageError& e) {
+    std::cerr << "posebench: usage error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "posebench: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
