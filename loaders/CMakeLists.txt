@@ -1,3 +1,18 @@
+# Two groups of sources, kept apart so that they can be worked on independently.
+# MAT-file based: YCB-Video layout, meta.mat, PoseCNN / DenseFusion / VideoPose dumps.
+set(POSEBENCH_LOADERS_MAT_SRCS
+  point_set.cc)
+# JSON / CSV / mesh based: BOP layout, BOP19 CSV, meshes (assimp), data manifest.
+set(POSEBENCH_LOADERS_BOP_SRCS)
+
 posebench_library(posebench_loaders
-  SRCS point_set.cc
+  SRCS ${POSEBENCH_LOADERS_MAT_SRCS} ${POSEBENCH_LOADERS_BOP_SRCS}
   DEPS posebench_core)
+
+set(POSEBENCH_LOADERS_MAT_TESTS)
+set(POSEBENCH_LOADERS_BOP_TESTS)
+if(POSEBENCH_LOADERS_MAT_TESTS OR POSEBENCH_LOADERS_BOP_TESTS)
+  posebench_test(loaders_test
+    SRCS ${POSEBENCH_LOADERS_MAT_TESTS} ${POSEBENCH_LOADERS_BOP_TESTS}
+    DEPS posebench_loaders)
+endif()

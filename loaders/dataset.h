@@ -1,0 +1,56 @@
+// A dataset of annotated video frames: the YCB-Video layout (ROOT/data, ROOT/models,
+// ROOT/image_sets, as distributed) or the BOP ycbv layout (ROOT/test/0000SS/scene_gt.json, ...).
+// Implementations: ycbv_dataset.cc, bop_dataset.cc. Evaluation sees only this interface.
+//
+// Thread safety: every const method may be called from several threads at once.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/frame.h"
+#include "core/object_classes.h"
+
+namespace posebench {
+
+class Dataset {
+ public:
+  virtual ~Dataset() = default;
+
+  virtual const std::string& root() const = 0;
+  virtual const char* layout() const = 0;  // "ycbv" or "bop"
+  virtual const ObjectClasses& classes() const = 0;
+
+  // YCB-Video: image_sets/keyframe.txt (the 2949 test keyframes). BOP: every annotated frame of
+  // the split, in (scene, frame) order.
+  virtual std::vector<FrameId> DefaultFrames() const = 0;
+  // The dataset's full keyframe list, whose 0-based positions name result files
+  // (results_PoseCNN_RSS2018/%06d.mat), whatever subset is evaluated. Empty when the layout has
+  // none.
+  virtual std::vector<FrameId> KeyframeList() const = 0;
+
+  // The file that holds the frame's annotation (for messages), and whether it exists.
+  virtual std::string AnnotationPath(const FrameId& id) const = 0;
+  virtual bool HasFrame(const FrameId& id) const = 0;
+  // Ground truth of one frame, metres. Throws InputError naming the file and the field.
+  virtual FrameGt LoadFrameGt(const FrameId& id) const = 0;
+
+  // The model's point set in the object frame, metres (YCB-Video: models/<obj>/points.xyz;
+  // BOP: the vertices of models_eval/obj_0000XX.ply, or models/ when models_eval is absent).
+  virtual std::vector<Eigen::Vector3d> LoadModelPoints(int class_index) const = 0;
+  virtual std::string ModelPath(int class_index) const = 0;
+};
+
+// Throws InputError when ROOT does not look like the layout (naming what is missing).
+std::unique_ptr<Dataset> OpenYcbvDataset(const std::string& root);
+std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split = "test");
+
+// A list of "SSSS/FFFFFF" lines (image_sets/keyframe.txt or a user's subset); blank lines are
+// skipped; anything else is an InputError naming the line.
+std::vector<FrameId> ReadFrameList(std::istream& in, const std::string& source);
+std::vector<FrameId> ReadFrameList(const std::string& path);
+
+}  // namespace posebench
