@@ -2,12 +2,14 @@
 # MAT-file based: YCB-Video layout, meta.mat, PoseCNN / DenseFusion / VideoPose dumps.
 set(POSEBENCH_LOADERS_MAT_SRCS
   point_set.cc)
+set(POSEBENCH_LOADERS_MAT_DEPS)
 # JSON / CSV / mesh based: BOP layout, BOP19 CSV, meshes (assimp), data manifest.
 set(POSEBENCH_LOADERS_BOP_SRCS)
+set(POSEBENCH_LOADERS_BOP_DEPS)
 
 posebench_library(posebench_loaders
   SRCS ${POSEBENCH_LOADERS_MAT_SRCS} ${POSEBENCH_LOADERS_BOP_SRCS}
-  DEPS posebench_core)
+  DEPS posebench_core ${POSEBENCH_LOADERS_MAT_DEPS} ${POSEBENCH_LOADERS_BOP_DEPS})
 
 set(POSEBENCH_LOADERS_MAT_TESTS)
 set(POSEBENCH_LOADERS_BOP_TESTS)
