@@ -117,6 +117,7 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                                     {"layout", p.layout},
                                     {"frames", p.frames},
                                     {"frame_count", p.frame_count},
+                                    {"missing_frames", p.missing_frames},
                                     {"command_line", p.command_line}};
   root["options"] =
       ordered_json{{"max_threshold_m", results.options.max_threshold},
@@ -185,6 +186,7 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
   prov.layout = r.String(p, "provenance", "layout");
   prov.frames = r.String(p, "provenance", "frames");
   prov.frame_count = r.Int(p, "provenance", "frame_count");
+  prov.missing_frames = r.Int(p, "provenance", "missing_frames");
   prov.command_line = r.String(p, "provenance", "command_line");
   const json& o = r.Field(root, "", "options");
   results.options.max_threshold = r.Double(o, "options", "max_threshold_m");

@@ -1,17 +1,137 @@
-// posebench evaluate: evaluate one or more methods' results against a dataset.
-// Not built yet: its issue is open. Exits 3 with a clear message rather than pretending.
+// posebench evaluate: evaluate one or more methods' result files against a dataset and write a
+// results file (docs/results-format.md). docs/evaluate.md documents every option.
+#include <ctime>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
+#include <fmt/format.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "eval/method_spec.h"
 #include "tools/command.h"
+#include "tools/evaluate_run.h"
 
 namespace posebench::cli {
 
+std::string UtcNowIso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) throw InputError(root, "", "--dataset: expected a folder");
+  std::string chosen = layout;
+  if (chosen == "auto") {
+    chosen = (!fs::is_directory(fs::path(root) / "data", ec) &&
+              fs::is_directory(fs::path(root) / "test", ec))
+                 ? "bop"
+                 : "ycbv";
+  }
+  if (chosen == "ycbv") return OpenYcbvDataset(root);
+  if (chosen == "bop") return OpenBopDataset(root);
+  throw UsageError(fmt::format("--layout: expected ycbv, bop or auto, got '{}'", layout));
+}
+
+std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames) {
+  if (frames.empty() || frames == "keyframes") return dataset.DefaultFrames();
+  return ReadFrameList(frames);
+}
+
+ResultsFile RunEvaluation(const EvaluateRequest& request) {
+  const std::unique_ptr<Dataset> dataset = OpenDataset(request.dataset, request.layout);
+  const std::vector<FrameId> frames = SelectFrames(*dataset, request.frames);
+  if (frames.empty()) throw InputError(request.frames, "", "the frame list is empty");
+  EvaluateOptions options = request.options;
+  options.summary.symmetric = ParseSymmetricSet(request.symmetric, dataset->classes());
+  std::vector<MethodInput> methods;
+  for (const std::string& text : request.methods) {
+    const MethodSpec spec = ParseMethodSpec(text);
+    for (const MethodInput& m : methods) {
+      if (m.name == spec.name) {
+        throw UsageError(fmt::format("--method: the name '{}' is used twice", spec.name));
+      }
+    }
+    methods.push_back(OpenMethod(spec, *dataset));
+  }
+  ResultsFile results = Evaluate(*dataset, frames, methods, options);
+  results.provenance.posebench_version = kVersion;
+  results.provenance.created = UtcNowIso8601();
+  results.provenance.frames = request.frames.empty() ? "keyframes" : request.frames;
+  results.provenance.command_line = CommandLine();
+  return results;
+}
+
+void PrintSummary(const ResultsFile& results, std::ostream& out) {
+  out << fmt::format("{:<24} {:>7} {:>7} {:>8} {:>8} {:>10}\n", "method", "n", "misses",
+                     "ADD", "ADD-S", "ADD(-S)");
+  for (const MethodResult& m : results.methods) {
+    const SummaryRow& all = m.summary.rows.at(kAllObjects);
+    out << fmt::format("{:<24} {:>7} {:>7} {:>8.2f} {:>8.2f} {:>10.2f}\n", m.name, all.n,
+                       all.misses, all.add_auc, all.adds_auc, all.add_or_adds_auc);
+    const MethodEvents& e = m.events;
+    if (e.duplicates + e.ignored_estimates + e.invalid_estimates + e.missing_frames > 0) {
+      out << fmt::format("  events: {} duplicates, {} ignored (class not in frame), {} invalid, "
+                         "{} missing frames\n",
+                         e.duplicates, e.ignored_estimates, e.invalid_estimates,
+                         e.missing_frames);
+    }
+  }
+  if (results.provenance.missing_frames > 0) {
+    out << fmt::format("{} frames missing from the dataset (counted as misses)\n",
+                       results.provenance.missing_frames);
+  }
+}
+
 Command EvaluateCommand() {
-  return {"evaluate", "evaluate one or more methods' results against a dataset (not built yet)",
-          [](CLI::App&) -> RunFunction {
-            return [] {
-              std::cerr << "posebench evaluate: not built yet\n";
-              return 3;
+  return {"evaluate", "evaluate one or more methods' results against a dataset",
+          [](CLI::App& app) -> RunFunction {
+            auto request = std::make_shared<EvaluateRequest>();
+            auto out = std::make_shared<std::string>();
+            auto quiet = std::make_shared<bool>(false);
+            app.add_option("--dataset", request->dataset, "dataset root (YCB-Video or BOP layout)")
+                ->required();
+            app.add_option("--layout", request->layout, "ycbv, bop or auto (default)")
+                ->check(CLI::IsMember({"auto", "ycbv", "bop"}));
+            app.add_option("--frames", request->frames,
+                           "frame list file (SSSS/FFFFFF lines) or 'keyframes' (default: the "
+                           "dataset's image_sets/keyframe.txt)");
+            app.add_option("--method", request->methods,
+                           "NAME=FORMAT:PATH[:OPTION]; FORMAT posecnn, densefusion, bop, "
+                           "videopose (repeatable)")
+                ->required();
+            app.add_option("--symmetric", request->symmetric,
+                           "objects scored with ADD-S in ADD(-S): none, densefusion (default), "
+                           "bop, or a comma-separated list");
+            app.add_option("--max-threshold", request->options.summary.max_threshold,
+                           "AUC threshold in metres (default 0.1)");
+            app.add_option("--duplicates", request->duplicates,
+                           "several estimates of one class in a frame: highest-score (default), "
+                           "first, error");
+            app.add_flag("--allow-missing", request->options.allow_missing,
+                         "count frames missing from the dataset or a method as misses instead "
+                         "of failing");
+            app.add_option("--threads", request->options.threads, "threads (default: all cores)");
+            app.add_flag("--quiet", *quiet, "no progress on stderr");
+            app.add_option("--out", *out, "results file to write (JSON)")->required();
+            return [request, out, quiet] {
+              request->options.duplicate_policy = ParseDuplicatePolicy(request->duplicates);
+              request->options.progress = *quiet ? nullptr : &std::cerr;
+              const ResultsFile results = RunEvaluation(*request);
+              WriteFileAtomically(*out, [&](std::ostream& os) { WriteResultsJson(results, os); });
+              if (!*quiet) {
+                PrintSummary(results, std::cout);
+                std::cout << "wrote " << *out << "\n";
+              }
+              return 0;
             };
           }};
 }

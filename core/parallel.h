@@ -1,0 +1,17 @@
+// Parallel loops over independent items (OpenMP). Exceptions cannot leave an OpenMP region, so
+// each item's exception is caught and the one of the lowest index is rethrown after the loop:
+// the error a user sees does not depend on the thread count or on timing.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+namespace posebench {
+
+// Runs body(i) for i in [0, n) on `threads` threads (0: OpenMP's default), dynamic schedule.
+void ParallelFor(int64_t n, int threads, const std::function<void(int64_t)>& body);
+
+// The number of threads ParallelFor(…, threads, …) uses.
+int ResolveThreads(int threads);
+
+}  // namespace posebench

@@ -1,0 +1,253 @@
+#include "eval/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "metrics/model_index.h"
+
+namespace posebench {
+namespace {
+
+// What evaluation needs of the ground truth: per frame, or nothing when the frame is missing.
+struct GtFrames {
+  std::vector<std::optional<FrameGt>> frames;
+  int64_t missing = 0;
+};
+
+GtFrames LoadGroundTruth(const Dataset& dataset, const std::vector<FrameId>& frames,
+                         const EvaluateOptions& options) {
+  GtFrames gt;
+  gt.frames.resize(frames.size());
+  Progress progress("loading ground truth", static_cast<int64_t>(frames.size()), options.progress);
+  ParallelFor(static_cast<int64_t>(frames.size()), options.threads, [&](int64_t i) {
+    const FrameId& id = frames[static_cast<size_t>(i)];
+    if (!dataset.HasFrame(id)) {
+      if (!options.allow_missing) {
+        throw InputError(dataset.AnnotationPath(id), "",
+                         fmt::format("frame {} of the frame list is missing from the dataset "
+                                     "(--allow-missing counts its instances as misses)",
+                                     id.ToString()));
+      }
+    } else {
+      gt.frames[static_cast<size_t>(i)] = dataset.LoadFrameGt(id);
+    }
+    progress.Add();
+  });
+  for (const auto& f : gt.frames) gt.missing += f.has_value() ? 0 : 1;
+  return gt;
+}
+
+// One ModelIndex per class that occurs in the ground truth, built in parallel.
+std::map<int, std::unique_ptr<ModelIndex>> BuildModels(const Dataset& dataset, const GtFrames& gt,
+                                                       int threads) {
+  std::vector<int> classes;
+  for (const auto& frame : gt.frames) {
+    if (!frame) continue;
+    for (const GtInstance& inst : frame->instances) {
+      if (!dataset.classes().IsValidIndex(inst.class_index)) {
+        throw InputError(dataset.AnnotationPath(frame->id), "cls_indexes",
+                         fmt::format("class {} is not in the class list (1..{})", inst.class_index,
+                                     dataset.classes().size()));
+      }
+      classes.push_back(inst.class_index);
+    }
+  }
+  std::sort(classes.begin(), classes.end());
+  classes.erase(std::unique(classes.begin(), classes.end()), classes.end());
+  std::vector<std::unique_ptr<ModelIndex>> built(classes.size());
+  ParallelFor(static_cast<int64_t>(classes.size()), threads, [&](int64_t i) {
+    built[static_cast<size_t>(i)] =
+        ModelIndex::Create(dataset.LoadModelPoints(classes[static_cast<size_t>(i)]));
+  });
+  std::map<int, std::unique_ptr<ModelIndex>> models;
+  for (size_t i = 0; i < classes.size(); ++i) models[classes[i]] = std::move(built[i]);
+  return models;
+}
+
+MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& frames,
+                            const GtFrames& gt, const std::map<int, std::unique_ptr<ModelIndex>>& models,
+                            const MethodInput& method, const EvaluateOptions& options) {
+  MethodResult result;
+  result.name = method.name;
+  result.spec = method.spec;
+  result.duplicate_policy = DuplicatePolicyName(options.duplicate_policy);
+  const size_t n_frames = frames.size();
+
+  // Per frame: read, match, compute errors; each frame writes only its own slots.
+  std::vector<std::vector<InstanceRecord>> per_frame(n_frames);
+  std::vector<MethodEvents> per_frame_events(n_frames);
+  Progress progress(fmt::format("evaluating {}", method.name), static_cast<int64_t>(n_frames),
+                    options.progress);
+  ParallelFor(static_cast<int64_t>(n_frames), options.threads, [&](int64_t fi) {
+    const size_t f = static_cast<size_t>(fi);
+    const FrameId& id = frames[f];
+    MethodEvents& events = per_frame_events[f];
+    std::optional<FrameEstimates> estimates;
+    if (method.dump->Has(id)) {
+      estimates = method.dump->Read(id);
+    } else if (!options.allow_missing) {
+      const std::string path = method.dump->PathFor(id);
+      throw InputError(path.empty() ? method.spec : path, "",
+                       fmt::format("method '{}' has no result for frame {} (--allow-missing "
+                                   "counts its instances as misses)",
+                                   method.name, id.ToString()));
+    } else {
+      events.missing_frames = 1;
+    }
+    if (!gt.frames[f]) {
+      progress.Add();
+      return;
+    }
+    const FrameGt& frame_gt = *gt.frames[f];
+    std::vector<int> match(frame_gt.instances.size(), -1);
+    if (estimates) {
+      events.estimates = static_cast<int64_t>(estimates->estimates.size());
+      for (const Estimate& e : estimates->estimates) events.invalid_estimates += e.pose.ok() ? 0 : 1;
+      match = MatchFrame(frame_gt, *estimates, options.duplicate_policy, events);
+    }
+    std::vector<InstanceRecord>& records = per_frame[f];
+    records.reserve(frame_gt.instances.size());
+    for (size_t k = 0; k < frame_gt.instances.size(); ++k) {
+      const GtInstance& inst = frame_gt.instances[k];
+      InstanceRecord r;
+      r.frame = id;
+      r.class_index = inst.class_index;
+      r.object = dataset.classes().Name(inst.class_index);
+      r.visible_fraction = inst.visible_fraction;
+      if (match[k] < 0) {
+        r.status = InstanceStatus::kMissed;
+      } else {
+        const Estimate& e = estimates->estimates[static_cast<size_t>(match[k])];
+        r.score = e.score;
+        r.status = e.pose.ok() ? InstanceStatus::kMatched : InstanceStatus::kInvalid;
+        r.errors = ComputePoseErrors(*models.at(inst.class_index), inst.cam_from_model, e.pose,
+                                     frame_gt.intrinsics);
+      }
+      records.push_back(std::move(r));
+    }
+    progress.Add();
+  });
+  progress.Finish();
+
+  for (size_t f = 0; f < n_frames; ++f) {
+    const MethodEvents& e = per_frame_events[f];
+    result.events.estimates += e.estimates;
+    result.events.duplicates += e.duplicates;
+    result.events.ignored_estimates += e.ignored_estimates;
+    result.events.invalid_estimates += e.invalid_estimates;
+    result.events.missing_frames += e.missing_frames;
+    for (InstanceRecord& r : per_frame[f]) result.instances.push_back(std::move(r));
+  }
+  result.summary = Summarize(result.instances, options.summary);
+  return result;
+}
+
+}  // namespace
+
+const char* DuplicatePolicyName(DuplicatePolicy policy) {
+  switch (policy) {
+    case DuplicatePolicy::kHighestScore:
+      return "highest-score";
+    case DuplicatePolicy::kFirst:
+      return "first";
+    case DuplicatePolicy::kError:
+      return "error";
+  }
+  return "unknown";
+}
+
+DuplicatePolicy ParseDuplicatePolicy(const std::string& name) {
+  for (DuplicatePolicy p :
+       {DuplicatePolicy::kHighestScore, DuplicatePolicy::kFirst, DuplicatePolicy::kError}) {
+    if (name == DuplicatePolicyName(p)) return p;
+  }
+  throw UsageError(fmt::format(
+      "--duplicates: expected 'highest-score', 'first' or 'error', got '{}'", name));
+}
+
+bool EvaluateOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (!(summary.max_threshold > 0.0) || !std::isfinite(summary.max_threshold)) {
+    return fail(fmt::format("EvaluateOptions.summary.max_threshold = {}: must be finite and > 0",
+                            summary.max_threshold));
+  }
+  if (threads < 0) return fail(fmt::format("EvaluateOptions.threads = {}: must be >= 0", threads));
+  return true;
+}
+
+std::vector<int> MatchFrame(const FrameGt& gt, const FrameEstimates& estimates,
+                            DuplicatePolicy policy, MethodEvents& events) {
+  // Estimates per class, in the policy's order of preference.
+  std::map<int, std::vector<int>> by_class;
+  for (size_t i = 0; i < estimates.estimates.size(); ++i) {
+    by_class[estimates.estimates[i].class_index].push_back(static_cast<int>(i));
+  }
+  std::map<int, int> gt_count;
+  for (const GtInstance& inst : gt.instances) ++gt_count[inst.class_index];
+  for (auto& [cls, indices] : by_class) {
+    const auto it = gt_count.find(cls);
+    if (it == gt_count.end()) {
+      events.ignored_estimates += static_cast<int64_t>(indices.size());
+      continue;
+    }
+    if (static_cast<int>(indices.size()) > it->second) {
+      events.duplicates += static_cast<int64_t>(indices.size()) - it->second;
+      if (policy == DuplicatePolicy::kError) {
+        const Estimate& e = estimates.estimates[static_cast<size_t>(indices[1])];
+        throw InputError(e.origin, "",
+                         fmt::format("frame {}: {} estimates of class {} for {} ground-truth "
+                                     "instance(s) (--duplicates highest-score|first to choose)",
+                                     gt.id.ToString(), indices.size(), cls, it->second));
+      }
+    }
+    if (policy == DuplicatePolicy::kHighestScore) {
+      // Stable: equal scores keep file order, so the choice is deterministic.
+      std::stable_sort(indices.begin(), indices.end(), [&](int a, int b) {
+        return estimates.estimates[static_cast<size_t>(a)].score >
+               estimates.estimates[static_cast<size_t>(b)].score;
+      });
+    }
+  }
+  // The k-th ground-truth instance of a class takes the k-th preferred estimate of that class
+  // (YCB-Video frames hold at most one instance per class, so k is 0 in practice).
+  std::vector<int> match(gt.instances.size(), -1);
+  std::map<int, size_t> used;
+  for (size_t k = 0; k < gt.instances.size(); ++k) {
+    const int cls = gt.instances[k].class_index;
+    const auto it = by_class.find(cls);
+    if (it == by_class.end()) continue;
+    size_t& next = used[cls];
+    if (next < it->second.size()) match[k] = it->second[next++];
+  }
+  return match;
+}
+
+ResultsFile Evaluate(const Dataset& dataset, const std::vector<FrameId>& frames,
+                     const std::vector<MethodInput>& methods, const EvaluateOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw UsageError(error);
+  ResultsFile results;
+  results.options = options.summary;
+  results.provenance.dataset = dataset.root();
+  results.provenance.layout = dataset.layout();
+  results.provenance.frame_count = static_cast<int64_t>(frames.size());
+  const GtFrames gt = LoadGroundTruth(dataset, frames, options);
+  results.provenance.missing_frames = gt.missing;
+  const auto models = BuildModels(dataset, gt, options.threads);
+  for (const MethodInput& method : methods) {
+    results.methods.push_back(EvaluateMethod(dataset, frames, gt, models, method, options));
+  }
+  return results;
+}
+
+}  // namespace posebench

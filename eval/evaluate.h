@@ -1,0 +1,59 @@
+// Evaluation: match each method's estimates to the ground truth, frame by frame, and compute
+// every instance's errors (metrics/) in parallel, then summarise (eval/summary.h).
+//
+// Matching follows the YCB-Video toolbox (evaluate_poses_keyframe.m): for each ground-truth
+// instance, the method's estimate of the same class in the same frame; none -> a miss (+inf).
+// What the toolbox leaves implicit is a named, counted policy here:
+//  - several estimates of one class in a frame: `duplicate_policy` picks one (highest score by
+//    default); the others are counted as duplicates;
+//  - estimates of classes absent from the frame's ground truth are ignored and counted;
+//  - invalid estimates (zero quaternion, non-finite values, not a rotation) are kept: the
+//    instance is a failure (all errors +inf, status "invalid") and counted.
+// Results are bit-identical whatever the thread count: every instance is computed on its own and
+// written to its own slot; summaries run sequentially in frame order.
+#pragma once
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "eval/results.h"
+#include "loaders/dataset.h"
+#include "loaders/result_dump.h"
+
+namespace posebench {
+
+enum class DuplicatePolicy { kHighestScore, kFirst, kError };
+const char* DuplicatePolicyName(DuplicatePolicy policy);
+// "highest-score" | "first" | "error"; UsageError otherwise.
+DuplicatePolicy ParseDuplicatePolicy(const std::string& name);
+
+struct EvaluateOptions {
+  SummaryOptions summary;  // max threshold, symmetric set for ADD(-S)
+  DuplicatePolicy duplicate_policy = DuplicatePolicy::kHighestScore;
+  // A frame missing from the dataset or from a method's results is an InputError naming the
+  // file, unless allow_missing: then it is counted (its instances are misses).
+  bool allow_missing = false;
+  int threads = 0;                   // 0: OpenMP's default (all cores)
+  std::ostream* progress = nullptr;  // stderr for the CLI; nullptr for quiet
+  bool Check(std::string* error) const;
+};
+
+struct MethodInput {
+  std::string name;
+  std::string spec;  // as given on the command line, for provenance
+  std::unique_ptr<ResultDump> dump;
+};
+
+// Fills methods, options and the dataset part of provenance; the caller adds the rest
+// (version, date, command line).
+ResultsFile Evaluate(const Dataset& dataset, const std::vector<FrameId>& frames,
+                     const std::vector<MethodInput>& methods, const EvaluateOptions& options);
+
+// Matching of one frame (exposed for tests): for each ground-truth instance the index of the
+// chosen estimate in `estimates.estimates`, or -1 for a miss; counts events into `events`.
+std::vector<int> MatchFrame(const FrameGt& gt, const FrameEstimates& estimates,
+                            DuplicatePolicy policy, MethodEvents& events);
+
+}  // namespace posebench

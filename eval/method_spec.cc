@@ -1,0 +1,98 @@
+#include "eval/method_spec.h"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "core/error.h"
+
+namespace posebench {
+
+std::vector<std::string> MethodFormats() { return {"posecnn", "densefusion", "bop", "videopose"}; }
+
+MethodSpec ParseMethodSpec(const std::string& text) {
+  auto fail = [&](const std::string& expected) -> MethodSpec {
+    throw UsageError(fmt::format("--method '{}': {} (expected NAME=FORMAT:PATH[:OPTION], FORMAT "
+                                 "one of {})",
+                                 text, expected, fmt::join(MethodFormats(), ", ")));
+  };
+  MethodSpec spec;
+  spec.text = text;
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) return fail("missing NAME=");
+  spec.name = text.substr(0, eq);
+  const std::string rest = text.substr(eq + 1);
+  const size_t colon = rest.find(':');
+  if (colon == std::string::npos) return fail("missing FORMAT:");
+  spec.format = rest.substr(0, colon);
+  std::string path = rest.substr(colon + 1);
+  bool known = false;
+  for (const std::string& f : MethodFormats()) known = known || f == spec.format;
+  if (!known) return fail(fmt::format("unknown format '{}'", spec.format));
+  // The option is the part after the last ':' when it is one this format takes.
+  const size_t last = path.rfind(':');
+  if (last != std::string::npos) {
+    const std::string option = path.substr(last + 1);
+    if (spec.format == "posecnn") {
+      spec.option = option;
+      path = path.substr(0, last);
+      if (option != "poses" && option != "poses_icp" && option != "poses_refined") {
+        return fail(fmt::format("posecnn variable '{}' is not poses, poses_icp or poses_refined",
+                                option));
+      }
+    } else if (spec.format == "densefusion") {
+      if (option.rfind("rois=", 0) != 0) return fail("densefusion option must be rois=DIR");
+      spec.option = option.substr(5);
+      path = path.substr(0, last);
+    } else {
+      return fail(fmt::format("format '{}' takes no option", spec.format));
+    }
+  }
+  if (path.empty()) return fail("empty PATH");
+  spec.path = path;
+  return spec;
+}
+
+MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset) {
+  MethodInput input;
+  input.name = spec.name;
+  input.spec = spec.text;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool is_file = spec.format == "bop";
+  if (is_file ? !fs::is_regular_file(spec.path, ec) : !fs::is_directory(spec.path, ec)) {
+    throw InputError(spec.path, "",
+                     fmt::format("--method {}: expected an existing {}", spec.name,
+                                 is_file ? "CSV file" : "folder of result files"));
+  }
+  const std::vector<FrameId> keyframes = dataset.KeyframeList();
+  const bool needs_keyframes = spec.format != "bop";
+  if (needs_keyframes && keyframes.empty()) {
+    throw InputError(dataset.root(), "",
+                     fmt::format("--method {}: format '{}' names files by keyframe index, but "
+                                 "the dataset has no image_sets/keyframe.txt",
+                                 spec.name, spec.format));
+  }
+  if (spec.format == "posecnn") {
+    input.dump = OpenPoseCnnDump(spec.path, spec.option.empty() ? "poses" : spec.option, keyframes);
+  } else if (spec.format == "densefusion") {
+    std::string rois = spec.option;
+    if (rois.empty()) {
+      rois = dataset.root() + "/results_PoseCNN_RSS2018";
+      if (!fs::is_directory(rois, ec)) {
+        throw UsageError(fmt::format("--method {}: the densefusion format needs the PoseCNN rois "
+                                     "folder: add :rois=DIR ({} does not exist)",
+                                     spec.text, rois));
+      }
+    }
+    input.dump = OpenDenseFusionDump(spec.path, rois, keyframes);
+  } else if (spec.format == "bop") {
+    input.dump = OpenBopCsvDump(spec.path);
+  } else {
+    input.dump = OpenVideoPoseDump(spec.path, keyframes);
+  }
+  return input;
+}
+
+}  // namespace posebench
