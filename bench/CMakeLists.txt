@@ -1,0 +1,4 @@
+# Google Benchmark programs (see docs/performance.md for how to run them and the numbers).
+posebench_bench(adds_bench
+  SRCS adds_bench.cc
+  DEPS posebench_metrics posebench_loaders posebench_core posebench_nanoflann OpenMP::OpenMP_CXX fmt::fmt)

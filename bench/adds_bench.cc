@@ -1,0 +1,370 @@
+// ADD-S per pose on the 21 YCB-Video models ($POSEBENCH_DATA/ycbv/models/*/points.xyz):
+//   (a) static_index:  the per-model ModelIndex, built once in the model frame;
+//   (b) rebuilt_tree:  what the YCB-Video toolbox (knnsearch) and bop_toolkit (cKDTree in
+//       misc.adi) do: a KD-tree built on the estimated points in the camera frame for every
+//       pose, then one k=1 query per ground-truth point;
+//   (c) brute_force:   MeanNearestDistanceBruteForce, O(n^2).
+// Each for near-ground-truth estimates (1 cm, 5 degrees off) and for random rotations. One
+// iteration evaluates the whole fixed-seed pose set; items_per_second is poses/s. After the run
+// a summary prints the ratios a/b and a/c and the 2-thread/1-thread scaling of (a), computed
+// from the medians when --benchmark_repetitions > 1. See docs/performance.md.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <omp.h>
+#include <nanoflann.hpp>
+
+#include "core/object_classes.h"
+#include "core/rigid3.h"
+#include "core/test_data.h"
+#include "loaders/point_set.h"
+#include "metrics/model_index.h"
+
+namespace posebench {
+namespace {
+
+constexpr int kPosesPerModel = 8;
+constexpr double kNearAngleRad = 5.0 * M_PI / 180.0;
+constexpr double kNearTranslationM = 0.01;
+
+struct Model {
+  std::string name;
+  std::vector<Eigen::Vector3d> points;
+  std::unique_ptr<ModelIndex> index;  // default options
+};
+
+struct PoseCase {
+  size_t model = 0;
+  Rigid3 cam_from_model_gt;
+  Rigid3 cam_from_model_est;
+};
+
+enum class PoseKind { kNearGt, kRandom };
+const char* PoseKindName(PoseKind kind) { return kind == PoseKind::kNearGt ? "near_gt" : "random"; }
+
+std::vector<Model>& Models() {
+  static std::vector<Model> models;
+  return models;
+}
+
+Eigen::Matrix3d UniformRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+Eigen::Vector3d UnitVector(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+}
+
+// Ground truth: a uniform rotation, the object 0.6-1.0 m in front of the camera. Estimate:
+// near_gt rotates by exactly 5 degrees about a random axis and shifts by exactly 1 cm; random
+// draws an independent uniform rotation and shifts by 1 cm.
+std::vector<PoseCase> MakePoses(PoseKind kind) {
+  std::mt19937_64 rng(kind == PoseKind::kNearGt ? 20240501 : 20240502);
+  std::uniform_real_distribution<double> lateral(-0.15, 0.15);
+  std::uniform_real_distribution<double> depth(0.6, 1.0);
+  std::vector<PoseCase> poses;
+  for (size_t m = 0; m < Models().size(); ++m) {
+    for (int k = 0; k < kPosesPerModel; ++k) {
+      PoseCase c;
+      c.model = m;
+      c.cam_from_model_gt.rotation = UniformRotation(rng);
+      c.cam_from_model_gt.translation = Eigen::Vector3d(lateral(rng), lateral(rng), depth(rng));
+      if (kind == PoseKind::kNearGt) {
+        c.cam_from_model_est.rotation =
+            Eigen::AngleAxisd(kNearAngleRad, UnitVector(rng)).toRotationMatrix() *
+            c.cam_from_model_gt.rotation;
+      } else {
+        c.cam_from_model_est.rotation = UniformRotation(rng);
+      }
+      c.cam_from_model_est.translation =
+          c.cam_from_model_gt.translation + kNearTranslationM * UnitVector(rng);
+      poses.push_back(c);
+    }
+  }
+  return poses;
+}
+
+const std::vector<PoseCase>& Poses(PoseKind kind) {
+  static const std::vector<PoseCase> near_gt = MakePoses(PoseKind::kNearGt);
+  static const std::vector<PoseCase> random = MakePoses(PoseKind::kRandom);
+  return kind == PoseKind::kNearGt ? near_gt : random;
+}
+
+// (a) ADD-S through the static model-frame index: est^-1 * gt maps ground-truth model points
+// into the estimated model frame.
+double AddsStaticIndex(const ModelIndex& index, const PoseCase& c) {
+  return index.MeanNearestDistance(c.cam_from_model_est.Inverse() * c.cam_from_model_gt);
+}
+
+// (b) The toolbox / bop_toolkit way, with nanoflann's default leaf size (10).
+struct CameraCloud {
+  std::vector<Eigen::Vector3d> points;
+  size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(size_t index, size_t dim) const {
+    return points[index][static_cast<Eigen::Index>(dim)];
+  }
+  template <class Bbox>
+  bool kdtree_get_bbox(Bbox& /*bbox*/) const {
+    return false;
+  }
+};
+using CameraTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CameraCloud>,
+                                        CameraCloud, 3, size_t>;
+
+double AddsRebuiltTree(const std::vector<Eigen::Vector3d>& points, const PoseCase& c) {
+  CameraCloud est;
+  est.points.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) est.points.push_back(c.cam_from_model_est * p);
+  const CameraTree tree(3, est, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  double sum = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d x_in_cam = c.cam_from_model_gt * p;
+    size_t nearest = 0;
+    double dist2 = 0.0;
+    tree.knnSearch(x_in_cam.data(), 1, &nearest, &dist2);
+    sum += std::sqrt(dist2);
+  }
+  return sum / static_cast<double>(points.size());
+}
+
+// (c) The reference.
+double AddsBruteForce(const std::vector<Eigen::Vector3d>& points, const PoseCase& c) {
+  return MeanNearestDistanceBruteForce(points,
+                                       c.cam_from_model_est.Inverse() * c.cam_from_model_gt);
+}
+
+void BM_StaticIndex(benchmark::State& state, PoseKind kind, int leaf_size) {
+  std::vector<std::unique_ptr<ModelIndex>> own;  // only when leaf_size differs from the default
+  std::vector<const ModelIndex*> indexes;
+  for (const Model& m : Models()) {
+    if (leaf_size == ModelIndexOptions{}.leaf_size) {
+      indexes.push_back(m.index.get());
+    } else {
+      own.push_back(ModelIndex::Create(m.points, {.leaf_size = leaf_size}));
+      indexes.push_back(own.back().get());
+    }
+  }
+  const std::vector<PoseCase>& poses = Poses(kind);
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const PoseCase& c : poses) sum += AddsStaticIndex(*indexes[c.model], c);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(poses.size()));
+}
+
+// (a) with OpenMP over poses; each pose's result lands in its own slot and the sum runs in pose
+// order afterwards, so the total is the same whatever the thread count.
+void BM_StaticIndexOmp(benchmark::State& state, PoseKind kind, int threads) {
+  const std::vector<PoseCase>& poses = Poses(kind);
+  const std::vector<Model>& models = Models();
+  std::vector<double> adds(poses.size());
+  const int n = static_cast<int>(poses.size());
+  for (auto _ : state) {
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 4)
+    for (int i = 0; i < n; ++i) {
+      const PoseCase& c = poses[static_cast<size_t>(i)];
+      adds[static_cast<size_t>(i)] = AddsStaticIndex(*models[c.model].index, c);
+    }
+    double sum = 0.0;
+    for (double v : adds) sum += v;
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(poses.size()));
+}
+
+void BM_RebuiltTree(benchmark::State& state, PoseKind kind) {
+  const std::vector<PoseCase>& poses = Poses(kind);
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const PoseCase& c : poses) sum += AddsRebuiltTree(Models()[c.model].points, c);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(poses.size()));
+}
+
+void BM_BruteForce(benchmark::State& state, PoseKind kind) {
+  const std::vector<PoseCase>& poses = Poses(kind);
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const PoseCase& c : poses) sum += AddsBruteForce(Models()[c.model].points, c);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(poses.size()));
+}
+
+// Before timing: (a), (b) and (a) on 2 threads agree with (c) on every benchmarked pose, so the
+// benchmark compares implementations of the same number.
+bool VerifyAgainstBruteForce() {
+  double worst_static = 0.0;
+  double worst_rebuilt = 0.0;
+  bool threads_identical = true;
+  size_t count = 0;
+  for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
+    const std::vector<PoseCase>& poses = Poses(kind);
+    const int n = static_cast<int>(poses.size());
+    std::vector<double> two_threads(poses.size());
+#pragma omp parallel for num_threads(2) schedule(dynamic, 4)
+    for (int i = 0; i < n; ++i) {
+      const PoseCase& c = poses[static_cast<size_t>(i)];
+      two_threads[static_cast<size_t>(i)] = AddsStaticIndex(*Models()[c.model].index, c);
+    }
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const PoseCase& c = poses[i];
+      const Model& m = Models()[c.model];
+      const double a = AddsStaticIndex(*m.index, c);
+      const double b = AddsRebuiltTree(m.points, c);
+      const double brute = AddsBruteForce(m.points, c);
+      worst_static = std::max(worst_static, std::abs(a - brute) / brute);
+      worst_rebuilt = std::max(worst_rebuilt, std::abs(b - brute) / brute);
+      threads_identical = threads_identical && two_threads[i] == a;
+      ++count;
+    }
+  }
+  fmt::print(
+      "verified {} poses: max relative difference to brute force: static index {:.3g}, rebuilt "
+      "tree {:.3g}; 2 threads bit-identical to 1: {}\n",
+      count, worst_static, worst_rebuilt, threads_identical ? "yes" : "NO");
+  return worst_static <= 1e-12 && worst_rebuilt <= 1e-12 && threads_identical;
+}
+
+// Console output as usual, plus the items_per_second of every run kept by benchmark name: the
+// median aggregate when repetitions > 1, else the single run.
+class RecordingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      const auto it = run.counters.find("items_per_second");
+      if (it == run.counters.end() || run.error_occurred) continue;
+      const std::string& name = run.run_name.function_name;  // no /real_time suffix
+      if (run.run_type == Run::RT_Aggregate) {
+        if (run.aggregate_name == "median") median_[name] = it->second.value;
+      } else {
+        single_[name] = it->second.value;
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  // Poses/s of `name`, or 0 when it did not run (filtered out).
+  double PosesPerSecond(const std::string& name) const {
+    if (const auto it = median_.find(name); it != median_.end()) return it->second;
+    if (const auto it = single_.find(name); it != single_.end()) return it->second;
+    return 0.0;
+  }
+  bool has_medians() const { return !median_.empty(); }
+
+ private:
+  std::map<std::string, double> median_;
+  std::map<std::string, double> single_;
+};
+
+std::string Name(PoseKind kind, const std::string& method) {
+  return fmt::format("ADDS/{}/{}", PoseKindName(kind), method);
+}
+
+void PrintSummary(const RecordingReporter& reporter) {
+  const auto ratio = [](double num, double den) {
+    return (num > 0.0 && den > 0.0) ? fmt::format("{:.2f}", num / den) : std::string("n/a");
+  };
+  fmt::print("\nSummary (poses/s, {} of repetitions; real time; the 2 cores may be shared):\n",
+             reporter.has_medians() ? "median" : "single run, no median");
+  fmt::print("{:<8} {:>12} {:>12} {:>12} {:>8} {:>8} {:>12} {:>8}\n", "poses", "a static",
+             "b rebuilt", "c brute", "a/b", "a/c", "a 2 threads", "2t/1t");
+  for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
+    const double a = reporter.PosesPerSecond(Name(kind, "a_static_index"));
+    const double b = reporter.PosesPerSecond(Name(kind, "b_rebuilt_tree"));
+    const double c = reporter.PosesPerSecond(Name(kind, "c_brute_force"));
+    const double omp1 = reporter.PosesPerSecond(Name(kind, "a_static_index_omp/threads:1"));
+    const double omp2 = reporter.PosesPerSecond(Name(kind, "a_static_index_omp/threads:2"));
+    fmt::print("{:<8} {:>12.0f} {:>12.0f} {:>12.1f} {:>8} {:>8} {:>12.0f} {:>8}\n",
+               PoseKindName(kind), a, b, c, ratio(a, b), ratio(a, c), omp2, ratio(omp2, omp1));
+  }
+}
+
+bool LoadModels(const std::string& ycbv_dir) {
+  for (std::string_view name : kYcbvClassNames) {
+    const std::string path = ycbv_dir + "/models/" + std::string(name) + "/points.xyz";
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      fmt::print("adds_bench: {} missing; nothing to benchmark\n", path);
+      return false;
+    }
+    Model m;
+    m.name = std::string(name);
+    m.points = ReadPointsXyz(path);
+    m.index = ModelIndex::Create(m.points);
+    Models().push_back(std::move(m));
+  }
+  return true;
+}
+
+}  // namespace
+}  // namespace posebench
+
+int main(int argc, char** argv) {
+  using namespace posebench;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  const auto ycbv_dir = RealYcbvDir();
+  if (!ycbv_dir) {
+    fmt::print(
+        "adds_bench: real data absent ({}/ycbv not found); set POSEBENCH_DATA to the folder "
+        "holding ycbv/models/*/points.xyz (default ../shared/data). Nothing to benchmark.\n",
+        SharedDataDir());
+    return 0;
+  }
+  if (!LoadModels(*ycbv_dir)) return 0;
+  size_t total_points = 0;
+  for (const Model& m : Models()) total_points += m.points.size();
+  fmt::print("{} models, {} points in all, {} poses per model and pose kind\n", Models().size(),
+             total_points, kPosesPerModel);
+  if (!VerifyAgainstBruteForce()) {
+    fmt::print("adds_bench: implementations disagree; not benchmarking\n");
+    return 3;
+  }
+
+  for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
+    benchmark::RegisterBenchmark(Name(kind, "a_static_index").c_str(), BM_StaticIndex, kind,
+                                 ModelIndexOptions{}.leaf_size)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(Name(kind, "b_rebuilt_tree").c_str(), BM_RebuiltTree, kind)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(Name(kind, "c_brute_force").c_str(), BM_BruteForce, kind)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(
+          Name(kind, fmt::format("a_static_index_omp/threads:{}", threads)).c_str(),
+          BM_StaticIndexOmp, kind, threads)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+    for (int leaf_size : {1, 2, 4, 8, 16, 32}) {
+      benchmark::RegisterBenchmark(
+          Name(kind, fmt::format("a_static_index_leaf/{}", leaf_size)).c_str(), BM_StaticIndex,
+          kind, leaf_size)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  }
+  RecordingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  PrintSummary(reporter);
+  benchmark::Shutdown();
+  return 0;
+}
