@@ -1,8 +1,8 @@
 # Two groups of sources, kept apart so that they can be worked on independently.
 # MAT-file based: YCB-Video layout, meta.mat, PoseCNN / DenseFusion / VideoPose dumps.
 set(POSEBENCH_LOADERS_MAT_SRCS
-  point_set.cc)
-set(POSEBENCH_LOADERS_MAT_DEPS)
+  mat_file.cc point_set.cc)
+set(POSEBENCH_LOADERS_MAT_DEPS PkgConfig::MATIO)
 # JSON / CSV / mesh based: BOP layout, BOP19 CSV, meshes (assimp), data manifest.
 set(POSEBENCH_LOADERS_BOP_SRCS)
 set(POSEBENCH_LOADERS_BOP_DEPS)
@@ -11,7 +11,8 @@ posebench_library(posebench_loaders
   SRCS ${POSEBENCH_LOADERS_MAT_SRCS} ${POSEBENCH_LOADERS_BOP_SRCS}
   DEPS posebench_core ${POSEBENCH_LOADERS_MAT_DEPS} ${POSEBENCH_LOADERS_BOP_DEPS})
 
-set(POSEBENCH_LOADERS_MAT_TESTS)
+set(POSEBENCH_LOADERS_MAT_TESTS
+  mat_file_test.cc)
 set(POSEBENCH_LOADERS_BOP_TESTS)
 if(POSEBENCH_LOADERS_MAT_TESTS OR POSEBENCH_LOADERS_BOP_TESTS)
   posebench_test(loaders_test

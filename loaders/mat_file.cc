@@ -1,0 +1,727 @@
+#include "loaders/mat_file.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <system_error>
+#include <utility>
+
+#include <fmt/format.h>
+#include <matio.h>
+
+#include "core/error.h"
+
+namespace posebench {
+namespace {
+
+// matio reports problems through a global log function; by default it prints to stderr. We keep
+// the last message of the calling thread instead, to put it into our own error message.
+thread_local std::string g_matio_message;
+
+void MatioLog(int /*log_level*/, char* message) {
+  g_matio_message = message != nullptr ? message : "";
+}
+
+void InstallMatioLogger() {
+  static std::once_flag once;
+  std::call_once(once, [] { Mat_LogInitFunc("posebench", &MatioLog); });
+}
+
+// " (matio: <message>)" for the last matio message of this thread, or "".
+std::string TakeMatioMessage() {
+  std::string message;
+  std::swap(message, g_matio_message);
+  return message.empty() ? std::string() : fmt::format(" (matio: {})", message);
+}
+
+std::string VariableLocation(const std::string& name) { return fmt::format("variable '{}'", name); }
+
+MatClass FromMatio(const matvar_t& var) {
+  switch (var.class_type) {
+    case MAT_C_DOUBLE:
+      return MatClass::kDouble;
+    case MAT_C_SINGLE:
+      return MatClass::kSingle;
+    case MAT_C_INT8:
+      return MatClass::kInt8;
+    case MAT_C_UINT8:
+      return MatClass::kUint8;
+    case MAT_C_INT16:
+      return MatClass::kInt16;
+    case MAT_C_UINT16:
+      return MatClass::kUint16;
+    case MAT_C_INT32:
+      return MatClass::kInt32;
+    case MAT_C_UINT32:
+      return MatClass::kUint32;
+    case MAT_C_INT64:
+      return MatClass::kInt64;
+    case MAT_C_UINT64:
+      return MatClass::kUint64;
+    case MAT_C_CHAR:
+      return MatClass::kChar;
+    case MAT_C_CELL:
+      return MatClass::kCell;
+    case MAT_C_STRUCT:
+      return MatClass::kStruct;
+    default:
+      return MatClass::kOther;
+  }
+}
+
+bool IsNumeric(MatClass c) {
+  return c != MatClass::kChar && c != MatClass::kCell && c != MatClass::kStruct &&
+         c != MatClass::kOther;
+}
+
+std::vector<size_t> DimsOf(const matvar_t& var) {
+  std::vector<size_t> dims;
+  for (int d = 0; d < var.rank; ++d) dims.push_back(var.dims[d]);
+  while (dims.size() < 2) dims.push_back(1);
+  return dims;
+}
+
+size_t Product(const std::vector<size_t>& dims) {
+  size_t n = 1;
+  for (size_t d : dims) n *= d;
+  return n;
+}
+
+std::string JoinDims(const std::vector<size_t>& dims) {
+  std::string out;
+  for (size_t d = 0; d < dims.size(); ++d) {
+    if (d > 0) out += 'x';
+    out += std::to_string(dims[d]);
+  }
+  return out;
+}
+
+// Owns a matvar_t.
+struct VarDeleter {
+  void operator()(matvar_t* var) const { Mat_VarFree(var); }
+};
+using VarPtr = std::unique_ptr<matvar_t, VarDeleter>;
+
+template <typename T>
+void Convert(const void* data, size_t n, std::vector<double>& out) {
+  const T* typed = static_cast<const T*>(data);
+  out.resize(n);
+  for (size_t i = 0; i < n; ++i) out[i] = static_cast<double>(typed[i]);
+}
+
+std::string DescribeClasses(std::initializer_list<MatClass> classes) {
+  std::string out;
+  size_t i = 0;
+  for (MatClass c : classes) {
+    if (i > 0) out += i + 1 == classes.size() ? " or " : ", ";
+    out += MatClassName(c);
+    ++i;
+  }
+  return out;
+}
+
+bool ValidMatlabName(const std::string& name) {
+  if (name.empty() || name.size() > 63) return false;
+  if (!std::isalpha(static_cast<unsigned char>(name[0]))) return false;
+  return std::all_of(name.begin(), name.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+  });
+}
+
+// MAT v5 top-level elements: a 128-byte header, then elements of an 8-byte tag (type, byte
+// count) and their bytes; miCOMPRESSED (15) elements are not padded, others end on 8 bytes.
+// matio returns partial data for a variable cut off by the end of the file without any error,
+// so the file's own element table is checked here: how many elements are complete, and whether
+// the last one is cut off. Reads tags only (a few bytes per variable), never data.
+struct V5Layout {
+  size_t complete = 0;
+  bool truncated = false;
+  uint64_t needed = 0;  // where the cut-off element ends
+  uint64_t size = 0;    // file size
+};
+
+std::optional<V5Layout> ReadV5Layout(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  in.seekg(0, std::ios::end);
+  V5Layout layout;
+  layout.size = static_cast<uint64_t>(in.tellg());
+  char header[128];
+  in.seekg(0);
+  if (!in.read(header, sizeof(header))) return std::nullopt;
+  const bool swap = header[126] == 'M' && header[127] == 'I';
+  auto get32 = [swap](const unsigned char* b) {
+    return swap ? (uint32_t{b[0]} << 24 | uint32_t{b[1]} << 16 | uint32_t{b[2]} << 8 | b[3])
+                : (uint32_t{b[3]} << 24 | uint32_t{b[2]} << 16 | uint32_t{b[1]} << 8 | b[0]);
+  };
+  uint64_t offset = 128;
+  while (offset < layout.size) {
+    unsigned char tag[8];
+    in.seekg(static_cast<std::streamoff>(offset));
+    if (layout.size - offset < 8 || !in.read(reinterpret_cast<char*>(tag), 8)) {
+      layout.truncated = true;
+      layout.needed = offset + 8;
+      break;
+    }
+    const uint32_t type = get32(tag);
+    uint64_t end = offset + 8 + get32(tag + 4);
+    if (type != 15 && end % 8 != 0) end += 8 - end % 8;
+    if (end > layout.size + (type != 15 ? 7 : 0)) {
+      layout.truncated = true;
+      layout.needed = end;
+      break;
+    }
+    ++layout.complete;
+    offset = end;
+  }
+  return layout;
+}
+
+}  // namespace
+
+const char* MatClassName(MatClass mat_class) {
+  switch (mat_class) {
+    case MatClass::kDouble:
+      return "double";
+    case MatClass::kSingle:
+      return "single";
+    case MatClass::kInt8:
+      return "int8";
+    case MatClass::kUint8:
+      return "uint8";
+    case MatClass::kInt16:
+      return "int16";
+    case MatClass::kUint16:
+      return "uint16";
+    case MatClass::kInt32:
+      return "int32";
+    case MatClass::kUint32:
+      return "uint32";
+    case MatClass::kInt64:
+      return "int64";
+    case MatClass::kUint64:
+      return "uint64";
+    case MatClass::kChar:
+      return "char";
+    case MatClass::kCell:
+      return "cell";
+    case MatClass::kStruct:
+      return "struct";
+    case MatClass::kOther:
+      return "other (sparse/object)";
+  }
+  return "?";
+}
+
+double MatArray::At(size_t i, size_t j) const { return At(i, j, 0); }
+
+double MatArray::At(size_t i, size_t j, size_t k) const {
+  POSEBENCH_CHECK(i < dim(0) && j < dim(1) && k < numel() / std::max<size_t>(1, dim(0) * dim(1)));
+  return values[i + dim(0) * (j + dim(1) * k)];
+}
+
+std::string MatArray::DimsString() const { return JoinDims(dims); }
+
+bool MatArray::Matches(std::initializer_list<long> pattern) const {
+  const size_t rank = std::max(dims.size(), pattern.size());
+  const long* p = pattern.begin();
+  for (size_t d = 0; d < rank; ++d) {
+    const long want = d < pattern.size() ? p[d] : 1;
+    if (want != kAnyDim && static_cast<size_t>(want) != dim(d)) return false;
+  }
+  return true;
+}
+
+std::string ShapeString(std::initializer_list<long> pattern) {
+  std::string out;
+  size_t d = 0;
+  for (long v : pattern) {
+    if (d++ > 0) out += 'x';
+    out += v == kAnyDim ? std::string("N") : std::to_string(v);
+  }
+  return out;
+}
+
+void RequireFinite(const std::string& file, const MatArray& array) {
+  for (size_t i = 0; i < array.values.size(); ++i) {
+    if (!std::isfinite(array.values[i])) {
+      throw InputError(file, VariableLocation(array.name),
+                       fmt::format("expected finite values, got {} at element {} (column-major)",
+                                   array.values[i], i + 1));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// MatFile
+
+struct MatFile::Impl {
+  std::string path;
+  mat_t* mat = nullptr;
+  std::vector<std::string> variables_read;
+  // Variables cut off by the end of the file (MAT v5 only), with the message for them.
+  std::set<std::string> truncated;
+  std::string truncated_message;
+
+  ~Impl() {
+    if (mat != nullptr) Mat_Close(mat);
+  }
+
+  // Reads the variable's data through Mat_VarRead (only this variable is decompressed).
+  VarPtr Read(const std::string& name) {
+    variables_read.push_back(name);
+    if (truncated.count(name) != 0) {
+      throw InputError(path, VariableLocation(name), truncated_message);
+    }
+    g_matio_message.clear();
+    VarPtr var(Mat_VarRead(mat, name.c_str()));
+    std::string matio = TakeMatioMessage();
+    if (var != nullptr && matio.empty()) return var;
+    var.reset();
+    const std::vector<std::string> names = Names();
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw InputError(path, VariableLocation(name), "cannot read its data (corrupt file)" + matio);
+    }
+    std::string present;
+    for (const std::string& n : names) {
+      if (!present.empty()) present += ", ";
+      present += n;
+    }
+    throw InputError(path, VariableLocation(name),
+                     fmt::format("expected the variable, but the file has no such variable "
+                                 "(variables present: {}){}",
+                                 present.empty() ? "none" : present,
+                                 truncated_message.empty() ? "" : "; " + truncated_message));
+  }
+
+  VarPtr ReadInfo(const std::string& name) {
+    g_matio_message.clear();
+    return VarPtr(Mat_VarReadInfo(mat, name.c_str()));
+  }
+
+  std::vector<std::string> Names() {
+    std::vector<std::string> names;
+    if (Mat_Rewind(mat) != 0) return names;
+    while (true) {
+      VarPtr var(Mat_VarReadNextInfo(mat));
+      if (var == nullptr) break;
+      if (var->name != nullptr) names.emplace_back(var->name);
+    }
+    Mat_Rewind(mat);
+    return names;
+  }
+};
+
+MatFile::MatFile(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+MatFile::MatFile(MatFile&&) noexcept = default;
+MatFile& MatFile::operator=(MatFile&&) noexcept = default;
+MatFile::~MatFile() = default;
+
+MatFile MatFile::Open(const std::string& path) {
+  InstallMatioLogger();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path, "", "cannot open file (it does not exist or is not a regular file)");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  g_matio_message.clear();
+  impl->mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  if (impl->mat == nullptr) {
+    throw InputError(path, "",
+                     "expected a MAT file (MATLAB v4/v5/v7.3), but matio cannot open it: not a "
+                     "MAT file, or truncated" +
+                         TakeMatioMessage());
+  }
+  if (Mat_GetVersion(impl->mat) == MAT_FT_MAT4 && impl->Names().empty()) {
+    // matio opens any file it cannot otherwise place (an empty one included) as MAT v4.
+    throw InputError(path, "", "expected a MAT file, got an empty file or one without variables");
+  }
+  if (Mat_GetVersion(impl->mat) == MAT_FT_MAT5) {
+    const std::optional<V5Layout> layout = ReadV5Layout(path);
+    if (!layout) throw InputError(path, "", "expected a MAT file, cannot read its header");
+    if (layout->truncated) {
+      const std::vector<std::string> names = impl->Names();
+      for (size_t i = layout->complete; i < names.size(); ++i) impl->truncated.insert(names[i]);
+      // Cut inside the variable's own header: matio cannot even name it.
+      impl->truncated_message =
+          fmt::format("the file is truncated: the variable's data needs {} bytes, the file has {}",
+                      layout->needed, layout->size);
+    }
+  }
+  return MatFile(std::move(impl));
+}
+
+const std::string& MatFile::path() const { return impl_->path; }
+
+bool MatFile::Has(const std::string& name) { return impl_->ReadInfo(name) != nullptr; }
+
+std::vector<std::string> MatFile::VariableNames() { return impl_->Names(); }
+
+MatClass MatFile::ClassOf(const std::string& name) {
+  VarPtr info = impl_->ReadInfo(name);
+  if (info == nullptr) {
+    throw InputError(impl_->path, VariableLocation(name),
+                     "expected the variable, but it is absent");
+  }
+  return FromMatio(*info);
+}
+
+MatArray MatFile::ReadNumeric(const std::string& name) {
+  VarPtr var = impl_->Read(name);
+  MatArray out;
+  out.name = name;
+  out.mat_class = FromMatio(*var);
+  out.dims = DimsOf(*var);
+  if (!IsNumeric(out.mat_class) || var->isComplex != 0) {
+    throw InputError(
+        impl_->path, VariableLocation(name),
+        fmt::format("expected a real numeric array, got {}{} {}", out.DimsString(),
+                    var->isComplex != 0 ? " complex" : "", MatClassName(out.mat_class)));
+  }
+  const size_t n = Product(out.dims);
+  if (n == 0) return out;
+  const size_t element_size = Mat_SizeOfClass(var->class_type);
+  if (var->data == nullptr || element_size == 0 || var->nbytes < n * element_size) {
+    throw InputError(impl_->path, VariableLocation(name),
+                     fmt::format("expected {} values of {} data, got {} bytes", n,
+                                 MatClassName(out.mat_class), var->nbytes));
+  }
+  switch (out.mat_class) {
+    case MatClass::kDouble:
+      Convert<double>(var->data, n, out.values);
+      break;
+    case MatClass::kSingle:
+      Convert<float>(var->data, n, out.values);
+      break;
+    case MatClass::kInt8:
+      Convert<int8_t>(var->data, n, out.values);
+      break;
+    case MatClass::kUint8:
+      Convert<uint8_t>(var->data, n, out.values);
+      break;
+    case MatClass::kInt16:
+      Convert<int16_t>(var->data, n, out.values);
+      break;
+    case MatClass::kUint16:
+      Convert<uint16_t>(var->data, n, out.values);
+      break;
+    case MatClass::kInt32:
+      Convert<int32_t>(var->data, n, out.values);
+      break;
+    case MatClass::kUint32:
+      Convert<uint32_t>(var->data, n, out.values);
+      break;
+    case MatClass::kInt64:
+      Convert<int64_t>(var->data, n, out.values);
+      break;
+    case MatClass::kUint64:
+      Convert<uint64_t>(var->data, n, out.values);
+      break;
+    default:
+      POSEBENCH_CHECK(false);
+  }
+  return out;
+}
+
+MatArray MatFile::ReadNumeric(const std::string& name, std::initializer_list<long> shape,
+                              std::initializer_list<MatClass> classes) {
+  MatArray array = ReadNumeric(name);
+  const bool class_ok = classes.size() == 0 ||
+                        std::find(classes.begin(), classes.end(), array.mat_class) != classes.end();
+  if (!class_ok || !array.Matches(shape)) {
+    throw InputError(impl_->path, VariableLocation(name),
+                     fmt::format("expected {} {}, got {} {}", ShapeString(shape),
+                                 classes.size() == 0 ? "numeric" : DescribeClasses(classes),
+                                 array.DimsString(), MatClassName(array.mat_class)));
+  }
+  return array;
+}
+
+namespace {
+
+// The characters of a char matvar_t, column-major; nullopt when the encoding is not one byte or
+// one UTF-16 unit per character.
+std::optional<std::string> CharData(const matvar_t& var) {
+  const size_t n = Product(DimsOf(var));
+  std::string out(n, ' ');
+  if (n == 0) return out;
+  if (var.data == nullptr) return std::nullopt;
+  switch (var.data_type) {
+    case MAT_T_UINT8:
+    case MAT_T_INT8:
+    case MAT_T_UTF8:
+      if (var.nbytes != n) return std::nullopt;
+      std::memcpy(out.data(), var.data, n);
+      return out;
+    case MAT_T_UINT16:
+    case MAT_T_INT16:
+    case MAT_T_UTF16: {
+      if (var.nbytes != 2 * n) return std::nullopt;
+      const uint16_t* units = static_cast<const uint16_t*>(var.data);
+      for (size_t i = 0; i < n; ++i) {
+        if (units[i] > 127) return std::nullopt;
+        out[i] = static_cast<char>(units[i]);
+      }
+      return out;
+    }
+    default:
+      return std::nullopt;
+  }
+}
+
+// The rows of an M x L char array, trailing spaces removed; a 1xL or Lx1 array is one string.
+std::optional<std::vector<std::string>> CharRows(const matvar_t& var) {
+  const std::optional<std::string> data = CharData(var);
+  if (!data) return std::nullopt;
+  const std::vector<size_t> dims = DimsOf(var);
+  if (dims.size() != 2) return std::nullopt;
+  if (dims[1] == 1 || dims[0] == 1) return std::vector<std::string>{*data};
+  std::vector<std::string> rows(dims[0]);
+  for (size_t r = 0; r < dims[0]; ++r) {
+    for (size_t c = 0; c < dims[1]; ++c) rows[r] += (*data)[r + dims[0] * c];
+    rows[r].erase(rows[r].find_last_not_of(' ') + 1);
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::vector<std::string> MatFile::ReadStrings(const std::string& name) {
+  VarPtr var = impl_->Read(name);
+  const MatClass mat_class = FromMatio(*var);
+  const std::string got = JoinDims(DimsOf(*var)) + " " + MatClassName(mat_class);
+  if (mat_class == MatClass::kChar) {
+    auto rows = CharRows(*var);
+    if (!rows) {
+      throw InputError(impl_->path, VariableLocation(name),
+                       fmt::format("expected an ASCII char array (a string or rows of strings), "
+                                   "got {}",
+                                   got));
+    }
+    return *rows;
+  }
+  if (mat_class == MatClass::kCell) {
+    const size_t n = Product(DimsOf(*var));
+    std::vector<std::string> out;
+    for (size_t i = 0; i < n; ++i) {
+      const matvar_t* cell = Mat_VarGetCell(var.get(), static_cast<int>(i));
+      std::optional<std::vector<std::string>> rows;
+      if (cell != nullptr && cell->class_type == MAT_C_CHAR) rows = CharRows(*cell);
+      if (!rows || rows->size() != 1) {
+        throw InputError(impl_->path, VariableLocation(name),
+                         fmt::format("expected a cell array of strings, element {} is not a "
+                                     "string (1xL char)",
+                                     i + 1));
+      }
+      out.push_back((*rows)[0]);
+    }
+    return out;
+  }
+  throw InputError(impl_->path, VariableLocation(name),
+                   fmt::format("expected a char array or a cell array of strings, got {}", got));
+}
+
+std::string MatFile::ReadString(const std::string& name) {
+  std::vector<std::string> strings = ReadStrings(name);
+  if (strings.size() != 1) {
+    throw InputError(impl_->path, VariableLocation(name),
+                     fmt::format("expected one string (1xL char), got {} strings", strings.size()));
+  }
+  return strings[0];
+}
+
+const std::vector<std::string>& MatFile::variables_read() const { return impl_->variables_read; }
+
+// ---------------------------------------------------------------------------------------------
+// MatWriter
+
+struct MatWriter::Impl {
+  std::string path;
+  std::string temp_path;
+  mat_t* mat = nullptr;
+  matio_compression compression = MAT_COMPRESSION_NONE;
+  std::set<std::string> names;
+
+  ~Impl() {
+    if (mat != nullptr) {
+      Mat_Close(mat);
+      std::error_code ec;
+      std::filesystem::remove(temp_path, ec);
+    }
+  }
+
+  void Add(const std::string& name, matio_classes mat_class, matio_types type,
+           std::vector<size_t> dims, const void* data, size_t count) {
+    POSEBENCH_CHECK_MSG(mat != nullptr, "MatWriter used after Close(): " + path);
+    POSEBENCH_CHECK_MSG(ValidMatlabName(name), "not a MATLAB variable name: '" + name + "'");
+    POSEBENCH_CHECK_MSG(names.insert(name).second, "duplicate MAT variable '" + name + "'");
+    if (dims.size() == 1) dims.insert(dims.begin(), 1);
+    POSEBENCH_CHECK_MSG(dims.size() >= 2, "MAT variable '" + name + "' needs dims");
+    POSEBENCH_CHECK_MSG(
+        Product(dims) == count,
+        fmt::format("MAT variable '{}': {} values for dims {}", name, count, JoinDims(dims)));
+    VarPtr var(Mat_VarCreate(name.c_str(), mat_class, type, static_cast<int>(dims.size()),
+                             dims.data(), count == 0 ? nullptr : const_cast<void*>(data), 0));
+    POSEBENCH_CHECK(var != nullptr);
+    Write(var.get());
+  }
+
+  void Write(matvar_t* var) {
+    g_matio_message.clear();
+    if (Mat_VarWrite(mat, var, compression) != 0) {
+      throw InputError(temp_path, VariableLocation(var->name),
+                       "cannot write the variable" + TakeMatioMessage());
+    }
+  }
+};
+
+MatWriter::MatWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+MatWriter::MatWriter(MatWriter&&) noexcept = default;
+MatWriter& MatWriter::operator=(MatWriter&&) noexcept = default;
+MatWriter::~MatWriter() = default;
+
+MatWriter MatWriter::Create(const std::string& path, MatCompression compression) {
+  InstallMatioLogger();
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->temp_path = fmt::format("{}.tmp-{}", path, static_cast<long>(getpid()));
+  impl->compression =
+      compression == MatCompression::kZlib ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  // A fixed header (matio's default holds the date) keeps the output byte-identical.
+  g_matio_message.clear();
+  impl->mat = Mat_CreateVer(impl->temp_path.c_str(), "MATLAB 5.0 MAT-file, written by posebench",
+                            MAT_FT_MAT5);
+  if (impl->mat == nullptr) {
+    throw InputError(path, "", "cannot create the MAT file" + TakeMatioMessage());
+  }
+  return MatWriter(std::move(impl));
+}
+
+void MatWriter::WriteDouble(const std::string& name, std::span<const double> column_major,
+                            std::vector<size_t> dims) {
+  impl_->Add(name, MAT_C_DOUBLE, MAT_T_DOUBLE, std::move(dims), column_major.data(),
+             column_major.size());
+}
+void MatWriter::WriteSingle(const std::string& name, std::span<const float> column_major,
+                            std::vector<size_t> dims) {
+  impl_->Add(name, MAT_C_SINGLE, MAT_T_SINGLE, std::move(dims), column_major.data(),
+             column_major.size());
+}
+void MatWriter::WriteInt32(const std::string& name, std::span<const int32_t> column_major,
+                           std::vector<size_t> dims) {
+  impl_->Add(name, MAT_C_INT32, MAT_T_INT32, std::move(dims), column_major.data(),
+             column_major.size());
+}
+void MatWriter::WriteUint8(const std::string& name, std::span<const uint8_t> column_major,
+                           std::vector<size_t> dims) {
+  impl_->Add(name, MAT_C_UINT8, MAT_T_UINT8, std::move(dims), column_major.data(),
+             column_major.size());
+}
+void MatWriter::WriteUint16(const std::string& name, std::span<const uint16_t> column_major,
+                            std::vector<size_t> dims) {
+  impl_->Add(name, MAT_C_UINT16, MAT_T_UINT16, std::move(dims), column_major.data(),
+             column_major.size());
+}
+
+namespace {
+template <typename T>
+std::vector<T> RoundTo(std::span<const double> values, const std::string& name) {
+  std::vector<T> out(values.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    const double r = std::round(values[i]);
+    POSEBENCH_CHECK_MSG(r >= static_cast<double>(std::numeric_limits<T>::min()) &&
+                            r <= static_cast<double>(std::numeric_limits<T>::max()),
+                        fmt::format("MAT variable '{}': value {} out of range", name, values[i]));
+    out[i] = static_cast<T>(r);
+  }
+  return out;
+}
+}  // namespace
+
+void MatWriter::WriteNumeric(const std::string& name, MatClass mat_class,
+                             std::span<const double> column_major, std::vector<size_t> dims) {
+  switch (mat_class) {
+    case MatClass::kDouble:
+      WriteDouble(name, column_major, std::move(dims));
+      return;
+    case MatClass::kSingle: {
+      std::vector<float> values(column_major.begin(), column_major.end());
+      for (size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(column_major[i]);
+      WriteSingle(name, values, std::move(dims));
+      return;
+    }
+    case MatClass::kInt32:
+      WriteInt32(name, RoundTo<int32_t>(column_major, name), std::move(dims));
+      return;
+    case MatClass::kUint8:
+      WriteUint8(name, RoundTo<uint8_t>(column_major, name), std::move(dims));
+      return;
+    case MatClass::kUint16:
+      WriteUint16(name, RoundTo<uint16_t>(column_major, name), std::move(dims));
+      return;
+    default:
+      POSEBENCH_CHECK_MSG(false, std::string("MatWriter::WriteNumeric: unsupported class ") +
+                                     MatClassName(mat_class));
+  }
+}
+
+void MatWriter::WriteString(const std::string& name, std::string_view text) {
+  impl_->Add(name, MAT_C_CHAR, MAT_T_UINT8, {1, text.size()}, text.data(), text.size());
+}
+
+void MatWriter::WriteStringCell(const std::string& name, const std::vector<std::string>& texts,
+                                std::vector<size_t> dims) {
+  POSEBENCH_CHECK_MSG(impl_->mat != nullptr, "MatWriter used after Close(): " + impl_->path);
+  POSEBENCH_CHECK_MSG(ValidMatlabName(name), "not a MATLAB variable name: '" + name + "'");
+  POSEBENCH_CHECK_MSG(impl_->names.insert(name).second, "duplicate MAT variable '" + name + "'");
+  if (dims.empty()) dims = {1, texts.size()};
+  if (dims.size() == 1) dims.insert(dims.begin(), 1);
+  POSEBENCH_CHECK_MSG(
+      Product(dims) == texts.size(),
+      fmt::format("MAT cell '{}': {} strings for dims {}", name, texts.size(), JoinDims(dims)));
+  VarPtr cell(Mat_VarCreate(name.c_str(), MAT_C_CELL, MAT_T_CELL, static_cast<int>(dims.size()),
+                            dims.data(), nullptr, 0));
+  POSEBENCH_CHECK(cell != nullptr);
+  for (size_t i = 0; i < texts.size(); ++i) {
+    size_t string_dims[2] = {1, texts[i].size()};
+    matvar_t* element =
+        Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, string_dims,
+                      texts[i].empty() ? nullptr : const_cast<char*>(texts[i].data()), 0);
+    POSEBENCH_CHECK(element != nullptr);
+    Mat_VarSetCell(cell.get(), static_cast<int>(i), element);  // the cell owns it now
+  }
+  impl_->Write(cell.get());
+}
+
+void MatWriter::Close() {
+  POSEBENCH_CHECK_MSG(impl_->mat != nullptr, "MatWriter::Close() twice: " + impl_->path);
+  const int close_status = Mat_Close(impl_->mat);
+  impl_->mat = nullptr;
+  std::error_code ec;
+  if (close_status != 0) {
+    std::filesystem::remove(impl_->temp_path, ec);
+    throw InputError(impl_->path, "", "cannot finish writing the MAT file" + TakeMatioMessage());
+  }
+  std::filesystem::rename(impl_->temp_path, impl_->path, ec);
+  if (ec) {
+    std::filesystem::remove(impl_->temp_path, ec);
+    throw InputError(impl_->path, "", "cannot rename the finished MAT file into place");
+  }
+}
+
+const std::string& MatWriter::path() const { return impl_->path; }
+
+}  // namespace posebench

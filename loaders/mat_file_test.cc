@@ -1,0 +1,241 @@
+#include "loaders/mat_file.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace posebench {
+namespace {
+
+std::string TestDir() {
+  const auto dir = std::filesystem::path(testing::TempDir()) / "mat_file_test";
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+// Runs `f`, expects an InputError whose message contains every one of `parts`.
+template <typename F>
+void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    for (const std::string& part : parts) {
+      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+    }
+  }
+}
+
+class MatWriterRoundTrip : public testing::TestWithParam<MatCompression> {};
+
+TEST_P(MatWriterRoundTrip, EveryTypeReadsBack) {
+  const std::string path = TestDir() + "/round_trip.mat";
+  {
+    MatWriter out = MatWriter::Create(path, GetParam());
+    // [1 2 3; 4 5 6] column-major.
+    out.WriteDouble("d", std::vector<double>{1, 4, 2, 5, 3, 6}, {2, 3});
+    out.WriteSingle("s", std::vector<float>{0.5f, -1.25f}, {2});
+    out.WriteInt32("i", std::vector<int32_t>{-1, 7, 2147483647}, {3, 1});
+    out.WriteUint8("u8", std::vector<uint8_t>{0, 255}, {1, 2});
+    out.WriteUint16("u16", std::vector<uint16_t>{10000}, {1, 1});
+    std::vector<double> cube(3 * 4 * 2);
+    for (size_t n = 0; n < cube.size(); ++n) cube[n] = static_cast<double>(n);
+    out.WriteDouble("cube", cube, {3, 4, 2});
+    out.WriteNumeric("as_u8", MatClass::kUint8, std::vector<double>{1.0, 21.0}, {2, 1});
+    out.WriteDouble("empty", std::vector<double>{}, {0, 7});
+    out.WriteString("text", "0048/000001");
+    out.WriteStringCell("names", {"a", "bc", ""});
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  EXPECT_EQ(file.VariableNames(), (std::vector<std::string>{"d", "s", "i", "u8", "u16", "cube",
+                                                            "as_u8", "empty", "text", "names"}));
+  const MatArray d = file.ReadNumeric("d");
+  EXPECT_EQ(d.mat_class, MatClass::kDouble);
+  EXPECT_EQ(d.DimsString(), "2x3");
+  EXPECT_EQ(d.At(0, 2), 3.0);
+  EXPECT_EQ(d.At(1, 0), 4.0);
+  const MatArray s = file.ReadNumeric("s");
+  EXPECT_EQ(s.mat_class, MatClass::kSingle);
+  EXPECT_EQ(s.DimsString(), "1x2");
+  EXPECT_EQ(s.values, (std::vector<double>{0.5, -1.25}));
+  const MatArray i = file.ReadNumeric("i", {3, 1}, {MatClass::kInt32});
+  EXPECT_EQ(i.values, (std::vector<double>{-1, 7, 2147483647}));
+  EXPECT_EQ(file.ReadNumeric("u8").mat_class, MatClass::kUint8);
+  EXPECT_EQ(file.ReadNumeric("u8").values, (std::vector<double>{0, 255}));
+  EXPECT_EQ(file.ReadNumeric("u16", {1, 1}, {MatClass::kUint16}).values[0], 10000.0);
+  const MatArray cube = file.ReadNumeric("cube", {3, 4, kAnyDim});
+  EXPECT_EQ(cube.DimsString(), "3x4x2");
+  EXPECT_EQ(cube.At(2, 3, 1), 2 + 3 * (3 + 4 * 1));
+  EXPECT_EQ(file.ReadNumeric("as_u8").values, (std::vector<double>{1, 21}));
+  EXPECT_EQ(file.ReadNumeric("as_u8").mat_class, MatClass::kUint8);
+  const MatArray empty = file.ReadNumeric("empty");
+  EXPECT_EQ(empty.DimsString(), "0x7");
+  EXPECT_EQ(empty.numel(), 0u);
+  EXPECT_EQ(file.ReadString("text"), "0048/000001");
+  EXPECT_EQ(file.ClassOf("text"), MatClass::kChar);
+  EXPECT_EQ(file.ReadStrings("names"), (std::vector<std::string>{"a", "bc", ""}));
+  EXPECT_TRUE(file.Has("cube"));
+  EXPECT_FALSE(file.Has("nope"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Compression, MatWriterRoundTrip,
+                         testing::Values(MatCompression::kNone, MatCompression::kZlib));
+
+TEST(MatWriter, SameContentGivesIdenticalBytes) {
+  auto write = [](const std::string& path) {
+    MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
+    out.WriteDouble("x", std::vector<double>{1, 2, 3}, {3, 1});
+    out.WriteString("t", "abc");
+    out.Close();
+  };
+  write(TestDir() + "/same_a.mat");
+  write(TestDir() + "/same_b.mat");
+  EXPECT_EQ(ReadFileToString(TestDir() + "/same_a.mat"),
+            ReadFileToString(TestDir() + "/same_b.mat"));
+}
+
+TEST(MatWriter, AbandonedWriterLeavesNoFile) {
+  const std::string path = TestDir() + "/abandoned.mat";
+  std::filesystem::remove(path);
+  {
+    MatWriter out = MatWriter::Create(path);
+    out.WriteDouble("x", std::vector<double>{1}, {1, 1});
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  for (const auto& entry : std::filesystem::directory_iterator(TestDir())) {
+    EXPECT_EQ(entry.path().string().find("abandoned.mat.tmp"), std::string::npos);
+  }
+}
+
+TEST(MatArray, MatchesTreatsTrailingDimsAsOne) {
+  MatArray a;
+  a.dims = {3, 4};
+  a.values.resize(12);
+  EXPECT_TRUE(a.Matches({3, 4}));
+  EXPECT_TRUE(a.Matches({3, 4, kAnyDim}));
+  EXPECT_TRUE(a.Matches({3, 4, 1}));
+  EXPECT_FALSE(a.Matches({3, 4, 2}));
+  EXPECT_FALSE(a.Matches({4, 3}));
+  a.dims = {3, 4, 2};
+  a.values.resize(24);
+  EXPECT_FALSE(a.Matches({3, 4}));
+  EXPECT_TRUE(a.Matches({kAnyDim, kAnyDim, kAnyDim}));
+  EXPECT_EQ(ShapeString({3, 4, kAnyDim}), "3x4xN");
+}
+
+TEST(MatFileErrors, MissingFile) {
+  ExpectInputError([] { MatFile::Open(TestDir() + "/does_not_exist.mat"); },
+                   {"does_not_exist.mat", "cannot open"});
+}
+
+TEST(MatFileErrors, NotAMatFile) {
+  const std::string path = TestDir() + "/not_a_mat.mat";
+  WriteFileAtomically(path, [](std::ostream& out) {
+    for (int i = 0; i < 50; ++i) out << "this is a text file, not a MAT file\n";
+  });
+  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+}
+
+TEST(MatFileErrors, EmptyFile) {
+  const std::string path = TestDir() + "/empty.mat";
+  WriteFileAtomically(path, [](std::ostream&) {});
+  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+}
+
+// Truncating a compressed file inside a variable's data: the header still opens, reading the
+// variable fails with its name.
+TEST(MatFileErrors, TruncatedFile) {
+  for (MatCompression compression : {MatCompression::kZlib, MatCompression::kNone}) {
+    const std::string full = TestDir() + "/full.mat";
+    {
+      MatWriter out = MatWriter::Create(full, compression);
+      out.WriteDouble("first", std::vector<double>{1, 2}, {1, 2});
+      std::vector<double> big(5000);
+      for (size_t i = 0; i < big.size(); ++i) big[i] = std::sin(static_cast<double>(i));
+      out.WriteDouble("poses", big, {1000, 5});
+      out.Close();
+    }
+    const std::string bytes = ReadFileToString(full);
+    const std::string path = TestDir() + "/truncated.mat";
+    WriteFileAtomically(path,
+                        [&](std::ostream& out) { out << bytes.substr(0, bytes.size() * 2 / 3); });
+    ExpectInputError(
+        [&] {
+          MatFile file = MatFile::Open(path);
+          file.ReadNumeric("poses");
+        },
+        {path, "variable 'poses'"});
+    // A file cut inside its 128-byte header is not a MAT file.
+    WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, 60); });
+    ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+  }
+}
+
+TEST(MatFileErrors, MissingVariableListsThePresentOnes) {
+  const std::string path = TestDir() + "/missing_var.mat";
+  {
+    MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
+    out.WriteDouble("rois", std::vector<double>(7), {1, 7});
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  ExpectInputError([&] { file.ReadNumeric("poses_icp"); },
+                   {path, "variable 'poses_icp'", "no such variable", "rois"});
+}
+
+TEST(MatFileErrors, WrongClassAndShape) {
+  const std::string path = TestDir() + "/wrong.mat";
+  {
+    MatWriter out = MatWriter::Create(path);
+    out.WriteDouble("poses", std::vector<double>(9), {3, 3});
+    out.WriteString("text", "abc");
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  ExpectInputError(
+      [&] {
+        file.ReadNumeric("poses", {3, 4, kAnyDim}, {MatClass::kDouble});
+      },
+      {path + ": variable 'poses': expected 3x4xN double, got 3x3 double"});
+  ExpectInputError(
+      [&] {
+        file.ReadNumeric("poses", {3, 3}, {MatClass::kSingle});
+      },
+      {"variable 'poses'", "expected 3x3 single, got 3x3 double"});
+  ExpectInputError([&] { file.ReadNumeric("text"); },
+                   {"variable 'text'", "expected a real numeric array, got 1x3 char"});
+  ExpectInputError([&] { file.ReadString("poses"); },
+                   {"variable 'poses'", "expected a char array", "got 3x3 double"});
+}
+
+TEST(MatFileErrors, NonFinite) {
+  MatArray a;
+  a.name = "poses";
+  a.dims = {1, 2};
+  a.values = {1.0, std::numeric_limits<double>::quiet_NaN()};
+  ExpectInputError([&] { RequireFinite("f.mat", a); },
+                   {"f.mat: variable 'poses': expected finite values", "element 2"});
+}
+
+TEST(MatFile, CellOfStringsIsSeveralStrings) {
+  const std::string path = TestDir() + "/cell_of_strings.mat";
+  {
+    MatWriter out = MatWriter::Create(path);
+    out.WriteStringCell("c", {"0048/000001", "0048/000002"}, {2, 1});
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  EXPECT_EQ(file.ReadStrings("c"), (std::vector<std::string>{"0048/000001", "0048/000002"}));
+  ExpectInputError([&] { file.ReadString("c"); }, {"variable 'c'", "expected one string"});
+}
+
+}  // namespace
+}  // namespace posebench
