@@ -1,0 +1,377 @@
+#include "gate/gate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace posebench {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A drop passes when drop <= limit * (1 + kRelativeSlack): share limits are compared after the
+// fraction -> percent conversion, whose last-bit rounding must not fail a drop exactly at the
+// limit. A zero limit stays exact (any drop fails).
+constexpr double kRelativeSlack = 1e-9;
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+
+std::vector<std::string> MethodNames(const ResultsFile& f) {
+  std::vector<std::string> out;
+  for (const MethodResult& m : f.methods) out.push_back(m.name);
+  return out;
+}
+
+// Object rows with ALL first, then the map's (alphabetical) order.
+std::vector<std::string> ObjectNames(const Summary& s) {
+  std::vector<std::string> out;
+  if (s.rows.count(kAllObjects) != 0) out.push_back(kAllObjects);
+  for (const auto& [name, row] : s.rows) {
+    if (name != kAllObjects) out.push_back(name);
+  }
+  return out;
+}
+
+void CheckSchema(const ResultsFile& f, const std::string& source) {
+  if (f.schema != kResultsSchema) {
+    throw InputError(source, "field 'schema'",
+                     fmt::format("expected '{}', got '{}'", kResultsSchema, f.schema));
+  }
+}
+
+std::string Points(double v) { return fmt::format("{:.3f}", v); }
+
+class GateRunner {
+ public:
+  GateRunner(const ResultsFile& baseline, const ResultsFile& current, const GateOptions& options,
+             GateResult* result)
+      : baseline_(baseline), current_(current), options_(options), result_(*result) {}
+
+  void Run() {
+    const std::vector<std::string> methods =
+        options_.methods.empty() ? MethodNames(baseline_) : options_.methods;
+    if (methods.empty()) {
+      throw InputError(result_.baseline_source, "field 'methods'",
+                       "expected at least one method to gate against");
+    }
+    for (const std::string& name : methods) CheckMethod(name);
+    ReportExtraMethods(methods);
+    ReportUnusedObjectLimits();
+    for (const GateFloor& floor : options_.floors) CheckFloor(floor, methods);
+  }
+
+ private:
+  const MethodResult& FindMethod(const ResultsFile& f, const std::string& source,
+                                 const std::string& name) const {
+    const MethodResult* m = f.FindMethod(name);
+    if (m == nullptr) {
+      throw InputError(source, fmt::format("method '{}'", name),
+                       fmt::format("missing (the file has: {})", JoinNames(MethodNames(f))));
+    }
+    return *m;
+  }
+
+  const SummaryRow& FindRow(const MethodResult& m, const std::string& source,
+                            const std::string& object, const char* why) const {
+    const auto it = m.summary.rows.find(object);
+    if (it == m.summary.rows.end()) {
+      throw InputError(source, fmt::format("method '{}': summary row '{}'", m.name, object),
+                       fmt::format("missing ({})", why));
+    }
+    return it->second;
+  }
+
+  double Finite(double v, const std::string& source, const std::string& method,
+                const std::string& object, GateMetric metric) const {
+    if (!std::isfinite(v)) {
+      throw InputError(
+          source, fmt::format("method '{}': summary.{}.{}", method, object, GateMetricName(metric)),
+          fmt::format("expected a finite number, got {}", v));
+    }
+    return v;
+  }
+
+  void CheckMethod(const std::string& name) {
+    const MethodResult& base = FindMethod(baseline_, result_.baseline_source, name);
+    const MethodResult& cur = FindMethod(current_, result_.current_source, name);
+    const std::vector<std::string> objects =
+        options_.objects.empty() ? ObjectNames(base.summary) : options_.objects;
+    for (const std::string& object : objects) {
+      checked_objects_.insert(object);
+      const SummaryRow& b =
+          FindRow(base, result_.baseline_source, object, "it is named by the objects to gate");
+      const SummaryRow& c =
+          FindRow(cur, result_.current_source, object, "the baseline has it, so it must be gated");
+      if (options_.exact) {
+        CompareExactRow(name, object, b, c);
+        continue;
+      }
+      if (b.n != c.n) CountChanged(name, object, b.n, c.n);
+      for (GateMetric metric : options_.metrics) CheckDrop(name, object, b, c, metric);
+    }
+    if (options_.exact) {
+      if (options_.objects.empty()) ExtraRowsFail(base, cur);
+      CompareExactMethodTotals(base, cur);
+    } else {
+      ReportExtraRows(base, cur, objects);
+    }
+  }
+
+  void CountChanged(const std::string& method, const std::string& object, int64_t b, int64_t c) {
+    const std::string what = fmt::format(
+        "method '{}', object '{}': instance count n changed from {} (baseline) to {} (current)",
+        method, object, b, c);
+    if (!options_.allow_count_change) {
+      throw InputError(result_.current_source,
+                       fmt::format("method '{}': summary.{}.n", method, object),
+                       fmt::format("expected n = {} as in {}, got {}: the files were evaluated "
+                                   "on different ground truth (pass --allow-count-change to "
+                                   "gate anyway)",
+                                   b, result_.baseline_source, c));
+    }
+    result_.notes.push_back(what + " (allowed by --allow-count-change)");
+  }
+
+  void CheckDrop(const std::string& method, const std::string& object, const SummaryRow& b,
+                 const SummaryRow& c, GateMetric metric) {
+    const double scale = GateUnitsScale(metric);
+    const double b_stored =
+        Finite(StoredMetricValue(b, metric), result_.baseline_source, method, object, metric);
+    const double c_stored =
+        Finite(StoredMetricValue(c, metric), result_.current_source, method, object, metric);
+    GateCheck check;
+    check.method = method;
+    check.object = object;
+    check.quantity = GateMetricName(metric);
+    check.unit = scale == 1.0 ? "points" : "percent";
+    check.kind = GateCheckKind::kDrop;
+    check.baseline = b_stored * scale;
+    check.current = c_stored * scale;
+    // Subtract in stored units so the sign is exact (a zero limit fails any drop at all).
+    check.delta = (c_stored - b_stored) * scale;
+    check.limit = options_.DropLimit(object, metric);
+    const double drop = -check.delta;
+    if (drop > check.limit * (1.0 + kRelativeSlack)) {
+      check.verdict = GateVerdict::kFail;
+      check.reason = fmt::format("dropped by {} > limit {}", Points(drop), Points(check.limit));
+    } else if (options_.warn_near_limit > 0.0 && check.limit > 0.0 && drop > 0.0 &&
+               drop >= options_.warn_near_limit * check.limit) {
+      check.verdict = GateVerdict::kWarn;
+      check.reason = fmt::format("dropped by {}, at least {:g}% of limit {}", Points(drop),
+                                 100.0 * options_.warn_near_limit, Points(check.limit));
+    } else if (options_.warn_improvement > 0.0 && check.delta > options_.warn_improvement) {
+      check.verdict = GateVerdict::kWarn;
+      check.reason = fmt::format("improved by {} > {}: consider updating the baseline",
+                                 Points(check.delta), Points(options_.warn_improvement));
+    }
+    result_.checks.push_back(std::move(check));
+  }
+
+  // Exact mode: one check per number; any difference (up or down) of the stored values fails.
+  // `scale` converts stored values to the gate units shown.
+  void AddExact(const std::string& method, const std::string& object, const std::string& quantity,
+                const std::string& unit, double b, double c, double scale = 1.0) {
+    GateCheck check;
+    check.method = method;
+    check.object = object;
+    check.quantity = quantity;
+    check.unit = unit;
+    check.kind = GateCheckKind::kExact;
+    check.baseline = b * scale;
+    check.current = c * scale;
+    check.delta = (c - b) * scale;
+    check.limit = 0.0;
+    // NaN (absent) never equals anything.
+    if (!(b == c)) {
+      check.verdict = GateVerdict::kFail;
+      check.reason = std::isnan(b)   ? "not in the baseline"
+                     : std::isnan(c) ? "not in the current file"
+                                     : "differs (exact mode: zero tolerance)";
+    }
+    result_.checks.push_back(std::move(check));
+  }
+
+  void CompareExactRow(const std::string& method, const std::string& object, const SummaryRow& b,
+                       const SummaryRow& c) {
+    auto d = [](int64_t v) { return static_cast<double>(v); };
+    AddExact(method, object, "n", "count", d(b.n), d(c.n));
+    AddExact(method, object, "misses", "count", d(b.misses), d(c.misses));
+    AddExact(method, object, "invalid", "count", d(b.invalid), d(c.invalid));
+    for (GateMetric metric : AllGateMetrics()) {
+      const double scale = GateUnitsScale(metric);
+      AddExact(method, object, GateMetricName(metric), scale == 1.0 ? "points" : "percent",
+               StoredMetricValue(b, metric), StoredMetricValue(c, metric), scale);
+    }
+  }
+
+  void ExtraRowsFail(const MethodResult& base, const MethodResult& cur) {
+    for (const std::string& object : ObjectNames(cur.summary)) {
+      if (base.summary.rows.count(object) == 0) {
+        AddExact(base.name, object, "n", "count", kNaN,
+                 static_cast<double>(cur.summary.rows.at(object).n));
+      }
+    }
+  }
+
+  void CompareExactMethodTotals(const MethodResult& base, const MethodResult& cur) {
+    const MeanOfObjects& bm = base.summary.mean_of_objects;
+    const MeanOfObjects& cm = cur.summary.mean_of_objects;
+    const std::string& name = base.name;
+    AddExact(name, "mean_of_objects", "objects", "count", bm.objects, cm.objects);
+    AddExact(name, "mean_of_objects", "add_auc", "points", bm.add_auc, cm.add_auc);
+    AddExact(name, "mean_of_objects", "adds_auc", "points", bm.adds_auc, cm.adds_auc);
+    AddExact(name, "mean_of_objects", "add_or_adds_auc", "points", bm.add_or_adds_auc,
+             cm.add_or_adds_auc);
+    const MethodEvents& be = base.events;
+    const MethodEvents& ce = cur.events;
+    auto d = [](int64_t v) { return static_cast<double>(v); };
+    AddExact(name, "events", "estimates", "count", d(be.estimates), d(ce.estimates));
+    AddExact(name, "events", "duplicates", "count", d(be.duplicates), d(ce.duplicates));
+    AddExact(name, "events", "ignored_estimates", "count", d(be.ignored_estimates),
+             d(ce.ignored_estimates));
+    AddExact(name, "events", "invalid_estimates", "count", d(be.invalid_estimates),
+             d(ce.invalid_estimates));
+    AddExact(name, "events", "missing_frames", "count", d(be.missing_frames), d(ce.missing_frames));
+  }
+
+  void ReportExtraRows(const MethodResult& base, const MethodResult& cur,
+                       const std::vector<std::string>& checked) {
+    for (const std::string& object : ObjectNames(cur.summary)) {
+      if (std::find(checked.begin(), checked.end(), object) != checked.end()) continue;
+      if (base.summary.rows.count(object) == 0) {
+        result_.notes.push_back(fmt::format(
+            "method '{}': object '{}' is in the current file but not in the baseline: not gated",
+            cur.name, object));
+      }
+    }
+  }
+
+  void ReportExtraMethods(const std::vector<std::string>& checked) {
+    for (const MethodResult& m : current_.methods) {
+      if (std::find(checked.begin(), checked.end(), m.name) != checked.end()) continue;
+      if (baseline_.FindMethod(m.name) != nullptr) continue;  // deselected by --methods
+      if (options_.exact && options_.methods.empty()) {
+        AddExact(m.name, kAllObjects, "method", "count", kNaN, 1.0);
+      } else {
+        result_.notes.push_back(fmt::format(
+            "method '{}' is in the current file but not in the baseline: not gated", m.name));
+      }
+    }
+  }
+
+  void ReportUnusedObjectLimits() {
+    if (options_.exact) return;
+    for (const auto& [object, limits] : options_.object_limits) {
+      if (checked_objects_.count(object) == 0) {
+        result_.notes.push_back(fmt::format(
+            "object_limits names '{}', which is not among the gated objects: unused", object));
+      }
+    }
+  }
+
+  void CheckFloor(const GateFloor& floor, const std::vector<std::string>& methods) {
+    const std::vector<std::string> floor_methods =
+        floor.method.empty() ? methods : std::vector<std::string>{floor.method};
+    for (const std::string& name : floor_methods) {
+      const MethodResult& cur = FindMethod(current_, result_.current_source, name);
+      const SummaryRow& c = FindRow(cur, result_.current_source, floor.object, "a floor names it");
+      const double scale = GateUnitsScale(floor.metric);
+      GateCheck check;
+      check.method = name;
+      check.object = floor.object;
+      check.quantity = GateMetricName(floor.metric);
+      check.unit = scale == 1.0 ? "points" : "percent";
+      check.kind = GateCheckKind::kFloor;
+      check.current = Finite(StoredMetricValue(c, floor.metric), result_.current_source, name,
+                             floor.object, floor.metric) *
+                      scale;
+      check.baseline = kNaN;
+      if (const MethodResult* base = baseline_.FindMethod(name); base != nullptr) {
+        const auto it = base->summary.rows.find(floor.object);
+        if (it != base->summary.rows.end()) {
+          check.baseline = StoredMetricValue(it->second, floor.metric) * scale;
+        }
+      }
+      check.delta = check.current - check.baseline;
+      check.limit = floor.min;
+      if (!(check.current >= floor.min)) {
+        check.verdict = GateVerdict::kFail;
+        check.reason =
+            fmt::format("below the floor: {} < {}", Points(check.current), Points(floor.min));
+      }
+      result_.checks.push_back(std::move(check));
+    }
+  }
+
+  const ResultsFile& baseline_;
+  const ResultsFile& current_;
+  const GateOptions& options_;
+  GateResult& result_;
+  std::set<std::string> checked_objects_;
+};
+
+}  // namespace
+
+const char* GateCheckKindName(GateCheckKind kind) {
+  switch (kind) {
+    case GateCheckKind::kDrop:
+      return "drop";
+    case GateCheckKind::kFloor:
+      return "floor";
+    case GateCheckKind::kExact:
+      return "exact";
+  }
+  return "?";
+}
+
+const char* GateVerdictName(GateVerdict verdict) {
+  switch (verdict) {
+    case GateVerdict::kFail:
+      return "FAIL";
+    case GateVerdict::kWarn:
+      return "warn";
+    case GateVerdict::kOk:
+      return "ok";
+  }
+  return "?";
+}
+
+int GateResult::Count(GateVerdict verdict) const {
+  return static_cast<int>(
+      std::count_if(checks.begin(), checks.end(),
+                    [verdict](const GateCheck& c) { return c.verdict == verdict; }));
+}
+
+std::vector<const GateCheck*> GateResult::Ordered() const {
+  std::vector<const GateCheck*> out;
+  for (const GateCheck& c : checks) out.push_back(&c);
+  std::stable_sort(out.begin(), out.end(), [](const GateCheck* a, const GateCheck* b) {
+    return static_cast<int>(a->verdict) < static_cast<int>(b->verdict);
+  });
+  return out;
+}
+
+GateResult RunGate(const ResultsFile& baseline, const ResultsFile& current,
+                   const GateOptions& options, const std::string& baseline_source,
+                   const std::string& current_source) {
+  std::string error;
+  if (!options.Check(&error)) throw UsageError("gate options: " + error);
+  CheckSchema(baseline, baseline_source);
+  CheckSchema(current, current_source);
+  GateResult result;
+  result.baseline_source = baseline_source;
+  result.current_source = current_source;
+  result.options = options;
+  GateRunner(baseline, current, options, &result).Run();
+  return result;
+}
+
+}  // namespace posebench

@@ -1,0 +1,93 @@
+// Gate settings: which summary numbers `posebench gate` checks and the limits they must hold
+// (docs/ci-gates.md). Units: AUCs in points (x100, as stored in the results file); shares
+// (add_lt_2cm, adds_lt_2cm, stored as fractions) in percent. Every limit, floor and delta of the
+// gate is in these "gate units".
+#pragma once
+
+#include <istream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/summary.h"
+
+namespace posebench {
+
+enum class GateMetric { kAddAuc, kAddsAuc, kAddOrAddsAuc, kAddLt2cm, kAddsLt2cm };
+
+// Every metric in a fixed order (the order of the exact mode and of `--metric all`).
+const std::vector<GateMetric>& AllGateMetrics();
+// "add_auc", "adds_auc", "add_or_adds_auc", "add_lt_2cm", "adds_lt_2cm": the field names of the
+// results file.
+const char* GateMetricName(GateMetric metric);
+std::optional<GateMetric> ParseGateMetric(const std::string& name);
+// The value as stored in the results file (AUC x100, share as a fraction).
+double StoredMetricValue(const SummaryRow& row, GateMetric metric);
+// Factor from stored units to gate units: 1 for AUCs, 100 for shares.
+double GateUnitsScale(GateMetric metric);
+
+// Overrides of the drop limits for one metric.
+struct MetricLimits {
+  std::optional<double> max_drop;             // for the ALL row
+  std::optional<double> per_object_max_drop;  // for every other object row
+};
+
+// Overrides of the drop limit for one object row (any object name, "ALL" included).
+struct ObjectLimits {
+  std::optional<double> max_drop;                // every metric of this object
+  std::map<GateMetric, double> metric_max_drop;  // one metric of this object (wins)
+};
+
+// An absolute floor: current value >= min, whatever the baseline says.
+struct GateFloor {
+  std::string method;  // empty: every checked method
+  std::string object = kAllObjects;
+  GateMetric metric = GateMetric::kAddsAuc;
+  double min = 0.0;  // gate units
+};
+
+struct GateOptions {
+  std::vector<GateMetric> metrics = {GateMetric::kAddsAuc, GateMetric::kAddAuc};
+  std::vector<std::string> methods;  // empty: every method of the baseline
+  std::vector<std::string> objects;  // empty: every object row of the baseline (ALL included)
+  double max_drop = 0.5;             // allowed drop of the ALL row
+  double per_object_max_drop = 2.0;  // allowed drop of each other object row
+  std::map<GateMetric, MetricLimits> metric_limits;
+  std::map<std::string, ObjectLimits> object_limits;
+  std::vector<GateFloor> floors;
+  // Warnings (never a failure): an improvement above this many points suggests the baseline is
+  // stale (0 disables); a passing drop above this fraction of its limit is near the limit
+  // (0 disables).
+  double warn_improvement = 1.0;
+  double warn_near_limit = 0.8;
+  // Zero tolerance both ways on every summary number (counts, metrics, mean of objects, event
+  // counts) of every checked method and object; `metrics` and the drop limits are not used
+  // (floors still are).
+  bool exact = false;
+  // A changed instance count n between the files is unusable input unless this is set (then it
+  // is reported as a note).
+  bool allow_count_change = false;
+
+  // False with `error` naming the field, its value and the rule, e.g.
+  // "max_drop = -1: must be a finite number >= 0".
+  bool Check(std::string* error) const;
+
+  // The allowed drop (gate units) of `metric` on the `object` row. Most specific wins:
+  // object_limits[object].metric_max_drop[metric], object_limits[object].max_drop,
+  // metric_limits[metric].(max_drop for ALL | per_object_max_drop otherwise),
+  // max_drop (ALL) / per_object_max_drop (other objects).
+  double DropLimit(const std::string& object, GateMetric metric) const;
+};
+
+// Reads a gate config (JSON, docs/ci-gates.md) on top of `options`: keys present in the file
+// replace the corresponding fields. Throws InputError naming `source` and the key for unknown
+// keys, wrong types, unknown metric names and values that fail GateOptions::Check.
+GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOptions options = {});
+GateOptions ReadGateConfig(const std::string& path, GateOptions options = {});
+
+// Parses a `--floor` argument "[METHOD/][OBJECT:]METRIC>=MIN" (object defaults to ALL, method to
+// every checked method). Throws UsageError explaining the syntax.
+GateFloor ParseFloorSpec(const std::string& spec);
+
+}  // namespace posebench

@@ -1,0 +1,311 @@
+#include "gate/gate.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "gate/gate_test_util.h"
+
+namespace posebench {
+namespace {
+
+using gate_test::Sample;
+
+SummaryRow& RowOf(ResultsFile& f, const std::string& object) {
+  return f.methods.at(0).summary.rows.at(object);
+}
+
+const GateCheck* Find(const GateResult& r, const std::string& object, const std::string& quantity,
+                      GateCheckKind kind = GateCheckKind::kDrop) {
+  for (const GateCheck& c : r.checks) {
+    if (c.object == object && c.quantity == quantity && c.kind == kind) return &c;
+  }
+  return nullptr;
+}
+
+std::string InputErrorOf(const ResultsFile& base, const ResultsFile& cur,
+                         const GateOptions& options) {
+  try {
+    RunGate(base, cur, options, "base.json", "cur.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
+}
+
+TEST(Gate, SmallChangesPass) {
+  ResultsFile cur = Sample();
+  RowOf(cur, kAllObjects).adds_auc -= 0.2;  // limit 0.5
+  RowOf(cur, "024_bowl").add_auc -= 1.0;    // limit 2.0
+  RowOf(cur, "002_master_chef_can").adds_auc += 0.3;
+  const GateResult r = RunGate(Sample(), cur, GateOptions{});
+  EXPECT_TRUE(r.Passed());
+  EXPECT_EQ(r.ExitCode(), 0);
+  // Default metrics adds_auc, add_auc on 3 rows.
+  EXPECT_EQ(r.checks.size(), 6u);
+  const GateCheck* all = Find(r, kAllObjects, "adds_auc");
+  ASSERT_NE(all, nullptr);
+  EXPECT_NEAR(all->delta, -0.2, 1e-12);
+  EXPECT_EQ(all->limit, 0.5);
+  EXPECT_EQ(all->verdict, GateVerdict::kOk);
+  EXPECT_TRUE(r.notes.empty());
+}
+
+TEST(Gate, OverallDropFails) {
+  ResultsFile cur = Sample();
+  RowOf(cur, kAllObjects).adds_auc -= 0.6;
+  const GateResult r = RunGate(Sample(), cur, GateOptions{});
+  EXPECT_FALSE(r.Passed());
+  EXPECT_EQ(r.ExitCode(), 1);
+  EXPECT_EQ(r.Count(GateVerdict::kFail), 1);
+  const GateCheck* all = Find(r, kAllObjects, "adds_auc");
+  ASSERT_NE(all, nullptr);
+  EXPECT_EQ(all->verdict, GateVerdict::kFail);
+  EXPECT_NE(all->reason.find("dropped by 0.600"), std::string::npos) << all->reason;
+  // Failing rows come first.
+  EXPECT_EQ(r.Ordered().front(), all);
+}
+
+TEST(Gate, OneObjectDropFails) {
+  ResultsFile cur = Sample();
+  RowOf(cur, "024_bowl").add_auc -= 2.5;  // per-object limit 2.0; ALL unchanged
+  const GateResult r = RunGate(Sample(), cur, GateOptions{});
+  EXPECT_FALSE(r.Passed());
+  EXPECT_EQ(r.Count(GateVerdict::kFail), 1);
+  EXPECT_EQ(Find(r, "024_bowl", "add_auc")->verdict, GateVerdict::kFail);
+  EXPECT_EQ(Find(r, kAllObjects, "add_auc")->verdict, GateVerdict::kOk);
+}
+
+TEST(Gate, DropExactlyAtTheLimitPassesAndZeroLimitFailsAnyDrop) {
+  ResultsFile cur = Sample();
+  RowOf(cur, kAllObjects).adds_lt_2cm -= 0.005;  // 0.5 percent: exactly the limit
+  GateOptions options;
+  options.metrics = {GateMetric::kAddsLt2cm};
+  EXPECT_TRUE(RunGate(Sample(), cur, options).Passed());
+
+  ResultsFile tiny = Sample();
+  RowOf(tiny, kAllObjects).adds_auc = std::nextafter(90.0, 0.0);
+  options.metrics = {GateMetric::kAddsAuc};
+  options.max_drop = 0.0;
+  options.per_object_max_drop = 0.0;
+  EXPECT_FALSE(RunGate(Sample(), tiny, options).Passed());
+  EXPECT_TRUE(RunGate(Sample(), Sample(), options).Passed());
+}
+
+TEST(Gate, SharesAreGatedInPercent) {
+  ResultsFile cur = Sample();
+  RowOf(cur, "024_bowl").adds_lt_2cm -= 0.03;  // 3 percent > 2.0
+  GateOptions options;
+  options.metrics = {GateMetric::kAddsLt2cm};
+  const GateResult r = RunGate(Sample(), cur, options);
+  const GateCheck* c = Find(r, "024_bowl", "adds_lt_2cm");
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->unit, "percent");
+  EXPECT_NEAR(c->baseline, 88.0, 1e-9);
+  EXPECT_NEAR(c->delta, -3.0, 1e-9);
+  EXPECT_EQ(c->verdict, GateVerdict::kFail);
+}
+
+TEST(Gate, PerObjectAndPerMetricLimitsApply) {
+  ResultsFile cur = Sample();
+  RowOf(cur, "024_bowl").add_auc -= 4.0;
+  GateOptions options;
+  EXPECT_FALSE(RunGate(Sample(), cur, options).Passed());
+  options.object_limits["024_bowl"].max_drop = 5.0;
+  EXPECT_TRUE(RunGate(Sample(), cur, options).Passed());
+  options.object_limits["024_bowl"].metric_max_drop[GateMetric::kAddAuc] = 3.0;  // wins
+  EXPECT_FALSE(RunGate(Sample(), cur, options).Passed());
+  options.object_limits.clear();
+  options.metric_limits[GateMetric::kAddAuc].per_object_max_drop = 4.5;
+  EXPECT_TRUE(RunGate(Sample(), cur, options).Passed());
+}
+
+TEST(Gate, FloorsFailBelowTheMinimumWhateverTheBaseline) {
+  GateOptions options;
+  options.floors.push_back({"", kAllObjects, GateMetric::kAddsAuc, 85.0});
+  const GateResult ok = RunGate(Sample(), Sample(), options);
+  EXPECT_TRUE(ok.Passed());
+  const GateCheck* f = Find(ok, kAllObjects, "adds_auc", GateCheckKind::kFloor);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->limit, 85.0);
+
+  options.floors[0].min = 95.0;  // baseline itself is below: unchanged files still fail
+  const GateResult bad = RunGate(Sample(), Sample(), options);
+  EXPECT_FALSE(bad.Passed());
+  EXPECT_EQ(Find(bad, kAllObjects, "adds_auc", GateCheckKind::kFloor)->verdict, GateVerdict::kFail);
+  EXPECT_EQ(Find(bad, kAllObjects, "adds_auc")->verdict, GateVerdict::kOk);
+
+  options.floors[0] = {"PoseCNN", "024_bowl", GateMetric::kAddLt2cm, 61.0};  // 60 percent
+  EXPECT_FALSE(RunGate(Sample(), Sample(), options).Passed());
+  options.floors[0].object = "035_power_drill";
+  EXPECT_NE(InputErrorOf(Sample(), Sample(), options).find("035_power_drill"), std::string::npos);
+}
+
+TEST(Gate, MissingMethodIsInputError) {
+  ResultsFile cur = Sample();
+  cur.methods[0].name = "DenseFusion";
+  const std::string e = InputErrorOf(Sample(), cur, GateOptions{});
+  EXPECT_NE(e.find("cur.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("method 'PoseCNN'"), std::string::npos) << e;
+  // A method named on the command line that the baseline lacks.
+  GateOptions options;
+  options.methods = {"PVNet"};
+  EXPECT_NE(InputErrorOf(Sample(), Sample(), options).find("base.json: method 'PVNet'"),
+            std::string::npos);
+}
+
+TEST(Gate, MissingObjectIsInputError) {
+  ResultsFile cur = Sample();
+  cur.methods[0].summary.rows.erase("024_bowl");
+  const std::string e = InputErrorOf(Sample(), cur, GateOptions{});
+  EXPECT_NE(e.find("cur.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("'024_bowl'"), std::string::npos) << e;
+  GateOptions options;
+  options.objects = {"ALL", "051_large_clamp"};
+  EXPECT_NE(InputErrorOf(Sample(), Sample(), options).find("base.json"), std::string::npos);
+}
+
+TEST(Gate, ExtraObjectsAndMethodsInCurrentAreNotes) {
+  ResultsFile cur = Sample();
+  cur.methods[0].summary.rows["061_foam_brick"] = gate_test::Row(50.0, 40.0);
+  MethodResult other = cur.methods[0];
+  other.name = "PVNet";
+  cur.methods.push_back(other);
+  const GateResult r = RunGate(Sample(), cur, GateOptions{});
+  EXPECT_TRUE(r.Passed());
+  ASSERT_EQ(r.notes.size(), 2u);
+  EXPECT_NE(r.notes[0].find("061_foam_brick"), std::string::npos);
+  EXPECT_NE(r.notes[1].find("PVNet"), std::string::npos);
+}
+
+TEST(Gate, SchemaMismatchIsInputError) {
+  ResultsFile base = Sample();
+  base.schema = "posebench.results/0";
+  const std::string e = InputErrorOf(base, Sample(), GateOptions{});
+  EXPECT_NE(e.find("base.json: field 'schema'"), std::string::npos) << e;
+  EXPECT_NE(e.find("posebench.results/0"), std::string::npos) << e;
+}
+
+TEST(Gate, ChangedInstanceCountIsInputErrorUnlessAllowed) {
+  ResultsFile cur = Sample();
+  RowOf(cur, "024_bowl").n = 99;
+  EXPECT_NE(InputErrorOf(Sample(), cur, GateOptions{}).find("summary.024_bowl.n"),
+            std::string::npos);
+  GateOptions options;
+  options.allow_count_change = true;
+  const GateResult r = RunGate(Sample(), cur, options);
+  EXPECT_TRUE(r.Passed());
+  ASSERT_EQ(r.notes.size(), 1u);
+}
+
+TEST(Gate, NonFiniteValueIsInputError) {
+  ResultsFile cur = Sample();
+  RowOf(cur, kAllObjects).adds_auc = std::nan("");
+  EXPECT_NE(InputErrorOf(Sample(), cur, GateOptions{}).find("summary.ALL.adds_auc"),
+            std::string::npos);
+}
+
+TEST(Gate, IdenticalFilesPassInEveryMode) {
+  GateOptions options;
+  EXPECT_TRUE(RunGate(Sample(), Sample(), options).Passed());
+  options.exact = true;
+  const GateResult r = RunGate(Sample(), Sample(), options);
+  EXPECT_TRUE(r.Passed());
+  // 3 rows x (3 counts + 5 metrics) + 4 mean-of-objects numbers + 5 event counts.
+  EXPECT_EQ(r.checks.size(), 3u * 8u + 4u + 5u);
+  options.exact = false;
+  options.max_drop = 0.0;
+  options.per_object_max_drop = 0.0;
+  options.metrics = AllGateMetrics();
+  EXPECT_TRUE(RunGate(Sample(), Sample(), options).Passed());
+}
+
+TEST(Gate, ExactModeFailsOnAnyDifferenceUpOrDown) {
+  GateOptions options;
+  options.exact = true;
+  ResultsFile up = Sample();
+  RowOf(up, "024_bowl").add_auc = std::nextafter(60.0, 100.0);  // an improvement
+  const GateResult r = RunGate(Sample(), up, options);
+  EXPECT_FALSE(r.Passed());
+  EXPECT_EQ(r.Count(GateVerdict::kFail), 1);
+  EXPECT_EQ(Find(r, "024_bowl", "add_auc", GateCheckKind::kExact)->verdict, GateVerdict::kFail);
+
+  ResultsFile share = Sample();  // a metric not in options.metrics is still compared
+  RowOf(share, kAllObjects).adds_lt_2cm += 1e-15;
+  EXPECT_FALSE(RunGate(Sample(), share, options).Passed());
+
+  ResultsFile counts = Sample();
+  RowOf(counts, kAllObjects).misses += 1;
+  EXPECT_FALSE(RunGate(Sample(), counts, options).Passed());
+
+  ResultsFile mean = Sample();
+  mean.methods[0].summary.mean_of_objects.adds_auc += 0.01;
+  EXPECT_FALSE(RunGate(Sample(), mean, options).Passed());
+
+  ResultsFile events = Sample();
+  events.methods[0].events.duplicates = 1;
+  EXPECT_FALSE(RunGate(Sample(), events, options).Passed());
+
+  ResultsFile n = Sample();  // a changed n is a failure in exact mode, not an input error
+  RowOf(n, "024_bowl").n = 101;
+  EXPECT_FALSE(RunGate(Sample(), n, options).Passed());
+}
+
+TEST(Gate, ExactModeFailsOnExtraRowsAndMethods) {
+  GateOptions options;
+  options.exact = true;
+  ResultsFile cur = Sample();
+  cur.methods[0].summary.rows["061_foam_brick"] = gate_test::Row(50.0, 40.0);
+  GateResult r = RunGate(Sample(), cur, options);
+  EXPECT_FALSE(r.Passed());
+  EXPECT_EQ(Find(r, "061_foam_brick", "n", GateCheckKind::kExact)->reason, "not in the baseline");
+
+  ResultsFile more = Sample();
+  more.methods.push_back(more.methods[0]);
+  more.methods.back().name = "PVNet";
+  r = RunGate(Sample(), more, options);
+  EXPECT_FALSE(r.Passed());
+  EXPECT_EQ(Find(r, kAllObjects, "method", GateCheckKind::kExact)->method, "PVNet");
+
+  // A missing row is still unusable input in exact mode.
+  ResultsFile fewer = Sample();
+  fewer.methods[0].summary.rows.erase("024_bowl");
+  EXPECT_NE(InputErrorOf(Sample(), fewer, options), "no InputError");
+}
+
+TEST(Gate, WarningsForNearLimitDropsAndLargeImprovements) {
+  ResultsFile cur = Sample();
+  RowOf(cur, kAllObjects).adds_auc -= 0.45;  // 90% of 0.5
+  RowOf(cur, "024_bowl").add_auc += 1.5;     // > 1.0 improvement
+  const GateResult r = RunGate(Sample(), cur, GateOptions{});
+  EXPECT_TRUE(r.Passed());
+  EXPECT_EQ(r.Count(GateVerdict::kWarn), 2);
+  EXPECT_NE(Find(r, kAllObjects, "adds_auc")->reason.find("of limit"), std::string::npos);
+  EXPECT_NE(Find(r, "024_bowl", "add_auc")->reason.find("updating the baseline"),
+            std::string::npos);
+  GateOptions quiet;
+  quiet.warn_improvement = 0.0;
+  quiet.warn_near_limit = 0.0;
+  EXPECT_EQ(RunGate(Sample(), cur, quiet).Count(GateVerdict::kWarn), 0);
+}
+
+TEST(Gate, SelectedMethodsObjectsAndMetrics) {
+  ResultsFile cur = Sample();
+  RowOf(cur, "024_bowl").add_auc -= 10.0;
+  GateOptions options;
+  options.objects = {kAllObjects, "002_master_chef_can"};
+  options.metrics = {GateMetric::kAddsAuc};
+  const GateResult r = RunGate(Sample(), cur, options);
+  EXPECT_TRUE(r.Passed());
+  EXPECT_EQ(r.checks.size(), 2u);
+}
+
+TEST(Gate, InvalidOptionsAreUsageErrors) {
+  GateOptions options;
+  options.max_drop = -1.0;
+  EXPECT_THROW(RunGate(Sample(), Sample(), options), UsageError);
+}
+
+}  // namespace
+}  // namespace posebench
