@@ -1,0 +1,8 @@
+# Shared by the end-to-end tests: runs the posebench binary ($POSEBENCH_BIN, set by CTest).
+posebench_library(posebench_test_support SRCS cli_runner.cc DEPS GTest::gtest)
+
+posebench_test(evaluate_e2e_test
+  SRCS evaluate_e2e_test.cc
+  DEPS posebench_test_support posebench_eval
+  LABELS e2e)
+add_dependencies(evaluate_e2e_test posebench)

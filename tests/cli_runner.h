@@ -1,0 +1,21 @@
+// Runs the posebench binary ($POSEBENCH_BIN, set by CTest) in end-to-end tests.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace posebench::testing_support {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs `posebench ARGS...` (arguments are shell-quoted) and captures its output.
+CliResult RunPosebench(const std::vector<std::string>& args);
+
+// A fresh empty folder under the test's temporary directory.
+std::string FreshDir(const std::string& name);
+
+}  // namespace posebench::testing_support
