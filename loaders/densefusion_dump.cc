@@ -1,0 +1,77 @@
+// DenseFusion-format result files (OpenDenseFusionDump, loaders/result_dump.h): DIR/%04d.mat
+// with `poses` N x 7, row k belonging to row k of the PoseCNN `rois` of the same keyframe.
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "loaders/mat_file.h"
+#include "loaders/posecnn_dump.h"
+#include "loaders/result_dump.h"
+
+namespace posebench {
+namespace {
+
+bool IsFile(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+class DenseFusionDump : public ResultDump {
+ public:
+  DenseFusionDump(std::string dir, std::string rois_dir, const std::vector<FrameId>& keyframes)
+      : dir_(std::move(dir)), rois_dir_(std::move(rois_dir)), index_(keyframes) {}
+
+  std::string PathFor(const FrameId& id) const override {
+    const std::optional<size_t> i = index_.Find(id);
+    return i ? fmt::format("{}/{:04d}.mat", dir_, *i) : std::string();
+  }
+  bool Has(const FrameId& id) const override {
+    const std::string path = PathFor(id);
+    return !path.empty() && IsFile(path);
+  }
+  FrameEstimates Read(const FrameId& id) const override {
+    const size_t i = index_.Get(id, dir_);
+    const std::string path = PathFor(id);
+    const std::string rois_path = fmt::format("{}/{:06d}.mat", rois_dir_, i);
+    MatFile rois_file = MatFile::Open(rois_path);
+    const std::vector<PoseCnnRoi> rois = ReadPoseCnnRois(rois_file);
+    MatFile file = MatFile::Open(path);
+    const std::vector<PoseOrDefect> poses = ReadQuaternionPoseRows(
+        file, "poses", rois.size(), fmt::format("'rois' of {} has", rois_path));
+    FrameEstimates out;
+    out.id = id;
+    for (size_t r = 0; r < rois.size(); ++r) {
+      Estimate e;
+      e.class_index = rois[r].class_index;
+      e.score = rois[r].score;
+      e.pose = poses[r];
+      e.origin = fmt::format("{} row {}", path, r + 1);
+      out.estimates.push_back(std::move(e));
+    }
+    return out;
+  }
+
+ private:
+  std::string dir_;
+  std::string rois_dir_;
+  KeyframeIndex index_;
+};
+
+}  // namespace
+
+std::unique_ptr<ResultDump> OpenDenseFusionDump(const std::string& dir, const std::string& rois_dir,
+                                                std::vector<FrameId> keyframes) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw InputError(dir, "", "expected a folder of DenseFusion-format result files NNNN.mat");
+  }
+  if (!std::filesystem::is_directory(rois_dir, ec)) {
+    throw InputError(rois_dir, "",
+                     "expected the folder of PoseCNN result files NNNNNN.mat whose 'rois' give "
+                     "the DenseFusion rows their classes");
+  }
+  return std::make_unique<DenseFusionDump>(dir, rois_dir, keyframes);
+}
+
+}  // namespace posebench

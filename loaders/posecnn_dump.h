@@ -1,0 +1,44 @@
+// Internal to loaders/: pieces the PoseCNN, DenseFusion and VideoPose dump readers share. The
+// public interface is loaders/result_dump.h.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/frame.h"
+
+namespace posebench {
+
+class MatFile;
+
+// 0-based positions of frames in a keyframe list (the first occurrence wins).
+class KeyframeIndex {
+ public:
+  explicit KeyframeIndex(const std::vector<FrameId>& keyframes);
+  std::optional<size_t> Find(const FrameId& id) const;
+  // InputError for a frame that is not in the list (`what` names the dump).
+  size_t Get(const FrameId& id, const std::string& what) const;
+
+ private:
+  std::map<FrameId, size_t> index_;
+};
+
+// One row of PoseCNN's `rois` [batch, cls, x1, y1, x2, y2, score].
+struct PoseCnnRoi {
+  int class_index = 0;
+  double score = 0.0;
+};
+
+// `rois`: N x 7 (single or double; 0 x 7 or empty for no detections). Column 2 must be an
+// integer class >= 1, column 7 a finite score; InputError naming the file, 'rois' and the row.
+std::vector<PoseCnnRoi> ReadPoseCnnRois(MatFile& file);
+
+// `name`: rows x 7 [qw qx qy qz tx ty tz] (single or double; empty allowed when rows = 0), the
+// row count must be `rows` (`rows_source` says where that count comes from, for the message).
+// Returns the poses, non-finite or zero quaternions kept as defects.
+std::vector<PoseOrDefect> ReadQuaternionPoseRows(MatFile& file, const std::string& name,
+                                                 size_t rows, const std::string& rows_source);
+
+}  // namespace posebench

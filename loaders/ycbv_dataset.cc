@@ -1,0 +1,112 @@
+#include "loaders/ycbv_dataset.h"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "core/error.h"
+#include "loaders/dataset.h"
+#include "loaders/point_set.h"
+#include "loaders/ycbv_meta.h"
+
+namespace posebench {
+namespace {
+
+bool IsDirectory(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
+bool IsFile(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+// Everything is read when opened except frames and models, which are read on demand; the
+// object holds no mutable state, so const methods are thread-safe.
+class YcbvDataset : public Dataset {
+ public:
+  YcbvDataset(std::string root, ObjectClasses classes, std::vector<FrameId> keyframes)
+      : root_(std::move(root)), classes_(std::move(classes)), keyframes_(std::move(keyframes)) {}
+
+  const std::string& root() const override { return root_; }
+  const char* layout() const override { return "ycbv"; }
+  const ObjectClasses& classes() const override { return classes_; }
+  std::vector<FrameId> DefaultFrames() const override { return keyframes_; }
+  std::vector<FrameId> KeyframeList() const override { return keyframes_; }
+
+  std::string AnnotationPath(const FrameId& id) const override {
+    return YcbvFramePath(root_, id, "-meta.mat");
+  }
+  bool HasFrame(const FrameId& id) const override { return IsFile(AnnotationPath(id)); }
+
+  FrameGt LoadFrameGt(const FrameId& id) const override {
+    const std::string path = AnnotationPath(id);
+    return FrameGtFromYcbvMeta(ReadYcbvMeta(path), id, path, classes_.size());
+  }
+
+  std::vector<Eigen::Vector3d> LoadModelPoints(int class_index) const override {
+    return ReadPointsXyz(ModelPath(class_index));
+  }
+
+  std::string ModelPath(int class_index) const override {
+    if (!classes_.IsValidIndex(class_index)) {
+      throw InputError(
+          root_, "",
+          fmt::format("no model for class {}: expected 1..{}", class_index, classes_.size()));
+    }
+    return YcbvPointsPath(root_, classes_.Name(class_index));
+  }
+
+ private:
+  std::string root_;
+  ObjectClasses classes_;
+  std::vector<FrameId> keyframes_;
+};
+
+}  // namespace
+
+std::string YcbvFramePath(const std::string& root, const FrameId& id, std::string_view suffix) {
+  return fmt::format("{}/data/{}{}", root, id.ToString(), suffix);
+}
+
+std::string YcbvPointsPath(const std::string& root, std::string_view object_name) {
+  return fmt::format("{}/models/{}/points.xyz", root, object_name);
+}
+
+std::unique_ptr<Dataset> OpenYcbvDataset(const std::string& root) {
+  if (!IsDirectory(root)) {
+    throw InputError(root, "", "expected a YCB-Video dataset folder, but it does not exist");
+  }
+  std::vector<std::string> missing;
+  for (const char* sub : {"data", "models"}) {
+    if (!IsDirectory(root + "/" + sub)) missing.push_back(root + "/" + sub + "/");
+  }
+  const std::string keyframe_path = root + "/image_sets/keyframe.txt";
+  if (!IsFile(keyframe_path)) missing.push_back(keyframe_path);
+  if (!missing.empty()) {
+    throw InputError(root, "",
+                     fmt::format("expected the YCB-Video layout (data/, models/, "
+                                 "image_sets/keyframe.txt), missing: {}",
+                                 fmt::join(missing, ", ")));
+  }
+  const std::string classes_in_root = root + "/classes.txt";
+  const std::string classes_in_sets = root + "/image_sets/classes.txt";
+  std::string classes_path;
+  if (IsFile(classes_in_root)) {
+    classes_path = classes_in_root;
+  } else if (IsFile(classes_in_sets)) {
+    classes_path = classes_in_sets;
+  } else {
+    throw InputError(root, "",
+                     fmt::format("expected classes.txt (line k = name of class k), looked at {} "
+                                 "and {}",
+                                 classes_in_root, classes_in_sets));
+  }
+  ObjectClasses classes = ObjectClasses::Read(classes_path);
+  if (classes.size() == 0) throw InputError(classes_path, "", "expected class names, got none");
+  return std::make_unique<YcbvDataset>(root, std::move(classes), ReadFrameList(keyframe_path));
+}
+
+}  // namespace posebench

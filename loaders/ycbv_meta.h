@@ -1,0 +1,46 @@
+// YCB-Video per-frame annotation `data/SSSS/FFFFFF-meta.mat` (MAT v5). Only the variables below
+// are read, each through its own Mat_VarRead; `vertmap` (480x640x3 single), `center`,
+// `rotation_translation_matrix` are never touched. Format: docs/formats-ycbv.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/frame.h"
+
+namespace posebench {
+
+class MatFile;
+
+struct YcbvMeta {
+  // poses(:, :, k): [R | t] taking model coordinates to camera coordinates, metres, as stored
+  // (not yet checked to be a rotation).
+  std::vector<Eigen::Matrix<double, 3, 4>> cam_from_model;
+  // cls_indexes(k): 1-based class of instance k (line k of classes.txt).
+  std::vector<int> class_indexes;
+  Eigen::Matrix3d intrinsic_matrix = Eigen::Matrix3d::Zero();
+  // Depth PNG value / factor_depth = metres (10000 in YCB-Video).
+  double factor_depth = 0.0;
+};
+
+// The names of the variables ReadYcbvMeta reads, in the order it reads them.
+inline constexpr const char* kYcbvMetaVariables[] = {"poses", "cls_indexes", "intrinsic_matrix",
+                                                     "factor_depth"};
+
+// Reads poses (3x4xN double; 3x4 when N = 1), cls_indexes (N x 1 or 1 x N, uint8 or double,
+// positive integers), intrinsic_matrix (3x3, finite) and factor_depth (1x1, positive).
+// Throws InputError naming the file and the variable: "<path>: variable 'poses': expected
+// 3x4xN double, got 3x3 double"; NaN or infinity anywhere in them is an error.
+YcbvMeta ReadYcbvMeta(const std::string& path);
+YcbvMeta ReadYcbvMeta(MatFile& file);
+
+// The frame's ground truth. Each pose must be a rotation (Rigid3FromMatrix, tolerance 1e-3;
+// re-orthonormalised), else InputError naming `source`, variable 'poses' and the instance;
+// class indices above `num_classes` are an InputError (num_classes <= 0: not checked);
+// intrinsic_matrix must be [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0.
+FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::string& source,
+                            int num_classes = 0);
+
+}  // namespace posebench
