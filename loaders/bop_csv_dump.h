@@ -1,0 +1,33 @@
+// BOP19 result CSV (bop_toolkit docs/bop_challenge_2019.md, "Format of results"):
+//   scene_id,im_id,obj_id,score,R,t,time
+// one line per estimate after the header line, R 9 numbers row-major and t 3 numbers in mm,
+// both space-separated; time in seconds (-1 when unknown). Millimetres become metres here.
+// OpenBopCsvDump (loaders/result_dump.h) serves these rows per frame. docs/formats-bop.md.
+#pragma once
+
+#include <istream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/frame.h"
+#include "loaders/result_dump.h"
+
+namespace posebench {
+
+struct BopCsvRow {
+  FrameId id;         // {scene_id, im_id}
+  Estimate estimate;  // class_index = obj_id; origin "<source> line N"
+  double time_s = -1.0;
+};
+
+// The header line is required. A rotation that is not one (non-orthonormal, det < 0, NaN) is
+// kept as an invalid estimate (Estimate::pose.defect), not an error. Anything else malformed
+// throws InputError naming `source`, the line and the column, and what was expected.
+std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source);
+std::vector<BopCsvRow> ReadBopCsv(const std::string& path);
+
+// The stream overload of OpenBopCsvDump; PathFor() returns `source`.
+std::unique_ptr<ResultDump> OpenBopCsvDump(std::istream& in, const std::string& source);
+
+}  // namespace posebench
