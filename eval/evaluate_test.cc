@@ -94,7 +94,7 @@ World MakeWorld() {
   return w;
 }
 
-ResultsFile Run(const World& w, const EvaluateOptions& options) {
+ResultsFile RunWorld(const World& w, const EvaluateOptions& options) {
   FakeDataset dataset(w.gt);
   std::vector<MethodInput> methods(1);
   methods[0].name = "M";
@@ -104,7 +104,7 @@ ResultsFile Run(const World& w, const EvaluateOptions& options) {
 }
 
 TEST(Evaluate, KnownAnswers) {
-  const ResultsFile r = Run(MakeWorld(), {});
+  const ResultsFile r = RunWorld(MakeWorld(), {});
   ASSERT_EQ(r.methods.size(), 1u);
   const MethodResult& m = r.methods[0];
   ASSERT_EQ(m.instances.size(), 40u);
@@ -129,25 +129,25 @@ TEST(Evaluate, KnownAnswers) {
 TEST(Evaluate, FirstPolicyAndErrorPolicy) {
   EvaluateOptions first;
   first.duplicate_policy = DuplicatePolicy::kFirst;
-  const ResultsFile r = Run(MakeWorld(), first);
+  const ResultsFile r = RunWorld(MakeWorld(), first);
   EXPECT_NEAR(r.methods[0].instances[0].errors.add, 0.05, 1e-12);
   EvaluateOptions error;
   error.duplicate_policy = DuplicatePolicy::kError;
-  EXPECT_THROW(Run(MakeWorld(), error), InputError);
+  EXPECT_THROW(RunWorld(MakeWorld(), error), InputError);
 }
 
 TEST(Evaluate, MissingResultFrameIsAnErrorUnlessAllowed) {
   World w = MakeWorld();
   w.est.erase(FrameId{48, 3});
   try {
-    Run(w, {});
+    RunWorld(w, {});
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("dump/0048/000003"), std::string::npos) << e.what();
   }
   EvaluateOptions allow;
   allow.allow_missing = true;
-  const ResultsFile r = Run(w, allow);
+  const ResultsFile r = RunWorld(w, allow);
   EXPECT_EQ(r.methods[0].events.missing_frames, 1);
   EXPECT_EQ(r.methods[0].summary.rows.at("ALL").misses, 10 + 2);
 }
@@ -157,7 +157,7 @@ TEST(Evaluate, InvalidEstimateIsCountedAsFailure) {
   Estimate bad = Est(2, Pose(1.0), 0.99);
   bad.pose = Rigid3FromQuaternion({0, 0, 0, 0}, Eigen::Vector3d(0, 0, 1));
   w.est[FrameId{48, 2}].estimates.push_back(bad);
-  const ResultsFile r = Run(w, {});
+  const ResultsFile r = RunWorld(w, {});
   EXPECT_EQ(r.methods[0].events.invalid_estimates, 1);
   EXPECT_EQ(r.methods[0].summary.rows.at("003_cracker_box").invalid, 1);
 }
@@ -168,8 +168,8 @@ TEST(Evaluate, ThreadCountDoesNotChangeResults) {
   EvaluateOptions two;
   two.threads = 2;
   World w = MakeWorld();
-  const ResultsFile a = Run(w, one);
-  const ResultsFile b = Run(w, two);
+  const ResultsFile a = RunWorld(w, one);
+  const ResultsFile b = RunWorld(w, two);
   std::ostringstream sa, sb;
   WriteResultsJson(a, sa);
   WriteResultsJson(b, sb);
