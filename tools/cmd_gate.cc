@@ -1,18 +1,165 @@
-// posebench gate: fail CI when accuracy regresses against a baseline.
-// Not built yet: its issue is open. Exits 3 with a clear message rather than pretending.
+// posebench gate: fail CI when accuracy regresses against a baseline (docs/ci-gates.md).
+// Thin: parses flags into GateOptions (defaults < --config file < flags), runs the library's
+// RunGate and prints with its reporters. Exit 0 pass, 1 regression, 2 unusable input (thrown).
 #include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "eval/results.h"
+#include "gate/gate.h"
+#include "gate/gate_config.h"
+#include "gate/gate_report.h"
 #include "tools/command.h"
 
 namespace posebench::cli {
+namespace {
+
+struct GateFlags {
+  std::string baseline;
+  std::string current;
+  std::string config;
+  std::vector<std::string> metrics;
+  std::vector<std::string> methods;
+  std::vector<std::string> objects;
+  std::vector<std::string> floors;
+  double max_drop = 0.0;
+  double per_object_max_drop = 0.0;
+  double warn_improvement = 0.0;
+  double warn_near_limit = 0.0;
+  bool exact = false;
+  bool allow_count_change = false;
+  std::string format = "text";
+  bool json = false;
+  std::string json_out;
+  // Which flags were given (CLI11 options), so that only those override the config.
+  CLI::Option* metrics_opt = nullptr;
+  CLI::Option* methods_opt = nullptr;
+  CLI::Option* objects_opt = nullptr;
+  CLI::Option* max_drop_opt = nullptr;
+  CLI::Option* per_object_opt = nullptr;
+  CLI::Option* warn_improvement_opt = nullptr;
+  CLI::Option* warn_near_limit_opt = nullptr;
+};
+
+std::vector<GateMetric> ParseMetrics(const std::vector<std::string>& names) {
+  std::vector<GateMetric> out;
+  for (const std::string& name : names) {
+    if (name == "all") {
+      out.insert(out.end(), AllGateMetrics().begin(), AllGateMetrics().end());
+      continue;
+    }
+    const std::optional<GateMetric> m = ParseGateMetric(name);
+    if (!m) {
+      throw UsageError("--metric '" + name +
+                       "': expected add_auc, adds_auc, add_or_adds_auc, add_lt_2cm, adds_lt_2cm "
+                       "or all (comma-separated)");
+    }
+    out.push_back(*m);
+  }
+  if (out.empty()) throw UsageError("--metric: name at least one metric");
+  return out;
+}
+
+GateOptions BuildOptions(const GateFlags& f) {
+  GateOptions options;
+  if (!f.config.empty()) options = ReadGateConfig(f.config, options);
+  if (f.metrics_opt->count() > 0) options.metrics = ParseMetrics(f.metrics);
+  if (f.methods_opt->count() > 0) options.methods = f.methods;
+  if (f.objects_opt->count() > 0) options.objects = f.objects;
+  if (f.max_drop_opt->count() > 0) options.max_drop = f.max_drop;
+  if (f.per_object_opt->count() > 0) options.per_object_max_drop = f.per_object_max_drop;
+  if (f.warn_improvement_opt->count() > 0) options.warn_improvement = f.warn_improvement;
+  if (f.warn_near_limit_opt->count() > 0) options.warn_near_limit = f.warn_near_limit;
+  for (const std::string& spec : f.floors) options.floors.push_back(ParseFloorSpec(spec));
+  if (f.exact) options.exact = true;
+  if (f.allow_count_change) options.allow_count_change = true;
+  std::string error;
+  if (!options.Check(&error)) throw UsageError(error);
+  return options;
+}
+
+int RunGateCommand(const GateFlags& f) {
+  const GateOptions options = BuildOptions(f);
+  const ResultsFile baseline = ReadResultsJson(f.baseline);
+  const ResultsFile current = ReadResultsJson(f.current);
+  const GateResult result = RunGate(baseline, current, options, f.baseline, f.current);
+  // With --json, stdout carries only the JSON verdict; the table goes to stderr.
+  std::ostream& human = f.json ? std::cerr : std::cout;
+  WriteGateText(result, human);
+  if (f.format == "github") WriteGateGithub(result, human);
+  if (f.json) WriteGateJson(result, std::cout);
+  if (!f.json_out.empty()) {
+    WriteFileAtomically(f.json_out, [&](std::ostream& out) { WriteGateJson(result, out); });
+  }
+  return result.ExitCode();
+}
+
+}  // namespace
 
 Command GateCommand() {
-  return {"gate", "fail CI when accuracy regresses against a baseline (not built yet)",
-          [](CLI::App&) -> RunFunction {
-            return [] {
-              std::cerr << "posebench gate: not built yet\n";
-              return 3;
-            };
+  return {"gate", "fail CI when accuracy regresses against a baseline results file",
+          [](CLI::App& app) -> RunFunction {
+            auto f = std::make_shared<GateFlags>();
+            app.description(
+                "Compare the summaries of two results files (posebench evaluate --out). Exit 0 "
+                "when every check holds, 1 on a regression, 2 on unusable input. Limits, floors "
+                "and deltas are in points: AUCs x100, shares (*_lt_2cm) in percent. Precedence: "
+                "built-in defaults < --config file < flags. See docs/ci-gates.md.");
+            app.add_option("--baseline", f->baseline, "the reference results file (committed)")
+                ->required()
+                ->check(CLI::ExistingFile);
+            app.add_option("--current", f->current, "the results file of the change under test")
+                ->required()
+                ->check(CLI::ExistingFile);
+            app.add_option("--config", f->config, "gate config JSON (docs/ci-gates.md)")
+                ->check(CLI::ExistingFile);
+            f->metrics_opt = app.add_option("--metric", f->metrics,
+                                            "metrics to gate, comma-separated: add_auc, adds_auc, "
+                                            "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all "
+                                            "[default: adds_auc,add_auc]")
+                                 ->delimiter(',');
+            f->max_drop_opt = app.add_option("--max-drop", f->max_drop,
+                                             "allowed drop of the ALL row, points [default: 0.5]");
+            f->per_object_opt =
+                app.add_option("--per-object-max-drop", f->per_object_max_drop,
+                               "allowed drop of each object row, points [default: 2.0]");
+            f->objects_opt = app.add_option("--objects", f->objects,
+                                            "object rows to gate, comma-separated, ALL included "
+                                            "by name [default: every row of the baseline]")
+                                 ->delimiter(',');
+            f->methods_opt = app.add_option("--methods", f->methods,
+                                            "methods to gate, comma-separated [default: every "
+                                            "method of the baseline]")
+                                 ->delimiter(',');
+            app.add_option("--floor", f->floors,
+                           "absolute floor [METHOD/][OBJECT:]METRIC=MIN, repeatable, added to "
+                           "the config's floors (e.g. adds_auc=85)");
+            app.add_flag("--exact", f->exact,
+                         "zero tolerance: fail on any difference, up or down, of any summary "
+                         "number (golden files)");
+            f->warn_improvement_opt =
+                app.add_option("--warn-improvement", f->warn_improvement,
+                               "warn when a value improves by more than this many points; 0 "
+                               "disables [default: 1.0]");
+            f->warn_near_limit_opt =
+                app.add_option("--warn-near-limit", f->warn_near_limit,
+                               "warn when a passing drop uses at least this fraction of its "
+                               "limit; 0 disables [default: 0.8]");
+            app.add_flag("--allow-count-change", f->allow_count_change,
+                         "gate even when an object's instance count n differs between the files "
+                         "(otherwise exit 2)");
+            app.add_option("--format", f->format,
+                           "text, or github to add ::error/::warning annotation lines")
+                ->check(CLI::IsMember({"text", "github"}));
+            app.add_flag("--json", f->json,
+                         "write the machine-readable verdict to stdout (the table goes to "
+                         "stderr)");
+            app.add_option("--json-out", f->json_out, "also write the JSON verdict to this file");
+            return [f] { return RunGateCommand(*f); };
           }};
 }
 
