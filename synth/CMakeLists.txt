@@ -1,0 +1,8 @@
+# The built-in synthetic YCB-Video dataset and simulated methods (posebench synth / demo).
+posebench_library(posebench_synth
+  SRCS formats.cc methods.cc random.cc rasterizer.cc scene.cc shapes.cc synth.cc
+  DEPS posebench_loaders posebench_metrics posebench_core posebench_opencv OpenMP::OpenMP_CXX)
+
+posebench_test(synth_test
+  SRCS rasterizer_test.cc shapes_test.cc synth_test.cc
+  DEPS posebench_synth)

@@ -6,3 +6,4 @@ target_compile_options(posebench PRIVATE ${POSEBENCH_WARNINGS})
 target_link_libraries(posebench PRIVATE posebench_eval posebench_loaders posebench_metrics
   posebench_core CLI11::CLI11 fmt::fmt)
 target_link_libraries(posebench PRIVATE posebench_gate)
+target_link_libraries(posebench PRIVATE posebench_synth)

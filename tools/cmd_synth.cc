@@ -1,20 +1,70 @@
-// posebench synth: write the built-in synthetic YCB-Video dataset and simulated methods.
-// Not built yet: its issue is open. Exits 3 with a clear message rather than pretending.
+// posebench synth: write the built-in synthetic YCB-Video dataset and simulated methods
+// (synth/synth.h; docs/synthetic-dataset.md).
+#include <chrono>
 #include <iostream>
 
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "synth/synth.h"
 #include "tools/command.h"
 
 namespace posebench::cli {
 
 Command SynthCommand() {
-  return {"synth",
-          "write the built-in synthetic YCB-Video dataset and simulated methods (not built yet)",
-          [](CLI::App&) -> RunFunction {
-            return [] {
-              std::cerr << "posebench synth: not built yet\n";
-              return 3;
-            };
-          }};
+  return {
+      "synth", "write the built-in synthetic YCB-Video dataset and simulated methods",
+      [](CLI::App& app) -> RunFunction {
+        struct Args {
+          std::string out;
+          std::string images = "none";
+          synth::SynthOptions options;
+        };
+        auto args = std::make_shared<Args>();
+        app.add_option("--out", args->out, "dataset root to write (created when missing)")
+            ->required();
+        app.add_option("--seed", args->options.seed, "random seed (same seed, same files)")
+            ->capture_default_str();
+        app.add_option("--scenes", args->options.num_scenes, "number of scenes, numbered from 0048")
+            ->capture_default_str();
+        app.add_option("--frames", args->options.frames_per_scene, "frames per scene")
+            ->capture_default_str();
+        app.add_option("--keyframe-step", args->options.keyframe_step,
+                       "keyframes are frames 1, 1+step, 1+2*step, ...")
+            ->capture_default_str();
+        app.add_option("--images", args->images,
+                       "which frames get depth/label/color PNGs: none|keyframes|all")
+            ->capture_default_str();
+        app.add_option("--threads", args->options.threads,
+                       "threads (0: all cores); the files do not depend on it")
+            ->capture_default_str();
+        return [args] {
+          const std::optional<synth::SynthImages> images = synth::ParseSynthImages(args->images);
+          if (!images) {
+            throw UsageError(
+                fmt::format("--images {}: expected none, keyframes or all", args->images));
+          }
+          args->options.images = *images;
+          std::string error;
+          if (!args->options.Check(&error)) throw UsageError(error);
+          const auto start = std::chrono::steady_clock::now();
+          const synth::SynthSummary s =
+              synth::WriteSyntheticDataset(args->options, args->out, &std::cerr);
+          const double seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          std::cout << fmt::format(
+              "wrote {}: {} scenes, {} frames ({} keyframes, {} with images), {} keyframe "
+              "instances, mean visible fraction {:.3f}, in {:.1f} s\n",
+              s.root, s.scenes, s.frames, s.keyframes, s.images, s.keyframe_instances,
+              s.mean_keyframe_visible_fraction, seconds);
+          std::cout << "simulated methods (posebench evaluate --dataset " << s.root
+                    << " --method SPEC):\n";
+          for (const synth::SynthMethod& m : s.methods) {
+            std::cout << fmt::format("  {}\n      {}\n", m.SpecText(s.root), m.summary);
+          }
+          return 0;
+        };
+      }};
 }
 
 }  // namespace posebench::cli

@@ -1,0 +1,109 @@
+#include "synth/rasterizer.h"
+
+#include <cmath>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+#include "synth/scene.h"
+#include "synth/shapes.h"
+
+namespace posebench::synth {
+namespace {
+
+std::vector<TriangleMesh> Shapes() {
+  std::vector<TriangleMesh> shapes;
+  for (int c = 1; c <= 21; ++c) shapes.push_back(MakeYcbvShape(c));
+  return shapes;
+}
+
+TEST(RasterizerTest, FrontoParallelBoxDepthAndArea) {
+  // A 0.1 m square face at z = 1 m covers about (0.1 * f)^2 pixels at depth 1 minus half the
+  // box depth.
+  TriangleMesh box = MakeYcbvShape(21);  // 52 x 78 x 51 mm
+  Rasterizer r(kYcbvCamera1, kImageWidth, kImageHeight);
+  Rigid3 pose;
+  pose.translation = Eigen::Vector3d(0, 0, 1.0);
+  r.Draw(box, pose, 1);
+  const PixelBox cover = r.Coverage(box, pose);
+  const double expected = 0.052 * 1066.778 / 0.9745 * 0.078 * 1067.487 / 0.9745;
+  EXPECT_NEAR(static_cast<double>(cover.count), expected, expected * 0.05);
+  const size_t centre = 241 * kImageWidth + 313;
+  EXPECT_NEAR(r.depth()[centre], 1.0 - 0.0255, 1e-6);
+  EXPECT_EQ(r.ids()[centre], 1);
+  EXPECT_EQ(r.IdBoxes(1)[1].count, cover.count);
+}
+
+TEST(RasterizerTest, NearerObjectOccludes) {
+  TriangleMesh box = MakeYcbvShape(21);
+  Rasterizer r(kYcbvCamera1, kImageWidth, kImageHeight);
+  Rigid3 far, near;
+  far.translation = Eigen::Vector3d(0, 0, 1.0);
+  near.translation = Eigen::Vector3d(0.02, 0, 0.8);
+  r.Draw(box, near, 2);
+  r.Draw(box, far, 1);
+  const std::vector<PixelBox> boxes = r.IdBoxes(2);
+  EXPECT_GT(boxes[1].count, 0);
+  EXPECT_LT(boxes[1].count, r.Coverage(box, far).count);
+  EXPECT_EQ(boxes[2].count, r.Coverage(box, near).count);
+}
+
+// The depth rendered at a model point's pixel is that point's camera z, for visible points.
+TEST(RasterizerTest, DepthAtModelPointsOfARenderedScene) {
+  const std::vector<TriangleMesh> shapes = Shapes();
+  SceneLayoutOptions options;
+  options.frames = 3;
+  const Scene scene = MakeScene(options, 11, 48, shapes);
+  Rasterizer r(kYcbvCamera1, kImageWidth, kImageHeight);
+  const FrameView view = RenderFrame(scene, 2, shapes, kYcbvCamera1, true, r);
+  int checked = 0, close = 0;
+  for (size_t i = 0; i < view.instances.size(); ++i) {
+    const InstanceView& inst = view.instances[i];
+    EXPECT_GT(inst.visible_fraction, 0.0);
+    EXPECT_LE(inst.visible_fraction, 1.0);
+    for (const Eigen::Vector3d& x : SampleSurface(shapes[inst.class_index - 1], 500, 5)) {
+      const Eigen::Vector3d x_in_cam = inst.cam_from_model * x;
+      const Eigen::Vector2d p = kYcbvCamera1.Project(x_in_cam);
+      // Boxes contain every projected point.
+      EXPECT_GE(p.x(), inst.projected_box[0] - 1e-9);
+      EXPECT_LE(p.x(), inst.projected_box[2] + 1e-9);
+      EXPECT_GE(p.y(), inst.projected_box[1] - 1e-9);
+      EXPECT_LE(p.y(), inst.projected_box[3] + 1e-9);
+      const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
+      if (u < 1 || u >= kImageWidth - 1 || v < 1 || v >= kImageHeight - 1) continue;  // truncated
+      const auto at = [&](int du, int dv) {
+        return static_cast<size_t>(v + dv) * kImageWidth + u + du;
+      };
+      if (r.ids()[at(0, 0)] != i + 1) continue;  // occluded by another object
+      // A visible pixel of the instance: it lies in the visible box.
+      EXPECT_GE(u, inst.visible_box.x1);
+      EXPECT_LE(u, inst.visible_box.x2);
+      EXPECT_GE(v, inst.visible_box.y1);
+      EXPECT_LE(v, inst.visible_box.y2);
+      // Away from silhouettes the rendered depth at the pixel centre differs from the point's z
+      // by at most the depth change across the (up to 0.71 pixel) offset to the centre.
+      double slope = 0.0;
+      bool interior = true;
+      for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        interior = interior && r.ids()[at(du, dv)] == i + 1;
+        slope = std::max(
+            slope, static_cast<double>(std::abs(r.depth()[at(du, dv)] - r.depth()[at(0, 0)])));
+      }
+      // Skip silhouettes: against another object, and inside the object (a rim in front of the
+      // inner wall, where the pixel centre can miss a feature thinner than a pixel).
+      if (!interior || slope > 0.01) continue;
+      const double tolerance = 0.75 * slope + 0.001;
+      const double rendered = r.depth()[at(0, 0)];
+      if (rendered < x_in_cam.z() - tolerance) continue;  // a nearer face of the same object
+      ++checked;
+      EXPECT_LE(rendered, x_in_cam.z() + tolerance)
+          << "class " << inst.class_index << ": rendered behind a visible point";
+      close += std::abs(rendered - x_in_cam.z()) <= tolerance ? 1 : 0;
+    }
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_EQ(close, checked);
+}
+
+}  // namespace
+}  // namespace posebench::synth

@@ -1,0 +1,76 @@
+// Synthetic YCB-Video scenes: 3-9 distinct objects resting on a table (the plane z = 0 of the
+// world frame, +z up), seen by a camera that moves smoothly around them, so that object poses
+// change only through camera motion, as in YCB-Video. RenderFrame() renders a frame and records
+// what every instance looks like in it (visible fraction, boxes).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/frame.h"
+#include "core/rigid3.h"
+#include "loaders/mesh.h"
+#include "synth/rasterizer.h"
+
+namespace posebench::synth {
+
+inline constexpr int kImageWidth = 640;
+inline constexpr int kImageHeight = 480;
+// Label id of the table in Rasterizer buffers (instances use 1..N).
+inline constexpr uint16_t kTableId = 0xFFFF;
+
+struct SceneLayoutOptions {
+  int min_objects = 3;
+  int max_objects = 9;
+  int frames = 60;  // frames 000001 .. 000060
+};
+
+struct SceneObject {
+  int class_index = 0;  // 1..21
+  Rigid3 world_from_model;
+};
+
+struct Scene {
+  int scene_id = 0;
+  std::vector<SceneObject> objects;
+  std::vector<Rigid3> cam_from_world;  // one per frame; frame number = position + 1
+};
+
+// `shapes[c - 1]` is the mesh of class c. Deterministic in (seed, scene_id). Every object's
+// centre projects at least 40 pixels inside the image in every frame, at 0.4-1.6 m depth.
+Scene MakeScene(const SceneLayoutOptions& options, uint64_t seed, int scene_id,
+                const std::vector<TriangleMesh>& shapes);
+
+struct InstanceView {
+  int class_index = 0;
+  Rigid3 cam_from_model;
+  int64_t visible_pixels = 0;     // pixels of the instance in the frame's label image
+  int64_t alone_pixels = 0;       // pixels it would cover in the image were it alone
+  double visible_fraction = 0.0;  // visible_pixels / alone_pixels (0 when alone_pixels == 0)
+  PixelBox visible_box;           // bounds of the visible pixels
+  // Bounds of the projected mesh vertices, x1 y1 x2 y2 (the -box.txt box; may leave the image).
+  Eigen::Vector4d projected_box = Eigen::Vector4d::Zero();
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();  // projection of the model origin
+};
+
+struct FrameView {
+  FrameId id;
+  Rigid3 cam_from_world;
+  std::vector<InstanceView> instances;  // in Scene::objects order
+};
+
+// Renders frame `frame_index` (0-based) of the scene into `rasterizer` (cleared first; the
+// table, a 1.2 m square under the objects, is drawn when `draw_table`, with id kTableId) and
+// measures every instance.
+FrameView RenderFrame(const Scene& scene, int frame_index, const std::vector<TriangleMesh>& shapes,
+                      const Intrinsics& intrinsics, bool draw_table, Rasterizer& rasterizer);
+
+// The table as a mesh in the world frame: a grid of 5 cm squares (small enough that triangles
+// behind the camera are skipped without visible holes).
+const TriangleMesh& TableMesh();
+
+}  // namespace posebench::synth
