@@ -11,12 +11,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -245,6 +248,9 @@ bool VerifyAgainstBruteForce() {
 // median aggregate when repetitions > 1, else the single run.
 class RecordingReporter : public benchmark::ConsoleReporter {
  public:
+  // Colours only on a terminal, so that a redirected report is plain text.
+  RecordingReporter()
+      : ConsoleReporter(isatty(fileno(stdout)) != 0 ? OO_ColorTabular : OO_Tabular) {}
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       const auto it = run.counters.find("items_per_second");
@@ -281,6 +287,11 @@ void PrintSummary(const RecordingReporter& reporter) {
   };
   fmt::print("\nSummary (poses/s, {} of repetitions; real time; the 2 cores may be shared):\n",
              reporter.has_medians() ? "median" : "single run, no median");
+  double load[3] = {0.0, 0.0, 0.0};
+  if (getloadavg(load, 3) == 3) {
+    fmt::print("load average at the end: {:.2f} {:.2f} {:.2f} (on {} CPUs)\n", load[0], load[1],
+               load[2], omp_get_num_procs());
+  }
   fmt::print("{:<8} {:>12} {:>12} {:>12} {:>8} {:>8} {:>12} {:>8}\n", "poses", "a static",
              "b rebuilt", "c brute", "a/b", "a/c", "a 2 threads", "2t/1t");
   for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
@@ -354,7 +365,7 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
-    for (int leaf_size : {1, 2, 4, 8, 16, 32}) {
+    for (int leaf_size : {8, 16, 32, 64, 128}) {
       benchmark::RegisterBenchmark(
           Name(kind, fmt::format("a_static_index_leaf/{}", leaf_size)).c_str(), BM_StaticIndex,
           kind, leaf_size)

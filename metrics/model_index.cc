@@ -2,61 +2,113 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
 #include <fmt/format.h>
-#include <nanoflann.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/error.h"
 
 namespace posebench {
 namespace {
 
-// The tree stores points in its own leaf order (tree_points), so that one leaf's points are
-// adjacent in memory and the queries of one leaf run one after another.
-struct PointCloud {
-  const std::vector<Eigen::Vector3d>* points = nullptr;
-  size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(size_t index, size_t dim) const {
-    return (*points)[index][static_cast<Eigen::Index>(dim)];
-  }
-  template <class Bbox>
-  bool kdtree_get_bbox(Bbox& /*bbox*/) const {
-    return false;
-  }
+// One node of the tree, one cache line: the tight bounding box of its points, their range in
+// leaf order, and the second child (the first child is the next node; 0 marks a leaf).
+struct Node {
+  double lo[3];
+  double hi[3];
+  uint32_t begin;
+  uint32_t end;
+  uint32_t second;
+  uint32_t unused = 0;
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
-                                                   PointCloud, 3, size_t>;
+// Squared distance from x to the node's box: a lower bound of the squared distance from x to
+// every point inside, 0 when x is inside.
+inline double BoxDist2(const Node& node, double x0, double x1, double x2) {
+  const double d0 = std::max(0.0, std::max(node.lo[0] - x0, x0 - node.hi[0]));
+  const double d1 = std::max(0.0, std::max(node.lo[1] - x1, x1 - node.hi[1]));
+  const double d2 = std::max(0.0, std::max(node.lo[2] - x2, x2 - node.hi[2]));
+  return d0 * d0 + d1 * d1 + d2 * d2;
+}
 
-// A 1-NN result set seeded with a known candidate: its distance is an upper bound from the
-// start, so the search prunes every cell farther than it. Exact: the seed is a real model point
-// and is replaced by anything strictly closer.
-class SeededNearest {
- public:
-  using DistanceType = double;
-  using IndexType = size_t;
-  using CountType = size_t;
+// Squared distance between two boxes: a lower bound for every pair of points, one in each.
+inline double BoxBoxDist2(const Node& node, const double lo[3], const double hi[3]) {
+  const double d0 = std::max(0.0, std::max(node.lo[0] - hi[0], lo[0] - node.hi[0]));
+  const double d1 = std::max(0.0, std::max(node.lo[1] - hi[1], lo[1] - node.hi[1]));
+  const double d2 = std::max(0.0, std::max(node.lo[2] - hi[2], lo[2] - node.hi[2]));
+  return d0 * d0 + d1 * d1 + d2 * d2;
+}
 
-  SeededNearest(size_t index, double dist2) : index_(index), dist2_(dist2) {}
-  size_t size() const { return 1; }
-  bool full() const { return true; }
-  bool addPoint(double dist2, size_t index) {
-    if (dist2 < dist2_) {
-      dist2_ = dist2;
-      index_ = index;
-    }
-    return true;
+// min(start, squared distances from q to the points [begin, end)), exact: each distance is
+// computed as (d0*d0 + d1*d1) + d2*d2 in every lane and min does not round, so the SIMD and the
+// scalar paths give the same bits.
+inline double LeafMinDist2(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                           uint32_t end, double q0, double q1, double q2, double start) {
+  uint32_t j = begin;
+#if defined(__SSE2__)
+  const __m128d v0 = _mm_set1_pd(q0);
+  const __m128d v1 = _mm_set1_pd(q1);
+  const __m128d v2 = _mm_set1_pd(q2);
+  __m128d m0 = _mm_set1_pd(start);
+  __m128d m1 = m0;
+  const auto dist2 = [&](uint32_t i) {
+    const __m128d d0 = _mm_sub_pd(_mm_loadu_pd(x0 + i), v0);
+    const __m128d d1 = _mm_sub_pd(_mm_loadu_pd(x1 + i), v1);
+    const __m128d d2 = _mm_sub_pd(_mm_loadu_pd(x2 + i), v2);
+    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)), _mm_mul_pd(d2, d2));
+  };
+  for (; j + 4 <= end; j += 4) {
+    m0 = _mm_min_pd(m0, dist2(j));
+    m1 = _mm_min_pd(m1, dist2(j + 2));
   }
-  double worstDist() const { return dist2_; }
-  size_t index() const { return index_; }
-  double dist2() const { return dist2_; }
+  if (j + 2 <= end) {
+    m0 = _mm_min_pd(m0, dist2(j));
+    j += 2;
+  }
+  m0 = _mm_min_pd(m0, m1);
+  double lanes[2];
+  _mm_storeu_pd(lanes, m0);
+  start = std::min(lanes[0], lanes[1]);
+#endif
+  for (; j < end; ++j) {
+    const double d0 = x0[j] - q0;
+    const double d1 = x1[j] - q1;
+    const double d2 = x2[j] - q2;
+    start = std::min(start, d0 * d0 + d1 * d1 + d2 * d2);
+  }
+  return start;
+}
 
- private:
-  size_t index_;
-  double dist2_;
-};
+// lower[k] = BoxDist2(node, q_k) for k < m (the arrays hold an even number of entries).
+inline void LeafBoxDist2(const Node& node, const double* q0, const double* q1, const double* q2,
+                         uint32_t m, double* lower) {
+  uint32_t k = 0;
+#if defined(__SSE2__)
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d lo0 = _mm_set1_pd(node.lo[0]), hi0 = _mm_set1_pd(node.hi[0]);
+  const __m128d lo1 = _mm_set1_pd(node.lo[1]), hi1 = _mm_set1_pd(node.hi[1]);
+  const __m128d lo2 = _mm_set1_pd(node.lo[2]), hi2 = _mm_set1_pd(node.hi[2]);
+  for (; k < m; k += 2) {
+    const __m128d x0 = _mm_loadu_pd(q0 + k), x1 = _mm_loadu_pd(q1 + k);
+    const __m128d x2 = _mm_loadu_pd(q2 + k);
+    const __m128d d0 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo0, x0), _mm_sub_pd(x0, hi0)));
+    const __m128d d1 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo1, x1), _mm_sub_pd(x1, hi1)));
+    const __m128d d2 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo2, x2), _mm_sub_pd(x2, hi2)));
+    _mm_storeu_pd(lower + k, _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)),
+                                        _mm_mul_pd(d2, d2)));
+  }
+#endif
+  for (; k < m; ++k) lower[k] = BoxDist2(node, q0[k], q1[k], q2[k]);
+}
+
+// A balanced tree (median splits) has depth <= ceil(log2(n)) + 1 and the search stack holds at
+// most one entry per level.
+constexpr int kMaxDepth = 64;
 
 }  // namespace
 
@@ -70,15 +122,104 @@ bool ModelIndexOptions::Check(std::string* error) const {
   return true;
 }
 
+// A KD-tree written for this one query (exact 1-NN of a point near the model), instead of
+// nanoflann: nanoflann's generic search (adaptor calls, index indirection, recursion) cost more
+// than the arithmetic here (docs/performance.md has the measurements). Points are stored as
+// three coordinate arrays in leaf order so a leaf is one contiguous run; every node keeps its
+// tight bounding box, which prunes more than split planes do.
 struct ModelIndex::Tree {
-  std::vector<Eigen::Vector3d> tree_points;  // points_ permuted into leaf order
-  PointCloud cloud;
-  std::unique_ptr<KdTree> kdtree;
+  std::vector<Node> nodes;
+  std::vector<double> x0, x1, x2;  // the points in leaf order
+  std::vector<uint32_t> original;  // leaf order -> index into points()
+  std::vector<uint32_t> leaves;    // the leaf nodes, in leaf order
+  uint32_t max_leaf_points = 0;
 
-  void Build(int leaf_size) {
-    cloud.points = &tree_points;
-    kdtree = std::make_unique<KdTree>(
-        3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(leaf_size)));
+  uint32_t Build(const std::vector<Eigen::Vector3d>& points, std::vector<uint32_t>& order,
+                 uint32_t begin, uint32_t end, int leaf_size, int depth) {
+    POSEBENCH_CHECK(depth < kMaxDepth);
+    Node node;
+    node.begin = begin;
+    node.end = end;
+    node.second = 0;
+    for (int d = 0; d < 3; ++d) {
+      node.lo[d] = std::numeric_limits<double>::infinity();
+      node.hi[d] = -std::numeric_limits<double>::infinity();
+    }
+    for (uint32_t i = begin; i < end; ++i) {
+      for (int d = 0; d < 3; ++d) {
+        node.lo[d] = std::min(node.lo[d], points[order[i]][d]);
+        node.hi[d] = std::max(node.hi[d], points[order[i]][d]);
+      }
+    }
+    const auto self = static_cast<uint32_t>(nodes.size());
+    nodes.push_back(node);
+    if (end - begin <= static_cast<uint32_t>(leaf_size)) {
+      leaves.push_back(self);
+      max_leaf_points = std::max(max_leaf_points, end - begin);
+      return self;
+    }
+    int dim = 0;
+    for (int d = 1; d < 3; ++d) {
+      if (node.hi[d] - node.lo[d] > node.hi[dim] - node.lo[dim]) dim = d;
+    }
+    // Median split; ties broken by index so the partition does not depend on the library.
+    const uint32_t mid = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                     [&](uint32_t a, uint32_t b) {
+                       return points[a][dim] < points[b][dim] ||
+                              (points[a][dim] == points[b][dim] && a < b);
+                     });
+    Build(points, order, begin, mid, leaf_size, depth + 1);
+    const uint32_t second = Build(points, order, mid, end, leaf_size, depth + 1);
+    nodes[self].second = second;
+    return self;
+  }
+
+  // Exact nearest neighbour of x: on entry (best, best_dist2) is a real candidate or
+  // (any, +inf); on exit the nearest point (leaf order) and its squared distance. A node is
+  // skipped only when its box is at least best_dist2 away, so nothing strictly closer is missed.
+  void Search(double q0, double q1, double q2, uint32_t& best, double& best_dist2) const {
+    struct Entry {
+      uint32_t node;
+      double dist2;
+    };
+    Entry stack[kMaxDepth];
+    int size = 0;
+    stack[size++] = {0, BoxDist2(nodes[0], q0, q1, q2)};
+    while (size > 0) {
+      const Entry entry = stack[--size];
+      if (entry.dist2 >= best_dist2) continue;
+      uint32_t n = entry.node;
+      bool reached_leaf = true;
+      while (nodes[n].second != 0) {
+        uint32_t near = n + 1;
+        uint32_t far = nodes[n].second;
+        double near_dist2 = BoxDist2(nodes[near], q0, q1, q2);
+        double far_dist2 = BoxDist2(nodes[far], q0, q1, q2);
+        if (far_dist2 < near_dist2) {
+          std::swap(near, far);
+          std::swap(near_dist2, far_dist2);
+        }
+        if (far_dist2 < best_dist2) stack[size++] = {far, far_dist2};
+        if (near_dist2 >= best_dist2) {
+          reached_leaf = false;
+          break;
+        }
+        n = near;
+      }
+      if (!reached_leaf) continue;
+      const Node& leaf = nodes[n];
+      for (uint32_t j = leaf.begin; j < leaf.end; ++j) {
+        const double d0 = x0[j] - q0;
+        const double d1 = x1[j] - q1;
+        const double d2 = x2[j] - q2;
+        const double dist2 = d0 * d0 + d1 * d1 + d2 * d2;
+        if (dist2 < best_dist2) {
+          best_dist2 = dist2;
+          best = j;
+        }
+      }
+    }
   }
 };
 
@@ -87,53 +228,141 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
   std::string error;
   POSEBENCH_CHECK_MSG(options.Check(&error), error);
   POSEBENCH_CHECK(!points_in_model.empty());
+  POSEBENCH_CHECK(points_in_model.size() < (size_t{1} << 31));
   for (const Eigen::Vector3d& p : points_in_model) POSEBENCH_CHECK(p.allFinite());
 
   std::unique_ptr<ModelIndex> index(new ModelIndex());
   index->points_ = std::move(points_in_model);
   index->tree_ = std::make_unique<Tree>();
   Tree& tree = *index->tree_;
-  // First build: learn the leaf order. Second build over the points in that order: the same
-  // splits (the construction is deterministic in the point set and order within leaves does not
-  // change the splits' sequence of cells), now with contiguous leaves.
-  tree.tree_points = index->points_;
-  tree.Build(options.leaf_size);
-  std::vector<Eigen::Vector3d> ordered;
-  ordered.reserve(index->points_.size());
-  for (size_t i : tree.kdtree->vAcc) ordered.push_back(index->points_[i]);
-  tree.tree_points = std::move(ordered);
-  tree.Build(options.leaf_size);
+  const auto n = static_cast<uint32_t>(index->points_.size());
+  std::vector<uint32_t> order(n);
+  for (uint32_t i = 0; i < n; ++i) order[i] = i;
+  tree.Build(index->points_, order, 0, n, options.leaf_size, 0);
+  tree.original = order;
+  tree.x0.resize(n);
+  tree.x1.resize(n);
+  tree.x2.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    tree.x0[i] = index->points_[order[i]].x();
+    tree.x1[i] = index->points_[order[i]].y();
+    tree.x2[i] = index->points_[order[i]].z();
+  }
   return index;
 }
 
 ModelIndex::~ModelIndex() = default;
 
 std::pair<size_t, double> ModelIndex::Nearest(const Eigen::Vector3d& x) const {
-  SeededNearest result(0, std::numeric_limits<double>::max());
-  tree_->kdtree->findNeighbors(result, x.data(), nanoflann::SearchParams());
-  return {result.index(), result.dist2()};
+  uint32_t best = 0;
+  double best_dist2 = std::numeric_limits<double>::infinity();
+  tree_->Search(x.x(), x.y(), x.z(), best, best_dist2);
+  return {tree_->original[best], best_dist2};
 }
 
+// The queries are the model's own points moved rigidly, so they are processed one tree leaf at
+// a time: the leaf's queries are close to each other and one traversal of the tree, pruned by
+// the distance between the queries' box and each node's box, serves all of them. Every query
+// keeps its own best squared distance; a reference leaf is scanned for a query only when its box
+// is closer than that query's best, so the result is the exact nearest distance of every query.
 double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
-  const std::vector<Eigen::Vector3d>& pts = tree_->tree_points;
-  const KdTree& kdtree = *tree_->kdtree;
-  const nanoflann::SearchParams params;
+  const Tree& tree = *tree_;
+  const Eigen::Matrix3d& r = a_from_b.rotation;
+  const Eigen::Vector3d& t = a_from_b.translation;
+  const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2);
+  const double r10 = r(1, 0), r11 = r(1, 1), r12 = r(1, 2);
+  const double r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
+  const double t0 = t.x(), t1 = t.y(), t2 = t.z();
+  const std::vector<Node>& nodes = tree.nodes;
+  const double* x0 = tree.x0.data();
+  const double* x1 = tree.x1.data();
+  const double* x2 = tree.x2.data();
+
+  // Query coordinates, best and lower bounds of one leaf; even lengths for the 2-lane loops.
+  const size_t stride = (tree.max_leaf_points + 1) & ~size_t{1};
+  std::vector<double> buffer(5 * stride, 0.0);
+  double* q0 = buffer.data();
+  double* q1 = q0 + stride;
+  double* q2 = q1 + stride;
+  double* best = q2 + stride;
+  double* lower = best + stride;
+  struct Entry {
+    uint32_t node;
+    double dist2;
+  };
+  Entry stack[kMaxDepth];
+
   double sum = 0.0;
-  size_t previous = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const Eigen::Vector3d x = a_from_b * pts[i];
-    // Seed with the better of two real candidates: the point itself (near-ground-truth poses
-    // move each point only a little) and the previous query's answer (queries arrive in leaf
-    // order, so neighbours of consecutive queries are close whatever the rotation).
-    const double self_dist2 = (x - pts[i]).squaredNorm();
-    const double prev_dist2 = (x - pts[previous]).squaredNorm();
-    SeededNearest result = self_dist2 <= prev_dist2 ? SeededNearest(i, self_dist2)
-                                                    : SeededNearest(previous, prev_dist2);
-    kdtree.findNeighbors(result, x.data(), params);
-    previous = result.index();
-    sum += std::sqrt(result.dist2());
+  for (const uint32_t query_leaf : tree.leaves) {
+    const uint32_t begin = nodes[query_leaf].begin;
+    const uint32_t m = nodes[query_leaf].end - begin;
+    double lo[3] = {std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity()};
+    double hi[3] = {-lo[0], -lo[1], -lo[2]};
+    double bound = 0.0;  // max over the leaf's queries of their best squared distance
+    for (uint32_t k = 0; k < m; ++k) {
+      const double p0 = x0[begin + k], p1 = x1[begin + k], p2 = x2[begin + k];
+      q0[k] = r00 * p0 + r01 * p1 + r02 * p2 + t0;
+      q1[k] = r10 * p0 + r11 * p1 + r12 * p2 + t1;
+      q2[k] = r20 * p0 + r21 * p1 + r22 * p2 + t2;
+      lo[0] = std::min(lo[0], q0[k]);
+      lo[1] = std::min(lo[1], q1[k]);
+      lo[2] = std::min(lo[2], q2[k]);
+      hi[0] = std::max(hi[0], q0[k]);
+      hi[1] = std::max(hi[1], q1[k]);
+      hi[2] = std::max(hi[2], q2[k]);
+      // Seed: the point itself is a real candidate (close for near-ground-truth poses).
+      const double d0 = q0[k] - p0, d1 = q1[k] - p1, d2 = q2[k] - p2;
+      best[k] = d0 * d0 + d1 * d1 + d2 * d2;
+      bound = std::max(bound, best[k]);
+    }
+
+    const double c0 = 0.5 * (lo[0] + hi[0]), c1 = 0.5 * (lo[1] + hi[1]), c2 = 0.5 * (lo[2] + hi[2]);
+    int size = 0;
+    stack[size++] = {0, BoxBoxDist2(nodes[0], lo, hi)};
+    while (size > 0) {
+      const Entry entry = stack[--size];
+      if (entry.dist2 >= bound) continue;
+      uint32_t n = entry.node;
+      bool reached_leaf = true;
+      while (nodes[n].second != 0) {
+        uint32_t near = n + 1;
+        uint32_t far = nodes[n].second;
+        double near_dist2 = BoxBoxDist2(nodes[near], lo, hi);
+        double far_dist2 = BoxBoxDist2(nodes[far], lo, hi);
+        // Visit first the child nearer to the queries' centre (box distances often tie at 0):
+        // finding good candidates early tightens the bounds sooner.
+        if (far_dist2 < near_dist2 ||
+            (far_dist2 == near_dist2 &&
+             BoxDist2(nodes[far], c0, c1, c2) < BoxDist2(nodes[near], c0, c1, c2))) {
+          std::swap(near, far);
+          std::swap(near_dist2, far_dist2);
+        }
+        if (far_dist2 < bound) stack[size++] = {far, far_dist2};
+        if (near_dist2 >= bound) {
+          reached_leaf = false;
+          break;
+        }
+        n = near;
+      }
+      if (!reached_leaf) continue;
+      const Node& leaf = nodes[n];
+      double new_bound = 0.0;
+      LeafBoxDist2(leaf, q0, q1, q2, m, lower);
+      for (uint32_t k = 0; k < m; ++k) {
+        double b = best[k];
+        if (lower[k] < b) {
+          b = LeafMinDist2(x0, x1, x2, leaf.begin, leaf.end, q0[k], q1[k], q2[k], b);
+          best[k] = b;
+        }
+        new_bound = std::max(new_bound, b);
+      }
+      bound = new_bound;
+    }
+    for (uint32_t k = 0; k < m; ++k) sum += std::sqrt(best[k]);
   }
-  return sum / static_cast<double>(pts.size());
+  return sum / static_cast<double>(tree.x0.size());
 }
 
 double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,

@@ -1,8 +1,10 @@
-// A model's points with a nearest-neighbour index, built once in the model frame (never per
-// pose). Hides the KD-tree library (nanoflann) from public headers, like Open3D's KDTreeFlann.
+// A model's points with an exact nearest-neighbour index (a KD-tree), built once in the model
+// frame (never per pose). The tree is private to model_index.cc, like Open3D's KDTreeFlann hides
+// its library; docs/performance.md ("ADD-S engine") explains its design and measured speed.
 //
-// Thread safety: construction is not thread-safe; all const queries are (nanoflann's queries are
-// const), so one ModelIndex serves every thread of an evaluation.
+// Thread safety: construction is not thread-safe; all const queries are (they only read the
+// tree), so one ModelIndex serves every thread of an evaluation. Results do not depend on the
+// thread count: each call is sequential and deterministic.
 #pragma once
 
 #include <memory>
@@ -16,8 +18,9 @@
 namespace posebench {
 
 struct ModelIndexOptions {
-  // Points per KD-tree leaf (see docs/performance.md for the measured effect).
-  int leaf_size = 8;
+  // Most points per KD-tree leaf; MeanNearestDistance also batches its queries by leaf (see
+  // docs/performance.md for the measured effect).
+  int leaf_size = 64;
   bool Check(std::string* error) const;
 };
 

@@ -37,6 +37,43 @@ TEST(ModelIndex, NearestEqualsBruteForceOnRandomCloud) {
   }
 }
 
+// Small and degenerate clouds (one point, duplicates, a flat grid, odd leaf sizes): the batched
+// per-leaf search and Nearest() agree with brute force, bit for bit on repeated calls.
+TEST(ModelIndex, EqualsBruteForceOnSmallAndDegenerateClouds) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 0.03);
+  std::vector<std::vector<Eigen::Vector3d>> clouds = {{{0.01, 0.02, 0.03}}};
+  std::vector<Eigen::Vector3d> duplicates;
+  for (int i = 0; i < 40; ++i) duplicates.emplace_back(0.01 * (i % 3), 0.0, 0.0);
+  clouds.push_back(duplicates);
+  std::vector<Eigen::Vector3d> flat;
+  for (int i = 0; i < 15; ++i) {
+    for (int j = 0; j < 13; ++j) flat.emplace_back(0.005 * i, 0.004 * j, 0.0);
+  }
+  clouds.push_back(flat);
+  std::vector<Eigen::Vector3d> blob(301);
+  for (auto& p : blob) p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+  clouds.push_back(blob);
+  for (const auto& cloud : clouds) {
+    for (int leaf_size : {1, 3, 8, 64}) {
+      const auto index = ModelIndex::Create(cloud, {.leaf_size = leaf_size});
+      for (int trial = 0; trial < 6; ++trial) {
+        const Rigid3 pose = RandomPose(rng, trial < 3 ? 0.1 : M_PI, trial < 3 ? 0.01 : 0.05);
+        const double tree = index->MeanNearestDistance(pose);
+        const double brute = MeanNearestDistanceBruteForce(cloud, pose);
+        EXPECT_NEAR(tree, brute, 1e-12 * brute) << cloud.size() << " leaf " << leaf_size;
+        EXPECT_EQ(index->MeanNearestDistance(pose), tree);
+        const Eigen::Vector3d x = pose * cloud[0];
+        double best = 1e300;
+        for (const auto& q : cloud) best = std::min(best, (x - q).squaredNorm());
+        const auto [nearest, dist2] = index->Nearest(x);
+        EXPECT_EQ(dist2, best);
+        EXPECT_EQ((x - cloud[nearest]).squaredNorm(), best);
+      }
+    }
+  }
+}
+
 TEST(ModelIndex, IdentityGivesZero) {
   std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   const auto index = ModelIndex::Create(points);
@@ -59,7 +96,7 @@ TEST(ModelIndex, EqualsBruteForceOnRealModels) {
   for (std::string_view name : kYcbvClassNames) {
     const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
     ASSERT_GE(points.size(), 2620u);
-    for (int leaf_size : {1, 8, 32}) {
+    for (int leaf_size : {1, 2, 7, 8, 32, 64, 200}) {
       const auto index = ModelIndex::Create(points, {.leaf_size = leaf_size});
       for (int trial = 0; trial < 4; ++trial) {
         const bool near_gt = trial < 2;
