@@ -122,11 +122,10 @@ bool ModelIndexOptions::Check(std::string* error) const {
   return true;
 }
 
-// A KD-tree written for this one query (exact 1-NN of a point near the model), instead of
-// nanoflann: nanoflann's generic search (adaptor calls, index indirection, recursion) cost more
-// than the arithmetic here (docs/performance.md has the measurements). Points are stored as
-// three coordinate arrays in leaf order so a leaf is one contiguous run; every node keeps its
-// tight bounding box, which prunes more than split planes do.
+// A KD-tree written for this query instead of nanoflann, because it lets MeanNearestDistance
+// batch the queries of a leaf (a per-query seeded nanoflann search was measured about 3x slower;
+// docs/performance.md). Points are stored as three coordinate arrays in leaf order so a leaf is
+// one contiguous run; every node keeps its tight bounding box.
 struct ModelIndex::Tree {
   std::vector<Node> nodes;
   std::vector<double> x0, x1, x2;  // the points in leaf order
