@@ -6,3 +6,9 @@ posebench_test(evaluate_e2e_test
   DEPS posebench_test_support posebench_eval
   LABELS e2e)
 add_dependencies(evaluate_e2e_test posebench)
+
+posebench_test(gate_e2e_test
+  SRCS gate_e2e_test.cc
+  DEPS posebench_test_support posebench_eval nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(gate_e2e_test posebench)
