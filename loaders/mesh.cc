@@ -53,6 +53,13 @@ void AppendMesh(const aiMesh& in, const aiMatrix4x4& transform, const std::strin
   for (unsigned f = 0; f < in.mNumFaces; ++f) {
     const aiFace& face = in.mFaces[f];
     if (face.mNumIndices != 3) continue;  // points and lines: vertices only
+    for (unsigned k = 0; k < 3; ++k) {
+      if (face.mIndices[k] >= in.mNumVertices) {
+        throw InputError(source, fmt::format("face {}", out.faces.size()),
+                         fmt::format("expected vertex indices below {}, got {}", in.mNumVertices,
+                                     face.mIndices[k]));
+      }
+    }
     out.faces.emplace_back(offset + static_cast<int>(face.mIndices[0]),
                            offset + static_cast<int>(face.mIndices[1]),
                            offset + static_cast<int>(face.mIndices[2]));
@@ -100,7 +107,9 @@ TriangleMesh FromScene(const aiScene* scene, const Assimp::Importer& importer,
 unsigned ImportFlags(const MeshLoadOptions& options) {
   POSEBENCH_CHECK_MSG(std::isfinite(options.scale) && options.scale > 0.0,
                       fmt::format("mesh scale must be finite and > 0, got {}", options.scale));
-  unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+  // No aiProcess_ValidateDataStructure: it rejects point clouds (a PLY of vertices only); face
+  // indices are range-checked in AppendMesh instead.
+  unsigned flags = aiProcess_Triangulate;
   if (options.join_identical_vertices) flags |= aiProcess_JoinIdenticalVertices;
   return flags;
 }

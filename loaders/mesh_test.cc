@@ -121,6 +121,18 @@ TEST(Mesh, PlyInMillimetresKeepsFileVerticesInOrder) {
   EXPECT_TRUE(mesh.normals.empty());
 }
 
+TEST(Mesh, PlyPointCloudWithoutFaces) {
+  std::istringstream ply(
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n1 2 3\n4 5 6\n7 8 9\n");
+  MeshLoadOptions options;
+  options.join_identical_vertices = false;
+  const TriangleMesh mesh = LoadMesh(ply, "ply", "points.ply", options);
+  ASSERT_EQ(mesh.vertices.size(), 3u);
+  EXPECT_TRUE(mesh.faces.empty());
+  EXPECT_EQ(mesh.vertices[2], Eigen::Vector3d(7, 8, 9));
+}
+
 TEST(Mesh, ErrorsNameTheFile) {
   try {
     LoadMesh("no/such/model.obj");
