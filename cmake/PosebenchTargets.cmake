@@ -45,7 +45,9 @@ function(posebench_test name)
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${ARG_LABELS}"
-    ENVIRONMENT "POSEBENCH_DATA=${POSEBENCH_TEST_DATA};POSEBENCH_FIXTURES=${POSEBENCH_TEST_FIXTURES};POSEBENCH_BIN=${PROJECT_BINARY_DIR}/tools/posebench")
+    # gtest_discover_tests cannot pass a list here: the other locations are compiled in as
+    # defaults (core/test_data.cc, tests/cli_runner.cc); the environment still overrides them.
+    ENVIRONMENT "POSEBENCH_DATA=${POSEBENCH_TEST_DATA}")
 endfunction()
 
 # posebench_bench(NAME SRCS foo_bench.cc DEPS lib)

@@ -13,7 +13,9 @@ void ParallelFor(int64_t n, int threads, const std::function<void(int64_t)>& bod
   if (n <= 0) return;
   std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
   bool any_error = false;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(ResolveThreads(threads)) reduction(|| : any_error)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(ResolveThreads(threads)) \
+    reduction(||                                                                   \
+              : any_error)
   for (int64_t i = 0; i < n; ++i) {
     try {
       body(i);

@@ -13,8 +13,15 @@ std::string EnvOr(const char* name, const char* fallback) {
 
 }  // namespace
 
-std::string SharedDataDir() { return EnvOr("POSEBENCH_DATA", "../shared/data"); }
-std::string SharedFixturesDir() { return EnvOr("POSEBENCH_FIXTURES", "../shared/fixtures"); }
+#ifndef POSEBENCH_DEFAULT_DATA
+#define POSEBENCH_DEFAULT_DATA "../shared/data"
+#endif
+#ifndef POSEBENCH_DEFAULT_FIXTURES
+#define POSEBENCH_DEFAULT_FIXTURES "../shared/fixtures"
+#endif
+
+std::string SharedDataDir() { return EnvOr("POSEBENCH_DATA", POSEBENCH_DEFAULT_DATA); }
+std::string SharedFixturesDir() { return EnvOr("POSEBENCH_FIXTURES", POSEBENCH_DEFAULT_FIXTURES); }
 
 std::optional<std::string> RealYcbvDir() {
   const std::string dir = SharedDataDir() + "/ycbv";

@@ -1,5 +1,6 @@
 // Where tests find the shared real data and fixtures: $POSEBENCH_DATA (default ../shared/data)
-// and $POSEBENCH_FIXTURES (default ../shared/fixtures). CTest sets both.
+// and $POSEBENCH_FIXTURES (default ../shared/fixtures, resolved against the source tree at
+// configure time).
 #pragma once
 
 #include <optional>

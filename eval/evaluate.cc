@@ -72,7 +72,8 @@ std::map<int, std::unique_ptr<ModelIndex>> BuildModels(const Dataset& dataset, c
 }
 
 MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& frames,
-                            const GtFrames& gt, const std::map<int, std::unique_ptr<ModelIndex>>& models,
+                            const GtFrames& gt,
+                            const std::map<int, std::unique_ptr<ModelIndex>>& models,
                             const MethodInput& method, const EvaluateOptions& options) {
   MethodResult result;
   result.name = method.name;
@@ -109,7 +110,16 @@ MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& 
     std::vector<int> match(frame_gt.instances.size(), -1);
     if (estimates) {
       events.estimates = static_cast<int64_t>(estimates->estimates.size());
-      for (const Estimate& e : estimates->estimates) events.invalid_estimates += e.pose.ok() ? 0 : 1;
+      for (const Estimate& e : estimates->estimates) {
+        if (e.pose.ok()) continue;
+        ++events.invalid_estimates;
+        if (options.invalid_is_error) {
+          throw InputError(e.origin, "",
+                           fmt::format("invalid estimate ({}) for frame {} (without "
+                                       "--invalid-estimates error it counts as a failure)",
+                                       PoseDefectName(e.pose.defect), id.ToString()));
+        }
+      }
       match = MatchFrame(frame_gt, *estimates, options.duplicate_policy, events);
     }
     std::vector<InstanceRecord>& records = per_frame[f];
@@ -168,8 +178,8 @@ DuplicatePolicy ParseDuplicatePolicy(const std::string& name) {
        {DuplicatePolicy::kHighestScore, DuplicatePolicy::kFirst, DuplicatePolicy::kError}) {
     if (name == DuplicatePolicyName(p)) return p;
   }
-  throw UsageError(fmt::format(
-      "--duplicates: expected 'highest-score', 'first' or 'error', got '{}'", name));
+  throw UsageError(
+      fmt::format("--duplicates: expected 'highest-score', 'first' or 'error', got '{}'", name));
 }
 
 bool EvaluateOptions::Check(std::string* error) const {

@@ -35,6 +35,9 @@ struct EvaluateOptions {
   // A frame missing from the dataset or from a method's results is an InputError naming the
   // file, unless allow_missing: then it is counted (its instances are misses).
   bool allow_missing = false;
+  // An invalid estimate (zero quaternion, NaN or inf, not a rotation) is by default a counted
+  // failure; with invalid_is_error it is an InputError naming the file and row.
+  bool invalid_is_error = false;
   int threads = 0;                   // 0: OpenMP's default (all cores)
   std::ostream* progress = nullptr;  // stderr for the CLI; nullptr for quiet
   bool Check(std::string* error) const;

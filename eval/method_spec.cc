@@ -13,9 +13,10 @@ std::vector<std::string> MethodFormats() { return {"posecnn", "densefusion", "bo
 
 MethodSpec ParseMethodSpec(const std::string& text) {
   auto fail = [&](const std::string& expected) -> MethodSpec {
-    throw UsageError(fmt::format("--method '{}': {} (expected NAME=FORMAT:PATH[:OPTION], FORMAT "
-                                 "one of {})",
-                                 text, expected, fmt::join(MethodFormats(), ", ")));
+    throw UsageError(
+        fmt::format("--method '{}': {} (expected NAME=FORMAT:PATH[:OPTION], FORMAT "
+                    "one of {})",
+                    text, expected, fmt::join(MethodFormats(), ", ")));
   };
   MethodSpec spec;
   spec.text = text;
@@ -38,8 +39,8 @@ MethodSpec ParseMethodSpec(const std::string& text) {
       spec.option = option;
       path = path.substr(0, last);
       if (option != "poses" && option != "poses_icp" && option != "poses_refined") {
-        return fail(fmt::format("posecnn variable '{}' is not poses, poses_icp or poses_refined",
-                                option));
+        return fail(
+            fmt::format("posecnn variable '{}' is not poses, poses_icp or poses_refined", option));
       }
     } else if (spec.format == "densefusion") {
       if (option.rfind("rois=", 0) != 0) return fail("densefusion option must be rois=DIR");
@@ -81,9 +82,10 @@ MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset) {
     if (rois.empty()) {
       rois = dataset.root() + "/results_PoseCNN_RSS2018";
       if (!fs::is_directory(rois, ec)) {
-        throw UsageError(fmt::format("--method {}: the densefusion format needs the PoseCNN rois "
-                                     "folder: add :rois=DIR ({} does not exist)",
-                                     spec.text, rois));
+        throw UsageError(
+            fmt::format("--method {}: the densefusion format needs the PoseCNN rois "
+                        "folder: add :rois=DIR ({} does not exist)",
+                        spec.text, rois));
       }
     }
     input.dump = OpenDenseFusionDump(spec.path, rois, keyframes);

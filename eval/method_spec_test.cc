@@ -26,9 +26,9 @@ TEST(MethodSpec, ParsesEveryFormat) {
 }
 
 TEST(MethodSpec, RejectsBadSpecsWithTheSpecInTheMessage) {
-  for (const char* bad : {"posecnn:dir", "=posecnn:dir", "X=mystery:dir", "X=posecnn",
-                          "X=posecnn:dir:poses_bad", "X=bop:a.csv:opt", "X=densefusion:d:x",
-                          "X=posecnn:"}) {
+  for (const char* bad :
+       {"posecnn:dir", "=posecnn:dir", "X=mystery:dir", "X=posecnn", "X=posecnn:dir:poses_bad",
+        "X=bop:a.csv:opt", "X=densefusion:d:x", "X=posecnn:"}) {
     try {
       ParseMethodSpec(bad);
       FAIL() << bad;

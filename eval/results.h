@@ -41,7 +41,7 @@ struct ResultsProvenance {
   std::string layout;   // "ycbv" | "bop" | "synthetic"
   std::string frames;   // frame list as given (path or name)
   int64_t frame_count = 0;
-  int64_t missing_frames = 0;      // frames absent from the dataset (only with --allow-missing)
+  int64_t missing_frames = 0;  // frames absent from the dataset (only with --allow-missing)
   std::string command_line;
 };
 

@@ -8,15 +8,25 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 namespace posebench::testing_support {
 namespace {
 
 std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
+  std::string q;
+  q.reserve(s.size() + 2);
+  q.push_back('\'');
+  for (char c : s) {
+    if (c == '\'') {
+      q.append("'\\''");
+    } else {
+      q.push_back(c);
+    }
+  }
+  q.push_back('\'');
+  return q;
 }
 
 std::string Slurp(const std::string& path) {
@@ -36,18 +46,16 @@ std::string FreshDir(const std::string& name) {
 }
 
 CliResult RunPosebench(const std::vector<std::string>& args) {
-  const char* bin = std::getenv("POSEBENCH_BIN");
+  const char* env = std::getenv("POSEBENCH_BIN");
+  const std::string bin = (env != nullptr && *env != '\0') ? env : POSEBENCH_DEFAULT_BIN;
   CliResult result;
-  if (bin == nullptr) {
-    result.err = "POSEBENCH_BIN is not set (run the test through ctest)";
-    return result;
-  }
   static int counter = 0;
-  const std::string base = std::filesystem::path(::testing::TempDir()) /
-                           ("cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const std::string base = (std::filesystem::path(::testing::TempDir()) /
+                            fmt::format("cli_{}_{}", static_cast<long>(::getpid()), counter++))
+                               .string();
   std::string command = Quote(bin);
-  for (const std::string& a : args) command += " " + Quote(a);
-  command += " >" + Quote(base + ".out") + " 2>" + Quote(base + ".err");
+  for (const std::string& a : args) command = fmt::format("{} {}", command, Quote(a));
+  command = fmt::format("{} >{} 2>{}", command, Quote(base + ".out"), Quote(base + ".err"));
   const int status = std::system(command.c_str());
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = Slurp(base + ".out");

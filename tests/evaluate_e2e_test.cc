@@ -50,7 +50,8 @@ void WriteDataset(const fs::path& root) {
   std::uniform_real_distribution<double> u(-0.05, 0.05);
   for (int cls : {1, 2}) {
     std::string points;
-    for (int i = 0; i < 300; ++i) points += fmt::format("{:.6f} {:.6f} {:.6f}\n", u(rng), u(rng), u(rng));
+    for (int i = 0; i < 300; ++i)
+      points += fmt::format("{:.6f} {:.6f} {:.6f}\n", u(rng), u(rng), u(rng));
     WriteText(root / "models" / std::string(kYcbvClassNames[cls - 1]) / "points.xyz", points);
   }
   for (int k = 0; k < kFrames; ++k) {
@@ -63,7 +64,8 @@ void WriteDataset(const fs::path& root) {
       const Eigen::Matrix3d r = GtRotation(k);
       const Eigen::Vector3d t = GtTranslation(k, n + 1);
       for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 4; ++j) poses[static_cast<size_t>(i + 3 * (j + 4 * n))] = j < 3 ? r(i, j) : t(i);
+        for (int j = 0; j < 4; ++j)
+          poses[static_cast<size_t>(i + 3 * (j + 4 * n))] = j < 3 ? r(i, j) : t(i);
       }
     }
     out.WriteDouble("poses", poses, {3, 4, 2});
@@ -91,7 +93,8 @@ void WritePoseCnnResults(const fs::path& dir) {
         t.x() += 0.01;
         scale = -0.5;
       }
-      poses.push_back({scale * q.w(), scale * q.x(), scale * q.y(), scale * q.z(), t.x(), t.y(), t.z()});
+      poses.push_back(
+          {scale * q.w(), scale * q.x(), scale * q.y(), scale * q.z(), t.x(), t.y(), t.z()});
     }
     auto column_major = [](const std::vector<std::array<double, 7>>& rows) {
       std::vector<float> v(rows.size() * 7);
@@ -100,7 +103,8 @@ void WritePoseCnnResults(const fs::path& dir) {
       }
       return v;
     };
-    MatWriter out = MatWriter::Create((dir / fmt::format("{:06d}.mat", k)).string(), MatCompression::kZlib);
+    MatWriter out =
+        MatWriter::Create((dir / fmt::format("{:06d}.mat", k)).string(), MatCompression::kZlib);
     out.WriteSingle("rois", column_major(rois), {rois.size(), 7});
     out.WriteSingle("poses", column_major(poses), {poses.size(), 7});
     out.Close();
@@ -115,8 +119,8 @@ class EvaluateE2e : public ::testing::Test {
     WritePoseCnnResults(fs::path(root_) / "results_PoseCNN_RSS2018");
   }
   CliResult Evaluate(const std::string& method, const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> args = {"evaluate", "--dataset", root_, "--method", method,
-                                     "--out", Out(), "--quiet"};
+    std::vector<std::string> args = {"evaluate", "--dataset", root_, "--method",
+                                     method,     "--out",     Out(), "--quiet"};
     args.insert(args.end(), extra.begin(), extra.end());
     return RunPosebench(args);
   }
@@ -213,14 +217,36 @@ TEST_F(EvaluateE2e, WrongTypeAndWrongShape) {
   ExpectInputError(Evaluate("PoseCNN=posecnn:" + Results()), {"000001.mat", "'poses'", "7"});
 }
 
-TEST_F(EvaluateE2e, NanInPoses) {
+TEST_F(EvaluateE2e, NanInEstimateIsACountedFailureOrAnError) {
   {
     MatWriter out = MatWriter::Create(Results() + "/000004.mat");
     out.WriteSingle("rois", std::vector<float>{0, 1, 1, 1, 2, 2, 0.5f}, {1, 7});
     out.WriteSingle("poses", std::vector<float>{1, 0, 0, 0, std::nanf(""), 0, 1}, {1, 7});
     out.Close();
   }
-  ExpectInputError(Evaluate("PoseCNN=posecnn:" + Results()), {"000004.mat", "'poses'"});
+  const CliResult counted = Evaluate("PoseCNN=posecnn:" + Results());
+  ASSERT_EQ(counted.exit_code, 0) << counted.err;
+  const MethodResult m = ReadResultsJson(Out()).methods[0];
+  EXPECT_EQ(m.events.invalid_estimates, 1);
+  EXPECT_EQ(m.summary.rows.at("002_master_chef_can").invalid, 1);
+  fs::remove(Out());
+  ExpectInputError(Evaluate("PoseCNN=posecnn:" + Results(), {"--invalid-estimates", "error"}),
+                   {"000004.mat row 1", "non-finite"});
+}
+
+TEST_F(EvaluateE2e, NanInGroundTruth) {
+  const std::string meta = root_ + "/data/0048/000011-meta.mat";
+  {
+    MatWriter out = MatWriter::Create(meta);
+    std::vector<double> poses = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, std::nan("")};
+    out.WriteDouble("poses", poses, {3, 4});
+    out.WriteUint8("cls_indexes", std::vector<uint8_t>{1}, {1, 1});
+    const Eigen::Matrix3d kmat = kYcbvCamera1.Matrix();
+    out.WriteDouble("intrinsic_matrix", std::vector<double>(kmat.data(), kmat.data() + 9), {3, 3});
+    out.WriteUint16("factor_depth", std::vector<uint16_t>{10000}, {1, 1});
+    out.Close();
+  }
+  ExpectInputError(Evaluate("PoseCNN=posecnn:" + Results()), {"000011-meta.mat", "'poses'"});
 }
 
 TEST_F(EvaluateE2e, BadMetaFile) {

@@ -71,18 +71,18 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
 }
 
 void PrintSummary(const ResultsFile& results, std::ostream& out) {
-  out << fmt::format("{:<24} {:>7} {:>7} {:>8} {:>8} {:>10}\n", "method", "n", "misses",
-                     "ADD", "ADD-S", "ADD(-S)");
+  out << fmt::format("{:<24} {:>7} {:>7} {:>8} {:>8} {:>10}\n", "method", "n", "misses", "ADD",
+                     "ADD-S", "ADD(-S)");
   for (const MethodResult& m : results.methods) {
     const SummaryRow& all = m.summary.rows.at(kAllObjects);
     out << fmt::format("{:<24} {:>7} {:>7} {:>8.2f} {:>8.2f} {:>10.2f}\n", m.name, all.n,
                        all.misses, all.add_auc, all.adds_auc, all.add_or_adds_auc);
     const MethodEvents& e = m.events;
     if (e.duplicates + e.ignored_estimates + e.invalid_estimates + e.missing_frames > 0) {
-      out << fmt::format("  events: {} duplicates, {} ignored (class not in frame), {} invalid, "
-                         "{} missing frames\n",
-                         e.duplicates, e.ignored_estimates, e.invalid_estimates,
-                         e.missing_frames);
+      out << fmt::format(
+          "  events: {} duplicates, {} ignored (class not in frame), {} invalid, "
+          "{} missing frames\n",
+          e.duplicates, e.ignored_estimates, e.invalid_estimates, e.missing_frames);
     }
   }
   if (results.provenance.missing_frames > 0) {
@@ -116,6 +116,10 @@ Command EvaluateCommand() {
             app.add_option("--duplicates", request->duplicates,
                            "several estimates of one class in a frame: highest-score (default), "
                            "first, error");
+            app.add_option("--invalid-estimates", request->invalid_estimates,
+                           "an estimate with a zero quaternion, NaN/inf or a non-rotation: count "
+                           "(default: a counted failure) or error")
+                ->check(CLI::IsMember({"count", "error"}));
             app.add_flag("--allow-missing", request->options.allow_missing,
                          "count frames missing from the dataset or a method as misses instead "
                          "of failing");
@@ -124,6 +128,7 @@ Command EvaluateCommand() {
             app.add_option("--out", *out, "results file to write (JSON)")->required();
             return [request, out, quiet] {
               request->options.duplicate_policy = ParseDuplicatePolicy(request->duplicates);
+              request->options.invalid_is_error = request->invalid_estimates == "error";
               request->options.progress = *quiet ? nullptr : &std::cerr;
               const ResultsFile results = RunEvaluation(*request);
               WriteFileAtomically(*out, [&](std::ostream& os) { WriteResultsJson(results, os); });

@@ -18,6 +18,7 @@ struct EvaluateRequest {
   std::vector<std::string> methods;
   std::string symmetric = "densefusion";
   std::string duplicates = "highest-score";
+  std::string invalid_estimates = "count";
   EvaluateOptions options;
 };
 
