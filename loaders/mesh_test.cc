@@ -1,5 +1,6 @@
 #include "loaders/mesh.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -119,6 +120,29 @@ TEST(Mesh, PlyInMillimetresKeepsFileVerticesInOrder) {
   ASSERT_EQ(mesh.faces.size(), 2u);
   EXPECT_EQ(mesh.faces[1], Eigen::Vector3i(1, 3, 2));
   EXPECT_TRUE(mesh.normals.empty());
+}
+
+// BOP's models_eval/*.ply are binary little-endian.
+TEST(Mesh, BinaryPly) {
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const float xyz[12] = {-50, 0, 0, 50, 0, 0, 0, 80, 0, 0, 0, -25};
+  ply.append(reinterpret_cast<const char*>(xyz), sizeof(xyz));
+  ply += static_cast<char>(3);
+  const int32_t face[3] = {0, 1, 2};
+  ply.append(reinterpret_cast<const char*>(face), sizeof(face));
+  std::istringstream in(ply);
+  MeshLoadOptions options;
+  options.scale = 0.001;
+  options.join_identical_vertices = false;
+  const TriangleMesh mesh = LoadMesh(in, "ply", "obj_000001.ply", options);
+  ASSERT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_TRUE(mesh.vertices[2].isApprox(Eigen::Vector3d(0.0, 0.08, 0.0)));
+  EXPECT_TRUE(mesh.vertices[3].isApprox(Eigen::Vector3d(0.0, 0.0, -0.025)));
+  ASSERT_EQ(mesh.faces.size(), 1u);
+  EXPECT_EQ(mesh.faces[0], Eigen::Vector3i(0, 1, 2));
 }
 
 TEST(Mesh, PlyPointCloudWithoutFaces) {
