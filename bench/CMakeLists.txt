@@ -2,3 +2,7 @@
 posebench_bench(adds_bench
   SRCS adds_bench.cc
   DEPS posebench_metrics posebench_loaders posebench_core posebench_nanoflann OpenMP::OpenMP_CXX fmt::fmt)
+
+posebench_bench(evaluate_bench
+  SRCS evaluate_bench.cc
+  DEPS posebench_eval posebench_loaders fmt::fmt)
