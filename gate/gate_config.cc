@@ -264,8 +264,8 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
         const std::string mpath = path + ".metric_max_drop";
         if (!mm.is_object()) r.Fail(mpath, "expected an object keyed by metric name");
         for (const auto& [name, limit] : mm.items()) {
-          limits.metric_max_drop[r.Metric(name, mpath + "." + name)] =
-              r.NonNegative(limit, mpath + "." + name);
+          const std::string key = fmt::format("{}.{}", mpath, name);
+          limits.metric_max_drop[r.Metric(name, key)] = r.NonNegative(limit, key);
         }
       }
     }

@@ -52,13 +52,13 @@ class GateE2e : public ::testing::Test {
     base_ = Write("base.json", Baseline());
   }
   std::string Write(const std::string& name, const ResultsFile& f) {
-    const std::string path = (fs::path(dir_) / name).string();
+    std::string path = (fs::path(dir_) / name).string();
     std::ofstream out(path);
     WriteResultsJson(f, out);
     return path;
   }
   std::string WriteText(const std::string& name, const std::string& text) {
-    const std::string path = (fs::path(dir_) / name).string();
+    std::string path = (fs::path(dir_) / name).string();
     std::ofstream(path) << text;
     return path;
   }
