@@ -4,5 +4,5 @@ posebench_library(posebench_synth
   DEPS posebench_loaders posebench_metrics posebench_core posebench_opencv OpenMP::OpenMP_CXX)
 
 posebench_test(synth_test
-  SRCS rasterizer_test.cc shapes_test.cc synth_test.cc
+  SRCS methods_test.cc rasterizer_test.cc shapes_test.cc synth_test.cc
   DEPS posebench_synth)

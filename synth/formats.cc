@@ -66,7 +66,9 @@ void WriteMeta(const FrameView& frame, const Intrinsics& intrinsics, const std::
           j < 3 ? frame.cam_from_world.rotation(i, j) : frame.cam_from_world.translation[i];
     }
   }
-  MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
+  // Uncompressed (the real ones are zlib-compressed; every reader accepts both): zlib's
+  // per-variable set-up costs more than everything else in a -meta.mat of this size.
+  MatWriter out = MatWriter::Create(path, MatCompression::kNone);
   out.WriteDouble("poses", poses, {3, 4, n});
   out.WriteUint8("cls_indexes", classes, {n, 1});
   out.WriteDouble("intrinsic_matrix", k_values, {3, 3});

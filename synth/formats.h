@@ -13,7 +13,7 @@
 
 namespace posebench::synth {
 
-// data/SSSS/FFFFFF-meta.mat (zlib-compressed, as the real ones): poses 3x4xN double,
+// data/SSSS/FFFFFF-meta.mat (uncompressed; the real ones are compressed): poses 3x4xN double,
 // cls_indexes Nx1 uint8, intrinsic_matrix 3x3 double, factor_depth 1x1 uint16 (10000),
 // rotation_translation_matrix 3x4 double (cam_from_world), center Nx2 double, and, synthetic
 // only, visible_fraction Nx1 double, visible_pixels / alone_pixels Nx1 int32.

@@ -31,9 +31,17 @@ Rasterizer::Rasterizer(const Intrinsics& intrinsics, int width, int height)
 }
 
 void Rasterizer::Clear() {
-  std::fill(depth_.begin(), depth_.end(), 0.0f);
-  std::fill(ids_.begin(), ids_.end(), uint16_t{0});
-  std::fill(shade_.begin(), shade_.end(), 0.0f);
+  // Only the rectangle drawn into since the last Clear() can hold anything.
+  if (dirty_.count > 0) {
+    for (int y = dirty_.y1; y <= dirty_.y2; ++y) {
+      const size_t begin = static_cast<size_t>(y) * width_ + dirty_.x1;
+      const size_t end = static_cast<size_t>(y) * width_ + dirty_.x2 + 1;
+      std::fill(depth_.begin() + begin, depth_.begin() + end, 0.0f);
+      std::fill(ids_.begin() + begin, ids_.begin() + end, uint16_t{0});
+      std::fill(shade_.begin() + begin, shade_.begin() + end, 0.0f);
+    }
+  }
+  dirty_ = PixelBox();
 }
 
 // Calls on_pixel(index, x, y, z, shade) for every pixel centre inside a projected triangle
@@ -80,8 +88,27 @@ void Rasterizer::Rasterize(const TriangleMesh& mesh, const Rigid3& cam_from_mode
     const double b1 = (p2.y() - p0.y()) * inv_area;
     const double e1 = (p0.x() - p2.x()) * inv_area;
     constexpr double kEps = -1e-9;
+    dirty_.Add(x_lo, y_lo);
+    dirty_.Add(x_hi, y_hi);
     for (int y = y_lo; y <= y_hi; ++y) {
-      for (int x = x_lo; x <= x_hi; ++x) {
+      // The row's span: each weight is affine in x, w = c + slope x >= kEps bounds x on one side.
+      const double c0w = a0 + e0 * y, c1w = a1 + e1 * y;
+      const double cs[3] = {c0w, c1w, 1.0 - c0w - c1w};
+      const double slopes[3] = {b0, b1, -b0 - b1};
+      double lo = x_lo, hi = x_hi;
+      for (int k = 0; k < 3; ++k) {
+        if (slopes[k] > 0) {
+          lo = std::max(lo, (kEps - cs[k]) / slopes[k]);
+        } else if (slopes[k] < 0) {
+          hi = std::min(hi, (kEps - cs[k]) / slopes[k]);
+        } else if (cs[k] < kEps) {
+          hi = lo - 1;
+        }
+      }
+      // One pixel of slack on each side; the exact test below decides.
+      const int xa = std::max(x_lo, static_cast<int>(std::floor(lo)) - 1);
+      const int xb = std::min(x_hi, static_cast<int>(std::ceil(hi)) + 1);
+      for (int x = xa; x <= xb; ++x) {
         const double w0 = a0 + b0 * x + e0 * y;
         const double w1 = a1 + b1 * x + e1 * y;
         const double w2 = 1.0 - w0 - w1;
@@ -93,10 +120,16 @@ void Rasterizer::Rasterize(const TriangleMesh& mesh, const Rigid3& cam_from_mode
   }
 }
 
-void Rasterizer::Draw(const TriangleMesh& mesh, const Rigid3& cam_from_model, uint16_t id,
-                      bool only_empty) {
+PixelBox Rasterizer::Draw(const TriangleMesh& mesh, const Rigid3& cam_from_model, uint16_t id,
+                          bool only_empty) {
   POSEBENCH_CHECK(id > 0);
-  Rasterize(mesh, cam_from_model, [&](size_t i, int, int, double z, float shade) {
+  NextToken();
+  PixelBox cover;
+  Rasterize(mesh, cam_from_model, [&](size_t i, int x, int y, double z, float shade) {
+    if (stamp_[i] != token_) {
+      stamp_[i] = token_;
+      cover.Add(x, y);
+    }
     const float zf = static_cast<float>(z);
     if (depth_[i] == 0.0f || (!only_empty && zf < depth_[i]) ||
         (only_empty && ids_[i] == id && zf < depth_[i])) {
@@ -105,13 +138,18 @@ void Rasterizer::Draw(const TriangleMesh& mesh, const Rigid3& cam_from_model, ui
       shade_[i] = shade;
     }
   });
+  return cover;
 }
 
-PixelBox Rasterizer::Coverage(const TriangleMesh& mesh, const Rigid3& cam_from_model) {
+void Rasterizer::NextToken() {
   if (++token_ == 0) {  // wrapped: forget every old stamp
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     token_ = 1;
   }
+}
+
+PixelBox Rasterizer::Coverage(const TriangleMesh& mesh, const Rigid3& cam_from_model) {
+  NextToken();
   PixelBox box;
   Rasterize(mesh, cam_from_model, [&](size_t i, int x, int y, double, float) {
     if (stamp_[i] != token_) {
@@ -124,8 +162,9 @@ PixelBox Rasterizer::Coverage(const TriangleMesh& mesh, const Rigid3& cam_from_m
 
 std::vector<PixelBox> Rasterizer::IdBoxes(int max_id) const {
   std::vector<PixelBox> boxes(max_id + 1);
-  for (int y = 0; y < height_; ++y) {
-    for (int x = 0; x < width_; ++x) {
+  if (dirty_.count == 0) return boxes;
+  for (int y = dirty_.y1; y <= dirty_.y2; ++y) {
+    for (int x = dirty_.x1; x <= dirty_.x2; ++x) {
       const int id = ids_[static_cast<size_t>(y) * width_ + x];
       if (id <= max_id) boxes[id].Add(x, y);
     }

@@ -38,9 +38,10 @@ class Rasterizer {
   // Draws `mesh` placed by `cam_from_model` with depth test; pixels it wins take `id` (> 0) and
   // the face's shade |cos(angle between face normal and viewing ray)|. With `only_empty`, only
   // pixels that nothing covers yet are drawn (a background that must not change what is
-  // visible of the objects drawn before).
-  void Draw(const TriangleMesh& mesh, const Rigid3& cam_from_model, uint16_t id,
-            bool only_empty = false);
+  // visible of the objects drawn before). Returns the pixels the mesh covers (its silhouette
+  // inside the image, whatever the depth test decided), as Coverage() would.
+  PixelBox Draw(const TriangleMesh& mesh, const Rigid3& cam_from_model, uint16_t id,
+                bool only_empty = false);
   // The pixels the mesh covers when drawn alone (its silhouette inside the image), without
   // touching the buffers.
   PixelBox Coverage(const TriangleMesh& mesh, const Rigid3& cam_from_model);
@@ -53,6 +54,7 @@ class Rasterizer {
   std::vector<PixelBox> IdBoxes(int max_id) const;
 
  private:
+  void NextToken();
   template <typename PixelFn>
   void Rasterize(const TriangleMesh& mesh, const Rigid3& cam_from_model, PixelFn&& on_pixel);
 
@@ -64,6 +66,7 @@ class Rasterizer {
   std::vector<float> shade_;
   std::vector<uint32_t> stamp_;  // Coverage(): pixel seen in the current call when == token_
   uint32_t token_ = 0;
+  PixelBox dirty_;  // bounds of everything drawn since Clear()
 };
 
 }  // namespace posebench::synth

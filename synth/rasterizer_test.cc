@@ -1,6 +1,7 @@
 #include "synth/rasterizer.h"
 
 #include <cmath>
+#include <set>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -53,7 +54,7 @@ TEST(RasterizerTest, DepthAtModelPointsOfARenderedScene) {
   const std::vector<TriangleMesh> shapes = Shapes();
   SceneLayoutOptions options;
   options.frames = 3;
-  const Scene scene = MakeScene(options, 11, 48, shapes);
+  const Scene scene = MakeScene(options, 11, 48, {2, 5, 13, 14, 17, 19, 21}, shapes);
   Rasterizer r(kYcbvCamera1, kImageWidth, kImageHeight);
   const FrameView view = RenderFrame(scene, 2, shapes, kYcbvCamera1, true, r);
   int checked = 0, close = 0;
@@ -103,6 +104,45 @@ TEST(RasterizerTest, DepthAtModelPointsOfARenderedScene) {
   }
   EXPECT_GT(checked, 300);
   EXPECT_EQ(close, checked);
+}
+
+TEST(SceneTest, DealtClassesAreDistinctAndCoverEveryClass) {
+  SceneLayoutOptions options;
+  const std::vector<std::vector<int>> scenes = DealSceneClasses(options, 1, 12);
+  ASSERT_EQ(scenes.size(), 12u);
+  std::set<int> all;
+  for (const std::vector<int>& classes : scenes) {
+    EXPECT_GE(classes.size(), 3u);
+    EXPECT_LE(classes.size(), 9u);
+    EXPECT_EQ(std::set<int>(classes.begin(), classes.end()).size(), classes.size());
+    all.insert(classes.begin(), classes.end());
+  }
+  EXPECT_EQ(all.size(), 21u);
+  EXPECT_EQ(*all.begin(), 1);
+  EXPECT_EQ(*all.rbegin(), 21);
+  EXPECT_EQ(DealSceneClasses(options, 1, 12), scenes);
+  EXPECT_NE(DealSceneClasses(options, 2, 12), scenes);
+}
+
+TEST(SceneTest, ObjectsRestOnTheTableAndTheCameraMovesSmoothly) {
+  std::vector<TriangleMesh> shapes = Shapes();
+  SceneLayoutOptions options;
+  options.frames = 30;
+  const Scene scene = MakeScene(options, 3, 50, {1, 3, 10, 13, 16}, shapes);
+  ASSERT_EQ(scene.objects.size(), 5u);
+  for (const SceneObject& o : scene.objects) {
+    double min_z = 1e9;
+    for (const Eigen::Vector3d& v : shapes[o.class_index - 1].vertices) {
+      min_z = std::min(min_z, (o.world_from_model * v).z());
+    }
+    EXPECT_NEAR(min_z, 0.0, 1e-12) << o.class_index;
+  }
+  ASSERT_EQ(scene.cam_from_world.size(), 30u);
+  for (size_t f = 1; f < scene.cam_from_world.size(); ++f) {
+    const Rigid3 step = scene.cam_from_world[f] * scene.cam_from_world[f - 1].Inverse();
+    EXPECT_LT(step.translation.norm(), 0.03) << f;
+    EXPECT_LT(RotationErrorDeg(step.rotation, Eigen::Matrix3d::Identity()), 2.0) << f;
+  }
 }
 
 }  // namespace

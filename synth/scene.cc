@@ -39,13 +39,9 @@ struct Placed {
   double radius;
 };
 
-std::vector<SceneObject> MakeLayout(const SceneLayoutOptions& options,
+std::vector<SceneObject> MakeLayout(const std::vector<int>& classes,
                                     const std::vector<TriangleMesh>& shapes, Rng& rng) {
-  const int count = rng.UniformInt(options.min_objects, options.max_objects);
-  // Distinct classes (YCB-Video scenes never repeat an object): a partial Fisher-Yates shuffle.
-  std::vector<int> classes(21);
-  for (int c = 0; c < 21; ++c) classes[c] = c + 1;
-  for (int i = 0; i < count; ++i) std::swap(classes[i], classes[rng.UniformInt(i, 20)]);
+  const int count = static_cast<int>(classes.size());
   std::vector<SceneObject> objects;
   std::vector<Placed> placed;
   for (int i = 0; i < count; ++i) {
@@ -164,14 +160,46 @@ const TriangleMesh& TableMesh() {
   return table;
 }
 
+std::vector<std::vector<int>> DealSceneClasses(const SceneLayoutOptions& options, uint64_t seed,
+                                               int num_scenes) {
+  Rng rng(DeriveSeed(seed, {0xDEC4}));
+  std::vector<int> deck;
+  size_t next = 0;
+  const auto refill = [&] {
+    std::vector<int> fresh(21);
+    for (int c = 0; c < 21; ++c) fresh[c] = c + 1;
+    for (int i = 20; i > 0; --i) std::swap(fresh[i], fresh[rng.UniformInt(0, i)]);
+    deck.insert(deck.end(), fresh.begin(), fresh.end());
+  };
+  std::vector<std::vector<int>> scenes(num_scenes);
+  for (std::vector<int>& classes : scenes) {
+    const int count = rng.UniformInt(options.min_objects, options.max_objects);
+    while (static_cast<int>(classes.size()) < count) {
+      if (next + 21 >= deck.size()) refill();
+      // YCB-Video scenes never repeat an object: skip a class the scene already has (possible
+      // across a deck boundary) by swapping it with the next card that is new to the scene.
+      size_t k = next;
+      while (k < deck.size() &&
+             std::find(classes.begin(), classes.end(), deck[k]) != classes.end()) {
+        ++k;
+      }
+      POSEBENCH_CHECK(k < deck.size());
+      std::swap(deck[next], deck[k]);
+      classes.push_back(deck[next++]);
+    }
+  }
+  return scenes;
+}
+
 Scene MakeScene(const SceneLayoutOptions& options, uint64_t seed, int scene_id,
-                const std::vector<TriangleMesh>& shapes) {
+                const std::vector<int>& classes, const std::vector<TriangleMesh>& shapes) {
   POSEBENCH_CHECK(shapes.size() == 21);
+  POSEBENCH_CHECK(!classes.empty() && classes.size() <= 21);
   Rng rng(DeriveSeed(seed, {0x5CE7E, static_cast<uint64_t>(scene_id)}));
   Scene scene;
   scene.scene_id = scene_id;
   for (int attempt = 0;; ++attempt) {
-    scene.objects = MakeLayout(options, shapes, rng);
+    scene.objects = MakeLayout(classes, shapes, rng);
     double radius = 0.0;
     for (const SceneObject& o : scene.objects) {
       radius = std::max(radius, o.world_from_model.translation.head<2>().norm());
@@ -198,8 +226,8 @@ FrameView RenderFrame(const Scene& scene, int frame_index, const std::vector<Tri
     inst.class_index = o.class_index;
     inst.cam_from_model = view.cam_from_world * o.world_from_model;
     const TriangleMesh& mesh = shapes[o.class_index - 1];
-    rasterizer.Draw(mesh, inst.cam_from_model, static_cast<uint16_t>(i + 1));
-    inst.alone_pixels = rasterizer.Coverage(mesh, inst.cam_from_model).count;
+    inst.alone_pixels =
+        rasterizer.Draw(mesh, inst.cam_from_model, static_cast<uint16_t>(i + 1)).count;
     Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
     for (const Eigen::Vector3d& v : mesh.vertices) {
       const Eigen::Vector2d p = intrinsics.Project(inst.cam_from_model * v);

@@ -40,10 +40,18 @@ struct Scene {
   std::vector<Rigid3> cam_from_world;  // one per frame; frame number = position + 1
 };
 
-// `shapes[c - 1]` is the mesh of class c. Deterministic in (seed, scene_id). Every object's
-// centre projects at least 40 pixels inside the image in every frame, at 0.4-1.6 m depth.
+// The classes of `num_scenes` scenes: each scene gets uniform [min_objects, max_objects]
+// distinct classes, dealt from a sequence of shuffled decks of the 21 classes, so that every
+// class appears once before any appears twice (all 21 are in the dataset when the scenes hold
+// 21 objects or more). Deterministic in the seed.
+std::vector<std::vector<int>> DealSceneClasses(const SceneLayoutOptions& options, uint64_t seed,
+                                               int num_scenes);
+
+// A scene of the given classes (distinct, 1..21); `shapes[c - 1]` is the mesh of class c.
+// Deterministic in (seed, scene_id, classes). Every object's centre projects at least 40 pixels
+// inside the image in every frame, at 0.4-1.6 m depth.
 Scene MakeScene(const SceneLayoutOptions& options, uint64_t seed, int scene_id,
-                const std::vector<TriangleMesh>& shapes);
+                const std::vector<int>& classes, const std::vector<TriangleMesh>& shapes);
 
 struct InstanceView {
   int class_index = 0;

@@ -171,9 +171,12 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
   layout.min_objects = options.min_objects;
   layout.max_objects = options.max_objects;
   layout.frames = options.frames_per_scene;
+  const std::vector<std::vector<int>> scene_classes =
+      DealSceneClasses(layout, options.seed, options.num_scenes);
   std::vector<Scene> scenes(options.num_scenes);
   ParallelFor(options.num_scenes, options.threads, [&](int64_t s) {
-    scenes[s] = MakeScene(layout, options.seed, options.first_scene + static_cast<int>(s), shapes);
+    scenes[s] = MakeScene(layout, options.seed, options.first_scene + static_cast<int>(s),
+                          scene_classes[s], shapes);
   });
 
   struct Keyframe {
