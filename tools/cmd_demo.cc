@@ -1,18 +1,123 @@
-// posebench demo: run the whole suite on the synthetic dataset.
-// Not built yet: its issue is open. Exits 3 with a clear message rather than pretending.
+// posebench demo: the whole suite on the built-in synthetic dataset, in one command. It runs the
+// same commands a user would (synth, evaluate, table, plot, report) through the command table,
+// and prints each one, so the demo doubles as a worked example (docs/demo.md).
+#include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <sstream>
 
+#include <fmt/format.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "synth/synth.h"
 #include "tools/command.h"
 
 namespace posebench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  std::string out = "demo-out";
+  uint64_t seed = 1;
+  int threads = 0;
+  bool regenerate = false;
+};
+
+// Runs `posebench NAME ARGS...` in this process, exactly as typed on the command line.
+int RunSubcommand(const Command& command, const std::vector<std::string>& args) {
+  std::cerr << "$ posebench " << command.name;
+  for (const std::string& a : args) std::cerr << " " << a;
+  std::cerr << "\n";
+  CLI::App app{command.summary, command.name};
+  const RunFunction run = command.setup(app);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(fmt::format("demo: posebench {}: {}", command.name, e.what()));
+  }
+  return run();
+}
+
+// The dataset is regenerated only when its stamp (seed, version) differs.
+std::string Stamp(const DemoArgs& args) {
+  return fmt::format("posebench {} synth seed {}\n", kVersion, args.seed);
+}
+
+int RunDemo(const DemoArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string root = (fs::path(args.out) / "dataset").string();
+  const std::string stamp_path = root + "/.demo-stamp";
+  std::string stamp;
+  if (fs::exists(stamp_path)) stamp = ReadFileToString(stamp_path);
+  if (args.regenerate || stamp != Stamp(args)) {
+    std::error_code ec;
+    fs::remove(stamp_path, ec);
+    RunSubcommand(SynthCommand(), {"--out", root, "--seed", std::to_string(args.seed), "--threads",
+                                   std::to_string(args.threads)});
+    WriteFileAtomically(stamp_path, [&](std::ostream& out) { out << Stamp(args); });
+  } else {
+    std::cerr << "reusing the synthetic dataset in " << root << " (--regenerate to rebuild)\n";
+  }
+
+  const std::string results = (fs::path(args.out) / "results.json").string();
+  std::vector<std::string> evaluate = {"--dataset", root,        "--out",
+                                       results,     "--threads", std::to_string(args.threads)};
+  for (const synth::SynthMethod& m : synth::SynthMethods()) {
+    evaluate.push_back("--method");
+    evaluate.push_back(m.SpecText(root));
+  }
+  RunSubcommand(EvaluateCommand(), evaluate);
+
+  const fs::path out(args.out);
+  for (const char* format : {"latex", "csv", "html"}) {
+    const std::string ext = std::string(format) == "latex" ? "tex" : format;
+    RunSubcommand(TableCommand(), {"--results", results, "--format", format, "--out",
+                                   (out / ("table." + ext)).string()});
+  }
+  RunSubcommand(TableCommand(), {"--results", results, "--metric", "ad-s,adds", "--format", "md",
+                                 "--out", (out / "table_add-s.md").string()});
+  RunSubcommand(TableCommand(), {"--results", results, "--kind", "stats", "--format", "md", "--out",
+                                 (out / "stats.md").string()});
+  RunSubcommand(PlotCommand(),
+                {"--results", results, "--format", "svg,png", "--out", (out / "plots").string()});
+  RunSubcommand(ReportCommand(), {"--results", results, "--out", (out / "report").string()});
+  RunSubcommand(TableCommand(),
+                {"--results", results, "--format", "md", "--out", (out / "table.md").string()});
+
+  std::cout << ReadFileToString((out / "table.md").string()) << "\n";
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << fmt::format(
+      "demo finished in {:.1f} s. Everything is in {}/:\n"
+      "  dataset/          the synthetic YCB-Video dataset and the simulated methods' results\n"
+      "  results.json      every instance's errors and the summaries (docs/results-format.md)\n"
+      "  table.md          the table above (ADD and ADD-S AUC); table_add-s.md: ADD(-S)\n"
+      "  table.tex/.csv/.html  the same table as LaTeX (booktabs), CSV and HTML\n"
+      "  stats.md          misses, duplicates, ADD-S < 2 cm per method\n"
+      "  plots/            accuracy-threshold curves (SVG and PNG), ALL and per object\n"
+      "  report/           one self-contained HTML page: open report/report.html\n",
+      seconds, args.out);
+  return 0;
+}
+
+}  // namespace
 
 Command DemoCommand() {
-  return {"demo", "run the whole suite on the synthetic dataset (not built yet)",
-          [](CLI::App&) -> RunFunction {
-            return [] {
-              std::cerr << "posebench demo: not built yet\n";
-              return 3;
-            };
+  return {"demo", "run the whole suite on the built-in synthetic dataset",
+          [](CLI::App& app) -> RunFunction {
+            auto args = std::make_shared<DemoArgs>();
+            app.add_option("--out", args->out, "output folder (default demo-out)");
+            app.add_option("--seed", args->seed, "seed of the synthetic dataset (default 1)");
+            app.add_option("--threads", args->threads, "threads (default: all cores)");
+            app.add_flag("--regenerate", args->regenerate,
+                         "rebuild the synthetic dataset even when it is up to date");
+            return [args] { return RunDemo(*args); };
           }};
 }
 
