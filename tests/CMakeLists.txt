@@ -14,3 +14,16 @@ posebench_test(gate_e2e_test
   DEPS posebench_test_support posebench_eval nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(gate_e2e_test posebench)
+
+# Reports (docs/reports.md): tables, compare, plots and the HTML report, end to end.
+posebench_library(posebench_report_fixture SRCS report_fixture.cc DEPS posebench_eval fmt::fmt)
+target_compile_definitions(posebench_report_fixture
+  PUBLIC POSEBENCH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  PRIVATE POSEBENCH_BIN_DEFAULT="$<TARGET_FILE:posebench>")
+foreach(report_test report_table_test report_plot_test report_browser_test)
+  posebench_test(${report_test}
+    SRCS ${report_test}.cc
+    DEPS posebench_report_fixture posebench_reports nlohmann_json::nlohmann_json posebench_opencv
+    LABELS e2e)
+  add_dependencies(${report_test} posebench)
+endforeach()

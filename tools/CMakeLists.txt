@@ -7,3 +7,4 @@ target_link_libraries(posebench PRIVATE posebench_eval posebench_loaders poseben
   posebench_core CLI11::CLI11 fmt::fmt)
 target_link_libraries(posebench PRIVATE posebench_gate)
 target_link_libraries(posebench PRIVATE posebench_synth)
+target_link_libraries(posebench PRIVATE posebench_reports)

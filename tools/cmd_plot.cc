@@ -1,18 +1,112 @@
-// posebench plot: accuracy-threshold curves (SVG, PNG).
-// Not built yet: its issue is open. Exits 3 with a clear message rather than pretending.
+// posebench plot: accuracy-threshold curves (SVG, PNG) from results files (docs/reports.md).
 #include <iostream>
 
+#include <fmt/format.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "reports/method_set.h"
+#include "reports/plot.h"
 #include "tools/command.h"
 
 namespace posebench::cli {
+namespace {
+
+struct PlotArgs {
+  std::vector<std::string> results;
+  std::string methods;
+  std::string out;
+  std::string format = "svg";
+  std::string metrics = "all";
+  std::string objects;
+  double projection_max_px = 50.0;
+  double rotation_max_deg = 180.0;
+  double distance_max_m = 0.1;
+};
+
+int RunPlot(const PlotArgs& args) {
+  bool svg = false, png = false;
+  for (const std::string& f : SplitCommaList(args.format)) {
+    if (f == "svg") {
+      svg = true;
+    } else if (f == "png") {
+      png = true;
+    } else {
+      throw UsageError(fmt::format("--format: unknown format '{}' (expected svg, png)", f));
+    }
+  }
+  if (!svg && !png) throw UsageError("--format: expected svg, png or svg,png");
+  if (!(args.projection_max_px > 0) || !(args.rotation_max_deg > 0) || !(args.distance_max_m > 0)) {
+    throw UsageError("--proj-max, --rot-max and --dist-max must be positive");
+  }
+  const std::vector<PlotMetric> metrics = ParsePlotMetrics(args.metrics);
+  MethodSetOptions set_options;
+  set_options.results_paths = args.results;
+  set_options.methods = SplitCommaList(args.methods);
+  const MethodSet methods = MethodSet::Load(set_options);
+  std::vector<std::string> objects;
+  if (args.objects.empty()) {
+    objects.push_back(kAllObjects);
+    for (const std::string& o : methods.RowObjects()) {
+      if (o == kAllObjects) continue;
+      for (const ReportMethod& m : methods.methods()) {
+        const auto it = m.result.summary.rows.find(o);
+        if (it != m.result.summary.rows.end() && it->second.n > 0) {
+          objects.push_back(o);
+          break;
+        }
+      }
+    }
+  } else {
+    objects = SplitCommaList(args.objects);
+  }
+  PlotOptions options;
+  options.projection_max_px = args.projection_max_px;
+  options.rotation_max_deg = args.rotation_max_deg;
+  options.distance_max_m = args.distance_max_m;
+  int written = 0;
+  for (const std::string& object : objects) {
+    for (PlotMetric metric : metrics) {
+      const Plot plot = BuildPlot(methods, metric, object, options);
+      const std::string stem = args.out + "/" + plot.id;
+      if (svg) {
+        WriteFileAtomically(stem + ".svg", [&](std::ostream& out) { WriteSvg(plot, out); });
+        ++written;
+      }
+      if (png) {
+        WriteFileAtomically(stem + ".png", [&](std::ostream& out) { WritePng(plot, out); });
+        ++written;
+      }
+    }
+  }
+  std::cerr << fmt::format("posebench plot: wrote {} files to {}\n", written, args.out);
+  return 0;
+}
+
+}  // namespace
 
 Command PlotCommand() {
-  return {"plot", "accuracy-threshold curves (SVG, PNG) (not built yet)",
-          [](CLI::App&) -> RunFunction {
-            return [] {
-              std::cerr << "posebench plot: not built yet\n";
-              return 3;
-            };
+  return {"plot", "accuracy-threshold curves (SVG, PNG) from results files",
+          [](CLI::App& app) -> RunFunction {
+            auto args = std::make_shared<PlotArgs>();
+            app.add_option("--results", args->results, "results files (posebench.results/1)")
+                ->required();
+            app.add_option("--out", args->out, "output folder")->required();
+            app.add_option("--format", args->format, "svg (default), png or svg,png");
+            app.add_option("--methods", args->methods,
+                           "comma-separated method names (default: all)");
+            app.add_option("--metrics", args->metrics,
+                           "curves: add,adds,trans,rot,proj or all (default)");
+            app.add_option("--objects", args->objects,
+                           "comma-separated objects and/or ALL (default: ALL and every object "
+                           "with instances)");
+            app.add_option("--proj-max", args->projection_max_px,
+                           "projection error axis maximum in pixels (default 50)");
+            app.add_option("--rot-max", args->rotation_max_deg,
+                           "rotation error axis maximum in degrees (default 180)");
+            app.add_option("--dist-max", args->distance_max_m,
+                           "ADD, ADD-S and translation axis maximum in metres (default 0.1)");
+            return [args] { return RunPlot(*args); };
           }};
 }
 

@@ -1,0 +1,33 @@
+// The report page: one self-contained HTML file (inline styles, inline SVG plots, no scripts, no
+// external resources) with the tables, the plots and each results file's provenance, readable
+// offline.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "reports/method_set.h"
+#include "reports/plot.h"
+#include "reports/published.h"
+#include "reports/tables.h"
+
+namespace posebench {
+
+struct ReportOptions {
+  std::string title = "posebench report";
+  std::vector<TableMetric> metrics = {TableMetric::kAdd, TableMetric::kAdds,
+                                      TableMetric::kAddOrAdds};
+  std::vector<MethodGroup> groups;
+  std::optional<ReferenceSpec> reference;
+  PlotOptions plot;
+  bool per_object_plots = true;  // ADD, ADD-S, ... for every object, in collapsed sections
+  std::string generated;         // timestamp shown on the page (ISO 8601 UTC)
+};
+
+void WriteHtmlReport(const MethodSet& methods, const ReportOptions& options, std::ostream& out);
+
+// The current UTC time as "YYYY-MM-DDTHH:MM:SSZ".
+std::string UtcNowIso8601();
+
+}  // namespace posebench
