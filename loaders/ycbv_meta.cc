@@ -65,6 +65,22 @@ YcbvMeta ReadYcbvMeta(MatFile& file) {
                      fmt::format("expected a positive number, got {}", factor.values[0]));
   }
   meta.factor_depth = factor.values[0];
+
+  if (file.Has("visible_fraction")) {
+    const MatArray visible = file.ReadNumeric("visible_fraction");
+    if (visible.numel() != n) {
+      throw InputError(
+          path, "variable 'visible_fraction'",
+          fmt::format("expected {} values (one per pose), got {}", n, visible.DimsString()));
+    }
+    for (double v : visible.values) {
+      if (!(v >= 0.0 && v <= 1.0)) {
+        throw InputError(path, "variable 'visible_fraction'",
+                         fmt::format("expected values in [0, 1], got {}", v));
+      }
+    }
+    meta.visible_fraction = visible.values;
+  }
   return meta;
 }
 
@@ -106,6 +122,7 @@ FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::
     GtInstance instance;
     instance.class_index = class_index;
     instance.cam_from_model = pose.pose;
+    if (!meta.visible_fraction.empty()) instance.visible_fraction = meta.visible_fraction[i];
     gt.instances.push_back(instance);
   }
   return gt;

@@ -23,6 +23,9 @@ struct YcbvMeta {
   Eigen::Matrix3d intrinsic_matrix = Eigen::Matrix3d::Zero();
   // Depth PNG value / factor_depth = metres (10000 in YCB-Video).
   double factor_depth = 0.0;
+  // Optional, written by `posebench synth` only: visible share of each instance (N x 1 double).
+  // Empty when the file has no such variable (every real YCB-Video file).
+  std::vector<double> visible_fraction;
 };
 
 // The names of the variables ReadYcbvMeta reads, in the order it reads them.

@@ -1,0 +1,37 @@
+// The project gates itself: the demo is deterministic, so its results must equal the committed
+// golden results file exactly (posebench gate --exact). Any change in metric behaviour, in the
+// synthetic dataset or in the simulated methods shows up here and needs a deliberate, reviewed
+// golden update: scripts/update-demo-golden.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "tests/cli_runner.h"
+
+namespace posebench {
+namespace {
+
+using testing_support::CliResult;
+using testing_support::FreshDir;
+using testing_support::RunPosebench;
+namespace fs = std::filesystem;
+
+TEST(DemoGolden, DemoMatchesTheGoldenResultsExactly) {
+  const std::string out = FreshDir("demo_golden");
+  // One thread here, while the golden file was made with two: results must not depend on it.
+  const CliResult demo = RunPosebench({"demo", "--out", out, "--threads", "1"});
+  ASSERT_EQ(demo.exit_code, 0) << demo.err;
+  for (const char* file : {"results.json", "table.md", "table.tex", "table.csv", "table.html",
+                           "table_add-s.md", "stats.md", "report/report.html"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / file)) << file;
+  }
+  EXPECT_NE(demo.out.find("| **ALL** |"), std::string::npos) << demo.out;
+  const CliResult gate = RunPosebench(
+      {"gate", "--baseline", POSEBENCH_DEMO_GOLDEN, "--current", out + "/results.json", "--exact"});
+  EXPECT_EQ(gate.exit_code, 0) << gate.out << gate.err
+                               << "\nIf the change is deliberate, run scripts/update-demo-golden "
+                                  "and review the diff.";
+}
+
+}  // namespace
+}  // namespace posebench
