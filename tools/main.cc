@@ -34,7 +34,7 @@ void PrintHelp(const std::vector<Command>& commands, std::ostream& out) {
   out << fmt::format("  {:<10} {}\n", "help", "show this list");
   out << fmt::format("  {:<10} {}\n", "version", "print the version");
   out << "\nexit codes: 0 ok, 1 regression (gate) or incomplete data (verify), 2 input or usage "
-         "error, 3 internal error\ndocs: docs/cli.md\n";
+         "error, 3 internal error\ndocs: README.md and docs/\n";
 }
 
 int Main(int argc, char** argv) {
