@@ -104,9 +104,13 @@ void WritePng(const Plot& plot, std::ostream& out, int scale) {
     cv::polylines(image, points, false, Bgr(series.color), 2 * scale, cv::LINE_AA);
   }
   // Legend, lower right.
-  size_t longest = 12;
-  for (const PlotSeries& series : plot.series) longest = std::max(longest, series.label.size());
-  const double legend_w = std::min(560.0, 44.0 + 6.8 * static_cast<double>(longest)) * s;
+  // Legend width from the drawn text (Hershey glyphs are wider than the SVG estimate).
+  int text_w = 0;
+  for (const PlotSeries& series : plot.series) {
+    int base = 0;
+    text_w = std::max(text_w, cv::getTextSize(Ascii(series.label), font, small, thin, &base).width);
+  }
+  const double legend_w = std::min(plot_w - 16 * s, 46 * s + text_w);
   const double row_h = 18 * s;
   const double legend_h =
       row_h * static_cast<double>(std::max<size_t>(plot.series.size(), 1)) + 8 * s;

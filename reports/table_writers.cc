@@ -49,6 +49,15 @@ std::string MarkdownEscape(const std::string& text) {
   return out;
 }
 
+std::string MarkdownNoteEscape(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '<' || ch == '>' || ch == '*' || ch == '`') out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string out = "\"";
@@ -163,7 +172,7 @@ void WriteMarkdown(const std::vector<Table>& tables, std::ostream& out) {
       out << '\n';
     }
     // Notes are paragraphs: only HTML-like characters need escaping there.
-    for (const std::string& note : t.notes) out << "\n" << HtmlEscape(note) << '\n';
+    for (const std::string& note : t.notes) out << "\n" << MarkdownNoteEscape(note) << '\n';
   }
 }
 
@@ -283,7 +292,8 @@ const char* TableCss() {
          "table.pb thead th{border-bottom:2px solid #444;text-align:center}"
          "table.pb td.num{text-align:right;font-variant-numeric:tabular-nums}"
          "table.pb td.pub,table.pb th.pub{background:#f4f4f4;color:#333}"
-         "table.pb tr.all td{border-top:2px solid #444;font-weight:600}"
+         "table.pb tr.all td{border-top:2px solid #444}table.pb tr.all "
+         "td:first-child{font-weight:600}"
          "table.pb td.missing{color:#999}"
          "p.pb-note{font:12px system-ui,sans-serif;color:#555;margin:0 0 1em}";
 }
