@@ -27,3 +27,12 @@ foreach(report_test report_table_test report_plot_test report_browser_test)
     LABELS e2e)
   add_dependencies(${report_test} posebench)
 endforeach()
+
+# The demo gated against its committed golden results with zero tolerance (issue: self-gate).
+posebench_test(demo_golden_test
+  SRCS demo_golden_test.cc
+  DEPS posebench_test_support
+  LABELS e2e)
+target_compile_definitions(demo_golden_test PRIVATE
+  POSEBENCH_DEMO_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden/demo_results.json")
+add_dependencies(demo_golden_test posebench)
