@@ -38,6 +38,13 @@ std::vector<Span> MethodSpans(const Table& t) {
   return Spans(t, [](const TableColumn& c) { return c.group + '\n' + c.method; });
 }
 
+bool HasMethodLabels(const Table& t) {
+  for (const TableColumn& c : t.columns) {
+    if (!c.method.empty()) return true;
+  }
+  return false;
+}
+
 bool IsAllRow(const std::string& row) { return row == "ALL"; }
 
 std::string MarkdownEscape(const std::string& text) {
@@ -204,7 +211,9 @@ void WriteLatex(const std::vector<Table>& tables, std::ostream& out, bool standa
       if (!rules.empty()) out << rules << '\n';
     };
     if (t.HasGroups()) header_row(GroupSpans(t), [](const TableColumn& c) { return c.group; });
-    header_row(MethodSpans(t), [](const TableColumn& c) { return c.method; });
+    if (HasMethodLabels(t)) {
+      header_row(MethodSpans(t), [](const TableColumn& c) { return c.method; });
+    }
     out << LatexEscape(t.row_header);
     for (const TableColumn& c : t.columns) out << " & " << LatexEscape(c.metric);
     out << " \\\\\n\\midrule\n";
@@ -303,7 +312,8 @@ void WriteHtmlTables(const std::vector<Table>& tables, std::ostream& out) {
     out << "<table class=\"pb\" id=\"table-" << HtmlEscape(t.id) << "\">\n";
     if (!t.title.empty()) out << "<caption>" << HtmlEscape(t.title) << "</caption>\n";
     out << "<thead>\n";
-    const int header_rows = t.HasGroups() ? 3 : 2;
+    const bool methods_row = HasMethodLabels(t);
+    const int header_rows = (t.HasGroups() ? 2 : 1) + (methods_row ? 1 : 0);
     if (t.HasGroups()) {
       out << "<tr><th rowspan=\"" << header_rows << "\">" << HtmlEscape(t.row_header) << "</th>";
       for (const Span& s : GroupSpans(t)) {
@@ -314,12 +324,14 @@ void WriteHtmlTables(const std::vector<Table>& tables, std::ostream& out) {
     } else {
       out << "<tr><th rowspan=\"" << header_rows << "\">" << HtmlEscape(t.row_header) << "</th>";
     }
-    for (const Span& s : MethodSpans(t)) {
-      const TableColumn& c = t.columns[s.begin];
-      out << "<th colspan=\"" << (s.end - s.begin) << "\"" << (c.published ? " class=\"pub\"" : "")
-          << ">" << HtmlEscape(c.method) << "</th>";
+    if (methods_row) {
+      for (const Span& s : MethodSpans(t)) {
+        const TableColumn& c = t.columns[s.begin];
+        out << "<th colspan=\"" << (s.end - s.begin) << "\""
+            << (c.published ? " class=\"pub\"" : "") << ">" << HtmlEscape(c.method) << "</th>";
+      }
+      out << "</tr>\n<tr>";
     }
-    out << "</tr>\n<tr>";
     for (const TableColumn& c : t.columns) {
       out << "<th" << (c.published ? " class=\"pub\"" : "") << ">" << HtmlEscape(c.metric)
           << "</th>";
