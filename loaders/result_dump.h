@@ -43,6 +43,7 @@ std::unique_ptr<ResultDump> OpenBopCsvDump(const std::string& path);
 // VideoPose output: DIR/%04d.mat per keyframe: `poses` T x 9 x 7 (the window; the last of the T
 // rows is the keyframe), `poses_posecnn` 9 x 7, `filenames` 'SSSS/FFFFFF', `cls_indices` 1 x 9
 // (-1 padding). The keyframe's estimates are the last window row of each valid slot.
-std::unique_ptr<ResultDump> OpenVideoPoseDump(const std::string& dir, std::vector<FrameId> keyframes);
+std::unique_ptr<ResultDump> OpenVideoPoseDump(const std::string& dir,
+                                              std::vector<FrameId> keyframes);
 
 }  // namespace posebench
