@@ -30,6 +30,12 @@ function(posebench_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
+# `cmake --build . --target posebench_unit_tests` builds every unit-test binary and nothing else
+# (the sanitizer run of scripts/test uses it).
+if(NOT TARGET posebench_unit_tests)
+  add_custom_target(posebench_unit_tests)
+endif()
+
 # posebench_test(NAME SRCS foo_test.cc DEPS lib [LABELS unit|e2e])
 function(posebench_test name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS;LABELS" ${ARGN})
@@ -41,6 +47,9 @@ function(posebench_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
+  endif()
+  if(ARG_LABELS STREQUAL "unit")
+    add_dependencies(posebench_unit_tests ${name})
   endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60

@@ -17,4 +17,7 @@ std::vector<std::string_view> Split(std::string_view text, char separator);
 std::optional<double> ParseDouble(std::string_view text);
 std::optional<long long> ParseInt(std::string_view text);
 
+// The current UTC time as "YYYY-MM-DDTHH:MM:SSZ" (ISO 8601), for provenance in output files.
+std::string UtcNowIso8601();
+
 }  // namespace posebench

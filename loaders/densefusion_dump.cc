@@ -39,17 +39,7 @@ class DenseFusionDump : public ResultDump {
     MatFile file = MatFile::Open(path);
     const std::vector<PoseOrDefect> poses = ReadQuaternionPoseRows(
         file, "poses", rois.size(), fmt::format("'rois' of {} has", rois_path));
-    FrameEstimates out;
-    out.id = id;
-    for (size_t r = 0; r < rois.size(); ++r) {
-      Estimate e;
-      e.class_index = rois[r].class_index;
-      e.score = rois[r].score;
-      e.pose = poses[r];
-      e.origin = fmt::format("{} row {}", path, r + 1);
-      out.estimates.push_back(std::move(e));
-    }
-    return out;
+    return EstimatesFromRois(id, path, rois, poses);
   }
 
  private:

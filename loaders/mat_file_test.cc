@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_error_testing.h"
 
 namespace posebench {
 namespace {
@@ -19,19 +20,7 @@ std::string TestDir() {
   return dir.string();
 }
 
-// Runs `f`, expects an InputError whose message contains every one of `parts`.
-template <typename F>
-void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
+using testing_support::ExpectInputError;
 
 class MatWriterRoundTrip : public testing::TestWithParam<MatCompression> {};
 

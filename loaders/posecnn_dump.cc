@@ -62,6 +62,23 @@ std::vector<PoseCnnRoi> ReadPoseCnnRois(MatFile& file) {
   return out;
 }
 
+FrameEstimates EstimatesFromRois(const FrameId& id, const std::string& path,
+                                 const std::vector<PoseCnnRoi>& rois,
+                                 const std::vector<PoseOrDefect>& poses) {
+  POSEBENCH_CHECK(rois.size() == poses.size());
+  FrameEstimates out;
+  out.id = id;
+  for (size_t r = 0; r < rois.size(); ++r) {
+    Estimate e;
+    e.class_index = rois[r].class_index;
+    e.score = rois[r].score;
+    e.pose = poses[r];
+    e.origin = fmt::format("{} row {}", path, r + 1);
+    out.estimates.push_back(std::move(e));
+  }
+  return out;
+}
+
 std::vector<PoseOrDefect> ReadQuaternionPoseRows(MatFile& file, const std::string& name,
                                                  size_t rows, const std::string& rows_source) {
   const MatArray poses = file.ReadNumeric(name);
@@ -113,17 +130,7 @@ class PoseCnnDump : public ResultDump {
     const std::vector<PoseCnnRoi> rois = ReadPoseCnnRois(file);
     const std::vector<PoseOrDefect> poses =
         ReadQuaternionPoseRows(file, variable_, rois.size(), "variable 'rois' has");
-    FrameEstimates out;
-    out.id = id;
-    for (size_t r = 0; r < rois.size(); ++r) {
-      Estimate e;
-      e.class_index = rois[r].class_index;
-      e.score = rois[r].score;
-      e.pose = poses[r];
-      e.origin = fmt::format("{} row {}", path, r + 1);
-      out.estimates.push_back(std::move(e));
-    }
-    return out;
+    return EstimatesFromRois(id, path, rois, poses);
   }
 
  private:

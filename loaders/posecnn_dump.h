@@ -41,4 +41,10 @@ std::vector<PoseCnnRoi> ReadPoseCnnRois(MatFile& file);
 std::vector<PoseOrDefect> ReadQuaternionPoseRows(MatFile& file, const std::string& name,
                                                  size_t rows, const std::string& rows_source);
 
+// One estimate per roi (class and score from the roi, the pose of the same row); origin
+// "<path> row R" (1-based). rois and poses have the same length.
+FrameEstimates EstimatesFromRois(const FrameId& id, const std::string& path,
+                                 const std::vector<PoseCnnRoi>& rois,
+                                 const std::vector<PoseOrDefect>& poses);
+
 }  // namespace posebench

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/input_error_testing.h"
 #include "core/test_data.h"
 #include "loaders/dataset.h"
 #include "loaders/mat_file.h"
@@ -20,18 +21,7 @@ std::string TestDir() {
   return dir.string();
 }
 
-template <typename F>
-void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
+using testing_support::ExpectInputError;
 
 // rois rows [0 cls x1 y1 x2 y2 score] and pose rows [q t], both row-major here, written N x 7
 // single column-major as PoseCNN does.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/input_error_testing.h"
 #include "loaders/mat_file.h"
 #include "loaders/result_dump.h"
 
@@ -15,18 +16,7 @@ std::string TestDir() {
   return dir.string();
 }
 
-template <typename F>
-void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
+using testing_support::ExpectInputError;
 
 constexpr size_t kWindow = 3;
 constexpr size_t kSlots = 9;

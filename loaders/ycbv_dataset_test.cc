@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_error_testing.h"
 #include "core/test_data.h"
 #include "loaders/box_file.h"
 #include "loaders/dataset.h"
@@ -18,18 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <typename F>
-void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
+using testing_support::ExpectInputError;
 
 void WriteText(const std::string& path, const std::string& text) {
   WriteFileAtomically(path, [&](std::ostream& out) { out << text; });

@@ -6,22 +6,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
+#include "core/input_error_testing.h"
 
 namespace posebench {
 namespace {
 
-template <typename F>
-void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
+using testing_support::ExpectInputError;
 
 TEST(YcbvImages, ReadsColorDepthAndLabel) {
   const std::string root = (std::filesystem::path(testing::TempDir()) / "ycbv_images").string();

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_error_testing.h"
 #include "core/object_classes.h"
 #include "core/test_data.h"
 #include "loaders/box_file.h"
@@ -24,18 +25,7 @@ std::string TestDir() {
   return dir.string();
 }
 
-template <typename F>
-void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
+using testing_support::ExpectInputError;
 
 // poses(:,:,k) = [R_k | t_k] with R_k a rotation about z by 0.3 k rad, t_k = (0.1 k, 0, 1).
 std::vector<double> PosesColumnMajor(size_t n) {

@@ -27,7 +27,4 @@ struct ReportOptions {
 
 void WriteHtmlReport(const MethodSet& methods, const ReportOptions& options, std::ostream& out);
 
-// The current UTC time as "YYYY-MM-DDTHH:MM:SSZ".
-std::string UtcNowIso8601();
-
 }  // namespace posebench

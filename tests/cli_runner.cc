@@ -39,7 +39,11 @@ std::string Slurp(const std::string& path) {
 }  // namespace
 
 std::string FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
+  // CTest runs tests in parallel processes: the folder is unique to this test.
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string unique =
+      info == nullptr ? name : fmt::format("{}_{}_{}", name, info->test_suite_name(), info->name());
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / unique;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

@@ -1,4 +1,4 @@
-// Runs the posebench binary ($POSEBENCH_BIN, set by CTest) in end-to-end tests.
+// Runs the posebench binary ($POSEBENCH_BIN, or the one this build made) in end-to-end tests.
 #pragma once
 
 #include <string>
@@ -15,7 +15,8 @@ struct CliResult {
 // Runs `posebench ARGS...` (arguments are shell-quoted) and captures its output.
 CliResult RunPosebench(const std::vector<std::string>& args);
 
-// A fresh empty folder under the test's temporary directory.
+// A fresh empty folder under the test's temporary directory, unique to the running test (CTest
+// runs tests in parallel processes).
 std::string FreshDir(const std::string& name);
 
 }  // namespace posebench::testing_support

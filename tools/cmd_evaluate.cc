@@ -1,6 +1,5 @@
 // posebench evaluate: evaluate one or more methods' result files against a dataset and write a
 // results file (docs/results-format.md). docs/evaluate.md documents every option.
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -9,21 +8,13 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "core/version.h"
 #include "eval/method_spec.h"
 #include "tools/command.h"
 #include "tools/evaluate_run.h"
 
 namespace posebench::cli {
-
-std::string UtcNowIso8601() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
 
 std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout) {
   namespace fs = std::filesystem;

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "reports/html_report.h"
 #include "reports/method_set.h"
 #include "tools/command.h"

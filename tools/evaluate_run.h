@@ -25,6 +25,5 @@ struct EvaluateRequest {
 std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout);
 ResultsFile RunEvaluation(const EvaluateRequest& request);
 void PrintSummary(const ResultsFile& results, std::ostream& out);
-std::string UtcNowIso8601();
 
 }  // namespace posebench::cli

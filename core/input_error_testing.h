@@ -1,0 +1,27 @@
+// Test helper (GoogleTest; include only from *_test.cc): expects `f` to throw an InputError whose
+// message contains every one of `parts` — the file, the field or line, what was expected.
+#pragma once
+
+#include <initializer_list>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace posebench::testing_support {
+
+template <typename F>
+void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    for (const std::string& part : parts) {
+      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+    }
+  }
+}
+
+}  // namespace posebench::testing_support
