@@ -36,3 +36,9 @@ posebench_test(demo_golden_test
 target_compile_definitions(demo_golden_test PRIVATE
   POSEBENCH_DEMO_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden/demo_results.json")
 add_dependencies(demo_golden_test posebench)
+
+# Known answers on the synthetic dataset, read back through the loaders.
+posebench_test(synth_known_answers_test
+  SRCS synth_known_answers_test.cc
+  DEPS posebench_test_support posebench_synth posebench_eval
+  LABELS e2e)
