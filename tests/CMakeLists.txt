@@ -16,10 +16,10 @@ posebench_test(gate_e2e_test
 add_dependencies(gate_e2e_test posebench)
 
 # Reports (docs/reports.md): tables, compare, plots and the HTML report, end to end.
-posebench_library(posebench_report_fixture SRCS report_fixture.cc DEPS posebench_eval fmt::fmt)
+posebench_library(posebench_report_fixture SRCS report_fixture.cc
+  DEPS posebench_eval posebench_test_support fmt::fmt)
 target_compile_definitions(posebench_report_fixture
-  PUBLIC POSEBENCH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
-  PRIVATE POSEBENCH_BIN_DEFAULT="$<TARGET_FILE:posebench>")
+  PUBLIC POSEBENCH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 foreach(report_test report_table_test report_plot_test report_browser_test)
   posebench_test(${report_test}
     SRCS ${report_test}.cc

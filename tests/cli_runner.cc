@@ -12,9 +12,8 @@
 #include <gtest/gtest.h>
 
 namespace posebench::testing_support {
-namespace {
 
-std::string Quote(const std::string& s) {
+std::string ShellQuote(const std::string& s) {
   std::string q;
   q.reserve(s.size() + 2);
   q.push_back('\'');
@@ -29,14 +28,12 @@ std::string Quote(const std::string& s) {
   return q;
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
-
-}  // namespace
 
 std::string FreshDir(const std::string& name) {
   // CTest runs tests in parallel processes: the folder is unique to this test.
@@ -49,22 +46,30 @@ std::string FreshDir(const std::string& name) {
   return dir.string();
 }
 
-CliResult RunPosebench(const std::vector<std::string>& args) {
-  const char* env = std::getenv("POSEBENCH_BIN");
-  const std::string bin = (env != nullptr && *env != '\0') ? env : POSEBENCH_DEFAULT_BIN;
-  CliResult result;
+CliResult RunShell(const std::string& command) {
   static int counter = 0;
   const std::string base = (std::filesystem::path(::testing::TempDir()) /
                             fmt::format("cli_{}_{}", static_cast<long>(::getpid()), counter++))
                                .string();
-  std::string command = Quote(bin);
-  for (const std::string& a : args) command = fmt::format("{} {}", command, Quote(a));
-  command = fmt::format("{} >{} 2>{}", command, Quote(base + ".out"), Quote(base + ".err"));
-  const int status = std::system(command.c_str());
+  const std::string line =
+      fmt::format("{} >{} 2>{}", command, ShellQuote(base + ".out"), ShellQuote(base + ".err"));
+  const int status = std::system(line.c_str());
+  CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = Slurp(base + ".out");
-  result.err = Slurp(base + ".err");
+  result.out = ReadFile(base + ".out");
+  result.err = ReadFile(base + ".err");
+  std::error_code ec;
+  std::filesystem::remove(base + ".out", ec);
+  std::filesystem::remove(base + ".err", ec);
   return result;
+}
+
+CliResult RunPosebench(const std::vector<std::string>& args) {
+  const char* env = std::getenv("POSEBENCH_BIN");
+  const std::string bin = (env != nullptr && *env != '\0') ? env : POSEBENCH_DEFAULT_BIN;
+  std::string command = ShellQuote(bin);
+  for (const std::string& a : args) command = fmt::format("{} {}", command, ShellQuote(a));
+  return RunShell(command);
 }
 
 }  // namespace posebench::testing_support

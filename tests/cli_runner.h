@@ -14,6 +14,11 @@ struct CliResult {
 
 // Runs `posebench ARGS...` (arguments are shell-quoted) and captures its output.
 CliResult RunPosebench(const std::vector<std::string>& args);
+// Runs a shell command line and captures its output.
+CliResult RunShell(const std::string& command);
+// 'text' quoted for /bin/sh.
+std::string ShellQuote(const std::string& text);
+std::string ReadFile(const std::string& path);
 
 // A fresh empty folder under the test's temporary directory, unique to the running test (CTest
 // runs tests in parallel processes).

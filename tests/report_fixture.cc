@@ -84,57 +84,6 @@ void WriteResults(const ResultsFile& results, const std::string& path) {
   WriteResultsJson(results, out);
 }
 
-std::string FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    fmt::format("posebench-report-{}-{}", name, ::getpid());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
-
-std::string ShellQuote(const std::string& text) {
-  std::string out = "'";
-  for (char ch : text) {
-    if (ch == '\'') {
-      out += "'\\''";
-    } else {
-      out += ch;
-    }
-  }
-  return out + "'";
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-RunResult RunShell(const std::string& command) {
-  const std::string dir = FreshDir("run");
-  const std::string out_path = dir + "/stdout", err_path = dir + "/stderr";
-  const int status =
-      std::system((command + " >" + ShellQuote(out_path) + " 2>" + ShellQuote(err_path)).c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadFile(out_path);
-  result.err = ReadFile(err_path);
-  std::filesystem::remove_all(dir);
-  return result;
-}
-
-RunResult RunPosebench(const std::vector<std::string>& args) {
-  const char* bin = std::getenv("POSEBENCH_BIN");
-  // $POSEBENCH_BIN wins; otherwise the binary of this build tree.
-  std::string command = ShellQuote(bin != nullptr && *bin != '\0' ? bin : POSEBENCH_BIN_DEFAULT);
-  for (const std::string& a : args) {
-    command += ' ';
-    command += ShellQuote(a);
-  }
-  return RunShell(command);
-}
-
 std::string GoldenPath(const std::string& name) {
   return std::string(POSEBENCH_GOLDEN_DIR) + "/" + name;
 }

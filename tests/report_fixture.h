@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eval/results.h"
+#include "tests/cli_runner.h"
 
 namespace posebench::report_testing {
 
@@ -18,22 +19,14 @@ ResultsFile FixedResults();
 // Writes FixedResults() (or `results`) to `path` as JSON.
 void WriteResults(const ResultsFile& results, const std::string& path);
 
-// A fresh empty folder under the system temporary directory.
-std::string FreshDir(const std::string& name);
+// The runner of every end-to-end test (tests/cli_runner.h).
+using testing_support::FreshDir;
+using testing_support::ReadFile;
+using testing_support::RunPosebench;
+using testing_support::RunShell;
+using testing_support::ShellQuote;
+using RunResult = testing_support::CliResult;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-// Runs `posebench ARGS...` (shell-quoted; $POSEBENCH_BIN, else this build's binary), capturing
-// stdout and stderr.
-RunResult RunPosebench(const std::vector<std::string>& args);
-// Runs an arbitrary shell command line, capturing stdout and stderr.
-RunResult RunShell(const std::string& command);
-std::string ShellQuote(const std::string& text);
-
-std::string ReadFile(const std::string& path);
 // tests/golden/NAME in the source tree.
 std::string GoldenPath(const std::string& name);
 // Compares `actual` with the golden file; with POSEBENCH_UPDATE_GOLDEN=1 rewrites it instead.

@@ -74,7 +74,7 @@ TEST_F(SynthKnownAnswers, GroundTruthGivesZeroErrorsAndAuc100) {
   for (const InstanceRecord& r : m.instances) {
     EXPECT_EQ(r.errors.add, 0.0);
     EXPECT_NEAR(r.errors.adds, 0.0, 1e-12);  // est^-1 * gt is the identity up to rounding
-    EXPECT_GE(r.visible_fraction, 0.0);  // read back from the synthetic meta files
+    EXPECT_GE(r.visible_fraction, 0.0);      // read back from the synthetic meta files
   }
   for (const auto& [object, row] : m.summary.rows) {
     EXPECT_EQ(row.add_auc, 100.0) << object;
