@@ -12,26 +12,13 @@
 namespace posebench {
 namespace {
 
-bool IsFile(const std::string& path) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec);
-}
-
-class DenseFusionDump : public ResultDump {
+class DenseFusionDump : public KeyframeFileDump {
  public:
   DenseFusionDump(std::string dir, std::string rois_dir, const std::vector<FrameId>& keyframes)
-      : dir_(std::move(dir)), rois_dir_(std::move(rois_dir)), index_(keyframes) {}
+      : KeyframeFileDump(std::move(dir), 4, keyframes), rois_dir_(std::move(rois_dir)) {}
 
-  std::string PathFor(const FrameId& id) const override {
-    const std::optional<size_t> i = index_.Find(id);
-    return i ? fmt::format("{}/{:04d}.mat", dir_, *i) : std::string();
-  }
-  bool Has(const FrameId& id) const override {
-    const std::string path = PathFor(id);
-    return !path.empty() && IsFile(path);
-  }
   FrameEstimates Read(const FrameId& id) const override {
-    const size_t i = index_.Get(id, dir_);
+    const size_t i = IndexOf(id);
     const std::string path = PathFor(id);
     const std::string rois_path = fmt::format("{}/{:06d}.mat", rois_dir_, i);
     MatFile rois_file = MatFile::Open(rois_path);
@@ -43,9 +30,7 @@ class DenseFusionDump : public ResultDump {
   }
 
  private:
-  std::string dir_;
   std::string rois_dir_;
-  KeyframeIndex index_;
 };
 
 }  // namespace

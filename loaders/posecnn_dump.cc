@@ -79,6 +79,17 @@ FrameEstimates EstimatesFromRois(const FrameId& id, const std::string& path,
   return out;
 }
 
+std::string KeyframeFileDump::PathFor(const FrameId& id) const {
+  const std::optional<size_t> i = index_.Find(id);
+  return i ? fmt::format("{}/{:0{}d}.mat", dir_, *i, digits_) : std::string();
+}
+
+bool KeyframeFileDump::Has(const FrameId& id) const {
+  const std::string path = PathFor(id);
+  std::error_code ec;
+  return !path.empty() && std::filesystem::is_regular_file(path, ec);
+}
+
 std::vector<PoseOrDefect> ReadQuaternionPoseRows(MatFile& file, const std::string& name,
                                                  size_t rows, const std::string& rows_source) {
   const MatArray poses = file.ReadNumeric(name);
@@ -105,26 +116,13 @@ std::vector<PoseOrDefect> ReadQuaternionPoseRows(MatFile& file, const std::strin
 
 namespace {
 
-bool IsFile(const std::string& path) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec);
-}
-
-class PoseCnnDump : public ResultDump {
+class PoseCnnDump : public KeyframeFileDump {
  public:
   PoseCnnDump(std::string dir, std::string variable, const std::vector<FrameId>& keyframes)
-      : dir_(std::move(dir)), variable_(std::move(variable)), index_(keyframes) {}
+      : KeyframeFileDump(std::move(dir), 6, keyframes), variable_(std::move(variable)) {}
 
-  std::string PathFor(const FrameId& id) const override {
-    const std::optional<size_t> i = index_.Find(id);
-    return i ? fmt::format("{}/{:06d}.mat", dir_, *i) : std::string();
-  }
-  bool Has(const FrameId& id) const override {
-    const std::string path = PathFor(id);
-    return !path.empty() && IsFile(path);
-  }
   FrameEstimates Read(const FrameId& id) const override {
-    index_.Get(id, dir_);
+    IndexOf(id);
     const std::string path = PathFor(id);
     MatFile file = MatFile::Open(path);
     const std::vector<PoseCnnRoi> rois = ReadPoseCnnRois(file);
@@ -134,9 +132,7 @@ class PoseCnnDump : public ResultDump {
   }
 
  private:
-  std::string dir_;
   std::string variable_;
-  KeyframeIndex index_;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "loaders/result_dump.h"
 
 namespace posebench {
 
@@ -23,6 +24,26 @@ class KeyframeIndex {
 
  private:
   std::map<FrameId, size_t> index_;
+};
+
+// A dump with one MAT file per keyframe, DIR/<0-based keyframe index, `digits` wide>.mat
+// (PoseCNN: 6 digits; DenseFusion and VideoPose: 4). Derived classes implement Read().
+class KeyframeFileDump : public ResultDump {
+ public:
+  KeyframeFileDump(std::string dir, int digits, const std::vector<FrameId>& keyframes)
+      : dir_(std::move(dir)), digits_(digits), index_(keyframes) {}
+  std::string PathFor(const FrameId& id) const override;
+  bool Has(const FrameId& id) const override;
+
+ protected:
+  // The frame's keyframe index; InputError for a frame that is not in the keyframe list.
+  size_t IndexOf(const FrameId& id) const { return index_.Get(id, dir_); }
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  int digits_;
+  KeyframeIndex index_;
 };
 
 // One row of PoseCNN's `rois` [batch, cls, x1, y1, x2, y2, score].

@@ -16,26 +16,13 @@
 namespace posebench {
 namespace {
 
-bool IsFile(const std::string& path) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec);
-}
-
-class VideoPoseDump : public ResultDump {
+class VideoPoseDump : public KeyframeFileDump {
  public:
   VideoPoseDump(std::string dir, const std::vector<FrameId>& keyframes)
-      : dir_(std::move(dir)), index_(keyframes) {}
+      : KeyframeFileDump(std::move(dir), 4, keyframes) {}
 
-  std::string PathFor(const FrameId& id) const override {
-    const std::optional<size_t> i = index_.Find(id);
-    return i ? fmt::format("{}/{:04d}.mat", dir_, *i) : std::string();
-  }
-  bool Has(const FrameId& id) const override {
-    const std::string path = PathFor(id);
-    return !path.empty() && IsFile(path);
-  }
   FrameEstimates Read(const FrameId& id) const override {
-    index_.Get(id, dir_);
+    IndexOf(id);
     const std::string path = PathFor(id);
     MatFile file = MatFile::Open(path);
 
@@ -89,10 +76,6 @@ class VideoPoseDump : public ResultDump {
     }
     return out;
   }
-
- private:
-  std::string dir_;
-  KeyframeIndex index_;
 };
 
 }  // namespace
