@@ -77,6 +77,26 @@ class Builder {
   TriangleMesh mesh_;
 };
 
+// Joins consecutive rings of vertex indices (a ring of one vertex is an apex) with triangles and
+// quads, `segments` around; shared by the lathe and the tube.
+void StitchRings(const std::vector<std::vector<int>>& rings, int segments, Builder& b) {
+  for (size_t i = 0; i + 1 < rings.size(); ++i) {
+    const std::vector<int>& r0 = rings[i];
+    const std::vector<int>& r1 = rings[i + 1];
+    for (int s = 0; s < segments; ++s) {
+      const int t = (s + 1) % segments;
+      if (r0.size() == 1 && r1.size() == 1) continue;
+      if (r0.size() == 1) {
+        b.Tri(r0[0], r1[s], r1[t]);
+      } else if (r1.size() == 1) {
+        b.Tri(r0[s], r1[0], r0[t]);
+      } else {
+        b.Quad(r0[s], r1[s], r1[t], r0[t]);
+      }
+    }
+  }
+}
+
 // Axis-aligned box centred on `center`.
 TriangleMesh Box(const Eigen::Vector3d& size,
                  const Eigen::Vector3d& center = Eigen::Vector3d::Zero()) {
@@ -114,21 +134,7 @@ TriangleMesh Lathe(const std::vector<Eigen::Vector2d>& profile,
     }
     rings.push_back(std::move(ring));
   }
-  for (size_t i = 0; i + 1 < rings.size(); ++i) {
-    const std::vector<int>& r0 = rings[i];
-    const std::vector<int>& r1 = rings[i + 1];
-    for (int s = 0; s < segments; ++s) {
-      const int t = (s + 1) % segments;
-      if (r0.size() == 1 && r1.size() == 1) continue;
-      if (r0.size() == 1) {
-        b.Tri(r0[0], r1[s], r1[t]);
-      } else if (r1.size() == 1) {
-        b.Tri(r0[s], r1[0], r0[t]);
-      } else {
-        b.Quad(r0[s], r1[s], r1[t], r0[t]);
-      }
-    }
-  }
+  StitchRings(rings, segments, b);
   return b.Take();
 }
 
@@ -155,21 +161,7 @@ TriangleMesh Tube(const std::vector<Eigen::Vector3d>& centre, const std::vector<
     }
     rings.push_back(std::move(ring));
   }
-  for (size_t i = 0; i + 1 < n; ++i) {
-    const std::vector<int>& r0 = rings[i];
-    const std::vector<int>& r1 = rings[i + 1];
-    for (int s = 0; s < segments; ++s) {
-      const int t = (s + 1) % segments;
-      if (r0.size() == 1 && r1.size() == 1) continue;
-      if (r0.size() == 1) {
-        b.Tri(r0[0], r1[s], r1[t]);
-      } else if (r1.size() == 1) {
-        b.Tri(r0[s], r1[0], r0[t]);
-      } else {
-        b.Quad(r0[s], r1[s], r1[t], r0[t]);
-      }
-    }
-  }
+  StitchRings(rings, segments, b);
   for (size_t end : {size_t{0}, n - 1}) {
     if (rings[end].size() == 1) continue;
     const int c = b.Add(centre[end]);
