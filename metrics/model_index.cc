@@ -123,9 +123,9 @@ bool ModelIndexOptions::Check(std::string* error) const {
 }
 
 // A KD-tree written for this query instead of nanoflann, because it lets MeanNearestDistance
-// batch the queries of a leaf (a per-query seeded nanoflann search was measured about 3x slower;
-// docs/performance.md). Points are stored as three coordinate arrays in leaf order so a leaf is
-// one contiguous run; every node keeps its tight bounding box.
+// batch the queries of a leaf (a per-query seeded nanoflann search reached only 1.8-2.1x the
+// tree rebuilt per pose, this one 5.6x; docs/performance.md). Points are stored as three coordinate
+// arrays in leaf order so a leaf is one contiguous run; every node keeps its tight bounding box.
 struct ModelIndex::Tree {
   std::vector<Node> nodes;
   std::vector<double> x0, x1, x2;  // the points in leaf order
