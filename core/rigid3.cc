@@ -41,8 +41,18 @@ PoseOrDefect Rigid3FromQuaternion(const std::array<double, 4>& q_wxyz,
   return out;
 }
 
+const char* RotationModeName(RotationMode mode) {
+  switch (mode) {
+    case RotationMode::kAsStored:
+      return "as-stored";
+    case RotationMode::kNearestRotation:
+      return "nearest-rotation";
+  }
+  return "unknown";
+}
+
 PoseOrDefect Rigid3FromMatrix(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation,
-                              double tolerance) {
+                              double tolerance, RotationMode mode) {
   PoseOrDefect out;
   if (!rotation.allFinite() || !translation.allFinite()) {
     out.defect = PoseDefect::kNonFinite;
@@ -54,9 +64,13 @@ PoseOrDefect Rigid3FromMatrix(const Eigen::Matrix3d& rotation, const Eigen::Vect
     out.defect = PoseDefect::kNotARotation;
     return out;
   }
+  out.pose.translation = translation;
+  if (mode == RotationMode::kAsStored) {
+    out.pose.rotation = rotation;
+    return out;
+  }
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(rotation, Eigen::ComputeFullU | Eigen::ComputeFullV);
   out.pose.rotation = svd.matrixU() * svd.matrixV().transpose();
-  out.pose.translation = translation;
   return out;
 }
 

@@ -40,11 +40,22 @@ struct PoseOrDefect {
 PoseOrDefect Rigid3FromQuaternion(const std::array<double, 4>& q_wxyz,
                                   const Eigen::Vector3d& translation);
 
+// How a rotation matrix read from a file is used. The YCB-Video toolbox and bop_toolkit use the
+// matrices as stored (real ground truth is stored rounded, off a rotation by ~1e-6), so that is
+// the default; kNearestRotation replaces the matrix by the nearest rotation (SVD, U V^T).
+enum class RotationMode { kAsStored, kNearestRotation };
+const char* RotationModeName(RotationMode mode);  // "as-stored" | "nearest-rotation"
+
+// Max abs entry of R^T R - I that a stored rotation may have (float32 storage and rounding
+// stay far below it).
+inline constexpr double kRotationTolerance = 1e-3;
+
 // A rotation matrix from a file (BOP R, meta.mat poses). It must be finite and orthonormal
-// within `tolerance` (max abs entry of R^T R - I) with det > 0; it is then re-orthonormalised
-// (nearest rotation, SVD) so that float32 storage does not bias errors.
+// within `tolerance` (max abs entry of R^T R - I) with det > 0, else a kNotARotation defect;
+// it is then used as stored, or re-orthonormalised with kNearestRotation.
 PoseOrDefect Rigid3FromMatrix(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation,
-                              double tolerance = 1e-3);
+                              double tolerance = kRotationTolerance,
+                              RotationMode mode = RotationMode::kAsStored);
 
 std::array<double, 4> QuaternionWxyzFromRotation(const Eigen::Matrix3d& rotation);
 

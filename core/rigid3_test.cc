@@ -46,8 +46,22 @@ TEST(Rigid3, MatrixChecksOrthonormality) {
   EXPECT_EQ(Rigid3FromMatrix(2.0 * r, Eigen::Vector3d::Zero()).defect, PoseDefect::kNotARotation);
   EXPECT_EQ(Rigid3FromMatrix(-r, Eigen::Vector3d::Zero()).defect, PoseDefect::kNotARotation);
   const Eigen::Matrix3d noisy = r + Eigen::Matrix3d::Constant(1e-5);
-  const PoseOrDefect fixed = Rigid3FromMatrix(noisy, Eigen::Vector3d::Zero());
+  // Default: used as stored (the toolbox's and bop_toolkit's convention), bit for bit.
+  const PoseOrDefect stored = Rigid3FromMatrix(noisy, Eigen::Vector3d(1, 2, 3));
+  ASSERT_TRUE(stored.ok());
+  EXPECT_TRUE(stored.pose.rotation == noisy);
+  EXPECT_TRUE(stored.pose.translation == Eigen::Vector3d(1, 2, 3));
+  // Still refused beyond the tolerance, in both modes.
+  const Eigen::Matrix3d bad = r + Eigen::Matrix3d::Constant(1e-2);
+  EXPECT_EQ(Rigid3FromMatrix(bad, Eigen::Vector3d::Zero()).defect, PoseDefect::kNotARotation);
+  EXPECT_EQ(Rigid3FromMatrix(bad, Eigen::Vector3d::Zero(), kRotationTolerance,
+                             RotationMode::kNearestRotation)
+                .defect,
+            PoseDefect::kNotARotation);
+  const PoseOrDefect fixed = Rigid3FromMatrix(noisy, Eigen::Vector3d::Zero(), kRotationTolerance,
+                                              RotationMode::kNearestRotation);
   ASSERT_TRUE(fixed.ok());
+  EXPECT_GT((fixed.pose.rotation - noisy).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT(
       (fixed.pose.rotation.transpose() * fixed.pose.rotation - Eigen::Matrix3d::Identity()).norm(),
       1e-12);

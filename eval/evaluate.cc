@@ -95,10 +95,12 @@ MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& 
       estimates = method.dump->Read(id);
     } else if (!options.allow_missing) {
       const std::string path = method.dump->PathFor(id);
-      throw InputError(path.empty() ? method.spec : path, "",
-                       fmt::format("method '{}' has no result for frame {} (--allow-missing "
-                                   "counts its instances as misses)",
-                                   method.name, id.ToString()));
+      const std::string reason = method.dump->MissingReason(id);
+      throw InputError(
+          path.empty() ? method.spec : path, "",
+          fmt::format("method '{}' has no result for frame {}{} (--allow-missing "
+                      "counts its instances as misses)",
+                      method.name, id.ToString(), reason.empty() ? std::string() : ": " + reason));
     } else {
       events.missing_frames = 1;
     }

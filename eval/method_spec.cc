@@ -6,10 +6,13 @@
 #include <fmt/ranges.h>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace posebench {
 
-std::vector<std::string> MethodFormats() { return {"posecnn", "densefusion", "bop", "videopose"}; }
+std::vector<std::string> MethodFormats() {
+  return {"posecnn", "densefusion", "bop", "videopose", "poserbpf", "poserbpf-log"};
+}
 
 MethodSpec ParseMethodSpec(const std::string& text) {
   auto fail = [&](const std::string& expected) -> MethodSpec {
@@ -46,6 +49,10 @@ MethodSpec ParseMethodSpec(const std::string& text) {
       if (option.rfind("rois=", 0) != 0) return fail("densefusion option must be rois=DIR");
       spec.option = option.substr(5);
       path = path.substr(0, last);
+    } else if (spec.format == "poserbpf") {
+      if (option.rfind("objects=", 0) != 0) return fail("poserbpf option must be objects=A,B,...");
+      spec.option = option.substr(8);
+      path = path.substr(0, last);
     } else {
       return fail(fmt::format("format '{}' takes no option", spec.format));
     }
@@ -55,28 +62,39 @@ MethodSpec ParseMethodSpec(const std::string& text) {
   return spec;
 }
 
-MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset) {
+MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset, RotationMode rotations) {
   MethodInput input;
   input.name = spec.name;
   input.spec = spec.text;
   namespace fs = std::filesystem;
   std::error_code ec;
   const bool is_file = spec.format == "bop";
-  if (is_file ? !fs::is_regular_file(spec.path, ec) : !fs::is_directory(spec.path, ec)) {
+  if (spec.format == "poserbpf-log") {
+    if (!fs::exists(spec.path, ec)) {
+      throw InputError(spec.path, "",
+                       fmt::format("--method {}: expected an existing PoseRBPF log file or "
+                                   "folder of logs",
+                                   spec.name));
+    }
+  } else if (is_file ? !fs::is_regular_file(spec.path, ec) : !fs::is_directory(spec.path, ec)) {
     throw InputError(spec.path, "",
                      fmt::format("--method {}: expected an existing {}", spec.name,
                                  is_file ? "CSV file" : "folder of result files"));
   }
   const std::vector<FrameId> keyframes = dataset.KeyframeList();
-  const bool needs_keyframes = spec.format != "bop";
+  const bool needs_keyframes =
+      spec.format == "posecnn" || spec.format == "densefusion" || spec.format == "videopose";
   if (needs_keyframes && keyframes.empty()) {
     throw InputError(dataset.root(), "",
                      fmt::format("--method {}: format '{}' names files by keyframe index, but "
                                  "the dataset has no image_sets/keyframe.txt",
                                  spec.name, spec.format));
   }
+  const std::string keyframe_list =
+      dataset.KeyframeListPath().empty() ? kKeyframeListName : dataset.KeyframeListPath();
   if (spec.format == "posecnn") {
-    input.dump = OpenPoseCnnDump(spec.path, spec.option.empty() ? "poses" : spec.option, keyframes);
+    input.dump = OpenPoseCnnDump(spec.path, spec.option.empty() ? "poses" : spec.option, keyframes,
+                                 keyframe_list);
   } else if (spec.format == "densefusion") {
     std::string rois = spec.option;
     if (rois.empty()) {
@@ -88,11 +106,19 @@ MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset) {
                         spec.text, rois));
       }
     }
-    input.dump = OpenDenseFusionDump(spec.path, rois, keyframes);
+    input.dump = OpenDenseFusionDump(spec.path, rois, keyframes, keyframe_list);
   } else if (spec.format == "bop") {
-    input.dump = OpenBopCsvDump(spec.path);
+    input.dump = OpenBopCsvDump(spec.path, rotations);
+  } else if (spec.format == "poserbpf") {
+    std::vector<std::string> objects;
+    for (const std::string_view name : Split(spec.option, ',')) {
+      if (!Trim(name).empty()) objects.emplace_back(Trim(name));
+    }
+    input.dump = OpenPoseRbpfMatDump(spec.path, dataset.classes(), objects);
+  } else if (spec.format == "poserbpf-log") {
+    input.dump = OpenPoseRbpfLogDump(spec.path, dataset.classes());
   } else {
-    input.dump = OpenVideoPoseDump(spec.path, keyframes);
+    input.dump = OpenVideoPoseDump(spec.path, keyframes, keyframe_list);
   }
   return input;
 }

@@ -4,6 +4,8 @@
 //   DenseFusion=densefusion:results_DF:rois=results_PoseCNN_RSS2018
 //   MegaPose=bop:results/megapose_ycbv-test.csv
 //   VideoPose=videopose:results_videopose
+//   PoseRBPF=poserbpf:output/ycb_video/rgbd[:objects=002_master_chef_can,...]   (SSSS_FFFFFF.mat)
+//   PoseRBPF=poserbpf-log:logs                          (Pose_<obj>_seq<k>.txt, file or folder)
 // PATHs are relative to the working directory. docs/evaluate.md lists every format.
 #pragma once
 
@@ -16,17 +18,21 @@ namespace posebench {
 
 struct MethodSpec {
   std::string name;
-  std::string format;  // posecnn | densefusion | bop | videopose
+  std::string format;  // posecnn | densefusion | bop | videopose | poserbpf | poserbpf-log
   std::string path;
-  std::string option;  // posecnn: variable; densefusion: rois folder; empty when not given
-  std::string text;    // as given
+  // posecnn: variable; densefusion: rois folder; poserbpf: the run's object list (comma-separated
+  // names); empty when not given
+  std::string option;
+  std::string text;  // as given
 };
 
 std::vector<std::string> MethodFormats();
 // UsageError naming the spec and what was expected.
 MethodSpec ParseMethodSpec(const std::string& text);
 // Opens the reader of the spec's format against the dataset's keyframe list. A densefusion spec
-// without rois= uses ROOT/results_PoseCNN_RSS2018 when that folder exists.
-MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset);
+// without rois= uses ROOT/results_PoseCNN_RSS2018 when that folder exists. `rotations` applies to
+// formats that store rotation matrices (bop).
+MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset,
+                       RotationMode rotations = RotationMode::kAsStored);
 
 }  // namespace posebench

@@ -23,12 +23,19 @@ TEST(MethodSpec, ParsesEveryFormat) {
   EXPECT_EQ(s.format, "bop");
   s = ParseMethodSpec("V=videopose:vp");
   EXPECT_EQ(s.format, "videopose");
+  s = ParseMethodSpec("R=poserbpf:out/rgbd:objects=024_bowl,025_mug");
+  EXPECT_EQ(s.format, "poserbpf");
+  EXPECT_EQ(s.path, "out/rgbd");
+  EXPECT_EQ(s.option, "024_bowl,025_mug");
+  s = ParseMethodSpec("R=poserbpf-log:logs");
+  EXPECT_EQ(s.format, "poserbpf-log");
+  EXPECT_EQ(s.path, "logs");
 }
 
 TEST(MethodSpec, RejectsBadSpecsWithTheSpecInTheMessage) {
-  for (const char* bad :
-       {"posecnn:dir", "=posecnn:dir", "X=mystery:dir", "X=posecnn", "X=posecnn:dir:poses_bad",
-        "X=bop:a.csv:opt", "X=densefusion:d:x", "X=posecnn:"}) {
+  for (const char* bad : {"posecnn:dir", "=posecnn:dir", "X=mystery:dir", "X=posecnn",
+                          "X=posecnn:dir:poses_bad", "X=bop:a.csv:opt", "X=densefusion:d:x",
+                          "X=posecnn:", "X=poserbpf:d:024_bowl", "X=poserbpf-log:logs:x"}) {
     try {
       ParseMethodSpec(bad);
       FAIL() << bad;

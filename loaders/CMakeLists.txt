@@ -2,7 +2,7 @@
 # MAT-file based: YCB-Video layout, meta.mat, PoseCNN / DenseFusion / VideoPose dumps.
 set(POSEBENCH_LOADERS_MAT_SRCS
   box_file.cc densefusion_dump.cc frame_list.cc mat_file.cc point_set.cc posecnn_dump.cc
-  videopose_dump.cc ycbv_dataset.cc ycbv_images.cc ycbv_meta.cc)
+  poserbpf_dump.cc videopose_dump.cc ycbv_dataset.cc ycbv_images.cc ycbv_meta.cc)
 set(POSEBENCH_LOADERS_MAT_DEPS PkgConfig::MATIO posebench_opencv)
 # JSON / CSV / mesh based: BOP layout, BOP19 CSV, meshes (assimp), data manifest.
 # data_manifest.txt is compiled in (EmbeddedDataManifest()), so that `posebench verify` works
@@ -26,7 +26,7 @@ std::string_view EmbeddedDataManifest() {
 }  // namespace posebench
 ]==] @ONLY)
 set(POSEBENCH_LOADERS_BOP_SRCS
-  bop_csv_dump.cc bop_dataset.cc manifest.cc mesh.cc sha256.cc
+  bop_csv_dump.cc bop_dataset.cc bop_json.cc bop_targets.cc manifest.cc mesh.cc sha256.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_manifest.cc)
 set(POSEBENCH_LOADERS_BOP_DEPS assimp::assimp nlohmann_json::nlohmann_json OpenSSL::Crypto fmt::fmt)
 
@@ -36,7 +36,7 @@ posebench_library(posebench_loaders
 
 set(POSEBENCH_LOADERS_MAT_TESTS
   densefusion_dump_test.cc mat_file_test.cc point_set_test.cc posecnn_dump_test.cc
-  videopose_dump_test.cc ycbv_dataset_test.cc ycbv_images_test.cc ycbv_meta_test.cc)
+  poserbpf_dump_test.cc videopose_dump_test.cc ycbv_dataset_test.cc ycbv_images_test.cc ycbv_meta_test.cc)
 set(POSEBENCH_LOADERS_BOP_TESTS
   bop_csv_dump_test.cc bop_dataset_test.cc manifest_test.cc mesh_test.cc sha256_test.cc)
 if(POSEBENCH_LOADERS_MAT_TESTS OR POSEBENCH_LOADERS_BOP_TESTS)

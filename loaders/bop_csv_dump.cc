@@ -82,7 +82,8 @@ class BopCsvDump : public ResultDump {
 
 }  // namespace
 
-std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source) {
+std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
+                                  RotationMode rotations) {
   std::vector<BopCsvRow> rows;
   std::string text;
   int line = 0;
@@ -120,8 +121,8 @@ std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source) {
     row.time_s = ParseFinite(fields[6], line, 6, source);
     Eigen::Matrix3d rotation;
     rotation << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
-    row.estimate.pose =
-        Rigid3FromMatrix(rotation, Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm);
+    row.estimate.pose = Rigid3FromMatrix(rotation, Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm,
+                                         kRotationTolerance, rotations);
     row.estimate.origin = fmt::format("{} line {}", source, line);
     rows.push_back(std::move(row));
   }
@@ -134,18 +135,19 @@ std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source) {
   return rows;
 }
 
-std::vector<BopCsvRow> ReadBopCsv(const std::string& path) {
+std::vector<BopCsvRow> ReadBopCsv(const std::string& path, RotationMode rotations) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open file");
-  return ReadBopCsv(in, path);
+  return ReadBopCsv(in, path, rotations);
 }
 
-std::unique_ptr<ResultDump> OpenBopCsvDump(std::istream& in, const std::string& source) {
-  return std::make_unique<BopCsvDump>(source, ReadBopCsv(in, source));
+std::unique_ptr<ResultDump> OpenBopCsvDump(std::istream& in, const std::string& source,
+                                           RotationMode rotations) {
+  return std::make_unique<BopCsvDump>(source, ReadBopCsv(in, source, rotations));
 }
 
-std::unique_ptr<ResultDump> OpenBopCsvDump(const std::string& path) {
-  return std::make_unique<BopCsvDump>(path, ReadBopCsv(path));
+std::unique_ptr<ResultDump> OpenBopCsvDump(const std::string& path, RotationMode rotations) {
+  return std::make_unique<BopCsvDump>(path, ReadBopCsv(path, rotations));
 }
 
 }  // namespace posebench

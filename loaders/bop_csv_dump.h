@@ -21,13 +21,18 @@ struct BopCsvRow {
   double time_s = -1.0;
 };
 
-// The header line is required. A rotation that is not one (non-orthonormal, det < 0, NaN) is
-// kept as an invalid estimate (Estimate::pose.defect), not an error. Anything else malformed
+// The header line is required. A rotation that is not one within kRotationTolerance
+// (non-orthonormal, det < 0, NaN) is kept as an invalid estimate (Estimate::pose.defect), not an
+// error; the others are used as stored (bop_toolkit's convention) or, with
+// RotationMode::kNearestRotation, replaced by the nearest rotation. Anything else malformed
 // throws InputError naming `source`, the line and the column, and what was expected.
-std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source);
-std::vector<BopCsvRow> ReadBopCsv(const std::string& path);
+std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
+                                  RotationMode rotations = RotationMode::kAsStored);
+std::vector<BopCsvRow> ReadBopCsv(const std::string& path,
+                                  RotationMode rotations = RotationMode::kAsStored);
 
 // The stream overload of OpenBopCsvDump; PathFor() returns `source`.
-std::unique_ptr<ResultDump> OpenBopCsvDump(std::istream& in, const std::string& source);
+std::unique_ptr<ResultDump> OpenBopCsvDump(std::istream& in, const std::string& source,
+                                           RotationMode rotations = RotationMode::kAsStored);
 
 }  // namespace posebench

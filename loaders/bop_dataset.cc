@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "loaders/bop_json.h"
 #include "loaders/mesh.h"
 
 namespace posebench {
@@ -20,20 +21,6 @@ using nlohmann::json;
 
 constexpr double kMetresPerMm = 0.001;
 
-json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open file");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path, "", fmt::format("expected valid JSON: {}", e.what()));
-  }
-}
-
-std::string Field(const std::string& field) { return fmt::format("field '{}'", field); }
-
-const char* TypeName(const json& value) { return value.type_name(); }
-
 // A top-level key that is an id ("48", "1"): a non-negative integer.
 int IdKey(const std::string& key, const std::string& path, const char* what) {
   const auto value = ParseInt(key);
@@ -42,15 +29,6 @@ int IdKey(const std::string& key, const std::string& path, const char* what) {
                      fmt::format("expected a key that is an {} (integer >= 0)", what));
   }
   return static_cast<int>(*value);
-}
-
-const json& Member(const json& object, const char* name, const std::string& path,
-                   const std::string& field) {
-  const auto it = object.find(name);
-  if (it == object.end()) {
-    throw InputError(path, Field(field), fmt::format("expected a member '{}'", name));
-  }
-  return *it;
 }
 
 std::vector<double> Numbers(const json& value, size_t count, const std::string& path,
@@ -89,7 +67,7 @@ void CheckObjectOfIds(const json& root, const std::string& path) {
 }
 
 BopModelInfo ParseModelInfo(int obj_id, const json& value, const std::string& path,
-                            const std::string& key) {
+                            const std::string& key, RotationMode rotations) {
   if (!value.is_object()) {
     throw InputError(path, Field(key), fmt::format("expected an object, got {}", TypeName(value)));
   }
@@ -124,7 +102,8 @@ BopModelInfo ParseModelInfo(int obj_id, const json& value, const std::string& pa
       Eigen::Matrix3d r;
       r << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
       const Eigen::Vector3d t(m[3], m[7], m[11]);
-      const PoseOrDefect pose = Rigid3FromMatrix(r, t * kMetresPerMm);
+      const PoseOrDefect pose =
+          Rigid3FromMatrix(r, t * kMetresPerMm, kRotationTolerance, rotations);
       if (!pose.ok() || m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0) {
         throw InputError(path, Field(item),
                          "expected a rigid 4x4 transform, row-major (rotation, translation in "
@@ -177,10 +156,12 @@ struct BopDataset::Scene {
 
 BopDataset::~BopDataset() = default;
 
-std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root, const std::string& split) {
+std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root, const std::string& split,
+                                             RotationMode rotations) {
   std::unique_ptr<BopDataset> dataset(new BopDataset());
   dataset->root_ = root;
   dataset->split_ = split;
+  dataset->rotations_ = rotations;
   dataset->classes_ = ObjectClasses::Ycbv();
   std::error_code ec;
   if (!fs::is_directory(root, ec)) throw InputError(root, "", "expected a BOP dataset folder");
@@ -219,12 +200,18 @@ std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root, const std:
   }
   const std::string info_path = (fs::path(dataset->models_dir_) / "models_info.json").string();
   if (fs::is_regular_file(info_path, ec)) {
+    dataset->has_model_infos_ = true;
     const json infos = ReadJsonFile(info_path);
     CheckObjectOfIds(infos, info_path);
     for (const auto& [key, value] : infos.items()) {
       const int obj_id = IdKey(key, info_path, "obj_id");
-      dataset->model_infos_[obj_id] = ParseModelInfo(obj_id, value, info_path, key);
+      dataset->model_infos_[obj_id] = ParseModelInfo(obj_id, value, info_path, key, rotations);
     }
+  }
+  const std::string targets_path = (fs::path(root) / "test_targets_bop19.json").string();
+  if (split == "test" && fs::is_regular_file(targets_path, ec)) {
+    dataset->targets_path_ = targets_path;
+    dataset->targets_ = ReadBopTargets(targets_path, dataset->scene_ids_, dataset->classes_);
   }
   return dataset;
 }
@@ -275,7 +262,8 @@ std::shared_ptr<const BopDataset::Scene> BopDataset::GetScene(int scene_id) cons
       const std::vector<double> t =
           Numbers(Member(entry, "cam_t_m2c", gt_path, item), 3, gt_path, item + ".cam_t_m2c");
       const PoseOrDefect pose =
-          Rigid3FromMatrix(RowMajor3(r), Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm);
+          Rigid3FromMatrix(RowMajor3(r), Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm,
+                           kRotationTolerance, rotations_);
       if (!pose.ok()) {
         throw InputError(gt_path, Field(item + ".cam_R_m2c"),
                          fmt::format("expected a rotation matrix (row-major, orthonormal within "
@@ -342,6 +330,10 @@ std::shared_ptr<const BopDataset::Scene> BopDataset::GetScene(int scene_id) cons
 
 std::vector<FrameId> BopDataset::DefaultFrames() const {
   std::vector<FrameId> frames;
+  if (!targets_path_.empty()) {
+    for (const auto& [id, objects] : targets_) frames.push_back(id);
+    return frames;
+  }
   for (const int scene_id : scene_ids_) {
     for (const auto& [im_id, instances] : GetScene(scene_id)->gt) {
       frames.push_back(FrameId{scene_id, im_id});
@@ -379,8 +371,41 @@ FrameGt BopDataset::LoadFrameGt(const FrameId& id) const {
   FrameGt frame;
   frame.id = id;
   frame.intrinsics = camera->second.intrinsics;
-  frame.instances = gt->second;
+  const auto targets = targets_.find(id);
+  if (targets == targets_.end()) {
+    frame.instances = gt->second;
+    return frame;
+  }
+  // bop_toolkit eval_calc_scores.py (visib_gt_min < 0): the inst_count most visible instances
+  // of each target object are valid; Python's stable sort keeps file order among ties.
+  const std::vector<GtInstance>& all = gt->second;
+  std::vector<size_t> order(all.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return all[a].visible_fraction > all[b].visible_fraction;
+  });
+  std::map<int, int> to_add = targets->second;
+  std::vector<bool> valid(all.size(), false);
+  for (const size_t k : order) {
+    const auto it = to_add.find(all[k].class_index);
+    if (it != to_add.end() && it->second > 0) {
+      valid[k] = true;
+      --it->second;
+    }
+  }
+  for (size_t k = 0; k < all.size(); ++k) {
+    if (valid[k]) frame.instances.push_back(all[k]);
+  }
   return frame;
+}
+
+std::optional<std::vector<int>> BopDataset::SymmetricClasses() const {
+  if (!has_model_infos_) return std::nullopt;
+  std::vector<int> classes;
+  for (const auto& [obj_id, info] : model_infos_) {
+    if (info.IsSymmetric()) classes.push_back(obj_id);
+  }
+  return classes;
 }
 
 double BopDataset::DepthScale(const FrameId& id) const {
@@ -414,8 +439,9 @@ const BopModelInfo* BopDataset::ModelInfo(int class_index) const {
   return it == model_infos_.end() ? nullptr : &it->second;
 }
 
-std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split) {
-  return BopDataset::Open(root, split);
+std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split,
+                                        RotationMode rotations) {
+  return BopDataset::Open(root, split, rotations);
 }
 
 }  // namespace posebench

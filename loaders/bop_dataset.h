@@ -7,6 +7,8 @@
 //                                             models_eval/ is absent
 //   ROOT/models_eval/models_info.json       optional: per obj_id {diameter (mm), min_x..size_z,
 //                                             symmetries_discrete, symmetries_continuous}
+//   ROOT/test_targets_bop19.json            optional (split "test" only): [{scene_id, im_id,
+//                                             obj_id, inst_count}], the BOP19 evaluation targets
 // Millimetres become metres here, once, at load. obj_id k is YCB-Video class k
 // (ObjectClasses::Ycbv()); a frame is FrameId{scene_id, im_id}. docs/formats-bop.md.
 //
@@ -51,27 +53,48 @@ struct BopModelInfo {
   }
 };
 
+// test_targets_bop19.json (bop_toolkit scripts/enumerate_test_targets.py): a JSON array of
+// {scene_id, im_id, obj_id, inst_count}, one per (image, object). Returns inst_count by obj_id
+// per frame. InputError naming the file and the entry ("field '[3].obj_id'") for anything else,
+// a scene not in `scene_ids`, an obj_id outside `classes` or a (frame, object) listed twice.
+std::map<FrameId, std::map<int, int>> ReadBopTargets(const std::string& path,
+                                                     const std::vector<int>& scene_ids,
+                                                     const ObjectClasses& classes);
+
 class BopDataset : public Dataset {
  public:
   // Throws InputError when ROOT/<split> has no scene folder, when neither models_eval/ nor
   // models/ exists, or when models_info.json is present but malformed. Scene JSON files are
   // read on first use.
+  // `rotations` applies to scene_gt.json's cam_R_m2c and models_info's symmetries_discrete.
   static std::unique_ptr<BopDataset> Open(const std::string& root,
-                                          const std::string& split = "test");
+                                          const std::string& split = "test",
+                                          RotationMode rotations = RotationMode::kAsStored);
   ~BopDataset() override;
 
   const std::string& root() const override { return root_; }
   const char* layout() const override { return "bop"; }
   const ObjectClasses& classes() const override { return classes_; }
-  // Every im_id of every scene's scene_gt.json, in (scene, frame) order (reads every scene).
+  // The frames of test_targets_bop19.json when it is present, else every im_id of every scene's
+  // scene_gt.json; in (scene, frame) order.
   std::vector<FrameId> DefaultFrames() const override;
   std::vector<FrameId> KeyframeList() const override { return {}; }
   std::string AnnotationPath(const FrameId& id) const override;  // .../0000SS/scene_gt.json
   bool HasFrame(const FrameId& id) const override;
+  // For a frame of test_targets_bop19.json, only the target instances, as bop_toolkit's
+  // eval_calc_scores.py with visib_gt_min = -1 (BOP19): per target object the inst_count most
+  // visible ground-truth instances (visib_fract, scene_gt_info.json; ties and unknown
+  // visibility keep file order), in file order; other instances are left out, not misses.
   FrameGt LoadFrameGt(const FrameId& id) const override;
   // Vertices of obj_0000XX.ply exactly as in the file (no merging), mm -> metres.
   std::vector<Eigen::Vector3d> LoadModelPoints(int class_index) const override;
   std::string ModelPath(int class_index) const override;
+  // The obj_ids of models_info.json with symmetries; nullopt when the file is absent.
+  std::optional<std::vector<int>> SymmetricClasses() const override;
+  // ROOT/test_targets_bop19.json when it was read, else empty.
+  const std::string& targets_path() const { return targets_path_; }
+  // Per frame of the targets file, inst_count by obj_id; empty when there is no targets file.
+  const std::map<FrameId, std::map<int, int>>& targets() const { return targets_; }
 
   const std::string& split() const { return split_; }
   const std::string& models_dir() const { return models_dir_; }  // ROOT/models_eval or ROOT/models
@@ -94,9 +117,13 @@ class BopDataset : public Dataset {
   std::string root_;
   std::string split_;
   std::string models_dir_;
+  RotationMode rotations_ = RotationMode::kAsStored;
   ObjectClasses classes_;
   std::vector<int> scene_ids_;
   std::map<int, BopModelInfo> model_infos_;
+  bool has_model_infos_ = false;
+  std::string targets_path_;
+  std::map<FrameId, std::map<int, int>> targets_;
   mutable std::mutex mutex_;
   mutable std::map<int, std::shared_ptr<const Scene>> scenes_;
 };

@@ -189,5 +189,87 @@ TEST_F(BopDatasetTest, ErrorsNameFileAndFieldPath) {
   EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 2}), HasSubstr("expected the split folder 'test'"));
 }
 
+// test_targets_bop19.json: the default frames, and per frame the inst_count most visible
+// instances of each target object (bop_toolkit eval_calc_scores.py, visib_gt_min = -1).
+TEST_F(BopDatasetTest, TargetsGiveTheFramesAndInstances) {
+  Write(root_ / "test/000050/scene_gt.json",
+        R"({"3": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 600],
+                    "obj_id": 5},
+                   {"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 700],
+                    "obj_id": 5},
+                   {"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 800],
+                    "obj_id": 6}]})");
+  Write(root_ / "test/000050/scene_gt_info.json",
+        R"({"3": [{"visib_fract": 0.2}, {"visib_fract": 0.9}, {"visib_fract": 1.0}]})");
+  Write(root_ / "test_targets_bop19.json",
+        R"([{"im_id": 1, "inst_count": 1, "obj_id": 21, "scene_id": 48},
+            {"im_id": 3, "inst_count": 1, "obj_id": 5, "scene_id": 50},
+            {"im_id": 3, "inst_count": 1, "obj_id": 6, "scene_id": 50}])");
+  const std::unique_ptr<BopDataset> dataset = BopDataset::Open(root_.string());
+  EXPECT_EQ(dataset->targets_path(), (root_ / "test_targets_bop19.json").string());
+  EXPECT_EQ(dataset->DefaultFrames(), (std::vector<FrameId>{FrameId{48, 1}, FrameId{50, 3}}));
+  const FrameGt one = dataset->LoadFrameGt(FrameId{48, 1});
+  ASSERT_EQ(one.instances.size(), 1u);  // object 2 is not a target of this image
+  EXPECT_EQ(one.instances[0].class_index, 21);
+  const FrameGt three = dataset->LoadFrameGt(FrameId{50, 3});
+  ASSERT_EQ(three.instances.size(), 2u);
+  EXPECT_EQ(three.instances[0].class_index, 5);  // the more visible of the two, file order kept
+  EXPECT_DOUBLE_EQ(three.instances[0].cam_from_model.translation.z(), 0.7);
+  EXPECT_EQ(three.instances[1].class_index, 6);
+  // A frame that the targets do not list keeps all its instances (evaluated only on request).
+  EXPECT_EQ(dataset->LoadFrameGt(FrameId{48, 7}).instances.size(), 1u);
+  // Another split ignores the test targets.
+  fs::rename(root_ / "test", root_ / "val");
+  EXPECT_TRUE(BopDataset::Open(root_.string(), "val")->targets_path().empty());
+}
+
+TEST_F(BopDatasetTest, TargetErrorsNameTheEntry) {
+  auto error = [&](const std::string& text) -> std::string {
+    Write(root_ / "test_targets_bop19.json", text);
+    try {
+      BopDataset::Open(root_.string());
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_THAT(error("{}"), HasSubstr("test_targets_bop19.json: expected a non-empty JSON array"));
+  EXPECT_THAT(error("[]"), HasSubstr("got an empty array"));
+  EXPECT_THAT(error(R"([{"im_id": 1, "obj_id": 2, "scene_id": 48}])"),
+              HasSubstr("field '[0]': expected a member 'inst_count'"));
+  EXPECT_THAT(error(R"([{"im_id": 1, "inst_count": 0, "obj_id": 2, "scene_id": 48}])"),
+              HasSubstr("field '[0].inst_count': expected an integer >= 1, got 0"));
+  EXPECT_THAT(error(R"([{"im_id": 1, "inst_count": 1, "obj_id": 22, "scene_id": 48}])"),
+              HasSubstr("field '[0].obj_id': expected an obj_id in 1..21"));
+  EXPECT_THAT(error(R"([{"im_id": 1, "inst_count": 1, "obj_id": 2, "scene_id": 49}])"),
+              HasSubstr("field '[0].scene_id': expected a scene of the split, got 49"));
+  EXPECT_THAT(error(R"([{"im_id": 1, "inst_count": 1, "obj_id": 2, "scene_id": 48},
+                        {"im_id": 1, "inst_count": 2, "obj_id": 2, "scene_id": 48}])"),
+              HasSubstr("field '[1]': scene_id 48 im_id 1 obj_id 2 is listed twice"));
+}
+
+TEST_F(BopDatasetTest, SymmetricClassesFromModelsInfo) {
+  EXPECT_EQ(BopDataset::Open(root_.string())->SymmetricClasses(), (std::vector<int>{13, 16}));
+  fs::remove(root_ / "models_eval/models_info.json");
+  EXPECT_EQ(BopDataset::Open(root_.string())->SymmetricClasses(), std::nullopt);
+}
+
+// Rotations are used as stored (bop_toolkit), or the nearest rotation on request.
+TEST_F(BopDatasetTest, RotationsAsStoredByDefault) {
+  Write(root_ / "test/000048/scene_gt.json",
+        R"({"1": [{"cam_R_m2c": [0.99999, 0.000004, 0, -0.000004, 1.000003, 0, 0, 0, 1],
+                    "cam_t_m2c": [0, 0, 500], "obj_id": 2}]})");
+  fs::remove(root_ / "test/000048/scene_gt_info.json");
+  Eigen::Matrix3d stored;
+  stored << 0.99999, 0.000004, 0, -0.000004, 1.000003, 0, 0, 0, 1;
+  const FrameGt as_stored = BopDataset::Open(root_.string())->LoadFrameGt(FrameId{48, 1});
+  EXPECT_TRUE(as_stored.instances[0].cam_from_model.rotation == stored);
+  const FrameGt nearest = BopDataset::Open(root_.string(), "test", RotationMode::kNearestRotation)
+                              ->LoadFrameGt(FrameId{48, 1});
+  const Eigen::Matrix3d& r = nearest.instances[0].cam_from_model.rotation;
+  EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((r - stored).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 }  // namespace
 }  // namespace posebench

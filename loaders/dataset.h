@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ class Dataset {
   // (results_PoseCNN_RSS2018/%06d.mat), whatever subset is evaluated. Empty when the layout has
   // none.
   virtual std::vector<FrameId> KeyframeList() const = 0;
+  // The file KeyframeList() was read from (for messages); empty when the layout has none.
+  virtual std::string KeyframeListPath() const { return {}; }
 
   // The file that holds the frame's annotation (for messages), and whether it exists.
   virtual std::string AnnotationPath(const FrameId& id) const = 0;
@@ -42,11 +45,21 @@ class Dataset {
   // BOP: the vertices of models_eval/obj_0000XX.ply, or models/ when models_eval is absent).
   virtual std::vector<Eigen::Vector3d> LoadModelPoints(int class_index) const = 0;
   virtual std::string ModelPath(int class_index) const = 0;
+
+  // The classes whose model information declares a symmetry (BOP models_info.json:
+  // symmetries_discrete or symmetries_continuous), ascending; nullopt when the dataset has no
+  // such information (the YCB-Video layout, or a BOP copy without models_info.json).
+  virtual std::optional<std::vector<int>> SymmetricClasses() const { return std::nullopt; }
 };
 
 // Throws InputError when ROOT does not look like the layout (naming what is missing).
-std::unique_ptr<Dataset> OpenYcbvDataset(const std::string& root);
-std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split = "test");
+// `rotations`: ground-truth rotation matrices are used as stored (the toolbox's and bop_toolkit's
+// convention, default) or replaced by the nearest rotation (core/rigid3.h); a matrix that is not
+// a rotation within kRotationTolerance is an InputError either way.
+std::unique_ptr<Dataset> OpenYcbvDataset(const std::string& root,
+                                         RotationMode rotations = RotationMode::kAsStored);
+std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split = "test",
+                                        RotationMode rotations = RotationMode::kAsStored);
 
 // A list of "SSSS/FFFFFF" lines (image_sets/keyframe.txt or a user's subset); blank lines are
 // skipped; anything else is an InputError naming the line.

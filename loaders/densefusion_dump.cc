@@ -14,8 +14,10 @@ namespace {
 
 class DenseFusionDump : public KeyframeFileDump {
  public:
-  DenseFusionDump(std::string dir, std::string rois_dir, const std::vector<FrameId>& keyframes)
-      : KeyframeFileDump(std::move(dir), 4, keyframes), rois_dir_(std::move(rois_dir)) {}
+  DenseFusionDump(std::string dir, std::string rois_dir, const std::vector<FrameId>& keyframes,
+                  std::string keyframe_list)
+      : KeyframeFileDump(std::move(dir), 4, keyframes, std::move(keyframe_list)),
+        rois_dir_(std::move(rois_dir)) {}
 
   FrameEstimates Read(const FrameId& id) const override {
     const size_t i = IndexOf(id);
@@ -36,7 +38,8 @@ class DenseFusionDump : public KeyframeFileDump {
 }  // namespace
 
 std::unique_ptr<ResultDump> OpenDenseFusionDump(const std::string& dir, const std::string& rois_dir,
-                                                std::vector<FrameId> keyframes) {
+                                                std::vector<FrameId> keyframes,
+                                                const std::string& keyframe_list) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
     throw InputError(dir, "", "expected a folder of DenseFusion-format result files NNNN.mat");
@@ -46,7 +49,7 @@ std::unique_ptr<ResultDump> OpenDenseFusionDump(const std::string& dir, const st
                      "expected the folder of PoseCNN result files NNNNNN.mat whose 'rois' give "
                      "the DenseFusion rows their classes");
   }
-  return std::make_unique<DenseFusionDump>(dir, rois_dir, keyframes);
+  return std::make_unique<DenseFusionDump>(dir, rois_dir, keyframes, keyframe_list);
 }
 
 }  // namespace posebench

@@ -136,6 +136,14 @@ VerifyFinding Check(const ManifestEntry& entry, const VerifyOptions& options,
       return finding;
     }
   }
+  if (options.content) {
+    std::string problem = options.content(finding.local_path, entry.path);
+    if (!problem.empty()) {
+      finding.status = VerifyStatus::kCorrupt;
+      finding.detail = std::move(problem);
+      return finding;
+    }
+  }
   finding.status = VerifyStatus::kOk;
   return finding;
 }
@@ -265,11 +273,15 @@ const char* VerifyStatusName(VerifyStatus status) {
 
 VerifyReport VerifyDataset(const Manifest& manifest, const VerifyOptions& options) {
   VerifyReport report;
-  report.listed = static_cast<int64_t>(manifest.entries.size());
+  for (const ManifestEntry& entry : manifest.entries) {
+    if (!options.select || options.select(entry)) ++report.listed;
+  }
+  report.not_selected = static_cast<int64_t>(manifest.entries.size()) - report.listed;
   Progress progress("verify: files checked", report.listed, options.progress);
   std::set<std::string> listed;
   for (const ManifestEntry& entry : manifest.entries) {
     listed.insert(entry.path);
+    if (options.select && !options.select(entry)) continue;
     VerifyFinding finding = Check(entry, options, &report.bytes_hashed);
     switch (finding.status) {
       case VerifyStatus::kOk:
@@ -328,9 +340,13 @@ void PrintVerifyReport(const VerifyReport& report, std::ostream& out, int max_pe
     out << fmt::format("... and {} more {} (--all lists every one)\n", count,
                        VerifyStatusName(status));
   }
-  out << fmt::format("{} listed: {} ok, {} missing, {} corrupt; {} unexpected: {}\n", report.listed,
-                     report.ok, report.missing, report.corrupt, report.unexpected,
-                     report.complete() ? "complete" : "NOT complete");
+  out << fmt::format(
+      "{} listed: {} ok, {} missing, {} corrupt; {} unexpected: {}{}\n", report.listed, report.ok,
+      report.missing, report.corrupt, report.unexpected,
+      report.complete() ? "complete" : "NOT complete",
+      report.not_selected > 0
+          ? fmt::format(" ({} listed files outside --frames not checked)", report.not_selected)
+          : std::string());
 }
 
 }  // namespace posebench

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <optional>
 #include <ostream>
@@ -55,6 +56,13 @@ struct VerifyOptions {
   // Compare SHA-256 digests where the manifest gives one (sizes are always compared).
   bool check_hashes = true;
   std::ostream* progress = nullptr;  // files checked, on this stream (core/progress.h); may be null
+  // When set, only the entries it returns true for are checked (the others are counted in
+  // VerifyReport::not_selected and still count as listed for @exclusive patterns).
+  std::function<bool(const ManifestEntry&)> select;
+  // When set, called for every checked entry that is present with the right size and digest
+  // (local path, manifest path); a non-empty return makes the entry corrupt with that detail
+  // (posebench verify reads the -meta.mat headers this way). Must not throw.
+  std::function<std::string(const std::string& local_path, const std::string& path)> content;
 };
 
 enum class VerifyStatus { kOk, kMissing, kCorrupt, kUnexpected };
@@ -68,7 +76,8 @@ struct VerifyFinding {
 };
 
 struct VerifyReport {
-  int64_t listed = 0;
+  int64_t listed = 0;        // entries checked
+  int64_t not_selected = 0;  // entries VerifyOptions::select left out
   int64_t ok = 0;
   int64_t missing = 0;
   int64_t corrupt = 0;

@@ -208,6 +208,40 @@ TEST_F(VerifyTest, FolderOverrideReadsResultsElsewhere) {
   EXPECT_THAT(text.str(), HasSubstr("... and 1 more unexpected"));
 }
 
+// verify --frames and the -meta.mat header check use these two hooks.
+TEST_F(VerifyTest, SelectAndContentChecks) {
+  VerifyOptions options;
+  options.select = [](const ManifestEntry& e) { return e.path != "data/0048/000002-meta.mat"; };
+  std::vector<std::string> seen;
+  options.content = [&seen](const std::string& local, const std::string& path) {
+    seen.push_back(path);
+    return path == "data/0048/000001-meta.mat" && local.ends_with(path)
+               ? std::string("variable 'poses': expected 3x4xN double")
+               : std::string();
+  };
+  const VerifyReport report = Run(options);
+  EXPECT_EQ(report.listed, 3);
+  EXPECT_EQ(report.not_selected, 1);
+  EXPECT_EQ(report.missing, 0);  // the absent 000002 was not selected
+  EXPECT_EQ(report.ok, 2);
+  ASSERT_EQ(report.corrupt, 1);
+  EXPECT_EQ(report.problems[0].path, "data/0048/000001-meta.mat");
+  EXPECT_EQ(report.problems[0].detail, "variable 'poses': expected 3x4xN double");
+  EXPECT_EQ(seen, (std::vector<std::string>{"res/000000.mat", "res/000001.mat",
+                                            "data/0048/000001-meta.mat"}));
+  // Entries left out still count as listed for @exclusive: res/000001.mat is not unexpected.
+  options.select = [](const ManifestEntry& e) { return e.path == "res/000000.mat"; };
+  options.content = nullptr;
+  const VerifyReport one = Run(options);
+  EXPECT_TRUE(one.complete());
+  EXPECT_EQ(one.listed, 1);
+  std::ostringstream text;
+  PrintVerifyReport(one, text);
+  EXPECT_EQ(text.str(),
+            "1 listed: 1 ok, 0 missing, 0 corrupt; 0 unexpected: complete (3 listed files "
+            "outside --frames not checked)\n");
+}
+
 // The real files of the shared data, linked into a temporary dataset root: everything the
 // manifest lists with a hash is there and intact; the 2949 meta.mat files are not (the shared
 // data has no keyframe ground truth).

@@ -13,8 +13,16 @@
 
 namespace posebench {
 
-KeyframeIndex::KeyframeIndex(const std::vector<FrameId>& keyframes) {
+KeyframeIndex::KeyframeIndex(const std::vector<FrameId>& keyframes, std::string source)
+    : source_(std::move(source)) {
   for (size_t i = 0; i < keyframes.size(); ++i) index_.emplace(keyframes[i], i);
+}
+
+std::string KeyframeIndex::NotListedMessage(const FrameId& id) const {
+  return fmt::format(
+      "frame {} is not in the keyframe list {} ({} frames), whose 0-based positions name this "
+      "dump's files, so the dump cannot hold it",
+      id.ToString(), source_, index_.size());
 }
 
 std::optional<size_t> KeyframeIndex::Find(const FrameId& id) const {
@@ -26,10 +34,7 @@ std::optional<size_t> KeyframeIndex::Find(const FrameId& id) const {
 size_t KeyframeIndex::Get(const FrameId& id, const std::string& what) const {
   const std::optional<size_t> i = Find(id);
   if (!i) {
-    throw InputError(what, "",
-                     fmt::format("frame {} is not in the keyframe list (image_sets/keyframe.txt), "
-                                 "whose positions name the result files",
-                                 id.ToString()));
+    throw InputError(what, "", NotListedMessage(id));
   }
   return *i;
 }
@@ -84,6 +89,10 @@ std::string KeyframeFileDump::PathFor(const FrameId& id) const {
   return i ? fmt::format("{}/{:0{}d}.mat", dir_, *i, digits_) : std::string();
 }
 
+std::string KeyframeFileDump::MissingReason(const FrameId& id) const {
+  return index_.Find(id) ? std::string() : index_.NotListedMessage(id);
+}
+
 bool KeyframeFileDump::Has(const FrameId& id) const {
   const std::string path = PathFor(id);
   std::error_code ec;
@@ -118,8 +127,10 @@ namespace {
 
 class PoseCnnDump : public KeyframeFileDump {
  public:
-  PoseCnnDump(std::string dir, std::string variable, const std::vector<FrameId>& keyframes)
-      : KeyframeFileDump(std::move(dir), 6, keyframes), variable_(std::move(variable)) {}
+  PoseCnnDump(std::string dir, std::string variable, const std::vector<FrameId>& keyframes,
+              std::string keyframe_list)
+      : KeyframeFileDump(std::move(dir), 6, keyframes, std::move(keyframe_list)),
+        variable_(std::move(variable)) {}
 
   FrameEstimates Read(const FrameId& id) const override {
     IndexOf(id);
@@ -138,7 +149,8 @@ class PoseCnnDump : public KeyframeFileDump {
 }  // namespace
 
 std::unique_ptr<ResultDump> OpenPoseCnnDump(const std::string& dir, const std::string& variable,
-                                            std::vector<FrameId> keyframes) {
+                                            std::vector<FrameId> keyframes,
+                                            const std::string& keyframe_list) {
   if (variable != "poses" && variable != "poses_icp" && variable != "poses_refined") {
     throw InputError(dir, "",
                      fmt::format("expected the PoseCNN variable poses, poses_icp or "
@@ -149,7 +161,7 @@ std::unique_ptr<ResultDump> OpenPoseCnnDump(const std::string& dir, const std::s
   if (!std::filesystem::is_directory(dir, ec)) {
     throw InputError(dir, "", "expected a folder of PoseCNN result files NNNNNN.mat");
   }
-  return std::make_unique<PoseCnnDump>(dir, variable, keyframes);
+  return std::make_unique<PoseCnnDump>(dir, variable, keyframes, keyframe_list);
 }
 
 }  // namespace posebench

@@ -15,25 +15,32 @@ namespace posebench {
 class MatFile;
 
 // 0-based positions of frames in a keyframe list (the first occurrence wins).
+// `source` names the list's file, for messages.
 class KeyframeIndex {
  public:
-  explicit KeyframeIndex(const std::vector<FrameId>& keyframes);
+  KeyframeIndex(const std::vector<FrameId>& keyframes, std::string source);
   std::optional<size_t> Find(const FrameId& id) const;
+  // "frame F is not in the keyframe list SOURCE, whose 0-based positions name the result files".
+  std::string NotListedMessage(const FrameId& id) const;
   // InputError for a frame that is not in the list (`what` names the dump).
   size_t Get(const FrameId& id, const std::string& what) const;
 
  private:
   std::map<FrameId, size_t> index_;
+  std::string source_;
 };
 
 // A dump with one MAT file per keyframe, DIR/<0-based keyframe index, `digits` wide>.mat
 // (PoseCNN: 6 digits; DenseFusion and VideoPose: 4). Derived classes implement Read().
 class KeyframeFileDump : public ResultDump {
  public:
-  KeyframeFileDump(std::string dir, int digits, const std::vector<FrameId>& keyframes)
-      : dir_(std::move(dir)), digits_(digits), index_(keyframes) {}
+  KeyframeFileDump(std::string dir, int digits, const std::vector<FrameId>& keyframes,
+                   std::string keyframe_list)
+      : dir_(std::move(dir)), digits_(digits), index_(keyframes, std::move(keyframe_list)) {}
   std::string PathFor(const FrameId& id) const override;
   bool Has(const FrameId& id) const override;
+  // For a frame that is not in the keyframe list: KeyframeIndex::NotListedMessage.
+  std::string MissingReason(const FrameId& id) const override;
 
  protected:
   // The frame's keyframe index; InputError for a frame that is not in the keyframe list.

@@ -102,6 +102,15 @@ TEST(PoseCnnDump, ClassScoreAndPoseOfEachRow) {
   EXPECT_FALSE(dump->Has(FrameId{50, 7}));
   EXPECT_EQ(dump->PathFor(FrameId{50, 7}), "");
   ExpectInputError([&] { dump->Read(FrameId{50, 7}); }, {"0050/000007", "keyframe list"});
+  // Why it has none: the frame is not in the list the files are named by (which is named).
+  const std::string reason = dump->MissingReason(FrameId{50, 7});
+  EXPECT_NE(reason.find("0050/000007 is not in the keyframe list image_sets/keyframe.txt"),
+            std::string::npos)
+      << reason;
+  EXPECT_EQ(dump->MissingReason(kKeyframes[0]), "");  // a keyframe whose file is absent
+  const auto named = OpenPoseCnnDump(dir, "poses", kKeyframes, "/data/ycbv/image_sets/kf.txt");
+  EXPECT_NE(named->MissingReason(FrameId{50, 7}).find("/data/ycbv/image_sets/kf.txt"),
+            std::string::npos);
 }
 
 TEST(PoseCnnDump, NoDetectionsIsAnEmptyFrame) {

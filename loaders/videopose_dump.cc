@@ -18,8 +18,8 @@ namespace {
 
 class VideoPoseDump : public KeyframeFileDump {
  public:
-  VideoPoseDump(std::string dir, const std::vector<FrameId>& keyframes)
-      : KeyframeFileDump(std::move(dir), 4, keyframes) {}
+  VideoPoseDump(std::string dir, const std::vector<FrameId>& keyframes, std::string keyframe_list)
+      : KeyframeFileDump(std::move(dir), 4, keyframes, std::move(keyframe_list)) {}
 
   FrameEstimates Read(const FrameId& id) const override {
     IndexOf(id);
@@ -81,12 +81,13 @@ class VideoPoseDump : public KeyframeFileDump {
 }  // namespace
 
 std::unique_ptr<ResultDump> OpenVideoPoseDump(const std::string& dir,
-                                              std::vector<FrameId> keyframes) {
+                                              std::vector<FrameId> keyframes,
+                                              const std::string& keyframe_list) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
     throw InputError(dir, "", "expected a folder of VideoPose result files NNNN.mat");
   }
-  return std::make_unique<VideoPoseDump>(dir, keyframes);
+  return std::make_unique<VideoPoseDump>(dir, keyframes, keyframe_list);
 }
 
 }  // namespace posebench

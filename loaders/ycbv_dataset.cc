@@ -27,14 +27,19 @@ bool IsFile(const std::string& path) {
 // object holds no mutable state, so const methods are thread-safe.
 class YcbvDataset : public Dataset {
  public:
-  YcbvDataset(std::string root, ObjectClasses classes, std::vector<FrameId> keyframes)
-      : root_(std::move(root)), classes_(std::move(classes)), keyframes_(std::move(keyframes)) {}
+  YcbvDataset(std::string root, ObjectClasses classes, std::vector<FrameId> keyframes,
+              RotationMode rotations)
+      : root_(std::move(root)),
+        classes_(std::move(classes)),
+        keyframes_(std::move(keyframes)),
+        rotations_(rotations) {}
 
   const std::string& root() const override { return root_; }
   const char* layout() const override { return "ycbv"; }
   const ObjectClasses& classes() const override { return classes_; }
   std::vector<FrameId> DefaultFrames() const override { return keyframes_; }
   std::vector<FrameId> KeyframeList() const override { return keyframes_; }
+  std::string KeyframeListPath() const override { return root_ + "/image_sets/keyframe.txt"; }
 
   std::string AnnotationPath(const FrameId& id) const override {
     return YcbvFramePath(root_, id, "-meta.mat");
@@ -43,7 +48,7 @@ class YcbvDataset : public Dataset {
 
   FrameGt LoadFrameGt(const FrameId& id) const override {
     const std::string path = AnnotationPath(id);
-    return FrameGtFromYcbvMeta(ReadYcbvMeta(path), id, path, classes_.size());
+    return FrameGtFromYcbvMeta(ReadYcbvMeta(path), id, path, classes_.size(), rotations_);
   }
 
   std::vector<Eigen::Vector3d> LoadModelPoints(int class_index) const override {
@@ -63,6 +68,7 @@ class YcbvDataset : public Dataset {
   std::string root_;
   ObjectClasses classes_;
   std::vector<FrameId> keyframes_;
+  RotationMode rotations_;
 };
 
 }  // namespace
@@ -75,7 +81,7 @@ std::string YcbvPointsPath(const std::string& root, std::string_view object_name
   return fmt::format("{}/models/{}/points.xyz", root, object_name);
 }
 
-std::unique_ptr<Dataset> OpenYcbvDataset(const std::string& root) {
+std::unique_ptr<Dataset> OpenYcbvDataset(const std::string& root, RotationMode rotations) {
   if (!IsDirectory(root)) {
     throw InputError(root, "", "expected a YCB-Video dataset folder, but it does not exist");
   }
@@ -106,7 +112,8 @@ std::unique_ptr<Dataset> OpenYcbvDataset(const std::string& root) {
   }
   ObjectClasses classes = ObjectClasses::Read(classes_path);
   if (classes.size() == 0) throw InputError(classes_path, "", "expected class names, got none");
-  return std::make_unique<YcbvDataset>(root, std::move(classes), ReadFrameList(keyframe_path));
+  return std::make_unique<YcbvDataset>(root, std::move(classes), ReadFrameList(keyframe_path),
+                                       rotations);
 }
 
 }  // namespace posebench

@@ -1,8 +1,10 @@
 #include "loaders/ycbv_meta.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.h"
 #include "loaders/mat_file.h"
@@ -85,7 +87,7 @@ YcbvMeta ReadYcbvMeta(MatFile& file) {
 }
 
 FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::string& source,
-                            int num_classes) {
+                            int num_classes, RotationMode rotations) {
   FrameGt gt;
   gt.id = id;
   const Eigen::Matrix3d& k = meta.intrinsic_matrix;
@@ -111,7 +113,8 @@ FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::
                                    num_classes, class_index, i + 1));
     }
     const Eigen::Matrix<double, 3, 4>& rt = meta.cam_from_model[i];
-    const PoseOrDefect pose = Rigid3FromMatrix(rt.leftCols<3>(), rt.col(3));
+    const PoseOrDefect pose =
+        Rigid3FromMatrix(rt.leftCols<3>(), rt.col(3), kRotationTolerance, rotations);
     if (!pose.ok()) {
       throw InputError(source, "variable 'poses'",
                        fmt::format("instance {} (poses(:,:,{})): expected [R | t] with R a "
@@ -126,6 +129,51 @@ FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::
     gt.instances.push_back(instance);
   }
   return gt;
+}
+
+YcbvMetaCheck CheckYcbvMetaFile(const std::string& path, int num_classes) {
+  YcbvMetaCheck check;
+  try {
+    MatFile file = MatFile::Open(path);
+    check.variables = file.VariableNames();
+    std::vector<std::string> absent;
+    for (const char* name : kYcbvMetaVariables) {
+      if (std::find(check.variables.begin(), check.variables.end(), name) ==
+          check.variables.end()) {
+        absent.emplace_back(name);
+      }
+    }
+    if (!absent.empty()) {
+      check.problem = fmt::format("expected the variables {}; missing {} (present: {})",
+                                  fmt::join(kYcbvMetaVariables, ", "), fmt::join(absent, ", "),
+                                  check.variables.empty()
+                                      ? std::string("none")
+                                      : fmt::format("{}", fmt::join(check.variables, ", ")));
+      return check;
+    }
+    for (const std::string& name : check.variables) {
+      const MatClass c = file.ClassOf(name);
+      if (name == "vertmap" && c != MatClass::kSingle && c != MatClass::kDouble) {
+        check.problem =
+            fmt::format("variable 'vertmap': expected single (480x640x3), got {}", MatClassName(c));
+        return check;
+      }
+    }
+    const YcbvMeta meta = ReadYcbvMeta(file);
+    FrameGtFromYcbvMeta(meta, FrameId{}, path, num_classes);
+    if (std::find(check.variables.begin(), check.variables.end(), "rotation_translation_matrix") !=
+        check.variables.end()) {
+      const MatArray camera =
+          file.ReadNumeric("rotation_translation_matrix", {3, 4}, {MatClass::kDouble});
+      RequireFinite(path, camera);
+      check.has_camera_pose = true;
+    }
+  } catch (const InputError& e) {
+    std::string message = e.what();
+    if (message.rfind(path + ": ", 0) == 0) message = message.substr(path.size() + 2);
+    check.problem = message;
+  }
+  return check;
 }
 
 }  // namespace posebench

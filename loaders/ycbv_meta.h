@@ -1,6 +1,7 @@
 // YCB-Video per-frame annotation `data/SSSS/FFFFFF-meta.mat` (MAT v5). Only the variables below
 // are read, each through its own Mat_VarRead; `vertmap` (480x640x3 single), `center`,
-// `rotation_translation_matrix` are never touched. Format: docs/formats-ycbv.md.
+// `rotation_translation_matrix` are never touched (CheckYcbvMetaFile, for `posebench verify`,
+// also reads `rotation_translation_matrix`). Format: docs/formats-ycbv.md.
 #pragma once
 
 #include <string>
@@ -40,10 +41,25 @@ YcbvMeta ReadYcbvMeta(const std::string& path);
 YcbvMeta ReadYcbvMeta(MatFile& file);
 
 // The frame's ground truth. Each pose must be a rotation (Rigid3FromMatrix, tolerance 1e-3;
-// re-orthonormalised), else InputError naming `source`, variable 'poses' and the instance;
-// class indices above `num_classes` are an InputError (num_classes <= 0: not checked);
-// intrinsic_matrix must be [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0.
+// used as stored, or the nearest rotation with RotationMode::kNearestRotation), else InputError
+// naming `source`, variable 'poses' and the instance; class indices above `num_classes` are an
+// InputError (num_classes <= 0: not checked); intrinsic_matrix must be [fx 0 cx; 0 fy cy; 0 0 1]
+// with fx, fy > 0.
 FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::string& source,
-                            int num_classes = 0);
+                            int num_classes = 0, RotationMode rotations = RotationMode::kAsStored);
+
+// What `posebench verify` checks in a -meta.mat, never reading `vertmap`: the variables present
+// and their classes (headers only: MatFile::VariableNames, ClassOf), then everything evaluation
+// reads (ReadYcbvMeta, FrameGtFromYcbvMeta: shapes, classes, finite values, rotations; class
+// indices up to `num_classes`) and, when present, `rotation_translation_matrix` (3x4 double, the
+// camera pose that motion=odometry uses).
+struct YcbvMetaCheck {
+  // Empty when the file passes, else the first problem without the path ("variable 'poses':
+  // expected 3x4xN double, got 3x3 double").
+  std::string problem;
+  std::vector<std::string> variables;  // in file order (empty when the file cannot be opened)
+  bool has_camera_pose = false;        // rotation_translation_matrix present and well formed
+};
+YcbvMetaCheck CheckYcbvMetaFile(const std::string& path, int num_classes);
 
 }  // namespace posebench

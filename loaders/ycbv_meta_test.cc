@@ -1,5 +1,6 @@
 #include "loaders/ycbv_meta.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -239,6 +240,73 @@ TEST(YcbvMetaErrors, ClassAboveTheClassList) {
         FrameGtFromYcbvMeta(meta, FrameId{48, 1}, "m.mat", 2);
       },
       {"m.mat: variable 'cls_indexes'", "expected class indices 1..2, got 3"});
+}
+
+// Issue 9 item 8: real ground truth is stored rounded; it is used exactly as stored by default.
+TEST(YcbvMeta, RealRotationsAreUsedAsStored) {
+  const auto dir = RealYcbvDir();
+  if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
+  double max_off_rotation = 0.0;
+  for (const char* stem : {"000001", "000002"}) {
+    const std::string path = *dir + "/meta_samples/" + stem + "-meta.mat";
+    const YcbvMeta meta = ReadYcbvMeta(path);
+    const FrameGt stored = FrameGtFromYcbvMeta(meta, FrameId{0, 1}, path, 21);
+    const FrameGt nearest =
+        FrameGtFromYcbvMeta(meta, FrameId{0, 1}, path, 21, RotationMode::kNearestRotation);
+    for (size_t k = 0; k < meta.cam_from_model.size(); ++k) {
+      const Eigen::Matrix3d raw = meta.cam_from_model[k].leftCols<3>();
+      EXPECT_TRUE(stored.instances[k].cam_from_model.rotation == raw) << path << " " << k;
+      EXPECT_TRUE(stored.instances[k].cam_from_model.translation == meta.cam_from_model[k].col(3));
+      const Eigen::Matrix3d& r = nearest.instances[k].cam_from_model.rotation;
+      EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-14);
+      max_off_rotation =
+          std::max(max_off_rotation,
+                   (raw.transpose() * raw - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff());
+    }
+  }
+  // The stored matrices are rotations only to rounding: the two modes do differ on real data.
+  EXPECT_GT(max_off_rotation, 1e-9);
+  EXPECT_LT(max_off_rotation, 1e-3);
+}
+
+TEST(YcbvMetaCheck, RealSamplesPassWithTheirHeader) {
+  const auto dir = RealYcbvDir();
+  if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
+  const YcbvMetaCheck check = CheckYcbvMetaFile(*dir + "/meta_samples/000002-meta.mat", 21);
+  EXPECT_EQ(check.problem, "");
+  EXPECT_TRUE(check.has_camera_pose);
+  for (const char* name : {"poses", "cls_indexes", "intrinsic_matrix", "factor_depth", "vertmap",
+                           "center", "rotation_translation_matrix"}) {
+    EXPECT_NE(std::find(check.variables.begin(), check.variables.end(), name),
+              check.variables.end())
+        << name;
+  }
+}
+
+TEST(YcbvMetaCheck, NamesTheFirstProblemWithoutThePath) {
+  const YcbvMetaCheck ok = CheckYcbvMetaFile(WriteMeta("check_ok-meta.mat", {}), 21);
+  EXPECT_EQ(ok.problem, "");
+  EXPECT_FALSE(ok.has_camera_pose);  // no rotation_translation_matrix in this file
+  MetaSpec no_factor;
+  no_factor.drop_factor_depth = true;
+  const std::string missing_path = WriteMeta("check_missing-meta.mat", no_factor);
+  const YcbvMetaCheck missing = CheckYcbvMetaFile(missing_path, 21);
+  EXPECT_NE(missing.problem.find("missing factor_depth (present: cls_indexes, intrinsic_matrix, "
+                                 "poses)"),
+            std::string::npos)
+      << missing.problem;
+  MetaSpec shape;
+  shape.poses = std::vector<double>(9, 0.0);
+  shape.poses_dims = {3, 3};
+  const std::string shape_path = WriteMeta("check_shape-meta.mat", shape);
+  const YcbvMetaCheck bad = CheckYcbvMetaFile(shape_path, 21);
+  EXPECT_EQ(bad.problem.rfind("variable 'poses': expected 3x4xN double, got 3x3 double", 0), 0u)
+      << bad.problem;
+  // Class indices above the class list are found too (what evaluation would reject).
+  EXPECT_NE(CheckYcbvMetaFile(WriteMeta("check_classes-meta.mat", {}), 2)
+                .problem.find("variable 'cls_indexes'"),
+            std::string::npos);
+  EXPECT_NE(CheckYcbvMetaFile(TestDir() + "/absent-meta.mat", 21).problem, "");
 }
 
 }  // namespace

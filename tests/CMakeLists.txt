@@ -9,6 +9,17 @@ posebench_test(evaluate_e2e_test
   LABELS e2e)
 add_dependencies(evaluate_e2e_test posebench)
 
+# Issue 9 item 8: rotations used as stored, on the real rounded ground truth (shared data).
+posebench_test(rotations_as_stored_test
+  SRCS rotations_as_stored_test.cc
+  DEPS posebench_eval fmt::fmt)
+
+posebench_test(evaluate_dumps_e2e_test
+  SRCS evaluate_dumps_e2e_test.cc
+  DEPS posebench_test_support posebench_eval
+  LABELS e2e)
+add_dependencies(evaluate_dumps_e2e_test posebench)
+
 posebench_test(gate_e2e_test
   SRCS gate_e2e_test.cc
   DEPS posebench_test_support posebench_eval nlohmann_json::nlohmann_json

@@ -16,7 +16,8 @@
 
 namespace posebench::cli {
 
-std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout) {
+std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout,
+                                     RotationMode rotations) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(root, ec)) throw InputError(root, "", "--dataset: expected a folder");
@@ -27,10 +28,31 @@ std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string&
                  ? "bop"
                  : "ycbv";
   }
-  if (chosen == "ycbv") return OpenYcbvDataset(root);
-  if (chosen == "bop") return OpenBopDataset(root);
+  if (chosen == "ycbv") return OpenYcbvDataset(root, rotations);
+  if (chosen == "bop") return OpenBopDataset(root, "test", rotations);
   throw UsageError(fmt::format("--layout: expected ycbv, bop or auto, got '{}'", layout));
 }
+
+namespace {
+
+// --symmetric models_info: the objects the dataset's models_info.json gives symmetries
+// (symmetries_discrete or symmetries_continuous), docs/formats-bop.md.
+SymmetricSet SymmetricSetFor(const std::string& spec, const Dataset& dataset) {
+  if (spec != "models_info") return ParseSymmetricSet(spec, dataset.classes());
+  const std::optional<std::vector<int>> classes = dataset.SymmetricClasses();
+  if (!classes) {
+    throw UsageError(
+        fmt::format("--symmetric models_info: the dataset {} ({} layout) has no "
+                    "models_info.json to take symmetries from",
+                    dataset.root(), dataset.layout()));
+  }
+  SymmetricSet set;
+  set.name = "models_info";
+  for (const int c : *classes) set.objects.insert(dataset.classes().Name(c));
+  return set;
+}
+
+}  // namespace
 
 std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames) {
   if (frames.empty() || frames == "keyframes") return dataset.DefaultFrames();
@@ -38,11 +60,12 @@ std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& fra
 }
 
 ResultsFile RunEvaluation(const EvaluateRequest& request) {
-  const std::unique_ptr<Dataset> dataset = OpenDataset(request.dataset, request.layout);
+  const std::unique_ptr<Dataset> dataset =
+      OpenDataset(request.dataset, request.layout, request.rotations);
   const std::vector<FrameId> frames = SelectFrames(*dataset, request.frames);
   if (frames.empty()) throw InputError(request.frames, "", "the frame list is empty");
   EvaluateOptions options = request.options;
-  options.summary.symmetric = ParseSymmetricSet(request.symmetric, dataset->classes());
+  options.summary.symmetric = SymmetricSetFor(request.symmetric, *dataset);
   std::vector<MethodInput> methods;
   for (const std::string& text : request.methods) {
     const MethodSpec spec = ParseMethodSpec(text);
@@ -51,7 +74,7 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
         throw UsageError(fmt::format("--method: the name '{}' is used twice", spec.name));
       }
     }
-    methods.push_back(OpenMethod(spec, *dataset));
+    methods.push_back(OpenMethod(spec, *dataset, request.rotations));
   }
   ResultsFile results = Evaluate(*dataset, frames, methods, options);
   results.provenance.posebench_version = kVersion;
@@ -97,11 +120,12 @@ Command EvaluateCommand() {
                            "dataset's image_sets/keyframe.txt)");
             app.add_option("--method", request->methods,
                            "NAME=FORMAT:PATH[:OPTION]; FORMAT posecnn, densefusion, bop, "
-                           "videopose (repeatable)")
+                           "videopose, poserbpf, poserbpf-log (repeatable)")
                 ->required();
             app.add_option("--symmetric", request->symmetric,
                            "objects scored with ADD-S in ADD(-S): none, densefusion (default), "
-                           "bop, or a comma-separated list");
+                           "bop, models_info (BOP layout: the dataset's symmetric models), or a "
+                           "comma-separated list");
             app.add_option("--max-threshold", request->options.summary.max_threshold,
                            "AUC threshold in metres (default 0.1)");
             app.add_option("--duplicates", request->duplicates,
@@ -114,6 +138,11 @@ Command EvaluateCommand() {
             app.add_flag("--allow-missing", request->options.allow_missing,
                          "count frames missing from the dataset or a method as misses instead "
                          "of failing");
+            app.add_flag_function(
+                "--nearest-rotation",
+                [request](std::int64_t) { request->rotations = RotationMode::kNearestRotation; },
+                "replace stored rotation matrices (ground truth, bop R) by the nearest rotation "
+                "(SVD) instead of using them as stored");
             app.add_option("--threads", request->options.threads, "threads (default: all cores)");
             app.add_flag("--quiet", *quiet, "no progress on stderr");
             app.add_option("--out", *out, "results file to write (JSON)")->required();

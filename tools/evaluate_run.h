@@ -19,10 +19,12 @@ struct EvaluateRequest {
   std::string symmetric = "densefusion";
   std::string duplicates = "highest-score";
   std::string invalid_estimates = "count";
+  RotationMode rotations = RotationMode::kAsStored;  // of the dataset and of bop dumps
   EvaluateOptions options;
 };
 
-std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout);
+std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout,
+                                     RotationMode rotations = RotationMode::kAsStored);
 ResultsFile RunEvaluation(const EvaluateRequest& request);
 void PrintSummary(const ResultsFile& results, std::ostream& out);
 
