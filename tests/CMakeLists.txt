@@ -20,6 +20,12 @@ posebench_test(evaluate_dumps_e2e_test
   LABELS e2e)
 add_dependencies(evaluate_dumps_e2e_test posebench)
 
+posebench_test(verify_frames_e2e_test
+  SRCS verify_frames_e2e_test.cc
+  DEPS posebench_test_support posebench_loaders
+  LABELS e2e)
+add_dependencies(verify_frames_e2e_test posebench)
+
 posebench_test(gate_e2e_test
   SRCS gate_e2e_test.cc
   DEPS posebench_test_support posebench_eval nlohmann_json::nlohmann_json
