@@ -1,8 +1,10 @@
 // End to end through the posebench binary: the PoseRBPF formats (`poserbpf`, `poserbpf-log`),
 // the message for a frame outside the keyframe list of a dump named by keyframe index, and
-// --nearest-rotation / --symmetric models_info of `evaluate`.
+// --nearest-rotation / --symmetric models_info of `evaluate`, and the BOP layout's
+// test_targets_bop19.json.
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -155,6 +157,48 @@ TEST_F(EvaluateDumpsE2e, NearestRotationAndModelsInfoOptions) {
   fs::remove(Out());
   ExpectError(Evaluate("RBPF=poserbpf:" + mat_dir, {"--symmetric", "models_info"}),
               {"--symmetric models_info", "no models_info.json"});
+}
+
+// The BOP layout with test_targets_bop19.json and models_info.json: the targets give the frames
+// and instances, `--symmetric models_info` the symmetric set.
+TEST(EvaluateBopTargetsE2e, TargetsAndModelsInfoSymmetries) {
+  const std::string root = FreshDir("evaluate_bop_targets_e2e");
+  const std::string identity = "[1, 0, 0, 0, 1, 0, 0, 0, 1]";
+  WriteText(root + "/test/000048/scene_gt.json",
+            fmt::format(R"({{"1": [{{"cam_R_m2c": {0}, "cam_t_m2c": [0, 0, 700], "obj_id": 13}},
+                                   {{"cam_R_m2c": {0}, "cam_t_m2c": [50, 0, 700], "obj_id": 2}}],
+                            "2": [{{"cam_R_m2c": {0}, "cam_t_m2c": [0, 0, 710], "obj_id": 13}}]}})",
+                        identity));
+  WriteText(root + "/test/000048/scene_camera.json",
+            R"({"1": {"cam_K": [1066.778, 0, 312.9869, 0, 1067.487, 241.3109, 0, 0, 1]},
+                "2": {"cam_K": [1066.778, 0, 312.9869, 0, 1067.487, 241.3109, 0, 0, 1]}})");
+  for (int obj : {2, 13}) {
+    WriteText(root + fmt::format("/models_eval/obj_{:06d}.ply", obj),
+              "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+              "property float z\nend_header\n-50 0 0\n50 0 0\n0 80 0\n0 0 -25\n");
+  }
+  WriteText(root + "/models_eval/models_info.json",
+            R"({"2": {"diameter": 100.0},
+                "13": {"diameter": 100.0,
+                       "symmetries_continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0]}]}})");
+  // Only the bowl of image 1 is a target: image 2 and the cracker box are not evaluated.
+  WriteText(root + "/test_targets_bop19.json",
+            R"([{"im_id": 1, "inst_count": 1, "obj_id": 13, "scene_id": 48}])");
+  WriteText(root + "/est.csv",
+            "scene_id,im_id,obj_id,score,R,t,time\n"
+            "48,1,13,0.9,1 0 0 0 1 0 0 0 1,0 0 701,0.5\n");
+  const std::string out = root + "/results.json";
+  const CliResult r =
+      RunPosebench({"evaluate", "--dataset", root, "--method", "E=bop:" + root + "/est.csv",
+                    "--symmetric", "models_info", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const ResultsFile results = ReadResultsJson(out);
+  EXPECT_EQ(results.provenance.frame_count, 1);
+  ASSERT_EQ(results.methods[0].instances.size(), 1u);
+  EXPECT_EQ(results.methods[0].instances[0].object, "024_bowl");
+  EXPECT_NEAR(results.methods[0].instances[0].errors.add, 0.001, 1e-12);
+  EXPECT_EQ(results.options.symmetric.name, "models_info");
+  EXPECT_EQ(results.options.symmetric.objects, (std::set<std::string>{"024_bowl"}));
 }
 
 }  // namespace
