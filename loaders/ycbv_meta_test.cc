@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -265,6 +266,7 @@ TEST(YcbvMeta, RealRotationsAreUsedAsStored) {
     }
   }
   // The stored matrices are rotations only to rounding: the two modes do differ on real data.
+  std::cout << "max |R^T R - I| of the real samples: " << max_off_rotation << "\n";
   EXPECT_GT(max_off_rotation, 1e-9);
   EXPECT_LT(max_off_rotation, 1e-3);
 }

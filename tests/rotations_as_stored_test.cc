@@ -264,6 +264,8 @@ TEST_F(RotationsAsStored, AddAddsAndAucsEqualAPlainComputation) {
   RecordProperty("bop_adds_gap_m", fmt::format("{:.3g}", bop_adds_gap));
   std::cout << fmt::format("BOP ADD-S gap to the camera-frame computation: {:.3g} m\n",
                            bop_adds_gap);
+  std::cout << fmt::format("largest ADD change with --nearest-rotation: {:.3g} m\n",
+                           max_nearest_change);
   // The test can fail: re-orthonormalising the rounded matrices moves ADD by far more than 1e-12.
   EXPECT_GT(max_nearest_change, 1e-10);
 }
