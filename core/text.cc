@@ -1,5 +1,7 @@
 #include "core/text.h"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <ctime>
 
@@ -56,6 +58,73 @@ std::optional<long long> ParseInt(std::string_view text) {
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) return std::nullopt;
   return value;
+}
+
+namespace {
+
+std::string Fold(std::string_view text) {
+  std::string folded(text);
+  for (char& c : folded) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (c == '_') c = '-';
+  }
+  return folded;
+}
+
+}  // namespace
+
+size_t EditDistance(std::string_view a, std::string_view b) {
+  // Optimal string alignment: three rolling rows (the transposition looks two rows back).
+  std::vector<size_t> before(b.size() + 1), previous(b.size() + 1), current(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) previous[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    current[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, previous[j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        current[j] = std::min(current[j], before[j - 2] + 1);
+      }
+    }
+    std::swap(before, previous);
+    std::swap(previous, current);
+  }
+  return previous[b.size()];
+}
+
+std::optional<std::string> ClosestChoice(std::string_view text,
+                                         const std::vector<std::string>& choices) {
+  const std::string folded = Fold(Trim(text));
+  if (folded.empty()) return std::nullopt;
+  std::optional<std::string> best;
+  size_t best_distance = 0;
+  for (const std::string& choice : choices) {
+    const std::string candidate = Fold(choice);
+    size_t distance = EditDistance(folded, candidate);
+    const size_t allowed = std::max<size_t>(1, std::max(folded.size(), candidate.size()) / 3);
+    const bool prefix = folded.size() >= 2 && candidate.size() > folded.size() &&
+                        candidate.compare(0, folded.size(), folded) == 0;
+    if (distance > allowed && !prefix) continue;
+    if (prefix) distance = std::min(distance, allowed);
+    if (!best || distance < best_distance) {
+      best = choice;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
+std::string DidYouMean(std::string_view text, const std::vector<std::string>& choices) {
+  const std::optional<std::string> closest = ClosestChoice(text, choices);
+  return closest ? "; did you mean `" + *closest + "`?" : std::string();
+}
+
+std::string UnknownChoiceMessage(std::string_view what, std::string_view text,
+                                 const std::vector<std::string>& choices) {
+  std::string list;
+  for (const std::string& choice : choices) list += (list.empty() ? "" : ", ") + choice;
+  return "unknown " + std::string(what) + " '" + std::string(text) + "' (expected one of: " + list +
+         DidYouMean(text, choices) + ")";
 }
 
 std::string UtcNowIso8601() {

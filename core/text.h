@@ -17,6 +17,21 @@ std::vector<std::string_view> Split(std::string_view text, char separator);
 std::optional<double> ParseDouble(std::string_view text);
 std::optional<long long> ParseInt(std::string_view text);
 
+// "Did you mean" suggestions for enumerated choices (commands, formats, variables, metrics, ...).
+// Matching ignores case and treats '-' and '_' alike; the distance is the optimal string
+// alignment distance (Levenshtein plus adjacent transpositions). A choice is close enough when
+// the distance is at most max(1, size/3) of the longer name, or when `text` (2+ characters) is a
+// prefix of it. Ties go to the earliest choice, so the suggestion is deterministic.
+size_t EditDistance(std::string_view a, std::string_view b);
+std::optional<std::string> ClosestChoice(std::string_view text,
+                                         const std::vector<std::string>& choices);
+// "; did you mean `evaluate`?" when a choice is close, "" otherwise: append inside a message.
+std::string DidYouMean(std::string_view text, const std::vector<std::string>& choices);
+// The one message for an unknown enumerated value, e.g.
+//   unknown format 'posecn' (expected one of: posecnn, densefusion; did you mean `posecnn`?)
+std::string UnknownChoiceMessage(std::string_view what, std::string_view text,
+                                 const std::vector<std::string>& choices);
+
 // The current UTC time as "YYYY-MM-DDTHH:MM:SSZ" (ISO 8601), for provenance in output files.
 std::string UtcNowIso8601();
 

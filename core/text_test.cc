@@ -20,5 +20,36 @@ TEST(Text, Split) {
   EXPECT_EQ(Trim("  x \n"), "x");
 }
 
+TEST(Text, EditDistance) {
+  EXPECT_EQ(EditDistance("", ""), 0u);
+  EXPECT_EQ(EditDistance("abc", ""), 3u);
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3u);
+  EXPECT_EQ(EditDistance("evalute", "evaluate"), 1u);
+  EXPECT_EQ(EditDistance("evlauate", "evaluate"), 1u);  // one transposition
+}
+
+TEST(Text, ClosestChoice) {
+  const std::vector<std::string> commands = {"evaluate", "verify", "synth", "table", "gate"};
+  EXPECT_EQ(ClosestChoice("evalute", commands), "evaluate");
+  EXPECT_EQ(ClosestChoice("EVALUATE", commands), "evaluate");
+  EXPECT_EQ(ClosestChoice("eval", commands), "evaluate");  // a prefix
+  EXPECT_EQ(ClosestChoice("gaet", commands), "gate");
+  EXPECT_FALSE(ClosestChoice("xyz", commands).has_value());
+  EXPECT_FALSE(ClosestChoice("", commands).has_value());
+  EXPECT_FALSE(ClosestChoice("g", commands).has_value());
+  // '-' and '_' are alike; ties go to the first choice.
+  EXPECT_EQ(ClosestChoice("add_s", {"add-s", "adds"}), "add-s");
+  EXPECT_EQ(ClosestChoice("ab", {"ac", "ad"}), "ac");
+}
+
+TEST(Text, UnknownChoiceMessage) {
+  EXPECT_EQ(UnknownChoiceMessage("format", "posecn", {"posecnn", "densefusion"}),
+            "unknown format 'posecn' (expected one of: posecnn, densefusion; did you mean "
+            "`posecnn`?)");
+  EXPECT_EQ(UnknownChoiceMessage("format", "zzz", {"posecnn", "densefusion"}),
+            "unknown format 'zzz' (expected one of: posecnn, densefusion)");
+  EXPECT_EQ(DidYouMean("zzz", {"posecnn"}), "");
+}
+
 }  // namespace
 }  // namespace posebench
