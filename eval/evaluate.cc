@@ -32,7 +32,8 @@ GtFrames LoadGroundTruth(const Dataset& dataset, const std::vector<FrameId>& fra
       if (!options.allow_missing) {
         throw InputError(dataset.AnnotationPath(id), "",
                          fmt::format("frame {} of the frame list is missing from the dataset "
-                                     "(--allow-missing counts its instances as misses)",
+                                     "(--allow-missing skips such frames: their instances "
+                                     "cannot be known, so they are left out of every n)",
                                      id.ToString()));
       }
     } else {
@@ -221,10 +222,17 @@ std::vector<int> MatchFrame(const FrameGt& gt, const FrameEstimates& estimates,
       }
     }
     if (policy == DuplicatePolicy::kHighestScore) {
-      // Stable: equal scores keep file order, so the choice is deterministic.
+      // Valid estimates first (an invalid one never wins over a valid duplicate, whatever its
+      // score), then by score. Stable: equal keys keep file order, so the choice is
+      // deterministic.
       std::stable_sort(indices.begin(), indices.end(), [&](int a, int b) {
-        return estimates.estimates[static_cast<size_t>(a)].score >
-               estimates.estimates[static_cast<size_t>(b)].score;
+        const Estimate& ea = estimates.estimates[static_cast<size_t>(a)];
+        const Estimate& eb = estimates.estimates[static_cast<size_t>(b)];
+        if (ea.pose.ok() != eb.pose.ok()) return ea.pose.ok();
+        // A NaN score ranks lowest (and keeps the order strict).
+        const double sa = std::isnan(ea.score) ? -HUGE_VAL : ea.score;
+        const double sb = std::isnan(eb.score) ? -HUGE_VAL : eb.score;
+        return sa > sb;
       });
     }
   }
@@ -252,7 +260,12 @@ ResultsFile Evaluate(const Dataset& dataset, const std::vector<FrameId>& frames,
   results.provenance.layout = dataset.layout();
   results.provenance.frame_count = static_cast<int64_t>(frames.size());
   const GtFrames gt = LoadGroundTruth(dataset, frames, options);
+  results.provenance.frame_list_sha256 = FrameListSha256(frames);
   results.provenance.missing_frames = gt.missing;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (!gt.frames[i]) results.provenance.missing_frame_list.push_back(frames[i].ToString());
+  }
+  results.allow_missing = options.allow_missing;
   const auto models = BuildModels(dataset, gt, options.threads);
   for (const MethodInput& method : methods) {
     results.methods.push_back(EvaluateMethod(dataset, frames, gt, models, method, options));

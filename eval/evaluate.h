@@ -4,8 +4,9 @@
 // Matching follows the YCB-Video toolbox (evaluate_poses_keyframe.m): for each ground-truth
 // instance, the method's estimate of the same class in the same frame; none -> a miss (+inf).
 // What the toolbox leaves implicit is a named, counted policy here:
-//  - several estimates of one class in a frame: `duplicate_policy` picks one (highest score by
-//    default); the others are counted as duplicates;
+//  - several estimates of one class in a frame: `duplicate_policy` picks one (by default the
+//    highest-scoring valid one: a valid estimate wins over an invalid duplicate whatever the
+//    scores); the others are counted as duplicates;
 //  - estimates of classes absent from the frame's ground truth are ignored and counted;
 //  - invalid estimates (zero quaternion, non-finite values, not a rotation) are kept: the
 //    instance is a failure (all errors +inf, status "invalid") and counted.
@@ -33,7 +34,9 @@ struct EvaluateOptions {
   SummaryOptions summary;  // max threshold, symmetric set for ADD(-S)
   DuplicatePolicy duplicate_policy = DuplicatePolicy::kHighestScore;
   // A frame missing from the dataset or from a method's results is an InputError naming the
-  // file, unless allow_missing: then it is counted (its instances are misses).
+  // file, unless allow_missing. Then a frame missing from a method's results is counted and its
+  // instances are misses; a frame missing from the dataset is skipped and recorded
+  // (provenance.missing_frame_list): its instances cannot be known, so they are in no n.
   bool allow_missing = false;
   // An invalid estimate (zero quaternion, NaN or inf, not a rotation) is by default a counted
   // failure; with invalid_is_error it is an InputError naming the file and row.

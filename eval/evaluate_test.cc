@@ -162,6 +162,60 @@ TEST(Evaluate, InvalidEstimateIsCountedAsFailure) {
   EXPECT_EQ(r.methods[0].summary.rows.at("003_cracker_box").invalid, 1);
 }
 
+TEST(Evaluate, ValidDuplicateWinsOverInvalidUnderHighestScore) {
+  World w = MakeWorld();
+  // Frame 1: an invalid class-1 estimate (zero quaternion) with the highest score of all.
+  Estimate bad = Est(1, Pose(0.8), 0.99);
+  bad.pose = Rigid3FromQuaternion({0, 0, 0, 0}, Eigen::Vector3d(0, 0, 0.8));
+  w.est[FrameId{48, 1}].estimates.insert(w.est[FrameId{48, 1}].estimates.begin(), bad);
+  const ResultsFile r = RunWorld(w, {});
+  const InstanceRecord& rec = r.methods[0].instances[0];
+  ASSERT_EQ(rec.class_index, 1);
+  EXPECT_EQ(rec.status, InstanceStatus::kMatched);
+  EXPECT_NEAR(rec.errors.add, 0.01, 1e-12);  // the valid 0.9 estimate, not the invalid 0.99
+  EXPECT_EQ(r.methods[0].events.invalid_estimates, 1);
+  EXPECT_EQ(r.methods[0].events.duplicates, 21);
+  // Only invalid estimates of a class: the best-scoring invalid one is kept (a failure).
+  FrameGt gt;
+  gt.id = FrameId{48, 1};
+  gt.instances = {{1, Pose(0.8), -1.0}};
+  FrameEstimates only_bad;
+  only_bad.estimates = {bad, bad};
+  only_bad.estimates[1].score = 0.5;
+  MethodEvents events;
+  EXPECT_EQ(MatchFrame(gt, only_bad, DuplicatePolicy::kHighestScore, events)[0], 0);
+  // Under `first` the file order decides, valid or not.
+  EXPECT_EQ(MatchFrame(gt, w.est[FrameId{48, 1}], DuplicatePolicy::kFirst, events)[0], 0);
+}
+
+TEST(Evaluate, MissingDatasetFramesAreRecorded) {
+  World w = MakeWorld();
+  FakeDataset dataset(w.gt);
+  std::vector<FrameId> frames = dataset.DefaultFrames();
+  frames.push_back(FrameId{49, 7});  // not in the dataset
+  std::vector<MethodInput> methods(1);
+  methods[0].name = "M";
+  methods[0].dump = std::make_unique<FakeDump>(w.est);
+  EvaluateOptions allow;
+  allow.allow_missing = true;
+  const ResultsFile r = Evaluate(dataset, frames, methods, allow);
+  EXPECT_TRUE(r.allow_missing);
+  EXPECT_EQ(r.provenance.missing_frames, 1);
+  EXPECT_EQ(r.provenance.missing_frame_list, std::vector<std::string>{"0049/000007"});
+  EXPECT_EQ(r.methods[0].summary.rows.at("ALL").n, 40);  // its instances are unknown: not in n
+  EXPECT_EQ(r.methods[0].events.missing_frames, 1);      // nor in the method's results
+  // The frame list digest ignores order.
+  std::vector<FrameId> reversed(frames.rbegin(), frames.rend());
+  EXPECT_EQ(r.provenance.frame_list_sha256, FrameListSha256(reversed));
+  EXPECT_NE(r.provenance.frame_list_sha256, FrameListSha256(dataset.DefaultFrames()));
+  try {
+    Evaluate(dataset, frames, methods, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("left out of every n"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Evaluate, ThreadCountDoesNotChangeResults) {
   EvaluateOptions one;
   one.threads = 1;

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace posebench {
 
@@ -30,7 +31,10 @@ MethodSpec ParseMethodSpec(const std::string& text) {
   std::string path = rest.substr(colon + 1);
   bool known = false;
   for (const std::string& f : MethodFormats()) known = known || f == spec.format;
-  if (!known) return fail(fmt::format("unknown format '{}'", spec.format));
+  if (!known) {
+    throw UsageError(fmt::format("--method '{}': {} (expected NAME=FORMAT:PATH[:OPTION])", text,
+                                 UnknownChoiceMessage("format", spec.format, MethodFormats())));
+  }
   // The option is the part after the last ':' when it is one this format takes.
   const size_t last = path.rfind(':');
   if (last != std::string::npos) {
@@ -38,9 +42,10 @@ MethodSpec ParseMethodSpec(const std::string& text) {
     if (spec.format == "posecnn") {
       spec.option = option;
       path = path.substr(0, last);
-      if (option != "poses" && option != "poses_icp" && option != "poses_refined") {
-        return fail(
-            fmt::format("posecnn variable '{}' is not poses, poses_icp or poses_refined", option));
+      if (!IsPoseCnnVariable(option)) {
+        throw UsageError(
+            fmt::format("--method '{}': {} (expected NAME=posecnn:PATH[:VARIABLE])", text,
+                        UnknownChoiceMessage("posecnn variable", option, PoseCnnVariables())));
       }
     } else if (spec.format == "densefusion") {
       if (option.rfind("rois=", 0) != 0) return fail("densefusion option must be rois=DIR");

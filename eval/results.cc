@@ -1,13 +1,18 @@
 #include "eval/results.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/text.h"
+#include "loaders/sha256.h"
 
 namespace posebench {
 namespace {
@@ -47,6 +52,27 @@ class Reader {
     if (!v.is_string())
       Fail(Join(path, key), fmt::format("expected a string, got {}", v.type_name()));
     return v.get<std::string>();
+  }
+  // Whether an optional field is there (fields added to schema 1 after files were written).
+  bool Has(const json& object, const char* key) const {
+    return object.is_object() && object.contains(key);
+  }
+  bool Bool(const json& object, const std::string& path, const char* key) const {
+    const json& v = Field(object, path, key);
+    if (!v.is_boolean())
+      Fail(Join(path, key), fmt::format("expected true or false, got {}", v.type_name()));
+    return v.get<bool>();
+  }
+  std::vector<std::string> Strings(const json& object, const std::string& path,
+                                   const char* key) const {
+    const json& v = Field(object, path, key);
+    std::vector<std::string> out;
+    if (!v.is_array()) Fail(Join(path, key), "expected an array of strings");
+    for (const json& e : v) {
+      if (!e.is_string()) Fail(Join(path, key), "expected an array of strings");
+      out.push_back(e.get<std::string>());
+    }
+    return out;
   }
   int64_t Int(const json& object, const std::string& path, const char* key) const {
     const json& v = Field(object, path, key);
@@ -100,6 +126,15 @@ InstanceStatus ParseStatus(const Reader& r, const std::string& text, const std::
 
 }  // namespace
 
+std::string FrameListSha256(std::vector<FrameId> frames) {
+  std::sort(frames.begin(), frames.end(), [](const FrameId& a, const FrameId& b) {
+    return a.scene != b.scene ? a.scene < b.scene : a.frame < b.frame;
+  });
+  std::string text;
+  for (const FrameId& id : frames) text += id.ToString() + "\n";
+  return Sha256HexOfString(text);
+}
+
 const MethodResult* ResultsFile::FindMethod(const std::string& name) const {
   for (const MethodResult& m : methods) {
     if (m.name == name) return &m;
@@ -117,12 +152,16 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                                     {"layout", p.layout},
                                     {"frames", p.frames},
                                     {"frame_count", p.frame_count},
+                                    {"frame_list_sha256", p.frame_list_sha256},
                                     {"missing_frames", p.missing_frames},
+                                    {"missing_frame_list", p.missing_frame_list},
                                     {"command_line", p.command_line}};
   root["options"] =
       ordered_json{{"max_threshold_m", results.options.max_threshold},
                    {"symmetric", ordered_json{{"name", results.options.symmetric.name},
-                                              {"objects", results.options.symmetric.objects}}}};
+                                              {"objects", results.options.symmetric.objects}}},
+                   {"auc_kind", results.auc_kind},
+                   {"allow_missing", results.allow_missing}};
   ordered_json methods = ordered_json::array();
   for (const MethodResult& m : results.methods) {
     ordered_json method;
@@ -186,7 +225,18 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
   prov.layout = r.String(p, "provenance", "layout");
   prov.frames = r.String(p, "provenance", "frames");
   prov.frame_count = r.Int(p, "provenance", "frame_count");
+  if (r.Has(p, "frame_list_sha256")) {
+    prov.frame_list_sha256 = r.String(p, "provenance", "frame_list_sha256");
+  }
   prov.missing_frames = r.Int(p, "provenance", "missing_frames");
+  if (r.Has(p, "missing_frame_list")) {
+    prov.missing_frame_list = r.Strings(p, "provenance", "missing_frame_list");
+    if (static_cast<int64_t>(prov.missing_frame_list.size()) != prov.missing_frames) {
+      r.Fail("provenance.missing_frame_list",
+             fmt::format("expected {} frame ids (provenance.missing_frames), got {}",
+                         prov.missing_frames, prov.missing_frame_list.size()));
+    }
+  }
   prov.command_line = r.String(p, "provenance", "command_line");
   const json& o = r.Field(root, "", "options");
   results.options.max_threshold = r.Double(o, "options", "max_threshold_m");
@@ -198,6 +248,8 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     if (!name.is_string()) r.Fail("options.symmetric.objects", "expected an array of names");
     results.options.symmetric.objects.insert(name.get<std::string>());
   }
+  if (r.Has(o, "auc_kind")) results.auc_kind = r.String(o, "options", "auc_kind");
+  if (r.Has(o, "allow_missing")) results.allow_missing = r.Bool(o, "options", "allow_missing");
   const json& methods = r.Field(root, "", "methods");
   if (!methods.is_array()) r.Fail("methods", "expected an array");
   for (size_t i = 0; i < methods.size(); ++i) {
@@ -255,6 +307,93 @@ ResultsFile ReadResultsJson(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open file");
   return ReadResultsJson(in, path);
+}
+
+ResultsArg ParseResultsArg(const std::string& text) {
+  ResultsArg arg;
+  arg.text = text;
+  arg.path = text;
+  const std::string syntax = fmt::format(
+      "--results '{}': expected PATH, NAME=PATH or PATH:OLD=NEW[,OLD2=NEW2] "
+      "(docs/results-format.md)",
+      text);
+  std::error_code ec;
+  if (text.empty()) throw UsageError(syntax);
+  if (std::filesystem::is_regular_file(text, ec)) return arg;
+  const size_t colon = text.rfind(':');
+  if (colon != std::string::npos && text.find('=', colon) != std::string::npos) {
+    arg.path = text.substr(0, colon);
+    for (std::string_view pair : Split(std::string_view(text).substr(colon + 1), ',')) {
+      const size_t eq = pair.find('=');
+      if (eq == std::string_view::npos) throw UsageError(syntax + ": a rename is OLD=NEW");
+      const std::string old_name(Trim(pair.substr(0, eq)));
+      const std::string new_name(Trim(pair.substr(eq + 1)));
+      if (old_name.empty() || new_name.empty()) throw UsageError(syntax + ": empty OLD or NEW");
+      arg.renames.emplace_back(old_name, new_name);
+    }
+  } else if (const size_t eq = text.find('='); eq != std::string::npos) {
+    arg.name = std::string(Trim(std::string_view(text).substr(0, eq)));
+    arg.path = text.substr(eq + 1);
+    if (arg.name.empty()) throw UsageError(syntax + ": empty NAME");
+  }
+  if (arg.path.empty()) throw UsageError(syntax + ": empty PATH");
+  return arg;
+}
+
+void ApplyRenames(const ResultsArg& arg, ResultsFile& file) {
+  std::vector<std::string> names;
+  for (const MethodResult& m : file.methods) names.push_back(m.name);
+  if (!arg.name.empty()) {
+    if (file.methods.size() != 1) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw InputError(arg.path, "field 'methods'",
+                       fmt::format("NAME=PATH ('{}') renames a file's only method, but this file "
+                                   "has {} ({}): use PATH:OLD=NEW",
+                                   arg.text, file.methods.size(), list));
+    }
+    file.methods[0].name = arg.name;
+    return;
+  }
+  std::set<std::string> renamed;
+  for (const auto& [old_name, new_name] : arg.renames) {
+    if (!renamed.insert(old_name).second) {
+      throw UsageError(
+          fmt::format("--results '{}': method '{}' is renamed twice", arg.text, old_name));
+    }
+    MethodResult* m = nullptr;
+    for (MethodResult& candidate : file.methods) {
+      if (candidate.name == old_name) m = &candidate;
+    }
+    if (m == nullptr) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw InputError(arg.path, fmt::format("method '{}'", old_name),
+                       fmt::format("named by the rename '{}={}', but the file has no such method "
+                                   "(methods: {}{})",
+                                   old_name, new_name, list, DidYouMean(old_name, names)));
+    }
+  }
+  // Renames apply at once (A=B,B=A swaps).
+  for (size_t i = 0; i < file.methods.size(); ++i) {
+    for (const auto& [old_name, new_name] : arg.renames) {
+      if (names[i] == old_name) file.methods[i].name = new_name;
+    }
+  }
+  std::set<std::string> seen;
+  for (const MethodResult& m : file.methods) {
+    if (!seen.insert(m.name).second) {
+      throw InputError(
+          arg.path, fmt::format("method '{}'", m.name),
+          fmt::format("after the renames of '{}' two methods are called '{}'", arg.text, m.name));
+    }
+  }
+}
+
+ResultsFile LoadResults(const ResultsArg& arg) {
+  ResultsFile file = ReadResultsJson(arg.path);
+  ApplyRenames(arg, file);
+  return file;
 }
 
 }  // namespace posebench

@@ -41,7 +41,14 @@ struct ResultsProvenance {
   std::string layout;   // "ycbv" | "bop" | "synthetic"
   std::string frames;   // frame list as given (path or name)
   int64_t frame_count = 0;
-  int64_t missing_frames = 0;  // frames absent from the dataset (only with --allow-missing)
+  // SHA-256 of the evaluated frame ids, sorted, one "SSSS/FFFFFF\n" line each (FrameListSha256):
+  // equal lists give equal digests whatever the list file was called. Empty in files that
+  // predate it.
+  std::string frame_list_sha256;
+  // Frames of the list absent from the dataset (only with --allow-missing): their ground truth is
+  // unknown, so their instances are in no n and ALL is over fewer instances.
+  int64_t missing_frames = 0;
+  std::vector<std::string> missing_frame_list;  // their ids, "SSSS/FFFFFF", in list order
   std::string command_line;
 };
 
@@ -49,15 +56,45 @@ struct ResultsFile {
   std::string schema = kResultsSchema;
   ResultsProvenance provenance;
   SummaryOptions options;
+  // Also in the file's options record: how the AUCs were computed ("toolbox", the YCB-Video
+  // toolbox's; absent in older files means "toolbox") and whether evaluate ran with
+  // --allow-missing (absent means false).
+  std::string auc_kind = "toolbox";
+  bool allow_missing = false;
   std::vector<MethodResult> methods;
 
   const MethodResult* FindMethod(const std::string& name) const;
 };
+
+// The digest recorded as provenance.frame_list_sha256.
+std::string FrameListSha256(std::vector<FrameId> frames);
 
 void WriteResultsJson(const ResultsFile& results, std::ostream& out);
 // Throws InputError naming `source` and the JSON path of the offending field ("methods[1].name")
 // for a schema mismatch, a missing field or a wrong type.
 ResultsFile ReadResultsJson(std::istream& in, const std::string& source);
 ResultsFile ReadResultsJson(const std::string& path);
+
+// A --results (or gate --baseline / --current) argument, with a rename on load so that files
+// with the same method names can be shown side by side (docs/results-format.md):
+//   PATH                        every method under its own name
+//   NAME=PATH                   the file's only method, called NAME
+//   PATH:OLD=NEW[,OLD2=NEW2]    the methods OLD, OLD2 called NEW, NEW2
+// A text that names an existing file is always a plain PATH. Otherwise the part after the last
+// ':' is a rename list when it holds '=', else the part before the first '=' is NAME.
+struct ResultsArg {
+  std::string text;  // as given
+  std::string path;
+  std::string name;                                          // NAME=PATH; empty otherwise
+  std::vector<std::pair<std::string, std::string>> renames;  // PATH:OLD=NEW, in order
+};
+// UsageError for an empty NAME, OLD, NEW or PATH.
+ResultsArg ParseResultsArg(const std::string& text);
+// Renames the methods of `file` as `arg` says. InputError naming the path for NAME= on a file
+// without exactly one method, an OLD the file lacks (with the closest name), an OLD given twice,
+// or renames that leave two methods with one name.
+void ApplyRenames(const ResultsArg& arg, ResultsFile& file);
+// ParseResultsArg, ReadResultsJson(path), ApplyRenames.
+ResultsFile LoadResults(const ResultsArg& arg);
 
 }  // namespace posebench

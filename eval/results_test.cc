@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 
@@ -72,6 +73,74 @@ TEST(Results, MissingFieldAndBadJson) {
   EXPECT_THROW(ReadResultsJson(missing, "x.json"), InputError);
   std::istringstream bad("{not json");
   EXPECT_THROW(ReadResultsJson(bad, "x.json"), InputError);
+}
+
+TEST(Results, OptionalConventionFieldsRoundTrip) {
+  ResultsFile f = Sample();
+  f.allow_missing = true;
+  f.auc_kind = "toolbox";
+  f.provenance.frame_list_sha256 = FrameListSha256({{48, 1}});
+  f.provenance.missing_frames = 1;
+  f.provenance.missing_frame_list = {"0049/000007"};
+  std::stringstream text;
+  WriteResultsJson(f, text);
+  const ResultsFile g = ReadResultsJson(text, "mem.json");
+  EXPECT_TRUE(g.allow_missing);
+  EXPECT_EQ(g.auc_kind, "toolbox");
+  EXPECT_EQ(g.provenance.frame_list_sha256, f.provenance.frame_list_sha256);
+  EXPECT_EQ(g.provenance.missing_frame_list, f.provenance.missing_frame_list);
+  // Older files lack them: defaults.
+  nlohmann::json j = nlohmann::json::parse(text.str());
+  ASSERT_EQ(j["options"].erase("allow_missing"), 1u);
+  ASSERT_EQ(j["options"].erase("auc_kind"), 1u);
+  ASSERT_EQ(j["provenance"].erase("missing_frame_list"), 1u);
+  std::istringstream old(j.dump());
+  const ResultsFile h = ReadResultsJson(old, "old.json");
+  EXPECT_FALSE(h.allow_missing);
+  EXPECT_EQ(h.auc_kind, "toolbox");
+}
+
+TEST(Results, ParseResultsArg) {
+  ResultsArg a = ParseResultsArg("runs/a.json");
+  EXPECT_EQ(a.path, "runs/a.json");
+  EXPECT_TRUE(a.name.empty());
+  EXPECT_TRUE(a.renames.empty());
+  a = ParseResultsArg("PoseCNN-b=runs/b.json");
+  EXPECT_EQ(a.name, "PoseCNN-b");
+  EXPECT_EQ(a.path, "runs/b.json");
+  a = ParseResultsArg("runs/b.json:PoseCNN=PoseCNN-b,DF=DF-b");
+  EXPECT_EQ(a.path, "runs/b.json");
+  ASSERT_EQ(a.renames.size(), 2u);
+  EXPECT_EQ(a.renames[1], (std::pair<std::string, std::string>{"DF", "DF-b"}));
+  EXPECT_THROW(ParseResultsArg("=runs/b.json"), UsageError);
+  EXPECT_THROW(ParseResultsArg("runs/b.json:=x"), UsageError);
+  EXPECT_THROW(ParseResultsArg("runs/b.json:a=b,c"), UsageError);
+  EXPECT_THROW(ParseResultsArg("X="), UsageError);
+}
+
+TEST(Results, ApplyRenames) {
+  ResultsFile f = Sample();
+  MethodResult second = f.methods[0];
+  second.name = "DenseFusion";
+  f.methods.push_back(second);
+  ResultsFile swapped = f;
+  ApplyRenames(ParseResultsArg("x.json:PoseCNN=DenseFusion,DenseFusion=PoseCNN"), swapped);
+  EXPECT_EQ(swapped.methods[0].name, "DenseFusion");
+  EXPECT_EQ(swapped.methods[1].name, "PoseCNN");
+  ResultsFile clash = f;
+  EXPECT_THROW(ApplyRenames(ParseResultsArg("x.json:PoseCNN=DenseFusion"), clash), InputError);
+  ResultsFile several = f;
+  EXPECT_THROW(ApplyRenames(ParseResultsArg("New=x.json"), several), InputError);
+  ResultsFile typo = f;
+  try {
+    ApplyRenames(ParseResultsArg("x.json:PoseCN=B"), typo);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean `PoseCNN`?"), std::string::npos) << e.what();
+  }
+  ResultsFile one = Sample();
+  ApplyRenames(ParseResultsArg("PoseCNN-b=x.json"), one);
+  EXPECT_EQ(one.methods[0].name, "PoseCNN-b");
 }
 
 }  // namespace

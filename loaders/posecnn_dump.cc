@@ -1,6 +1,7 @@
 // PoseCNN RSS2018 result files (OpenPoseCnnDump, loaders/result_dump.h).
 #include "loaders/posecnn_dump.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "loaders/mat_file.h"
 #include "loaders/result_dump.h"
 
@@ -137,13 +139,21 @@ class PoseCnnDump : public KeyframeFileDump {
 
 }  // namespace
 
+const std::vector<std::string>& PoseCnnVariables() {
+  static const std::vector<std::string> variables = {"poses", "poses_icp", "poses_refined"};
+  return variables;
+}
+
+bool IsPoseCnnVariable(const std::string& name) {
+  const std::vector<std::string>& v = PoseCnnVariables();
+  return std::find(v.begin(), v.end(), name) != v.end();
+}
+
 std::unique_ptr<ResultDump> OpenPoseCnnDump(const std::string& dir, const std::string& variable,
                                             std::vector<FrameId> keyframes) {
-  if (variable != "poses" && variable != "poses_icp" && variable != "poses_refined") {
+  if (!IsPoseCnnVariable(variable)) {
     throw InputError(dir, "",
-                     fmt::format("expected the PoseCNN variable poses, poses_icp or "
-                                 "poses_refined, got '{}'",
-                                 variable));
+                     UnknownChoiceMessage("PoseCNN variable", variable, PoseCnnVariables()));
   }
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {

@@ -30,6 +30,9 @@ class ResultDump {
 // [qw qx qy qz tx ty tz] (quaternions normalised on use).
 std::unique_ptr<ResultDump> OpenPoseCnnDump(const std::string& dir, const std::string& variable,
                                             std::vector<FrameId> keyframes);
+// The pose variables a PoseCNN result file holds: poses, poses_icp, poses_refined.
+const std::vector<std::string>& PoseCnnVariables();
+bool IsPoseCnnVariable(const std::string& name);
 
 // DenseFusion format: DIR/%04d.mat with `poses` N x 7, row k belonging to row k of the PoseCNN
 // `rois` of the same keyframe (ROIS_DIR/%06d.mat), which give the class and the score.

@@ -13,6 +13,7 @@
 #include "eval/method_spec.h"
 #include "tools/command.h"
 #include "tools/evaluate_run.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 
@@ -37,22 +38,35 @@ std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& fra
   return ReadFrameList(frames);
 }
 
+const FlagNames& EvaluateFlagNames() {
+  static const FlagNames names = FlagNames()
+                                     .Add("summary.max_threshold", "--max-threshold")
+                                     .Add("threads", "--threads")
+                                     .Add("duplicate_policy", "--duplicates")
+                                     .Add("allow_missing", "--allow-missing")
+                                     .Add("invalid_is_error", "--invalid-estimates");
+  return names;
+}
+
 ResultsFile RunEvaluation(const EvaluateRequest& request) {
+  // Usage errors first, before any file is read.
+  CheckOptions(request.options, EvaluateFlagNames());
+  std::vector<MethodSpec> specs;
+  for (const std::string& text : request.methods) {
+    specs.push_back(ParseMethodSpec(text));
+    for (size_t i = 0; i + 1 < specs.size(); ++i) {
+      if (specs[i].name == specs.back().name) {
+        throw UsageError(fmt::format("--method: the name '{}' is used twice", specs[i].name));
+      }
+    }
+  }
   const std::unique_ptr<Dataset> dataset = OpenDataset(request.dataset, request.layout);
   const std::vector<FrameId> frames = SelectFrames(*dataset, request.frames);
   if (frames.empty()) throw InputError(request.frames, "", "the frame list is empty");
   EvaluateOptions options = request.options;
   options.summary.symmetric = ParseSymmetricSet(request.symmetric, dataset->classes());
   std::vector<MethodInput> methods;
-  for (const std::string& text : request.methods) {
-    const MethodSpec spec = ParseMethodSpec(text);
-    for (const MethodInput& m : methods) {
-      if (m.name == spec.name) {
-        throw UsageError(fmt::format("--method: the name '{}' is used twice", spec.name));
-      }
-    }
-    methods.push_back(OpenMethod(spec, *dataset));
-  }
+  for (const MethodSpec& spec : specs) methods.push_back(OpenMethod(spec, *dataset));
   ResultsFile results = Evaluate(*dataset, frames, methods, options);
   results.provenance.posebench_version = kVersion;
   results.provenance.created = UtcNowIso8601();
@@ -76,9 +90,14 @@ void PrintSummary(const ResultsFile& results, std::ostream& out) {
           e.duplicates, e.ignored_estimates, e.invalid_estimates, e.missing_frames);
     }
   }
-  if (results.provenance.missing_frames > 0) {
-    out << fmt::format("{} frames missing from the dataset (counted as misses)\n",
-                       results.provenance.missing_frames);
+  const ResultsProvenance& p = results.provenance;
+  if (p.missing_frames > 0) {
+    out << fmt::format(
+        "{} of {} frames of the list are missing from the dataset and were skipped "
+        "(--allow-missing): their ground-truth instances cannot be known, so they are in no n "
+        "and ALL is over fewer instances than the full list has (first: {}; all listed in the "
+        "results file's provenance.missing_frame_list)\n",
+        p.missing_frames, p.frame_count, p.missing_frame_list.front());
   }
 }
 
@@ -90,32 +109,44 @@ Command EvaluateCommand() {
             auto quiet = std::make_shared<bool>(false);
             app.add_option("--dataset", request->dataset, "dataset root (YCB-Video or BOP layout)")
                 ->required();
-            app.add_option("--layout", request->layout, "ycbv, bop or auto (default)")
-                ->check(CLI::IsMember({"auto", "ycbv", "bop"}));
+            app.add_option("--layout", request->layout,
+                           "dataset layout; auto: bop when ROOT has test/ and no data/")
+                ->check(OneOf({"auto", "ycbv", "bop"}, "layout"))
+                ->capture_default_str();
             app.add_option("--frames", request->frames,
-                           "frame list file (SSSS/FFFFFF lines) or 'keyframes' (default: the "
-                           "dataset's image_sets/keyframe.txt)");
+                           "frame list file (SSSS/FFFFFF lines) or 'keyframes' (the dataset's "
+                           "image_sets/keyframe.txt)")
+                ->default_str("keyframes");
             app.add_option("--method", request->methods,
                            "NAME=FORMAT:PATH[:OPTION]; FORMAT posecnn, densefusion, bop, "
                            "videopose (repeatable)")
                 ->required();
             app.add_option("--symmetric", request->symmetric,
-                           "objects scored with ADD-S in ADD(-S): none, densefusion (default), "
-                           "bop, or a comma-separated list");
+                           "objects scored with ADD-S in ADD(-S): none, densefusion, bop, or a "
+                           "comma-separated list")
+                ->capture_default_str();
             app.add_option("--max-threshold", request->options.summary.max_threshold,
-                           "AUC threshold in metres (default 0.1)");
+                           "AUC threshold in metres")
+                ->capture_default_str();
             app.add_option("--duplicates", request->duplicates,
-                           "several estimates of one class in a frame: highest-score (default), "
-                           "first, error");
+                           "several estimates of one class in a frame: highest-score (the valid "
+                           "one with the highest score), first (file order), error")
+                ->check(OneOf({"highest-score", "first", "error"}, "duplicate policy"))
+                ->capture_default_str();
             app.add_option("--invalid-estimates", request->invalid_estimates,
                            "an estimate with a zero quaternion, NaN/inf or a non-rotation: count "
-                           "(default: a counted failure) or error")
-                ->check(CLI::IsMember({"count", "error"}));
+                           "(a counted failure) or error")
+                ->check(OneOf({"count", "error"}, "choice"))
+                ->capture_default_str();
             app.add_flag("--allow-missing", request->options.allow_missing,
-                         "count frames missing from the dataset or a method as misses instead "
-                         "of failing");
-            app.add_option("--threads", request->options.threads, "threads (default: all cores)");
-            app.add_flag("--quiet", *quiet, "no progress on stderr");
+                         "a frame missing from a method's results: its instances are misses; "
+                         "a frame missing from the dataset: skipped and recorded, its instances "
+                         "are in no n (docs/evaluate.md)");
+            app.add_option("--threads", request->options.threads, "threads (0: all cores)")
+                ->capture_default_str();
+            app.add_flag("--quiet", *quiet,
+                         "print nothing but errors: no progress on stderr, no summary table on "
+                         "stdout (the results file is the same)");
             app.add_option("--out", *out, "results file to write (JSON)")->required();
             return [request, out, quiet] {
               request->options.duplicate_policy = ParseDuplicatePolicy(request->duplicates);

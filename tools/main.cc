@@ -1,6 +1,7 @@
 // posebench: offline benchmark and evaluation suite for 6D object pose estimation in video.
 // Exit codes: 0 ok, 1 gate regression (or incomplete data for verify), 2 input or usage error,
 // 3 internal error.
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "core/version.h"
 #include "tools/command.h"
 
@@ -54,10 +56,11 @@ int Main(int argc, char** argv) {
     std::cout << "posebench " << kVersion << "\n";
     return 0;
   }
-  bool known = false;
-  for (const Command& c : commands) known = known || std::string(argv[1]) == c.name;
-  if (!known) {
-    std::cerr << "posebench: unknown command '" << argv[1] << "' (see posebench help)\n";
+  std::vector<std::string> names = {"help", "version"};
+  for (const Command& c : commands) names.insert(names.end() - 2, c.name);
+  if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    std::cerr << "posebench: " << UnknownChoiceMessage("command", argv[1], names)
+              << "\n(see posebench help)\n";
     return 2;
   }
   CLI::App app{"posebench", "posebench"};

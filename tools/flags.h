@@ -1,0 +1,40 @@
+// Helpers shared by the commands' option handling: enumerated choices that suggest the closest
+// valid value, and options-struct Check() errors reported under the flag the user typed.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/error.h"
+
+namespace posebench::cli {
+
+// A CLI11 validator accepting exactly `choices`; anything else fails with
+// "unknown VALUE_NAME 'x' (expected one of: a, b; did you mean `a`?)" (core/text.h).
+CLI::Validator OneOf(std::vector<std::string> choices, const std::string& what = "value");
+
+// Options structs name the field that broke a rule in their Check() error, in the form
+// "[Struct.]field[.sub] = VALUE: rule" (Ceres style). The CLI reports it under the flag the user
+// typed: FlagNames maps field paths to flags and rewrites "field = VALUE: rule" as
+// "--flag VALUE: rule". The longest matching field path wins; an error naming no mapped field
+// is kept as it is.
+class FlagNames {
+ public:
+  FlagNames& Add(std::string field, std::string flag);
+  std::string Rename(const std::string& error) const;
+
+ private:
+  std::vector<std::pair<std::string, std::string>> fields_;  // field path -> flag
+};
+
+// Runs options.Check and throws UsageError with the error renamed by `flags`.
+template <typename Options>
+void CheckOptions(const Options& options, const FlagNames& flags) {
+  std::string error;
+  if (!options.Check(&error)) throw UsageError(flags.Rename(error));
+}
+
+}  // namespace posebench::cli
