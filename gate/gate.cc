@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/text.h"
+#include "gate/gate_conventions.h"
 
 namespace posebench {
 namespace {
@@ -74,7 +76,9 @@ class GateRunner {
     const MethodResult* m = f.FindMethod(name);
     if (m == nullptr) {
       throw InputError(source, fmt::format("method '{}'", name),
-                       fmt::format("missing (the file has: {})", JoinNames(MethodNames(f))));
+                       fmt::format("missing (the file has: {}{}; PATH:OLD=NEW renames a method "
+                                   "on load)",
+                                   JoinNames(MethodNames(f)), DidYouMean(name, MethodNames(f))));
     }
     return *m;
   }
@@ -83,8 +87,10 @@ class GateRunner {
                             const std::string& object, const char* why) const {
     const auto it = m.summary.rows.find(object);
     if (it == m.summary.rows.end()) {
+      std::vector<std::string> rows;
+      for (const auto& [name, row] : m.summary.rows) rows.push_back(name);
       throw InputError(source, fmt::format("method '{}': summary row '{}'", m.name, object),
-                       fmt::format("missing ({})", why));
+                       fmt::format("missing ({}{})", why, DidYouMean(object, rows)));
     }
     return it->second;
   }
@@ -370,6 +376,12 @@ GateResult RunGate(const ResultsFile& baseline, const ResultsFile& current,
   result.baseline_source = baseline_source;
   result.current_source = current_source;
   result.options = options;
+  std::vector<std::string> methods = options.methods;
+  if (methods.empty()) {
+    for (const MethodResult& m : baseline.methods) methods.push_back(m.name);
+  }
+  CheckSameConventions(baseline, current, options, methods, baseline_source, current_source,
+                       &result.notes);
   GateRunner(baseline, current, options, &result).Run();
   return result;
 }

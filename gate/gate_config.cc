@@ -1,5 +1,6 @@
 #include "gate/gate_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -176,6 +177,19 @@ bool GateOptions::Check(std::string* error) const {
   if (!IsNonNegative(warn_improvement)) {
     return fail(FormatLimit("warn_improvement", warn_improvement));
   }
+  if (allow_symmetric_change) {
+    const bool adds_or_add_gated =
+        exact ||
+        std::find(metrics.begin(), metrics.end(), GateMetric::kAddOrAddsAuc) != metrics.end() ||
+        std::any_of(floors.begin(), floors.end(),
+                    [](const GateFloor& f) { return f.metric == GateMetric::kAddOrAddsAuc; });
+    if (adds_or_add_gated) {
+      return fail(
+          "allow_symmetric_change = true: only for gates on ADD and ADD-S, but ADD(-S) "
+          "(add_or_adds_auc, which depends on the symmetric set) is gated: gate e.g. the metrics "
+          "add_auc,adds_auc, without exact mode or add_or_adds_auc floors");
+    }
+  }
   if (!(warn_near_limit >= 0.0 && warn_near_limit <= 1.0)) {
     return fail(fmt::format("warn_near_limit = {}: must be in [0, 1]", warn_near_limit));
   }
@@ -210,7 +224,7 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
   r.OnlyKeys(root, "",
              {"schema", "comment", "metrics", "methods", "objects", "max_drop",
               "per_object_max_drop", "metric_limits", "object_limits", "floors", "warn_improvement",
-              "warn_near_limit", "exact", "allow_count_change"});
+              "warn_near_limit", "exact", "allow_count_change", "allow_symmetric_change"});
   if (root.contains("schema")) {
     const std::string schema = r.String(root["schema"], "schema");
     if (schema != kConfigSchema) {
@@ -299,6 +313,10 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
   if (root.contains("exact")) options.exact = r.Bool(root["exact"], "exact");
   if (root.contains("allow_count_change")) {
     options.allow_count_change = r.Bool(root["allow_count_change"], "allow_count_change");
+  }
+  if (root.contains("allow_symmetric_change")) {
+    options.allow_symmetric_change =
+        r.Bool(root["allow_symmetric_change"], "allow_symmetric_change");
   }
   std::string error;
   if (!options.Check(&error)) throw InputError(source, "", error);

@@ -48,7 +48,8 @@ struct GateFloor {
 };
 
 struct GateOptions {
-  std::vector<GateMetric> metrics = {GateMetric::kAddsAuc, GateMetric::kAddAuc};
+  std::vector<GateMetric> metrics = {GateMetric::kAddsAuc, GateMetric::kAddAuc,
+                                     GateMetric::kAddOrAddsAuc};
   std::vector<std::string> methods;  // empty: every method of the baseline
   std::vector<std::string> objects;  // empty: every object row of the baseline (ALL included)
   double max_drop = 0.5;             // allowed drop of the ALL row
@@ -68,6 +69,10 @@ struct GateOptions {
   // A changed instance count n between the files is unusable input unless this is set (then it
   // is reported as a note).
   bool allow_count_change = false;
+  // Files evaluated with different symmetric sets are unusable input unless this is set; it is
+  // valid only when nothing gated depends on the set: no add_or_adds_auc metric or floor, not
+  // exact (gate/gate_conventions.h).
+  bool allow_symmetric_change = false;
 
   // False with `error` naming the field, its value and the rule, e.g.
   // "max_drop = -1: must be a finite number >= 0".

@@ -97,11 +97,12 @@ std::string EscapeGithubProperty(const std::string& text) {
   return out;
 }
 
-void WriteGateText(const GateResult& result, std::ostream& out) {
+void WriteGateText(const GateResult& result, std::ostream& out, bool verbose) {
   const std::vector<std::string> header = {"verdict", "method", "object", "metric", "baseline",
                                            "current", "delta",  "limit",  "reason"};
   std::vector<std::vector<std::string>> rows;
   for (const GateCheck* c : result.Ordered()) {
+    if (!verbose && c->verdict != GateVerdict::kFail) continue;
     const bool count = c->unit == "count";
     const bool full = NeedsFullPrecision(*c);
     rows.push_back({GateVerdictName(c->verdict), c->method, c->object, c->quantity,
@@ -130,11 +131,20 @@ void WriteGateText(const GateResult& result, std::ostream& out) {
   };
   out << fmt::format("posebench gate: baseline {} vs current {}{}\n", result.baseline_source,
                      result.current_source, result.options.exact ? " (exact mode)" : "");
-  out << "units: AUCs in points (x100), shares (*_lt_2cm) in percent, counts as integers\n";
-  print(header);
-  for (const auto& row : rows) print(row);
-  for (const std::string& note : result.notes) out << "note: " << note << '\n';
-  out << "posebench gate: " << SummaryLine(result) << '\n';
+  if (!rows.empty()) {
+    out << "units: AUCs in points (x100), shares (*_lt_2cm) in percent, counts as integers\n";
+    print(header);
+    for (const auto& row : rows) print(row);
+  }
+  if (verbose) {
+    for (const std::string& note : result.notes) out << "note: " << note << '\n';
+  }
+  std::string hidden;
+  if (!verbose && (result.Count(GateVerdict::kWarn) > 0 || result.Count(GateVerdict::kOk) > 0 ||
+                   !result.notes.empty())) {
+    hidden = fmt::format(" ({} notes; --verbose lists every check and note)", result.notes.size());
+  }
+  out << "posebench gate: " << SummaryLine(result) << hidden << '\n';
 }
 
 void WriteGateGithub(const GateResult& result, std::ostream& out) {
@@ -166,7 +176,8 @@ void WriteGateJson(const GateResult& result, std::ostream& out) {
                                   {"per_object_max_drop", o.per_object_max_drop},
                                   {"warn_improvement", o.warn_improvement},
                                   {"warn_near_limit", o.warn_near_limit},
-                                  {"allow_count_change", o.allow_count_change}};
+                                  {"allow_count_change", o.allow_count_change},
+                                  {"allow_symmetric_change", o.allow_symmetric_change}};
   root["counts"] = ordered_json{{"checks", result.checks.size()},
                                 {"failed", result.Count(GateVerdict::kFail)},
                                 {"warnings", result.Count(GateVerdict::kWarn)},

@@ -8,9 +8,10 @@
 
 namespace posebench {
 
-// The table of every checked value (verdict, method, object, metric, baseline, current, delta,
-// limit, reason), failing rows first, then the notes and a one-line summary.
-void WriteGateText(const GateResult& result, std::ostream& out);
+// The table of the failing checks (verdict, method, object, metric, baseline, current, delta,
+// limit, reason) and a one-line summary. `verbose`: every check, failing rows first, then
+// warnings and ok rows, then the notes.
+void WriteGateText(const GateResult& result, std::ostream& out, bool verbose = false);
 
 // GitHub Actions workflow commands: one "::error" line per failing check, one "::warning" line
 // per warning (near-limit drop, large improvement) and one "::notice" line per note.

@@ -27,9 +27,26 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-TEST(GateReport, TextTableListsFailingRowsFirst) {
+TEST(GateReport, TextPrintsOnlyFailuresByDefault) {
   std::ostringstream out;
   WriteGateText(Regressed(), out);
+  const std::vector<std::string> lines = Lines(out.str());
+  ASSERT_EQ(lines.size(), 5u) << out.str();
+  EXPECT_EQ(lines[2].rfind("verdict", 0), 0u) << lines[2];
+  EXPECT_EQ(lines[3].rfind("FAIL", 0), 0u) << lines[3];
+  EXPECT_NE(lines[3].find("024_bowl"), std::string::npos);
+  EXPECT_EQ(lines[4],
+            "posebench gate: FAIL: 1 failed, 1 warnings, 7 ok of 9 checks (0 notes; --verbose "
+            "lists every check and note)");
+  // A pass: no table, only the summary line.
+  std::ostringstream pass;
+  WriteGateText(RunGate(Sample(), Sample(), GateOptions{}, "base.json", "cur.json"), pass);
+  EXPECT_EQ(Lines(pass.str()).size(), 2u) << pass.str();
+}
+
+TEST(GateReport, VerboseTextTableListsFailingRowsFirst) {
+  std::ostringstream out;
+  WriteGateText(Regressed(), out, /*verbose=*/true);
   const std::vector<std::string> lines = Lines(out.str());
   ASSERT_GE(lines.size(), 10u);
   EXPECT_EQ(lines[0], "posebench gate: baseline base.json vs current cur.json");
@@ -41,7 +58,7 @@ TEST(GateReport, TextTableListsFailingRowsFirst) {
   EXPECT_NE(lines[3].find("-3.000"), std::string::npos);
   EXPECT_NE(lines[3].find("drop<=2.000"), std::string::npos);
   EXPECT_EQ(lines[4].rfind("warn", 0), 0u) << lines[4];
-  EXPECT_EQ(lines.back(), "posebench gate: FAIL: 1 failed, 1 warnings, 4 ok of 6 checks");
+  EXPECT_EQ(lines.back(), "posebench gate: FAIL: 1 failed, 1 warnings, 7 ok of 9 checks");
 }
 
 TEST(GateReport, ExactDifferencesPrintWithFullPrecision) {
@@ -100,7 +117,7 @@ TEST(GateReport, JsonVerdict) {
   EXPECT_EQ(j["exit_code"], 1);
   EXPECT_EQ(j["counts"]["failed"], 1);
   EXPECT_EQ(j["counts"]["warnings"], 1);
-  ASSERT_EQ(j["checks"].size(), 6u);
+  ASSERT_EQ(j["checks"].size(), 9u);
   const nlohmann::json& first = j["checks"][0];
   EXPECT_EQ(first["verdict"], "fail");
   EXPECT_EQ(first["kind"], "drop");
@@ -109,7 +126,7 @@ TEST(GateReport, JsonVerdict) {
   EXPECT_EQ(first["baseline"], 60.0);
   EXPECT_EQ(first["current"], 57.0);
   EXPECT_EQ(first["limit"], 2.0);
-  EXPECT_EQ(j["settings"]["metrics"], nlohmann::json({"adds_auc", "add_auc"}));
+  EXPECT_EQ(j["settings"]["metrics"], nlohmann::json({"adds_auc", "add_auc", "add_or_adds_auc"}));
 }
 
 TEST(GateReport, JsonWritesAbsentValuesAsNull) {

@@ -42,8 +42,8 @@ TEST(Gate, SmallChangesPass) {
   const GateResult r = RunGate(Sample(), cur, GateOptions{});
   EXPECT_TRUE(r.Passed());
   EXPECT_EQ(r.ExitCode(), 0);
-  // Default metrics adds_auc, add_auc on 3 rows.
-  EXPECT_EQ(r.checks.size(), 6u);
+  // Default metrics adds_auc, add_auc, add_or_adds_auc on 3 rows.
+  EXPECT_EQ(r.checks.size(), 9u);
   const GateCheck* all = Find(r, kAllObjects, "adds_auc");
   ASSERT_NE(all, nullptr);
   EXPECT_NEAR(all->delta, -0.2, 1e-12);

@@ -23,6 +23,8 @@ inline SummaryRow Row(double adds_auc, double add_auc, int64_t n = 100) {
 // One method "PoseCNN" with ALL, 002_master_chef_can and 024_bowl rows.
 inline ResultsFile Sample() {
   ResultsFile f;
+  f.provenance.frame_count = 1;
+  f.provenance.frame_list_sha256 = FrameListSha256({{48, 1}});
   MethodResult m;
   m.name = "PoseCNN";
   m.spec = "PoseCNN=posecnn:dumps";

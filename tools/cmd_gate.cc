@@ -14,6 +14,7 @@
 #include "gate/gate_config.h"
 #include "gate/gate_report.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 namespace {
@@ -32,6 +33,9 @@ struct GateFlags {
   double warn_near_limit = 0.0;
   bool exact = false;
   bool allow_count_change = false;
+  bool allow_symmetric_change = false;
+  bool verbose = false;
+  bool quiet = false;
   std::string format = "text";
   bool json = false;
   std::string json_out;
@@ -77,19 +81,32 @@ GateOptions BuildOptions(const GateFlags& f) {
   for (const std::string& spec : f.floors) options.floors.push_back(ParseFloorSpec(spec));
   if (f.exact) options.exact = true;
   if (f.allow_count_change) options.allow_count_change = true;
-  std::string error;
-  if (!options.Check(&error)) throw UsageError(error);
+  if (f.allow_symmetric_change) options.allow_symmetric_change = true;
+  // A config file's values are checked (and named) by ReadGateConfig; what fails here came
+  // from a flag.
+  CheckOptions(options, FlagNames()
+                            .Add("metrics", "--metric")
+                            .Add("max_drop", "--max-drop")
+                            .Add("per_object_max_drop", "--per-object-max-drop")
+                            .Add("floors", "--floor")
+                            .Add("warn_improvement", "--warn-improvement")
+                            .Add("warn_near_limit", "--warn-near-limit")
+                            .Add("exact", "--exact")
+                            .Add("allow_symmetric_change", "--allow-symmetric-change"));
   return options;
 }
 
 int RunGateCommand(const GateFlags& f) {
   const GateOptions options = BuildOptions(f);
-  const ResultsFile baseline = ReadResultsJson(f.baseline);
-  const ResultsFile current = ReadResultsJson(f.current);
-  const GateResult result = RunGate(baseline, current, options, f.baseline, f.current);
+  const ResultsArg baseline_arg = ParseResultsArg(f.baseline);
+  const ResultsArg current_arg = ParseResultsArg(f.current);
+  const ResultsFile baseline = LoadResults(baseline_arg);
+  const ResultsFile current = LoadResults(current_arg);
+  const GateResult result =
+      RunGate(baseline, current, options, baseline_arg.path, current_arg.path);
   // With --json, stdout carries only the JSON verdict; the table goes to stderr.
   std::ostream& human = f.json ? std::cerr : std::cout;
-  WriteGateText(result, human);
+  if (!f.quiet) WriteGateText(result, human, f.verbose);
   if (f.format == "github") WriteGateGithub(result, human);
   if (f.json) WriteGateJson(result, std::cout);
   if (!f.json_out.empty()) {
@@ -104,36 +121,50 @@ Command GateCommand() {
   return {"gate", "fail CI when accuracy regresses against a baseline results file",
           [](CLI::App& app) -> RunFunction {
             auto f = std::make_shared<GateFlags>();
+            const GateOptions defaults;
+            f->max_drop = defaults.max_drop;
+            f->per_object_max_drop = defaults.per_object_max_drop;
+            f->warn_improvement = defaults.warn_improvement;
+            f->warn_near_limit = defaults.warn_near_limit;
+            std::string default_metrics;
+            for (GateMetric m : defaults.metrics) {
+              default_metrics +=
+                  (default_metrics.empty() ? "" : ",") + std::string(GateMetricName(m));
+            }
             app.description(
                 "Compare the summaries of two results files (posebench evaluate --out). Exit 0 "
-                "when every check holds, 1 on a regression, 2 on unusable input. Limits, floors "
-                "and deltas are in points: AUCs x100, shares (*_lt_2cm) in percent. Precedence: "
-                "built-in defaults < --config file < flags. See docs/ci-gates.md.");
-            app.add_option("--baseline", f->baseline, "the reference results file (committed)")
-                ->required()
-                ->check(CLI::ExistingFile);
-            app.add_option("--current", f->current, "the results file of the change under test")
-                ->required()
-                ->check(CLI::ExistingFile);
+                "when every check holds, 1 on a regression, 2 on unusable input (files evaluated "
+                "under different conventions included). Limits, floors and deltas are in points: "
+                "AUCs x100, shares (*_lt_2cm) in percent. Precedence: built-in defaults < "
+                "--config file < flags. See docs/ci-gates.md.");
+            app.add_option("--baseline", f->baseline,
+                           "the reference results file (committed); PATH, NAME=PATH or "
+                           "PATH:OLD=NEW renames methods on load")
+                ->required();
+            app.add_option("--current", f->current,
+                           "the results file of the change under test; PATH, NAME=PATH or "
+                           "PATH:OLD=NEW")
+                ->required();
             app.add_option("--config", f->config, "gate config JSON (docs/ci-gates.md)")
                 ->check(CLI::ExistingFile);
             f->metrics_opt = app.add_option("--metric", f->metrics,
                                             "metrics to gate, comma-separated: add_auc, adds_auc, "
-                                            "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all "
-                                            "[default: adds_auc,add_auc]")
-                                 ->delimiter(',');
-            f->max_drop_opt = app.add_option("--max-drop", f->max_drop,
-                                             "allowed drop of the ALL row, points [default: 0.5]");
-            f->per_object_opt =
-                app.add_option("--per-object-max-drop", f->per_object_max_drop,
-                               "allowed drop of each object row, points [default: 2.0]");
+                                            "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all")
+                                 ->delimiter(',')
+                                 ->default_str(default_metrics);
+            f->max_drop_opt =
+                app.add_option("--max-drop", f->max_drop, "allowed drop of the ALL row, points")
+                    ->capture_default_str();
+            f->per_object_opt = app.add_option("--per-object-max-drop", f->per_object_max_drop,
+                                               "allowed drop of each object row, points")
+                                    ->capture_default_str();
             f->objects_opt = app.add_option("--objects", f->objects,
                                             "object rows to gate, comma-separated, ALL included "
-                                            "by name [default: every row of the baseline]")
+                                            "by name (default: every row of the baseline)")
                                  ->delimiter(',');
             f->methods_opt = app.add_option("--methods", f->methods,
-                                            "methods to gate, comma-separated [default: every "
-                                            "method of the baseline]")
+                                            "methods to gate, comma-separated (default: every "
+                                            "method of the baseline)")
                                  ->delimiter(',');
             app.add_option("--floor", f->floors,
                            "absolute floor [METHOD/][OBJECT:]METRIC=MIN, repeatable, added to "
@@ -144,17 +175,29 @@ Command GateCommand() {
             f->warn_improvement_opt =
                 app.add_option("--warn-improvement", f->warn_improvement,
                                "warn when a value improves by more than this many points; 0 "
-                               "disables [default: 1.0]");
+                               "disables")
+                    ->capture_default_str();
             f->warn_near_limit_opt =
                 app.add_option("--warn-near-limit", f->warn_near_limit,
                                "warn when a passing drop uses at least this fraction of its "
-                               "limit; 0 disables [default: 0.8]");
+                               "limit; 0 disables")
+                    ->capture_default_str();
             app.add_flag("--allow-count-change", f->allow_count_change,
-                         "gate even when an object's instance count n differs between the files "
-                         "(otherwise exit 2)");
+                         "gate even when the ground-truth instances (an object's count n, or "
+                         "which instances) differ between the files (otherwise exit 2)");
+            app.add_flag("--allow-symmetric-change", f->allow_symmetric_change,
+                         "gate files evaluated with different --symmetric sets; only with "
+                         "--metric limited to ADD and ADD-S metrics (otherwise exit 2)");
             app.add_option("--format", f->format,
                            "text, or github to add ::error/::warning annotation lines")
-                ->check(CLI::IsMember({"text", "github"}));
+                ->check(OneOf({"text", "github"}, "format"))
+                ->capture_default_str();
+            app.add_flag("--verbose", f->verbose,
+                         "list every check (failing, warned, ok) and every note, not only the "
+                         "failures and the summary line");
+            app.add_flag("--quiet", f->quiet,
+                         "print no table and no summary line (errors still go to stderr; "
+                         "--json, --json-out and --format github are still written)");
             app.add_flag("--json", f->json,
                          "write the machine-readable verdict to stdout (the table goes to "
                          "stderr)");
