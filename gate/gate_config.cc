@@ -185,7 +185,7 @@ bool GateOptions::Check(std::string* error) const {
                     [](const GateFloor& f) { return f.metric == GateMetric::kAddOrAddsAuc; });
     if (adds_or_add_gated) {
       return fail(
-          "allow_symmetric_change = true: only for gates on ADD and ADD-S, but ADD(-S) "
+          "allow_symmetric_change: only for gates on ADD and ADD-S, but ADD(-S) "
           "(add_or_adds_auc, which depends on the symmetric set) is gated: gate e.g. the metrics "
           "add_auc,adds_auc, without exact mode or add_or_adds_auc floors");
     }

@@ -79,8 +79,7 @@ TEST(GateConventions, SymmetricSetDiffersUnlessAllowedForAddAndAddsOnly) {
   // The default metrics include ADD(-S): the option is refused.
   std::string error;
   EXPECT_FALSE(allow.Check(&error));
-  EXPECT_TRUE(Has(error, "allow_symmetric_change = true: only for gates on ADD and ADD-S"))
-      << error;
+  EXPECT_TRUE(Has(error, "allow_symmetric_change: only for gates on ADD and ADD-S")) << error;
   EXPECT_THROW(RunGate(WithConventions(), cur, allow), UsageError);
   allow.metrics = {GateMetric::kAddAuc, GateMetric::kAddsAuc};
   const GateResult r = RunGate(WithConventions(), cur, allow);

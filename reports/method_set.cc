@@ -32,9 +32,15 @@ std::vector<std::string> SplitCommaList(const std::string& text) {
 MethodSet MethodSet::Load(const MethodSetOptions& options) {
   if (options.results_paths.empty()) throw UsageError("--results: at least one file is required");
   std::vector<ResultsFile> files;
+  std::vector<std::string> paths;
   files.reserve(options.results_paths.size());
-  for (const std::string& path : options.results_paths) files.push_back(ReadResultsJson(path));
-  return FromResults(std::move(files), options.results_paths, options);
+  for (const std::string& text : options.results_paths) {
+    // PATH, NAME=PATH or PATH:OLD=NEW (eval/results.h): renamed on load.
+    const ResultsArg arg = ParseResultsArg(text);
+    files.push_back(LoadResults(arg));
+    paths.push_back(arg.path);
+  }
+  return FromResults(std::move(files), std::move(paths), options);
 }
 
 MethodSet MethodSet::FromResults(std::vector<ResultsFile> files, std::vector<std::string> paths,
@@ -56,7 +62,9 @@ MethodSet MethodSet::FromResults(std::vector<ResultsFile> files, std::vector<std
         if (other.name == m.name) {
           throw InputError(
               set.paths_[f], fmt::format("method '{}'", m.name),
-              fmt::format("a method name used once, but '{}' also has it", other.results_path));
+              fmt::format("a method name used once, but '{}' also has it (rename on load: "
+                          "--results {}:{}=NEW_NAME, or NEW_NAME={} for a file of one method)",
+                          other.results_path, set.paths_[f], m.name, set.paths_[f]));
         }
       }
       ReportMethod rm;

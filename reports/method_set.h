@@ -20,15 +20,16 @@ struct ReportMethod {
 };
 
 struct MethodSetOptions {
-  std::vector<std::string> results_paths;
-  std::vector<std::string> methods;  // empty: all, in file order
-  std::string symmetric;             // empty: keep each file's stored summaries
+  std::vector<std::string> results_paths;  // --results arguments: PATH, NAME=PATH, PATH:OLD=NEW
+  std::vector<std::string> methods;        // empty: all, in file order
+  std::string symmetric;                   // empty: keep each file's stored summaries
 };
 
 class MethodSet {
  public:
-  // Throws InputError for unreadable files or a method name present in two files, UsageError
-  // for an unknown --methods name or symmetric preset.
+  // Reads each --results argument with its renames (ParseResultsArg, LoadResults). Throws
+  // InputError for unreadable files or a method name present in two files after the renames,
+  // UsageError for an unknown --methods name or symmetric preset.
   static MethodSet Load(const MethodSetOptions& options);
   // For tests and library users: methods given directly.
   static MethodSet FromResults(std::vector<ResultsFile> files, std::vector<std::string> paths,

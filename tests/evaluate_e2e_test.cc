@@ -274,6 +274,146 @@ TEST_F(EvaluateE2e, BadBopCsvLine) {
   ExpectInputError(Evaluate("M=bop:" + csv), {"bad.csv", "line 3"});
 }
 
+TEST_F(EvaluateE2e, MessagesNameTheFlagAndSuggestTheClosestChoice) {
+  const std::string method = "PoseCNN=posecnn:" + Results();
+  ExpectInputError(Evaluate(method, {"--max-threshold", "0"}),
+                   {"--max-threshold 0: must be finite and > 0"});
+  ExpectInputError(Evaluate(method, {"--threads", "-1"}), {"--threads -1: must be >= 0"});
+  for (const auto& args : {std::vector<std::string>{"--max-threshold", "0"},
+                           std::vector<std::string>{"--threads", "-1"}}) {
+    const CliResult r = Evaluate(method, args);
+    EXPECT_EQ(r.err.find("EvaluateOptions"), std::string::npos) << r.err;
+  }
+  ExpectInputError(Evaluate("PoseCNN=posecn:" + Results()),
+                   {"unknown format 'posecn'", "did you mean `posecnn`?"});
+  ExpectInputError(Evaluate(method + ":poses_ipc"),
+                   {"unknown posecnn variable 'poses_ipc'", "did you mean `poses_icp`?"});
+  ExpectInputError(Evaluate(method, {"--layout", "ycb"}), {"--layout", "did you mean `ycbv`?"});
+  ExpectInputError(Evaluate(method, {"--duplicates", "highest"}),
+                   {"--duplicates", "did you mean `highest-score`?"});
+  const CliResult command = RunPosebench({"evalute", "--dataset", root_});
+  EXPECT_EQ(command.exit_code, 2);
+  EXPECT_NE(command.err.find("unknown command 'evalute'"), std::string::npos) << command.err;
+  EXPECT_NE(command.err.find("did you mean `evaluate`?"), std::string::npos) << command.err;
+}
+
+TEST_F(EvaluateE2e, GateRefusesFilesOfAnotherConvention) {
+  const std::string method = "PoseCNN=posecnn:" + Results();
+  const std::string base = root_ + "/base.json";
+  ASSERT_EQ(
+      RunPosebench({"evaluate", "--dataset", root_, "--method", method, "--out", base, "--quiet"})
+          .exit_code,
+      0);
+  // The same run gates, printing only the summary line by default, every row with --verbose.
+  ASSERT_EQ(Evaluate(method).exit_code, 0);
+  CliResult r = RunPosebench({"gate", "--baseline", base, "--current", Out()});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.find("\nok "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("posebench gate: PASS: 0 failed, 0 warnings, 9 ok of 9 checks"),
+            std::string::npos)
+      << r.out;
+  r = RunPosebench({"gate", "--baseline", base, "--current", Out(), "--verbose"});
+  EXPECT_NE(r.out.find("\nok "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("add_or_adds_auc"), std::string::npos) << r.out;  // gated by default
+  r = RunPosebench({"gate", "--baseline", base, "--current", Out(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, "");
+  // Another threshold: exit 2, naming the option and both values, and no verdict written.
+  fs::remove(Out());
+  ASSERT_EQ(Evaluate(method, {"--max-threshold", "0.02"}).exit_code, 0);
+  const std::string verdict = root_ + "/verdict.json";
+  r = RunPosebench({"gate", "--baseline", base, "--current", Out(), "--json-out", verdict});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--max-threshold 0.02, but " + base + " with --max-threshold 0.1"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(verdict));
+  // Another symmetric set: refused, unless allowed for ADD and ADD-S gates only.
+  fs::remove(Out());
+  ASSERT_EQ(Evaluate(method, {"--symmetric", "none"}).exit_code, 0);
+  r = RunPosebench({"gate", "--baseline", base, "--current", Out()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--symmetric 'none'"), std::string::npos) << r.err;
+  r = RunPosebench({"gate", "--baseline", base, "--current", Out(), "--allow-symmetric-change"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--allow-symmetric-change: only for gates on ADD and ADD-S"),
+            std::string::npos)
+      << r.err;
+  r = RunPosebench({"gate", "--baseline", base, "--current", Out(), "--allow-symmetric-change",
+                    "--metric", "add_auc,adds_auc"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+}
+
+TEST_F(EvaluateE2e, AllowMissingDatasetFrameIsRecordedAndNotGatedAgainstAFullRun) {
+  const std::string method = "PoseCNN=posecnn:" + Results();
+  const std::string base = root_ + "/base.json";
+  ASSERT_EQ(
+      RunPosebench({"evaluate", "--dataset", root_, "--method", method, "--out", base, "--quiet"})
+          .exit_code,
+      0);
+  fs::remove(root_ + "/data/0049/000021-meta.mat");
+  ExpectInputError(Evaluate(method), {"0049/000021", "left out of every n"});
+  const CliResult r = RunPosebench(
+      {"evaluate", "--dataset", root_, "--method", method, "--out", Out(), "--allow-missing"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 of 6 frames of the list are missing from the dataset and were skipped"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("ALL is over fewer instances"), std::string::npos) << r.out;
+  const ResultsFile results = ReadResultsJson(Out());
+  EXPECT_TRUE(results.allow_missing);
+  EXPECT_EQ(results.provenance.missing_frame_list, std::vector<std::string>{"0049/000021"});
+  EXPECT_EQ(results.methods[0].summary.rows.at("ALL").n, 2 * (kFrames - 1));
+  const CliResult gate = RunPosebench({"gate", "--baseline", base, "--current", Out()});
+  EXPECT_EQ(gate.exit_code, 2) << gate.out;
+  EXPECT_NE(gate.err.find("provenance.missing_frame_list"), std::string::npos) << gate.err;
+  EXPECT_NE(gate.err.find("1 frames skipped (first: 0049/000021) here, no frame skipped"),
+            std::string::npos)
+      << gate.err;
+}
+
+TEST_F(EvaluateE2e, RenameOnLoadComparesTwoRunsOfOneMethod) {
+  const std::string method = "PoseCNN=posecnn:" + Results();
+  const std::string other = root_ + "/other.json";
+  ASSERT_EQ(Evaluate(method).exit_code, 0);
+  ASSERT_EQ(RunPosebench({"evaluate", "--dataset", root_, "--method", method, "--out", other,
+                          "--quiet", "--symmetric", "none"})
+                .exit_code,
+            0);
+  CliResult r = RunPosebench({"table", "--results", Out(), "--results", other});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(other + ":PoseCNN=NEW_NAME"), std::string::npos) << r.err;
+  for (const std::string& renamed : {other + ":PoseCNN=PoseCNN-b", "PoseCNN-b=" + other}) {
+    r = RunPosebench({"table", "--results", Out(), "--results", renamed, "--format", "csv"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("PoseCNN-b"), std::string::npos) << r.out;
+  }
+  r = RunPosebench({"table", "--results", other + ":PoseCN=B"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("did you mean `PoseCNN`?"), std::string::npos) << r.err;
+  // gate: a baseline whose method has another name matches after a rename.
+  const std::string named = root_ + "/named.json";
+  ASSERT_EQ(RunPosebench({"evaluate", "--dataset", root_, "--method", "Run2=posecnn:" + Results(),
+                          "--out", named, "--quiet"})
+                .exit_code,
+            0);
+  EXPECT_EQ(RunPosebench({"gate", "--baseline", Out(), "--current", named}).exit_code, 2);
+  r = RunPosebench({"gate", "--baseline", Out(), "--current", named + ":Run2=PoseCNN"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  r = RunPosebench({"gate", "--baseline", Out(), "--current", "PoseCNN=" + named});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  // compare and report read --results the same way.
+  r = RunPosebench({"compare", "--results", Out(), "--results", named + ":Run2=PoseCNN"});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.err.find("NEW_NAME"), std::string::npos) << r.err;
+  const std::string report = root_ + "/report";
+  r = RunPosebench(
+      {"report", "--results", Out(), "--results", other + ":PoseCNN=PoseCNN-b", "--out", report});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(testing_support::ReadFile(report + "/report.html").find("PoseCNN-b"),
+            std::string::npos);
+}
+
 TEST_F(EvaluateE2e, UsageErrors) {
   ExpectInputError(Evaluate("PoseCNN=mystery:" + Results()), {"mystery"});
   ExpectInputError(Evaluate("PoseCNN=posecnn:" + root_ + "/nowhere"), {"nowhere"});

@@ -54,7 +54,9 @@ int RunCompare(const CompareArgs& args) {
 Command CompareCommand() {
   return {"compare", "per object, measured minus published AUCs", [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<CompareArgs>();
-            app.add_option("--results", args->results, "results files (posebench.results/1)")
+            app.add_option("--results", args->results,
+                           "results files (posebench.results/1), repeatable; PATH, NAME=PATH or "
+                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
                 ->required();
             app.add_option("--reference", args->reference,
                            "published[:table1|table2] (default published) or FILE[:TABLE]");

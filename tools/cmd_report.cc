@@ -54,7 +54,9 @@ Command ReportCommand() {
   return {"report", "one self-contained HTML page: tables, plots and provenance",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<ReportArgs>();
-            app.add_option("--results", args->results, "results files (posebench.results/1)")
+            app.add_option("--results", args->results,
+                           "results files (posebench.results/1), repeatable; PATH, NAME=PATH or "
+                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
                 ->required();
             app.add_option("--out", args->out, "output folder (writes report.html)")->required();
             app.add_option("--methods", args->methods,

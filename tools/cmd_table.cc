@@ -88,7 +88,9 @@ Command TableCommand() {
   return {"table", "paper-style tables (objects, stats, ablation, framerate) from results files",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<TableArgs>();
-            app.add_option("--results", args->results, "results files (posebench.results/1)");
+            app.add_option("--results", args->results,
+                           "results files (posebench.results/1), repeatable; PATH, NAME=PATH or "
+                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load");
             app.add_option("--kind", args->kind,
                            "objects (Tables 1/2, default), stats, ablation (Table 4), "
                            "framerate (Table 3)");

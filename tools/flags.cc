@@ -37,7 +37,8 @@ std::string FlagNames::Rename(const std::string& error) const {
     for (const size_t begin : begins) {
       const size_t end = begin + field.size();
       if (end > path_end || error.compare(begin, field.size(), field) != 0) continue;
-      const bool bounded = end == path_end || error[end] == '[' || error[end] == '.';
+      const bool bounded =
+          end == path_end || error[end] == '[' || error[end] == '.' || error[end] == ':';
       if (bounded && (best == nullptr || field.size() > best->first.size())) {
         best = &entry;
         best_begin = begin;

@@ -25,6 +25,8 @@ TEST(FlagNames, LongestFieldWins) {
   EXPECT_EQ(flags.Rename("per_object_max_drop = -1: must be a finite number >= 0"),
             "--per-object-max-drop -1: must be a finite number >= 0");
   EXPECT_EQ(flags.Rename("metrics is empty"), "metrics is empty");
+  flags.Add("exact", "--exact");
+  EXPECT_EQ(flags.Rename("exact: not with floors"), "--exact: not with floors");
 }
 
 TEST(OneOf, SuggestsTheClosestChoice) {
