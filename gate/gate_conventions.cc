@@ -26,6 +26,9 @@ std::string Difference(const std::set<std::string>& a, const std::set<std::strin
   return out.empty() ? "none" : out;
 }
 
+// The AUC kind a file was evaluated with (its options record's auc_kind).
+const std::string& AucKindOf(const ResultsFile& f) { return f.auc_kind; }
+
 using InstanceKey = std::tuple<int, int, std::string>;
 
 std::vector<InstanceKey> InstanceKeys(const MethodResult& m) {
@@ -67,8 +70,8 @@ class ConventionChecker {
   }
 
   void AucKind() const {
-    if (b_.auc_kind != c_.auc_kind) {
-      Refuse("options.auc_kind", "--auc", b_.auc_kind, c_.auc_kind, "re-evaluate one of them");
+    if (AucKindOf(b_) != AucKindOf(c_)) {
+      Refuse("options.auc_kind", "--auc", AucKindOf(b_), AucKindOf(c_), "re-evaluate one of them");
     }
   }
 
@@ -139,6 +142,15 @@ class ConventionChecker {
       const std::vector<InstanceKey> bk = InstanceKeys(*bm);
       const std::vector<InstanceKey> ck = InstanceKeys(*cm);
       if (bk == ck) continue;
+      if (bk.empty() != ck.empty()) {
+        // A file stored without its instance records (a trimmed golden or baseline file): only
+        // the counts n can be compared.
+        notes->push_back(fmt::format(
+            "method '{}': ground-truth instances not compared, {} has no instance records (the "
+            "counts n still are)",
+            name, bk.empty() ? b_source_ : c_source_));
+        continue;
+      }
       std::vector<InstanceKey> only_b, only_c;
       std::set_difference(bk.begin(), bk.end(), ck.begin(), ck.end(), std::back_inserter(only_b));
       std::set_difference(ck.begin(), ck.end(), bk.begin(), bk.end(), std::back_inserter(only_c));

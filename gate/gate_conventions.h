@@ -19,7 +19,8 @@ namespace posebench {
 //  - the frame list (provenance.frame_list_sha256; files that predate it: frame_count);
 //  - the frames skipped as missing from the dataset (evaluate --allow-missing);
 //  - the ground-truth instances (scene, frame, object) of a gated method, unless
-//    options.allow_count_change (then a note) or options.exact (then the exact checks fail).
+//    options.allow_count_change (then a note) or options.exact (then the exact checks fail);
+//    a file without instance records (trimmed) is not compared on them (a note).
 // Appends notes (allowed differences, frame lists compared by count only) to `notes`.
 void CheckSameConventions(const ResultsFile& baseline, const ResultsFile& current,
                           const GateOptions& options, const std::vector<std::string>& methods,

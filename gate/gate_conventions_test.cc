@@ -144,6 +144,12 @@ TEST(GateConventions, InstanceSetDiffersUnlessAllowed) {
   const GateResult r = RunGate(WithConventions(), cur, allow);
   ASSERT_EQ(r.notes.size(), 1u);
   EXPECT_TRUE(Has(r.notes[0], "allowed by --allow-count-change")) << r.notes[0];
+  // A trimmed file (no instance records, like the demo golden) is compared on n only.
+  ResultsFile trimmed = WithConventions();
+  trimmed.methods[0].instances.clear();
+  const GateResult t = RunGate(trimmed, WithConventions(), GateOptions{}, "golden.json", "cur");
+  ASSERT_EQ(t.notes.size(), 1u);
+  EXPECT_TRUE(Has(t.notes[0], "golden.json has no instance records")) << t.notes[0];
 }
 
 }  // namespace
