@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/text.h"
 #include "metrics/model_index.h"
 
 namespace posebench {
@@ -179,8 +180,8 @@ DuplicatePolicy ParseDuplicatePolicy(const std::string& name) {
        {DuplicatePolicy::kHighestScore, DuplicatePolicy::kFirst, DuplicatePolicy::kError}) {
     if (name == DuplicatePolicyName(p)) return p;
   }
-  throw UsageError(
-      fmt::format("--duplicates: expected 'highest-score', 'first' or 'error', got '{}'", name));
+  throw UsageError("--duplicates: " + UnknownChoiceMessage("duplicate policy", name,
+                                                           {"highest-score", "first", "error"}));
 }
 
 bool EvaluateOptions::Check(std::string* error) const {

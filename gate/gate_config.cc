@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace posebench {
 namespace {
@@ -35,7 +36,10 @@ class ConfigReader {
       if (allowed.count(key) == 0) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(Join(path, key), fmt::format("unknown key (expected one of: {})", list));
+        Fail(
+            Join(path, key),
+            fmt::format("unknown key (expected one of: {}{})", list,
+                        DidYouMean(key, std::vector<std::string>(allowed.begin(), allowed.end()))));
       }
     }
   }

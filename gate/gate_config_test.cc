@@ -85,8 +85,10 @@ TEST(GateConfig, KeysAbsentFromTheFileKeepTheGivenOptions) {
 TEST(GateConfig, UnknownKeyIsNamed) {
   std::string e = ErrorOf(R"({"max_drops": 1})");
   EXPECT_NE(e.find("gate.json: key 'max_drops': unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean `max_drop`?"), std::string::npos) << e;
   e = ErrorOf(R"({"object_limits": {"024_bowl": {"maxdrop": 1}}})");
   EXPECT_NE(e.find("key 'object_limits.024_bowl.maxdrop'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean `max_drop`?"), std::string::npos) << e;
   e = ErrorOf(R"({"floors": [{"metric": "adds_auc", "min": 1, "obj": "ALL"}]})");
   EXPECT_NE(e.find("key 'floors[0].obj'"), std::string::npos) << e;
   e = ErrorOf(R"({"metric_limits": {"adds_auc": {"limit": 1}}})");

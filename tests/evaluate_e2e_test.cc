@@ -291,6 +291,11 @@ TEST_F(EvaluateE2e, MessagesNameTheFlagAndSuggestTheClosestChoice) {
   ExpectInputError(Evaluate(method, {"--layout", "ycb"}), {"--layout", "did you mean `ycbv`?"});
   ExpectInputError(Evaluate(method, {"--duplicates", "highest"}),
                    {"--duplicates", "did you mean `highest-score`?"});
+  // The same mechanism for another command's options.
+  const CliResult synth = RunPosebench({"synth", "--out", root_ + "/synth", "--scenes", "0"});
+  EXPECT_EQ(synth.exit_code, 2);
+  EXPECT_NE(synth.err.find("--scenes 0: must be in [1, "), std::string::npos) << synth.err;
+  EXPECT_FALSE(fs::exists(root_ + "/synth"));
   const CliResult command = RunPosebench({"evalute", "--dataset", root_});
   EXPECT_EQ(command.exit_code, 2);
   EXPECT_NE(command.err.find("unknown command 'evalute'"), std::string::npos) << command.err;

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "synth/synth.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 
@@ -45,8 +46,11 @@ Command SynthCommand() {
                 fmt::format("--images {}: expected none, keyframes or all", args->images));
           }
           args->options.images = *images;
-          std::string error;
-          if (!args->options.Check(&error)) throw UsageError(error);
+          CheckOptions(args->options, FlagNames()
+                                          .Add("num_scenes", "--scenes")
+                                          .Add("frames_per_scene", "--frames")
+                                          .Add("keyframe_step", "--keyframe-step")
+                                          .Add("threads", "--threads"));
           const auto start = std::chrono::steady_clock::now();
           const synth::SynthSummary s =
               synth::WriteSyntheticDataset(args->options, args->out, &std::cerr);

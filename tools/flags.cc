@@ -24,11 +24,13 @@ FlagNames& FlagNames::Add(std::string field, std::string flag) {
 
 std::string FlagNames::Rename(const std::string& error) const {
   // The field path runs to the first space and may carry a struct prefix
-  // ("EvaluateOptions.summary.max_threshold = 0: ..."): try it from the start and after each '.'.
+  // ("EvaluateOptions.summary.max_threshold = 0: ...", "SynthOptions::threads = -1: ..."): try
+  // it from the start and after each '.' and "::".
   const size_t path_end = std::min(error.find(' '), error.size());
   std::vector<size_t> begins = {0};
   for (size_t i = 0; i < path_end; ++i) {
     if (error[i] == '.') begins.push_back(i + 1);
+    if (error.compare(i, 2, "::") == 0) begins.push_back(i + 2);  // "SynthOptions::threads"
   }
   const std::pair<std::string, std::string>* best = nullptr;
   size_t best_begin = 0;

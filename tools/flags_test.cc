@@ -13,6 +13,8 @@ TEST(FlagNames, RenamesTheFieldToItsFlag) {
   EXPECT_EQ(flags.Rename("EvaluateOptions.threads = -1: must be >= 0"),
             "--threads -1: must be >= 0");
   EXPECT_EQ(flags.Rename("threads = -1: must be >= 0"), "--threads -1: must be >= 0");
+  EXPECT_EQ(flags.Rename("SynthOptions::threads = -1: must be in [0, 4096]"),
+            "--threads -1: must be in [0, 4096]");
   // Not a field path boundary, or no mapped field: unchanged.
   EXPECT_EQ(flags.Rename("threadsx = 1: bad"), "threadsx = 1: bad");
   EXPECT_EQ(flags.Rename("other = 1: bad"), "other = 1: bad");
