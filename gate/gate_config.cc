@@ -137,6 +137,8 @@ double StoredMetricValue(const SummaryRow& row, GateMetric metric) {
   return 0.0;
 }
 
+bool DependsOnSymmetricSet(GateMetric metric) { return metric == GateMetric::kAddOrAddsAuc; }
+
 double GateUnitsScale(GateMetric metric) {
   return metric == GateMetric::kAddLt2cm || metric == GateMetric::kAddsLt2cm ? 100.0 : 1.0;
 }
@@ -183,10 +185,9 @@ bool GateOptions::Check(std::string* error) const {
   }
   if (allow_symmetric_change) {
     const bool adds_or_add_gated =
-        exact ||
-        std::find(metrics.begin(), metrics.end(), GateMetric::kAddOrAddsAuc) != metrics.end() ||
+        exact || std::any_of(metrics.begin(), metrics.end(), DependsOnSymmetricSet) ||
         std::any_of(floors.begin(), floors.end(),
-                    [](const GateFloor& f) { return f.metric == GateMetric::kAddOrAddsAuc; });
+                    [](const GateFloor& f) { return DependsOnSymmetricSet(f.metric); });
     if (adds_or_add_gated) {
       return fail(
           "allow_symmetric_change: only for gates on ADD and ADD-S, but ADD(-S) "

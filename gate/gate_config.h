@@ -24,6 +24,9 @@ const char* GateMetricName(GateMetric metric);
 std::optional<GateMetric> ParseGateMetric(const std::string& name);
 // The value as stored in the results file (AUC x100, share as a fraction).
 double StoredMetricValue(const SummaryRow& row, GateMetric metric);
+// Whether the metric depends on the symmetric set (the ADD(-S) metrics): such metrics cannot be
+// gated under allow_symmetric_change.
+bool DependsOnSymmetricSet(GateMetric metric);
 // Factor from stored units to gate units: 1 for AUCs, 100 for shares.
 double GateUnitsScale(GateMetric metric);
 
