@@ -83,10 +83,10 @@ class ConventionChecker {
         fmt::format("only in the baseline: {}; only in the current file: {}",
                     Difference(bs.objects, cs.objects), Difference(cs.objects, bs.objects));
     if (!allowed) {
-      Refuse("options.symmetric", "--symmetric", SymmetricText(bs),
-             SymmetricText(cs) + " (" + detail + ")",
-             "re-evaluate one of them, or pass --allow-symmetric-change to gate ADD and ADD-S "
-             "only, which do not depend on the set");
+      Refuse("options.symmetric", "--symmetric", SymmetricText(bs), SymmetricText(cs),
+             detail +
+                 "; re-evaluate one of them, or pass --allow-symmetric-change to gate ADD and "
+                 "ADD-S only, which do not depend on the set");
     }
     notes->push_back(fmt::format(
         "symmetric sets differ ({}), allowed by --allow-symmetric-change: ADD(-S) is not gated",
