@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "metrics/diameter.h"
 #include "metrics/model_index.h"
 
 namespace posebench {
@@ -247,15 +248,20 @@ ResultsFile Evaluate(const Dataset& dataset, const std::vector<FrameId>& frames,
   std::string error;
   if (!options.Check(&error)) throw UsageError(error);
   ResultsFile results;
-  results.options = options.summary;
   results.provenance.dataset = dataset.root();
   results.provenance.layout = dataset.layout();
   results.provenance.frame_count = static_cast<int64_t>(frames.size());
   const GtFrames gt = LoadGroundTruth(dataset, frames, options);
   results.provenance.missing_frames = gt.missing;
   const auto models = BuildModels(dataset, gt, options.threads);
+  // Diameters of the objects present, for ADD(-S) < 0.1 d (eval/summary.h).
+  EvaluateOptions scored = options;
+  for (const auto& [cls, model] : models) {
+    scored.summary.diameter_m[dataset.classes().Name(cls)] = ModelDiameter(model->points());
+  }
+  results.options = scored.summary;
   for (const MethodInput& method : methods) {
-    results.methods.push_back(EvaluateMethod(dataset, frames, gt, models, method, options));
+    results.methods.push_back(EvaluateMethod(dataset, frames, gt, models, method, scored));
   }
   return results;
 }

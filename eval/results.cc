@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace posebench {
 namespace {
@@ -18,14 +19,23 @@ using nlohmann::ordered_json;
 ordered_json Number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 ordered_json RowJson(const SummaryRow& r) {
-  return ordered_json{{"n", r.n},
-                      {"misses", r.misses},
-                      {"invalid", r.invalid},
-                      {"add_auc", r.add_auc},
-                      {"adds_auc", r.adds_auc},
-                      {"add_or_adds_auc", r.add_or_adds_auc},
-                      {"add_lt_2cm", r.add_lt_2cm},
-                      {"adds_lt_2cm", r.adds_lt_2cm}};
+  return ordered_json{
+      {"n", r.n},
+      {"misses", r.misses},
+      {"invalid", r.invalid},
+      {"add_auc", r.add_auc},
+      {"adds_auc", r.adds_auc},
+      {"add_or_adds_auc", r.add_or_adds_auc},
+      {"add_lt_2cm", r.add_lt_2cm},
+      {"adds_lt_2cm", r.adds_lt_2cm},
+      {"add_or_adds_lt_01d",
+       r.add_or_adds_lt_01d ? ordered_json(*r.add_or_adds_lt_01d) : ordered_json(nullptr)}};
+}
+
+ordered_json RowsJson(const SummaryRows& rows) {
+  ordered_json out = ordered_json::object();
+  for (const auto& [object, row] : rows) out[object] = RowJson(row);
+  return out;
 }
 
 // Reads fields with errors that name the source and the JSON path.
@@ -87,7 +97,19 @@ SummaryRow ReadRow(const Reader& r, const json& j, const std::string& path) {
   row.add_or_adds_auc = r.Double(j, path, "add_or_adds_auc");
   row.add_lt_2cm = r.Double(j, path, "add_lt_2cm");
   row.adds_lt_2cm = r.Double(j, path, "adds_lt_2cm");
+  // Added after the first files were written: absent or null means not known.
+  const auto lt01d = j.find("add_or_adds_lt_01d");
+  if (lt01d != j.end() && !lt01d->is_null()) {
+    row.add_or_adds_lt_01d = r.Double(j, path, "add_or_adds_lt_01d");
+  }
   return row;
+}
+
+SummaryRows ReadRows(const Reader& r, const json& j, const std::string& path) {
+  if (!j.is_object()) r.Fail(path, "expected an object");
+  SummaryRows rows;
+  for (const auto& [object, row] : j.items()) rows[object] = ReadRow(r, row, path + "." + object);
+  return rows;
 }
 
 InstanceStatus ParseStatus(const Reader& r, const std::string& text, const std::string& path) {
@@ -122,7 +144,10 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
   root["options"] =
       ordered_json{{"max_threshold_m", results.options.max_threshold},
                    {"symmetric", ordered_json{{"name", results.options.symmetric.name},
-                                              {"objects", results.options.symmetric.objects}}}};
+                                              {"objects", results.options.symmetric.objects}}},
+                   {"auc_kind", AucKindName(results.options.auc_kind)},
+                   {"by_scene", results.options.by_scene},
+                   {"diameter_m", results.options.diameter_m}};
   ordered_json methods = ordered_json::array();
   for (const MethodResult& m : results.methods) {
     ordered_json method;
@@ -134,9 +159,14 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                                     {"ignored_estimates", m.events.ignored_estimates},
                                     {"invalid_estimates", m.events.invalid_estimates},
                                     {"missing_frames", m.events.missing_frames}};
-    ordered_json summary = ordered_json::object();
-    for (const auto& [object, row] : m.summary.rows) summary[object] = RowJson(row);
-    method["summary"] = summary;
+    method["summary"] = RowsJson(m.summary.rows);
+    if (results.options.by_scene) {
+      ordered_json scenes = ordered_json::object();
+      for (const auto& [scene, rows] : m.summary.by_scene) {
+        scenes[fmt::format("{:04d}", scene)] = RowsJson(rows);
+      }
+      method["summary_by_scene"] = std::move(scenes);
+    }
     const MeanOfObjects& mean = m.summary.mean_of_objects;
     method["mean_of_objects"] = ordered_json{{"objects", mean.objects},
                                              {"add_auc", mean.add_auc},
@@ -198,6 +228,30 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     if (!name.is_string()) r.Fail("options.symmetric.objects", "expected an array of names");
     results.options.symmetric.objects.insert(name.get<std::string>());
   }
+  // auc_kind, by_scene and diameter_m came later: absent means the earlier behaviour.
+  if (o.contains("auc_kind")) {
+    const std::string kind = r.String(o, "options", "auc_kind");
+    const std::optional<AucKind> parsed = ParseAucKind(kind);
+    if (!parsed) {
+      r.Fail("options.auc_kind", fmt::format("expected 'toolbox' or 'exact-area', got '{}'", kind));
+    }
+    results.options.auc_kind = *parsed;
+  }
+  if (o.contains("by_scene")) {
+    const json& by = o["by_scene"];
+    if (!by.is_boolean()) r.Fail("options.by_scene", "expected true or false");
+    results.options.by_scene = by.get<bool>();
+  }
+  if (o.contains("diameter_m")) {
+    const json& diameters = o["diameter_m"];
+    if (!diameters.is_object()) r.Fail("options.diameter_m", "expected an object");
+    for (const auto& [object, value] : diameters.items()) {
+      if (!value.is_number() || !(value.get<double>() > 0.0)) {
+        r.Fail("options.diameter_m." + object, "expected a positive number (metres)");
+      }
+      results.options.diameter_m[object] = value.get<double>();
+    }
+  }
   const json& methods = r.Field(root, "", "methods");
   if (!methods.is_array()) r.Fail("methods", "expected an array");
   for (size_t i = 0; i < methods.size(); ++i) {
@@ -214,10 +268,16 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     m.events.ignored_estimates = r.Int(ev, ev_path, "ignored_estimates");
     m.events.invalid_estimates = r.Int(ev, ev_path, "invalid_estimates");
     m.events.missing_frames = r.Int(ev, ev_path, "missing_frames");
-    const json& summary = r.Field(jm, path, "summary");
-    if (!summary.is_object()) r.Fail(path + ".summary", "expected an object");
-    for (const auto& [object, row] : summary.items()) {
-      m.summary.rows[object] = ReadRow(r, row, path + ".summary." + object);
+    m.summary.rows = ReadRows(r, r.Field(jm, path, "summary"), path + ".summary");
+    if (jm.contains("summary_by_scene")) {
+      const json& scenes = jm["summary_by_scene"];
+      const std::string scenes_path = path + ".summary_by_scene";
+      if (!scenes.is_object()) r.Fail(scenes_path, "expected an object");
+      for (const auto& [key, rows] : scenes.items()) {
+        const std::optional<long long> scene = ParseInt(key);
+        if (!scene || *scene < 0) r.Fail(scenes_path + "." + key, "expected a scene number key");
+        m.summary.by_scene[static_cast<int>(*scene)] = ReadRows(r, rows, scenes_path + "." + key);
+      }
     }
     const json& mean = r.Field(jm, path, "mean_of_objects");
     const std::string mean_path = path + ".mean_of_objects";

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 
@@ -72,6 +73,47 @@ TEST(Results, MissingFieldAndBadJson) {
   EXPECT_THROW(ReadResultsJson(missing, "x.json"), InputError);
   std::istringstream bad("{not json");
   EXPECT_THROW(ReadResultsJson(bad, "x.json"), InputError);
+}
+
+TEST(Results, AucKindDiametersAndScenesRoundTrip) {
+  ResultsFile f = Sample();
+  f.options.auc_kind = AucKind::kExactArea;
+  f.options.by_scene = true;
+  f.options.diameter_m = {{"024_bowl", 0.16}};
+  MethodResult& m = f.methods[0];
+  m.instances.push_back(m.instances[0]);
+  m.instances.back().frame = {52, 7};
+  m.summary = Summarize(m.instances, f.options);
+  std::stringstream text;
+  WriteResultsJson(f, text);
+  EXPECT_NE(text.str().find("\"auc_kind\": \"exact-area\""), std::string::npos);
+  EXPECT_NE(text.str().find("\"0052\""), std::string::npos);
+  const ResultsFile g = ReadResultsJson(text, "mem.json");
+  EXPECT_EQ(g.options.auc_kind, AucKind::kExactArea);
+  EXPECT_EQ(g.options.diameter_m, f.options.diameter_m);
+  ASSERT_EQ(g.methods[0].summary.by_scene.size(), 2u);
+  EXPECT_EQ(g.methods[0].summary.by_scene.at(52).at("ALL").n, 1);
+  EXPECT_EQ(g.methods[0].summary.rows.at("ALL").add_or_adds_lt_01d,
+            m.summary.rows.at("ALL").add_or_adds_lt_01d);
+  std::stringstream again;
+  WriteResultsJson(g, again);
+  EXPECT_EQ(again.str(), text.str());
+}
+
+TEST(Results, FilesWithoutTheLaterFieldsReadAsBefore) {
+  std::stringstream text;
+  WriteResultsJson(Sample(), text);
+  nlohmann::json root = nlohmann::json::parse(text.str());
+  for (const char* key : {"auc_kind", "by_scene", "diameter_m"}) root["options"].erase(key);
+  for (auto& [object, row] : root["methods"][0]["summary"].items()) {
+    row.erase("add_or_adds_lt_01d");
+  }
+  const std::string s = root.dump();
+  std::istringstream in(s);
+  const ResultsFile g = ReadResultsJson(in, "old.json");
+  EXPECT_EQ(g.options.auc_kind, AucKind::kToolbox);
+  EXPECT_TRUE(g.options.diameter_m.empty());
+  EXPECT_FALSE(g.methods[0].summary.rows.at("ALL").add_or_adds_lt_01d);
 }
 
 }  // namespace

@@ -1,51 +1,29 @@
 #include "eval/summary.h"
 
-#include "metrics/auc.h"
+#include <algorithm>
+#include <cctype>
 
 namespace posebench {
+namespace {
 
-const char* InstanceStatusName(InstanceStatus status) {
-  switch (status) {
-    case InstanceStatus::kMatched:
-      return "matched";
-    case InstanceStatus::kMissed:
-      return "missed";
-    case InstanceStatus::kInvalid:
-      return "invalid";
+// Lower case with '-' for '_' and without spaces, so "ADD < 2cm" and "add_lt_2cm" compare.
+std::string Normalise(std::string_view name) {
+  std::string out;
+  for (char ch : name) {
+    if (ch == ' ') continue;
+    out += ch == '_' ? '-' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   }
-  return "unknown";
+  return out;
 }
 
-SummaryRow SummarizeRow(const std::vector<const InstanceRecord*>& instances, bool symmetric,
-                        double max_threshold) {
-  SummaryRow row;
-  std::vector<double> add;
-  std::vector<double> adds;
-  add.reserve(instances.size());
-  adds.reserve(instances.size());
-  for (const InstanceRecord* r : instances) {
-    ++row.n;
-    if (r->status == InstanceStatus::kMissed) ++row.misses;
-    if (r->status == InstanceStatus::kInvalid) ++row.invalid;
-    add.push_back(r->errors.add);
-    adds.push_back(r->errors.adds);
-  }
-  row.add_auc = 100.0 * VocapAuc(add, max_threshold);
-  row.adds_auc = 100.0 * VocapAuc(adds, max_threshold);
-  row.add_or_adds_auc = symmetric ? row.adds_auc : row.add_auc;
-  row.add_lt_2cm = AccuracyBelow(add, 0.02);
-  row.adds_lt_2cm = AccuracyBelow(adds, 0.02);
-  return row;
-}
-
-Summary Summarize(const std::vector<InstanceRecord>& instances, const SummaryOptions& options) {
+Summary SummarizeRows(const std::vector<const InstanceRecord*>& instances,
+                      const SummaryOptions& options) {
   std::map<std::string, std::vector<const InstanceRecord*>> by_object;
-  for (const InstanceRecord& r : instances) by_object[r.object].push_back(&r);
+  for (const InstanceRecord* r : instances) by_object[r->object].push_back(r);
   Summary summary;
   MeanOfObjects& mean = summary.mean_of_objects;
   for (const auto& [object, records] : by_object) {
-    const SummaryRow row =
-        SummarizeRow(records, options.symmetric.Contains(object), options.max_threshold);
+    const SummaryRow row = SummarizeRow(records, options);
     summary.rows[object] = row;
     ++mean.objects;
     mean.add_auc += row.add_auc;
@@ -59,17 +37,170 @@ Summary Summarize(const std::vector<InstanceRecord>& instances, const SummaryOpt
   }
   // ALL pools every instance into one curve; for ADD(-S) each instance uses its own object's
   // choice of ADD or ADD-S.
+  summary.rows[kAllObjects] = SummarizeRow(instances, options);
+  return summary;
+}
+
+}  // namespace
+
+const char* InstanceStatusName(InstanceStatus status) {
+  switch (status) {
+    case InstanceStatus::kMatched:
+      return "matched";
+    case InstanceStatus::kMissed:
+      return "missed";
+    case InstanceStatus::kInvalid:
+      return "invalid";
+  }
+  return "unknown";
+}
+
+const std::vector<SummaryMetric>& AllSummaryMetrics() {
+  static const std::vector<SummaryMetric> all = {
+      SummaryMetric::kAddAuc,   SummaryMetric::kAddsAuc,   SummaryMetric::kAddOrAddsAuc,
+      SummaryMetric::kAddLt2cm, SummaryMetric::kAddsLt2cm, SummaryMetric::kAddOrAddsLt01d};
+  return all;
+}
+
+const char* SummaryMetricName(SummaryMetric metric) {
+  switch (metric) {
+    case SummaryMetric::kAddAuc:
+      return "add_auc";
+    case SummaryMetric::kAddsAuc:
+      return "adds_auc";
+    case SummaryMetric::kAddOrAddsAuc:
+      return "add_or_adds_auc";
+    case SummaryMetric::kAddLt2cm:
+      return "add_lt_2cm";
+    case SummaryMetric::kAddsLt2cm:
+      return "adds_lt_2cm";
+    case SummaryMetric::kAddOrAddsLt01d:
+      return "add_or_adds_lt_01d";
+  }
+  return "?";
+}
+
+const char* SummaryMetricLabel(SummaryMetric metric) {
+  switch (metric) {
+    case SummaryMetric::kAddAuc:
+      return "ADD";
+    case SummaryMetric::kAddsAuc:
+      return "ADD-S";
+    case SummaryMetric::kAddOrAddsAuc:
+      return "ADD(-S)";
+    case SummaryMetric::kAddLt2cm:
+      return "ADD < 2 cm";
+    case SummaryMetric::kAddsLt2cm:
+      return "ADD-S < 2 cm";
+    case SummaryMetric::kAddOrAddsLt01d:
+      return "ADD(-S) < 0.1d";
+  }
+  return "?";
+}
+
+bool IsAucMetric(SummaryMetric metric) {
+  return metric == SummaryMetric::kAddAuc || metric == SummaryMetric::kAddsAuc ||
+         metric == SummaryMetric::kAddOrAddsAuc;
+}
+
+std::optional<SummaryMetric> ParseSummaryMetric(std::string_view name) {
+  // Older spellings: the table's add/adds/ad-s, the gate's add_auc (now canonical), labels.
+  static const std::pair<const char*, SummaryMetric> kAliases[] = {
+      {"add", SummaryMetric::kAddAuc},
+      {"adds", SummaryMetric::kAddsAuc},
+      {"add-s", SummaryMetric::kAddsAuc},
+      {"ad-s", SummaryMetric::kAddOrAddsAuc},
+      {"add(-s)", SummaryMetric::kAddOrAddsAuc},
+      {"add-or-adds", SummaryMetric::kAddOrAddsAuc},
+      {"add<2cm", SummaryMetric::kAddLt2cm},
+      {"adds<2cm", SummaryMetric::kAddsLt2cm},
+      {"add-s<2cm", SummaryMetric::kAddsLt2cm},
+      {"add(-s)<0.1d", SummaryMetric::kAddOrAddsLt01d},
+      {"add-or-adds-lt-0.1d", SummaryMetric::kAddOrAddsLt01d},
+  };
+  const std::string key = Normalise(name);
+  for (SummaryMetric m : AllSummaryMetrics()) {
+    if (key == Normalise(SummaryMetricName(m))) return m;
+  }
+  for (const auto& [alias, metric] : kAliases) {
+    if (key == alias) return metric;
+  }
+  return std::nullopt;
+}
+
+std::string SummaryMetricNames() {
+  std::string names;
+  for (SummaryMetric m : AllSummaryMetrics()) {
+    names += (names.empty() ? "" : ", ") + std::string(SummaryMetricName(m));
+  }
+  return names;
+}
+
+std::optional<double> SummaryMetricValue(const SummaryRow& row, SummaryMetric metric) {
+  switch (metric) {
+    case SummaryMetric::kAddAuc:
+      return row.add_auc;
+    case SummaryMetric::kAddsAuc:
+      return row.adds_auc;
+    case SummaryMetric::kAddOrAddsAuc:
+      return row.add_or_adds_auc;
+    case SummaryMetric::kAddLt2cm:
+      return row.add_lt_2cm;
+    case SummaryMetric::kAddsLt2cm:
+      return row.adds_lt_2cm;
+    case SummaryMetric::kAddOrAddsLt01d:
+      return row.add_or_adds_lt_01d;
+  }
+  return std::nullopt;
+}
+
+SummaryRow SummarizeRow(const std::vector<const InstanceRecord*>& instances,
+                        const SummaryOptions& options) {
+  SummaryRow row;
+  std::vector<double> add, adds, mixed;
+  add.reserve(instances.size());
+  adds.reserve(instances.size());
+  mixed.reserve(instances.size());
+  int64_t below_01d = 0;
+  bool diameters_known = true;
+  for (const InstanceRecord* r : instances) {
+    ++row.n;
+    if (r->status == InstanceStatus::kMissed) ++row.misses;
+    if (r->status == InstanceStatus::kInvalid) ++row.invalid;
+    add.push_back(r->errors.add);
+    adds.push_back(r->errors.adds);
+    const double e = r->errors.AddOrAdds(options.symmetric.Contains(r->object));
+    mixed.push_back(e);
+    const auto d = options.diameter_m.find(r->object);
+    if (d == options.diameter_m.end()) {
+      diameters_known = false;
+    } else if (e < 0.1 * d->second) {
+      ++below_01d;
+    }
+  }
+  row.add_auc = 100.0 * Auc(add, options.max_threshold, options.auc_kind);
+  row.adds_auc = 100.0 * Auc(adds, options.max_threshold, options.auc_kind);
+  row.add_or_adds_auc = 100.0 * Auc(mixed, options.max_threshold, options.auc_kind);
+  row.add_lt_2cm = AccuracyBelow(add, 0.02);
+  row.adds_lt_2cm = AccuracyBelow(adds, 0.02);
+  if (diameters_known && row.n > 0) {
+    row.add_or_adds_lt_01d = static_cast<double>(below_01d) / static_cast<double>(row.n);
+  }
+  return row;
+}
+
+Summary Summarize(const std::vector<InstanceRecord>& instances, const SummaryOptions& options) {
   std::vector<const InstanceRecord*> all;
   all.reserve(instances.size());
   for (const InstanceRecord& r : instances) all.push_back(&r);
-  SummaryRow all_row = SummarizeRow(all, false, options.max_threshold);
-  std::vector<double> mixed;
-  mixed.reserve(instances.size());
-  for (const InstanceRecord& r : instances) {
-    mixed.push_back(r.errors.AddOrAdds(options.symmetric.Contains(r.object)));
+  Summary summary = SummarizeRows(all, options);
+  if (options.by_scene) {
+    std::map<int, std::vector<const InstanceRecord*>> scenes;
+    for (const InstanceRecord* r : all) scenes[r->frame.scene].push_back(r);
+    for (const auto& [scene, records] : scenes) {
+      summary.by_scene[scene] = SummarizeRows(records, options).rows;
+    }
   }
-  all_row.add_or_adds_auc = 100.0 * VocapAuc(mixed, options.max_threshold);
-  summary.rows[kAllObjects] = all_row;
   return summary;
 }
 

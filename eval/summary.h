@@ -6,10 +6,13 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/frame.h"
+#include "metrics/auc.h"
 #include "metrics/pose_errors.h"
 #include "metrics/symmetry.h"
 
@@ -41,7 +44,33 @@ struct SummaryRow {
   double add_or_adds_auc = 0.0;  // ADD(-S): ADD-S for the symmetric set, ADD otherwise
   double add_lt_2cm = 0.0;       // share with ADD < 0.02 m (strict)
   double adds_lt_2cm = 0.0;      // share with ADD-S < 0.02 m (strict)
+  // Share with ADD(-S) < 0.1 * the object's diameter (strict; LINEMOD's convention); empty when
+  // a diameter of one of the row's objects is unknown.
+  std::optional<double> add_or_adds_lt_01d;
 };
+
+// The summary numbers, one spelling each on every command (table, compare, plot, gate); the
+// canonical name is the results file's field name (docs/metrics.md lists them with the older
+// spellings that are still accepted).
+enum class SummaryMetric {
+  kAddAuc,
+  kAddsAuc,
+  kAddOrAddsAuc,
+  kAddLt2cm,
+  kAddsLt2cm,
+  kAddOrAddsLt01d
+};
+const std::vector<SummaryMetric>& AllSummaryMetrics();
+const char* SummaryMetricName(SummaryMetric metric);   // "add_auc", ..., "add_or_adds_lt_01d"
+const char* SummaryMetricLabel(SummaryMetric metric);  // "ADD", "ADD-S", "ADD(-S)", "ADD < 2 cm"
+bool IsAucMetric(SummaryMetric metric);                // AUCs (x100) rather than shares
+// Canonical names and the older spellings, case-insensitive, '-' and '_' alike: add, adds,
+// add-s, ad-s, add(-s), add-or-adds, add<2cm, ...; nullopt otherwise.
+std::optional<SummaryMetric> ParseSummaryMetric(std::string_view name);
+// "add_auc, adds_auc, ..." for messages.
+std::string SummaryMetricNames();
+// The row's value: AUCs x100, shares in [0, 1]; empty when not known (0.1 d without diameters).
+std::optional<double> SummaryMetricValue(const SummaryRow& row, SummaryMetric metric);
 
 // Mean over objects (with n > 0) of the per-object AUCs; never the same as ALL.
 struct MeanOfObjects {
@@ -54,16 +83,24 @@ struct MeanOfObjects {
 struct SummaryOptions {
   double max_threshold = 0.1;  // metres; the toolbox's fixed value
   SymmetricSet symmetric;      // for ADD(-S)
+  AucKind auc_kind = AucKind::kToolbox;
+  // Object -> diameter in metres (max pairwise distance of the model points), for 0.1 d.
+  std::map<std::string, double> diameter_m;
+  bool by_scene = false;  // also summarise each scene (sequence) separately
 };
 
+using SummaryRows = std::map<std::string, SummaryRow>;  // object name -> row, plus kAllObjects
+
 struct Summary {
-  std::map<std::string, SummaryRow> rows;  // object name -> row, plus kAllObjects
+  SummaryRows rows;
   MeanOfObjects mean_of_objects;
+  std::map<int, SummaryRows> by_scene;  // scene -> rows; only with SummaryOptions::by_scene
 };
 
 // Rows for every object that has instances, plus ALL. Deterministic in the order of `instances`.
 Summary Summarize(const std::vector<InstanceRecord>& instances, const SummaryOptions& options);
-SummaryRow SummarizeRow(const std::vector<const InstanceRecord*>& instances, bool symmetric,
-                        double max_threshold);
+// One row over `instances`, each scored with its own object's ADD or ADD-S for ADD(-S).
+SummaryRow SummarizeRow(const std::vector<const InstanceRecord*>& instances,
+                        const SummaryOptions& options);
 
 }  // namespace posebench

@@ -59,6 +59,35 @@ double ClosedFormAuc(std::span<const double> distances, double max_threshold) {
   return (static_cast<double>(d.size()) - sum / max_threshold) / static_cast<double>(n);
 }
 
+double ExactAreaAuc(std::span<const double> distances, double max_threshold) {
+  POSEBENCH_CHECK(max_threshold > 0.0);
+  const size_t n = distances.size();
+  if (n == 0) return 0.0;
+  const std::vector<double> d = SortedFinite(distances, max_threshold);
+  double area = 0.0;  // sum of (max - d_k): each entry's step of 1/n spans [d_k, max]
+  for (double v : d) area += max_threshold - v;
+  return area / (max_threshold * static_cast<double>(n));
+}
+
+const char* AucKindName(AucKind kind) {
+  return kind == AucKind::kExactArea ? "exact-area" : "toolbox";
+}
+
+std::optional<AucKind> ParseAucKind(const std::string& name) {
+  if (name == "toolbox") return AucKind::kToolbox;
+  if (name == "exact-area") return AucKind::kExactArea;
+  return std::nullopt;
+}
+
+const char* AucKindLabel(AucKind kind) {
+  return kind == AucKind::kExactArea ? "AUC (exact area)" : "AUC (toolbox VOCap)";
+}
+
+double Auc(std::span<const double> distances, double max_threshold, AucKind kind) {
+  return kind == AucKind::kExactArea ? ExactAreaAuc(distances, max_threshold)
+                                     : VocapAuc(distances, max_threshold);
+}
+
 double AccuracyBelow(std::span<const double> distances, double threshold) {
   if (distances.empty()) return 0.0;
   size_t count = 0;

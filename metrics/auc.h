@@ -6,9 +6,16 @@
 //   i = find(mrec(2:end) ~= mrec(1:end-1)) + 1; ap = sum((mrec(i) - mrec(i-1)) .* mpre(i)) / max
 // The toolbox hard-codes max = 0.1 m (the factor 10). All infinite, or empty, gives 0.
 // Results here are fractions in [0, 1]; tables multiply by 100.
+//
+// Trap of the toolbox's procedure: the largest finite distance never counts (its step starts at
+// d_m and the curve is held at prec(end) to max), so one instance at 4.6 cm scores 100.
+// ExactAreaAuc is the area under the empirical curve itself, (1/max) * integral_0^max F(t) dt
+// with F(t) = #{d_k <= t} / n, which counts every finite distance.
 #pragma once
 
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace posebench {
@@ -22,6 +29,18 @@ double VocapAuc(std::span<const double> distances, double max_threshold = kDefau
 //   AUC = (m - (1/max) * sum_{k=1}^{m-1} d_k) / n.
 double ClosedFormAuc(std::span<const double> distances,
                      double max_threshold = kDefaultMaxThreshold);
+
+// The area under the empirical accuracy curve: with m finite sorted distances d_1..d_m <= max
+// among n, AUC = (m - (1/max) * sum_{k=1}^{m} d_k) / n. NaN counts as +inf.
+double ExactAreaAuc(std::span<const double> distances, double max_threshold = kDefaultMaxThreshold);
+
+// Which AUC a results file holds: the toolbox's VOCap (default) or the exact area.
+enum class AucKind { kToolbox, kExactArea };
+const char* AucKindName(AucKind kind);  // "toolbox" | "exact-area"
+std::optional<AucKind> ParseAucKind(const std::string& name);
+// The label shown next to every AUC: "AUC (toolbox VOCap)" | "AUC (exact area)".
+const char* AucKindLabel(AucKind kind);
+double Auc(std::span<const double> distances, double max_threshold, AucKind kind);
 
 // Share of entries strictly below `threshold` (e.g. ADD-S < 2 cm); failures count in n.
 double AccuracyBelow(std::span<const double> distances, double threshold);

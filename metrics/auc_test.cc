@@ -92,5 +92,39 @@ TEST(Auc, AccuracyAtThresholds) {
   EXPECT_EQ(LinearThresholds(0.1, 11)[10], 0.1);
 }
 
+TEST(Auc, ExactAreaCountsTheLargestFiniteDistance) {
+  // One instance at 4.6 cm: the toolbox never counts the largest finite error (AUC 100); the
+  // exact area is (0.1 - 0.046) / 0.1.
+  const std::vector<double> one = {0.046};
+  EXPECT_DOUBLE_EQ(100.0 * VocapAuc(one), 100.0);
+  EXPECT_NEAR(100.0 * ExactAreaAuc(one), 54.0, 1e-12);
+  const std::vector<double> mixed = {0.01, 0.03, kInf, 0.2, std::nan("")};
+  EXPECT_NEAR(ExactAreaAuc(mixed), ((0.1 - 0.01) + (0.1 - 0.03)) / (0.1 * 5.0), 1e-15);
+  EXPECT_EQ(ExactAreaAuc({}), 0.0);
+  EXPECT_EQ(Auc(one, 0.1, AucKind::kToolbox), VocapAuc(one));
+  EXPECT_EQ(Auc(one, 0.1, AucKind::kExactArea), ExactAreaAuc(one));
+}
+
+TEST(Auc, ExactAreaEqualsTheIntegralOfTheCurve) {
+  // Riemann sum of AccuracyAtThresholds over a fine grid converges to the exact area.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 0.15);
+  std::vector<double> d(200);
+  for (double& v : d) v = u(rng);
+  const std::vector<double> t = LinearThresholds(0.1, 200001);
+  const std::vector<double> acc = AccuracyAtThresholds(d, t);
+  double area = 0.0;
+  for (size_t i = 1; i < t.size(); ++i) area += (t[i] - t[i - 1]) * 0.5 * (acc[i] + acc[i - 1]);
+  EXPECT_NEAR(ExactAreaAuc(d), area / 0.1, 1e-4);
+}
+
+TEST(Auc, KindNames) {
+  EXPECT_EQ(ParseAucKind("toolbox"), AucKind::kToolbox);
+  EXPECT_EQ(ParseAucKind("exact-area"), AucKind::kExactArea);
+  EXPECT_FALSE(ParseAucKind("exact"));
+  EXPECT_STREQ(AucKindName(AucKind::kExactArea), "exact-area");
+  EXPECT_STREQ(AucKindLabel(AucKind::kToolbox), "AUC (toolbox VOCap)");
+}
+
 }  // namespace
 }  // namespace posebench
