@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -110,8 +111,12 @@ const char* GateMetricName(GateMetric metric) {
 }
 
 std::optional<GateMetric> ParseGateMetric(const std::string& name) {
+  // The one parser of metric names on every command (eval/summary.h: canonical names and the
+  // older spellings add, adds, ad-s, ...).
+  const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
+  if (!metric) return std::nullopt;
   for (GateMetric m : AllGateMetrics()) {
-    if (name == GateMetricName(m)) return m;
+    if (std::string_view(SummaryMetricName(*metric)) == GateMetricName(m)) return m;
   }
   return std::nullopt;
 }

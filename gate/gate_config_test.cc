@@ -32,7 +32,12 @@ TEST(GateConfig, DefaultsAreValid) {
 
 TEST(GateConfig, MetricNamesRoundTrip) {
   for (GateMetric m : AllGateMetrics()) EXPECT_EQ(ParseGateMetric(GateMetricName(m)), m);
-  EXPECT_FALSE(ParseGateMetric("ADD-S").has_value());
+  // One parser for every command (eval/summary.h): the older spellings are accepted.
+  EXPECT_EQ(ParseGateMetric("ADD-S"), GateMetric::kAddsAuc);
+  EXPECT_EQ(ParseGateMetric("ad-s"), GateMetric::kAddOrAddsAuc);
+  EXPECT_EQ(ParseGateMetric("adds"), GateMetric::kAddsAuc);
+  EXPECT_FALSE(ParseGateMetric("addz").has_value());
+  EXPECT_FALSE(ParseGateMetric("add_or_adds_lt_01d").has_value());  // not gated
   EXPECT_EQ(GateUnitsScale(GateMetric::kAddsAuc), 1.0);
   EXPECT_EQ(GateUnitsScale(GateMetric::kAddsLt2cm), 100.0);
 }
@@ -97,10 +102,10 @@ TEST(GateConfig, BadValuesAreNamed) {
   EXPECT_NE(ErrorOf(R"({"max_drop": -1})").find("key 'max_drop': expected a number >= 0"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"max_drop": "1"})").find("key 'max_drop'"), std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"metrics": ["adds"]})").find("key 'metrics[0]': unknown metric 'adds'"),
+  EXPECT_NE(ErrorOf(R"({"metrics": ["addz"]})").find("key 'metrics[0]': unknown metric 'addz'"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"metrics": []})").find("key 'metrics'"), std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"metric_limits": {"ADD": {}}})").find("metric_limits.ADD"),
+  EXPECT_NE(ErrorOf(R"({"metric_limits": {"ADDX": {}}})").find("metric_limits.ADDX"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"floors": [{"metric": "adds_auc"}]})").find("key 'floors[0].min': missing"),
             std::string::npos);
@@ -133,7 +138,7 @@ TEST(GateConfig, ParsesFloorSpecs) {
   EXPECT_EQ(f.metric, GateMetric::kAddLt2cm);
   EXPECT_EQ(f.min, 60.5);
   EXPECT_THROW(ParseFloorSpec("adds_auc"), UsageError);
-  EXPECT_THROW(ParseFloorSpec("adds=85"), UsageError);
+  EXPECT_THROW(ParseFloorSpec("addz=85"), UsageError);
   EXPECT_THROW(ParseFloorSpec("adds_auc=85x"), UsageError);
   EXPECT_THROW(ParseFloorSpec(":adds_auc=85"), UsageError);
 }

@@ -46,6 +46,14 @@ void WriteProvenance(const MethodSet& methods, std::ostream& out) {
     Entry(out, "created", p.created);
     Entry(out, "command line", p.command_line);
     Entry(out, "max threshold", fmt::format("{} m", file.options.max_threshold));
+    Entry(out, "AUC",
+          fmt::format("{} (auc_kind {})", AucKindLabel(file.options.auc_kind),
+                      AucKindName(file.options.auc_kind)));
+    std::string diameters;
+    for (const auto& [object, d] : file.options.diameter_m) {
+      diameters += fmt::format("{}{} {:.4f} m", diameters.empty() ? "" : ", ", object, d);
+    }
+    Entry(out, "diameters (for < 0.1d)", diameters.empty() ? "not recorded" : diameters);
     std::string sym;
     for (const std::string& o : file.options.symmetric.objects)
       sym += (sym.empty() ? "" : ", ") + o;
@@ -93,8 +101,15 @@ void WriteHtmlReport(const MethodSet& methods, const ReportOptions& options, std
   table_options.metrics = options.metrics;
   table_options.groups = options.groups;
   table_options.reference = options.reference;
+  table_options.min_instances = options.min_instances;
   out << "<h2 id=\"accuracy\">Accuracy per object</h2>\n";
   WriteHtmlTables({BuildObjectsTable(methods, table_options)}, out);
+  bool by_scene = options.by_scene;
+  for (const ResultsFile& f : methods.files()) by_scene = by_scene || f.options.by_scene;
+  if (by_scene) {
+    out << "<h2 id=\"scenes\">Accuracy per scene</h2>\n";
+    WriteHtmlTables({BuildSceneTable(methods, options.metrics, options.min_instances)}, out);
+  }
 
   out << "<h2 id=\"curves\">Accuracy-threshold curves, ALL objects</h2>\n";
   WritePlots(methods, kAllObjects, options.plot, out);

@@ -16,13 +16,16 @@ namespace posebench {
 
 struct ReportOptions {
   std::string title = "posebench report";
-  std::vector<TableMetric> metrics = {TableMetric::kAdd, TableMetric::kAdds,
-                                      TableMetric::kAddOrAdds};
+  std::vector<SummaryMetric> metrics = {SummaryMetric::kAddAuc, SummaryMetric::kAddsAuc,
+                                        SummaryMetric::kAddOrAddsAuc};
   std::vector<MethodGroup> groups;
   std::optional<ReferenceSpec> reference;
   PlotOptions plot;
   bool per_object_plots = true;  // ADD, ADD-S, ... for every object, in collapsed sections
-  std::string generated;         // timestamp shown on the page (ISO 8601 UTC)
+  int min_instances = kDefaultMinInstances;  // AUCs over fewer instances are flagged
+  // A per-scene table: always with true, else when a results file was made with --by scene.
+  bool by_scene = false;
+  std::string generated;  // timestamp shown on the page (ISO 8601 UTC)
 };
 
 void WriteHtmlReport(const MethodSet& methods, const ReportOptions& options, std::ostream& out);

@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "metrics/auc.h"
+#include "reports/reference_values.h"
 #include "reports/table_writers.h"
 
 namespace posebench {
@@ -18,6 +20,8 @@ double ErrorOf(const InstanceRecord& r, PlotMetric metric) {
       return r.errors.add;
     case PlotMetric::kAdds:
       return r.errors.adds;
+    case PlotMetric::kAddOrAdds:
+      return PoseErrors::kInf;  // needs the symmetric set: BuildPlot computes it
     case PlotMetric::kTranslation:
       return r.errors.trans_err_m;
     case PlotMetric::kRotation:
@@ -47,6 +51,8 @@ std::string TickLabel(double value, double step) {
 double LegendWidth(const Plot& plot) {
   size_t longest = 12;
   for (const PlotSeries& s : plot.series) longest = std::max(longest, s.label.size());
+  // The title row has no swatch: 4 characters' room more.
+  if (plot.legend_title.size() > 4) longest = std::max(longest, plot.legend_title.size() - 4);
   return std::min(560.0, 44.0 + 6.8 * static_cast<double>(longest));
 }
 
@@ -58,8 +64,8 @@ constexpr double kPlotW = kWidth - kLeft - kRight, kPlotH = kHeight - kTop - kBo
 }  // namespace
 
 std::vector<PlotMetric> AllPlotMetrics() {
-  return {PlotMetric::kAdd, PlotMetric::kAdds, PlotMetric::kTranslation, PlotMetric::kRotation,
-          PlotMetric::kProjection};
+  return {PlotMetric::kAdd,         PlotMetric::kAdds,     PlotMetric::kAddOrAdds,
+          PlotMetric::kTranslation, PlotMetric::kRotation, PlotMetric::kProjection};
 }
 
 const char* PlotMetricName(PlotMetric metric) {
@@ -68,6 +74,8 @@ const char* PlotMetricName(PlotMetric metric) {
       return "add";
     case PlotMetric::kAdds:
       return "adds";
+    case PlotMetric::kAddOrAdds:
+      return "add_or_adds";
     case PlotMetric::kTranslation:
       return "trans";
     case PlotMetric::kRotation:
@@ -79,22 +87,29 @@ const char* PlotMetricName(PlotMetric metric) {
 }
 
 std::vector<PlotMetric> ParsePlotMetrics(const std::string& text) {
+  const std::vector<std::string> names = {"add_auc", "adds_auc", "add_or_adds_auc", "trans", "rot",
+                                          "proj",    "all"};
   std::vector<PlotMetric> metrics;
+  const auto add = [&](PlotMetric m) {
+    if (std::find(metrics.begin(), metrics.end(), m) == metrics.end()) metrics.push_back(m);
+  };
   for (const std::string& name : SplitCommaList(text)) {
     if (name == "all") return AllPlotMetrics();
-    bool found = false;
-    for (PlotMetric m : AllPlotMetrics()) {
-      if (name == PlotMetricName(m)) {
-        if (std::find(metrics.begin(), metrics.end(), m) == metrics.end()) metrics.push_back(m);
-        found = true;
-      }
-    }
-    if (!found) {
-      throw UsageError(fmt::format(
-          "--metrics: unknown curve '{}' (expected add, adds, trans, rot, proj or all)", name));
+    const std::optional<SummaryMetric> summary = ParseSummaryMetric(name);
+    if (summary == SummaryMetric::kAddAuc) {
+      add(PlotMetric::kAdd);
+    } else if (summary == SummaryMetric::kAddsAuc) {
+      add(PlotMetric::kAdds);
+    } else if (summary == SummaryMetric::kAddOrAddsAuc) {
+      add(PlotMetric::kAddOrAdds);
+    } else if (name == "trans" || name == "rot" || name == "proj") {
+      add(name == "trans" ? PlotMetric::kTranslation
+                          : (name == "rot" ? PlotMetric::kRotation : PlotMetric::kProjection));
+    } else {
+      throw UsageError("--metric: " + UnknownChoiceMessage("curve", name, names));
     }
   }
-  if (metrics.empty()) throw UsageError("--metrics: expected at least one curve");
+  if (metrics.empty()) throw UsageError("--metric: expected at least one curve");
   return metrics;
 }
 
@@ -103,44 +118,95 @@ Plot BuildPlot(const MethodSet& methods, PlotMetric metric, const std::string& o
   Plot plot;
   plot.id = std::string(PlotMetricName(metric)) + "_" + object;
   const std::string scope = object == kAllObjects ? "ALL objects" : object;
+  double file_max = 0.0;  // the largest max threshold of the files
+  for (const ResultsFile& f : methods.files())
+    file_max = std::max(file_max, f.options.max_threshold);
+  const double distance_max =
+      options.distance_max_m > 0.0 ? options.distance_max_m : (file_max > 0.0 ? file_max : 0.1);
+  std::optional<SummaryMetric> summary_metric;  // the distance AUCs: legend from the file
+  const char* unit = "";
   switch (metric) {
     case PlotMetric::kAdd:
       plot.title = "ADD accuracy - " + scope;
       plot.x_label = "ADD threshold [m]";
-      plot.x_max = options.distance_max_m;
+      summary_metric = SummaryMetric::kAddAuc;
       break;
     case PlotMetric::kAdds:
       plot.title = "ADD-S accuracy - " + scope;
       plot.x_label = "ADD-S threshold [m]";
-      plot.x_max = options.distance_max_m;
+      summary_metric = SummaryMetric::kAddsAuc;
+      break;
+    case PlotMetric::kAddOrAdds:
+      plot.title = "ADD(-S) accuracy - " + scope;
+      plot.x_label = "ADD(-S) threshold [m] (ADD-S for the symmetric set)";
+      summary_metric = SummaryMetric::kAddOrAddsAuc;
       break;
     case PlotMetric::kTranslation:
       plot.title = "Translation accuracy - " + scope;
       plot.x_label = "translation error threshold [m]";
-      plot.x_max = options.distance_max_m;
+      unit = "m";
       break;
     case PlotMetric::kRotation:
       plot.title = "Rotation accuracy - " + scope;
       plot.x_label = "rotation error threshold [deg]";
-      plot.x_max = options.rotation_max_deg;
+      unit = "deg";
       break;
     case PlotMetric::kProjection:
       plot.title = "2D projection accuracy - " + scope;
       plot.x_label = "projection error threshold [px]";
-      plot.x_max = options.projection_max_px;
+      unit = "px";
       break;
   }
+  plot.x_max = metric == PlotMetric::kRotation     ? options.rotation_max_deg
+               : metric == PlotMetric::kProjection ? options.projection_max_px
+                                                   : distance_max;
   POSEBENCH_CHECK(plot.x_max > 0.0 && options.samples >= 2);
+  // The legend's convention: one for all files, else each label names its own.
+  bool uniform = true;
+  for (const ResultsFile& f : methods.files()) {
+    uniform = uniform && f.options.auc_kind == methods.files().front().options.auc_kind &&
+              f.options.max_threshold == methods.files().front().options.max_threshold;
+  }
+  const AucKind first_kind =
+      methods.files().empty() ? AucKind::kToolbox : methods.files().front().options.auc_kind;
+  if (summary_metric) {
+    plot.legend_title = uniform ? reports_internal::AucConvention(methods)
+                                : "AUC: each file's own (kind, max threshold)";
+  } else {
+    plot.legend_title =
+        uniform ? fmt::format("{} over [0, {} {}]", AucKindLabel(first_kind), plot.x_max, unit)
+                : fmt::format("AUC over [0, {} {}], each file's kind", plot.x_max, unit);
+  }
   const std::vector<double> thresholds = LinearThresholds(plot.x_max, options.samples);
   for (const ReportMethod& m : methods.methods()) {
     std::vector<double> errors;
     for (const InstanceRecord& r : m.result.instances) {
-      if (object == kAllObjects || r.object == object) errors.push_back(ErrorOf(r, metric));
+      if (object != kAllObjects && r.object != object) continue;
+      errors.push_back(metric == PlotMetric::kAddOrAdds
+                           ? r.errors.AddOrAdds(methods.symmetric().Contains(r.object))
+                           : ErrorOf(r, metric));
     }
     if (errors.empty()) continue;  // no instances of this object: no curve
+    const SummaryOptions& file_options = m.file->options;
+    double auc = 0.0;
+    if (summary_metric) {
+      const auto row = m.result.summary.rows.find(object);
+      auc = row == m.result.summary.rows.end()
+                ? 0.0
+                : SummaryMetricValue(row->second, *summary_metric).value_or(0.0);
+    } else {
+      auc = 100.0 * Auc(errors, plot.x_max, file_options.auc_kind);
+    }
     PlotSeries s;
     s.color = m.color;
-    s.label = fmt::format("{} (AUC {:.1f})", m.name, 100.0 * VocapAuc(errors, plot.x_max));
+    s.label =
+        uniform ? fmt::format("{} (AUC {:.1f})", m.name, auc)
+                : fmt::format("{} ({} {:.1f}{})", m.name,
+                              file_options.auc_kind == AucKind::kExactArea ? "exact-area AUC"
+                                                                           : "toolbox AUC",
+                              auc,
+                              summary_metric ? fmt::format(", max {} m", file_options.max_threshold)
+                                             : std::string());
     s.x = thresholds;
     s.y = AccuracyAtThresholds(errors, thresholds);
     plot.series.push_back(std::move(s));
@@ -210,19 +276,25 @@ void WriteSvg(const Plot& plot, std::ostream& out, bool inline_svg) {
   // Legend, lower right (accuracy curves rise to the upper left).
   const double row_h = 18;
   const double legend_w = LegendWidth(plot);
-  const double legend_h = row_h * static_cast<double>(std::max<size_t>(plot.series.size(), 1)) + 8;
+  const size_t title_rows = plot.legend_title.empty() ? 0 : 1;
+  const double legend_h =
+      row_h * static_cast<double>(std::max<size_t>(plot.series.size(), 1) + title_rows) + 8;
   const double lx = kLeft + kPlotW - legend_w - 8;
   const double ly = kTop + kPlotH - legend_h - 8;
   out << fmt::format(
       "<g font-size=\"12\"><rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{}\" height=\"{:.2f}\" "
       "fill=\"#ffffff\" fill-opacity=\"0.9\" stroke=\"#999999\"/>\n",
       lx, ly, legend_w, legend_h);
+  if (title_rows > 0) {
+    out << fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" fill=\"#555555\">{}</text>\n", lx + 8,
+                       ly + 17, HtmlEscape(plot.legend_title));
+  }
   if (plot.series.empty()) {
     out << fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" fill=\"#333333\">no instances</text>\n",
-                       lx + 8, ly + 17);
+                       lx + 8, ly + 17 + row_h * static_cast<double>(title_rows));
   }
   for (size_t i = 0; i < plot.series.size(); ++i) {
-    const double y = ly + 4 + row_h * (static_cast<double>(i) + 0.5);
+    const double y = ly + 4 + row_h * (static_cast<double>(i + title_rows) + 0.5);
     out << fmt::format(
         "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" "
         "stroke-width=\"3\"/>\n<text x=\"{:.2f}\" y=\"{:.2f}\" fill=\"#111111\">{}</text>\n",

@@ -1,6 +1,8 @@
 // Accuracy-threshold curves like the paper's figure, computed from per-instance errors in results
 // files: for each threshold x, the share of ground-truth instances whose error is <= x (misses
-// and invalid estimates never count as accurate). One curve per method, its AUC in the legend.
+// and invalid estimates never count as accurate). One curve per method, its AUC in the legend:
+// for ADD, ADD-S and ADD(-S) the results file's own number (its AUC kind and max threshold,
+// named in the legend's first row), so the legend always equals `evaluate` and `table`.
 // Writers take a std::ostream: SVG written by hand, PNG through OpenCV (reports/plot_png.cc).
 #pragma once
 
@@ -12,14 +14,18 @@
 
 namespace posebench {
 
-enum class PlotMetric { kAdd, kAdds, kTranslation, kRotation, kProjection };
+enum class PlotMetric { kAdd, kAdds, kAddOrAdds, kTranslation, kRotation, kProjection };
 std::vector<PlotMetric> AllPlotMetrics();
-const char* PlotMetricName(PlotMetric metric);  // file-name stem: add, adds, trans, rot, proj
-// "add,adds,trans,rot,proj" (also "all"); UsageError otherwise.
+// File-name stem: add, adds, add_or_adds, trans, rot, proj.
+const char* PlotMetricName(PlotMetric metric);
+// Comma-separated: the summary metric names of the AUCs (add_auc, adds_auc, add_or_adds_auc and
+// their older spellings add, adds, ad-s; docs/metrics.md), trans, rot, proj, or all; UsageError
+// suggesting the closest name otherwise.
 std::vector<PlotMetric> ParsePlotMetrics(const std::string& text);
 
 struct PlotOptions {
-  double distance_max_m = 0.1;  // ADD, ADD-S, translation: the toolbox's 0.1 m
+  // ADD, ADD-S, ADD(-S), translation axis; 0: the largest max threshold of the results files.
+  double distance_max_m = 0.0;
   double rotation_max_deg = 180.0;
   double projection_max_px = 50.0;
   int samples = 201;  // thresholds from 0 to max inclusive
@@ -38,12 +44,13 @@ struct Plot {
   std::string x_label;
   std::string y_label = "accuracy";
   double x_max = 0.1;
+  std::string legend_title;  // "AUC (toolbox VOCap) over 0.1 m": what the legend's numbers are
   std::vector<PlotSeries> series;
 };
 
 // One curve per method with instances of `object` (kAllObjects pools every instance). The AUC
-// in the legend is the VOCap area over [0, x_max], x100; for ADD and ADD-S with the default
-// 0.1 m it equals the tables' numbers.
+// in the legend: for ADD, ADD-S, ADD(-S) the method's summary value (as in the file); for the
+// other errors the area over [0, x_max] with the file's AUC kind, x100.
 Plot BuildPlot(const MethodSet& methods, PlotMetric metric, const std::string& object,
                const PlotOptions& options);
 

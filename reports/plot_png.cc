@@ -106,25 +106,35 @@ void WritePng(const Plot& plot, std::ostream& out, int scale) {
   // Legend, lower right.
   // Legend width from the drawn text (Hershey glyphs are wider than the SVG estimate).
   int text_w = 0;
+  if (!plot.legend_title.empty()) {
+    int base = 0;
+    text_w = cv::getTextSize(Ascii(plot.legend_title), font, small, thin, &base).width - 28 * scale;
+  }
   for (const PlotSeries& series : plot.series) {
     int base = 0;
     text_w = std::max(text_w, cv::getTextSize(Ascii(series.label), font, small, thin, &base).width);
   }
   const double legend_w = std::min(plot_w - 16 * s, 46 * s + text_w);
   const double row_h = 18 * s;
+  const size_t title_rows = plot.legend_title.empty() ? 0 : 1;
   const double legend_h =
-      row_h * static_cast<double>(std::max<size_t>(plot.series.size(), 1)) + 8 * s;
+      row_h * static_cast<double>(std::max<size_t>(plot.series.size(), 1) + title_rows) + 8 * s;
   const double lx = left + plot_w - legend_w - 8 * s, ly = top + plot_h - legend_h - 8 * s;
   cv::rectangle(image, pt(lx, ly), pt(lx + legend_w, ly + legend_h), cv::Scalar(255, 255, 255),
                 cv::FILLED);
   cv::rectangle(image, pt(lx, ly), pt(lx + legend_w, ly + legend_h), cv::Scalar(153, 153, 153),
                 thin);
+  if (title_rows > 0) {
+    cv::putText(image, Ascii(plot.legend_title), pt(lx + 8 * s, ly + 17 * s), font, small, dark,
+                thin, cv::LINE_AA);
+  }
   if (plot.series.empty()) {
-    cv::putText(image, "no instances", pt(lx + 8 * s, ly + 17 * s), font, small, dark, thin,
-                cv::LINE_AA);
+    cv::putText(image, "no instances",
+                pt(lx + 8 * s, ly + 17 * s + row_h * static_cast<double>(title_rows)), font, small,
+                dark, thin, cv::LINE_AA);
   }
   for (size_t i = 0; i < plot.series.size(); ++i) {
-    const double y = ly + 4 * s + row_h * (static_cast<double>(i) + 0.5);
+    const double y = ly + 4 * s + row_h * (static_cast<double>(i + title_rows) + 0.5);
     cv::line(image, pt(lx + 8 * s, y), pt(lx + 30 * s, y), Bgr(plot.series[i].color), 3 * scale,
              cv::LINE_AA);
     cv::putText(image, Ascii(plot.series[i].label), pt(lx + 36 * s, y + 4 * s), font, small, black,

@@ -1,5 +1,6 @@
 #include "reports/published.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -40,6 +41,23 @@ bool PublishedData::HasTable(const std::string& table) const {
   return false;
 }
 
+const std::set<std::string>* PublishedData::AddsObjects(const std::string& table,
+                                                        const std::string& method) const {
+  const auto it = adds_objects.find({table, method});
+  return it == adds_objects.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> PublishedData::ObjectTables() const {
+  std::vector<std::string> tables;
+  for (const PublishedRow& r : rows) {
+    if (r.object == "ALL" || r.object == "fps") continue;
+    if (std::find(tables.begin(), tables.end(), r.table) == tables.end()) {
+      tables.push_back(r.table);
+    }
+  }
+  return tables;
+}
+
 bool TableAddIsAddOrAdds(const std::string& table) {
   return table == "table2" || table == "table4";
 }
@@ -65,6 +83,7 @@ PublishedData ReadPublishedTsv(std::istream& in, const std::string& source) {
   std::string line;
   int line_number = 0;
   bool header_seen = false;
+  std::map<std::pair<std::string, std::string>, std::string> directive_lines;
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -79,6 +98,24 @@ PublishedData ReadPublishedTsv(std::istream& in, const std::string& source) {
                          "adds_auc'");
       }
       header_seen = true;
+      continue;
+    }
+    if (!fields.empty() && fields[0] == "@adds_objects") {
+      if (fields.size() != 4) {
+        throw InputError(source, where,
+                         "expected '@adds_objects<TAB>table<TAB>method<TAB>object,object,...'");
+      }
+      const std::pair<std::string, std::string> key(Trim(fields[1]), Trim(fields[2]));
+      if (data.adds_objects.count(key) > 0) {
+        throw InputError(source, where,
+                         fmt::format("a second @adds_objects line for table '{}', method '{}'",
+                                     key.first, key.second));
+      }
+      std::set<std::string>& objects = data.adds_objects[key];
+      for (std::string_view o : Split(fields[3], ',')) {
+        if (!Trim(o).empty()) objects.emplace(Trim(o));
+      }
+      directive_lines[key] = where;
       continue;
     }
     if (fields.size() != 5) {
@@ -113,6 +150,22 @@ PublishedData ReadPublishedTsv(std::istream& in, const std::string& source) {
     data.rows.push_back(std::move(row));
   }
   if (!header_seen) throw InputError(source, "", "expected a header line and rows, got none");
+  for (const auto& [key, objects] : data.adds_objects) {
+    const std::string& where = directive_lines[key];
+    const auto methods = data.Methods(key.first);
+    if (std::find(methods.begin(), methods.end(), key.second) == methods.end()) {
+      throw InputError(
+          source, where,
+          fmt::format("@adds_objects: no rows for table '{}', method '{}'", key.first, key.second));
+    }
+    for (const std::string& o : objects) {
+      if (data.Find(key.first, key.second, o) == nullptr) {
+        throw InputError(source, where,
+                         fmt::format("@adds_objects: table '{}', method '{}' has no row '{}'",
+                                     key.first, key.second, o));
+      }
+    }
+  }
   return data;
 }
 
@@ -121,6 +174,11 @@ void WritePublishedTsv(const PublishedData& data, std::ostream& out) {
   for (const PublishedRow& r : data.rows) {
     out << r.table << '\t' << r.method << '\t' << r.object << '\t' << fmt::format("{}", r.add_auc)
         << '\t' << (r.adds_auc ? fmt::format("{}", *r.adds_auc) : std::string()) << '\n';
+  }
+  for (const auto& [key, objects] : data.adds_objects) {
+    std::string list;
+    for (const std::string& o : objects) list += (list.empty() ? "" : ",") + o;
+    out << "@adds_objects\t" << key.first << '\t' << key.second << '\t' << list << '\n';
   }
 }
 
@@ -155,6 +213,28 @@ ReferenceSpec ParseReferenceSpec(const std::string& spec) {
                                  result.table, result.data.source, tables));
   }
   return result;
+}
+
+void SelectReferenceMethods(ReferenceSpec& reference, const std::string& list) {
+  std::vector<std::string> known;
+  for (const PublishedRow& r : reference.data.rows) {
+    if (std::find(known.begin(), known.end(), r.method) == known.end()) known.push_back(r.method);
+  }
+  reference.methods.clear();
+  for (std::string_view part : Split(list, ',')) {
+    const std::string name(Trim(part));
+    if (name.empty()) continue;
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string names;
+      for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
+      throw UsageError(fmt::format("--reference-methods: {} has no method '{}'{} (methods: {})",
+                                   reference.data.source, name, DidYouMean(name, known), names));
+    }
+    reference.methods.push_back(name);
+  }
+  if (reference.methods.empty()) {
+    throw UsageError("--reference-methods: expected at least one published method name");
+  }
 }
 
 }  // namespace posebench

@@ -5,12 +5,18 @@
 // The header line "table method object add_auc adds_auc" is required before the first row.
 // In the tables named "table2" and "table4" the add_auc column is the paper's ADD(-S); in every
 // other table it is plain ADD. adds_auc may be empty (Table 3: frame rates, object "fps").
+// Which objects an ADD(-S) column scored with ADD-S (the rest keep plain ADD) is a directive
+// line per table and method, anywhere after the header (an empty list: plain ADD everywhere):
+//   @adds_objects <TAB> table <TAB> method <TAB> object,object,...
 #pragma once
 
 #include <istream>
+#include <map>
 #include <optional>
 #include <ostream>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace posebench {
@@ -27,6 +33,14 @@ struct PublishedRow {
 struct PublishedData {
   std::string source;  // "published" or the file path
   std::vector<PublishedRow> rows;
+  // (table, method) -> the objects whose ADD(-S) is ADD-S, from @adds_objects lines.
+  std::map<std::pair<std::string, std::string>, std::set<std::string>> adds_objects;
+
+  // The recorded ADD-S objects of an ADD(-S) column; nullopt when the file does not say.
+  const std::set<std::string>* AddsObjects(const std::string& table,
+                                           const std::string& method) const;
+  // Tables with per-object rows (not only ALL, not the frame rates' "fps"), in file order.
+  std::vector<std::string> ObjectTables() const;
 
   // Methods of `table` in order of first appearance.
   std::vector<std::string> Methods(const std::string& table) const;
@@ -54,9 +68,13 @@ void WritePublishedTsv(const PublishedData& data, std::ostream& out);
 // A --reference argument: "published", "published:table2", "FILE" or "FILE:table1".
 struct ReferenceSpec {
   PublishedData data;
-  std::string table;  // empty: the caller picks (table1 for ADD, table2 for ADD(-S))
+  std::string table;  // empty: each metric from the table that has it (reports/tables.h)
+  std::vector<std::string> methods;  // --reference-methods: a subset, in this order; empty: all
 };
 // Throws UsageError / InputError (naming the file) for an unknown table or an unreadable file.
 ReferenceSpec ParseReferenceSpec(const std::string& spec);
+// Restricts the published columns to the comma-separated `list` (--reference-methods); a name
+// that no table of the reference has is a UsageError suggesting the closest one.
+void SelectReferenceMethods(ReferenceSpec& reference, const std::string& list);
 
 }  // namespace posebench

@@ -13,6 +13,7 @@ struct TableCell {
   std::optional<double> value;  // empty: not available, shown as an en dash
   bool bold = false;
   bool underline = false;
+  bool flagged = false;  // a dagger: e.g. an AUC over too few instances (the table's notes say)
 };
 
 struct TableColumn {

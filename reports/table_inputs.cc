@@ -123,7 +123,7 @@ AblationInput ReadAblationJson(const std::string& path) {
   return input;
 }
 
-Table BuildAblationTable(const AblationInput& input, const std::vector<TableMetric>& metrics,
+Table BuildAblationTable(const AblationInput& input, const std::vector<SummaryMetric>& metrics,
                          const std::optional<ReferenceSpec>& reference) {
   Table t;
   t.id = "ablation";
@@ -152,17 +152,17 @@ Table BuildAblationTable(const AblationInput& input, const std::vector<TableMetr
     }
   }
   for (const auto& [length, index] : by_length) t.rows.push_back(fmt::format("L={}", length));
-  for (TableMetric metric : metrics) {
+  for (SummaryMetric metric : metrics) {
     TableColumn c;
     c.method = input.method;
-    c.metric = TableMetricLabel(metric);
+    c.metric = SummaryMetricLabel(metric);
     t.columns.push_back(c);
   }
   if (reference) {
-    for (TableMetric metric : metrics) {
+    for (SummaryMetric metric : metrics) {
       TableColumn c;
       c.method = published_method + " (published)";
-      c.metric = TableMetricLabel(metric);
+      c.metric = SummaryMetricLabel(metric);
       c.published = true;
       t.columns.push_back(c);
     }
@@ -174,16 +174,16 @@ Table BuildAblationTable(const AblationInput& input, const std::vector<TableMetr
     for (size_t k = 0; k < metrics.size(); ++k) {
       if (index) {
         const AblationEntry& e = input.entries[*index];
-        t.cells[r][k].value = metrics[k] == TableMetric::kAdd    ? e.add_auc
-                              : metrics[k] == TableMetric::kAdds ? e.adds_auc
-                                                                 : e.add_or_adds_auc;
+        t.cells[r][k].value = metrics[k] == SummaryMetric::kAddAuc    ? e.add_auc
+                              : metrics[k] == SummaryMetric::kAddsAuc ? e.adds_auc
+                                                                      : e.add_or_adds_auc;
       }
       const auto p = published.find(length);
       if (reference && p != published.end()) {
         std::optional<double> v;
-        if (metrics[k] == TableMetric::kAdds) v = p->second->adds_auc;
-        if (metrics[k] == TableMetric::kAddOrAdds && mixed) v = p->second->add_auc;
-        if (metrics[k] == TableMetric::kAdd && !mixed) v = p->second->add_auc;
+        if (metrics[k] == SummaryMetric::kAddsAuc) v = p->second->adds_auc;
+        if (metrics[k] == SummaryMetric::kAddOrAddsAuc && mixed) v = p->second->add_auc;
+        if (metrics[k] == SummaryMetric::kAddAuc && !mixed) v = p->second->add_auc;
         t.cells[r][metrics.size() + k].value = v;
       }
     }

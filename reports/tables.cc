@@ -7,46 +7,15 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "reports/reference_values.h"
 
 namespace posebench {
+
+using reports_internal::JoinNames;
+using reports_internal::PublishedSourceName;
+using reports_internal::TableTitle;
+
 namespace {
-
-std::optional<double> MeasuredValue(const MethodResult& m, const std::string& object,
-                                    TableMetric metric) {
-  const auto it = m.summary.rows.find(object);
-  if (it == m.summary.rows.end() || it->second.n == 0) return std::nullopt;
-  switch (metric) {
-    case TableMetric::kAdd:
-      return it->second.add_auc;
-    case TableMetric::kAdds:
-      return it->second.adds_auc;
-    case TableMetric::kAddOrAdds:
-      return it->second.add_or_adds_auc;
-  }
-  return std::nullopt;
-}
-
-// A published value for `metric`; table1-style tables derive ADD(-S) per object from the
-// symmetric set (not for ALL, which pools instances and cannot be derived).
-std::optional<double> PublishedValue(const PublishedData& data, const std::string& table,
-                                     const std::string& method, const std::string& object,
-                                     TableMetric metric, const SymmetricSet& symmetric) {
-  const PublishedRow* row = data.Find(table, method, object);
-  if (row == nullptr) return std::nullopt;
-  const bool add_is_mixed = TableAddIsAddOrAdds(table);
-  switch (metric) {
-    case TableMetric::kAdd:
-      if (add_is_mixed) return std::nullopt;
-      return row->add_auc;
-    case TableMetric::kAdds:
-      return row->adds_auc;
-    case TableMetric::kAddOrAdds:
-      if (add_is_mixed) return row->add_auc;
-      if (object == "ALL") return std::nullopt;
-      return symmetric.Contains(object) ? row->adds_auc : std::optional<double>(row->add_auc);
-  }
-  return std::nullopt;
-}
 
 std::string GroupOf(const std::vector<MethodGroup>& groups, const std::string& name) {
   for (const MethodGroup& g : groups) {
@@ -55,57 +24,54 @@ std::string GroupOf(const std::vector<MethodGroup>& groups, const std::string& n
   return "";
 }
 
-std::string TableTitle(const std::string& table) {
-  if (table.size() > 5 && table.compare(0, 5, "table") == 0) return "Table " + table.substr(5);
-  return table;
+// "ADD < 2 cm %" for shares (shown x100), the plain label for AUCs.
+std::string ColumnLabel(SummaryMetric metric) {
+  return std::string(SummaryMetricLabel(metric)) + (IsAucMetric(metric) ? "" : " %");
 }
 
-std::string SymmetricNote(const SymmetricSet& symmetric) {
-  std::string objects;
-  for (const std::string& o : symmetric.objects) objects += (objects.empty() ? "" : ", ") + o;
-  return fmt::format("ADD(-S) uses ADD-S for the symmetric set '{}': {}.", symmetric.name,
-                     objects.empty() ? "no object" : objects);
+// Published provenance per metric: "ADD from Table 1, ADD(-S) from Table 2 (X, Y: Table 1)".
+std::string SourcesNote(
+    const std::vector<SummaryMetric>& metrics,
+    const std::map<SummaryMetric, std::map<std::string, std::vector<std::string>>>& sources) {
+  std::string out;
+  for (SummaryMetric metric : metrics) {
+    const auto it = sources.find(metric);
+    if (it == sources.end() || it->second.empty()) continue;
+    std::string part = std::string(SummaryMetricLabel(metric)) + " from ";
+    if (it->second.size() == 1) {
+      part += TableTitle(it->second.begin()->first);
+    } else {
+      std::string tables;
+      for (const auto& [table, names] : it->second) {
+        tables += fmt::format("{}{} ({})", tables.empty() ? "" : ", ", TableTitle(table),
+                              JoinNames(names));
+      }
+      part += tables;
+    }
+    out += (out.empty() ? "" : "; ") + part;
+  }
+  return out;
 }
 
 }  // namespace
 
-const char* TableMetricLabel(TableMetric metric) {
-  switch (metric) {
-    case TableMetric::kAdd:
-      return "ADD";
-    case TableMetric::kAdds:
-      return "ADD-S";
-    case TableMetric::kAddOrAdds:
-      return "ADD(-S)";
-  }
-  return "?";
-}
-
-std::vector<TableMetric> ParseTableMetrics(const std::string& text) {
-  std::vector<TableMetric> metrics;
+std::vector<SummaryMetric> ParseTableMetrics(const std::string& text) {
+  std::vector<std::string> names;
+  for (SummaryMetric m : AllSummaryMetrics()) names.emplace_back(SummaryMetricName(m));
+  std::vector<SummaryMetric> metrics;
   for (const std::string& name : SplitCommaList(text)) {
-    std::string lower;
-    for (char ch : name) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    TableMetric m;
-    if (lower == "add") {
-      m = TableMetric::kAdd;
-    } else if (lower == "adds" || lower == "add-s") {
-      m = TableMetric::kAdds;
-    } else if (lower == "ad-s" || lower == "add(-s)" || lower == "add-or-adds" ||
-               lower == "add_or_adds") {
-      m = TableMetric::kAddOrAdds;
-    } else {
-      throw UsageError(fmt::format(
-          "--metric: unknown metric '{}' (expected add, adds or ad-s, comma-separated)", name));
-    }
-    if (std::find(metrics.begin(), metrics.end(), m) == metrics.end()) metrics.push_back(m);
+    const std::optional<SummaryMetric> m = ParseSummaryMetric(name);
+    if (!m) throw UsageError("--metric: " + UnknownChoiceMessage("metric", name, names));
+    if (std::find(metrics.begin(), metrics.end(), *m) == metrics.end()) metrics.push_back(*m);
   }
-  if (metrics.empty()) throw UsageError("--metric: expected at least one of add, adds, ad-s");
+  if (metrics.empty()) {
+    throw UsageError("--metric: expected at least one of " + SummaryMetricNames());
+  }
   return metrics;
 }
 
-bool HasAddOrAdds(const std::vector<TableMetric>& metrics) {
-  return std::find(metrics.begin(), metrics.end(), TableMetric::kAddOrAdds) != metrics.end();
+bool HasAddOrAdds(const std::vector<SummaryMetric>& metrics) {
+  return std::find(metrics.begin(), metrics.end(), SummaryMetric::kAddOrAddsAuc) != metrics.end();
 }
 
 MethodGroup ParseMethodGroup(const std::string& text) {
@@ -122,16 +88,13 @@ MethodGroup ParseMethodGroup(const std::string& text) {
   return group;
 }
 
-std::string ReferenceTable(const ReferenceSpec& reference,
-                           const std::vector<TableMetric>& metrics) {
-  if (!reference.table.empty()) return reference.table;
-  return HasAddOrAdds(metrics) ? "table2" : "table1";
-}
-
 Table BuildObjectsTable(const MethodSet& methods, const ObjectsTableOptions& options) {
   Table t;
   t.id = "objects";
-  t.title = "Pose accuracy per object: AUC of the accuracy-threshold curve (max 0.1 m), x100";
+  bool any_share = false;
+  for (SummaryMetric m : options.metrics) any_share = any_share || !IsAucMetric(m);
+  t.title = fmt::format("Pose accuracy per object: {}, x100{}",
+                        reports_internal::AucConvention(methods), any_share ? "; shares in %" : "");
   t.rows = methods.RowObjects();
   // Columns: measured methods, then published ones; grouped columns follow the groups' order.
   struct Source {
@@ -142,14 +105,13 @@ Table BuildObjectsTable(const MethodSet& methods, const ObjectsTableOptions& opt
   for (const ReportMethod& m : methods.methods()) {
     sources.push_back({m.name, m.name, GroupOf(options.groups, m.name), &m});
   }
-  std::string ref_table;
-  if (options.reference) {
-    ref_table = ReferenceTable(*options.reference, options.metrics);
-    if (!options.reference->data.HasTable(ref_table)) {
-      throw UsageError(fmt::format("--reference: {} has no table '{}'",
-                                   options.reference->data.source, ref_table));
+  const ReferenceSpec* reference = options.reference ? &*options.reference : nullptr;
+  if (reference != nullptr) {
+    if (!reference->table.empty() && !reference->data.HasTable(reference->table)) {
+      throw UsageError(fmt::format("--reference: {} has no table '{}'", reference->data.source,
+                                   reference->table));
     }
-    for (const std::string& name : options.reference->data.Methods(ref_table)) {
+    for (const std::string& name : reports_internal::ReferenceMethods(*reference)) {
       std::string group = GroupOf(options.groups, name);
       if (group.empty()) group = GroupOf(options.groups, name + " (published)");
       sources.push_back({name + " (published)", name, group.empty() ? "Published" : group});
@@ -177,132 +139,81 @@ Table BuildObjectsTable(const MethodSet& methods, const ObjectsTableOptions& opt
              std::find(order.begin(), order.end(), b.group);
     });
   }
+  // One column per source and metric; a published column only where a table prints (or lets
+  // posebench derive) the metric for that method.
+  struct ColumnSource {
+    const Source* source;
+    SummaryMetric metric;
+    std::string table;  // published columns: the table the values come from
+  };
+  std::vector<ColumnSource> column_sources;
+  std::map<SummaryMetric, std::map<std::string, std::vector<std::string>>> table_sources;
+  std::vector<std::pair<std::string, std::string>> mixed_columns;  // ADD(-S): method, table
   for (const Source& s : sources) {
-    for (TableMetric metric : options.metrics) {
+    for (SummaryMetric metric : options.metrics) {
+      std::string table;
+      if (s.measured == nullptr) {
+        table = reports_internal::SourceTable(*reference, s.name, metric);
+        if (table.empty()) continue;  // no table prints this metric for the method
+        table_sources[metric][table].push_back(s.name);
+        if (metric == SummaryMetric::kAddOrAddsAuc) mixed_columns.emplace_back(s.name, table);
+      }
+      column_sources.push_back({&s, metric, table});
       TableColumn c;
       c.group = s.group;
       c.method = s.label;
-      c.metric = TableMetricLabel(metric);
+      c.metric = ColumnLabel(metric);
       c.published = s.measured == nullptr;
       t.columns.push_back(c);
     }
   }
   t.Resize();
   for (size_t r = 0; r < t.rows.size(); ++r) {
-    size_t c = 0;
-    for (const Source& s : sources) {
-      for (TableMetric metric : options.metrics) {
-        t.cells[r][c++].value = s.measured != nullptr
-                                    ? MeasuredValue(s.measured->result, t.rows[r], metric)
-                                    : PublishedValue(options.reference->data, ref_table, s.name,
-                                                     t.rows[r], metric, methods.symmetric());
+    for (size_t c = 0; c < column_sources.size(); ++c) {
+      const ColumnSource& cs = column_sources[c];
+      std::optional<double> value;
+      if (cs.source->measured != nullptr) {
+        const auto& rows = cs.source->measured->result.summary.rows;
+        const auto it = rows.find(t.rows[r]);
+        if (it != rows.end() && it->second.n > 0) {
+          value = SummaryMetricValue(it->second, cs.metric);
+          if (value && !IsAucMetric(cs.metric)) *value *= 100.0;
+        }
+      } else {
+        value = reports_internal::PublishedValue(reference->data, cs.table, cs.source->name,
+                                                 t.rows[r], cs.metric, methods.symmetric());
       }
+      t.cells[r][c].value = value;
     }
   }
   MarkBestPerRow(t);
   t.notes.push_back(
       "Bold: best of the row within a group; underlined: best of the row over all columns "
       "(ties all marked); \xE2\x80\x93: no instances of that object.");
-  if (HasAddOrAdds(options.metrics)) t.notes.push_back(SymmetricNote(methods.symmetric()));
-  if (options.reference) {
-    t.notes.push_back(fmt::format(
-        "Published columns: {} of {}{}.", TableTitle(ref_table),
-        options.reference->data.source == "published" ? std::string(kPublishedCitation)
-                                                      : options.reference->data.source,
-        TableAddIsAddOrAdds(ref_table) ? " (its ADD column is ADD(-S), as printed)" : ""));
-  }
-  return t;
-}
-
-Table BuildCompareTable(const MethodSet& methods, const ReferenceSpec& reference,
-                        const MethodMapping& mapping, const std::vector<TableMetric>& metrics) {
-  const std::string ref_table = ReferenceTable(reference, metrics);
-  if (!reference.data.HasTable(ref_table)) {
-    throw UsageError(
-        fmt::format("--reference: {} has no table '{}'", reference.data.source, ref_table));
-  }
-  const std::vector<std::string> published = reference.data.Methods(ref_table);
-  std::string published_list;
-  for (const std::string& p : published) published_list += (published_list.empty() ? "" : ", ") + p;
-  MethodMapping pairs = mapping;
-  if (pairs.empty()) {
-    for (const ReportMethod& m : methods.methods()) {
-      if (std::find(published.begin(), published.end(), m.name) != published.end()) {
-        pairs.emplace_back(m.name, m.name);
-      }
-    }
-    if (pairs.empty()) {
-      throw UsageError(
-          fmt::format("compare: no measured method has a published name; map one with --method "
-                      "NAME=PUBLISHED (published methods in {}: {})",
-                      ref_table, published_list));
-    }
-  }
-  for (const auto& [measured, pub] : pairs) {
-    if (methods.Find(measured) == nullptr) {
-      throw UsageError(
-          fmt::format("--method {}={}: no measured method '{}'", measured, pub, measured));
-    }
-    if (std::find(published.begin(), published.end(), pub) == published.end()) {
-      throw UsageError(fmt::format("--method {}={}: no published method '{}' in {} (methods: {})",
-                                   measured, pub, pub, ref_table, published_list));
-    }
-  }
-  Table t;
-  t.id = "compare";
-  t.title = fmt::format("Measured minus published ({}), AUC x100", TableTitle(ref_table));
-  t.rows = methods.RowObjects();
-  for (const auto& [measured, pub] : pairs) {
-    for (TableMetric metric : metrics) {
-      const std::string label = TableMetricLabel(metric);
-      TableColumn c;
-      c.method = measured + " vs " + pub;
-      c.metric = label;
-      t.columns.push_back(c);
-      c.metric = label + " published";
-      c.published = true;
-      t.columns.push_back(c);
-      c.metric = label + " \xCE\x94";  // Δ
-      c.published = false;
-      c.show_sign = true;
-      t.columns.push_back(c);
-    }
-  }
-  t.Resize();
-  size_t c = 0;
-  for (const auto& [measured, pub] : pairs) {
-    const ReportMethod* m = methods.Find(measured);
-    for (TableMetric metric : metrics) {
-      double sum_abs = 0.0;
-      int count = 0;
-      for (size_t r = 0; r < t.rows.size(); ++r) {
-        const std::optional<double> mv = MeasuredValue(m->result, t.rows[r], metric);
-        const std::optional<double> pv =
-            PublishedValue(reference.data, ref_table, pub, t.rows[r], metric, methods.symmetric());
-        t.cells[r][c].value = mv;
-        t.cells[r][c + 1].value = pv;
-        if (mv && pv) {
-          t.cells[r][c + 2].value = *mv - *pv;
-          if (t.rows[r] != kAllObjects) {
-            sum_abs += std::abs(*mv - *pv);
-            ++count;
-          }
+  reports_internal::FlagFewInstances(
+      t, options.min_instances, [&](size_t r, size_t c) -> std::optional<int64_t> {
+        const ColumnSource& cs = column_sources[c];
+        if (cs.source->measured == nullptr || !IsAucMetric(cs.metric)) {
+          return std::nullopt;
         }
-      }
-      if (count > 0) {
-        t.notes.push_back(fmt::format("{} vs {} ({}): mean |\xCE\x94| over {} objects = {:.1f}",
-                                      measured, pub, TableMetricLabel(metric), count,
-                                      sum_abs / count));
-      }
-      c += 3;
+        const auto& rows = cs.source->measured->result.summary.rows;
+        const auto it = rows.find(t.rows[r]);
+        if (it == rows.end()) return std::nullopt;
+        return it->second.n;
+      });
+  if (HasAddOrAdds(options.metrics)) {
+    t.notes.push_back(reports_internal::SymmetricNote(methods.symmetric()));
+  }
+  if (reference != nullptr) {
+    t.notes.push_back(fmt::format("Published columns: {} of {}.",
+                                  SourcesNote(options.metrics, table_sources),
+                                  PublishedSourceName(reference->data)));
+    if (HasAddOrAdds(options.metrics)) {
+      reports_internal::AddConventionWarnings(*reference, mixed_columns, t.rows,
+                                              methods.symmetric(), t);
     }
   }
-  t.notes.push_back(fmt::format(
-      "Published: {} of {}. \xCE\x94 = measured - published; \xE2\x80\x93: not available.",
-      TableTitle(ref_table),
-      reference.data.source == "published" ? std::string(kPublishedCitation)
-                                           : reference.data.source));
-  if (HasAddOrAdds(metrics)) t.notes.push_back(SymmetricNote(methods.symmetric()));
+  reports_internal::AddConventionNotes(methods, reference != nullptr, t);
   return t;
 }
 
@@ -311,9 +222,10 @@ std::vector<Table> BuildStatsTables(const MethodSet& methods) {
   t.id = "stats";
   t.title = "Per-object instance statistics";
   t.rows = methods.RowObjects();
-  const char* metrics[] = {"n", "misses", "invalid", "ADD < 2 cm %", "ADD-S < 2 cm %"};
+  const char* metrics[] = {
+      "n", "misses", "invalid", "ADD < 2 cm %", "ADD-S < 2 cm %", "ADD(-S) < 0.1d %"};
   for (const ReportMethod& m : methods.methods()) {
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < 6; ++k) {
       TableColumn c;
       c.method = m.name;
       c.metric = metrics[k];
@@ -331,12 +243,14 @@ std::vector<Table> BuildStatsTables(const MethodSet& methods) {
       const double values[] = {static_cast<double>(s.n), static_cast<double>(s.misses),
                                static_cast<double>(s.invalid), 100.0 * s.add_lt_2cm,
                                100.0 * s.adds_lt_2cm};
-      for (size_t k = 0; k < 5; ++k) t.cells[r][5 * i + k].value = values[k];
+      for (size_t k = 0; k < 5; ++k) t.cells[r][6 * i + k].value = values[k];
+      if (s.add_or_adds_lt_01d) t.cells[r][6 * i + 5].value = 100.0 * *s.add_or_adds_lt_01d;
     }
   }
   t.notes.push_back(
       "n: ground-truth instances; misses: no estimate; invalid: unusable estimate (both count as "
-      "failures); < 2 cm: share of all n instances.");
+      "failures); < 2 cm, < 0.1d: share of all n instances (d: the object's diameter, the largest "
+      "distance between two model points; \xE2\x80\x93 when the results file has no diameters).");
 
   Table e;
   e.id = "events";

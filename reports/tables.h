@@ -18,12 +18,13 @@
 
 namespace posebench {
 
-enum class TableMetric { kAdd, kAdds, kAddOrAdds };
-const char* TableMetricLabel(TableMetric metric);  // "ADD", "ADD-S", "ADD(-S)"
-// "add,adds" (default), "ad-s" / "add(-s)" / "add-or-adds", "adds" / "add-s", in any
-// comma-separated combination; UsageError otherwise.
-std::vector<TableMetric> ParseTableMetrics(const std::string& text);
-bool HasAddOrAdds(const std::vector<TableMetric>& metrics);
+// Comma-separated summary metrics (docs/metrics.md: the canonical names add_auc, adds_auc,
+// add_or_adds_auc, add_lt_2cm, adds_lt_2cm, add_or_adds_lt_01d and the older spellings add,
+// adds, ad-s, ...); UsageError suggesting the closest name otherwise.
+std::vector<SummaryMetric> ParseTableMetrics(const std::string& text);
+bool HasAddOrAdds(const std::vector<SummaryMetric>& metrics);
+
+inline constexpr int kDefaultMinInstances = 20;
 
 // --group "Video=NAME,NAME": a named group of methods (measured or published names).
 struct MethodGroup {
@@ -32,21 +33,35 @@ struct MethodGroup {
 };
 MethodGroup ParseMethodGroup(const std::string& text);  // UsageError when malformed
 
-// The published table a reference uses: the one named, else table2 for ADD(-S), else table1.
-std::string ReferenceTable(const ReferenceSpec& reference, const std::vector<TableMetric>& metrics);
-
+// Published columns: with a table named in the reference, that table; otherwise each metric
+// of each published method from the table that prints it (ADD from Table 1, ADD(-S) from
+// Table 2 for the paper). A published ADD(-S) column whose ADD-S objects differ from the
+// measured symmetric set gets a warning naming the objects and methods.
 struct ObjectsTableOptions {
-  std::vector<TableMetric> metrics = {TableMetric::kAdd, TableMetric::kAdds};
+  std::vector<SummaryMetric> metrics = {SummaryMetric::kAddAuc, SummaryMetric::kAddsAuc};
   std::vector<MethodGroup> groups;
   std::optional<ReferenceSpec> reference;
+  int min_instances = kDefaultMinInstances;  // AUC cells over fewer instances are flagged
 };
 Table BuildObjectsTable(const MethodSet& methods, const ObjectsTableOptions& options);
 
+// One row per scene (sequence) and ALL; the scene's pooled numbers per method and metric,
+// summarised from the per-instance errors with each file's options.
+Table BuildSceneTable(const MethodSet& methods, const std::vector<SummaryMetric>& metrics,
+                      int min_instances = kDefaultMinInstances);
+
 // measured method name -> published method name.
 using MethodMapping = std::vector<std::pair<std::string, std::string>>;
-// Without `mapping`, every measured method whose name the reference table has.
+// `--method-file`: one NAME=PUBLISHED per line, '#' comments and blank lines ignored; throws
+// InputError naming the file and line.
+MethodMapping ReadMethodMappingFile(const std::string& path);
+MethodMapping ParseMethodMapping(const std::vector<std::string>& texts);  // NAME=PUBLISHED
+// Without `mapping`, every measured method whose name a published table has. ADD(-S) compares
+// like with like: the measured side is re-scored with the published column's ADD-S objects
+// (recorded in the reference), or a warning names the objects when they are not recorded.
 Table BuildCompareTable(const MethodSet& methods, const ReferenceSpec& reference,
-                        const MethodMapping& mapping, const std::vector<TableMetric>& metrics);
+                        const MethodMapping& mapping, const std::vector<SummaryMetric>& metrics,
+                        int min_instances = kDefaultMinInstances);
 
 // "stats": n, misses, invalid, ADD < 2 cm, ADD-S < 2 cm (%) per object and method;
 // "events": estimates, duplicates, ignored, invalid estimates, missing frames per method.
@@ -65,7 +80,7 @@ struct AblationInput {
   std::vector<AblationEntry> entries;
 };
 AblationInput ReadAblationJson(const std::string& path);
-Table BuildAblationTable(const AblationInput& input, const std::vector<TableMetric>& metrics,
+Table BuildAblationTable(const AblationInput& input, const std::vector<SummaryMetric>& metrics,
                          const std::optional<ReferenceSpec>& reference);
 
 // posebench.framerates/1 (docs/reports.md).

@@ -12,8 +12,10 @@
 
 #include "core/object_classes.h"
 #include "eval/results.h"
+#include "loaders/dataset.h"
 #include "loaders/mat_file.h"
 #include "metrics/auc.h"
+#include "metrics/diameter.h"
 #include "tests/cli_runner.h"
 
 namespace posebench {
@@ -278,6 +280,38 @@ TEST_F(EvaluateE2e, UsageErrors) {
   ExpectInputError(Evaluate("PoseCNN=mystery:" + Results()), {"mystery"});
   ExpectInputError(Evaluate("PoseCNN=posecnn:" + root_ + "/nowhere"), {"nowhere"});
   ExpectInputError(Evaluate("PoseCNN=posecnn:" + Results(), {"--symmetric", "teapot"}), {"teapot"});
+}
+
+TEST_F(EvaluateE2e, ExactAreaAucPerSceneSummariesAndDiameters) {
+  const CliResult r =
+      Evaluate("PoseCNN=posecnn:" + Results(), {"--auc", "exact-area", "--by", "scene"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const ResultsFile results = ReadResultsJson(Out());
+  EXPECT_EQ(results.options.auc_kind, AucKind::kExactArea);
+  EXPECT_TRUE(results.options.by_scene);
+  const MethodResult& m = results.methods[0];
+  std::vector<double> add;
+  for (const InstanceRecord& rec : m.instances) {
+    if (rec.class_index == 1) add.push_back(rec.errors.add);
+  }
+  EXPECT_NEAR(m.summary.rows.at("002_master_chef_can").add_auc, 100.0 * ExactAreaAuc(add), 1e-9);
+  // Two scenes, each pooling its own instances.
+  ASSERT_EQ(m.summary.by_scene.size(), 2u);
+  int64_t n = 0;
+  for (const auto& [scene, rows] : m.summary.by_scene) n += rows.at("ALL").n;
+  EXPECT_EQ(n, m.summary.rows.at("ALL").n);
+  // Diameters: the exact max pairwise distance of each model's points.
+  const auto dataset = OpenYcbvDataset(root_);
+  for (int cls : {1, 2}) {
+    const std::vector<Eigen::Vector3d> points = dataset->LoadModelPoints(cls);
+    EXPECT_EQ(results.options.diameter_m.at(std::string(kYcbvClassNames[cls - 1])),
+              ModelDiameterBruteForce(points));
+  }
+  EXPECT_TRUE(m.summary.rows.at("ALL").add_or_adds_lt_01d.has_value());
+  // The default stays the toolbox's AUC; an unknown kind is a usage error.
+  ASSERT_EQ(Evaluate("PoseCNN=posecnn:" + Results()).exit_code, 0);
+  EXPECT_EQ(ReadResultsJson(Out()).options.auc_kind, AucKind::kToolbox);
+  EXPECT_EQ(Evaluate("PoseCNN=posecnn:" + Results(), {"--auc", "exact"}).exit_code, 2);
 }
 
 }  // namespace

@@ -155,7 +155,9 @@ TEST_F(GateE2e, UnusableInputExitsTwo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("key 'max_dropp': unknown key"), std::string::npos) << r.err;
 
-  EXPECT_EQ(Gate(base_, {"--metric", "adds"}).exit_code, 2);
+  r = Gate(base_, {"--metric", "adds_aux"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("did you mean `adds_auc`?"), std::string::npos) << r.err;
   EXPECT_EQ(Gate(base_, {"--floor", "adds_auc"}).exit_code, 2);
   EXPECT_EQ(Gate(base_, {"--max-drop", "-1"}).exit_code, 2);
   EXPECT_EQ(Gate(base_, {"--format", "xml"}).exit_code, 2);

@@ -74,12 +74,12 @@ TEST(ReportPlotTest, WritesValidSvgAndPngForAllAndEveryObject) {
     if (entry.path().extension() == ".svg") ++svgs;
     if (entry.path().extension() == ".png") ++pngs;
   }
-  // 5 curves (add, adds, trans, rot, proj) for ALL and the 21 objects.
-  EXPECT_EQ(svgs, 5 * 22);
-  EXPECT_EQ(pngs, 5 * 22);
+  // 6 curves (add, adds, add_or_adds, trans, rot, proj) for ALL and the 21 objects.
+  EXPECT_EQ(svgs, 6 * 22);
+  EXPECT_EQ(pngs, 6 * 22);
 
-  for (const char* name : {"add_ALL", "adds_ALL", "trans_ALL", "rot_ALL", "proj_ALL",
-                           "adds_024_bowl", "rot_011_banana"}) {
+  for (const char* name : {"add_ALL", "adds_ALL", "add_or_adds_ALL", "trans_ALL", "rot_ALL",
+                           "proj_ALL", "adds_024_bowl", "rot_011_banana"}) {
     const std::string svg = ReadFile(dir + "/plots/" + name + ".svg");
     ASSERT_FALSE(svg.empty()) << name;
     EXPECT_EQ(

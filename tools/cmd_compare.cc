@@ -17,7 +17,9 @@ struct CompareArgs {
   std::vector<std::string> results;
   std::string reference = "published";
   std::vector<std::string> mappings;
-  std::string metric;
+  std::string method_file;
+  std::string metric = "add_auc,adds_auc";
+  int min_instances = kDefaultMinInstances;
   std::string symmetric;
   std::string format = "md";
   std::string out;
@@ -30,17 +32,14 @@ int RunCompare(const CompareArgs& args) {
   set_options.symmetric = args.symmetric;
   const MethodSet methods = MethodSet::Load(set_options);
   const ReferenceSpec reference = ParseReferenceSpec(args.reference);
+  if (args.min_instances < 0) throw UsageError("--min-instances: expected a count >= 0");
+  // The file's maps first, then the command line's.
   MethodMapping mapping;
-  for (const std::string& m : args.mappings) {
-    const size_t eq = m.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == m.size()) {
-      throw UsageError(fmt::format("--method: expected NAME=PUBLISHED_NAME, got '{}'", m));
-    }
-    mapping.emplace_back(m.substr(0, eq), m.substr(eq + 1));
-  }
-  const std::vector<TableMetric> metrics =
-      ParseTableMetrics(args.metric.empty() ? "add,adds" : args.metric);
-  const std::vector<Table> tables = {BuildCompareTable(methods, reference, mapping, metrics)};
+  if (!args.method_file.empty()) mapping = ReadMethodMappingFile(args.method_file);
+  for (auto& pair : ParseMethodMapping(args.mappings)) mapping.push_back(std::move(pair));
+  const std::vector<SummaryMetric> metrics = ParseTableMetrics(args.metric);
+  const std::vector<Table> tables = {
+      BuildCompareTable(methods, reference, mapping, metrics, args.min_instances)};
   if (args.out.empty()) {
     WriteTables(tables, format, std::cout);
   } else {
@@ -57,15 +56,27 @@ Command CompareCommand() {
             app.add_option("--results", args->results, "results files (posebench.results/1)")
                 ->required();
             app.add_option("--reference", args->reference,
-                           "published[:table1|table2] (default published) or FILE[:TABLE]");
+                           "published[:TABLE] or FILE[:TABLE] (no TABLE: each metric from the "
+                           "table that prints it)")
+                ->capture_default_str();
             app.add_option("--method", args->mappings,
-                           "NAME=PUBLISHED_NAME (repeatable); default: methods whose name the "
-                           "published table has");
-            app.add_option("--metric", args->metric, "add,adds (default) or ad-s");
+                           "NAME=PUBLISHED_NAME (repeatable); without any, the methods whose "
+                           "name a published table has");
+            app.add_option("--method-file", args->method_file,
+                           "file of NAME=PUBLISHED_NAME lines, one per line, # comments "
+                           "(docs/reports.md)");
+            app.add_option("--metric", args->metric,
+                           "comma-separated AUC metrics: add_auc, adds_auc, add_or_adds_auc (old "
+                           "spellings add, adds, ad-s work)")
+                ->capture_default_str();
             app.add_option("--symmetric", args->symmetric,
                            "re-summarise ADD(-S) with this preset or list of objects");
-            app.add_option("--format", args->format, "md (default), latex, csv, json or html");
-            app.add_option("--out", args->out, "output file (default: standard output)");
+            app.add_option("--min-instances", args->min_instances,
+                           "flag AUCs over fewer instances with a dagger")
+                ->capture_default_str();
+            app.add_option("--format", args->format, "md, latex, csv, json or html")
+                ->capture_default_str();
+            app.add_option("--out", args->out, "output file")->default_str("standard output");
             return [args] { return RunCompare(*args); };
           }};
 }

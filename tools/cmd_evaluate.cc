@@ -62,6 +62,8 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
 }
 
 void PrintSummary(const ResultsFile& results, std::ostream& out) {
+  out << fmt::format("{} x100, max threshold {} m\n", AucKindLabel(results.options.auc_kind),
+                     results.options.max_threshold);
   out << fmt::format("{:<24} {:>7} {:>7} {:>8} {:>8} {:>10}\n", "method", "n", "misses", "ADD",
                      "ADD-S", "ADD(-S)");
   for (const MethodResult& m : results.methods) {
@@ -104,6 +106,19 @@ Command EvaluateCommand() {
                            "bop, or a comma-separated list");
             app.add_option("--max-threshold", request->options.summary.max_threshold,
                            "AUC threshold in metres (default 0.1)");
+            app.add_option_function<std::string>(
+                   "--auc",
+                   [request](const std::string& kind) {
+                     request->options.summary.auc_kind = ParseAucKind(kind).value();
+                   },
+                   "AUC: toolbox (default; the YCB-Video toolbox's VOCap) or exact-area (the area "
+                   "under the empirical curve); recorded as options.auc_kind")
+                ->check(CLI::IsMember({"toolbox", "exact-area"}));
+            app.add_option_function<std::string>(
+                   "--by",
+                   [request](const std::string&) { request->options.summary.by_scene = true; },
+                   "scene: also write a summary per scene (sequence) into the results file")
+                ->check(CLI::IsMember({"scene"}));
             app.add_option("--duplicates", request->duplicates,
                            "several estimates of one class in a frame: highest-score (default), "
                            "first, error");
@@ -115,7 +130,8 @@ Command EvaluateCommand() {
                          "count frames missing from the dataset or a method as misses instead "
                          "of failing");
             app.add_option("--threads", request->options.threads, "threads (default: all cores)");
-            app.add_flag("--quiet", *quiet, "no progress on stderr");
+            app.add_flag("--quiet", *quiet,
+                         "no progress on stderr and no summary on stdout (errors still print)");
             app.add_option("--out", *out, "results file to write (JSON)")->required();
             return [request, out, quiet] {
               request->options.duplicate_policy = ParseDuplicatePolicy(request->duplicates);

@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "eval/results.h"
 #include "gate/gate.h"
 #include "gate/gate_config.h"
@@ -54,9 +55,11 @@ std::vector<GateMetric> ParseMetrics(const std::vector<std::string>& names) {
     }
     const std::optional<GateMetric> m = ParseGateMetric(name);
     if (!m) {
-      throw UsageError("--metric '" + name +
-                       "': expected add_auc, adds_auc, add_or_adds_auc, add_lt_2cm, adds_lt_2cm "
-                       "or all (comma-separated)");
+      std::vector<std::string> choices;
+      for (GateMetric g : AllGateMetrics()) choices.emplace_back(GateMetricName(g));
+      choices.emplace_back("all");
+      throw UsageError("--metric: " + UnknownChoiceMessage("metric", name, choices) +
+                       " (older spellings add, adds, ad-s work; docs/metrics.md)");
     }
     out.push_back(*m);
   }

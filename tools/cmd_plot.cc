@@ -18,10 +18,11 @@ struct PlotArgs {
   std::string out;
   std::string format = "svg";
   std::string metrics = "all";
+  bool quiet = false;
   std::string objects;
   double projection_max_px = 50.0;
   double rotation_max_deg = 180.0;
-  double distance_max_m = 0.1;
+  double distance_max_m = 0.0;  // 0: the results files' max threshold
 };
 
 int RunPlot(const PlotArgs& args) {
@@ -36,8 +37,9 @@ int RunPlot(const PlotArgs& args) {
     }
   }
   if (!svg && !png) throw UsageError("--format: expected svg, png or svg,png");
-  if (!(args.projection_max_px > 0) || !(args.rotation_max_deg > 0) || !(args.distance_max_m > 0)) {
-    throw UsageError("--proj-max, --rot-max and --dist-max must be positive");
+  if (!(args.projection_max_px > 0) || !(args.rotation_max_deg > 0) ||
+      !(args.distance_max_m >= 0)) {
+    throw UsageError("--proj-max and --rot-max must be positive, --dist-max positive or 0");
   }
   const std::vector<PlotMetric> metrics = ParsePlotMetrics(args.metrics);
   MethodSetOptions set_options;
@@ -79,7 +81,9 @@ int RunPlot(const PlotArgs& args) {
       }
     }
   }
-  std::cerr << fmt::format("posebench plot: wrote {} files to {}\n", written, args.out);
+  if (!args.quiet) {
+    std::cerr << fmt::format("posebench plot: wrote {} files to {}\n", written, args.out);
+  }
   return 0;
 }
 
@@ -92,20 +96,26 @@ Command PlotCommand() {
             app.add_option("--results", args->results, "results files (posebench.results/1)")
                 ->required();
             app.add_option("--out", args->out, "output folder")->required();
-            app.add_option("--format", args->format, "svg (default), png or svg,png");
-            app.add_option("--methods", args->methods,
-                           "comma-separated method names (default: all)");
-            app.add_option("--metrics", args->metrics,
-                           "curves: add,adds,trans,rot,proj or all (default)");
-            app.add_option("--objects", args->objects,
-                           "comma-separated objects and/or ALL (default: ALL and every object "
-                           "with instances)");
+            app.add_option("--format", args->format, "svg, png or svg,png")->capture_default_str();
+            app.add_option("--methods", args->methods, "comma-separated method names")
+                ->default_str("all");
+            app.add_option("--metric,--metrics", args->metrics,
+                           "curves, comma-separated: add_auc, adds_auc, add_or_adds_auc (old "
+                           "spellings add, adds, ad-s work), trans, rot, proj, or all")
+                ->capture_default_str();
+            app.add_option("--objects", args->objects, "comma-separated objects and/or ALL")
+                ->default_str("ALL and every object with instances");
             app.add_option("--proj-max", args->projection_max_px,
-                           "projection error axis maximum in pixels (default 50)");
+                           "projection error axis maximum in pixels")
+                ->capture_default_str();
             app.add_option("--rot-max", args->rotation_max_deg,
-                           "rotation error axis maximum in degrees (default 180)");
+                           "rotation error axis maximum in degrees")
+                ->capture_default_str();
             app.add_option("--dist-max", args->distance_max_m,
-                           "ADD, ADD-S and translation axis maximum in metres (default 0.1)");
+                           "ADD, ADD-S, ADD(-S) and translation axis maximum in metres (the "
+                           "legend's AUCs stay the results file's)")
+                ->default_str("the results files' max threshold");
+            app.add_flag("--quiet", args->quiet, "no 'wrote N files' line on stderr");
             return [args] { return RunPlot(*args); };
           }};
 }

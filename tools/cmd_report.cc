@@ -9,6 +9,7 @@
 #include "core/text.h"
 #include "reports/html_report.h"
 #include "reports/method_set.h"
+#include "reports/tables.h"
 #include "tools/command.h"
 
 namespace posebench::cli {
@@ -18,10 +19,14 @@ struct ReportArgs {
   std::vector<std::string> results;
   std::string out;
   std::string methods;
-  std::string metric = "add,adds,ad-s";
+  std::string metric = "add_auc,adds_auc,add_or_adds_auc";
   std::string symmetric;
   std::vector<std::string> groups;
   std::string reference;
+  std::string reference_methods;
+  int min_instances = kDefaultMinInstances;
+  std::string by;
+  bool quiet = false;
   std::string title = "posebench report";
   double projection_max_px = 50.0;
   bool no_per_object = false;
@@ -38,13 +43,20 @@ int RunReport(const ReportArgs& args) {
   options.metrics = ParseTableMetrics(args.metric);
   for (const std::string& g : args.groups) options.groups.push_back(ParseMethodGroup(g));
   if (!args.reference.empty()) options.reference = ParseReferenceSpec(args.reference);
+  if (!args.reference_methods.empty()) {
+    if (!options.reference) throw UsageError("--reference-methods needs --reference");
+    SelectReferenceMethods(*options.reference, args.reference_methods);
+  }
+  if (args.min_instances < 0) throw UsageError("--min-instances: expected a count >= 0");
+  options.min_instances = args.min_instances;
+  options.by_scene = !args.by.empty();
   if (!(args.projection_max_px > 0)) throw UsageError("--proj-max must be positive");
   options.plot.projection_max_px = args.projection_max_px;
   options.per_object_plots = !args.no_per_object;
   options.generated = UtcNowIso8601();
   const std::string path = args.out + "/report.html";
   WriteFileAtomically(path, [&](std::ostream& out) { WriteHtmlReport(methods, options, out); });
-  std::cerr << "posebench report: wrote " << path << "\n";
+  if (!args.quiet) std::cerr << "posebench report: wrote " << path << "\n";
   return 0;
 }
 
@@ -57,19 +69,35 @@ Command ReportCommand() {
             app.add_option("--results", args->results, "results files (posebench.results/1)")
                 ->required();
             app.add_option("--out", args->out, "output folder (writes report.html)")->required();
-            app.add_option("--methods", args->methods,
-                           "comma-separated method names (default: all)");
-            app.add_option("--metric", args->metric, "table metrics (default add,adds,ad-s)");
+            app.add_option("--methods", args->methods, "comma-separated method names")
+                ->default_str("all");
+            app.add_option("--metric", args->metric,
+                           "table metrics, comma-separated (docs/metrics.md; old spellings add, "
+                           "adds, ad-s work)")
+                ->capture_default_str();
             app.add_option("--symmetric", args->symmetric,
                            "re-summarise ADD(-S) with this preset or list of objects");
             app.add_option("--group", args->groups, "\"GROUP=NAME,NAME\" (repeatable)");
             app.add_option("--reference", args->reference,
-                           "published[:table1|table2] or FILE[:TABLE] columns in the table");
-            app.add_option("--title", args->title, "page title");
+                           "published[:TABLE] or FILE[:TABLE] columns in the table (no TABLE: "
+                           "each metric from the table that prints it)");
+            app.add_option("--reference-methods", args->reference_methods,
+                           "comma-separated published methods to show")
+                ->default_str("all");
+            app.add_option("--min-instances", args->min_instances,
+                           "flag AUCs over fewer instances with a dagger")
+                ->capture_default_str();
+            app.add_option("--by", args->by,
+                           "scene: add the per-scene table (also shown when a results file was "
+                           "made with evaluate --by scene)")
+                ->check(CLI::IsMember({"scene"}));
+            app.add_option("--title", args->title, "page title")->capture_default_str();
             app.add_option("--proj-max", args->projection_max_px,
-                           "projection error axis maximum in pixels (default 50)");
+                           "projection error axis maximum in pixels")
+                ->capture_default_str();
             app.add_flag("--no-per-object-plots", args->no_per_object,
                          "only the ALL curves (smaller page)");
+            app.add_flag("--quiet", args->quiet, "no 'wrote report.html' line on stderr");
             return [args] { return RunReport(*args); };
           }};
 }

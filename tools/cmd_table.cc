@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "reports/method_set.h"
 #include "reports/table_writers.h"
 #include "reports/tables.h"
@@ -18,10 +19,14 @@ namespace {
 struct TableArgs {
   std::vector<std::string> results;
   std::string methods;
-  std::string metric;
+  std::string metric = "add_auc,adds_auc";
+  bool metric_given = false;
   std::string symmetric;
   std::vector<std::string> groups;
   std::string reference;
+  std::string reference_methods;
+  std::string by;
+  int min_instances = kDefaultMinInstances;
   std::string format = "md";
   std::string out;
   std::string kind = "objects";
@@ -46,11 +51,27 @@ int RunTable(const TableArgs& args) {
   (void)format;
   std::optional<ReferenceSpec> reference;
   if (!args.reference.empty()) reference = ParseReferenceSpec(args.reference);
+  if (!args.reference_methods.empty()) {
+    if (!reference) throw UsageError("--reference-methods needs --reference");
+    SelectReferenceMethods(*reference, args.reference_methods);
+  }
+  if (args.min_instances < 0) throw UsageError("--min-instances: expected a count >= 0");
+  if (!args.by.empty() && args.kind != "objects") {
+    throw UsageError("--by scene: only with --kind objects");
+  }
   if (args.kind == "ablation") {
     if (args.ablation.empty())
       throw UsageError("table --kind ablation: --ablation FILE is required");
-    const std::vector<TableMetric> metrics =
-        ParseTableMetrics(args.metric.empty() ? "ad-s,adds" : args.metric);
+    const std::vector<SummaryMetric> metrics =
+        ParseTableMetrics(args.metric_given ? args.metric : "add_or_adds_auc,adds_auc");
+    for (SummaryMetric m : metrics) {
+      if (!IsAucMetric(m)) {
+        throw UsageError(
+            fmt::format("table --kind ablation --metric {}: the ablation holds AUCs "
+                        "only (add_auc, adds_auc, add_or_adds_auc)",
+                        SummaryMetricName(m)));
+      }
+    }
     Emit({BuildAblationTable(ReadAblationJson(args.ablation), metrics, reference)}, args);
     return 0;
   }
@@ -62,8 +83,9 @@ int RunTable(const TableArgs& args) {
     return 0;
   }
   if (args.kind != "objects" && args.kind != "stats") {
-    throw UsageError(fmt::format(
-        "--kind: unknown kind '{}' (expected objects, stats, ablation or framerate)", args.kind));
+    throw UsageError(
+        "--kind: " +
+        UnknownChoiceMessage("kind", args.kind, {"objects", "stats", "ablation", "framerate"}));
   }
   MethodSetOptions set_options;
   set_options.results_paths = args.results;
@@ -75,9 +97,19 @@ int RunTable(const TableArgs& args) {
     return 0;
   }
   ObjectsTableOptions options;
-  options.metrics = ParseTableMetrics(args.metric.empty() ? "add,adds" : args.metric);
+  options.metrics = ParseTableMetrics(args.metric);
+  if (!args.by.empty()) {
+    if (reference || !args.groups.empty()) {
+      throw UsageError(
+          "--by scene: no published columns or groups (the paper has no per-scene "
+          "numbers)");
+    }
+    Emit({BuildSceneTable(methods, options.metrics, args.min_instances)}, args);
+    return 0;
+  }
   for (const std::string& g : args.groups) options.groups.push_back(ParseMethodGroup(g));
   options.reference = reference;
+  options.min_instances = args.min_instances;
   Emit({BuildObjectsTable(methods, options)}, args);
   return 0;
 }
@@ -90,12 +122,24 @@ Command TableCommand() {
             auto args = std::make_shared<TableArgs>();
             app.add_option("--results", args->results, "results files (posebench.results/1)");
             app.add_option("--kind", args->kind,
-                           "objects (Tables 1/2, default), stats, ablation (Table 4), "
-                           "framerate (Table 3)");
+                           "objects (Tables 1/2), stats, ablation (Table 4) or framerate (Table 3)")
+                ->capture_default_str();
+            app.add_option("--by", args->by,
+                           "scene: one row per scene (sequence) instead of per object")
+                ->check(CLI::IsMember({"scene"}));
             app.add_option("--methods", args->methods,
-                           "comma-separated method names and their column order (default: all)");
-            app.add_option("--metric", args->metric,
-                           "add,adds (default) or ad-s for ADD(-S); any comma-separated mix");
+                           "comma-separated method names and their column order")
+                ->default_str("all");
+            app.add_option_function<std::string>(
+                   "--metric",
+                   [args](const std::string& v) {
+                     args->metric = v;
+                     args->metric_given = true;
+                   },
+                   "comma-separated metrics (docs/metrics.md): add_auc, adds_auc, add_or_adds_auc, "
+                   "add_lt_2cm, adds_lt_2cm, add_or_adds_lt_01d; old spellings add, adds, ad-s "
+                   "work (ablation: add_or_adds_auc,adds_auc)")
+                ->default_str(args->metric);
             app.add_option("--symmetric", args->symmetric,
                            "re-summarise ADD(-S) with this preset (none, densefusion, bop) or "
                            "list of objects");
@@ -103,16 +147,24 @@ Command TableCommand() {
                            "\"GROUP=NAME,NAME\": a method group (repeatable); bold marks the "
                            "best within a group");
             app.add_option("--reference", args->reference,
-                           "published[:table1|table2] or FILE[:TABLE]: published columns beside "
-                           "the measured ones");
+                           "published[:TABLE] or FILE[:TABLE]: published columns beside the "
+                           "measured ones (no TABLE: each metric from the table that prints it)");
+            app.add_option("--reference-methods", args->reference_methods,
+                           "comma-separated published methods to show")
+                ->default_str("all");
+            app.add_option("--min-instances", args->min_instances,
+                           "flag AUCs over fewer instances with a dagger")
+                ->capture_default_str();
             app.add_option("--ablation", args->ablation,
                            "posebench.ablation/1 file (--kind ablation)");
             app.add_option("--framerates", args->framerates,
                            "posebench.framerates/1 file (--kind framerate)");
-            app.add_option("--format", args->format, "md (default), latex, csv, json or html");
+            app.add_option("--format", args->format, "md, latex, csv, json or html")
+                ->capture_default_str();
             app.add_flag("--latex-fragment", args->latex_fragment,
-                         "LaTeX: only the table environment, no document around it");
-            app.add_option("--out", args->out, "output file (default: standard output)");
+                         "LaTeX: only the table environment, no document around it (needs "
+                         "\\usepackage{booktabs,graphicx})");
+            app.add_option("--out", args->out, "output file")->default_str("standard output");
             return [args] {
               if (args->results.empty() && args->kind != "ablation" && args->kind != "framerate") {
                 throw UsageError("table: --results FILE is required");
