@@ -174,9 +174,11 @@ Table BuildAblationTable(const AblationInput& input, const std::vector<SummaryMe
     for (size_t k = 0; k < metrics.size(); ++k) {
       if (index) {
         const AblationEntry& e = input.entries[*index];
-        t.cells[r][k].value = metrics[k] == SummaryMetric::kAddAuc    ? e.add_auc
-                              : metrics[k] == SummaryMetric::kAddsAuc ? e.adds_auc
-                                                                      : e.add_or_adds_auc;
+        // Shares are not part of an ablation entry: not available.
+        t.cells[r][k].value = metrics[k] == SummaryMetric::kAddAuc         ? e.add_auc
+                              : metrics[k] == SummaryMetric::kAddsAuc      ? e.adds_auc
+                              : metrics[k] == SummaryMetric::kAddOrAddsAuc ? e.add_or_adds_auc
+                                                                           : std::nullopt;
       }
       const auto p = published.find(length);
       if (reference && p != published.end()) {

@@ -265,6 +265,14 @@ TEST_F(ReportConventionsTest, PerSceneTable) {
   EXPECT_DOUBLE_EQ(Cell(t, "0049", 1).get<double>(), s.by_scene.at(49).at("ALL").add_auc);
   EXPECT_DOUBLE_EQ(Cell(t, "ALL", 1).get<double>(), f.methods[1].summary.rows.at("ALL").add_auc);
   EXPECT_EQ(RunPosebench({"table", "--results", results_, "--by", "object"}).exit_code, 2);
+  // The report shows the per-scene table on request.
+  Run({"report", "--results", results_, "--out", dir_ + "/r", "--by", "scene",
+       "--no-per-object-plots", "--quiet"});
+  const std::string html = ReadFile(dir_ + "/r/report.html");
+  EXPECT_NE(html.find("Accuracy per scene"), std::string::npos);
+  EXPECT_NE(html.find("id=\"table-scenes\""), std::string::npos);
+  Run({"report", "--results", results_, "--out", dir_ + "/r2", "--no-per-object-plots", "--quiet"});
+  EXPECT_EQ(ReadFile(dir_ + "/r2/report.html").find("Accuracy per scene"), std::string::npos);
   EXPECT_EQ(
       RunPosebench({"table", "--results", results_, "--by", "scene", "--reference", "published"})
           .exit_code,
