@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "core/object_classes.h"
+#include "core/test_data.h"
+#include "loaders/point_set.h"
+
 namespace posebench {
 namespace {
 
@@ -25,6 +29,18 @@ TEST(ModelDiameter, KnownShapes) {
   EXPECT_NEAR(ModelDiameter(box), std::sqrt(0.01 + 0.04 + 0.09), 1e-15);
   EXPECT_EQ(ModelDiameter(std::vector<Eigen::Vector3d>{{1, 2, 3}}), 0.0);
   EXPECT_EQ(ModelDiameter(std::vector<Eigen::Vector3d>{}), 0.0);
+}
+
+TEST(ModelDiameter, EqualsBruteForceOnRealModels) {
+  const auto dir = RealYcbvDir();
+  if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
+  for (std::string_view name : kYcbvClassNames) {
+    const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
+    const double d = ModelDiameter(points);
+    EXPECT_EQ(d, ModelDiameterBruteForce(points)) << name;
+    EXPECT_GT(d, 0.05) << name;  // YCB objects are 5 to 50 cm across
+    EXPECT_LT(d, 0.6) << name;
+  }
 }
 
 }  // namespace
