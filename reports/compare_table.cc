@@ -217,8 +217,17 @@ Table BuildCompareTable(const MethodSet& methods, const ReferenceSpec& reference
       "Published: {} of {}. \xCE\x94 = measured - published; \xE2\x80\x93: not available.",
       source_text.empty() ? "nothing" : source_text,
       reports_internal::PublishedSourceName(reference.data)));
-  if (HasAddOrAdds(metrics))
-    t.notes.push_back(reports_internal::SymmetricNote(methods.symmetric()));
+  if (HasAddOrAdds(metrics)) {
+    bool rescored = false;
+    for (const Block& b : blocks) {
+      rescored =
+          rescored || (b.adds_objects != nullptr && *b.adds_objects != methods.symmetric().objects);
+    }
+    t.notes.push_back(reports_internal::SymmetricNote(methods.symmetric()) +
+                      (rescored ? " (Measured ADD(-S) columns re-scored like with like above use "
+                                  "the published objects instead.)"
+                                : ""));
+  }
   if (!unrecorded.empty()) {
     reports_internal::AddConventionWarnings(reference, unrecorded, t.rows, methods.symmetric(), t);
   }
