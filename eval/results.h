@@ -59,7 +59,6 @@ struct ResultsFile {
   // Also in the file's options record: how the AUCs were computed ("toolbox", the YCB-Video
   // toolbox's; absent in older files means "toolbox") and whether evaluate ran with
   // --allow-missing (absent means false).
-  std::string auc_kind = "toolbox";
   bool allow_missing = false;
   std::vector<MethodResult> methods;
 

@@ -27,7 +27,7 @@ std::string Difference(const std::set<std::string>& a, const std::set<std::strin
 }
 
 // The AUC kind a file was evaluated with (its options record's auc_kind).
-const std::string& AucKindOf(const ResultsFile& f) { return f.auc_kind; }
+std::string AucKindOf(const ResultsFile& f) { return AucKindName(f.options.auc_kind); }
 
 using InstanceKey = std::tuple<int, int, std::string>;
 

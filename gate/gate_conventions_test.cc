@@ -60,7 +60,7 @@ TEST(GateConventions, ThresholdDiffers) {
 
 TEST(GateConventions, AucKindDiffers) {
   ResultsFile cur = WithConventions();
-  cur.auc_kind = "exact-area";
+  cur.options.auc_kind = AucKind::kExactArea;
   const std::string e = RefusalOf(cur);
   EXPECT_TRUE(Has(e, "--auc exact-area, but base.json with --auc toolbox")) << e;
 }

@@ -100,6 +100,8 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
 }
 
 void PrintSummary(const ResultsFile& results, std::ostream& out) {
+  out << fmt::format("{} x100, max threshold {} m\n", AucKindLabel(results.options.auc_kind),
+                     results.options.max_threshold);
   out << fmt::format("{:<24} {:>7} {:>7} {:>8} {:>8} {:>10}\n", "method", "n", "misses", "ADD",
                      "ADD-S", "ADD(-S)");
   for (const MethodResult& m : results.methods) {
@@ -153,6 +155,20 @@ Command EvaluateCommand() {
             app.add_option("--max-threshold", request->options.summary.max_threshold,
                            "AUC threshold in metres")
                 ->capture_default_str();
+            app.add_option_function<std::string>(
+                   "--auc",
+                   [request](const std::string& kind) {
+                     request->options.summary.auc_kind = ParseAucKind(kind).value();
+                   },
+                   "AUC: toolbox (the YCB-Video toolbox's VOCap) or exact-area (the area under "
+                   "the empirical curve); recorded as options.auc_kind")
+                ->check(OneOf({"toolbox", "exact-area"}, "AUC kind"))
+                ->default_str("toolbox");
+            app.add_option_function<std::string>(
+                   "--by",
+                   [request](const std::string&) { request->options.summary.by_scene = true; },
+                   "scene: also write a summary per scene (sequence) into the results file")
+                ->check(OneOf({"scene"}, "breakdown"));
             app.add_option("--duplicates", request->duplicates,
                            "several estimates of one class in a frame: highest-score (the valid "
                            "one with the highest score), first (file order), error")
