@@ -140,13 +140,16 @@ bool ValidMatlabName(const std::string& name) {
 // MAT v5 top-level elements: a 128-byte header, then elements of an 8-byte tag (type, byte
 // count) and their bytes; miCOMPRESSED (15) elements are not padded, others end on 8 bytes.
 // matio returns partial data for a variable cut off by the end of the file without any error,
-// so the file's own element table is checked here: how many elements are complete, and whether
-// the last one is cut off. Reads tags only (a few bytes per variable), never data.
+// so the file's own element table is checked when the file is opened: every element's declared
+// size must fit in the file. Reads the tags only (8 bytes per variable), never data, so nothing
+// is decompressed.
 struct V5Layout {
-  size_t complete = 0;
+  size_t complete = 0;  // elements that fit in the file
   bool truncated = false;
-  uint64_t needed = 0;  // where the cut-off element ends
-  uint64_t size = 0;    // file size
+  uint64_t offset = 0;    // where the cut-off element starts
+  uint64_t declared = 0;  // its declared byte count (0 when its tag itself is cut)
+  uint64_t needed = 0;    // where the cut-off element ends
+  uint64_t size = 0;      // file size
 };
 
 std::optional<V5Layout> ReadV5Layout(const std::string& path) {
@@ -169,14 +172,18 @@ std::optional<V5Layout> ReadV5Layout(const std::string& path) {
     in.seekg(static_cast<std::streamoff>(offset));
     if (layout.size - offset < 8 || !in.read(reinterpret_cast<char*>(tag), 8)) {
       layout.truncated = true;
+      layout.offset = offset;
       layout.needed = offset + 8;
       break;
     }
     const uint32_t type = get32(tag);
-    uint64_t end = offset + 8 + get32(tag + 4);
+    const uint32_t declared = get32(tag + 4);
+    uint64_t end = offset + 8 + declared;
     if (type != 15 && end % 8 != 0) end += 8 - end % 8;
     if (end > layout.size + (type != 15 ? 7 : 0)) {
       layout.truncated = true;
+      layout.offset = offset;
+      layout.declared = declared;
       layout.needed = end;
       break;
     }
@@ -184,6 +191,30 @@ std::optional<V5Layout> ReadV5Layout(const std::string& path) {
     offset = end;
   }
   return layout;
+}
+
+// Throws the error for a truncated file, located at the variable that is cut (`names` are
+// matio's variable names in file order; the cut element is names[complete] when matio could read
+// its header).
+[[noreturn]] void ThrowTruncated(const std::string& path, const V5Layout& layout,
+                                 const std::vector<std::string>& names) {
+  const std::string location =
+      layout.complete < names.size()
+          ? VariableLocation(names[layout.complete])
+          : fmt::format("element {} (cut inside its header, so its name is unknown)",
+                        layout.complete + 1);
+  if (layout.declared == 0) {
+    throw InputError(path, location,
+                     fmt::format("expected a complete MAT file, but it is truncated: the element "
+                                 "starts at byte {} and needs at least its 8-byte tag, the file "
+                                 "has {} bytes",
+                                 layout.offset, layout.size));
+  }
+  throw InputError(
+      path, location,
+      fmt::format("expected a complete MAT file, but it is truncated: the element starts at byte "
+                  "{} and declares {} bytes (ending at byte {}), the file has {} bytes",
+                  layout.offset, layout.declared, layout.needed, layout.size));
 }
 
 }  // namespace
@@ -268,9 +299,6 @@ struct MatFile::Impl {
   std::string path;
   mat_t* mat = nullptr;
   std::vector<std::string> variables_read;
-  // Variables cut off by the end of the file (MAT v5 only), with the message for them.
-  std::set<std::string> truncated;
-  std::string truncated_message;
 
   ~Impl() {
     if (mat != nullptr) Mat_Close(mat);
@@ -279,9 +307,6 @@ struct MatFile::Impl {
   // Reads the variable's data through Mat_VarRead (only this variable is decompressed).
   VarPtr Read(const std::string& name) {
     variables_read.push_back(name);
-    if (truncated.count(name) != 0) {
-      throw InputError(path, VariableLocation(name), truncated_message);
-    }
     g_matio_message.clear();
     VarPtr var(Mat_VarRead(mat, name.c_str()));
     std::string matio = TakeMatioMessage();
@@ -298,9 +323,8 @@ struct MatFile::Impl {
     }
     throw InputError(path, VariableLocation(name),
                      fmt::format("expected the variable, but the file has no such variable "
-                                 "(variables present: {}){}",
-                                 present.empty() ? "none" : present,
-                                 truncated_message.empty() ? "" : "; " + truncated_message));
+                                 "(variables present: {})",
+                                 present.empty() ? "none" : present));
   }
 
   VarPtr ReadInfo(const std::string& name) {
@@ -350,12 +374,9 @@ MatFile MatFile::Open(const std::string& path) {
     const std::optional<V5Layout> layout = ReadV5Layout(path);
     if (!layout) throw InputError(path, "", "expected a MAT file, cannot read its header");
     if (layout->truncated) {
-      const std::vector<std::string> names = impl->Names();
-      for (size_t i = layout->complete; i < names.size(); ++i) impl->truncated.insert(names[i]);
-      // Cut inside the variable's own header: matio cannot even name it.
-      impl->truncated_message =
-          fmt::format("the file is truncated: the variable's data needs {} bytes, the file has {}",
-                      layout->needed, layout->size);
+      // A truncation anywhere is an error, even in a variable nobody reads (vertmap): the file
+      // is not what its writer wrote.
+      ThrowTruncated(path, *layout, impl->Names());
     }
   }
   return MatFile(std::move(impl));

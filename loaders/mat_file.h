@@ -71,7 +71,10 @@ std::string ShapeString(std::initializer_list<long> pattern);
 class MatFile {
  public:
   // Throws InputError naming `path` when it does not exist or is not a readable MAT file
-  // (including a truncated header).
+  // (including a truncated header). A MAT v5 file is also checked to be complete: every
+  // top-level element's declared size must fit in the file (only the 8-byte tags are read, nothing
+  // is decompressed), so a file cut anywhere, even inside a variable nobody reads (`vertmap`), is
+  // an InputError naming the variable that is cut, its declared size and the file's size.
   static MatFile Open(const std::string& path);
 
   MatFile(MatFile&&) noexcept;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.h"
@@ -165,6 +166,45 @@ TEST(MatFileErrors, TruncatedFile) {
     // A file cut inside its 128-byte header is not a MAT file.
     WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, 60); });
     ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+  }
+}
+
+// Issue 9: a truncation anywhere is an error when the file is opened, even when only a variable
+// nobody reads is cut, and the message names the variable that is cut, its declared size and
+// the file's size.
+TEST(MatFileErrors, TruncationInAnUnreadVariableIsAnError) {
+  for (MatCompression compression : {MatCompression::kZlib, MatCompression::kNone}) {
+    const std::string full = TestDir() + "/unread_full.mat";
+    {
+      MatWriter out = MatWriter::Create(full, compression);
+      out.WriteDouble("poses", std::vector<double>{1, 2, 3}, {1, 3});
+      std::vector<float> big(20000);
+      for (size_t i = 0; i < big.size(); ++i) big[i] = std::sin(static_cast<float>(i));
+      out.WriteSingle("vertmap", big, {100, 200});
+      out.Close();
+    }
+    const std::string bytes = ReadFileToString(full);
+    const std::string path = TestDir() + "/unread_cut.mat";
+    // Cut inside vertmap's data, then inside its 8-byte tag (poses' element is 48 bytes
+    // uncompressed and shorter compressed, so byte 180 is past it in both cases).
+    for (const size_t keep : {bytes.size() - 100, size_t{128 + 3}}) {
+      WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, keep); });
+      const std::string where =
+          keep > 200 ? "variable 'vertmap'" : "element 1 (cut inside its header";
+      ExpectInputError([&] { MatFile::Open(path); },
+                       {path, where, "truncated", fmt::format("the file has {} bytes", keep)});
+    }
+    WriteFileAtomically(path,
+                        [&](std::ostream& out) { out << bytes.substr(0, bytes.size() - 100); });
+    try {
+      MatFile::Open(path);
+      ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).find("poses"), std::string::npos) << e.what();
+    }
+    // The complete file still opens and reads.
+    MatFile file = MatFile::Open(full);
+    EXPECT_EQ(file.ReadNumeric("poses").numel(), 3u);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.h"
@@ -171,6 +172,27 @@ TEST(YcbvMeta, HugeAndEvenCorruptVertmapIsNeverRead) {
   EXPECT_EQ(meta.cam_from_model.size(), 3u);
   EXPECT_DOUBLE_EQ(meta.cam_from_model[2](0, 3), 0.2);
   EXPECT_THROW(file.ReadNumeric("vertmap"), InputError);
+}
+
+// Issue 9: a meta file cut inside `vertmap` (which precedes `poses`, as in real files) is an
+// error when opened, naming vertmap and its own size, not `poses`.
+TEST(YcbvMetaErrors, CutInsideVertmapNamesVertmap) {
+  MetaSpec spec;
+  spec.vertmap = true;
+  const std::string bytes = ReadFileToString(WriteMeta("cut_vertmap_full-meta.mat", spec));
+  const auto [begin, end] = ElementPayload(bytes, 3);  // cls_indexes, factor_depth, K, vertmap
+  const std::string path = TestDir() + "/cut_vertmap-meta.mat";
+  WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, (begin + end) / 2); });
+  try {
+    ReadYcbvMeta(path);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path + ": variable 'vertmap'"), std::string::npos) << message;
+    EXPECT_NE(message.find(fmt::format("declares {} bytes", end - begin)), std::string::npos)
+        << message;
+    EXPECT_EQ(message.find("poses"), std::string::npos) << message;
+  }
 }
 
 TEST(YcbvMetaErrors, WrongShape) {
