@@ -33,9 +33,10 @@ struct Setup {
   std::vector<FrameId> frames;
 };
 
-// Writes ROOT/{image_sets,models,data} once (reused when ROOT/.complete exists).
+// Writes ROOT/{image_sets,models,data} once (reused when ROOT/.complete-v2 exists; v2 = the real
+// files' variable order).
 void WriteStandIn(const std::string& ycbv, const std::string& root) {
-  if (fs::exists(root + "/.complete")) return;
+  if (fs::exists(root + "/.complete-v2")) return;
   std::cerr << "writing the stand-in dataset (once) to " << root << "\n";
   fs::create_directories(root + "/image_sets");
   fs::copy_file(ycbv + "/image_sets/keyframe.txt", root + "/image_sets/keyframe.txt",
@@ -69,16 +70,21 @@ void WriteStandIn(const std::string& ycbv, const std::string& root) {
         }
       }
     }
+    // The variables in the order of the real files (meta_samples/): vertmap before poses, so a
+    // reader must get past its header to reach poses.
     MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
-    out.WriteDouble("poses", poses, {3, 4, classes.size()});
     out.WriteUint8("cls_indexes", classes, {classes.size(), 1});
+    out.WriteUint16("factor_depth", std::vector<uint16_t>{10000}, {1, 1});
     const Eigen::Matrix3d k = kYcbvCamera1.Matrix();
     out.WriteDouble("intrinsic_matrix", std::vector<double>(k.data(), k.data() + 9), {3, 3});
-    out.WriteUint16("factor_depth", std::vector<uint16_t>{10000}, {1, 1});
+    const std::vector<double> rt = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    out.WriteDouble("rotation_translation_matrix", rt, {3, 4});
     out.WriteSingle("vertmap", vertmap, {480, 640, 3});
+    out.WriteDouble("poses", poses, {3, 4, classes.size()});
+    out.WriteDouble("center", std::vector<double>(2 * classes.size(), 320.0), {classes.size(), 2});
     out.Close();
   }
-  std::ofstream(root + "/.complete") << "ok\n";
+  std::ofstream(root + "/.complete-v2") << "ok\n";
 }
 
 Setup* GetSetup() {

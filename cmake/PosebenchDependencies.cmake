@@ -9,6 +9,8 @@ find_package(OpenSSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# zlib (zlib1g-dev, also a dependency of libmatio-dev): the direct MAT v5 reader inflates with it.
+find_package(ZLIB REQUIRED)
 
 # nanoflann is header-only; Debian ships no CMake config for it.
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)

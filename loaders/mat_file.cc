@@ -19,6 +19,7 @@
 #include <matio.h>
 
 #include "core/error.h"
+#include "loaders/mat_v5_reader.h"
 
 namespace posebench {
 namespace {
@@ -137,86 +138,6 @@ bool ValidMatlabName(const std::string& name) {
   });
 }
 
-// MAT v5 top-level elements: a 128-byte header, then elements of an 8-byte tag (type, byte
-// count) and their bytes; miCOMPRESSED (15) elements are not padded, others end on 8 bytes.
-// matio returns partial data for a variable cut off by the end of the file without any error,
-// so the file's own element table is checked when the file is opened: every element's declared
-// size must fit in the file. Reads the tags only (8 bytes per variable), never data, so nothing
-// is decompressed.
-struct V5Layout {
-  size_t complete = 0;  // elements that fit in the file
-  bool truncated = false;
-  uint64_t offset = 0;    // where the cut-off element starts
-  uint64_t declared = 0;  // its declared byte count (0 when its tag itself is cut)
-  uint64_t needed = 0;    // where the cut-off element ends
-  uint64_t size = 0;      // file size
-};
-
-std::optional<V5Layout> ReadV5Layout(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  in.seekg(0, std::ios::end);
-  V5Layout layout;
-  layout.size = static_cast<uint64_t>(in.tellg());
-  char header[128];
-  in.seekg(0);
-  if (!in.read(header, sizeof(header))) return std::nullopt;
-  const bool swap = header[126] == 'M' && header[127] == 'I';
-  auto get32 = [swap](const unsigned char* b) {
-    return swap ? (uint32_t{b[0]} << 24 | uint32_t{b[1]} << 16 | uint32_t{b[2]} << 8 | b[3])
-                : (uint32_t{b[3]} << 24 | uint32_t{b[2]} << 16 | uint32_t{b[1]} << 8 | b[0]);
-  };
-  uint64_t offset = 128;
-  while (offset < layout.size) {
-    unsigned char tag[8];
-    in.seekg(static_cast<std::streamoff>(offset));
-    if (layout.size - offset < 8 || !in.read(reinterpret_cast<char*>(tag), 8)) {
-      layout.truncated = true;
-      layout.offset = offset;
-      layout.needed = offset + 8;
-      break;
-    }
-    const uint32_t type = get32(tag);
-    const uint32_t declared = get32(tag + 4);
-    uint64_t end = offset + 8 + declared;
-    if (type != 15 && end % 8 != 0) end += 8 - end % 8;
-    if (end > layout.size + (type != 15 ? 7 : 0)) {
-      layout.truncated = true;
-      layout.offset = offset;
-      layout.declared = declared;
-      layout.needed = end;
-      break;
-    }
-    ++layout.complete;
-    offset = end;
-  }
-  return layout;
-}
-
-// Throws the error for a truncated file, located at the variable that is cut (`names` are
-// matio's variable names in file order; the cut element is names[complete] when matio could read
-// its header).
-[[noreturn]] void ThrowTruncated(const std::string& path, const V5Layout& layout,
-                                 const std::vector<std::string>& names) {
-  const std::string location =
-      layout.complete < names.size()
-          ? VariableLocation(names[layout.complete])
-          : fmt::format("element {} (cut inside its header, so its name is unknown)",
-                        layout.complete + 1);
-  if (layout.declared == 0) {
-    throw InputError(path, location,
-                     fmt::format("expected a complete MAT file, but it is truncated: the element "
-                                 "starts at byte {} and needs at least its 8-byte tag, the file "
-                                 "has {} bytes",
-                                 layout.offset, layout.size));
-  }
-  throw InputError(
-      path, location,
-      fmt::format("expected a complete MAT file, but it is truncated: the element starts at byte "
-                  "{} and declares {} bytes (ending at byte {}), the file has {} bytes",
-                  layout.offset, layout.declared, layout.needed, layout.size));
-}
-
 }  // namespace
 
 const char* MatClassName(MatClass mat_class) {
@@ -297,6 +218,10 @@ void RequireFinite(const std::string& file, const MatArray& array) {
 
 struct MatFile::Impl {
   std::string path;
+  // MAT v5 files (every YCB-Video file) are listed and their numeric variables read by the
+  // direct reader (loaders/mat_v5_reader.h); matio is opened only for what it alone reads
+  // (char and cell arrays) and for MAT v4 / v7.3 files.
+  std::unique_ptr<mat_v5::File> v5;
   mat_t* mat = nullptr;
   std::vector<std::string> variables_read;
 
@@ -304,20 +229,21 @@ struct MatFile::Impl {
     if (mat != nullptr) Mat_Close(mat);
   }
 
-  // Reads the variable's data through Mat_VarRead (only this variable is decompressed).
-  VarPtr Read(const std::string& name) {
-    variables_read.push_back(name);
+  void OpenMatio() {
+    if (mat != nullptr) return;
     g_matio_message.clear();
-    VarPtr var(Mat_VarRead(mat, name.c_str()));
-    std::string matio = TakeMatioMessage();
-    if (var != nullptr && matio.empty()) return var;
-    var.reset();
-    const std::vector<std::string> names = Names();
-    if (std::find(names.begin(), names.end(), name) != names.end()) {
-      throw InputError(path, VariableLocation(name), "cannot read its data (corrupt file)" + matio);
+    mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+    if (mat == nullptr) {
+      throw InputError(path, "",
+                       "expected a MAT file (MATLAB v4/v5/v7.3), but matio cannot open it: not a "
+                       "MAT file, or truncated" +
+                           TakeMatioMessage());
     }
+  }
+
+  [[noreturn]] void ThrowAbsent(const std::string& name) {
     std::string present;
-    for (const std::string& n : names) {
+    for (const std::string& n : Names()) {
       if (!present.empty()) present += ", ";
       present += n;
     }
@@ -327,13 +253,36 @@ struct MatFile::Impl {
                                  present.empty() ? "none" : present));
   }
 
+  // Reads the variable's data through Mat_VarRead (only this variable is decompressed).
+  VarPtr Read(const std::string& name) {
+    variables_read.push_back(name);
+    if (v5 != nullptr && v5->Find(name) == nullptr) ThrowAbsent(name);
+    OpenMatio();
+    g_matio_message.clear();
+    VarPtr var(Mat_VarRead(mat, name.c_str()));
+    std::string matio = TakeMatioMessage();
+    if (var != nullptr && matio.empty()) return var;
+    var.reset();
+    const std::vector<std::string> names = Names();
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw InputError(path, VariableLocation(name), "cannot read its data (corrupt file)" + matio);
+    }
+    ThrowAbsent(name);
+  }
+
   VarPtr ReadInfo(const std::string& name) {
+    OpenMatio();
     g_matio_message.clear();
     return VarPtr(Mat_VarReadInfo(mat, name.c_str()));
   }
 
   std::vector<std::string> Names() {
     std::vector<std::string> names;
+    if (v5 != nullptr) {
+      for (const mat_v5::Variable& v : v5->variables()) names.push_back(v.name);
+      return names;
+    }
+    OpenMatio();
     if (Mat_Rewind(mat) != 0) return names;
     while (true) {
       VarPtr var(Mat_VarReadNextInfo(mat));
@@ -358,37 +307,36 @@ MatFile MatFile::Open(const std::string& path) {
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  g_matio_message.clear();
-  impl->mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  if (impl->mat == nullptr) {
-    throw InputError(path, "",
-                     "expected a MAT file (MATLAB v4/v5/v7.3), but matio cannot open it: not a "
-                     "MAT file, or truncated" +
-                         TakeMatioMessage());
-  }
+  // A MAT v5 file: its element table is read and checked (a truncation anywhere is an error
+  // naming the variable that is cut) without matio.
+  impl->v5 = mat_v5::File::Open(path);
+  if (impl->v5 != nullptr) return MatFile(std::move(impl));
+  impl->OpenMatio();
   if (Mat_GetVersion(impl->mat) == MAT_FT_MAT4 && impl->Names().empty()) {
     // matio opens any file it cannot otherwise place (an empty one included) as MAT v4.
     throw InputError(path, "", "expected a MAT file, got an empty file or one without variables");
-  }
-  if (Mat_GetVersion(impl->mat) == MAT_FT_MAT5) {
-    const std::optional<V5Layout> layout = ReadV5Layout(path);
-    if (!layout) throw InputError(path, "", "expected a MAT file, cannot read its header");
-    if (layout->truncated) {
-      // A truncation anywhere is an error, even in a variable nobody reads (vertmap): the file
-      // is not what its writer wrote.
-      ThrowTruncated(path, *layout, impl->Names());
-    }
   }
   return MatFile(std::move(impl));
 }
 
 const std::string& MatFile::path() const { return impl_->path; }
 
-bool MatFile::Has(const std::string& name) { return impl_->ReadInfo(name) != nullptr; }
+bool MatFile::Has(const std::string& name) {
+  if (impl_->v5 != nullptr) return impl_->v5->Find(name) != nullptr;
+  return impl_->ReadInfo(name) != nullptr;
+}
 
 std::vector<std::string> MatFile::VariableNames() { return impl_->Names(); }
 
 MatClass MatFile::ClassOf(const std::string& name) {
+  if (impl_->v5 != nullptr) {
+    const mat_v5::Variable* v = impl_->v5->Find(name);
+    if (v == nullptr) {
+      throw InputError(impl_->path, VariableLocation(name),
+                       "expected the variable, but it is absent");
+    }
+    return v->mat_class;
+  }
   VarPtr info = impl_->ReadInfo(name);
   if (info == nullptr) {
     throw InputError(impl_->path, VariableLocation(name),
@@ -398,6 +346,22 @@ MatClass MatFile::ClassOf(const std::string& name) {
 }
 
 MatArray MatFile::ReadNumeric(const std::string& name) {
+  if (impl_->v5 != nullptr) {
+    impl_->variables_read.push_back(name);
+    const mat_v5::Variable* v = impl_->v5->Find(name);
+    if (v == nullptr) impl_->ThrowAbsent(name);
+    MatArray out;
+    out.name = name;
+    out.mat_class = v->mat_class;
+    out.dims = v->dims;
+    if (!IsNumeric(out.mat_class) || v->is_complex) {
+      throw InputError(impl_->path, VariableLocation(name),
+                       fmt::format("expected a real numeric array, got {}{} {}", out.DimsString(),
+                                   v->is_complex ? " complex" : "", MatClassName(out.mat_class)));
+    }
+    out.values = impl_->v5->ReadReal(*v);
+    return out;
+  }
   VarPtr var = impl_->Read(name);
   MatArray out;
   out.name = name;
