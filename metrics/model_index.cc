@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
 #include <fmt/format.h>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "core/error.h"
+#include "metrics/model_index_kernels.h"
 
 namespace posebench {
 namespace {
@@ -44,68 +43,6 @@ inline double BoxBoxDist2(const Node& node, const double lo[3], const double hi[
   return d0 * d0 + d1 * d1 + d2 * d2;
 }
 
-// min(start, squared distances from q to the points [begin, end)), exact: each distance is
-// computed as (d0*d0 + d1*d1) + d2*d2 in every lane and min does not round, so the SIMD and the
-// scalar paths give the same bits.
-inline double LeafMinDist2(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                           uint32_t end, double q0, double q1, double q2, double start) {
-  uint32_t j = begin;
-#if defined(__SSE2__)
-  const __m128d v0 = _mm_set1_pd(q0);
-  const __m128d v1 = _mm_set1_pd(q1);
-  const __m128d v2 = _mm_set1_pd(q2);
-  __m128d m0 = _mm_set1_pd(start);
-  __m128d m1 = m0;
-  const auto dist2 = [&](uint32_t i) {
-    const __m128d d0 = _mm_sub_pd(_mm_loadu_pd(x0 + i), v0);
-    const __m128d d1 = _mm_sub_pd(_mm_loadu_pd(x1 + i), v1);
-    const __m128d d2 = _mm_sub_pd(_mm_loadu_pd(x2 + i), v2);
-    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)), _mm_mul_pd(d2, d2));
-  };
-  for (; j + 4 <= end; j += 4) {
-    m0 = _mm_min_pd(m0, dist2(j));
-    m1 = _mm_min_pd(m1, dist2(j + 2));
-  }
-  if (j + 2 <= end) {
-    m0 = _mm_min_pd(m0, dist2(j));
-    j += 2;
-  }
-  m0 = _mm_min_pd(m0, m1);
-  double lanes[2];
-  _mm_storeu_pd(lanes, m0);
-  start = std::min(lanes[0], lanes[1]);
-#endif
-  for (; j < end; ++j) {
-    const double d0 = x0[j] - q0;
-    const double d1 = x1[j] - q1;
-    const double d2 = x2[j] - q2;
-    start = std::min(start, d0 * d0 + d1 * d1 + d2 * d2);
-  }
-  return start;
-}
-
-// lower[k] = BoxDist2(node, q_k) for k < m (the arrays hold an even number of entries).
-inline void LeafBoxDist2(const Node& node, const double* q0, const double* q1, const double* q2,
-                         uint32_t m, double* lower) {
-  uint32_t k = 0;
-#if defined(__SSE2__)
-  const __m128d zero = _mm_setzero_pd();
-  const __m128d lo0 = _mm_set1_pd(node.lo[0]), hi0 = _mm_set1_pd(node.hi[0]);
-  const __m128d lo1 = _mm_set1_pd(node.lo[1]), hi1 = _mm_set1_pd(node.hi[1]);
-  const __m128d lo2 = _mm_set1_pd(node.lo[2]), hi2 = _mm_set1_pd(node.hi[2]);
-  for (; k < m; k += 2) {
-    const __m128d x0 = _mm_loadu_pd(q0 + k), x1 = _mm_loadu_pd(q1 + k);
-    const __m128d x2 = _mm_loadu_pd(q2 + k);
-    const __m128d d0 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo0, x0), _mm_sub_pd(x0, hi0)));
-    const __m128d d1 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo1, x1), _mm_sub_pd(x1, hi1)));
-    const __m128d d2 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo2, x2), _mm_sub_pd(x2, hi2)));
-    _mm_storeu_pd(lower + k, _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)),
-                                        _mm_mul_pd(d2, d2)));
-  }
-#endif
-  for (; k < m; ++k) lower[k] = BoxDist2(node, q0[k], q1[k], q2[k]);
-}
-
 // A balanced tree (median splits) has depth <= ceil(log2(n)) + 1 and the search stack holds at
 // most one entry per level.
 constexpr int kMaxDepth = 64;
@@ -119,8 +56,33 @@ bool ModelIndexOptions::Check(std::string* error) const {
     }
     return false;
   }
+  if (simd == SimdPath::kAvx2 && !model_index_kernels::Avx2Supported()) {
+    if (error != nullptr) {
+      *error = "ModelIndexOptions.simd = avx2: this CPU or build has no AVX2/FMA";
+    }
+    return false;
+  }
   return true;
 }
+
+bool SimdAvx2Supported() { return model_index_kernels::Avx2Supported(); }
+
+namespace {
+
+// kAuto: AVX2 when supported, unless POSEBENCH_SIMD=sse2 (read once).
+const model_index_kernels::Kernels& ChooseKernels(SimdPath path) {
+  static const bool forced_portable = [] {
+    const char* env = std::getenv("POSEBENCH_SIMD");
+    return env != nullptr && std::string(env) == "sse2";
+  }();
+  if (path == SimdPath::kPortable || (path == SimdPath::kAuto && forced_portable) ||
+      !model_index_kernels::Avx2Supported()) {
+    return model_index_kernels::PortableKernels();
+  }
+  return model_index_kernels::Avx2Kernels();
+}
+
+}  // namespace
 
 // A KD-tree written for this query instead of nanoflann, because it lets MeanNearestDistance
 // batch the queries of a leaf (a per-query seeded nanoflann search reached only 1.8-2.1x the
@@ -132,6 +94,7 @@ struct ModelIndex::Tree {
   std::vector<uint32_t> original;  // leaf order -> index into points()
   std::vector<uint32_t> leaves;    // the leaf nodes, in leaf order
   uint32_t max_leaf_points = 0;
+  const model_index_kernels::Kernels* kernels = nullptr;
 
   uint32_t Build(const std::vector<Eigen::Vector3d>& points, std::vector<uint32_t>& order,
                  uint32_t begin, uint32_t end, int leaf_size, int depth) {
@@ -237,6 +200,7 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
   const auto n = static_cast<uint32_t>(index->points_.size());
   std::vector<uint32_t> order(n);
   for (uint32_t i = 0; i < n; ++i) order[i] = i;
+  tree.kernels = &ChooseKernels(options.simd);
   tree.Build(index->points_, order, 0, n, options.leaf_size, 0);
   tree.original = order;
   tree.x0.resize(n);
@@ -251,6 +215,8 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
 }
 
 ModelIndex::~ModelIndex() = default;
+
+const char* ModelIndex::simd_path() const { return tree_->kernels->name; }
 
 std::pair<size_t, double> ModelIndex::Nearest(const Eigen::Vector3d& x) const {
   uint32_t best = 0;
@@ -277,14 +243,20 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   const double* x1 = tree.x1.data();
   const double* x2 = tree.x2.data();
 
-  // Query coordinates, best and lower bounds of one leaf; even lengths for the 2-lane loops.
-  const size_t stride = (tree.max_leaf_points + 1) & ~size_t{1};
-  std::vector<double> buffer(5 * stride, 0.0);
+  // Query coordinates and best of one leaf, and the queries a reached leaf must
+  // scan (compacted: s0, s1, s2, sbest, their indices in `active`); lengths a multiple of 4.
+  const model_index_kernels::Kernels& kernels = *tree.kernels;
+  const size_t stride = (tree.max_leaf_points + 3) & ~size_t{3};
+  std::vector<double> buffer(8 * stride, 0.0);
   double* q0 = buffer.data();
   double* q1 = q0 + stride;
   double* q2 = q1 + stride;
   double* best = q2 + stride;
-  double* lower = best + stride;
+  double* s0 = best + stride;
+  double* s1 = s0 + stride;
+  double* s2 = s1 + stride;
+  double* sbest = s2 + stride;
+  std::vector<uint32_t> active(stride);
   struct Entry {
     uint32_t node;
     double dist2;
@@ -295,6 +267,8 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   for (const uint32_t query_leaf : tree.leaves) {
     const uint32_t begin = nodes[query_leaf].begin;
     const uint32_t m = nodes[query_leaf].end - begin;
+    const uint32_t m4 = (m + 3) & ~uint32_t{3};
+    for (uint32_t k = m; k < m4; ++k) best[k] = 0.0;  // padding: never scans a leaf
     double lo[3] = {std::numeric_limits<double>::infinity(),
                     std::numeric_limits<double>::infinity(),
                     std::numeric_limits<double>::infinity()};
@@ -347,15 +321,22 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
       }
       if (!reached_leaf) continue;
       const Node& leaf = nodes[n];
+      // The queries whose best could improve in this leaf, scanned together (each against
+      // every point of the leaf: the same operations per pair as a query-by-query scan).
       double new_bound = 0.0;
-      LeafBoxDist2(leaf, q0, q1, q2, m, lower);
-      for (uint32_t k = 0; k < m; ++k) {
-        double b = best[k];
-        if (lower[k] < b) {
-          b = LeafMinDist2(x0, x1, x2, leaf.begin, leaf.end, q0[k], q1[k], q2[k], b);
-          best[k] = b;
-        }
-        new_bound = std::max(new_bound, b);
+      const uint32_t count = kernels.filter(leaf.lo, leaf.hi, q0, q1, q2, best, m4, s0, s1, s2,
+                                            sbest, active.data(), &new_bound);
+      if (count == 0) continue;
+      for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
+        s0[i] = s0[0];
+        s1[i] = s1[0];
+        s2[i] = s2[0];
+        sbest[i] = sbest[0];
+      }
+      kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
+      for (uint32_t i = 0; i < count; ++i) {
+        best[active[i]] = sbest[i];
+        new_bound = std::max(new_bound, sbest[i]);
       }
       bound = new_bound;
     }

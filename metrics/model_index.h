@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -17,12 +18,22 @@
 
 namespace posebench {
 
+// Which kernels MeanNearestDistance runs (docs/performance.md, "AVX2 kernels"). All give the
+// same bits; kAuto takes AVX2 when the CPU has AVX2 and FMA, unless the environment variable
+// POSEBENCH_SIMD=sse2 forces the portable path (read once per process).
+enum class SimdPath { kAuto, kPortable, kAvx2 };
+
 struct ModelIndexOptions {
   // Most points per KD-tree leaf; MeanNearestDistance also batches its queries by leaf (see
   // docs/performance.md for the measured effect).
   int leaf_size = 64;
+  // kAvx2 on a CPU without AVX2/FMA fails Check().
+  SimdPath simd = SimdPath::kAuto;
   bool Check(std::string* error) const;
 };
+
+// Whether this CPU and build can run the AVX2 kernels.
+bool SimdAvx2Supported();
 
 class ModelIndex {
  public:
@@ -44,6 +55,9 @@ class ModelIndex {
 
   // Index of the model point nearest to `x` and the squared distance to it (dist2).
   std::pair<size_t, double> Nearest(const Eigen::Vector3d& x) const;
+
+  // The kernels MeanNearestDistance runs: "avx2", "sse2" or "scalar".
+  const char* simd_path() const;
 
  private:
   ModelIndex() = default;

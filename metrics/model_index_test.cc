@@ -1,6 +1,7 @@
 #include "metrics/model_index.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -109,6 +110,51 @@ TEST(ModelIndex, EqualsBruteForceOnRealModels) {
       }
     }
   }
+}
+
+// The AVX2 and the portable kernels give the same bits (both do the same IEEE operations per
+// pair, no fused multiply-add) on every real model, near ground truth and for random poses.
+TEST(ModelIndex, Avx2AndPortableKernelsAreBitIdentical) {
+  if (!SimdAvx2Supported()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
+  const auto dir = RealYcbvDir();
+  if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
+  std::mt19937_64 rng(12);
+  for (std::string_view name : kYcbvClassNames) {
+    const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
+    for (int leaf_size : {1, 7, 64}) {
+      const auto portable =
+          ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
+      const auto avx2 =
+          ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kAvx2});
+      EXPECT_STREQ(avx2->simd_path(), "avx2");
+      EXPECT_STRNE(portable->simd_path(), "avx2");
+      for (int trial = 0; trial < 4; ++trial) {
+        const Rigid3 pose =
+            trial < 2 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
+        const double a = avx2->MeanNearestDistance(pose);
+        const double b = portable->MeanNearestDistance(pose);
+        EXPECT_EQ(a, b) << name << " leaf " << leaf_size << " trial " << trial;
+        EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a);
+      }
+    }
+  }
+}
+
+// POSEBENCH_SIMD=sse2 forces the portable kernels (ctest runs the ModelIndex tests once more
+// with it: metrics_test_simd_sse2); otherwise kAuto takes AVX2 where the CPU has it.
+TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
+  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}};
+  const char* env = std::getenv("POSEBENCH_SIMD");
+  const std::string chosen = ModelIndex::Create(points)->simd_path();
+  if (env != nullptr && std::string(env) == "sse2") {
+    EXPECT_NE(chosen, "avx2");
+  } else {
+    EXPECT_EQ(chosen == "avx2", SimdAvx2Supported());
+  }
+  EXPECT_NE(std::string(ModelIndex::Create(points, {.simd = SimdPath::kPortable})->simd_path()),
+            "avx2");
+  std::string error;
+  EXPECT_EQ(ModelIndexOptions{.simd = SimdPath::kAvx2}.Check(&error), SimdAvx2Supported());
 }
 
 }  // namespace

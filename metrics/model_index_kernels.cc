@@ -1,0 +1,126 @@
+// The portable kernels of metrics/model_index_kernels.h: SSE2 (two doubles a lane) on x86-64,
+// scalar elsewhere; and the run-time check for the AVX2 ones.
+#include "metrics/model_index_kernels.h"
+
+#include <algorithm>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace posebench::model_index_kernels {
+namespace {
+
+uint32_t FilterPortable(const double lo[3], const double hi[3], const double* q0, const double* q1,
+                        const double* q2, const double* best, uint32_t m, double* s0, double* s1,
+                        double* s2, double* sbest, uint32_t* active, double* others_max) {
+  uint32_t count = 0;
+  double others = 0.0;
+  uint32_t k = 0;
+#if defined(__SSE2__)
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d lo0 = _mm_set1_pd(lo[0]), hi0 = _mm_set1_pd(hi[0]);
+  const __m128d lo1 = _mm_set1_pd(lo[1]), hi1 = _mm_set1_pd(hi[1]);
+  const __m128d lo2 = _mm_set1_pd(lo[2]), hi2 = _mm_set1_pd(hi[2]);
+  __m128d others_v = zero;
+  for (; k + 2 <= m; k += 2) {
+    const __m128d x0 = _mm_loadu_pd(q0 + k), x1 = _mm_loadu_pd(q1 + k);
+    const __m128d x2 = _mm_loadu_pd(q2 + k);
+    const __m128d d0 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo0, x0), _mm_sub_pd(x0, hi0)));
+    const __m128d d1 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo1, x1), _mm_sub_pd(x1, hi1)));
+    const __m128d d2 = _mm_max_pd(zero, _mm_max_pd(_mm_sub_pd(lo2, x2), _mm_sub_pd(x2, hi2)));
+    const __m128d lower =
+        _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)), _mm_mul_pd(d2, d2));
+    const __m128d b = _mm_loadu_pd(best + k);
+    const __m128d in = _mm_cmplt_pd(lower, b);
+    others_v = _mm_max_pd(others_v, _mm_andnot_pd(in, b));
+    int mask = _mm_movemask_pd(in);
+    while (mask != 0) {
+      const uint32_t i = k + static_cast<uint32_t>(__builtin_ctz(static_cast<unsigned>(mask)));
+      mask &= mask - 1;
+      s0[count] = q0[i];
+      s1[count] = q1[i];
+      s2[count] = q2[i];
+      sbest[count] = best[i];
+      active[count++] = i;
+    }
+  }
+  double lanes[2];
+  _mm_storeu_pd(lanes, others_v);
+  others = std::max(lanes[0], lanes[1]);
+#endif
+  for (; k < m; ++k) {
+    const double d0 = std::max(0.0, std::max(lo[0] - q0[k], q0[k] - hi[0]));
+    const double d1 = std::max(0.0, std::max(lo[1] - q1[k], q1[k] - hi[1]));
+    const double d2 = std::max(0.0, std::max(lo[2] - q2[k], q2[k] - hi[2]));
+    if (d0 * d0 + d1 * d1 + d2 * d2 < best[k]) {
+      s0[count] = q0[k];
+      s1[count] = q1[k];
+      s2[count] = q2[k];
+      sbest[count] = best[k];
+      active[count++] = k;
+    } else {
+      others = std::max(others, best[k]);
+    }
+  }
+  *others_max = others;
+  return count;
+}
+
+void ScanLeafPortable(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                      uint32_t end, const double* c0, const double* c1, const double* c2,
+                      uint32_t count, double* best) {
+  uint32_t i = 0;
+#if defined(__SSE2__)
+  // Two queries a lane, every point of the leaf broadcast against them.
+  for (; i + 2 <= count; i += 2) {
+    const __m128d v0 = _mm_loadu_pd(c0 + i), v1 = _mm_loadu_pd(c1 + i);
+    const __m128d v2 = _mm_loadu_pd(c2 + i);
+    __m128d b = _mm_loadu_pd(best + i);
+    for (uint32_t j = begin; j < end; ++j) {
+      const __m128d d0 = _mm_sub_pd(_mm_set1_pd(x0[j]), v0);
+      const __m128d d1 = _mm_sub_pd(_mm_set1_pd(x1[j]), v1);
+      const __m128d d2 = _mm_sub_pd(_mm_set1_pd(x2[j]), v2);
+      b = _mm_min_pd(
+          b, _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)), _mm_mul_pd(d2, d2)));
+    }
+    _mm_storeu_pd(best + i, b);
+  }
+#endif
+  for (; i < count; ++i) {
+    double b = best[i];
+    for (uint32_t j = begin; j < end; ++j) {
+      const double d0 = x0[j] - c0[i];
+      const double d1 = x1[j] - c1[i];
+      const double d2 = x2[j] - c2[i];
+      b = std::min(b, d0 * d0 + d1 * d1 + d2 * d2);
+    }
+    best[i] = b;
+  }
+}
+
+}  // namespace
+
+const Kernels& PortableKernels() {
+#if defined(__SSE2__)
+  static constexpr Kernels kKernels{"sse2", &FilterPortable, &ScanLeafPortable};
+#else
+  static constexpr Kernels kKernels{"scalar", &FilterPortable, &ScanLeafPortable};
+#endif
+  return kKernels;
+}
+
+bool Avx2Supported() {
+#if defined(POSEBENCH_HAVE_AVX2_KERNELS)
+  static const bool supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return supported;
+#else
+  return false;
+#endif
+}
+
+#if !defined(POSEBENCH_HAVE_AVX2_KERNELS)
+const Kernels& Avx2Kernels() { return PortableKernels(); }
+#endif
+
+}  // namespace posebench::model_index_kernels

@@ -1,0 +1,52 @@
+// Internal to metrics/model_index.cc: the two inner loops of MeanNearestDistance, in a portable
+// version (SSE2, the x86-64 baseline; scalar elsewhere) and an AVX2 version chosen at run time.
+//
+// The AVX2 version lives in its own translation unit (model_index_kernels_avx2.cc) compiled with
+// -mavx2 -mfma -ffp-contract=off, and this header holds only plain declarations: no Eigen, no
+// inline function or template of the standard library is shared with the SSE2 translation units.
+// (An inline function compiled in both kinds of TU would be emitted twice, and the linker may
+// keep the AVX2 copy for every caller: an illegal instruction on a CPU without AVX2.)
+//
+// Both versions do, per (query, point) pair and per lane, the same IEEE operations in the same
+// order ((d0*d0 + d1*d1) + d2*d2, no fused multiply-add) and `min` does not round, so they give
+// the same bits; model_index_test.cc runs both on the real models and compares them bit for bit.
+#pragma once
+
+#include <cstdint>
+
+namespace posebench::model_index_kernels {
+
+// Which queries of a leaf must scan a reached leaf: for k < m (m a multiple of 4; padding
+// entries must have best[k] = 0 so they never qualify), lower_k = squared distance from query k
+// (q0[k], q1[k], q2[k]) to the box [lo, hi] (a lower bound of its squared distance to every
+// point in the box). The queries with lower_k < best[k] are copied, in order, to s0, s1, s2,
+// sbest and their k to active; returns their count. *others_max = the largest best[k] of the
+// other queries (0 when none).
+using FilterFn = uint32_t (*)(const double lo[3], const double hi[3], const double* q0,
+                              const double* q1, const double* q2, const double* best, uint32_t m,
+                              double* s0, double* s1, double* s2, double* sbest, uint32_t* active,
+                              double* others_max);
+
+// For each of the `count` queries (c0[i], c1[i], c2[i]):
+//   best[i] = min(best[i], min over j in [begin, end) of the squared distance to x_j).
+// The arrays c0, c1, c2, best hold `count` entries rounded up to a multiple of 4 (the padding
+// lanes are computed and ignored).
+using ScanLeafFn = void (*)(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                            uint32_t end, const double* c0, const double* c1, const double* c2,
+                            uint32_t count, double* best);
+
+struct Kernels {
+  const char* name;  // "avx2", "sse2" or "scalar"
+  FilterFn filter;
+  ScanLeafFn scan_leaf;
+};
+
+// The portable kernels ("sse2" on x86-64, "scalar" elsewhere).
+const Kernels& PortableKernels();
+// The AVX2 kernels; only call them when Avx2Supported().
+const Kernels& Avx2Kernels();
+// Whether this CPU runs the AVX2 kernels (__builtin_cpu_supports("avx2") && ("fma")) and this
+// build has them (x86-64 with GCC or Clang).
+bool Avx2Supported();
+
+}  // namespace posebench::model_index_kernels

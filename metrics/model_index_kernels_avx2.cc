@@ -1,0 +1,82 @@
+// The AVX2 kernels of metrics/model_index_kernels.h: four doubles a lane. Compiled with -mavx2
+// -mfma -ffp-contract=off (metrics/CMakeLists.txt); holds intrinsics and plain C++ only, no
+// inline function or template shared with other translation units (see the header), which is
+// why it writes its own min/max below instead of std::min.
+#include <immintrin.h>
+
+#include "metrics/model_index_kernels.h"
+
+namespace posebench::model_index_kernels {
+namespace {
+
+uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, const double* q1,
+                    const double* q2, const double* best, uint32_t m, double* s0, double* s1,
+                    double* s2, double* sbest, uint32_t* active, double* others_max) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d lo0 = _mm256_set1_pd(lo[0]), hi0 = _mm256_set1_pd(hi[0]);
+  const __m256d lo1 = _mm256_set1_pd(lo[1]), hi1 = _mm256_set1_pd(hi[1]);
+  const __m256d lo2 = _mm256_set1_pd(lo[2]), hi2 = _mm256_set1_pd(hi[2]);
+  __m256d others_v = zero;
+  uint32_t count = 0;
+  for (uint32_t k = 0; k < m; k += 4) {  // m is a multiple of 4
+    const __m256d x0 = _mm256_loadu_pd(q0 + k), x1 = _mm256_loadu_pd(q1 + k);
+    const __m256d x2 = _mm256_loadu_pd(q2 + k);
+    const __m256d d0 =
+        _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo0, x0), _mm256_sub_pd(x0, hi0)));
+    const __m256d d1 =
+        _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo1, x1), _mm256_sub_pd(x1, hi1)));
+    const __m256d d2 =
+        _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo2, x2), _mm256_sub_pd(x2, hi2)));
+    const __m256d lower = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                                        _mm256_mul_pd(d2, d2));
+    const __m256d b = _mm256_loadu_pd(best + k);
+    const __m256d in = _mm256_cmp_pd(lower, b, _CMP_LT_OQ);
+    others_v = _mm256_max_pd(others_v, _mm256_andnot_pd(in, b));
+    int mask = _mm256_movemask_pd(in);
+    while (mask != 0) {
+      const uint32_t i = k + static_cast<uint32_t>(__builtin_ctz(static_cast<unsigned>(mask)));
+      mask &= mask - 1;
+      s0[count] = q0[i];
+      s1[count] = q1[i];
+      s2[count] = q2[i];
+      sbest[count] = best[i];
+      active[count++] = i;
+    }
+  }
+  double lanes[4];
+  _mm256_storeu_pd(lanes, others_v);
+  double others = lanes[0];
+  for (int i = 1; i < 4; ++i) others = lanes[i] > others ? lanes[i] : others;
+  *others_max = others;
+  return count;
+}
+
+void ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                  uint32_t end, const double* c0, const double* c1, const double* c2,
+                  uint32_t count, double* best) {
+  // Four queries a lane (the arrays are padded to a multiple of 4), every point of the leaf
+  // broadcast against them.
+  for (uint32_t i = 0; i < count; i += 4) {
+    const __m256d v0 = _mm256_loadu_pd(c0 + i), v1 = _mm256_loadu_pd(c1 + i);
+    const __m256d v2 = _mm256_loadu_pd(c2 + i);
+    __m256d b = _mm256_loadu_pd(best + i);
+    for (uint32_t j = begin; j < end; ++j) {
+      const __m256d d0 = _mm256_sub_pd(_mm256_broadcast_sd(x0 + j), v0);
+      const __m256d d1 = _mm256_sub_pd(_mm256_broadcast_sd(x1 + j), v1);
+      const __m256d d2 = _mm256_sub_pd(_mm256_broadcast_sd(x2 + j), v2);
+      b = _mm256_min_pd(b,
+                        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                                      _mm256_mul_pd(d2, d2)));
+    }
+    _mm256_storeu_pd(best + i, b);
+  }
+}
+
+}  // namespace
+
+const Kernels& Avx2Kernels() {
+  static constexpr Kernels kKernels{"avx2", &FilterAvx2, &ScanLeafAvx2};
+  return kKernels;
+}
+
+}  // namespace posebench::model_index_kernels
