@@ -5,4 +5,19 @@ posebench_bench(adds_bench
 
 posebench_bench(evaluate_bench
   SRCS evaluate_bench.cc
-  DEPS posebench_eval posebench_loaders fmt::fmt)
+  DEPS posebench_eval posebench_loaders posebench_metrics posebench_core fmt::fmt)
+
+# ADD-S as the model grows, with FLANN as a further reference (Debian's libflann-dev, whose
+# headers include lz4.h: liblz4-dev; scripts/install-deps --with-bench). Skipped without FLANN.
+find_path(FLANN_INCLUDE_DIR flann/flann.hpp)
+find_library(LZ4_LIBRARY lz4)
+if(FLANN_INCLUDE_DIR AND LZ4_LIBRARY)
+  posebench_bench(adds_scaling_bench
+    SRCS adds_scaling_bench.cc
+    DEPS posebench_metrics posebench_loaders posebench_core posebench_nanoflann ${LZ4_LIBRARY}
+      fmt::fmt)
+  target_include_directories(adds_scaling_bench SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})
+else()
+  message(STATUS "FLANN or lz4 not found: bench/adds_scaling_bench is not built "
+                 "(apt-get install libflann-dev liblz4-dev)")
+endif()

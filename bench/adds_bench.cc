@@ -149,14 +149,14 @@ double AddsBruteForce(const std::vector<Eigen::Vector3d>& points, const PoseCase
                                        c.cam_from_model_est.Inverse() * c.cam_from_model_gt);
 }
 
-void BM_StaticIndex(benchmark::State& state, PoseKind kind, int leaf_size) {
-  std::vector<std::unique_ptr<ModelIndex>> own;  // only when leaf_size differs from the default
+void BM_StaticIndex(benchmark::State& state, PoseKind kind, int leaf_size, SimdPath simd) {
+  std::vector<std::unique_ptr<ModelIndex>> own;  // only when the options are not the default
   std::vector<const ModelIndex*> indexes;
   for (const Model& m : Models()) {
-    if (leaf_size == ModelIndexOptions{}.leaf_size) {
+    if (leaf_size == ModelIndexOptions{}.leaf_size && simd == SimdPath::kAuto) {
       indexes.push_back(m.index.get());
     } else {
-      own.push_back(ModelIndex::Create(m.points, {.leaf_size = leaf_size}));
+      own.push_back(ModelIndex::Create(m.points, {.leaf_size = leaf_size, .simd = simd}));
       indexes.push_back(own.back().get());
     }
   }
@@ -292,16 +292,21 @@ void PrintSummary(const RecordingReporter& reporter) {
     fmt::print("load average at the end: {:.2f} {:.2f} {:.2f} (on {} CPUs)\n", load[0], load[1],
                load[2], omp_get_num_procs());
   }
-  fmt::print("{:<8} {:>12} {:>12} {:>12} {:>8} {:>8} {:>12} {:>8}\n", "poses", "a static",
-             "b rebuilt", "c brute", "a/b", "a/c", "a 2 threads", "2t/1t");
+  fmt::print("(a) ran the {} kernels; a sse2 = (a) with the portable kernels\n",
+             Models()[0].index->simd_path());
+  fmt::print("{:<8} {:>12} {:>12} {:>12} {:>8} {:>8} {:>12} {:>8} {:>10} {:>9}\n", "poses",
+             "a static", "b rebuilt", "c brute", "a/b", "a/c", "a 2 threads", "2t/1t", "a sse2",
+             "a/a sse2");
   for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
     const double a = reporter.PosesPerSecond(Name(kind, "a_static_index"));
     const double b = reporter.PosesPerSecond(Name(kind, "b_rebuilt_tree"));
     const double c = reporter.PosesPerSecond(Name(kind, "c_brute_force"));
     const double omp1 = reporter.PosesPerSecond(Name(kind, "a_static_index_omp/threads:1"));
     const double omp2 = reporter.PosesPerSecond(Name(kind, "a_static_index_omp/threads:2"));
-    fmt::print("{:<8} {:>12.0f} {:>12.0f} {:>12.1f} {:>8} {:>8} {:>12.0f} {:>8}\n",
-               PoseKindName(kind), a, b, c, ratio(a, b), ratio(a, c), omp2, ratio(omp2, omp1));
+    const double sse2 = reporter.PosesPerSecond(Name(kind, "a_static_index_sse2"));
+    fmt::print("{:<8} {:>12.0f} {:>12.0f} {:>12.1f} {:>8} {:>8} {:>12.0f} {:>8} {:>10.0f} {:>9}\n",
+               PoseKindName(kind), a, b, c, ratio(a, b), ratio(a, c), omp2, ratio(omp2, omp1), sse2,
+               ratio(a, sse2));
   }
 }
 
@@ -349,7 +354,12 @@ int main(int argc, char** argv) {
 
   for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
     benchmark::RegisterBenchmark(Name(kind, "a_static_index").c_str(), BM_StaticIndex, kind,
-                                 ModelIndexOptions{}.leaf_size)
+                                 ModelIndexOptions{}.leaf_size, SimdPath::kAuto)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    // (a) with the portable (SSE2) kernels, for the AVX2/SSE2 ratio in the same run.
+    benchmark::RegisterBenchmark(Name(kind, "a_static_index_sse2").c_str(), BM_StaticIndex, kind,
+                                 ModelIndexOptions{}.leaf_size, SimdPath::kPortable)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(Name(kind, "b_rebuilt_tree").c_str(), BM_RebuiltTree, kind)
@@ -368,7 +378,7 @@ int main(int argc, char** argv) {
     for (int leaf_size : {8, 16, 32, 64, 128}) {
       benchmark::RegisterBenchmark(
           Name(kind, fmt::format("a_static_index_leaf/{}", leaf_size)).c_str(), BM_StaticIndex,
-          kind, leaf_size)
+          kind, leaf_size, SimdPath::kAuto)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }

@@ -11,15 +11,20 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <vector>
+
+#include <stdlib.h>
 
 #include <fmt/format.h>
 
 #include "core/object_classes.h"
+#include "core/parallel.h"
 #include "core/test_data.h"
 #include "eval/evaluate.h"
 #include "loaders/dataset.h"
 #include "loaders/mat_file.h"
 #include "loaders/result_dump.h"
+#include "metrics/model_index.h"
 
 namespace posebench {
 namespace {
@@ -132,25 +137,30 @@ BENCHMARK(BM_Evaluate2949Keyframes)
     ->Iterations(1)
     ->Repetitions(3);
 
-// Reference: loading alone (every keyframe's ground truth and PoseCNN results, no metrics).
+// Reference: loading alone (every keyframe's ground truth and PoseCNN results, no metrics), on
+// 1 and 2 threads as Evaluate() loads (ParallelFor over frames, dynamic schedule).
 void BM_LoadOnly2949Keyframes(benchmark::State& state) {
   Setup* s = GetSetup();
   if (!s->opened) {
     state.SkipWithError("real data absent: set POSEBENCH_DATA");
     return;
   }
+  const int threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
     const auto dump =
         OpenPoseCnnDump(s->ycbv + "/results_PoseCNN_RSS2018", "poses", s->opened->KeyframeList());
-    size_t n = 0;
-    for (const FrameId& id : s->frames) {
-      n += s->opened->LoadFrameGt(id).instances.size();
-      n += dump->Read(id).estimates.size();
-    }
+    std::vector<size_t> n(s->frames.size());
+    ParallelFor(static_cast<int64_t>(s->frames.size()), threads, [&](int64_t i) {
+      const FrameId& id = s->frames[static_cast<size_t>(i)];
+      n[static_cast<size_t>(i)] =
+          s->opened->LoadFrameGt(id).instances.size() + dump->Read(id).estimates.size();
+    });
     benchmark::DoNotOptimize(n);
   }
 }
 BENCHMARK(BM_LoadOnly2949Keyframes)
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1)
@@ -159,4 +169,21 @@ BENCHMARK(BM_LoadOnly2949Keyframes)
 }  // namespace
 }  // namespace posebench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  const std::vector<Eigen::Vector3d> one = {{0, 0, 0}};
+  std::cout << "ModelIndex kernels: " << posebench::ModelIndex::Create(one)->simd_path()
+            << " (POSEBENCH_SIMD=sse2 forces the portable ones)\n";
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3) {
+    std::cout << "load average at the start: " << load[0] << " " << load[1] << " " << load[2]
+              << "\n";
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  if (getloadavg(load, 3) == 3) {
+    std::cout << "load average at the end: " << load[0] << " " << load[1] << " " << load[2] << "\n";
+  }
+  benchmark::Shutdown();
+  return 0;
+}
