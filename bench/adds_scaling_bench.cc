@@ -12,6 +12,7 @@
 // VideoPose's 100k-point clouds. Before timing, every method is compared with brute force (up to
 // 10k points) or with the nanoflann tree (exact; above), and FLANN's approximate search is
 // scored: the share of points whose nearest neighbour it gets wrong and its ADD-S error.
+// --max_points=N runs only the sizes up to N (FLANN's exact search is slow at 1M points).
 #include <unistd.h>
 
 #include <algorithm>
@@ -39,7 +40,12 @@ namespace posebench {
 namespace {
 
 const char* const kObjects[] = {"002_master_chef_can", "006_mustard_bottle", "035_power_drill"};
-constexpr size_t kSizes[] = {1000, 10000, 100000, 1000000};
+constexpr size_t kAllSizes[] = {1000, 10000, 100000, 1000000};
+// The sizes run: those up to --max_points=N (default all).
+std::vector<size_t>& Sizes() {
+  static std::vector<size_t> sizes;
+  return sizes;
+}
 
 struct Cloud {
   std::vector<Eigen::Vector3d> points;
@@ -237,7 +243,7 @@ void BM_Adds(benchmark::State& state, Method m, size_t size, bool near_gt) {
 // Exactness of every exact method, and the approximate search's error, on the benchmarked poses.
 bool Verify() {
   bool ok = true;
-  for (size_t size : kSizes) {
+  for (size_t size : Sizes()) {
     for (bool near_gt : {true, false}) {
       double worst = 0.0, approx_worst = 0.0;
       size_t wrong = 0, total = 0;
@@ -273,7 +279,7 @@ bool Load(const std::string& ycbv) {
     const std::string dir = ycbv + "/models/" + object;
     const std::vector<Eigen::Vector3d> points = ReadPointsXyz(dir + "/points.xyz");
     const TriangleMesh mesh = LoadMesh(dir + "/textured.obj");
-    for (size_t size : kSizes) {
+    for (size_t size : Sizes()) {
       Cloud cloud;
       if (size < points.size()) {
         std::vector<size_t> order(points.size());
@@ -296,6 +302,20 @@ bool Load(const std::string& ycbv) {
 
 int main(int argc, char** argv) {
   using namespace posebench;
+  size_t max_points = 1000000;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--max_points=", 0) == 0) {
+      max_points = std::stoul(arg.substr(13));
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
+  for (size_t size : kAllSizes) {
+    if (size <= max_points) Sizes().push_back(size);
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   const auto ycbv = RealYcbvDir();
@@ -317,7 +337,7 @@ int main(int argc, char** argv) {
     fmt::print("adds_scaling_bench: an exact method disagrees; not benchmarking\n");
     return 3;
   }
-  for (size_t size : kSizes) {
+  for (size_t size : Sizes()) {
     for (bool near_gt : {true, false}) {
       for (Method m :
            {Method::kStatic, Method::kRebuilt, Method::kFlannExact, Method::kFlannApprox}) {

@@ -12,7 +12,7 @@ reps=3
 scaling_filter=""
 if [[ "${1:-}" == "--quick" ]]; then
   reps=1
-  scaling_filter="--benchmark_filter=-/1000000/"
+  scaling_filter="--max_points=100000"
 fi
 out="${OUT:-perf-results}"
 mkdir -p "$out"
