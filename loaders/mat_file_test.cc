@@ -208,6 +208,24 @@ TEST(MatFileErrors, TruncationInAnUnreadVariableIsAnError) {
   }
 }
 
+// Corrupt dimensions (a 2x3 double patched to 2147483647 x 2147483647) are an InputError, not
+// an attempt to allocate 4.6e18 values.
+TEST(MatFileErrors, CorruptDimensionsAreAnInputError) {
+  const std::string path = TestDir() + "/corrupt_dims.mat";
+  {
+    MatWriter out = MatWriter::Create(path, MatCompression::kNone);
+    out.WriteDouble("m", std::vector<double>{1, 4, 2, 5, 3, 6}, {2, 3});
+    out.Close();
+  }
+  std::string bytes = ReadFileToString(path);
+  // 128-byte header, miMATRIX tag (8), array flags (16), dims tag (8): dims data at 160.
+  ASSERT_GT(bytes.size(), 168u);
+  for (size_t i = 160; i < 168; ++i) bytes[i] = static_cast<char>(i % 4 == 3 ? 0x7f : 0xff);
+  WriteFileAtomically(path, [&](std::ostream& out) { out << bytes; });
+  MatFile file = MatFile::Open(path);
+  ExpectInputError([&] { file.ReadNumeric("m"); }, {path, "variable 'm'", "expected"});
+}
+
 TEST(MatFileErrors, MissingVariableListsThePresentOnes) {
   const std::string path = TestDir() + "/missing_var.mat";
   {

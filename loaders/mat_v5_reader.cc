@@ -329,7 +329,14 @@ std::vector<double> File::ReadReal(const Variable& variable) const {
     // The inner miMATRIX tag gives the inflated size.
     const auto n = Inflate(element.data() + 8, variable.nbytes, tag, 8, &message);
     if (!n || *n < 8) throw corrupt(message.empty() ? "short compressed data" : message);
-    inflated.resize(size_t{8} + Get32(tag + 4, swap_));
+    // deflate compresses at most 1032:1, so a larger declared size is a corrupt tag (and must
+    // not become a huge allocation).
+    const uint64_t inner = Get32(tag + 4, swap_);
+    if (inner > uint64_t{1032} * variable.nbytes + 1024) {
+      throw corrupt(fmt::format("its compressed data ({} bytes) declares {} bytes inflated",
+                                variable.nbytes, inner));
+    }
+    inflated.resize(size_t{8} + static_cast<size_t>(inner));
     const auto all =
         Inflate(element.data() + 8, variable.nbytes, inflated.data(), inflated.size(), &message);
     if (!all || *all < inflated.size()) {
@@ -344,9 +351,11 @@ std::vector<double> File::ReadReal(const Variable& variable) const {
     throw corrupt("bad array header");
   }
   size_t numel = 1;
-  for (size_t d : header.dims) numel *= d;
-  std::vector<double> values(numel);
-  if (numel == 0) return values;
+  bool overflow = false;
+  for (size_t d : header.dims) overflow = overflow || __builtin_mul_overflow(numel, d, &numel);
+  if (overflow) throw corrupt("its dimensions overflow");
+  if (numel == 0) return {};
+  // Checked before allocating: the data must hold numel values.
   const auto real = ReadSubElement(m, len, real_part, swap_);
   const size_t type_size = real ? DataTypeSize(real->type) : 0;
   if (!real || type_size == 0 || real->nbytes / type_size < numel) {
@@ -354,6 +363,7 @@ std::vector<double> File::ReadReal(const Variable& variable) const {
                      fmt::format("expected {} values of {} data, got {} bytes", numel,
                                  MatClassName(variable.mat_class), real ? real->nbytes : 0));
   }
+  std::vector<double> values(numel);
   const uint8_t* p = m + real->data;
   switch (real->type) {
     case kMiInt8:
