@@ -67,32 +67,44 @@ uint32_t FilterPortable(const double lo[3], const double hi[3], const double* q0
   return count;
 }
 
+// One query at a time, two points a lane (measured faster than two queries a lane with SSE2's
+// two lanes; docs/performance.md).
 void ScanLeafPortable(const double* x0, const double* x1, const double* x2, uint32_t begin,
                       uint32_t end, const double* c0, const double* c1, const double* c2,
                       uint32_t count, double* best) {
-  uint32_t i = 0;
-#if defined(__SSE2__)
-  // Two queries a lane, every point of the leaf broadcast against them.
-  for (; i + 2 <= count; i += 2) {
-    const __m128d v0 = _mm_loadu_pd(c0 + i), v1 = _mm_loadu_pd(c1 + i);
-    const __m128d v2 = _mm_loadu_pd(c2 + i);
-    __m128d b = _mm_loadu_pd(best + i);
-    for (uint32_t j = begin; j < end; ++j) {
-      const __m128d d0 = _mm_sub_pd(_mm_set1_pd(x0[j]), v0);
-      const __m128d d1 = _mm_sub_pd(_mm_set1_pd(x1[j]), v1);
-      const __m128d d2 = _mm_sub_pd(_mm_set1_pd(x2[j]), v2);
-      b = _mm_min_pd(
-          b, _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)), _mm_mul_pd(d2, d2)));
-    }
-    _mm_storeu_pd(best + i, b);
-  }
-#endif
-  for (; i < count; ++i) {
+  for (uint32_t i = 0; i < count; ++i) {
+    const double q0 = c0[i], q1 = c1[i], q2 = c2[i];
     double b = best[i];
-    for (uint32_t j = begin; j < end; ++j) {
-      const double d0 = x0[j] - c0[i];
-      const double d1 = x1[j] - c1[i];
-      const double d2 = x2[j] - c2[i];
+    uint32_t j = begin;
+#if defined(__SSE2__)
+    const __m128d v0 = _mm_set1_pd(q0);
+    const __m128d v1 = _mm_set1_pd(q1);
+    const __m128d v2 = _mm_set1_pd(q2);
+    __m128d m0 = _mm_set1_pd(b);
+    __m128d m1 = m0;
+    const auto dist2 = [&](uint32_t k) {
+      const __m128d d0 = _mm_sub_pd(_mm_loadu_pd(x0 + k), v0);
+      const __m128d d1 = _mm_sub_pd(_mm_loadu_pd(x1 + k), v1);
+      const __m128d d2 = _mm_sub_pd(_mm_loadu_pd(x2 + k), v2);
+      return _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)), _mm_mul_pd(d2, d2));
+    };
+    for (; j + 4 <= end; j += 4) {
+      m0 = _mm_min_pd(m0, dist2(j));
+      m1 = _mm_min_pd(m1, dist2(j + 2));
+    }
+    if (j + 2 <= end) {
+      m0 = _mm_min_pd(m0, dist2(j));
+      j += 2;
+    }
+    m0 = _mm_min_pd(m0, m1);
+    double lanes[2];
+    _mm_storeu_pd(lanes, m0);
+    b = std::min(lanes[0], lanes[1]);
+#endif
+    for (; j < end; ++j) {
+      const double d0 = x0[j] - q0;
+      const double d1 = x1[j] - q1;
+      const double d2 = x2[j] - q2;
       b = std::min(b, d0 * d0 + d1 * d1 + d2 * d2);
     }
     best[i] = b;
