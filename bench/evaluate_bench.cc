@@ -11,15 +11,20 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <vector>
+
+#include <stdlib.h>
 
 #include <fmt/format.h>
 
 #include "core/object_classes.h"
+#include "core/parallel.h"
 #include "core/test_data.h"
 #include "eval/evaluate.h"
 #include "loaders/dataset.h"
 #include "loaders/mat_file.h"
 #include "loaders/result_dump.h"
+#include "metrics/model_index.h"
 
 namespace posebench {
 namespace {
@@ -33,9 +38,10 @@ struct Setup {
   std::vector<FrameId> frames;
 };
 
-// Writes ROOT/{image_sets,models,data} once (reused when ROOT/.complete exists).
+// Writes ROOT/{image_sets,models,data} once (reused when ROOT/.complete-v2 exists; v2 = the real
+// files' variable order).
 void WriteStandIn(const std::string& ycbv, const std::string& root) {
-  if (fs::exists(root + "/.complete")) return;
+  if (fs::exists(root + "/.complete-v2")) return;
   std::cerr << "writing the stand-in dataset (once) to " << root << "\n";
   fs::create_directories(root + "/image_sets");
   fs::copy_file(ycbv + "/image_sets/keyframe.txt", root + "/image_sets/keyframe.txt",
@@ -69,16 +75,21 @@ void WriteStandIn(const std::string& ycbv, const std::string& root) {
         }
       }
     }
+    // The variables in the order of the real files (meta_samples/): vertmap before poses, so a
+    // reader must get past its header to reach poses.
     MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
-    out.WriteDouble("poses", poses, {3, 4, classes.size()});
     out.WriteUint8("cls_indexes", classes, {classes.size(), 1});
+    out.WriteUint16("factor_depth", std::vector<uint16_t>{10000}, {1, 1});
     const Eigen::Matrix3d k = kYcbvCamera1.Matrix();
     out.WriteDouble("intrinsic_matrix", std::vector<double>(k.data(), k.data() + 9), {3, 3});
-    out.WriteUint16("factor_depth", std::vector<uint16_t>{10000}, {1, 1});
+    const std::vector<double> rt = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    out.WriteDouble("rotation_translation_matrix", rt, {3, 4});
     out.WriteSingle("vertmap", vertmap, {480, 640, 3});
+    out.WriteDouble("poses", poses, {3, 4, classes.size()});
+    out.WriteDouble("center", std::vector<double>(2 * classes.size(), 320.0), {classes.size(), 2});
     out.Close();
   }
-  std::ofstream(root + "/.complete") << "ok\n";
+  std::ofstream(root + "/.complete-v2") << "ok\n";
 }
 
 Setup* GetSetup() {
@@ -126,25 +137,30 @@ BENCHMARK(BM_Evaluate2949Keyframes)
     ->Iterations(1)
     ->Repetitions(3);
 
-// Reference: loading alone (every keyframe's ground truth and PoseCNN results, no metrics).
+// Reference: loading alone (every keyframe's ground truth and PoseCNN results, no metrics), on
+// 1 and 2 threads as Evaluate() loads (ParallelFor over frames, dynamic schedule).
 void BM_LoadOnly2949Keyframes(benchmark::State& state) {
   Setup* s = GetSetup();
   if (!s->opened) {
     state.SkipWithError("real data absent: set POSEBENCH_DATA");
     return;
   }
+  const int threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
     const auto dump =
         OpenPoseCnnDump(s->ycbv + "/results_PoseCNN_RSS2018", "poses", s->opened->KeyframeList());
-    size_t n = 0;
-    for (const FrameId& id : s->frames) {
-      n += s->opened->LoadFrameGt(id).instances.size();
-      n += dump->Read(id).estimates.size();
-    }
+    std::vector<size_t> n(s->frames.size());
+    ParallelFor(static_cast<int64_t>(s->frames.size()), threads, [&](int64_t i) {
+      const FrameId& id = s->frames[static_cast<size_t>(i)];
+      n[static_cast<size_t>(i)] =
+          s->opened->LoadFrameGt(id).instances.size() + dump->Read(id).estimates.size();
+    });
     benchmark::DoNotOptimize(n);
   }
 }
 BENCHMARK(BM_LoadOnly2949Keyframes)
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1)
@@ -153,4 +169,21 @@ BENCHMARK(BM_LoadOnly2949Keyframes)
 }  // namespace
 }  // namespace posebench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  const std::vector<Eigen::Vector3d> one = {{0, 0, 0}};
+  std::cout << "ModelIndex kernels: " << posebench::ModelIndex::Create(one)->simd_path()
+            << " (POSEBENCH_SIMD=sse2 forces the portable ones)\n";
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3) {
+    std::cout << "load average at the start: " << load[0] << " " << load[1] << " " << load[2]
+              << "\n";
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  if (getloadavg(load, 3) == 3) {
+    std::cout << "load average at the end: " << load[0] << " " << load[1] << " " << load[2] << "\n";
+  }
+  benchmark::Shutdown();
+  return 0;
+}

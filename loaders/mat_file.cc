@@ -19,6 +19,7 @@
 #include <matio.h>
 
 #include "core/error.h"
+#include "loaders/mat_v5_reader.h"
 
 namespace posebench {
 namespace {
@@ -137,55 +138,6 @@ bool ValidMatlabName(const std::string& name) {
   });
 }
 
-// MAT v5 top-level elements: a 128-byte header, then elements of an 8-byte tag (type, byte
-// count) and their bytes; miCOMPRESSED (15) elements are not padded, others end on 8 bytes.
-// matio returns partial data for a variable cut off by the end of the file without any error,
-// so the file's own element table is checked here: how many elements are complete, and whether
-// the last one is cut off. Reads tags only (a few bytes per variable), never data.
-struct V5Layout {
-  size_t complete = 0;
-  bool truncated = false;
-  uint64_t needed = 0;  // where the cut-off element ends
-  uint64_t size = 0;    // file size
-};
-
-std::optional<V5Layout> ReadV5Layout(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  in.seekg(0, std::ios::end);
-  V5Layout layout;
-  layout.size = static_cast<uint64_t>(in.tellg());
-  char header[128];
-  in.seekg(0);
-  if (!in.read(header, sizeof(header))) return std::nullopt;
-  const bool swap = header[126] == 'M' && header[127] == 'I';
-  auto get32 = [swap](const unsigned char* b) {
-    return swap ? (uint32_t{b[0]} << 24 | uint32_t{b[1]} << 16 | uint32_t{b[2]} << 8 | b[3])
-                : (uint32_t{b[3]} << 24 | uint32_t{b[2]} << 16 | uint32_t{b[1]} << 8 | b[0]);
-  };
-  uint64_t offset = 128;
-  while (offset < layout.size) {
-    unsigned char tag[8];
-    in.seekg(static_cast<std::streamoff>(offset));
-    if (layout.size - offset < 8 || !in.read(reinterpret_cast<char*>(tag), 8)) {
-      layout.truncated = true;
-      layout.needed = offset + 8;
-      break;
-    }
-    const uint32_t type = get32(tag);
-    uint64_t end = offset + 8 + get32(tag + 4);
-    if (type != 15 && end % 8 != 0) end += 8 - end % 8;
-    if (end > layout.size + (type != 15 ? 7 : 0)) {
-      layout.truncated = true;
-      layout.needed = end;
-      break;
-    }
-    ++layout.complete;
-    offset = end;
-  }
-  return layout;
-}
-
 }  // namespace
 
 const char* MatClassName(MatClass mat_class) {
@@ -266,22 +218,46 @@ void RequireFinite(const std::string& file, const MatArray& array) {
 
 struct MatFile::Impl {
   std::string path;
+  // MAT v5 files (every YCB-Video file) are listed and their numeric variables read by the
+  // direct reader (loaders/mat_v5_reader.h); matio is opened only for what it alone reads
+  // (char and cell arrays) and for MAT v4 / v7.3 files.
+  std::unique_ptr<mat_v5::File> v5;
   mat_t* mat = nullptr;
   std::vector<std::string> variables_read;
-  // Variables cut off by the end of the file (MAT v5 only), with the message for them.
-  std::set<std::string> truncated;
-  std::string truncated_message;
 
   ~Impl() {
     if (mat != nullptr) Mat_Close(mat);
   }
 
+  void OpenMatio() {
+    if (mat != nullptr) return;
+    g_matio_message.clear();
+    mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+    if (mat == nullptr) {
+      throw InputError(path, "",
+                       "expected a MAT file (MATLAB v4/v5/v7.3), but matio cannot open it: not a "
+                       "MAT file, or truncated" +
+                           TakeMatioMessage());
+    }
+  }
+
+  [[noreturn]] void ThrowAbsent(const std::string& name) {
+    std::string present;
+    for (const std::string& n : Names()) {
+      if (!present.empty()) present += ", ";
+      present += n;
+    }
+    throw InputError(path, VariableLocation(name),
+                     fmt::format("expected the variable, but the file has no such variable "
+                                 "(variables present: {})",
+                                 present.empty() ? "none" : present));
+  }
+
   // Reads the variable's data through Mat_VarRead (only this variable is decompressed).
   VarPtr Read(const std::string& name) {
     variables_read.push_back(name);
-    if (truncated.count(name) != 0) {
-      throw InputError(path, VariableLocation(name), truncated_message);
-    }
+    if (v5 != nullptr && v5->Find(name) == nullptr) ThrowAbsent(name);
+    OpenMatio();
     g_matio_message.clear();
     VarPtr var(Mat_VarRead(mat, name.c_str()));
     std::string matio = TakeMatioMessage();
@@ -291,25 +267,22 @@ struct MatFile::Impl {
     if (std::find(names.begin(), names.end(), name) != names.end()) {
       throw InputError(path, VariableLocation(name), "cannot read its data (corrupt file)" + matio);
     }
-    std::string present;
-    for (const std::string& n : names) {
-      if (!present.empty()) present += ", ";
-      present += n;
-    }
-    throw InputError(path, VariableLocation(name),
-                     fmt::format("expected the variable, but the file has no such variable "
-                                 "(variables present: {}){}",
-                                 present.empty() ? "none" : present,
-                                 truncated_message.empty() ? "" : "; " + truncated_message));
+    ThrowAbsent(name);
   }
 
   VarPtr ReadInfo(const std::string& name) {
+    OpenMatio();
     g_matio_message.clear();
     return VarPtr(Mat_VarReadInfo(mat, name.c_str()));
   }
 
   std::vector<std::string> Names() {
     std::vector<std::string> names;
+    if (v5 != nullptr) {
+      for (const mat_v5::Variable& v : v5->variables()) names.push_back(v.name);
+      return names;
+    }
+    OpenMatio();
     if (Mat_Rewind(mat) != 0) return names;
     while (true) {
       VarPtr var(Mat_VarReadNextInfo(mat));
@@ -334,40 +307,36 @@ MatFile MatFile::Open(const std::string& path) {
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  g_matio_message.clear();
-  impl->mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  if (impl->mat == nullptr) {
-    throw InputError(path, "",
-                     "expected a MAT file (MATLAB v4/v5/v7.3), but matio cannot open it: not a "
-                     "MAT file, or truncated" +
-                         TakeMatioMessage());
-  }
+  // A MAT v5 file: its element table is read and checked (a truncation anywhere is an error
+  // naming the variable that is cut) without matio.
+  impl->v5 = mat_v5::File::Open(path);
+  if (impl->v5 != nullptr) return MatFile(std::move(impl));
+  impl->OpenMatio();
   if (Mat_GetVersion(impl->mat) == MAT_FT_MAT4 && impl->Names().empty()) {
     // matio opens any file it cannot otherwise place (an empty one included) as MAT v4.
     throw InputError(path, "", "expected a MAT file, got an empty file or one without variables");
-  }
-  if (Mat_GetVersion(impl->mat) == MAT_FT_MAT5) {
-    const std::optional<V5Layout> layout = ReadV5Layout(path);
-    if (!layout) throw InputError(path, "", "expected a MAT file, cannot read its header");
-    if (layout->truncated) {
-      const std::vector<std::string> names = impl->Names();
-      for (size_t i = layout->complete; i < names.size(); ++i) impl->truncated.insert(names[i]);
-      // Cut inside the variable's own header: matio cannot even name it.
-      impl->truncated_message =
-          fmt::format("the file is truncated: the variable's data needs {} bytes, the file has {}",
-                      layout->needed, layout->size);
-    }
   }
   return MatFile(std::move(impl));
 }
 
 const std::string& MatFile::path() const { return impl_->path; }
 
-bool MatFile::Has(const std::string& name) { return impl_->ReadInfo(name) != nullptr; }
+bool MatFile::Has(const std::string& name) {
+  if (impl_->v5 != nullptr) return impl_->v5->Find(name) != nullptr;
+  return impl_->ReadInfo(name) != nullptr;
+}
 
 std::vector<std::string> MatFile::VariableNames() { return impl_->Names(); }
 
 MatClass MatFile::ClassOf(const std::string& name) {
+  if (impl_->v5 != nullptr) {
+    const mat_v5::Variable* v = impl_->v5->Find(name);
+    if (v == nullptr) {
+      throw InputError(impl_->path, VariableLocation(name),
+                       "expected the variable, but it is absent");
+    }
+    return v->mat_class;
+  }
   VarPtr info = impl_->ReadInfo(name);
   if (info == nullptr) {
     throw InputError(impl_->path, VariableLocation(name),
@@ -377,6 +346,22 @@ MatClass MatFile::ClassOf(const std::string& name) {
 }
 
 MatArray MatFile::ReadNumeric(const std::string& name) {
+  if (impl_->v5 != nullptr) {
+    impl_->variables_read.push_back(name);
+    const mat_v5::Variable* v = impl_->v5->Find(name);
+    if (v == nullptr) impl_->ThrowAbsent(name);
+    MatArray out;
+    out.name = name;
+    out.mat_class = v->mat_class;
+    out.dims = v->dims;
+    if (!IsNumeric(out.mat_class) || v->is_complex) {
+      throw InputError(impl_->path, VariableLocation(name),
+                       fmt::format("expected a real numeric array, got {}{} {}", out.DimsString(),
+                                   v->is_complex ? " complex" : "", MatClassName(out.mat_class)));
+    }
+    out.values = impl_->v5->ReadReal(*v);
+    return out;
+  }
   VarPtr var = impl_->Read(name);
   MatArray out;
   out.name = name;
