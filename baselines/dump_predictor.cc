@@ -1,0 +1,118 @@
+// Dump predictors: one per format that `evaluate --method` reads (eval/method_spec.h), each
+// replaying its file frame by frame through the same reader, so that `predict` + `evaluate`
+// reproduces the dump's own evaluation exactly. A format added to MethodFormats() (PoseRBPF)
+// becomes a predictor with no change here: formats not listed below take `option`, the OPTION
+// part of FORMAT:PATH:OPTION.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "baselines/registry.h"
+#include "core/error.h"
+#include "eval/method_spec.h"
+
+namespace posebench {
+namespace {
+
+class DumpPredictor : public Predictor {
+ public:
+  DumpPredictor(std::unique_ptr<ResultDump> dump, bool missing_is_error)
+      : dump_(std::move(dump)), missing_is_error_(missing_is_error) {}
+
+  void BeginSequence(const SequenceInfo& /*sequence*/) override {}
+
+  PredictorOutput Predict(const FrameInput& frame) override {
+    PredictorOutput out;
+    if (!dump_->Has(frame.id())) {
+      if (missing_is_error_) {
+        throw InputError(
+            dump_->PathFor(frame.id()), "",
+            fmt::format("a result for frame {} (or --set missing=none)", frame.id().ToString()));
+      }
+      return out;
+    }
+    out.estimates = dump_->Read(frame.id()).estimates;
+    return out;
+  }
+
+  int64_t StateSize() const override { return 0; }
+
+ private:
+  std::unique_ptr<ResultDump> dump_;
+  bool missing_is_error_;
+};
+
+std::vector<OptionSpec> FormatOptions(const std::string& format) {
+  std::vector<OptionSpec> options = {{"path",
+                                      OptionType::kPath,
+                                      "",
+                                      format == "bop" ? "the BOP19 CSV file" : "the results folder",
+                                      true,
+                                      {}}};
+  if (format == "posecnn") {
+    options.push_back({"variable",
+                       OptionType::kChoice,
+                       "poses",
+                       "the pose variable to replay",
+                       false,
+                       {"poses", "poses_icp", "poses_refined"}});
+  } else if (format == "densefusion") {
+    options.push_back({"rois",
+                       OptionType::kPath,
+                       "",
+                       "PoseCNN rois folder giving class and score (default "
+                       "ROOT/results_PoseCNN_RSS2018)",
+                       false,
+                       {}});
+  } else if (format != "bop" && format != "videopose") {
+    options.push_back({"option",
+                       OptionType::kString,
+                       "",
+                       "the OPTION of evaluate --method NAME=" + format + ":PATH:OPTION",
+                       false,
+                       {}});
+  }
+  options.push_back({"missing",
+                     OptionType::kChoice,
+                     "error",
+                     "a frame the dump has no result for: error, or none (no estimates)",
+                     false,
+                     {"error", "none"}});
+  return options;
+}
+
+// The evaluate --method text this predictor's options stand for.
+std::string MethodText(const std::string& format, const PredictorOptions& o) {
+  std::string text = format + "=" + format + ":" + o.GetString("path");
+  if (format == "posecnn") {
+    text += ":" + o.GetString("variable");
+  } else if (format == "densefusion") {
+    if (o.Has("rois")) text += ":rois=" + o.GetString("rois");
+  } else if (o.values().count("option") && o.Has("option")) {
+    text += ":" + o.GetString("option");
+  }
+  return text;
+}
+
+}  // namespace
+
+std::vector<PredictorInfo> DumpPredictorInfos() {
+  std::vector<PredictorInfo> infos;
+  for (const std::string& format : MethodFormats()) {
+    infos.push_back({format,
+                     fmt::format("replays a {} result dump (the evaluate --method format '{}')",
+                                 format, format),
+                     FormatOptions(format),
+                     [format](const PredictorContext& c) -> std::unique_ptr<Predictor> {
+                       MethodInput input =
+                           OpenMethod(ParseMethodSpec(MethodText(format, c.options)), c.dataset);
+                       return std::make_unique<DumpPredictor>(
+                           std::move(input.dump), c.options.GetString("missing") == "error");
+                     }});
+  }
+  return infos;
+}
+
+}  // namespace posebench
