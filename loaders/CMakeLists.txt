@@ -36,7 +36,8 @@ posebench_library(posebench_loaders
 
 set(POSEBENCH_LOADERS_MAT_TESTS
   densefusion_dump_test.cc mat_file_test.cc point_set_test.cc posecnn_dump_test.cc
-  videopose_dump_test.cc ycbv_dataset_test.cc ycbv_images_test.cc ycbv_meta_test.cc)
+  videopose_dump_test.cc ycbv_camera_pose_test.cc ycbv_dataset_test.cc ycbv_images_test.cc
+  ycbv_meta_test.cc)
 set(POSEBENCH_LOADERS_BOP_TESTS
   bop_csv_dump_test.cc bop_dataset_test.cc manifest_test.cc mesh_test.cc sha256_test.cc)
 if(POSEBENCH_LOADERS_MAT_TESTS OR POSEBENCH_LOADERS_BOP_TESTS)

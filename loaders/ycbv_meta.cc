@@ -128,4 +128,29 @@ FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::
   return gt;
 }
 
+std::optional<Rigid3> ReadYcbvCamFromWorld(const std::string& path) {
+  MatFile file = MatFile::Open(path);
+  return ReadYcbvCamFromWorld(file);
+}
+
+std::optional<Rigid3> ReadYcbvCamFromWorld(MatFile& file) {
+  const char* kName = "rotation_translation_matrix";
+  if (!file.Has(kName)) return std::nullopt;
+  const MatArray rt = file.ReadNumeric(kName, {3, 4}, {MatClass::kDouble, MatClass::kSingle});
+  RequireFinite(file.path(), rt);
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) rotation(i, j) = rt.At(i, j);
+    translation[i] = rt.At(i, 3);
+  }
+  const PoseOrDefect pose = Rigid3FromMatrix(rotation, translation);
+  if (!pose.ok()) {
+    throw InputError(
+        file.path(), fmt::format("variable '{}'", kName),
+        fmt::format("expected [R | t] with R a rotation, got {}", PoseDefectName(pose.defect)));
+  }
+  return pose.pose;
+}
+
 }  // namespace posebench

@@ -1,8 +1,10 @@
 // YCB-Video per-frame annotation `data/SSSS/FFFFFF-meta.mat` (MAT v5). Only the variables below
 // are read, each through its own Mat_VarRead; `vertmap` (480x640x3 single), `center`,
-// `rotation_translation_matrix` are never touched. Format: docs/formats-ycbv.md.
+// `rotation_translation_matrix` are never touched by ReadYcbvMeta (ReadYcbvCamFromWorld reads
+// the camera pose on its own). Format: docs/formats-ycbv.md.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,5 +47,13 @@ YcbvMeta ReadYcbvMeta(MatFile& file);
 // intrinsic_matrix must be [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0.
 FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::string& source,
                             int num_classes = 0);
+
+// The camera pose of the frame, `rotation_translation_matrix` (3x4 double [R | t]): cam_from_world,
+// x_in_cam = R * x_in_world + t, metres (checked on two real YCB-Video frames: R^-1 * poses is the
+// same for both; loaders/ycbv_meta_test.cc). nullopt when the file has no such variable; any
+// other shape, a non-finite value or R not a rotation (tolerance 1e-3) is an InputError naming
+// the file and the variable. Read on its own (ReadYcbvMeta does not touch it).
+std::optional<Rigid3> ReadYcbvCamFromWorld(MatFile& file);
+std::optional<Rigid3> ReadYcbvCamFromWorld(const std::string& path);
 
 }  // namespace posebench
