@@ -140,6 +140,9 @@ class Predictor {
   // Items held across frames (past estimates, feature windows): bounded by the window, never by
   // the sequence length.
   virtual int64_t StateSize() const = 0;
+  // The method's name in result files when it should say more than the registry name (e.g. that
+  // it uses the dataset's camera motion); empty: the runner's label.
+  virtual std::string MethodName() const { return {}; }
 };
 
 // ---- options ---------------------------------------------------------------------------------
