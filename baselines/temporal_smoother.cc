@@ -88,8 +88,8 @@ class TemporalSmoother : public Predictor {
   }
 
   std::string MethodName() const override {
-    return odometry_ ? "temporal_smoother (odometry: uses the dataset's camera motion)"
-                     : "temporal_smoother (constant-velocity)";
+    return odometry_ ? "temporal_smoother (dataset camera motion)"
+                     : "temporal_smoother (constant velocity)";
   }
 
  private:

@@ -31,5 +31,8 @@ Command CompareCommand();
 Command PlotCommand();
 Command ReportCommand();
 Command GateCommand();
+Command PredictCommand();
+Command AblateCommand();
+Command PredictorsCommand();
 
 }  // namespace posebench::cli

@@ -1,0 +1,70 @@
+// The video-length ablation behind `posebench ablate` (docs/predictors.md): the predictor is run
+// once per window length L on frames prepared once, each run evaluated exactly as `evaluate`
+// evaluates the CSV that `predict` would write, into one results file with one method per length
+// ("NAME L=5"), plus the posebench.ablation/1 and posebench.framerates/1 files that
+// `table --kind ablation` and `--kind framerate` read (docs/reports.md).
+#pragma once
+
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "baselines/run.h"
+#include "eval/evaluate.h"
+
+namespace posebench {
+
+struct AblationSpec {
+  std::string predictor;
+  std::map<std::string, std::string> settings;  // --set, checked when each run's predictor is made
+  std::vector<int> lengths;                     // L values, each >= 1, distinct
+  int step = 1;
+  std::string name;  // method prefix; empty: the predictor's MethodName() or registry name
+  EvaluateOptions evaluate;
+};
+
+struct AblationLength {
+  int length = 0;
+  std::string method;  // "NAME L=5"
+  PredictionRun run;
+};
+
+struct Ablation {
+  std::string name;  // the method prefix used
+  ResultsFile results;
+  std::vector<AblationLength> runs;
+};
+
+// Parses "1,2,5,7,10": positive, distinct integers; UsageError naming --lengths otherwise.
+std::vector<int> ParseLengths(const std::string& text);
+
+// The method name a run of `predictor` gets: its MethodName(), else the registry name.
+std::string DisplayName(const Predictor& predictor, const std::string& registry_name);
+
+// Runs and evaluates every length. Every predictor is created (and its options checked) before
+// the first frame is shown. `frames` are the frames of `prepared`, in order.
+Ablation RunAblation(const Dataset& dataset, const PreparedRun& prepared,
+                     const std::vector<FrameId>& frames, const AblationSpec& spec,
+                     std::ostream* progress);
+
+// posebench.ablation/1: entries {video_length, results: results_name, results_method}.
+void WriteAblationJson(const Ablation& ablation, const std::string& results_name,
+                       const std::string& published_method, std::ostream& out);
+// posebench.framerates/1: one rate per run {method, frames, seconds, objects,
+// objects_per_second}.
+struct FramerateRow {
+  std::string method;
+  std::string published_method;  // empty: none
+  int64_t frames = 0;
+  double seconds = 0.0;
+  int64_t objects = 0;
+};
+void WriteFrameratesJson(const std::vector<FramerateRow>& rows, const std::string& machine,
+                         std::ostream& out);
+std::vector<FramerateRow> FramerateRows(const Ablation& ablation);
+
+// "N x CPU model" from /proc/cpuinfo (or "unknown machine").
+std::string MachineDescription();
+
+}  // namespace posebench

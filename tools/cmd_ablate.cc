@@ -1,0 +1,126 @@
+// posebench ablate: the video-length ablation (the paper's Table 4) of one predictor, with the
+// frame rate of each run (Table 3), docs/predictors.md.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "baselines/ablate.h"
+#include "baselines/registry.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "core/version.h"
+#include "eval/summary.h"
+#include "reports/table_writers.h"
+#include "reports/tables.h"
+#include "tools/command.h"
+#include "tools/evaluate_run.h"
+#include "tools/predict_run.h"
+
+namespace posebench::cli {
+namespace {
+
+struct AblateArgs {
+  PredictorRunArgs run;
+  std::string lengths = "1,2,5,7,10";
+  std::string name;
+  std::string published;
+  std::string symmetric = "densefusion";
+  int threads = 0;
+  std::string out;
+};
+
+}  // namespace
+
+int RunAblate(const AblateArgs& args, std::ostream& out) {
+  namespace fs = std::filesystem;
+  AblationSpec spec;
+  spec.predictor = args.run.predictor;
+  spec.settings = ParseSettings(args.run.settings);
+  spec.lengths = ParseLengths(args.lengths);
+  spec.step = args.run.step;
+  spec.name = args.name;
+  std::string error;
+  if (!RunSettings{1, spec.step}.Check(&error)) throw UsageError("--" + error);
+  const std::unique_ptr<Dataset> dataset = OpenDataset(args.run.dataset, args.run.layout);
+  // Made once here to check the options and learn the predictor's needs before any work.
+  const std::unique_ptr<Predictor> probe =
+      CreatePredictor(spec.predictor, spec.settings, *dataset, RunSettings{1, spec.step});
+  const std::vector<FrameId> listed = SelectPredictFrames(*dataset, args.run.frames);
+  if (listed.empty()) throw InputError(FramesLabel(args.run.frames), "", "a non-empty frame list");
+  const std::vector<SequenceFrames> schedule =
+      ScheduleFrames(listed, spec.step, FramesLabel(args.run.frames));
+  std::vector<FrameId> frames;
+  for (const SequenceFrames& s : schedule)
+    frames.insert(frames.end(), s.frames.begin(), s.frames.end());
+  std::ostream* progress = args.run.quiet ? nullptr : &std::cerr;
+  const std::unique_ptr<BoxSource> boxes = OpenBoxSource(args.run.boxes, *dataset);
+  const PreparedRun prepared = PrepareRun(*dataset, schedule, *boxes, probe->Needs(), progress);
+
+  spec.evaluate.summary.symmetric = ParseSymmetricSet(args.symmetric, dataset->classes());
+  spec.evaluate.threads = args.threads;
+  // A frame on which the predictor returns nothing has no CSV line: counted, as with
+  // `evaluate --allow-missing` (every frame was checked to be in the dataset above).
+  spec.evaluate.allow_missing = true;
+  spec.evaluate.progress = progress;
+  Ablation ablation = RunAblation(*dataset, prepared, frames, spec, progress);
+  ablation.results.provenance.posebench_version = kVersion;
+  ablation.results.provenance.created = UtcNowIso8601();
+  ablation.results.provenance.frames = FramesLabel(args.run.frames);
+  ablation.results.provenance.command_line = CommandLine();
+
+  const fs::path dir(args.out);
+  const std::string results_path = (dir / "results.json").string();
+  const std::string ablation_path = (dir / "ablation.json").string();
+  const std::string framerates_path = (dir / "framerates.json").string();
+  WriteFileAtomically(results_path,
+                      [&](std::ostream& os) { WriteResultsJson(ablation.results, os); });
+  for (const AblationLength& a : ablation.runs) {
+    WriteFileAtomically((dir / fmt::format("estimates_L{}.csv", a.length)).string(),
+                        [&](std::ostream& os) { WriteBopCsv(a.run, os); });
+  }
+  WriteFileAtomically(ablation_path, [&](std::ostream& os) {
+    WriteAblationJson(ablation, "results.json", args.published, os);
+  });
+  WriteFileAtomically(framerates_path, [&](std::ostream& os) {
+    WriteFrameratesJson(FramerateRows(ablation), MachineDescription(), os);
+  });
+  if (!args.run.quiet) {
+    const std::vector<TableMetric> metrics = ParseTableMetrics("ad-s,adds");
+    WriteMarkdown({BuildAblationTable(ReadAblationJson(ablation_path), metrics, std::nullopt),
+                   BuildFramerateTable(ReadFrameratesJson(framerates_path), std::nullopt)},
+                  out);
+    for (const AblationLength& a : ablation.runs) {
+      out << fmt::format("{}: {}\n", a.method, RateLine(a.run));
+    }
+    out << "wrote " << results_path << ", " << ablation_path << ", " << framerates_path
+        << " and estimates_L*.csv\n";
+  }
+  return 0;
+}
+
+Command AblateCommand() {
+  return {"ablate", "video-length ablation of a predictor (Table 4) with frame rates (Table 3)",
+          [](CLI::App& app) -> RunFunction {
+            auto args = std::make_shared<AblateArgs>();
+            AddPredictorRunOptions(app, args->run);
+            app.add_option("--lengths", args->lengths,
+                           "window lengths L, comma-separated (default 1,2,5,7,10)");
+            app.add_option("--name", args->name,
+                           "method name prefix (default: the predictor's name); methods are "
+                           "'NAME L=<n>'");
+            app.add_option("--published", args->published,
+                           "published_method of the ablation file (the paper's Table 4 rows "
+                           "'<name> L=<n>')");
+            app.add_option("--symmetric", args->symmetric,
+                           "objects scored with ADD-S in ADD(-S): none, densefusion (default), "
+                           "bop, or a list");
+            app.add_option("--threads", args->threads, "evaluation threads (default: all cores)");
+            app.add_option("--out", args->out, "output folder")->required();
+            return [args] { return RunAblate(*args, std::cout); };
+          }};
+}
+
+}  // namespace posebench::cli

@@ -1,0 +1,73 @@
+// posebench predict: run a predictor causally over a dataset's frames and write its estimates as
+// a BOP19 results CSV (docs/predictors.md).
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "baselines/ablate.h"
+#include "baselines/registry.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "tools/command.h"
+#include "tools/evaluate_run.h"
+#include "tools/predict_run.h"
+
+namespace posebench::cli {
+namespace {
+
+struct PredictArgs {
+  PredictorRunArgs run;
+  int window = 1;
+  std::string out;
+  std::string framerates;
+};
+
+int RunPredict(const PredictArgs& args) {
+  RunSettings settings{args.window, args.run.step};
+  std::string error;
+  if (!settings.Check(&error)) throw UsageError("--" + error);
+  const std::unique_ptr<Dataset> dataset = OpenDataset(args.run.dataset, args.run.layout);
+  const std::map<std::string, std::string> options = ParseSettings(args.run.settings);
+  std::unique_ptr<Predictor> predictor =
+      CreatePredictor(args.run.predictor, options, *dataset, settings);
+  const std::vector<FrameId> listed = SelectPredictFrames(*dataset, args.run.frames);
+  if (listed.empty()) throw InputError(FramesLabel(args.run.frames), "", "a non-empty frame list");
+  const std::vector<SequenceFrames> schedule =
+      ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames));
+  std::ostream* progress = args.run.quiet ? nullptr : &std::cerr;
+  const std::unique_ptr<BoxSource> boxes = OpenBoxSource(args.run.boxes, *dataset);
+  const PreparedRun prepared = PrepareRun(*dataset, schedule, *boxes, predictor->Needs(), progress);
+  const PredictionRun run = RunPredictor(*predictor, prepared, settings, progress);
+  WriteFileAtomically(args.out, [&](std::ostream& os) { WriteBopCsv(run, os); });
+  if (!args.framerates.empty()) {
+    const std::string name = DisplayName(*predictor, args.run.predictor);
+    const FramerateRow row{fmt::format("{} L={}", name, args.window), "",
+                           static_cast<int64_t>(run.frames.size()), run.seconds, run.objects};
+    WriteFileAtomically(args.framerates, [&](std::ostream& os) {
+      WriteFrameratesJson({row}, MachineDescription(), os);
+    });
+  }
+  if (!args.run.quiet) {
+    std::cout << RateLine(run) << "\nwrote " << args.out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command PredictCommand() {
+  return {"predict", "run a predictor causally over the frames and write a BOP19 results CSV",
+          [](CLI::App& app) -> RunFunction {
+            auto args = std::make_shared<PredictArgs>();
+            AddPredictorRunOptions(app, args->run);
+            app.add_option("--window", args->window,
+                           "window length L: frames a predictor may combine (default 1)");
+            app.add_option("--framerates", args->framerates,
+                           "also write the run's frame rate (posebench.framerates/1)");
+            app.add_option("--out", args->out, "BOP19 results CSV to write")->required();
+            return [args] { return RunPredict(*args); };
+          }};
+}
+
+}  // namespace posebench::cli
