@@ -1,11 +1,16 @@
 # Predictors: the causal video predictor interface (predictor.h), the registry (one line per
 # predictor) and each predictor in its own file.
 posebench_library(posebench_baselines
-  SRCS dump_predictor.cc predictor.cc registry.cc run.cc run_inputs.cc temporal_fusion.cc
-    temporal_smoother.cc ablate.cc
+  SRCS ablate.cc dump_predictor.cc predictor.cc registry.cc run.cc run_inputs.cc
+    temporal_fusion.cc temporal_smoother.cc
   DEPS posebench_eval posebench_loaders posebench_core posebench_opencv fmt::fmt
     nlohmann_json::nlohmann_json)
 
+if(POSEBENCH_BUILD_TESTS)
+  posebench_library(posebench_baselines_testing
+    SRCS baselines_testing.cc
+    DEPS posebench_baselines posebench_synth posebench_test_support)
+endif()
 posebench_test(baselines_test
-  SRCS registry_test.cc
-  DEPS posebench_baselines)
+  SRCS predictor_contract_test.cc registry_test.cc
+  DEPS posebench_baselines posebench_baselines_testing)

@@ -1,0 +1,28 @@
+// Test helpers of baselines/: a small synthetic dataset (posebench synth) and predictor settings
+// that replay its simulated methods.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "baselines/run.h"
+#include "loaders/dataset.h"
+
+namespace posebench::testing_support {
+
+// Writes a synthetic dataset (every frame a keyframe, so every dump has every frame) into a fresh
+// folder and returns its root.
+std::string WriteTestDataset(const std::string& name, int num_scenes, int frames_per_scene);
+
+// `--set` settings replaying the simulated method of `format` (posecnn, densefusion, bop,
+// videopose) of the dataset at `root`; empty when the dataset has no such method.
+std::map<std::string, std::string> DumpSettings(const std::string& format, const std::string& root);
+
+// Creates the predictor and runs it over `frames` (gt boxes) with window L.
+PredictionRun RunOn(const Dataset& dataset, const std::string& predictor,
+                    const std::map<std::string, std::string>& settings,
+                    const std::vector<FrameId>& frames, int window);
+
+}  // namespace posebench::testing_support
