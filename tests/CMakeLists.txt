@@ -42,3 +42,10 @@ posebench_test(synth_known_answers_test
   SRCS synth_known_answers_test.cc
   DEPS posebench_test_support posebench_synth posebench_eval
   LABELS e2e)
+
+# Predictors (docs/predictors.md): predict, ablate and predictors end to end.
+posebench_test(predict_e2e_test
+  SRCS predict_e2e_test.cc
+  DEPS posebench_test_support posebench_eval posebench_loaders
+  LABELS e2e)
+add_dependencies(predict_e2e_test posebench)

@@ -1,0 +1,207 @@
+// posebench predict and ablate, end to end on the synthetic dataset (docs/predictors.md):
+// `predict` with a dump predictor reproduces the dump's own `evaluate` numbers; `ablate` writes
+// one method per length, each equal to a separate predict + evaluate run; bad input exits 2
+// naming what is wrong and writes nothing.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "eval/results.h"
+#include "loaders/mat_file.h"
+#include "loaders/ycbv_meta.h"
+#include "tests/cli_runner.h"
+
+namespace posebench {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_support::CliResult;
+using testing_support::FreshDir;
+using testing_support::RunPosebench;
+
+class PredictE2e : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(FreshDir("predict_e2e"));
+    root_ = new std::string(*dir_ + "/ds");
+    const CliResult r = RunPosebench(
+        {"synth", "--out", *root_, "--scenes", "2", "--frames", "30", "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete root_;
+  }
+  static std::string PoseCnn() { return *root_ + "/results_PoseCNN_RSS2018"; }
+  static std::string* dir_;
+  static std::string* root_;
+};
+std::string* PredictE2e::dir_ = nullptr;
+std::string* PredictE2e::root_ = nullptr;
+
+void ExpectSameNumbers(const MethodResult& a, const MethodResult& b) {
+  ASSERT_EQ(a.instances.size(), b.instances.size());
+  for (const auto& [object, row] : a.summary.rows) {
+    const SummaryRow& other = b.summary.rows.at(object);
+    EXPECT_EQ(row.n, other.n) << object;
+    EXPECT_EQ(row.misses, other.misses) << object;
+    EXPECT_NEAR(row.add_auc, other.add_auc, 1e-9) << object;
+    EXPECT_NEAR(row.adds_auc, other.adds_auc, 1e-9) << object;
+    EXPECT_NEAR(row.add_or_adds_auc, other.add_or_adds_auc, 1e-9) << object;
+  }
+  EXPECT_EQ(a.events.estimates, b.events.estimates);
+  EXPECT_EQ(a.events.ignored_estimates, b.events.ignored_estimates);
+}
+
+TEST_F(PredictE2e, DumpPredictorReproducesTheDumpsEvaluation) {
+  for (const char* variable : {"poses", "poses_icp"}) {
+    const std::string csv = *dir_ + "/posecnn_" + variable + ".csv";
+    CliResult r = RunPosebench({"predict", "--dataset", *root_, "--predictor", "posecnn", "--set",
+                                "path=" + PoseCnn(), "--set", std::string("variable=") + variable,
+                                "--out", csv, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string results = *dir_ + "/eval_" + variable + ".json";
+    r = RunPosebench({"evaluate", "--dataset", *root_, "--method",
+                      "dump=posecnn:" + PoseCnn() + ":" + variable, "--method",
+                      "replayed=bop:" + csv, "--out", results, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const ResultsFile file = ReadResultsJson(results);
+    ExpectSameNumbers(*file.FindMethod("dump"), *file.FindMethod("replayed"));
+  }
+}
+
+TEST_F(PredictE2e, AblateEqualsSeparatePredictAndEvaluateRuns) {
+  const std::string out = *dir_ + "/ablate";
+  const std::vector<std::string> predictor = {
+      "--predictor", "temporal_smoother",      "--set", "base=posecnn",
+      "--set",       "base.path=" + PoseCnn(), "--set", "base.variable=poses"};
+  std::vector<std::string> args = {"ablate", "--dataset", *root_, "--lengths",
+                                   "1,3,6",  "--out",     out};
+  args.insert(args.end(), predictor.begin(), predictor.end());
+  CliResult r = RunPosebench(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("L=6"), std::string::npos) << r.out;  // the Table-4-style table
+  const ResultsFile ablation = ReadResultsJson(out + "/results.json");
+  ASSERT_EQ(ablation.methods.size(), 3u);
+  for (int length : {1, 3, 6}) {
+    const std::string name =
+        "temporal_smoother (dataset camera motion) L=" + std::to_string(length);
+    const MethodResult* m = ablation.FindMethod(name);
+    ASSERT_NE(m, nullptr) << name;
+    const std::string csv = *dir_ + "/separate_L" + std::to_string(length) + ".csv";
+    std::vector<std::string> p = {
+        "predict", "--dataset", *root_,   "--window", std::to_string(length),
+        "--out",   csv,         "--quiet"};
+    p.insert(p.end(), predictor.begin(), predictor.end());
+    r = RunPosebench(p);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string results = *dir_ + "/separate_L" + std::to_string(length) + ".json";
+    r = RunPosebench({"evaluate", "--dataset", *root_, "--method", "separate=bop:" + csv,
+                      "--allow-missing", "--out", results, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const ResultsFile separate_file = ReadResultsJson(results);
+    const MethodResult& separate = separate_file.methods.at(0);
+    // The same CSV text read by the same reader: identical numbers, not merely close.
+    for (const auto& [object, row] : m->summary.rows) {
+      EXPECT_EQ(row.add_auc, separate.summary.rows.at(object).add_auc) << object;
+      EXPECT_EQ(row.adds_auc, separate.summary.rows.at(object).adds_auc) << object;
+      EXPECT_EQ(row.add_or_adds_auc, separate.summary.rows.at(object).add_or_adds_auc) << object;
+    }
+    EXPECT_TRUE(fs::exists(out + "/estimates_L" + std::to_string(length) + ".csv"));
+  }
+  // The L=1 run and the L=6 run differ (the smoother does something on this data).
+  EXPECT_NE(ablation.methods[0].summary.rows.at(kAllObjects).add_auc,
+            ablation.methods[2].summary.rows.at(kAllObjects).add_auc);
+  // The files `table` reads.
+  r = RunPosebench({"table", "--kind", "ablation", "--ablation", out + "/ablation.json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("L=3"), std::string::npos) << r.out;
+  r = RunPosebench({"table", "--kind", "framerate", "--framerates", out + "/framerates.json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("L=6"), std::string::npos) << r.out;
+}
+
+void ExpectUsageFailure(const std::vector<std::string>& args, const std::string& message,
+                        const std::string& output) {
+  const CliResult r = RunPosebench(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(output)) << output;
+}
+
+TEST_F(PredictE2e, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
+  const std::string out = *dir_ + "/bad.csv";
+  const std::vector<std::string> base = {"predict", "--dataset", *root_, "--out", out};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  ExpectUsageFailure(with({"--predictor", "no_such"}), "'no_such'", out);
+  ExpectUsageFailure(
+      with({"--predictor", "posecnn", "--set", "path=" + PoseCnn(), "--set", "colour=red"}),
+      "colour", out);
+  ExpectUsageFailure(with({"--predictor", "posecnn", "--set", "path=" + PoseCnn(), "--set",
+                           "variable=poses_fancy"}),
+                     "variable=poses_fancy", out);
+  ExpectUsageFailure(with({"--predictor", "temporal_smoother", "--set", "base=posecnn", "--set",
+                           "base.path=" + PoseCnn(), "--set", "max_rotation_deg=wide"}),
+                     "max_rotation_deg", out);
+  ExpectUsageFailure(
+      with({"--predictor", "posecnn", "--set", "path=" + PoseCnn(), "--window", "0"}), "window",
+      out);
+  ExpectUsageFailure({"ablate", "--dataset", *root_, "--predictor", "posecnn", "--set",
+                      "path=" + PoseCnn(), "--lengths", "2,0", "--out", *dir_ + "/bad_ablate"},
+                     "--lengths", *dir_ + "/bad_ablate");
+  // A frame list that is not in time order.
+  const std::string list = *dir_ + "/backwards.txt";
+  std::ofstream(list) << "0048/000001\n0048/000003\n0048/000002\n";
+  ExpectUsageFailure(
+      with({"--predictor", "posecnn", "--set", "path=" + PoseCnn(), "--frames", list}), "entry 3",
+      out);
+  // Missing camera poses for motion=odometry: a copy of the dataset whose 0049/000006-meta.mat
+  // lacks rotation_translation_matrix.
+  const std::string copy = *dir_ + "/no_camera";
+  fs::copy(*root_, copy, fs::copy_options::recursive);
+  const std::string meta = copy + "/data/0049/000006-meta.mat";
+  const YcbvMeta m = ReadYcbvMeta(meta);
+  {
+    MatWriter w = MatWriter::Create(meta);
+    std::vector<double> poses;
+    for (const auto& p : m.cam_from_model) {
+      for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 3; ++i) poses.push_back(p(i, j));
+      }
+    }
+    w.WriteDouble("poses", poses, {3, 4, m.cam_from_model.size()});
+    std::vector<double> classes(m.class_indexes.begin(), m.class_indexes.end());
+    w.WriteDouble("cls_indexes", classes, {classes.size(), 1});
+    w.WriteDouble("intrinsic_matrix",
+                  std::vector<double>(m.intrinsic_matrix.data(), m.intrinsic_matrix.data() + 9),
+                  {3, 3});
+    w.WriteDouble("factor_depth", std::vector<double>{m.factor_depth}, {1, 1});
+    w.Close();
+  }
+  ExpectUsageFailure({"predict", "--dataset", copy, "--predictor", "temporal_smoother", "--set",
+                      "base=posecnn", "--set", "base.path=" + PoseCnn(), "--out", out},
+                     "0049/000006-meta.mat: variable 'rotation_translation_matrix'", out);
+  // The same run without odometry needs no camera poses.
+  const CliResult r =
+      RunPosebench({"predict", "--dataset", copy, "--predictor", "temporal_smoother", "--set",
+                    "base=posecnn", "--set", "base.path=" + PoseCnn(), "--set",
+                    "motion=constant-velocity", "--out", out, "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(PredictE2e, PredictorsListsEveryPredictorWithItsOptions) {
+  const CliResult r = RunPosebench({"predictors"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* text : {"posecnn", "densefusion", "bop", "videopose", "temporal_smoother",
+                           "max_translation_m", "constant-velocity", "variable"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text;
+  }
+}
+
+}  // namespace
+}  // namespace posebench
