@@ -3,6 +3,7 @@
 // reproduces the dump's own evaluation exactly. A format added to MethodFormats() (PoseRBPF)
 // becomes a predictor with no change here: formats not listed below take `option`, the OPTION
 // part of FORMAT:PATH:OPTION.
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,14 +13,16 @@
 #include "baselines/registry.h"
 #include "core/error.h"
 #include "eval/method_spec.h"
+#include "loaders/bop_csv_dump.h"
 
 namespace posebench {
 namespace {
 
 class DumpPredictor : public Predictor {
  public:
-  DumpPredictor(std::unique_ptr<ResultDump> dump, bool missing_is_error)
-      : dump_(std::move(dump)), missing_is_error_(missing_is_error) {}
+  DumpPredictor(std::unique_ptr<ResultDump> dump, bool missing_is_error,
+                std::map<FrameId, double> seconds)
+      : dump_(std::move(dump)), missing_is_error_(missing_is_error), seconds_(std::move(seconds)) {}
 
   void BeginSequence(const SequenceInfo& /*sequence*/) override {}
 
@@ -34,6 +37,10 @@ class DumpPredictor : public Predictor {
       return out;
     }
     out.estimates = dump_->Read(frame.id()).estimates;
+    // A BOP19 CSV's `time` column is the method's own measurement of the image: reported as the
+    // frame's time, so that frame rates of a replayed submission are the submission's.
+    const auto it = seconds_.find(frame.id());
+    if (it != seconds_.end()) out.seconds = it->second;
     return out;
   }
 
@@ -42,6 +49,7 @@ class DumpPredictor : public Predictor {
  private:
   std::unique_ptr<ResultDump> dump_;
   bool missing_is_error_;
+  std::map<FrameId, double> seconds_;  // bop: the CSV's time per image (when >= 0)
 };
 
 std::vector<OptionSpec> FormatOptions(const std::string& format) {
@@ -101,16 +109,23 @@ std::string MethodText(const std::string& format, const PredictorOptions& o) {
 std::vector<PredictorInfo> DumpPredictorInfos() {
   std::vector<PredictorInfo> infos;
   for (const std::string& format : MethodFormats()) {
-    infos.push_back({format,
-                     fmt::format("replays a {} result dump (the evaluate --method format '{}')",
-                                 format, format),
-                     FormatOptions(format),
-                     [format](const PredictorContext& c) -> std::unique_ptr<Predictor> {
-                       MethodInput input =
-                           OpenMethod(ParseMethodSpec(MethodText(format, c.options)), c.dataset);
-                       return std::make_unique<DumpPredictor>(
-                           std::move(input.dump), c.options.GetString("missing") == "error");
-                     }});
+    infos.push_back(
+        {format,
+         fmt::format("replays a {} result dump (the evaluate --method format '{}')", format,
+                     format),
+         FormatOptions(format), [format](const PredictorContext& c) -> std::unique_ptr<Predictor> {
+           MethodInput input =
+               OpenMethod(ParseMethodSpec(MethodText(format, c.options)), c.dataset);
+           std::map<FrameId, double> seconds;
+           if (format == "bop") {
+             for (const BopCsvRow& row : ReadBopCsv(c.options.GetString("path"))) {
+               if (row.time_s >= 0.0) seconds.emplace(row.id, row.time_s);
+             }
+           }
+           return std::make_unique<DumpPredictor>(std::move(input.dump),
+                                                  c.options.GetString("missing") == "error",
+                                                  std::move(seconds));
+         }});
   }
   return infos;
 }

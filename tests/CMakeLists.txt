@@ -46,6 +46,6 @@ posebench_test(synth_known_answers_test
 # Predictors (docs/predictors.md): predict, ablate and predictors end to end.
 posebench_test(predict_e2e_test
   SRCS predict_e2e_test.cc
-  DEPS posebench_test_support posebench_eval posebench_loaders
+  DEPS posebench_test_support posebench_eval posebench_loaders nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(predict_e2e_test posebench)

@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "eval/results.h"
+#include "loaders/bop_csv_dump.h"
 #include "loaders/mat_file.h"
 #include "loaders/ycbv_meta.h"
 #include "tests/cli_runner.h"
@@ -120,6 +123,28 @@ TEST_F(PredictE2e, AblateEqualsSeparatePredictAndEvaluateRuns) {
   r = RunPosebench({"table", "--kind", "framerate", "--framerates", out + "/framerates.json"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("L=6"), std::string::npos) << r.out;
+}
+
+TEST_F(PredictE2e, FrameRatesOfAReplayedBopCsvComeFromItsTimeColumn) {
+  std::string csv;
+  for (const auto& entry : fs::directory_iterator(*root_ + "/results_bop19")) {
+    csv = entry.path().string();
+  }
+  ASSERT_FALSE(csv.empty());
+  std::map<FrameId, double> per_image;
+  for (const BopCsvRow& row : ReadBopCsv(csv)) per_image[row.id] = row.time_s;
+  double expected = 0.0;
+  for (const auto& [id, seconds] : per_image) expected += seconds;
+  ASSERT_GT(expected, 0.0);
+  const std::string rates = *dir_ + "/bop_rates.json";
+  const CliResult r =
+      RunPosebench({"predict", "--dataset", *root_, "--predictor", "bop", "--set", "path=" + csv,
+                    "--out", *dir_ + "/bop.csv", "--framerates", rates, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(testing_support::ReadFile(rates));
+  EXPECT_EQ(j["schema"], "posebench.framerates/1");
+  EXPECT_EQ(j["rates"][0]["frames"], static_cast<int>(per_image.size()));
+  EXPECT_NEAR(j["rates"][0]["seconds"].get<double>(), expected, 1e-9 * expected);
 }
 
 void ExpectUsageFailure(const std::vector<std::string>& args, const std::string& message,
