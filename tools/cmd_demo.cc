@@ -1,6 +1,6 @@
 // posebench demo: the whole suite on the built-in synthetic dataset, in one command. It runs the
-// same commands a user would (synth, evaluate, table, plot, report) through the command table,
-// and prints each one, so the demo doubles as a worked example (docs/demo.md).
+// same commands a user would (synth, evaluate, table, plot, report, ablate) through the command
+// table, and prints each one, so the demo doubles as a worked example (docs/demo.md).
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +91,18 @@ int RunDemo(const DemoArgs& args) {
                 {"--results", results, "--format", "md", "--out", (out / "table.md").string()});
 
   std::cout << ReadFileToString((out / "table.md").string()) << "\n";
+
+  // The video half: the classical temporal-fusion control over the simulated PoseCNN, as a
+  // video-length ablation (Table 4) with its frame rates (Table 3).
+  for (const synth::SynthMethod& m : synth::SynthMethods()) {
+    if (m.name != "SimPoseCNN") continue;
+    RunSubcommand(
+        AblateCommand(),
+        {"--dataset", root, "--predictor", "temporal_smoother", "--set", "base=posecnn", "--set",
+         "base.path=" + (fs::path(root) / m.path).string(), "--set", "base.variable=" + m.option,
+         "--set", "motion=odometry", "--lengths", "1,2,5,10", "--threads",
+         std::to_string(args.threads), "--out", (out / "ablation").string()});
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << fmt::format(
@@ -101,7 +113,9 @@ int RunDemo(const DemoArgs& args) {
       "  table.tex/.csv/.html  the same table as LaTeX (booktabs), CSV and HTML\n"
       "  stats.md          misses, duplicates, ADD-S < 2 cm per method\n"
       "  plots/            accuracy-threshold curves (SVG and PNG), ALL and per object\n"
-      "  report/           one self-contained HTML page: open report/report.html\n",
+      "  report/           one self-contained HTML page: open report/report.html\n"
+      "  ablation/         temporal_smoother over SimPoseCNN at L = 1, 2, 5, 10: results.json,\n"
+      "                    ablation.json, framerates.json, estimates_L*.csv (docs/predictors.md)\n",
       seconds, args.out);
   return 0;
 }
