@@ -1,7 +1,8 @@
 // YCB-Video per-frame annotation `data/SSSS/FFFFFF-meta.mat` (MAT v5). Only the variables below
 // are read, each through its own Mat_VarRead; `vertmap` (480x640x3 single), `center`,
 // `rotation_translation_matrix` are never touched by ReadYcbvMeta (ReadYcbvCamFromWorld reads
-// the camera pose on its own). Format: docs/formats-ycbv.md.
+// the camera pose on its own; CheckYcbvMetaFile, for `posebench verify`, also reads it).
+// Format: docs/formats-ycbv.md.
 #pragma once
 
 #include <optional>
@@ -42,17 +43,32 @@ YcbvMeta ReadYcbvMeta(const std::string& path);
 YcbvMeta ReadYcbvMeta(MatFile& file);
 
 // The frame's ground truth. Each pose must be a rotation (Rigid3FromMatrix, tolerance 1e-3;
-// re-orthonormalised), else InputError naming `source`, variable 'poses' and the instance;
-// class indices above `num_classes` are an InputError (num_classes <= 0: not checked);
-// intrinsic_matrix must be [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0.
+// used as stored, or the nearest rotation with RotationMode::kNearestRotation), else InputError
+// naming `source`, variable 'poses' and the instance; class indices above `num_classes` are an
+// InputError (num_classes <= 0: not checked); intrinsic_matrix must be [fx 0 cx; 0 fy cy; 0 0 1]
+// with fx, fy > 0.
 FrameGt FrameGtFromYcbvMeta(const YcbvMeta& meta, const FrameId& id, const std::string& source,
-                            int num_classes = 0);
+                            int num_classes = 0, RotationMode rotations = RotationMode::kAsStored);
+
+// What `posebench verify` checks in a -meta.mat, never reading `vertmap`: the variables present
+// and their classes (headers only: MatFile::VariableNames, ClassOf), then everything evaluation
+// reads (ReadYcbvMeta, FrameGtFromYcbvMeta: shapes, classes, finite values, rotations; class
+// indices up to `num_classes`) and, when present, `rotation_translation_matrix` (3x4 double, the
+// camera pose that motion=odometry uses).
+struct YcbvMetaCheck {
+  // Empty when the file passes, else the first problem without the path ("variable 'poses':
+  // expected 3x4xN double, got 3x3 double").
+  std::string problem;
+  std::vector<std::string> variables;  // in file order (empty when the file cannot be opened)
+  bool has_camera_pose = false;        // rotation_translation_matrix present and well formed
+};
+YcbvMetaCheck CheckYcbvMetaFile(const std::string& path, int num_classes);
 
 // The camera pose of the frame, `rotation_translation_matrix` (3x4 double [R | t]): cam_from_world,
-// x_in_cam = R * x_in_world + t, metres (checked on two real YCB-Video frames: R^-1 * poses is the
-// same for both; loaders/ycbv_meta_test.cc). nullopt when the file has no such variable; any
-// other shape, a non-finite value or R not a rotation (tolerance 1e-3) is an InputError naming
-// the file and the variable. Read on its own (ReadYcbvMeta does not touch it).
+// x_in_cam = R * x_in_world + t, metres (the reading of users of the real dataset and what
+// `posebench synth` writes; loaders/ycbv_camera_pose_test.cc). nullopt when the file has no such
+// variable; any other shape, a non-finite value or R not a rotation (tolerance 1e-3) is an
+// InputError naming the file and the variable. Read on its own (ReadYcbvMeta does not touch it).
 std::optional<Rigid3> ReadYcbvCamFromWorld(MatFile& file);
 std::optional<Rigid3> ReadYcbvCamFromWorld(const std::string& path);
 
