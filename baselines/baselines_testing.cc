@@ -1,11 +1,57 @@
 #include "baselines/baselines_testing.h"
 
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
 #include "baselines/registry.h"
+#include "core/object_classes.h"
 #include "eval/method_spec.h"
+#include "loaders/mat_file.h"
 #include "synth/synth.h"
 #include "tests/cli_runner.h"
 
 namespace posebench::testing_support {
+
+namespace {
+
+// PoseRBPF's two output forms (docs/formats-poserbpf.md) of the ground truth moved by 1 cm:
+// ROOT/poserbpf_mat/SSSS_FFFFFF.mat and ROOT/poserbpf_logs/Pose_<obj>_seq1.txt.
+void WritePoseRbpfFiles(const std::string& root) {
+  const auto dataset = OpenYcbvDataset(root);
+  std::filesystem::create_directories(root + "/poserbpf_logs");
+  std::map<int, std::ofstream> logs;
+  for (const FrameId& id : dataset->DefaultFrames()) {
+    const FrameGt gt = dataset->LoadFrameGt(id);
+    const size_t n = gt.instances.size();
+    std::vector<double> rois(n * 7, 0.0);
+    std::vector<double> poses(n * 7, 0.0);
+    for (size_t k = 0; k < n; ++k) {
+      const GtInstance& inst = gt.instances[k];
+      const std::array<double, 4> q = QuaternionWxyzFromRotation(inst.cam_from_model.rotation);
+      const Eigen::Vector3d t = inst.cam_from_model.translation + Eigen::Vector3d(0.01, 0, 0);
+      const double row[7] = {0, static_cast<double>(inst.class_index - 1), 10, 10, 50, 50, 0.9};
+      const double pose[7] = {q[0], q[1], q[2], q[3], t.x(), t.y(), t.z()};
+      for (size_t c = 0; c < 7; ++c) {
+        rois[k + n * c] = row[c];  // column-major
+        poses[k + n * c] = pose[c];
+      }
+      const std::string name = ObjectClasses::Ycbv().Name(inst.class_index);
+      std::ofstream& log = logs[inst.class_index];
+      if (!log.is_open()) log.open(root + "/poserbpf_logs/Pose_" + name + "_seq1.txt");
+      log << fmt::format("{} {} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} \n", name,
+                         id.ToString(), t.x(), t.y(), t.z(), q[0], q[1], q[2], q[3]);
+    }
+    MatWriter out = MatWriter::Create(
+        fmt::format("{}/poserbpf_mat/{:04d}_{:06d}.mat", root, id.scene, id.frame));
+    out.WriteDouble("rois", rois, {n, 7});
+    out.WriteDouble("poses", poses, {n, 7});
+    out.Close();
+  }
+}
+
+}  // namespace
 
 std::string WriteTestDataset(const std::string& name, int num_scenes, int frames_per_scene) {
   const std::string root = FreshDir(name);
@@ -16,11 +62,14 @@ std::string WriteTestDataset(const std::string& name, int num_scenes, int frames
   options.video_window = 3;
   options.threads = 1;
   synth::WriteSyntheticDataset(options, root);
+  WritePoseRbpfFiles(root);
   return root;
 }
 
 std::map<std::string, std::string> DumpSettings(const std::string& format,
                                                 const std::string& root) {
+  if (format == "poserbpf") return {{"path", root + "/poserbpf_mat"}};
+  if (format == "poserbpf-log") return {{"path", root + "/poserbpf_logs"}};
   for (const synth::SynthMethod& m : synth::SynthMethods()) {
     if (m.format != format) continue;
     const MethodSpec spec = ParseMethodSpec(m.SpecText(root));

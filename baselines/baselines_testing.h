@@ -13,11 +13,11 @@
 namespace posebench::testing_support {
 
 // Writes a synthetic dataset (every frame a keyframe, so every dump has every frame) into a fresh
-// folder and returns its root.
+// folder, plus PoseRBPF outputs of it in both forms, and returns its root.
 std::string WriteTestDataset(const std::string& name, int num_scenes, int frames_per_scene);
 
 // `--set` settings replaying the simulated method of `format` (posecnn, densefusion, bop,
-// videopose) of the dataset at `root`; empty when the dataset has no such method.
+// videopose, poserbpf, poserbpf-log) of the dataset at `root`; empty when it has none.
 std::map<std::string, std::string> DumpSettings(const std::string& format, const std::string& root);
 
 // Creates the predictor and runs it over `frames` (gt boxes) with window L.

@@ -56,7 +56,9 @@ std::vector<OptionSpec> FormatOptions(const std::string& format) {
   std::vector<OptionSpec> options = {{"path",
                                       OptionType::kPath,
                                       "",
-                                      format == "bop" ? "the BOP19 CSV file" : "the results folder",
+                                      format == "bop"            ? "the BOP19 CSV file"
+                                      : format == "poserbpf-log" ? "a log file or a folder of logs"
+                                                                 : "the results folder",
                                       true,
                                       {}}};
   if (format == "posecnn") {
@@ -74,7 +76,15 @@ std::vector<OptionSpec> FormatOptions(const std::string& format) {
                        "ROOT/results_PoseCNN_RSS2018)",
                        false,
                        {}});
-  } else if (format != "bop" && format != "videopose") {
+  } else if (format == "poserbpf") {
+    options.push_back({"objects",
+                       OptionType::kString,
+                       "",
+                       "the run's object list, comma-separated (default: all classes in class "
+                       "order)",
+                       false,
+                       {}});
+  } else if (format != "bop" && format != "videopose" && format != "poserbpf-log") {
     options.push_back({"option",
                        OptionType::kString,
                        "",
@@ -98,6 +108,8 @@ std::string MethodText(const std::string& format, const PredictorOptions& o) {
     text += ":" + o.GetString("variable");
   } else if (format == "densefusion") {
     if (o.Has("rois")) text += ":rois=" + o.GetString("rois");
+  } else if (format == "poserbpf") {
+    if (o.Has("objects")) text += ":objects=" + o.GetString("objects");
   } else if (o.values().count("option") && o.Has("option")) {
     text += ":" + o.GetString("option");
   }

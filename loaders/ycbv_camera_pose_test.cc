@@ -25,7 +25,7 @@ TEST(YcbvCameraPose, RealSamplesHaveACameraPose) {
     const std::optional<Rigid3> cam_from_world = ReadYcbvCamFromWorld(file);
     ASSERT_TRUE(cam_from_world.has_value()) << path;
     EXPECT_EQ(file.variables_read(), std::vector<std::string>{"rotation_translation_matrix"});
-    EXPECT_NEAR(cam_from_world->rotation.determinant(), 1.0, 1e-9) << path;
+    EXPECT_NEAR(cam_from_world->rotation.determinant(), 1.0, 1e-5) << path;  // used as stored
     EXPECT_LT(cam_from_world->translation.norm(), 10.0) << path;  // metres, not millimetres
   }
 }
