@@ -49,9 +49,11 @@ void ExpectSameNumbers(const MethodResult& a, const MethodResult& b) {
     const SummaryRow& other = b.summary.rows.at(object);
     EXPECT_EQ(row.n, other.n) << object;
     EXPECT_EQ(row.misses, other.misses) << object;
-    EXPECT_NEAR(row.add_auc, other.add_auc, 1e-9) << object;
-    EXPECT_NEAR(row.adds_auc, other.adds_auc, 1e-9) << object;
-    EXPECT_NEAR(row.add_or_adds_auc, other.add_or_adds_auc, 1e-9) << object;
+    // Identical: R goes through the CSV with 17 digits and is used as stored; t's mm round trip
+    // happens to be exact on this data (in general it may change the last bit).
+    EXPECT_EQ(row.add_auc, other.add_auc) << object;
+    EXPECT_EQ(row.adds_auc, other.adds_auc) << object;
+    EXPECT_EQ(row.add_or_adds_auc, other.add_or_adds_auc) << object;
   }
   EXPECT_EQ(a.events.estimates, b.events.estimates);
   EXPECT_EQ(a.events.ignored_estimates, b.events.ignored_estimates);
