@@ -36,8 +36,13 @@ void Progress::Print(bool final_line) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const int64_t done = done_.load();
   const double rate = seconds > 0.0 ? static_cast<double>(done) / seconds : 0.0;
-  *out_ << fmt::format("\r{}: {}/{} ({:.0f}/s, {:.1f} s){}", label_, done, total_, rate, seconds,
-                       final_line ? "\n" : "")
+  // Time left at the rate so far, while running (the final line gives the elapsed time only).
+  const std::string left =
+      !final_line && rate > 0.0 && total_ > done
+          ? fmt::format(", {:.0f} s left", static_cast<double>(total_ - done) / rate)
+          : "";
+  *out_ << fmt::format("\r{}: {}/{} ({:.0f}/s, {:.1f} s{}){}", label_, done, total_, rate, seconds,
+                       left, final_line ? "\n" : "")
         << std::flush;
   printed_ = true;
 }

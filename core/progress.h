@@ -1,5 +1,6 @@
 // Progress on stderr for long runs: silent for the first second, then a line
-// "label: done/total (rate/s)" at most every 0.5 s, and a final line. Thread-safe Add().
+// "label: done/total (rate/s, elapsed s, N s left)" at most every 0.5 s, and a final line.
+// Thread-safe Add().
 #pragma once
 
 #include <atomic>
