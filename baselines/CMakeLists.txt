@@ -12,5 +12,5 @@ if(POSEBENCH_BUILD_TESTS)
     DEPS posebench_baselines posebench_synth posebench_test_support)
 endif()
 posebench_test(baselines_test
-  SRCS predictor_contract_test.cc registry_test.cc temporal_smoother_test.cc
+  SRCS predictor_contract_test.cc registry_test.cc run_test.cc temporal_smoother_test.cc
   DEPS posebench_baselines posebench_baselines_testing)
