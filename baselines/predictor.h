@@ -23,10 +23,11 @@
 //  2. One line in baselines/registry.cc's table: MyPredictorInfo(), plus its declaration in
 //     registry.h and the file in baselines/CMakeLists.txt.
 //  3. Its tests: the causality and bounded-state tests (baselines/predictor_contract_test.cc) run
-//     over every registered predictor already; add the predictor's own in my_predictor_test.cc.
+//     over every registered predictor and fail naming one they cannot run: add its settings to
+//     ContractSettings there; add the predictor's own tests in my_predictor_test.cc.
 // A predictor that wraps another declares an option of type kPredictor named "base"; the options
-// given as "base.KEY=VALUE" are checked against the base's declaration and handed to it
-// (c.options.Sub("base")); CreatePredictor(c.Sub("base")) makes the base.
+// given as "base.KEY=VALUE" are kept for it (c.options.Sub("base")) and CreateWrappedPredictor(c)
+// (registry.h) checks them against the base's declaration and makes the base.
 #pragma once
 
 #include <cstdint>
