@@ -1,9 +1,11 @@
 // YCB-Video per-frame annotation `data/SSSS/FFFFFF-meta.mat` (MAT v5). Only the variables below
 // are read, each through its own Mat_VarRead; `vertmap` (480x640x3 single), `center`,
-// `rotation_translation_matrix` are never touched (CheckYcbvMetaFile, for `posebench verify`,
-// also reads `rotation_translation_matrix`). Format: docs/formats-ycbv.md.
+// `rotation_translation_matrix` are never touched by ReadYcbvMeta (ReadYcbvCamFromWorld reads
+// the camera pose on its own; CheckYcbvMetaFile, for `posebench verify`, also reads it).
+// Format: docs/formats-ycbv.md.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,5 +63,13 @@ struct YcbvMetaCheck {
   bool has_camera_pose = false;        // rotation_translation_matrix present and well formed
 };
 YcbvMetaCheck CheckYcbvMetaFile(const std::string& path, int num_classes);
+
+// The camera pose of the frame, `rotation_translation_matrix` (3x4 double [R | t]): cam_from_world,
+// x_in_cam = R * x_in_world + t, metres (the reading of users of the real dataset and what
+// `posebench synth` writes; loaders/ycbv_camera_pose_test.cc). nullopt when the file has no such
+// variable; any other shape, a non-finite value or R not a rotation (tolerance 1e-3) is an
+// InputError naming the file and the variable. Read on its own (ReadYcbvMeta does not touch it).
+std::optional<Rigid3> ReadYcbvCamFromWorld(MatFile& file);
+std::optional<Rigid3> ReadYcbvCamFromWorld(const std::string& path);
 
 }  // namespace posebench
