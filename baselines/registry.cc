@@ -15,6 +15,8 @@ namespace {
 // The table: one line per predictor (a file may contribute several, e.g. one per dump format).
 std::vector<PredictorInfo> MakeTable() {
   std::vector<PredictorInfo> table = DumpPredictorInfos();
+  table.push_back(VideoPoseTransformerPredictorInfo());
+  table.push_back(ConvGruPredictorInfo());
   return table;
 }
 

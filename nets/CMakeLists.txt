@@ -2,7 +2,7 @@
 # transformer head, the ConvGRU baseline, the feature dump and its windows.
 posebench_library(posebench_nets
   SRCS safetensors.cc kernels.cc kernels_avx2.cc ops.cc regressor.cc videopose_transformer.cc
-       convgru.cc feature_dump.cc windows.cc temporal_head.cc
+       convgru.cc feature_dump.cc windows.cc temporal_head.cc synthetic_weights.cc
   DEPS posebench_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # Only this translation unit is compiled for AVX2+FMA; nets::Gemm calls it only after

@@ -42,3 +42,9 @@ posebench_test(synth_known_answers_test
   SRCS synth_known_answers_test.cc
   DEPS posebench_test_support posebench_synth posebench_eval
   LABELS e2e)
+
+# The network predictors (videopose_transformer, convgru) on synthetic feature dumps.
+posebench_test(net_predictor_e2e_test
+  SRCS net_predictor_e2e_test.cc
+  DEPS posebench_test_support posebench_synth posebench_baselines posebench_loaders
+  LABELS e2e)

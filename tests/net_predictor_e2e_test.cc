@@ -1,0 +1,174 @@
+// The network predictors end to end on the synthetic dataset: feature dumps written from its
+// ground truth, the registered predictors created through the registry and run causally frame
+// by frame. With the pose-encoding transformer weights (nets/synthetic_weights.h) every estimate
+// must be the ground-truth pose, for every window length; objects missing in a window frame get
+// no estimate.
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+#include "baselines/net_predictor.h"
+#include "baselines/registry.h"
+#include "baselines/synthetic_features.h"
+#include "cli_runner.h"
+#include "core/error.h"
+#include "nets/feature_dump.h"
+#include "nets/synthetic_weights.h"
+#include "nets/windows.h"
+#include "synth/synth.h"
+
+namespace posebench {
+namespace {
+
+class NetPredictorE2e : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new std::string(testing_support::FreshDir("net_predictor_e2e"));
+    synth::SynthOptions options;
+    options.num_scenes = 1;
+    options.frames_per_scene = 24;
+    options.model_points = 200;
+    synth::WriteSyntheticDataset(options, *root_);
+    dataset_ = OpenYcbvDataset(*root_).release();
+    SyntheticFeatureOptions features;
+    features.feature_shape = {32};
+    WriteSyntheticFeatureDumps(*dataset_, {48}, *root_ + "/features", features);
+    nets::PoseEncodingTransformerWeights(32, 2, 4, 16).Write(*root_ + "/pose.safetensors");
+    nets::ConvGruSizes sizes;
+    sizes.c_in = 4;
+    sizes.roi = 3;
+    sizes.hidden = {5, 3};
+    sizes.regressor_hidden = 8;
+    nets::RandomConvGruWeights(sizes, 7).Write(*root_ + "/convgru.safetensors");
+    features.encode_pose = false;
+    features.feature_shape = {4, 3, 3};
+    WriteSyntheticFeatureDumps(*dataset_, {48}, *root_ + "/maps", features);
+  }
+  static void TearDownTestSuite() {
+    delete dataset_;
+    delete root_;
+  }
+
+  // Runs the predictor over every frame of scene 48; estimates per frame.
+  static std::map<int, std::vector<Estimate>> Run(const std::string& name,
+                                                  const std::map<std::string, std::string>& set,
+                                                  int window, int step, int64_t* max_state) {
+    RunSettings run;
+    run.window = window;
+    run.step = step;
+    auto predictor = CreatePredictor(name, set, *dataset_, run);
+    int frames = 0;
+    while (dataset_->HasFrame({48, frames + 1})) ++frames;
+    predictor->BeginSequence({48, frames, run});
+    std::map<int, std::vector<Estimate>> out;
+    for (int f = 1; f <= frames; f += step) {
+      const FrameGt gt = dataset_->LoadFrameGt({48, f});
+      FrameInput input(gt.id, gt.intrinsics, {}, nullptr, {});
+      out[f] = predictor->Predict(input).estimates;
+      if (max_state != nullptr) *max_state = std::max(*max_state, predictor->StateSize());
+    }
+    predictor->EndSequence();
+    return out;
+  }
+
+  static std::string* root_;
+  static Dataset* dataset_;
+};
+std::string* NetPredictorE2e::root_ = nullptr;
+Dataset* NetPredictorE2e::dataset_ = nullptr;
+
+TEST_F(NetPredictorE2e, PoseEncodingWeightsGiveTheGroundTruthForEveryWindow) {
+  const nets::FeatureDump dump = nets::ReadFeatureDump(*root_ + "/features/0048.safetensors");
+  for (int window : {1, 3, 5}) {
+    for (int step : {1, 2}) {
+      int64_t max_state = 0;
+      const auto estimates =
+          Run("videopose_transformer",
+              {{"weights", *root_ + "/pose.safetensors"}, {"features", *root_ + "/features"}},
+              window, step, &max_state);
+      EXPECT_LE(max_state, window * step + 1);
+      int checked = 0;
+      for (const auto& [frame, list] : estimates) {
+        const FrameGt gt = dataset_->LoadFrameGt({48, frame});
+        // The window rule decides which objects get an estimate.
+        nets::WindowRules rules;
+        rules.length = window;
+        rules.step = step;
+        const nets::KeyframeWindows kw = nets::BuildWindows(dump, dump.IndexOf(frame), rules);
+        ASSERT_EQ(list.size(), kw.windows.size()) << "frame " << frame;
+        for (const Estimate& e : list) {
+          ASSERT_TRUE(e.pose.ok());
+          const GtInstance* truth = nullptr;
+          for (const GtInstance& g : gt.instances) {
+            if (g.class_index == e.class_index) truth = &g;
+          }
+          ASSERT_NE(truth, nullptr);
+          const Rigid3& p = e.pose.pose;
+          EXPECT_LT((p.translation - truth->cam_from_model.translation).norm(), 1e-5)
+              << "frame " << frame << " class " << e.class_index << " L " << window;
+          const double cos_half =
+              std::abs(Eigen::Quaterniond(p.rotation)
+                           .dot(Eigen::Quaterniond(truth->cam_from_model.rotation)));
+          EXPECT_GT(cos_half, 1.0 - 1e-6);
+          ++checked;
+        }
+      }
+      EXPECT_GT(checked, 20) << "L " << window << " step " << step;
+    }
+  }
+}
+
+TEST_F(NetPredictorE2e, ConvGruRunsAndIsThreadCountIndependent) {
+  const std::string weights = *root_ + "/convgru.safetensors";
+  const auto one =
+      Run("convgru", {{"weights", weights}, {"features", *root_ + "/maps"}, {"threads", "1"}}, 4, 1,
+          nullptr);
+  const auto two =
+      Run("convgru", {{"weights", weights}, {"features", *root_ + "/maps"}, {"threads", "2"}}, 4, 1,
+          nullptr);
+  ASSERT_EQ(one.size(), two.size());
+  size_t n = 0;
+  for (const auto& [frame, list] : one) {
+    const auto& other = two.at(frame);
+    ASSERT_EQ(list.size(), other.size());
+    for (size_t i = 0; i < list.size(); ++i) {
+      EXPECT_EQ(list[i].pose.pose.translation, other[i].pose.pose.translation);
+      EXPECT_EQ(list[i].pose.pose.rotation, other[i].pose.pose.rotation);
+    }
+    n += list.size();
+  }
+  EXPECT_GT(n, 20u);
+}
+
+TEST_F(NetPredictorE2e, BadInputsAreInputErrors) {
+  // A transformer dump given to the ConvGRU predictor: the shape mismatch names the dump.
+  RunSettings run;
+  auto predictor = CreatePredictor(
+      "convgru", {{"weights", *root_ + "/convgru.safetensors"}, {"features", *root_ + "/features"}},
+      *dataset_, run);
+  try {
+    predictor->BeginSequence({48, 1, run});
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("0048.safetensors"), std::string::npos) << e.what();
+  }
+  // Window longer than the position table (16 rows).
+  run.window = 17;
+  EXPECT_THROW(CreatePredictor(
+                   "videopose_transformer",
+                   {{"weights", *root_ + "/pose.safetensors"}, {"features", *root_ + "/features"}},
+                   *dataset_, run),
+               InputError);
+  // Weights of the other model.
+  run.window = 2;
+  EXPECT_THROW(CreatePredictor("videopose_transformer",
+                               {{"weights", *root_ + "/convgru.safetensors"},
+                                {"features", *root_ + "/features"}},
+                               *dataset_, run),
+               InputError);
+}
+
+}  // namespace
+}  // namespace posebench
