@@ -6,3 +6,7 @@ posebench_bench(adds_bench
 posebench_bench(evaluate_bench
   SRCS evaluate_bench.cc
   DEPS posebench_eval posebench_loaders fmt::fmt)
+
+posebench_bench(nets_bench
+  SRCS nets_bench.cc
+  DEPS posebench_nets fmt::fmt)

@@ -1,11 +1,15 @@
 #include "nets/kernels.h"
 
 #include <omp.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 
 #include "core/error.h"
@@ -17,10 +21,73 @@ namespace internal {
 namespace {
 
 constexpr int64_t kNr = PackedMatrix::kPanelWidth;
-constexpr int64_t kMr = 4;
 constexpr int64_t kKc = 256;
 
-// Plain C++ micro-tile; the compiler vectorises the 16-wide inner loops for the baseline target.
+#if defined(__SSE2__)
+// SSE2 (the x86-64 baseline): a 6 x 8 micro-tile, the panel's two 8-column halves in turn
+// (12 accumulators + 2 B + 1 A of the 16 xmm registers). Multiply then add (no FMA).
+constexpr int64_t kMr = 6;
+
+template <int MR>
+void HalfTile(const float* a, int64_t lda, const float* b, int64_t kc, const float* bias,
+              bool first, float* c, int64_t ldc, int64_t ncols) {
+  __m128 acc0[MR];
+  __m128 acc1[MR];
+  float tmp[8];
+  for (int r = 0; r < MR; ++r) {
+    if (first) {
+      acc0[r] = _mm_loadu_ps(bias);
+      acc1[r] = _mm_loadu_ps(bias + 4);
+    } else {
+      for (int64_t j = 0; j < 8; ++j) tmp[j] = j < ncols ? c[r * ldc + j] : 0.0f;
+      acc0[r] = _mm_loadu_ps(tmp);
+      acc1[r] = _mm_loadu_ps(tmp + 4);
+    }
+  }
+  for (int64_t p = 0; p < kc; ++p) {
+    const __m128 b0 = _mm_loadu_ps(b + p * kNr);
+    const __m128 b1 = _mm_loadu_ps(b + p * kNr + 4);
+    for (int r = 0; r < MR; ++r) {
+      const __m128 av = _mm_set1_ps(a[r * lda + p]);
+      acc0[r] = _mm_add_ps(acc0[r], _mm_mul_ps(av, b0));
+      acc1[r] = _mm_add_ps(acc1[r], _mm_mul_ps(av, b1));
+    }
+  }
+  for (int r = 0; r < MR; ++r) {
+    _mm_storeu_ps(tmp, acc0[r]);
+    _mm_storeu_ps(tmp + 4, acc1[r]);
+    for (int64_t j = 0; j < ncols && j < 8; ++j) c[r * ldc + j] = tmp[j];
+  }
+}
+
+template <int MR>
+void Tile(const float* a, int64_t lda, const float* b, int64_t kc, const float* bias, bool first,
+          float* c, int64_t ldc, int64_t ncols) {
+  HalfTile<MR>(a, lda, b, kc, bias, first, c, ldc, std::min<int64_t>(ncols, 8));
+  if (ncols > 8) HalfTile<MR>(a, lda, b + 8, kc, bias + 8, first, c + 8, ldc, ncols - 8);
+}
+
+void PortableTile(int64_t rows, const float* a, int64_t lda, const float* b, int64_t kc,
+                  const float* bias, bool first, float* c, int64_t ldc, int64_t ncols) {
+  switch (rows) {
+    case 6:
+      return Tile<6>(a, lda, b, kc, bias, first, c, ldc, ncols);
+    case 5:
+      return Tile<5>(a, lda, b, kc, bias, first, c, ldc, ncols);
+    case 4:
+      return Tile<4>(a, lda, b, kc, bias, first, c, ldc, ncols);
+    case 3:
+      return Tile<3>(a, lda, b, kc, bias, first, c, ldc, ncols);
+    case 2:
+      return Tile<2>(a, lda, b, kc, bias, first, c, ldc, ncols);
+    default:
+      return Tile<1>(a, lda, b, kc, bias, first, c, ldc, ncols);
+  }
+}
+#else
+// Plain C++ elsewhere.
+constexpr int64_t kMr = 4;
+
 void PortableTile(int64_t rows, const float* a, int64_t lda, const float* b, int64_t kc,
                   const float* bias, bool first, float* c, int64_t ldc, int64_t ncols) {
   float acc[kMr][kNr];
@@ -40,6 +107,7 @@ void PortableTile(int64_t rows, const float* a, int64_t lda, const float* b, int
     for (int64_t j = 0; j < ncols; ++j) c[r * ldc + j] = acc[r][j];
   }
 }
+#endif
 
 }  // namespace
 
@@ -155,6 +223,25 @@ void Gemm(const float* a, int64_t m, int64_t lda, const PackedMatrix& b, float* 
     const int64_t begin = panels * t / nt;
     const int64_t end = panels * (t + 1) / nt;
     kernel(a, m, lda, b.panels.data(), b.bias.data(), b.k, b.n, begin, end, c, ldc);
+  }
+}
+
+double MeasureAvx2PeakGflops(double seconds) {
+  if (!CpuHasAvx2Fma()) return 0.0;
+  int64_t iterations = 1 << 20;
+  for (;;) {
+    // Thread CPU time, so that other processes on a shared machine do not dilute the figure.
+    timespec t0{}, t1{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+    volatile float sink = internal::Avx2FmaPeakLoop(iterations);
+    (void)sink;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+    const double elapsed = static_cast<double>(t1.tv_sec - t0.tv_sec) +
+                           1e-9 * static_cast<double>(t1.tv_nsec - t0.tv_nsec);
+    if (elapsed >= seconds || iterations > (int64_t{1} << 40)) {
+      return static_cast<double>(iterations) * 160.0 / elapsed * 1e-9;
+    }
+    iterations *= 2;
   }
 }
 

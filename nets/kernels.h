@@ -43,6 +43,10 @@ PackedMatrix PackNK(const float* w, int64_t n, int64_t k, const float* bias);
 void Gemm(const float* a, int64_t m, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
           int threads);
 
+// Measured FMA peak of this CPU, GFLOP per CPU-second of one core (AVX2+FMA; 0 without it): 10
+// independent 8-wide FMA chains for about `seconds` of thread CPU time.
+double MeasureAvx2PeakGflops(double seconds);
+
 // Reference product in double (tests): C = A·B + bias with B given row-major [k, n].
 void GemmReference(const float* a, int64_t m, int64_t k, const float* b, int64_t n,
                    const float* bias, float* c);

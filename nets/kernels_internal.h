@@ -20,4 +20,8 @@ void GemmPanelsAvx2Fma(const float* a, int64_t m, int64_t lda, const float* pack
                        const float* bias, int64_t k, int64_t n, int64_t panel_begin,
                        int64_t panel_end, float* c, int64_t ldc);
 
+// The FMA throughput of one core: `iterations` rounds of 10 independent 8-wide FMAs
+// (160 FLOP each); returns a value derived from the sums so the loop is not optimised away.
+float Avx2FmaPeakLoop(int64_t iterations);
+
 }  // namespace posebench::nets::internal

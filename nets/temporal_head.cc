@@ -111,7 +111,12 @@ const char* HeadKindName(HeadKind kind) {
 
 std::unique_ptr<TemporalHead> LoadHead(const std::string& weights_path, const HeadOptions& options,
                                        const HeadKind* expected) {
-  const SafetensorsFile file = SafetensorsFile::Read(weights_path);
+  return LoadHead(SafetensorsFile::Read(weights_path), options, expected);
+}
+
+std::unique_ptr<TemporalHead> LoadHead(const SafetensorsFile& file, const HeadOptions& options,
+                                       const HeadKind* expected) {
+  const std::string& weights_path = file.path();
   HeadKind kind;
   if (const auto model = file.Metadata("model")) {
     if (*model == "videopose_transformer") {

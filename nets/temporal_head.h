@@ -48,6 +48,8 @@ class TemporalHead {
 // file for unknown models or inconsistent weights.
 std::unique_ptr<TemporalHead> LoadHead(const std::string& weights_path, const HeadOptions& options,
                                        const HeadKind* expected);
+std::unique_ptr<TemporalHead> LoadHead(const SafetensorsFile& weights, const HeadOptions& options,
+                                       const HeadKind* expected);
 
 // The rotation of a raw quaternion (normalised; an all-zero one gives the identity).
 std::array<double, 4> NormalisedQuaternion(const std::array<float, 4>& q_raw_wxyz);
