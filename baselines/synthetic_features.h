@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,5 +27,12 @@ std::vector<std::string> WriteSyntheticFeatureDumps(const Dataset& dataset,
                                                     const std::vector<int>& scenes,
                                                     const std::string& folder,
                                                     const SyntheticFeatureOptions& options);
+
+// `--set` settings running `predictor` (videopose_transformer or convgru) on the dataset at
+// `root` (tests): writes ROOT/net_predictors/ once — pose-encoding transformer weights and pose
+// features (exact answers), random ConvGRU weights and random ROI maps — for every scene of the
+// dataset's default frames. Empty for any other predictor.
+std::map<std::string, std::string> NetPredictorTestSettings(const std::string& predictor,
+                                                            const std::string& root);
 
 }  // namespace posebench
