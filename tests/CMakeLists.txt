@@ -47,4 +47,6 @@ posebench_test(synth_known_answers_test
 posebench_test(net_predictor_e2e_test
   SRCS net_predictor_e2e_test.cc
   DEPS posebench_test_support posebench_synth posebench_baselines posebench_loaders
+    nlohmann_json::nlohmann_json
   LABELS e2e)
+add_dependencies(net_predictor_e2e_test posebench)

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "baselines/net_predictor.h"
 #include "baselines/registry.h"
@@ -140,6 +141,33 @@ TEST_F(NetPredictorE2e, ConvGruRunsAndIsThreadCountIndependent) {
     n += list.size();
   }
   EXPECT_GT(n, 20u);
+}
+
+// `posebench ablate` over window lengths with the pose-encoding weights: every length scores
+// as the ground truth (ADD AUC 100 on the estimated objects).
+TEST_F(NetPredictorE2e, AblateRunsEndToEnd) {
+  const std::string out = testing_support::FreshDir("net_predictor_ablate");
+  const testing_support::CliResult r = testing_support::RunPosebench(
+      {"ablate", "--dataset", *root_, "--predictor", "videopose_transformer", "--set",
+       "weights=" + *root_ + "/pose.safetensors", "--set", "features=" + *root_ + "/features",
+       "--lengths", "1,2,5", "--frames", "all", "--quiet", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto ablation = nlohmann::json::parse(testing_support::ReadFile(out + "/ablation.json"));
+  ASSERT_EQ(ablation["entries"].size(), 3u);
+  const auto results = nlohmann::json::parse(testing_support::ReadFile(out + "/results.json"));
+  std::map<std::string, const nlohmann::json*> methods;
+  for (const auto& m : results["methods"]) methods[m["name"].get<std::string>()] = &m;
+  for (const auto& entry : ablation["entries"]) {
+    const std::string name = entry["results_method"].get<std::string>();
+    ASSERT_TRUE(methods.count(name)) << name;
+    int matched = 0;
+    for (const auto& inst : (*methods[name])["instances"]) {
+      if (inst["status"] != "matched") continue;
+      ++matched;
+      EXPECT_LT(inst["add"].get<double>(), 1e-4) << name;  // the ground truth, float32-rounded
+    }
+    EXPECT_GT(matched, 40) << name;
+  }
 }
 
 TEST_F(NetPredictorE2e, BadInputsAreInputErrors) {
