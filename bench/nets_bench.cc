@@ -71,7 +71,9 @@ std::unique_ptr<TemporalHead> Transformer(int64_t d, int threads) {
   return LoadHead(file, {0, threads}, nullptr);
 }
 
-ConvGruSizes ConvSizes() { return ConvGruSizes{}; }  // C_in 512, 7x7, hidden 64, 64 (assumed)
+// C_in 512 and 12 x 12 ROIs as the official PoseCNN-backbone path (model.py roi_align output_size
+// (12, 12)); hidden 64, 64 and 3 x 3 kernels are assumptions (the repository never builds it).
+ConvGruSizes ConvSizes() { return ConvGruSizes{}; }
 
 std::unique_ptr<TemporalHead> ConvGruHead(int threads) {
   const SafetensorsFile file =
@@ -257,7 +259,7 @@ int main(int argc, char** argv) {
   if (memory) {
     ReportPeakMemory("transformer D=768", [] { return Transformer(768, 1); }, {768});
     ReportPeakMemory("transformer D=1536", [] { return Transformer(1536, 1); }, {1536});
-    ReportPeakMemory("convgru C=512 S=7 h=64,64", [] { return ConvGruHead(1); }, {512, 7, 7});
+    ReportPeakMemory("convgru C=512 S=12 h=64,64", [] { return ConvGruHead(1); }, {512, 12, 12});
   }
   const double peak = MeasureAvx2PeakGflops(0.5);
   std::printf("measured AVX2 FMA peak, one core: %.1f GFLOP/s (x2 cores: %.1f)\n", peak, 2 * peak);

@@ -17,7 +17,7 @@ struct TransformerSizes {
           regressor_hidden = 512;
 };
 struct ConvGruSizes {
-  int64_t c_in = 512, roi = 7, regressor_hidden = 512;
+  int64_t c_in = 512, roi = 12, regressor_hidden = 512;
   std::vector<int64_t> hidden = {64, 64};
   int64_t kernel = 3;
 };
