@@ -43,6 +43,13 @@ posebench_test(synth_known_answers_test
   DEPS posebench_test_support posebench_synth posebench_eval
   LABELS e2e)
 
+# Predictors (docs/predictors.md): predict, ablate and predictors end to end.
+posebench_test(predict_e2e_test
+  SRCS predict_e2e_test.cc
+  DEPS posebench_test_support posebench_eval posebench_loaders nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(predict_e2e_test posebench)
+
 # The network predictors (videopose_transformer, convgru) on synthetic feature dumps.
 posebench_test(net_predictor_e2e_test
   SRCS net_predictor_e2e_test.cc
