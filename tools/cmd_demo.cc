@@ -15,6 +15,7 @@
 #include "core/version.h"
 #include "synth/synth.h"
 #include "tools/command.h"
+#include "tools/demo_heads.h"
 
 namespace posebench::cli {
 namespace {
@@ -103,6 +104,10 @@ int RunDemo(const DemoArgs& args) {
          "--set", "motion=odometry", "--lengths", "1,2,5,10", "--threads",
          std::to_string(args.threads), "--out", (out / "ablation").string()});
   }
+  // The paper's two video models at its sizes (random weights) beside the control: frame rates.
+  std::cout << RunDemoHeads(root, args.out, (out / "ablation" / "framerates.json").string(),
+                            args.threads, RunSubcommand)
+            << "\n";
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << fmt::format(
@@ -115,7 +120,10 @@ int RunDemo(const DemoArgs& args) {
       "  plots/            accuracy-threshold curves (SVG and PNG), ALL and per object\n"
       "  report/           one self-contained HTML page: open report/report.html\n"
       "  ablation/         temporal_smoother over SimPoseCNN at L = 1, 2, 5, 10: results.json,\n"
-      "                    ablation.json, framerates.json, estimates_L*.csv (docs/predictors.md)\n",
+      "                    ablation.json, framerates.json, estimates_L*.csv (docs/predictors.md)\n"
+      "  heads/            videopose_transformer and convgru at the paper's sizes, random "
+      "weights:\n"
+      "                    table3.md (frame rates beside the control), framerates.json, dumps\n",
       seconds, args.out);
   return 0;
 }
