@@ -117,7 +117,7 @@ void ConvGru::Run(const float* x, int64_t windows, int64_t length, int threads, 
     h[l].assign(static_cast<size_t>(pixels * layers_[l].c_out), 0.0f);  // h = 0 at the start
   }
   std::vector<float> input(static_cast<size_t>(pixels * c0));
-  std::vector<float> cols, gi, gh, go, rh;
+  thread_local std::vector<float> cols, gi, gh, go, rh, z;  // scratch reused between calls
   for (int64_t t = 0; t < length; ++t) {
     // Frame t of every window, channels first -> channels last.
     for (int64_t w = 0; w < windows; ++w) {
@@ -140,7 +140,7 @@ void ConvGru::Run(const float* x, int64_t windows, int64_t length, int threads, 
       gh.resize(static_cast<size_t>(pixels * 2 * c));
       Gemm(cols.data(), pixels, layer.hidden_zr.k, layer.hidden_zr, gh.data(), 2 * c, threads);
       rh.resize(static_cast<size_t>(pixels * c));
-      std::vector<float> z(static_cast<size_t>(pixels * c));
+      z.resize(static_cast<size_t>(pixels * c));
       for (int64_t p = 0; p < pixels; ++p) {
         for (int64_t j = 0; j < c; ++j) {
           z[p * c + j] = Sigmoid(gi[p * 3 * c + j] + gh[p * 2 * c + j]);

@@ -25,7 +25,8 @@ class TransformerHead : public TemporalHead {
     const int64_t d = model_.d_model();
     const auto length = static_cast<int64_t>(windows.front()->frames.size());
     const auto n = static_cast<int64_t>(windows.size());
-    std::vector<float> encoded(static_cast<size_t>(n * length * d));
+    thread_local std::vector<float> encoded, last;  // scratch reused between frames
+    encoded.resize(static_cast<size_t>(n * length * d));
     for (int64_t w = 0; w < n; ++w) {
       const ObjectWindow& win = *windows[static_cast<size_t>(w)];
       for (int64_t p = 0; p < length; ++p) {
@@ -34,7 +35,7 @@ class TransformerHead : public TemporalHead {
         std::copy_n(e, d, encoded.begin() + (w * length + p) * d);
       }
     }
-    std::vector<float> last(static_cast<size_t>(n * d));
+    last.resize(static_cast<size_t>(n * d));
     model_.Decode(encoded.data(), n, length, threads_, last.data(), nullptr, nullptr);
     model_.regressor().Run(last.data(), n, threads_, out);
   }

@@ -150,7 +150,10 @@ void VideoPoseTransformer::Decode(const float* encoded, int64_t windows, int64_t
   const int64_t d = d_model();
   const bool full = all_positions != nullptr || trace != nullptr;
   int64_t rows = windows * length;
-  std::vector<float> h(static_cast<size_t>(rows * d));
+  // Scratch kept per thread between calls: large vectors freed and reallocated on every frame
+  // would be fresh mmap pages (page faults) each time.
+  thread_local std::vector<float> h, a, qkv, o, tmp, f, h_last;
+  h.resize(static_cast<size_t>(rows * d));
   for (int64_t r = 0; r < rows; ++r) {
     const float* pos = wpe_.data() + (r % length) * d;  // positions restart in every window
     for (int64_t c = 0; c < d; ++c) h[r * d + c] = encoded[r * d + c] + pos[c];
@@ -159,7 +162,6 @@ void VideoPoseTransformer::Decode(const float* encoded, int64_t windows, int64_t
     trace->embed = h;
     trace->block_out.clear();
   }
-  std::vector<float> a, qkv, o, tmp, f;
   for (size_t bi = 0; bi < blocks_.size(); ++bi) {
     const Block& b = blocks_[bi];
     const bool sparse = !full && bi + 1 == blocks_.size();
@@ -170,7 +172,7 @@ void VideoPoseTransformer::Decode(const float* encoded, int64_t windows, int64_t
     if (sparse) {
       // Only the last position of each window feeds the regressor: keys and values of every
       // position are in qkv, the rest of the block runs on the last rows.
-      std::vector<float> h_last(static_cast<size_t>(windows * d));
+      h_last.resize(static_cast<size_t>(windows * d));
       for (int64_t w = 0; w < windows; ++w) {
         std::copy_n(h.begin() + ((w + 1) * length - 1) * d, d, h_last.begin() + w * d);
       }
@@ -193,12 +195,12 @@ void VideoPoseTransformer::Decode(const float* encoded, int64_t windows, int64_t
   }
   LayerNormRows(h.data(), rows, d, lnf_g_.data(), lnf_b_.data(), kLayerNormEps);
   if (full) {
-    if (all_positions != nullptr) std::copy(h.begin(), h.end(), all_positions);
+    if (all_positions != nullptr) std::copy_n(h.begin(), rows * d, all_positions);
     for (int64_t w = 0; w < windows; ++w) {
       std::copy_n(h.begin() + ((w + 1) * length - 1) * d, d, last + w * d);
     }
   } else {
-    std::copy(h.begin(), h.end(), last);
+    std::copy_n(h.begin(), rows * d, last);
   }
 }
 
