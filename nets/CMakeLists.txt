@@ -11,6 +11,7 @@ set_source_files_properties(kernels_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-
 
 posebench_test(nets_test
   SRCS safetensors_test.cc kernels_test.cc fixture_test.cc windows_test.cc
+       videopose_transformer_test.cc
   DEPS posebench_nets)
 
 # The fixture cases once more with the portable path forced through the environment.

@@ -9,9 +9,9 @@ namespace posebench::nets {
 
 PoseRegressor PoseRegressor::Load(const SafetensorsFile& file, int64_t in_features) {
   PoseRegressor reg;
-  const Tensor w1 = file.Float32("regressor.fcn1.weight", {-1, in_features});
+  const Tensor w1 = file.Float32(ResolveKey(file, "regressor.fcn1.weight"), {-1, in_features});
   const int64_t hidden = w1.shape[0];
-  const Tensor b1 = file.Float32("regressor.fcn1.bias", {hidden});
+  const Tensor b1 = file.Float32(ResolveKey(file, "regressor.fcn1.bias"), {hidden});
   reg.fcn1_ = PackNK(w1.data.data(), hidden, in_features, b1.data.data());
   std::vector<float> w(static_cast<size_t>(6 * hidden));
   std::vector<float> b(6);
@@ -19,8 +19,8 @@ PoseRegressor PoseRegressor::Load(const SafetensorsFile& file, int64_t in_featur
   for (const auto& [name, outputs] :
        {std::pair<const char*, int64_t>{"fcn_r", 3}, {"fcn_xy", 2}, {"fcn_z", 1}}) {
     const std::string prefix = std::string("regressor.") + name;
-    const Tensor wi = file.Float32(prefix + ".weight", {outputs, hidden});
-    const Tensor bi = file.Float32(prefix + ".bias", {outputs});
+    const Tensor wi = file.Float32(ResolveKey(file, prefix + ".weight"), {outputs, hidden});
+    const Tensor bi = file.Float32(ResolveKey(file, prefix + ".bias"), {outputs});
     std::copy(wi.data.begin(), wi.data.end(), w.begin() + row * hidden);
     std::copy(bi.data.begin(), bi.data.end(), b.begin() + row);
     row += outputs;
