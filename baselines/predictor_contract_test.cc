@@ -5,6 +5,7 @@
 
 #include "baselines/baselines_testing.h"
 #include "baselines/registry.h"
+#include "baselines/synthetic_features.h"
 
 namespace posebench {
 namespace {
@@ -19,6 +20,8 @@ std::map<std::string, std::string> ContractSettings(const std::string& name,
   *known = true;
   std::map<std::string, std::string> dump = DumpSettings(name, root);
   if (!dump.empty()) return dump;
+  std::map<std::string, std::string> net = NetPredictorTestSettings(name, root);
+  if (!net.empty()) return net;
   if (name == "temporal_smoother") {
     std::map<std::string, std::string> s = {{"base", "posecnn"}};
     for (const auto& [k, v] : DumpSettings("posecnn", root)) s["base." + k] = v;

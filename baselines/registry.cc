@@ -16,6 +16,8 @@ namespace {
 std::vector<PredictorInfo> MakeTable() {
   std::vector<PredictorInfo> table = DumpPredictorInfos();
   table.push_back(TemporalSmootherInfo());
+  table.push_back(VideoPoseTransformerPredictorInfo());
+  table.push_back(ConvGruPredictorInfo());
   return table;
 }
 

@@ -21,3 +21,7 @@ else()
   message(STATUS "FLANN or lz4 not found: bench/adds_scaling_bench is not built "
                  "(apt-get install libflann-dev liblz4-dev)")
 endif()
+
+posebench_bench(nets_bench
+  SRCS nets_bench.cc
+  DEPS posebench_nets fmt::fmt)
