@@ -88,7 +88,7 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
     WriteFrameratesJson(FramerateRows(ablation), MachineDescription(), os);
   });
   if (!args.run.quiet) {
-    const std::vector<TableMetric> metrics = ParseTableMetrics("ad-s,adds");
+    const std::vector<SummaryMetric> metrics = ParseTableMetrics("ad-s,adds");
     WriteMarkdown({BuildAblationTable(ReadAblationJson(ablation_path), metrics, std::nullopt),
                    BuildFramerateTable(ReadFrameratesJson(framerates_path), std::nullopt)},
                   out);
