@@ -8,6 +8,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 #include "core/error.h"
 #include "metrics/model_index_kernels.h"
@@ -183,6 +184,60 @@ struct ModelIndex::Tree {
       }
     }
   }
+
+  // The camera-frame nearest distance for rotations as stored (see
+  // ModelIndex::MeanNearestDistance(gt, est)): the query is y (model frame, the true inverse of
+  // the estimate applied to g), the candidates `moved` (leaf order) are the model points moved
+  // by the estimate, and a node is skipped when its box distance to y is at least
+  // limit(best_dist2) = (sqrt(best_dist2) * inv_sigma_min + margin)^2: then every point q in it
+  // has ||R_e (q - y)|| >= sigma_min * ||q - y|| >= the best camera-frame distance found.
+  void SearchCamera(const Eigen::Vector3d& y, const Eigen::Vector3d& g,
+                    const std::vector<Eigen::Vector3d>& moved, double inv_sigma_min, double margin,
+                    double& best_dist2) const {
+    const auto limit = [&](double dist2) {
+      const double r = std::sqrt(dist2) * inv_sigma_min + margin;
+      return r * r;
+    };
+    struct Entry {
+      uint32_t node;
+      double dist2;
+    };
+    Entry stack[kMaxDepth];
+    int size = 0;
+    double bound = limit(best_dist2);
+    stack[size++] = {0, BoxDist2(nodes[0], y.x(), y.y(), y.z())};
+    while (size > 0) {
+      const Entry entry = stack[--size];
+      if (entry.dist2 >= bound) continue;
+      uint32_t n = entry.node;
+      bool reached_leaf = true;
+      while (nodes[n].second != 0) {
+        uint32_t near = n + 1;
+        uint32_t far = nodes[n].second;
+        double near_dist2 = BoxDist2(nodes[near], y.x(), y.y(), y.z());
+        double far_dist2 = BoxDist2(nodes[far], y.x(), y.y(), y.z());
+        if (far_dist2 < near_dist2) {
+          std::swap(near, far);
+          std::swap(near_dist2, far_dist2);
+        }
+        if (far_dist2 < bound) stack[size++] = {far, far_dist2};
+        if (near_dist2 >= bound) {
+          reached_leaf = false;
+          break;
+        }
+        n = near;
+      }
+      if (!reached_leaf) continue;
+      const Node& leaf = nodes[n];
+      for (uint32_t j = leaf.begin; j < leaf.end; ++j) {
+        const double dist2 = (g - moved[j]).squaredNorm();
+        if (dist2 < best_dist2) {
+          best_dist2 = dist2;
+          bound = limit(best_dist2);
+        }
+      }
+    }
+  }
 };
 
 std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> points_in_model,
@@ -343,6 +398,61 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     for (uint32_t k = 0; k < m; ++k) sum += std::sqrt(best[k]);
   }
   return sum / static_cast<double>(tree.x0.size());
+}
+
+double ModelIndex::MeanNearestDistance(const Rigid3& cam_from_model_gt,
+                                       const Rigid3& cam_from_model_est) const {
+  const Eigen::Matrix3d& r = cam_from_model_est.rotation;
+  const Eigen::Vector3d& t = cam_from_model_est.translation;
+  const Eigen::Matrix3d e = r.transpose() * r - Eigen::Matrix3d::Identity();
+  if (e.cwiseAbs().maxCoeff() <= kOrthonormalAtRounding) {
+    return MeanNearestDistance(cam_from_model_est.Inverse() * cam_from_model_gt);
+  }
+  const Tree& tree = *tree_;
+  // The singular values of R are the square roots of the eigenvalues of R^T R = I + E, which are
+  // within ||E||_2 <= ||E||_F of 1; the factors cover the rounding of E and of the bound. A
+  // matrix farther off (||E||_F >= 0.5: the loaders reject it) or singular is not searched with
+  // this bound: the plain brute force, exact too.
+  const double e_norm = e.norm() * (1.0 + 1e-12) + 1e-15;
+  const Eigen::Matrix3d r_inverse = r.inverse();
+  if (!(e_norm < 0.5) || !r_inverse.allFinite()) {
+    return MeanNearestDistanceCameraBruteForce(points_, cam_from_model_gt, cam_from_model_est);
+  }
+  const double inv_sigma_min = (1.0 + 1e-12) / std::sqrt(1.0 - e_norm);
+  const size_t n = points_.size();
+  std::vector<Eigen::Vector3d> moved(n);  // leaf order
+  for (size_t j = 0; j < n; ++j) moved[j] = r * points_[tree.original[j]] + t;
+  double sum = 0.0;
+  for (const Eigen::Vector3d& p : points_) {
+    const Eigen::Vector3d g = cam_from_model_gt.rotation * p + cam_from_model_gt.translation;
+    const Eigen::Vector3d y = r_inverse * (g - t);
+    // y carries the rounding of g - t and of R^-1 (a few ulp of |g| + |t|, times the condition
+    // number of R, below 1.8 here): 1e-12 relative is far above it.
+    const double margin = 1e-12 * (g.norm() + t.norm()) + std::numeric_limits<double>::min();
+    // Seed: the point itself moved by the estimate, a real candidate.
+    double best_dist2 = (g - (r * p + t)).squaredNorm();
+    tree.SearchCamera(y, g, moved, inv_sigma_min, margin, best_dist2);
+    sum += std::sqrt(best_dist2);
+  }
+  return sum / static_cast<double>(n);
+}
+
+double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> points,
+                                           const Rigid3& cam_from_model_gt,
+                                           const Rigid3& cam_from_model_est) {
+  std::vector<Eigen::Vector3d> moved;
+  moved.reserve(points.size());
+  for (const Eigen::Vector3d& q : points) {
+    moved.push_back(cam_from_model_est.rotation * q + cam_from_model_est.translation);
+  }
+  double sum = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d g = cam_from_model_gt.rotation * p + cam_from_model_gt.translation;
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& m : moved) best = std::min(best, (g - m).squaredNorm());
+    sum += std::sqrt(best);
+  }
+  return sum / static_cast<double>(points.size());
 }
 
 double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,

@@ -35,6 +35,9 @@ struct ModelIndexOptions {
 // Whether this CPU and build can run the AVX2 kernels.
 bool SimdAvx2Supported();
 
+// Rotations whose R^T R - I has no entry above this (a few ulp) are orthonormal to rounding.
+inline constexpr double kOrthonormalAtRounding = 1e-14;
+
 class ModelIndex {
  public:
   // `points_in_model` must be non-empty and finite (POSEBENCH_CHECK; loaders validate files).
@@ -53,6 +56,20 @@ class ModelIndex {
   //   min_q ||(R_g p + t_g) - (R_e q + t_e)|| = min_q ||R_e^T (R_g p + t_g - t_e) - q||.
   double MeanNearestDistance(const Rigid3& a_from_b) const;
 
+  // ADD-S in the camera frame with the estimate's rotation AS STORED, as the YCB-Video toolbox
+  // and bop_toolkit compute it: mean over model points p of
+  //   min_q ||(R_g p + t_g) - (R_e q + t_e)||,
+  // for any invertible R_e (not only an orthonormal one). When R_e is orthonormal to rounding
+  // (max abs entry of R_e^T R_e - I <= kOrthonormalAtRounding: quaternion estimates, the nearest
+  // rotation) this is MeanNearestDistance(est.Inverse() * gt), bit for bit. Otherwise each query
+  // g = R_g p + t_g is mapped into the model frame with the true inverse, y = R_e^-1 (g - t_e),
+  // and the tree is searched there with the bound ||R_e (q - y)|| >= sigma_min ||q - y||: a
+  // node is skipped only when every point in it is provably farther, in the camera frame, than
+  // the best found; every point reached is measured exactly in the camera frame
+  // (docs/metrics.md, "ADD-S with rotations as stored").
+  double MeanNearestDistance(const Rigid3& cam_from_model_gt,
+                             const Rigid3& cam_from_model_est) const;
+
   // Index of the model point nearest to `x` and the squared distance to it (dist2).
   std::pair<size_t, double> Nearest(const Eigen::Vector3d& x) const;
 
@@ -69,5 +86,11 @@ class ModelIndex {
 // Reference implementation for tests and benchmarks: the same quantity by brute force, O(n^2).
 double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
                                      const Rigid3& a_from_b);
+
+// Reference for the camera-frame ADD-S (rotation as stored), computed plainly as the toolbox
+// does: mean over p of min_q ||(R_g p + t_g) - (R_e q + t_e)||, O(n^2).
+double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> points,
+                                           const Rigid3& cam_from_model_gt,
+                                           const Rigid3& cam_from_model_est);
 
 }  // namespace posebench

@@ -25,7 +25,7 @@ PoseErrors ComputePoseErrors(const ModelIndex& model, const Rigid3& cam_from_mod
   errors.add = add_sum / n;
   // A point behind the camera has no projection; the error is then +inf, not NaN.
   errors.proj_err_px = std::isfinite(proj_sum) ? proj_sum / n : PoseErrors::kInf;
-  errors.adds = model.MeanNearestDistance(cam_from_model_est.Inverse() * cam_from_model_gt);
+  errors.adds = model.MeanNearestDistance(cam_from_model_gt, cam_from_model_est);
   errors.rot_err_deg = RotationErrorDeg(cam_from_model_est.rotation, cam_from_model_gt.rotation);
   errors.trans_err_m = (cam_from_model_est.translation - cam_from_model_gt.translation).norm();
   return errors;

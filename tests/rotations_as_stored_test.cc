@@ -1,8 +1,9 @@
 // Issue 9 item 8: rotation matrices from files are used as stored (the YCB-Video toolbox's and
 // bop_toolkit's convention). On the real, rounded ground truth of the two shared -meta.mat files,
 // with real PoseCNN quaternions and real BOP19 CSV rotations as estimates, every instance's ADD
-// and ADD-S and every AUC equal a plain computation from the stored numbers to 1e-12 (except
-// ADD-S of the BOP rows, see below); with --nearest-rotation they do not.
+// and ADD-S and every AUC equal a plain computation from the stored numbers to 1e-12 (ADD-S of
+// the BOP rows too: their float32 R is ~1e-7 off orthonormal, and ADD-S is computed exactly for
+// such rotations, metrics/model_index.h); with --nearest-rotation they do not.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -211,7 +212,7 @@ TEST_F(RotationsAsStored, AddAddsAndAucsEqualAPlainComputation) {
   const ObjectClasses classes = ObjectClasses::Ycbv();
   const SymmetricSet symmetric = ParseSymmetricSet("densefusion", classes);
   double max_nearest_change = 0.0;
-  double bop_adds_gap = 0.0;
+  double adds_gap = 0.0;
   for (size_t m = 0; m < results.methods.size(); ++m) {
     const MethodResult& method = results.methods[m];
     ASSERT_EQ(method.instances.size(), 7u) << method.name;  // 3 + 4 instances, all matched
@@ -230,16 +231,8 @@ TEST_F(RotationsAsStored, AddAddsAndAucsEqualAPlainComputation) {
       const double plain_add = PlainAdd(*gt, e, points);
       const double plain_adds = PlainAdds(*gt, e, points);
       EXPECT_NEAR(r.errors.add, plain_add, 1e-12) << method.name << " " << r.object;
-      if (method.name == "BOP") {
-        // Known limit, metrics/ not loaders/: ADD-S is computed in the estimate's model frame
-        // with R_e^T as R_e^-1 (metrics/model_index.h), exact only for an orthonormal R_e. The
-        // BOP rows' float32 R is ~1e-7 off, so their ADD-S differs from the camera-frame
-        // computation of bop_toolkit by up to ~1e-6 relative (measured 3.4e-8 m here).
-        EXPECT_NEAR(r.errors.adds, plain_adds, 1e-6 * plain_adds) << r.object;
-        bop_adds_gap = std::max(bop_adds_gap, std::abs(r.errors.adds - plain_adds));
-      } else {
-        EXPECT_NEAR(r.errors.adds, plain_adds, 1e-12) << method.name << " " << r.object;
-      }
+      EXPECT_NEAR(r.errors.adds, plain_adds, 1e-12) << method.name << " " << r.object;
+      adds_gap = std::max(adds_gap, std::abs(r.errors.adds - plain_adds));
       max_nearest_change = std::max(
           max_nearest_change, std::abs(nearest.methods[m].instances[i].errors.add - plain_add));
       for (const std::string& key : {r.object, std::string(kAllObjects)}) {
@@ -251,19 +244,15 @@ TEST_F(RotationsAsStored, AddAddsAndAucsEqualAPlainComputation) {
     const double max = results.options.max_threshold;
     for (const auto& [key, values] : add) {
       const SummaryRow& row = method.summary.rows.at(key);
-      // AUCs are x100 over distances up to max; the BOP ADD-S gap (1e-6 relative) moves its
-      // ADD-S based AUCs by at most 100 * 1e-6 = 1e-4 points.
-      const double adds_tolerance = method.name == "BOP" ? 1e-4 : 1e-12;
       EXPECT_NEAR(row.add_auc, PlainAuc(values, max), 1e-12) << method.name << " " << key;
-      EXPECT_NEAR(row.adds_auc, PlainAuc(adds[key], max), adds_tolerance)
-          << method.name << " " << key;
-      EXPECT_NEAR(row.add_or_adds_auc, PlainAuc(add_or_adds[key], max), adds_tolerance)
+      EXPECT_NEAR(row.adds_auc, PlainAuc(adds[key], max), 1e-12) << method.name << " " << key;
+      EXPECT_NEAR(row.add_or_adds_auc, PlainAuc(add_or_adds[key], max), 1e-12)
           << method.name << " " << key;
     }
   }
-  RecordProperty("bop_adds_gap_m", fmt::format("{:.3g}", bop_adds_gap));
-  std::cout << fmt::format("BOP ADD-S gap to the camera-frame computation: {:.3g} m\n",
-                           bop_adds_gap);
+  RecordProperty("adds_gap_m", fmt::format("{:.3g}", adds_gap));
+  std::cout << fmt::format("largest ADD-S gap to the camera-frame computation: {:.3g} m\n",
+                           adds_gap);
   std::cout << fmt::format("largest ADD change with --nearest-rotation: {:.3g} m\n",
                            max_nearest_change);
   // The test can fail: re-orthonormalising the rounded matrices moves ADD by far more than 1e-12.
