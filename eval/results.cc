@@ -182,6 +182,7 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                    {"symmetric", ordered_json{{"name", results.options.symmetric.name},
                                               {"objects", results.options.symmetric.objects}}},
                    {"auc_kind", AucKindName(results.options.auc_kind)},
+                   {"rotations", RotationModeName(results.rotations)},
                    {"allow_missing", results.allow_missing},
                    {"by_scene", results.options.by_scene},
                    {"diameter_m", results.options.diameter_m}};
@@ -284,6 +285,18 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
       r.Fail("options.auc_kind", fmt::format("expected 'toolbox' or 'exact-area', got '{}'", kind));
     }
     results.options.auc_kind = *parsed;
+  }
+  // rotations came later too: absent means "as-stored".
+  if (o.contains("rotations")) {
+    const std::string mode = r.String(o, "options", "rotations");
+    if (mode == RotationModeName(RotationMode::kAsStored)) {
+      results.rotations = RotationMode::kAsStored;
+    } else if (mode == RotationModeName(RotationMode::kNearestRotation)) {
+      results.rotations = RotationMode::kNearestRotation;
+    } else {
+      r.Fail("options.rotations",
+             fmt::format("expected 'as-stored' or 'nearest-rotation', got '{}'", mode));
+    }
   }
   if (o.contains("by_scene")) {
     const json& by = o["by_scene"];

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/rigid3.h"
 #include "eval/summary.h"
 
 namespace posebench {
@@ -60,6 +61,10 @@ struct ResultsFile {
   // toolbox's; absent in older files means "toolbox") and whether evaluate ran with
   // --allow-missing (absent means false).
   bool allow_missing = false;
+  // Also in the options record ("rotations"): how rotation matrices read from files were used,
+  // "as-stored" (the default, and what a file without the field means) or "nearest-rotation"
+  // (evaluate --nearest-rotation).
+  RotationMode rotations = RotationMode::kAsStored;
   std::vector<MethodResult> methods;
 
   const MethodResult* FindMethod(const std::string& name) const;

@@ -141,6 +141,29 @@ TEST(Results, OptionalConventionFieldsRoundTrip) {
   EXPECT_EQ(h.options.auc_kind, AucKind::kToolbox);
 }
 
+TEST(Results, RotationHandlingRoundTripsAndDefaultsToAsStored) {
+  ResultsFile f = Sample();
+  f.rotations = RotationMode::kNearestRotation;
+  std::stringstream text;
+  WriteResultsJson(f, text);
+  EXPECT_NE(text.str().find("\"rotations\": \"nearest-rotation\""), std::string::npos);
+  EXPECT_EQ(ReadResultsJson(text, "mem.json").rotations, RotationMode::kNearestRotation);
+  nlohmann::json j = nlohmann::json::parse(text.str());
+  ASSERT_EQ(j["options"].erase("rotations"), 1u);
+  std::istringstream old(j.dump());
+  EXPECT_EQ(ReadResultsJson(old, "old.json").rotations, RotationMode::kAsStored);
+  j["options"]["rotations"] = "nearest";
+  std::istringstream bad(j.dump());
+  try {
+    ReadResultsJson(bad, "bad.json");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("options.rotations"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'as-stored' or 'nearest-rotation'"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Results, ParseResultsArg) {
   ResultsArg a = ParseResultsArg("runs/a.json");
   EXPECT_EQ(a.path, "runs/a.json");

@@ -75,6 +75,17 @@ class ConventionChecker {
     }
   }
 
+  // Rotations as stored or re-orthonormalised (evaluate --nearest-rotation) give different ADD
+  // and ADD-S on rounded matrices: the files are not comparable.
+  void Rotations() const {
+    if (b_.rotations != c_.rotations) {
+      Refuse("options.rotations", "rotation matrices",
+             fmt::format("'{}'", RotationModeName(b_.rotations)),
+             fmt::format("'{}'", RotationModeName(c_.rotations)),
+             "re-evaluate one of them, both with or both without evaluate --nearest-rotation");
+    }
+  }
+
   void Symmetric(bool allowed, std::vector<std::string>* notes) const {
     const SymmetricSet& bs = b_.options.symmetric;
     const SymmetricSet& cs = c_.options.symmetric;
@@ -186,6 +197,7 @@ void CheckSameConventions(const ResultsFile& baseline, const ResultsFile& curren
   const ConventionChecker check(baseline, current, baseline_source, current_source);
   check.Threshold();
   check.AucKind();
+  check.Rotations();
   check.Symmetric(options.allow_symmetric_change, notes);
   check.FrameList(notes);
   check.MissingFrames();

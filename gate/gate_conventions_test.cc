@@ -65,6 +65,24 @@ TEST(GateConventions, AucKindDiffers) {
   EXPECT_TRUE(Has(e, "--auc exact-area, but base.json with --auc toolbox")) << e;
 }
 
+TEST(GateConventions, RotationHandlingDiffers) {
+  ResultsFile cur = WithConventions();
+  cur.rotations = RotationMode::kNearestRotation;
+  const std::string e = RefusalOf(cur);
+  EXPECT_TRUE(Has(e, "cur.json: field 'options.rotations'")) << e;
+  EXPECT_TRUE(Has(e,
+                  "rotation matrices 'nearest-rotation', but base.json with rotation matrices "
+                  "'as-stored'"))
+      << e;
+  GateOptions exact;
+  exact.exact = true;
+  EXPECT_TRUE(Has(RefusalOf(cur, exact), "options.rotations")) << RefusalOf(cur, exact);
+  // Both re-orthonormalised: comparable.
+  ResultsFile base = WithConventions();
+  base.rotations = RotationMode::kNearestRotation;
+  EXPECT_TRUE(RunGate(base, cur, GateOptions{}).Passed());
+}
+
 TEST(GateConventions, SymmetricSetDiffersUnlessAllowedForAddAndAddsOnly) {
   ResultsFile cur = WithConventions();
   cur.options.symmetric = {"bop", {"024_bowl"}};

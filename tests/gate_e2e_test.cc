@@ -151,6 +151,14 @@ TEST_F(GateE2e, UnusableInputExitsTwo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("old.json: field 'schema'"), std::string::npos) << r.err;
 
+  ResultsFile nearest = Baseline();
+  nearest.rotations = RotationMode::kNearestRotation;
+  r = Gate(Write("nearest.json", nearest));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nearest.json: field 'options.rotations'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'nearest-rotation', but"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("with rotation matrices 'as-stored'"), std::string::npos) << r.err;
+
   r = Gate(base_, {"--config", WriteText("bad.json", R"({"max_dropp": 1})")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("key 'max_dropp': unknown key"), std::string::npos) << r.err;

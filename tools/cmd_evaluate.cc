@@ -96,6 +96,7 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
   results.provenance.created = UtcNowIso8601();
   results.provenance.frames = request.frames.empty() ? "keyframes" : request.frames;
   results.provenance.command_line = CommandLine();
+  results.rotations = request.rotations;
   return results;
 }
 
