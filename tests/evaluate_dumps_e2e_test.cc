@@ -147,10 +147,13 @@ TEST_F(EvaluateDumpsE2e, NearestRotationAndModelsInfoOptions) {
   WritePoseRbpfMat(mat_dir, 12);  // cls 12 = 024_bowl in the default (all classes) list
   ASSERT_EQ(Evaluate("RBPF=poserbpf:" + mat_dir).exit_code, 0);
   const double stored = ReadResultsJson(Out()).methods[0].instances[0].errors.add;
+  EXPECT_EQ(ReadResultsJson(Out()).rotations, RotationMode::kAsStored);
   fs::remove(Out());
   const CliResult r = Evaluate("RBPF=poserbpf:" + mat_dir, {"--nearest-rotation"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double nearest = ReadResultsJson(Out()).methods[0].instances[0].errors.add;
+  // Recorded in the file's options, not only in its command line.
+  EXPECT_EQ(ReadResultsJson(Out()).rotations, RotationMode::kNearestRotation);
   // The estimate is the exact rotation: the nearest rotation to R + 1e-5 is closer to it.
   EXPECT_GT(stored, 1e-7);
   EXPECT_LT(nearest, stored);
