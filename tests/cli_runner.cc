@@ -36,10 +36,12 @@ std::string ReadFile(const std::string& path) {
 }
 
 std::string FreshDir(const std::string& name) {
-  // CTest runs tests in parallel processes: the folder is unique to this test.
+  // CTest runs tests in parallel processes: the folder is unique to this test, and outside a
+  // test (SetUpTestSuite, which every test process of a suite runs) unique to this process.
   const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string unique =
-      info == nullptr ? name : fmt::format("{}_{}_{}", name, info->test_suite_name(), info->name());
+      info == nullptr ? fmt::format("{}_pid{}", name, static_cast<long>(::getpid()))
+                      : fmt::format("{}_{}_{}", name, info->test_suite_name(), info->name());
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / unique;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
