@@ -5,6 +5,9 @@ if(POSEBENCH_WERROR)
   list(APPEND POSEBENCH_WARNINGS -Werror)
 endif()
 if(POSEBENCH_SANITIZE)
+  # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function) when
+  # AddressSanitizer instruments it; the Release build keeps the warning as an error.
+  list(APPEND POSEBENCH_WARNINGS -Wno-maybe-uninitialized)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
