@@ -138,10 +138,11 @@ struct ModelIndex::Tree {
     return self;
   }
 
-  // Exact nearest neighbour of x: on entry (best, best_dist2) is a real candidate or
-  // (any, +inf); on exit the nearest point (leaf order) and its squared distance. A node is
-  // skipped only when its box is at least best_dist2 away, so nothing strictly closer is missed.
-  void Search(double q0, double q1, double q2, uint32_t& best, double& best_dist2) const {
+  // The walk both searches share: children nearest first, a node skipped when its box distance
+  // to (q0, q1, q2) is at least `bound`, which visit_leaf(leaf) may lower (it is read again after
+  // every leaf). Nothing in a skipped node can beat the bound.
+  template <typename VisitLeaf>
+  void Walk(double q0, double q1, double q2, const double& bound, VisitLeaf&& visit_leaf) const {
     struct Entry {
       uint32_t node;
       double dist2;
@@ -151,7 +152,7 @@ struct ModelIndex::Tree {
     stack[size++] = {0, BoxDist2(nodes[0], q0, q1, q2)};
     while (size > 0) {
       const Entry entry = stack[--size];
-      if (entry.dist2 >= best_dist2) continue;
+      if (entry.dist2 >= bound) continue;
       uint32_t n = entry.node;
       bool reached_leaf = true;
       while (nodes[n].second != 0) {
@@ -163,15 +164,22 @@ struct ModelIndex::Tree {
           std::swap(near, far);
           std::swap(near_dist2, far_dist2);
         }
-        if (far_dist2 < best_dist2) stack[size++] = {far, far_dist2};
-        if (near_dist2 >= best_dist2) {
+        if (far_dist2 < bound) stack[size++] = {far, far_dist2};
+        if (near_dist2 >= bound) {
           reached_leaf = false;
           break;
         }
         n = near;
       }
-      if (!reached_leaf) continue;
-      const Node& leaf = nodes[n];
+      if (reached_leaf) visit_leaf(nodes[n]);
+    }
+  }
+
+  // Exact nearest neighbour of x: on entry (best, best_dist2) is a real candidate or
+  // (any, +inf); on exit the nearest point (leaf order) and its squared distance. A node is
+  // skipped only when its box is at least best_dist2 away, so nothing strictly closer is missed.
+  void Search(double q0, double q1, double q2, uint32_t& best, double& best_dist2) const {
+    Walk(q0, q1, q2, best_dist2, [&](const Node& leaf) {
       for (uint32_t j = leaf.begin; j < leaf.end; ++j) {
         const double d0 = x0[j] - q0;
         const double d1 = x1[j] - q1;
@@ -182,7 +190,7 @@ struct ModelIndex::Tree {
           best = j;
         }
       }
-    }
+    });
   }
 
   // The camera-frame nearest distance for rotations as stored (see
@@ -198,37 +206,8 @@ struct ModelIndex::Tree {
       const double r = std::sqrt(dist2) * inv_sigma_min + margin;
       return r * r;
     };
-    struct Entry {
-      uint32_t node;
-      double dist2;
-    };
-    Entry stack[kMaxDepth];
-    int size = 0;
     double bound = limit(best_dist2);
-    stack[size++] = {0, BoxDist2(nodes[0], y.x(), y.y(), y.z())};
-    while (size > 0) {
-      const Entry entry = stack[--size];
-      if (entry.dist2 >= bound) continue;
-      uint32_t n = entry.node;
-      bool reached_leaf = true;
-      while (nodes[n].second != 0) {
-        uint32_t near = n + 1;
-        uint32_t far = nodes[n].second;
-        double near_dist2 = BoxDist2(nodes[near], y.x(), y.y(), y.z());
-        double far_dist2 = BoxDist2(nodes[far], y.x(), y.y(), y.z());
-        if (far_dist2 < near_dist2) {
-          std::swap(near, far);
-          std::swap(near_dist2, far_dist2);
-        }
-        if (far_dist2 < bound) stack[size++] = {far, far_dist2};
-        if (near_dist2 >= bound) {
-          reached_leaf = false;
-          break;
-        }
-        n = near;
-      }
-      if (!reached_leaf) continue;
-      const Node& leaf = nodes[n];
+    Walk(y.x(), y.y(), y.z(), bound, [&](const Node& leaf) {
       for (uint32_t j = leaf.begin; j < leaf.end; ++j) {
         const double dist2 = (g - moved[j]).squaredNorm();
         if (dist2 < best_dist2) {
@@ -236,7 +215,7 @@ struct ModelIndex::Tree {
           bound = limit(best_dist2);
         }
       }
-    }
+    });
   }
 };
 
