@@ -24,19 +24,9 @@ using report_testing::RunPosebench;
 
 constexpr const char* kDagger = "\xE2\x80\xA0";
 
-class ReportConventionsTest : public ::testing::Test {
+class ReportConventionsTest : public report_testing::FixedResultsTest {
  protected:
-  void SetUp() override {
-    dir_ = FreshDir("conventions");
-    results_ = dir_ + "/fixed.json";
-    report_testing::WriteResults(report_testing::FixedResults(), results_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Run(const std::vector<std::string>& args) {
-    const auto r = RunPosebench(args);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.out;
-  }
+  ReportConventionsTest() : FixedResultsTest("conventions") {}
   // The fixed results re-summarised with another threshold and AUC kind, written to `name`.
   std::string Variant(const std::string& name, double max_threshold, AucKind kind) {
     ResultsFile f = report_testing::FixedResults();
@@ -54,7 +44,6 @@ class ReportConventionsTest : public ::testing::Test {
     }
     return nullptr;
   }
-  std::string dir_, results_;
 };
 
 TEST_F(ReportConventionsTest, CaptionsAndLegendsTakeTheThresholdAndKindFromTheFile) {

@@ -2,8 +2,11 @@
 // posebench binary.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "eval/results.h"
 #include "tests/cli_runner.h"
@@ -32,5 +35,30 @@ std::string GoldenPath(const std::string& name);
 // Compares `actual` with the golden file; with POSEBENCH_UPDATE_GOLDEN=1 rewrites it instead.
 // Returns an empty string when equal, else a message with the first differing line.
 std::string CompareWithGolden(const std::string& actual, const std::string& name);
+
+// A test with FixedResults() written to dir_/fixed.json (results_) in a fresh folder named
+// after `name`, removed afterwards.
+class FixedResultsTest : public ::testing::Test {
+ protected:
+  explicit FixedResultsTest(std::string name) : name_(std::move(name)) {}
+  void SetUp() override {
+    dir_ = FreshDir(name_);
+    results_ = dir_ + "/fixed.json";
+    WriteResults(FixedResults(), results_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  // Runs the command and returns stdout, failing the test on a non-zero exit.
+  std::string Run(const std::vector<std::string>& args) {
+    const auto r = RunPosebench(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  }
+
+  std::string dir_;
+  std::string results_;
+
+ private:
+  std::string name_;
+};
 
 }  // namespace posebench::report_testing

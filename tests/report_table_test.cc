@@ -23,21 +23,9 @@ using report_testing::RunPosebench;
 
 constexpr const char* kDash = "\xE2\x80\x93";
 
-class ReportTableTest : public ::testing::Test {
+class ReportTableTest : public report_testing::FixedResultsTest {
  protected:
-  void SetUp() override {
-    dir_ = FreshDir("table");
-    results_ = dir_ + "/fixed.json";
-    report_testing::WriteResults(report_testing::FixedResults(), results_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  // Runs the command and returns stdout, failing the test on a non-zero exit.
-  std::string Run(const std::vector<std::string>& args) {
-    const auto r = RunPosebench(args);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.out;
-  }
+  ReportTableTest() : FixedResultsTest("table") {}
   static std::string LineStartingWith(const std::string& text, const std::string& prefix) {
     std::istringstream in(text);
     std::string line;
@@ -46,9 +34,6 @@ class ReportTableTest : public ::testing::Test {
     }
     return "";
   }
-
-  std::string dir_;
-  std::string results_;
 };
 
 TEST_F(ReportTableTest, GoldenMarkdown) {
