@@ -35,6 +35,12 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+void WriteText(const std::string& path, const std::string& text) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  std::ofstream(path) << text;
+}
+
 std::string FreshDir(const std::string& name) {
   // CTest runs tests in parallel processes: the folder is unique to this test, and outside a
   // test (SetUpTestSuite, which every test process of a suite runs) unique to this process.

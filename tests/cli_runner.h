@@ -19,6 +19,8 @@ CliResult RunShell(const std::string& command);
 // 'text' quoted for /bin/sh.
 std::string ShellQuote(const std::string& text);
 std::string ReadFile(const std::string& path);
+// Writes `text` to `path`, creating its parent folders.
+void WriteText(const std::string& path, const std::string& text);
 
 // A fresh empty folder under the test's temporary directory, unique to the running test (CTest
 // runs tests in parallel processes).

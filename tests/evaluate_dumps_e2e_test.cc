@@ -21,12 +21,8 @@ namespace {
 using testing_support::CliResult;
 using testing_support::FreshDir;
 using testing_support::RunPosebench;
+using testing_support::WriteText;
 namespace fs = std::filesystem;
-
-void WriteText(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path) << text;
-}
 
 // Scene 48, frames 1 and 2 (keyframes) and 3 (annotated, not a keyframe); one 024_bowl (class
 // 13) per frame, rotated about z by 0.2 f rad, stored slightly off a rotation (R + 1e-5).

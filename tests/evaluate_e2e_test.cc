@@ -24,6 +24,7 @@ namespace {
 using testing_support::CliResult;
 using testing_support::FreshDir;
 using testing_support::RunPosebench;
+using testing_support::WriteText;
 namespace fs = std::filesystem;
 
 constexpr int kFrames = 6;  // 2 scenes x 3 keyframes
@@ -34,11 +35,6 @@ Eigen::Matrix3d GtRotation(int k) {
   return Eigen::AngleAxisd(0.3 * k, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
 }
 Eigen::Vector3d GtTranslation(int k, int cls) { return {0.05 * cls, 0.01 * k, 0.8 + 0.1 * cls}; }
-
-void WriteText(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path) << text;
-}
 
 // Classes 1 and 2 (master chef can, cracker box) in every frame.
 void WriteDataset(const fs::path& root) {

@@ -17,12 +17,8 @@ namespace {
 using testing_support::CliResult;
 using testing_support::FreshDir;
 using testing_support::RunPosebench;
+using testing_support::WriteText;
 namespace fs = std::filesystem;
-
-void WriteText(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path) << text;
-}
 
 void WriteMeta(const fs::path& path, bool with_factor_depth) {
   fs::create_directories(path.parent_path());
