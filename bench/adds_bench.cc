@@ -24,8 +24,8 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <omp.h>
-#include <nanoflann.hpp>
 
+#include "bench/bench_common.h"
 #include "core/object_classes.h"
 #include "core/rigid3.h"
 #include "core/test_data.h"
@@ -36,8 +36,6 @@ namespace posebench {
 namespace {
 
 constexpr int kPosesPerModel = 8;
-constexpr double kNearAngleRad = 5.0 * M_PI / 180.0;
-constexpr double kNearTranslationM = 0.01;
 
 struct Model {
   std::string name;
@@ -59,17 +57,6 @@ std::vector<Model>& Models() {
   return models;
 }
 
-Eigen::Matrix3d UniformRotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
-  return q.normalized().toRotationMatrix();
-}
-
-Eigen::Vector3d UnitVector(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-}
-
 // Ground truth: a uniform rotation, the object 0.6-1.0 m in front of the camera. Estimate:
 // near_gt rotates by exactly 5 degrees about a random axis and shifts by exactly 1 cm; random
 // draws an independent uniform rotation and shifts by 1 cm.
@@ -82,17 +69,10 @@ std::vector<PoseCase> MakePoses(PoseKind kind) {
     for (int k = 0; k < kPosesPerModel; ++k) {
       PoseCase c;
       c.model = m;
-      c.cam_from_model_gt.rotation = UniformRotation(rng);
+      c.cam_from_model_gt.rotation = bench::UniformRotation(rng);
       c.cam_from_model_gt.translation = Eigen::Vector3d(lateral(rng), lateral(rng), depth(rng));
-      if (kind == PoseKind::kNearGt) {
-        c.cam_from_model_est.rotation =
-            Eigen::AngleAxisd(kNearAngleRad, UnitVector(rng)).toRotationMatrix() *
-            c.cam_from_model_gt.rotation;
-      } else {
-        c.cam_from_model_est.rotation = UniformRotation(rng);
-      }
-      c.cam_from_model_est.translation =
-          c.cam_from_model_gt.translation + kNearTranslationM * UnitVector(rng);
+      c.cam_from_model_est =
+          bench::DrawEstimate(rng, c.cam_from_model_gt, kind == PoseKind::kNearGt);
       poses.push_back(c);
     }
   }
@@ -111,36 +91,9 @@ double AddsStaticIndex(const ModelIndex& index, const PoseCase& c) {
   return index.MeanNearestDistance(c.cam_from_model_est.Inverse() * c.cam_from_model_gt);
 }
 
-// (b) The toolbox / bop_toolkit way, with nanoflann's default leaf size (10).
-struct CameraCloud {
-  std::vector<Eigen::Vector3d> points;
-  size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(size_t index, size_t dim) const {
-    return points[index][static_cast<Eigen::Index>(dim)];
-  }
-  template <class Bbox>
-  bool kdtree_get_bbox(Bbox& /*bbox*/) const {
-    return false;
-  }
-};
-using CameraTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CameraCloud>,
-                                        CameraCloud, 3, size_t>;
-
+// (b) The toolbox / bop_toolkit way (bench/bench_common.h).
 double AddsRebuiltTree(const std::vector<Eigen::Vector3d>& points, const PoseCase& c) {
-  CameraCloud est;
-  est.points.reserve(points.size());
-  for (const Eigen::Vector3d& p : points) est.points.push_back(c.cam_from_model_est * p);
-  const CameraTree tree(3, est, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  double sum = 0.0;
-  for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3d x_in_cam = c.cam_from_model_gt * p;
-    size_t nearest = 0;
-    double dist2 = 0.0;
-    tree.knnSearch(x_in_cam.data(), 1, &nearest, &dist2);
-    sum += std::sqrt(dist2);
-  }
-  return sum / static_cast<double>(points.size());
+  return bench::AddsRebuiltTree(points, c.cam_from_model_gt, c.cam_from_model_est);
 }
 
 // (c) The reference.
@@ -149,17 +102,14 @@ double AddsBruteForce(const std::vector<Eigen::Vector3d>& points, const PoseCase
                                        c.cam_from_model_est.Inverse() * c.cam_from_model_gt);
 }
 
-void BM_StaticIndex(benchmark::State& state, PoseKind kind, int leaf_size, SimdPath simd) {
-  std::vector<std::unique_ptr<ModelIndex>> own;  // only when the options are not the default
+void BM_StaticIndex(benchmark::State& state, PoseKind kind, ModelIndexOptions options) {
+  std::vector<std::unique_ptr<ModelIndex>> own;
   std::vector<const ModelIndex*> indexes;
   for (const Model& m : Models()) {
-    if (leaf_size == ModelIndexOptions{}.leaf_size && simd == SimdPath::kAuto) {
-      indexes.push_back(m.index.get());
-    } else {
-      own.push_back(ModelIndex::Create(m.points, {.leaf_size = leaf_size, .simd = simd}));
-      indexes.push_back(own.back().get());
-    }
+    own.push_back(ModelIndex::Create(m.points, options));
+    indexes.push_back(own.back().get());
   }
+  state.SetLabel(indexes[0]->simd_path());  // the kernels that ran, on every line
   const std::vector<PoseCase>& poses = Poses(kind);
   for (auto _ : state) {
     double sum = 0.0;
@@ -287,11 +237,7 @@ void PrintSummary(const RecordingReporter& reporter) {
   };
   fmt::print("\nSummary (poses/s, {} of repetitions; real time; the 2 cores may be shared):\n",
              reporter.has_medians() ? "median" : "single run, no median");
-  double load[3] = {0.0, 0.0, 0.0};
-  if (getloadavg(load, 3) == 3) {
-    fmt::print("load average at the end: {:.2f} {:.2f} {:.2f} (on {} CPUs)\n", load[0], load[1],
-               load[2], omp_get_num_procs());
-  }
+  bench::PrintLoadAverage(fmt::format("at the end (on {} CPUs)", omp_get_num_procs()).c_str());
   fmt::print("(a) ran the {} kernels; a sse2 = (a) with the portable kernels\n",
              Models()[0].index->simd_path());
   fmt::print("{:<8} {:>12} {:>12} {:>12} {:>8} {:>8} {:>12} {:>8} {:>10} {:>9}\n", "poses",
@@ -354,12 +300,12 @@ int main(int argc, char** argv) {
 
   for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
     benchmark::RegisterBenchmark(Name(kind, "a_static_index").c_str(), BM_StaticIndex, kind,
-                                 ModelIndexOptions{}.leaf_size, SimdPath::kAuto)
+                                 ModelIndexOptions{})
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     // (a) with the portable (SSE2) kernels, for the AVX2/SSE2 ratio in the same run.
     benchmark::RegisterBenchmark(Name(kind, "a_static_index_sse2").c_str(), BM_StaticIndex, kind,
-                                 ModelIndexOptions{}.leaf_size, SimdPath::kPortable)
+                                 ModelIndexOptions{.simd = SimdPath::kPortable})
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(Name(kind, "b_rebuilt_tree").c_str(), BM_RebuiltTree, kind)
@@ -378,7 +324,7 @@ int main(int argc, char** argv) {
     for (int leaf_size : {8, 16, 32, 64, 128}) {
       benchmark::RegisterBenchmark(
           Name(kind, fmt::format("a_static_index_leaf/{}", leaf_size)).c_str(), BM_StaticIndex,
-          kind, leaf_size, SimdPath::kAuto)
+          kind, ModelIndexOptions{.leaf_size = leaf_size})
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }

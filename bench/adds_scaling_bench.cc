@@ -28,8 +28,8 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <flann/flann.hpp>
-#include <nanoflann.hpp>
 
+#include "bench/bench_common.h"
 #include "core/rigid3.h"
 #include "core/test_data.h"
 #include "loaders/mesh.h"
@@ -63,18 +63,6 @@ std::map<size_t, std::vector<Cloud>>& Clouds() {
   return clouds;
 }
 
-Eigen::Matrix3d UniformRotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  return Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng))
-      .normalized()
-      .toRotationMatrix();
-}
-
-Eigen::Vector3d UnitVector(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-}
-
 // Poses per cloud: fewer for the large sizes, so that one iteration stays near a second.
 int PosesPerCloud(size_t size) { return size <= 10000 ? 8 : size <= 100000 ? 2 : 1; }
 
@@ -86,12 +74,9 @@ std::vector<Case> MakeCases(size_t size, bool near_gt) {
     for (int k = 0; k < PosesPerCloud(size); ++k) {
       Case x;
       x.cloud = c;
-      x.gt.rotation = UniformRotation(rng);
+      x.gt.rotation = bench::UniformRotation(rng);
       x.gt.translation = Eigen::Vector3d(0.05, -0.02, 0.8);
-      x.est.rotation = near_gt
-                           ? Eigen::AngleAxisd(5.0 * M_PI / 180.0, UnitVector(rng)) * x.gt.rotation
-                           : UniformRotation(rng);
-      x.est.translation = x.gt.translation + 0.01 * UnitVector(rng);
+      x.est = bench::DrawEstimate(rng, x.gt, near_gt);
       cases.push_back(x);
     }
   }
@@ -129,35 +114,8 @@ double StaticIndex(const Cloud& cloud, const Case& c) {
   return cloud.index->MeanNearestDistance(c.est.Inverse() * c.gt);
 }
 
-struct CameraCloud {
-  std::vector<Eigen::Vector3d> points;
-  size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(size_t i, size_t dim) const {
-    return points[i][static_cast<Eigen::Index>(dim)];
-  }
-  template <class Bbox>
-  bool kdtree_get_bbox(Bbox& /*bbox*/) const {
-    return false;
-  }
-};
-using CameraTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CameraCloud>,
-                                        CameraCloud, 3, size_t>;
-
 double RebuiltTree(const Cloud& cloud, const Case& c) {
-  CameraCloud est;
-  est.points.reserve(cloud.points.size());
-  for (const Eigen::Vector3d& p : cloud.points) est.points.push_back(c.est * p);
-  const CameraTree tree(3, est, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  double sum = 0.0;
-  for (const Eigen::Vector3d& p : cloud.points) {
-    const Eigen::Vector3d x = c.gt * p;
-    size_t nearest = 0;
-    double dist2 = 0.0;
-    tree.knnSearch(x.data(), 1, &nearest, &dist2);
-    sum += std::sqrt(dist2);
-  }
-  return sum / static_cast<double>(cloud.points.size());
+  return bench::AddsRebuiltTree(cloud.points, c.gt, c.est);
 }
 
 // FLANN rebuilt per pose; the squared distances of every ground-truth point to its neighbour.
@@ -238,6 +196,7 @@ void BM_Adds(benchmark::State& state, Method m, size_t size, bool near_gt) {
     benchmark::DoNotOptimize(sum);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(cases.size()));
+  if (m == Method::kStatic) state.SetLabel(clouds[0].index->simd_path());  // the kernels that ran
 }
 
 // Exactness of every exact method, and the approximate search's error, on the benchmarked poses.
@@ -329,10 +288,7 @@ int main(int argc, char** argv) {
   Load(*ycbv);
   fmt::print("ModelIndex kernels: {} (POSEBENCH_SIMD=sse2 forces the portable ones)\n",
              Clouds().begin()->second[0].index->simd_path());
-  double load[3] = {0, 0, 0};
-  if (getloadavg(load, 3) == 3) {
-    fmt::print("load average at the start: {:.2f} {:.2f} {:.2f}\n", load[0], load[1], load[2]);
-  }
+  bench::PrintLoadAverage("at the start");
   if (!Verify()) {
     fmt::print("adds_scaling_bench: an exact method disagrees; not benchmarking\n");
     return 3;
@@ -351,9 +307,7 @@ int main(int argc, char** argv) {
     }
   }
   benchmark::RunSpecifiedBenchmarks();
-  if (getloadavg(load, 3) == 3) {
-    fmt::print("load average at the end: {:.2f} {:.2f} {:.2f}\n", load[0], load[1], load[2]);
-  }
+  bench::PrintLoadAverage("at the end");
   benchmark::Shutdown();
   return 0;
 }
