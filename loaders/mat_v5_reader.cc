@@ -24,6 +24,9 @@ constexpr uint32_t kMiMatrix = 14, kMiCompressed = 15, kMiUtf8 = 16;
 // Bytes of a compressed element inflated to read its array header (flags, dims, name: a few
 // dozen bytes for the arrays in practice); more is inflated only when a header is longer.
 constexpr size_t kHeaderProbe = 512;
+// Bytes read at once for headers and small variables: the small elements before and after a
+// -meta.mat's vertmap, or a whole result file, come with one pread.
+constexpr size_t kReadAhead = 16384;
 
 uint32_t Get32(const uint8_t* b, bool swap) {
   uint32_t v;
@@ -197,11 +200,22 @@ File::~File() {
 }
 
 std::vector<uint8_t> File::ReadBytes(uint64_t offset, size_t n) const {
-  std::vector<uint8_t> bytes(n);
+  // Served from the read-ahead window when it holds the range; otherwise one pread of at least
+  // kReadAhead bytes (docs/performance.md: a -meta.mat then costs 3 preads instead of 10).
+  if (offset >= window_offset_ && offset - window_offset_ <= window_.size() &&
+      n <= window_.size() - (offset - window_offset_)) {
+    const auto first = window_.begin() + static_cast<std::ptrdiff_t>(offset - window_offset_);
+    return std::vector<uint8_t>(first, first + static_cast<std::ptrdiff_t>(n));
+  }
+  const size_t want =
+      offset < size_
+          ? static_cast<size_t>(std::min<uint64_t>(std::max(n, kReadAhead), size_ - offset))
+          : 0;
+  std::vector<uint8_t> bytes(want);
   size_t done = 0;
-  while (done < n) {
+  while (done < want) {
     const ssize_t r =
-        ::pread(fd_, bytes.data() + done, n - done, static_cast<off_t>(offset + done));
+        ::pread(fd_, bytes.data() + done, want - done, static_cast<off_t>(offset + done));
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) {
       throw InputError(path_, "", fmt::format("cannot read the file: {}", std::strerror(errno)));
@@ -210,7 +224,14 @@ std::vector<uint8_t> File::ReadBytes(uint64_t offset, size_t n) const {
     done += static_cast<size_t>(r);
   }
   bytes.resize(done);
-  return bytes;
+  if (n >= kReadAhead) {  // a variable's data: read once, not kept
+    bytes.resize(std::min(done, n));
+    return bytes;
+  }
+  window_ = std::move(bytes);
+  window_offset_ = offset;
+  return std::vector<uint8_t>(window_.begin(),
+                              window_.begin() + static_cast<std::ptrdiff_t>(std::min(done, n)));
 }
 
 std::unique_ptr<File> File::Open(const std::string& path) {

@@ -43,6 +43,7 @@ class File {
   // caller then uses matio. InputError naming `path` when it cannot be opened, when any top-level
   // element's declared size runs past the end of the file (a truncated file, naming the variable
   // that is cut), or when a variable's header is corrupt.
+  // A File is used by one thread at a time (its reads share a read-ahead buffer).
   static std::unique_ptr<File> Open(const std::string& path);
   ~File();
   File(const File&) = delete;
@@ -60,6 +61,9 @@ class File {
  private:
   File() = default;
   std::vector<uint8_t> ReadBytes(uint64_t offset, size_t n) const;  // short at end of file
+  // The last bytes read ahead by ReadBytes (so a File is used by one thread at a time).
+  mutable std::vector<uint8_t> window_;
+  mutable uint64_t window_offset_ = 0;
   std::string path_;
   int fd_ = -1;
   bool swap_ = false;  // big-endian file
