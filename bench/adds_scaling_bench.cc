@@ -12,7 +12,9 @@
 // VideoPose's 100k-point clouds. Before timing, every method is compared with brute force (up to
 // 10k points) or with the nanoflann tree (exact; above), and FLANN's approximate search is
 // scored: the share of points whose nearest neighbour it gets wrong and its ADD-S error.
-// --max_points=N runs only the sizes up to N (FLANN's exact search is slow at 1M points).
+// --max_points=N / --min_points=N run only the sizes up to / from N. FLANN runs up to 100k points
+// (kFlannMaxPoints); at 1M points the static index is checked against the nanoflann tree and timed
+// with it.
 #include <unistd.h>
 
 #include <algorithm>
@@ -41,7 +43,7 @@ namespace {
 
 const char* const kObjects[] = {"002_master_chef_can", "006_mustard_bottle", "035_power_drill"};
 constexpr size_t kAllSizes[] = {1000, 10000, 100000, 1000000};
-// The sizes run: those up to --max_points=N (default all).
+// The sizes run: those in [--min_points, --max_points] (default all).
 std::vector<size_t>& Sizes() {
   static std::vector<size_t> sizes;
   return sizes;
@@ -199,6 +201,9 @@ void BM_Adds(benchmark::State& state, Method m, size_t size, bool near_gt) {
   if (m == Method::kStatic) state.SetLabel(clouds[0].index->simd_path());  // the kernels that ran
 }
 
+// FLANN runs up to this many points: beyond, its searches take minutes a pose on this machine.
+constexpr size_t kFlannMaxPoints = 100000;
+
 // Exactness of every exact method, and the approximate search's error, on the benchmarked poses.
 bool Verify() {
   bool ok = true;
@@ -211,7 +216,9 @@ bool Verify() {
         const double reference =
             size <= 10000 ? MeanNearestDistanceBruteForce(cloud.points, c.est.Inverse() * c.gt)
                           : RebuiltTree(cloud, c);
-        for (Method m : {Method::kStatic, Method::kRebuilt, Method::kFlannExact}) {
+        worst = std::max(worst, std::abs(StaticIndex(cloud, c) - reference) / reference);
+        if (size > kFlannMaxPoints) continue;
+        for (Method m : {Method::kRebuilt, Method::kFlannExact}) {
           worst = std::max(worst, std::abs(Run(m, cloud, c) - reference) / reference);
         }
         const std::vector<double> exact = FlannDist2(cloud, c, true);
@@ -221,12 +228,19 @@ bool Verify() {
         approx_worst =
             std::max(approx_worst, std::abs(FlannAdds(cloud, c, false) - reference) / reference);
       }
-      fmt::print(
-          "{:>8} points, {:<7}: exact methods vs {}: max relative difference {:.3g}; "
-          "flann_approx: wrong nearest neighbour for {:.3f}% of points, ADD-S off by up to "
-          "{:.3g} relative\n",
-          size, near_gt ? "near_gt" : "random", size <= 10000 ? "brute force" : "nanoflann", worst,
-          100.0 * static_cast<double>(wrong) / static_cast<double>(total), approx_worst);
+      if (size > kFlannMaxPoints) {
+        fmt::print(
+            "{:>8} points, {:<7}: static index vs nanoflann: max relative difference "
+            "{:.3g}; FLANN not run above {} points\n",
+            size, near_gt ? "near_gt" : "random", worst, kFlannMaxPoints);
+      } else {
+        fmt::print(
+            "{:>8} points, {:<7}: exact methods vs {}: max relative difference {:.3g}; "
+            "flann_approx: wrong nearest neighbour for {:.3f}% of points, ADD-S off by up to "
+            "{:.3g} relative\n",
+            size, near_gt ? "near_gt" : "random", size <= 10000 ? "brute force" : "nanoflann",
+            worst, 100.0 * static_cast<double>(wrong) / static_cast<double>(total), approx_worst);
+      }
       ok = ok && worst <= 1e-12;
     }
   }
@@ -262,18 +276,25 @@ bool Load(const std::string& ycbv) {
 int main(int argc, char** argv) {
   using namespace posebench;
   size_t max_points = 1000000;
+  size_t min_points = 0;
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--max_points=", 0) == 0) {
       max_points = std::stoul(arg.substr(13));
+    } else if (arg.rfind("--min_points=", 0) == 0) {
+      min_points = std::stoul(arg.substr(13));
     } else {
       argv[kept++] = argv[i];
     }
   }
   argc = kept;
   for (size_t size : kAllSizes) {
-    if (size <= max_points) Sizes().push_back(size);
+    if (size >= min_points && size <= max_points) Sizes().push_back(size);
+  }
+  if (Sizes().empty()) {
+    fmt::print("adds_scaling_bench: no model size in [--min_points, --max_points]\n");
+    return 2;
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
@@ -297,6 +318,8 @@ int main(int argc, char** argv) {
     for (bool near_gt : {true, false}) {
       for (Method m :
            {Method::kStatic, Method::kRebuilt, Method::kFlannExact, Method::kFlannApprox}) {
+        const bool flann = m == Method::kFlannExact || m == Method::kFlannApprox;
+        if (flann && size > kFlannMaxPoints) continue;
         auto* b = benchmark::RegisterBenchmark(
             fmt::format("ADDS/{}/{}/{}", size, near_gt ? "near_gt" : "random", MethodName(m))
                 .c_str(),
