@@ -76,6 +76,34 @@ TEST_P(MatWriterRoundTrip, EveryTypeReadsBack) {
   EXPECT_FALSE(file.Has("nope"));
 }
 
+// Variables before, across and after the reader's 16 KiB read-ahead window, and one larger than
+// it (read past the window, as a -meta.mat's poses after its vertmap), in any order of reads.
+TEST_P(MatWriterRoundTrip, VariablesAroundTheReadAheadWindowReadBack) {
+  const std::string path = TestDir() + "/window.mat";
+  auto values = [](size_t n, double scale) {
+    std::vector<double> v(n);
+    for (size_t i = 0; i < n; ++i) v[i] = scale * std::sin(static_cast<double>(i) + scale);
+    return v;
+  };
+  MatWriter out = MatWriter::Create(path, GetParam());
+  out.WriteDouble("small", values(3, 1.0), {3, 1});
+  out.WriteDouble("pad", values(1000, 2.0), {1000, 1});     // 8 KB
+  out.WriteDouble("across", values(1200, 3.0), {1200, 1});  // 9.6 KB: from ~8 KB to ~18 KB
+  out.WriteDouble("large", values(6000, 4.0), {6000, 1});   // 48 KB: larger than the window
+  out.WriteDouble("after", values(12, 5.0), {3, 4});
+  out.Close();
+  for (const bool forward : {true, false}) {
+    MatFile file = MatFile::Open(path);
+    const std::vector<std::string> names = {"small", "pad", "across", "large", "after"};
+    for (size_t k = 0; k < names.size(); ++k) {
+      const size_t i = forward ? k : names.size() - 1 - k;
+      const MatArray a = file.ReadNumeric(names[i]);
+      const std::vector<size_t> sizes = {3, 1000, 1200, 6000, 12};
+      EXPECT_EQ(a.values, values(sizes[i], static_cast<double>(i + 1))) << names[i];
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Compression, MatWriterRoundTrip,
                          testing::Values(MatCompression::kNone, MatCompression::kZlib));
 
