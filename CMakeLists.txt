@@ -11,6 +11,7 @@ endif()
 
 option(POSEBENCH_WERROR "Treat warnings as errors" OFF)
 option(POSEBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(POSEBENCH_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang), everything with ASan + UBSan" OFF)
 option(POSEBENCH_BUILD_TESTS "Build tests" ON)
 option(POSEBENCH_BUILD_BENCH "Build benchmarks" ON)
 

@@ -4,7 +4,17 @@ set(POSEBENCH_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion)
 if(POSEBENCH_WERROR)
   list(APPEND POSEBENCH_WARNINGS -Werror)
 endif()
-if(POSEBENCH_SANITIZE)
+if(POSEBENCH_FUZZ)
+  # One clang tree for the fuzzers and the ASan + UBSan unit tests (scripts/ci-fuzz): every
+  # library is compiled once with libFuzzer's coverage hooks (fuzzer-no-link, inert without the
+  # libFuzzer main) and the sanitizers; only posebench_fuzz links libFuzzer itself.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "POSEBENCH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(POSEBENCH_SANITIZE)
   # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function) when
   # AddressSanitizer instruments it; the Release build keeps the warning as an error.
   list(APPEND POSEBENCH_WARNINGS -Wno-maybe-uninitialized)

@@ -18,10 +18,14 @@ ObjectClasses ObjectClasses::Read(std::istream& in, const std::string& source) {
   std::vector<std::string> names;
   std::string line;
   int line_number = 0;
-  while (std::getline(in, line)) {
+  while (ReadLine(in, line, source, line_number + 1)) {
     ++line_number;
     const std::string name(Trim(line));
     if (name.empty()) continue;
+    if (!IsValidUtf8(name)) {
+      throw InputError(source, fmt::format("line {}", line_number),
+                       "expected a class name in UTF-8, got bytes that are not UTF-8");
+    }
     if (name.find_first_of(" \t") != std::string::npos) {
       throw InputError(source, fmt::format("line {}", line_number),
                        fmt::format("expected one class name without spaces, got '{}'", name));

@@ -2,6 +2,7 @@
 // (std::from_chars; a field that is not entirely a number is an error, never a silent 0).
 #pragma once
 
+#include <istream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,19 @@ std::vector<std::string_view> SplitWhitespace(std::string_view text);
 // Splits on every occurrence of `separator`; empty fields are kept.
 std::vector<std::string_view> Split(std::string_view text, char separator);
 std::optional<double> ParseDouble(std::string_view text);
+
+// Whether `text` is well-formed UTF-8 (no overlong forms, surrogates or code points past
+// U+10FFFF). Names that go into JSON outputs (classes, methods) must be: JSON text is UTF-8.
+bool IsValidUtf8(std::string_view text);
+
+// The longest line the text readers accept (points.xyz, box.txt, frame lists, classes.txt, BOP
+// CSV, PoseRBPF logs): their lines are under 1 kB; 1 MiB is far beyond any real one.
+inline constexpr size_t kMaxLineBytes = size_t{1} << 20;
+// std::getline that stops at `max_bytes`: a longer line is an InputError naming `source` and
+// line `line_number`, raised before more of it is read, so a corrupt file with a 1 GB line
+// never makes a 1 GB string. A final line without '\n' counts; "\r\n" keeps its '\r'.
+bool ReadLine(std::istream& in, std::string& line, const std::string& source, int line_number,
+              size_t max_bytes = kMaxLineBytes);
 std::optional<long long> ParseInt(std::string_view text);
 
 // "Did you mean" suggestions for enumerated choices (commands, formats, variables, metrics, ...).

@@ -26,6 +26,8 @@ MethodSpec ParseMethodSpec(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) return fail("missing NAME=");
   spec.name = text.substr(0, eq);
+  // The name goes into the results file, whose JSON text is UTF-8.
+  if (!IsValidUtf8(spec.name)) return fail("NAME is not UTF-8 text");
   const std::string rest = text.substr(eq + 1);
   const size_t colon = rest.find(':');
   if (colon == std::string::npos) return fail("missing FORMAT:");

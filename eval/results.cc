@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_input.h"
 #include "core/text.h"
 #include "loaders/sha256.h"
 
@@ -230,16 +231,13 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
   }
   root["methods"] = std::move(methods);
   // nlohmann writes doubles with the shortest text that round-trips (full precision).
-  out << root.dump(1) << '\n';
+  // Paths in provenance are bytes, not always UTF-8: invalid bytes become U+FFFD rather than an
+  // exception (names are checked at input: ParseMethodSpec, ObjectClasses::Read).
+  out << root.dump(1, ' ', false, json::error_handler_t::replace) << '\n';
 }
 
 ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
-  json root;
-  try {
-    root = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(source, fmt::format("byte {}", e.byte), "expected valid JSON");
-  }
+  const json root = ReadJsonStrict(in, source);
   const Reader r(source);
   ResultsFile results;
   results.schema = r.String(root, "", "schema");

@@ -75,6 +75,19 @@ TEST(Results, MissingFieldAndBadJson) {
   EXPECT_THROW(ReadResultsJson(bad, "x.json"), InputError);
 }
 
+// nlohmann would keep the last of two "schema" keys silently (docs/reliability.md).
+TEST(Results, DuplicatedKeyIsAnError) {
+  std::istringstream in(R"({"schema": "posebench.results/1", "schema": "x", "methods": []})");
+  try {
+    ReadResultsJson(in, "dup.json");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dup.json: key 'schema': expected each key once"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Results, AucKindDiametersAndScenesRoundTrip) {
   ResultsFile f = Sample();
   f.options.auc_kind = AucKind::kExactArea;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_input.h"
 #include "core/text.h"
 
 namespace posebench {
@@ -223,12 +224,7 @@ double GateOptions::DropLimit(const std::string& object, GateMetric metric) cons
 }
 
 GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOptions options) {
-  json root;
-  try {
-    root = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(source, fmt::format("byte {}", e.byte), "expected valid JSON");
-  }
+  const json root = ReadJsonStrict(in, source);
   const ConfigReader r(source);
   if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
   r.OnlyKeys(root, "",

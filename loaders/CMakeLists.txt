@@ -39,7 +39,8 @@ set(POSEBENCH_LOADERS_MAT_TESTS
   poserbpf_dump_test.cc videopose_dump_test.cc ycbv_camera_pose_test.cc ycbv_dataset_test.cc
   ycbv_images_test.cc ycbv_meta_test.cc)
 set(POSEBENCH_LOADERS_BOP_TESTS
-  bop_csv_dump_test.cc bop_dataset_test.cc manifest_test.cc mesh_test.cc sha256_test.cc)
+  bop_csv_dump_test.cc bop_dataset_test.cc hostile_inputs_test.cc manifest_test.cc mesh_test.cc
+  sha256_test.cc)
 if(POSEBENCH_LOADERS_MAT_TESTS OR POSEBENCH_LOADERS_BOP_TESTS)
   posebench_test(loaders_test
     SRCS ${POSEBENCH_LOADERS_MAT_TESTS} ${POSEBENCH_LOADERS_BOP_TESTS}

@@ -88,7 +88,7 @@ std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
   std::string text;
   int line = 0;
   bool header = false;
-  while (std::getline(in, text)) {
+  while (ReadLine(in, text, source, line + 1)) {
     ++line;
     const std::string_view trimmed = Trim(text);
     if (trimmed.empty()) continue;

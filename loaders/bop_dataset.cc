@@ -9,9 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_input.h"
 #include "core/text.h"
 #include "loaders/bop_json.h"
 #include "loaders/mesh.h"
+#include "loaders/point_set.h"
 
 namespace posebench {
 namespace {
@@ -143,15 +145,106 @@ BopModelInfo ParseModelInfo(int obj_id, const json& value, const std::string& pa
 
 }  // namespace
 
+std::map<int, BopModelInfo> ReadBopModelsInfo(std::istream& in, const std::string& source,
+                                              RotationMode rotations) {
+  const json infos = ReadJsonStrict(in, source);
+  CheckObjectOfIds(infos, source);
+  std::map<int, BopModelInfo> out;
+  for (const auto& [key, value] : infos.items()) {
+    const int obj_id = IdKey(key, source, "obj_id");
+    out[obj_id] = ParseModelInfo(obj_id, value, source, key, rotations);
+  }
+  return out;
+}
+
+std::map<int, std::vector<GtInstance>> ReadBopSceneGt(std::istream& in, const std::string& source,
+                                                      const ObjectClasses& classes,
+                                                      RotationMode rotations) {
+  const std::string& gt_path = source;
+  const json gt = ReadJsonStrict(in, gt_path);
+  CheckObjectOfIds(gt, gt_path);
+  std::map<int, std::vector<GtInstance>> out;
+  for (const auto& [key, list] : gt.items()) {
+    const int im_id = IdKey(key, gt_path, "im_id");
+    if (!list.is_array()) {
+      throw InputError(gt_path, Field(key),
+                       fmt::format("expected an array of instances, got {}", TypeName(list)));
+    }
+    std::vector<GtInstance>& instances = out[im_id];
+    for (size_t k = 0; k < list.size(); ++k) {
+      const std::string item = fmt::format("{}[{}]", key, k);
+      const json& entry = list[k];
+      if (!entry.is_object()) {
+        throw InputError(gt_path, Field(item),
+                         fmt::format("expected an object {{cam_R_m2c, cam_t_m2c, obj_id}}, got {}",
+                                     TypeName(entry)));
+      }
+      const json& obj_id = Member(entry, "obj_id", gt_path, item);
+      if (!obj_id.is_number_integer() || obj_id.get<long long>() < 0 ||
+          obj_id.get<long long>() > 1'000'000'000 || !classes.IsValidIndex(obj_id.get<int>())) {
+        throw InputError(gt_path, Field(item + ".obj_id"),
+                         fmt::format("expected an obj_id in 1..{} (YCB-Video), got {}",
+                                     classes.size(), obj_id.dump()));
+      }
+      const std::vector<double> r =
+          Numbers(Member(entry, "cam_R_m2c", gt_path, item), 9, gt_path, item + ".cam_R_m2c");
+      const std::vector<double> t =
+          Numbers(Member(entry, "cam_t_m2c", gt_path, item), 3, gt_path, item + ".cam_t_m2c");
+      const PoseOrDefect pose =
+          Rigid3FromMatrix(RowMajor3(r), Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm,
+                           kRotationTolerance, rotations);
+      if (!pose.ok()) {
+        throw InputError(gt_path, Field(item + ".cam_R_m2c"),
+                         fmt::format("expected a rotation matrix (row-major, orthonormal within "
+                                     "1e-3, det +1), got {}",
+                                     PoseDefectName(pose.defect)));
+      }
+      GtInstance instance;
+      instance.class_index = obj_id.get<int>();
+      instance.cam_from_model = pose.pose;
+      instances.push_back(instance);
+    }
+  }
+  return out;
+}
+
+std::map<int, BopCamera> ReadBopSceneCamera(std::istream& in, const std::string& source) {
+  const std::string& camera_path = source;
+  const json cameras = ReadJsonStrict(in, camera_path);
+  CheckObjectOfIds(cameras, camera_path);
+  std::map<int, BopCamera> out;
+  for (const auto& [key, value] : cameras.items()) {
+    const int im_id = IdKey(key, camera_path, "im_id");
+    if (!value.is_object()) {
+      throw InputError(
+          camera_path, Field(key),
+          fmt::format("expected an object {{cam_K, depth_scale}}, got {}", TypeName(value)));
+    }
+    BopCamera camera;
+    camera.intrinsics = Intrinsics::FromMatrix(RowMajor3(
+        Numbers(Member(value, "cam_K", camera_path, key), 9, camera_path, key + ".cam_K")));
+    if (!camera.intrinsics.IsValid()) {
+      throw InputError(camera_path, Field(key + ".cam_K"),
+                       "expected a pinhole matrix [fx 0 cx 0 fy cy 0 0 1] with fx, fy > 0");
+    }
+    if (const auto it = value.find("depth_scale"); it != value.end()) {
+      camera.depth_scale = Number(*it, camera_path, key + ".depth_scale");
+      if (!(camera.depth_scale > 0.0)) {
+        throw InputError(camera_path, Field(key + ".depth_scale"),
+                         fmt::format("expected a depth_scale > 0 (mm per depth unit), got {}",
+                                     camera.depth_scale));
+      }
+    }
+    out[im_id] = camera;
+  }
+  return out;
+}
+
 struct BopDataset::Scene {
-  struct Camera {
-    Intrinsics intrinsics;
-    double depth_scale = 1.0;
-  };
   std::string gt_path;
   std::string camera_path;
   std::map<int, std::vector<GtInstance>> gt;
-  std::map<int, Camera> cameras;
+  std::map<int, BopCamera> cameras;
 };
 
 BopDataset::~BopDataset() = default;
@@ -201,12 +294,9 @@ std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root, const std:
   const std::string info_path = (fs::path(dataset->models_dir_) / "models_info.json").string();
   if (fs::is_regular_file(info_path, ec)) {
     dataset->has_model_infos_ = true;
-    const json infos = ReadJsonFile(info_path);
-    CheckObjectOfIds(infos, info_path);
-    for (const auto& [key, value] : infos.items()) {
-      const int obj_id = IdKey(key, info_path, "obj_id");
-      dataset->model_infos_[obj_id] = ParseModelInfo(obj_id, value, info_path, key, rotations);
-    }
+    std::ifstream in(info_path, std::ios::binary);
+    if (!in) throw InputError(info_path, "", "cannot open file");
+    dataset->model_infos_ = ReadBopModelsInfo(in, info_path, rotations);
   }
   const std::string targets_path = (fs::path(root) / "test_targets_bop19.json").string();
   if (split == "test" && fs::is_regular_file(targets_path, ec)) {
@@ -233,70 +323,15 @@ std::shared_ptr<const BopDataset::Scene> BopDataset::GetScene(int scene_id) cons
   const std::string dir = SceneDir(scene_id);
   scene->gt_path = dir + "/scene_gt.json";
   scene->camera_path = dir + "/scene_camera.json";
-  const std::string& gt_path = scene->gt_path;
-  const json gt = ReadJsonFile(gt_path);
-  CheckObjectOfIds(gt, gt_path);
-  for (const auto& [key, list] : gt.items()) {
-    const int im_id = IdKey(key, gt_path, "im_id");
-    if (!list.is_array()) {
-      throw InputError(gt_path, Field(key),
-                       fmt::format("expected an array of instances, got {}", TypeName(list)));
-    }
-    std::vector<GtInstance>& instances = scene->gt[im_id];
-    for (size_t k = 0; k < list.size(); ++k) {
-      const std::string item = fmt::format("{}[{}]", key, k);
-      const json& entry = list[k];
-      if (!entry.is_object()) {
-        throw InputError(gt_path, Field(item),
-                         fmt::format("expected an object {{cam_R_m2c, cam_t_m2c, obj_id}}, got {}",
-                                     TypeName(entry)));
-      }
-      const json& obj_id = Member(entry, "obj_id", gt_path, item);
-      if (!obj_id.is_number_integer() || !classes_.IsValidIndex(obj_id.get<int>())) {
-        throw InputError(gt_path, Field(item + ".obj_id"),
-                         fmt::format("expected an obj_id in 1..{} (YCB-Video), got {}",
-                                     classes_.size(), obj_id.dump()));
-      }
-      const std::vector<double> r =
-          Numbers(Member(entry, "cam_R_m2c", gt_path, item), 9, gt_path, item + ".cam_R_m2c");
-      const std::vector<double> t =
-          Numbers(Member(entry, "cam_t_m2c", gt_path, item), 3, gt_path, item + ".cam_t_m2c");
-      const PoseOrDefect pose =
-          Rigid3FromMatrix(RowMajor3(r), Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm,
-                           kRotationTolerance, rotations_);
-      if (!pose.ok()) {
-        throw InputError(gt_path, Field(item + ".cam_R_m2c"),
-                         fmt::format("expected a rotation matrix (row-major, orthonormal within "
-                                     "1e-3, det +1), got {}",
-                                     PoseDefectName(pose.defect)));
-      }
-      GtInstance instance;
-      instance.class_index = obj_id.get<int>();
-      instance.cam_from_model = pose.pose;
-      instances.push_back(instance);
-    }
+  {
+    std::ifstream in(scene->gt_path, std::ios::binary);
+    if (!in) throw InputError(scene->gt_path, "", "cannot open file");
+    scene->gt = ReadBopSceneGt(in, scene->gt_path, classes_, rotations_);
   }
-  const std::string& camera_path = scene->camera_path;
-  const json cameras = ReadJsonFile(camera_path);
-  CheckObjectOfIds(cameras, camera_path);
-  for (const auto& [key, value] : cameras.items()) {
-    const int im_id = IdKey(key, camera_path, "im_id");
-    if (!value.is_object()) {
-      throw InputError(
-          camera_path, Field(key),
-          fmt::format("expected an object {{cam_K, depth_scale}}, got {}", TypeName(value)));
-    }
-    Scene::Camera camera;
-    camera.intrinsics = Intrinsics::FromMatrix(RowMajor3(
-        Numbers(Member(value, "cam_K", camera_path, key), 9, camera_path, key + ".cam_K")));
-    if (!camera.intrinsics.IsValid()) {
-      throw InputError(camera_path, Field(key + ".cam_K"),
-                       "expected a pinhole matrix [fx 0 cx 0 fy cy 0 0 1] with fx, fy > 0");
-    }
-    if (const auto it = value.find("depth_scale"); it != value.end()) {
-      camera.depth_scale = Number(*it, camera_path, key + ".depth_scale");
-    }
-    scene->cameras[im_id] = camera;
+  {
+    std::ifstream in(scene->camera_path, std::ios::binary);
+    if (!in) throw InputError(scene->camera_path, "", "cannot open file");
+    scene->cameras = ReadBopSceneCamera(in, scene->camera_path);
   }
   const std::string info_path = dir + "/scene_gt_info.json";
   std::error_code ec;
@@ -431,7 +466,9 @@ std::vector<Eigen::Vector3d> BopDataset::LoadModelPoints(int class_index) const 
   MeshLoadOptions options;
   options.scale = kMetresPerMm;
   options.join_identical_vertices = false;
-  return LoadMesh(ModelPath(class_index), options).vertices;
+  std::vector<Eigen::Vector3d> points = LoadMesh(ModelPath(class_index), options).vertices;
+  RequireModelPoints(points, ModelPath(class_index));
+  return points;
 }
 
 const BopModelInfo* BopDataset::ModelInfo(int class_index) const {

@@ -16,6 +16,7 @@
 // is parsed once, on first use, and cached under a mutex).
 #pragma once
 
+#include <istream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -60,6 +61,25 @@ struct BopModelInfo {
 std::map<FrameId, std::map<int, int>> ReadBopTargets(const std::string& path,
                                                      const std::vector<int>& scene_ids,
                                                      const ObjectClasses& classes);
+std::map<FrameId, std::map<int, int>> ReadBopTargets(std::istream& in, const std::string& source,
+                                                     const std::vector<int>& scene_ids,
+                                                     const ObjectClasses& classes);
+
+// The per-file readers BopDataset uses (stream overloads: messages name `source`). Each throws
+// InputError naming the file and the field ("field '3[0].cam_R_m2c'") for anything malformed.
+// scene_gt.json: instances per im_id, in file order; obj_id must be a class of `classes`.
+std::map<int, std::vector<GtInstance>> ReadBopSceneGt(std::istream& in, const std::string& source,
+                                                      const ObjectClasses& classes,
+                                                      RotationMode rotations);
+// scene_camera.json: the camera per im_id.
+struct BopCamera {
+  Intrinsics intrinsics;
+  double depth_scale = 1.0;
+};
+std::map<int, BopCamera> ReadBopSceneCamera(std::istream& in, const std::string& source);
+// models_info.json: per obj_id.
+std::map<int, BopModelInfo> ReadBopModelsInfo(std::istream& in, const std::string& source,
+                                              RotationMode rotations);
 
 class BopDataset : public Dataset {
  public:

@@ -172,7 +172,7 @@ TEST_F(BopDatasetTest, ErrorsNameFileAndFieldPath) {
   Write(root_ / gt, R"({"x1": []})");
   EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 1}), HasSubstr(gt + ": field 'x1': expected a key"));
   Write(root_ / gt, R"({"1": [)");
-  EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 1}), HasSubstr(gt + ": expected valid JSON"));
+  EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 1}), HasSubstr(gt + ": byte 8: expected valid JSON"));
   // A frame with ground truth but no camera.
   Write(root_ / gt, R"({"2": []})");
   EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 2}),

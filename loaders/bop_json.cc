@@ -5,19 +5,16 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/json_input.h"
 
 namespace posebench {
 
 using nlohmann::json;
 
 json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path, "", fmt::format("expected valid JSON: {}", e.what()));
-  }
+  return ReadJsonStrict(in, path);
 }
 
 std::string Field(const std::string& field) { return fmt::format("field '{}'", field); }

@@ -7,7 +7,8 @@
 
 namespace posebench {
 
-// The parsed file; InputError naming `path` when it cannot be opened or is not valid JSON.
+// The parsed file; InputError naming `path` when it cannot be opened or is not valid JSON
+// (strict: core/json_input.h refuses duplicated keys and nesting deeper than kMaxJsonDepth).
 nlohmann::json ReadJsonFile(const std::string& path);
 // "field 'NAME'", the location part of an InputError.
 std::string Field(const std::string& field);

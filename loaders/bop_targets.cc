@@ -1,9 +1,11 @@
 // test_targets_bop19.json (ReadBopTargets, loaders/bop_dataset.h).
 #include <algorithm>
+#include <fstream>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/json_input.h"
 #include "loaders/bop_dataset.h"
 #include "loaders/bop_json.h"
 
@@ -16,7 +18,15 @@ using nlohmann::json;
 std::map<FrameId, std::map<int, int>> ReadBopTargets(const std::string& path,
                                                      const std::vector<int>& scene_ids,
                                                      const ObjectClasses& classes) {
-  const json root = ReadJsonFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  return ReadBopTargets(in, path, scene_ids, classes);
+}
+
+std::map<FrameId, std::map<int, int>> ReadBopTargets(std::istream& in, const std::string& path,
+                                                     const std::vector<int>& scene_ids,
+                                                     const ObjectClasses& classes) {
+  const json root = ReadJsonStrict(in, path);
   if (!root.is_array() || root.empty()) {
     throw InputError(path, "",
                      fmt::format("expected a non-empty JSON array of {{scene_id, im_id, obj_id, "

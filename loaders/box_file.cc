@@ -14,7 +14,7 @@ std::vector<NamedBox> ReadBoxFile(std::istream& in, const std::string& source) {
   std::vector<NamedBox> boxes;
   std::string line;
   int line_number = 0;
-  while (std::getline(in, line)) {
+  while (ReadLine(in, line, source, line_number + 1)) {
     ++line_number;
     const std::vector<std::string_view> fields = SplitWhitespace(line);
     if (fields.empty()) continue;

@@ -15,7 +15,7 @@ std::vector<FrameId> ReadFrameList(std::istream& in, const std::string& source) 
   std::set<FrameId> seen;
   std::string line;
   int line_number = 0;
-  while (std::getline(in, line)) {
+  while (ReadLine(in, line, source, line_number + 1)) {
     ++line_number;
     const std::string_view text = Trim(line);
     if (text.empty()) continue;

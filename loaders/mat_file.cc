@@ -1,5 +1,6 @@
 #include "loaders/mat_file.h"
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -91,9 +92,12 @@ std::vector<size_t> DimsOf(const matvar_t& var) {
   return dims;
 }
 
+// Saturates at SIZE_MAX instead of wrapping (a hostile header's dimensions).
 size_t Product(const std::vector<size_t>& dims) {
   size_t n = 1;
-  for (size_t d : dims) n *= d;
+  for (size_t d : dims) {
+    if (__builtin_mul_overflow(n, d, &n)) return std::numeric_limits<size_t>::max();
+  }
   return n;
 }
 
@@ -217,7 +221,9 @@ void RequireFinite(const std::string& file, const MatArray& array) {
 // MatFile
 
 struct MatFile::Impl {
-  std::string path;
+  std::string path;       // named in every message
+  std::string open_path;  // opened: `path`, or /proc/self/fd/N of OpenBytes' memory file
+  int memory_fd = -1;     // OpenBytes' memory file, closed with the MatFile
   // MAT v5 files (every YCB-Video file) are listed and their numeric variables read by the
   // direct reader (loaders/mat_v5_reader.h); matio is opened only for what it alone reads
   // (char and cell arrays) and for MAT v4 / v7.3 files.
@@ -227,12 +233,13 @@ struct MatFile::Impl {
 
   ~Impl() {
     if (mat != nullptr) Mat_Close(mat);
+    if (memory_fd >= 0) ::close(memory_fd);
   }
 
   void OpenMatio() {
     if (mat != nullptr) return;
     g_matio_message.clear();
-    mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+    mat = Mat_Open(open_path.c_str(), MAT_ACC_RDONLY);
     if (mat == nullptr) {
       throw InputError(path, "",
                        "expected a MAT file (MATLAB v4/v5/v7.3), but matio cannot open it: not a "
@@ -253,10 +260,37 @@ struct MatFile::Impl {
                                  present.empty() ? "none" : present));
   }
 
+  // A header claiming more elements than its stored bytes can hold (2^40 of them, say) is
+  // refused before matio allocates for them: every element of a dense, char, cell or struct
+  // array takes at least one stored byte, and deflate expands at most 1032:1. Sparse arrays
+  // (MatClass::kOther) store only their non-zeros and are not bounded by their dimensions.
+  void CheckDeclaredSize(const std::string& name, const std::vector<size_t>& dims,
+                         MatClass mat_class, uint64_t stored_bytes, bool compressed) {
+    if (mat_class == MatClass::kOther) return;
+    const uint64_t numel = Product(dims);
+    const uint64_t max_numel = compressed ? uint64_t{1032} * stored_bytes + 1024 : stored_bytes;
+    if (numel > max_numel) {
+      throw InputError(path, VariableLocation(name),
+                       fmt::format("cannot read its data (corrupt file): it declares {} {} "
+                                   "elements, more than its {} stored bytes can hold",
+                                   JoinDims(dims), MatClassName(mat_class), stored_bytes));
+    }
+  }
+
   // Reads the variable's data through Mat_VarRead (only this variable is decompressed).
   VarPtr Read(const std::string& name) {
     variables_read.push_back(name);
-    if (v5 != nullptr && v5->Find(name) == nullptr) ThrowAbsent(name);
+    if (v5 != nullptr) {
+      const mat_v5::Variable* v = v5->Find(name);
+      if (v == nullptr) ThrowAbsent(name);
+      CheckDeclaredSize(name, v->dims, v->mat_class, v->nbytes, v->type == 15);
+    } else if (VarPtr info = ReadInfo(name); info != nullptr) {
+      // MAT v4 is stored uncompressed; v7.3 (HDF5) may be compressed.
+      std::error_code ec;
+      const uintmax_t size = std::filesystem::file_size(open_path, ec);
+      CheckDeclaredSize(name, DimsOf(*info), FromMatio(*info), ec ? 0 : size,
+                        Mat_GetVersion(mat) == MAT_FT_MAT73);
+    }
     OpenMatio();
     g_matio_message.clear();
     VarPtr var(Mat_VarRead(mat, name.c_str()));
@@ -300,16 +334,43 @@ MatFile& MatFile::operator=(MatFile&&) noexcept = default;
 MatFile::~MatFile() = default;
 
 MatFile MatFile::Open(const std::string& path) {
-  InstallMatioLogger();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(path, "", "cannot open file (it does not exist or is not a regular file)");
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
+  impl->open_path = path;
+  return Open(std::move(impl));
+}
+
+MatFile MatFile::OpenBytes(std::string_view bytes, const std::string& source) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = source;
+  // matio reads only from a named file: a memory file (memfd) gives the bytes one, with no disk
+  // write and nothing left behind.
+  impl->memory_fd = ::memfd_create("posebench-mat", MFD_CLOEXEC);
+  if (impl->memory_fd < 0) {
+    throw InputError(source, "", fmt::format("cannot hold the bytes: {}", std::strerror(errno)));
+  }
+  for (size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(impl->memory_fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      throw InputError(source, "", fmt::format("cannot hold the bytes: {}", std::strerror(errno)));
+    }
+    done += static_cast<size_t>(n);
+  }
+  impl->open_path = fmt::format("/proc/self/fd/{}", impl->memory_fd);
+  return Open(std::move(impl));
+}
+
+MatFile MatFile::Open(std::unique_ptr<Impl> impl) {
+  InstallMatioLogger();
+  const std::string& path = impl->path;
   // A MAT v5 file: its element table is read and checked (a truncation anywhere is an error
   // naming the variable that is cut) without matio.
-  impl->v5 = mat_v5::File::Open(path);
+  impl->v5 = mat_v5::File::Open(impl->open_path, path);
   if (impl->v5 != nullptr) return MatFile(std::move(impl));
   impl->OpenMatio();
   if (Mat_GetVersion(impl->mat) == MAT_FT_MAT4 && impl->Names().empty()) {

@@ -76,6 +76,9 @@ class MatFile {
   // is decompressed), so a file cut anywhere, even inside a variable nobody reads (`vertmap`), is
   // an InputError naming the variable that is cut, its declared size and the file's size.
   static MatFile Open(const std::string& path);
+  // The same for a whole file's bytes held in memory (the stream overload: fuzzing, archives);
+  // messages name `source`.
+  static MatFile OpenBytes(std::string_view bytes, const std::string& source);
 
   MatFile(MatFile&&) noexcept;
   MatFile& operator=(MatFile&&) noexcept;
@@ -113,6 +116,7 @@ class MatFile {
  private:
   struct Impl;
   explicit MatFile(std::unique_ptr<Impl> impl);
+  static MatFile Open(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

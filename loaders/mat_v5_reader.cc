@@ -213,10 +213,10 @@ std::vector<uint8_t> File::ReadBytes(uint64_t offset, size_t n) const {
   return bytes;
 }
 
-std::unique_ptr<File> File::Open(const std::string& path) {
+std::unique_ptr<File> File::Open(const std::string& open_path, const std::string& path) {
   std::unique_ptr<File> file(new File());
   file->path_ = path;
-  file->fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  file->fd_ = ::open(open_path.c_str(), O_RDONLY | O_CLOEXEC);
   if (file->fd_ < 0) {
     throw InputError(path, "", fmt::format("cannot open file: {}", std::strerror(errno)));
   }

@@ -43,7 +43,9 @@ class File {
   // caller then uses matio. InputError naming `path` when it cannot be opened, when any top-level
   // element's declared size runs past the end of the file (a truncated file, naming the variable
   // that is cut), or when a variable's header is corrupt.
-  static std::unique_ptr<File> Open(const std::string& path);
+  static std::unique_ptr<File> Open(const std::string& path) { return Open(path, path); }
+  // Opens `open_path`, naming `path` in messages (MatFile::OpenBytes' memory file).
+  static std::unique_ptr<File> Open(const std::string& open_path, const std::string& path);
   ~File();
   File(const File&) = delete;
   File& operator=(const File&) = delete;

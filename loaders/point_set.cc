@@ -14,7 +14,7 @@ std::vector<Eigen::Vector3d> ReadPointsXyz(std::istream& in, const std::string& 
   std::vector<Eigen::Vector3d> points;
   std::string line;
   int line_number = 0;
-  while (std::getline(in, line)) {
+  while (ReadLine(in, line, source, line_number + 1)) {
     ++line_number;
     const std::vector<std::string_view> fields = SplitWhitespace(line);
     if (fields.empty()) continue;
@@ -32,8 +32,20 @@ std::vector<Eigen::Vector3d> ReadPointsXyz(std::istream& in, const std::string& 
     }
     points.push_back(p);
   }
-  if (points.empty()) throw InputError(source, "", "expected at least one point, got none");
+  RequireModelPoints(points, source);
   return points;
+}
+
+void RequireModelPoints(const std::vector<Eigen::Vector3d>& points, const std::string& source) {
+  if (points.empty()) throw InputError(source, "", "expected at least one point, got none");
+  for (const Eigen::Vector3d& p : points) {
+    if (p != points.front()) return;
+  }
+  const Eigen::Vector3d& p = points.front();
+  throw InputError(source, "",
+                   fmt::format("expected a model with distinct points, got {} point{} all at "
+                               "({}, {}, {}) (diameter 0: every ADD(-S) threshold would be 0)",
+                               points.size(), points.size() == 1 ? "" : "s", p.x(), p.y(), p.z()));
 }
 
 std::vector<Eigen::Vector3d> ReadPointsXyz(const std::string& path) {

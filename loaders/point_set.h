@@ -11,8 +11,12 @@
 namespace posebench {
 
 // Throws InputError naming `source` and the line for a line that is not three finite numbers,
-// or for an empty set.
+// or for a set RequireModelPoints refuses.
 std::vector<Eigen::Vector3d> ReadPointsXyz(std::istream& in, const std::string& source);
 std::vector<Eigen::Vector3d> ReadPointsXyz(const std::string& path);
+
+// InputError naming `source` for a set a model cannot be: empty, or every point the same (a
+// diameter of 0 makes every ADD(-S) < 0.1 d threshold 0). Every model loader calls it.
+void RequireModelPoints(const std::vector<Eigen::Vector3d>& points, const std::string& source);
 
 }  // namespace posebench

@@ -75,4 +75,13 @@ FrameEstimates EstimatesFromRois(const FrameId& id, const std::string& path,
                                  const std::vector<PoseCnnRoi>& rois,
                                  const std::vector<PoseOrDefect>& poses);
 
+// One VideoPose output file (loaders/videopose_dump.cc) of keyframe `id`.
+FrameEstimates ReadVideoPoseFile(MatFile& file, const FrameId& id);
+// One PoseRBPF per-frame file (loaders/poserbpf_dump.cc); run_classes[cls] is the 1-based class
+// of the 0-based position cls in column 2 of `rois`, `objects_source` says where that list
+// came from (for messages).
+FrameEstimates ReadPoseRbpfFile(MatFile& file, const FrameId& id,
+                                const std::vector<int>& run_classes,
+                                const std::string& objects_source);
+
 }  // namespace posebench

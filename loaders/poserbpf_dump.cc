@@ -19,6 +19,43 @@
 #include "loaders/result_dump.h"
 
 namespace posebench {
+
+FrameEstimates ReadPoseRbpfFile(MatFile& file, const FrameId& id,
+                                const std::vector<int>& run_classes,
+                                const std::string& objects_source) {
+  const std::string& path = file.path();
+  const MatArray rois = file.ReadNumeric("rois");
+  const bool rois_ok = (rois.numel() == 0 || rois.Matches({kAnyDim, 7})) &&
+                       (rois.mat_class == MatClass::kSingle || rois.mat_class == MatClass::kDouble);
+  if (!rois_ok) {
+    throw InputError(path, "variable 'rois'",
+                     fmt::format("expected Nx7 single or double [batch, cls, x1, y1, x2, y2, "
+                                 "score], got {} {}",
+                                 rois.DimsString(), MatClassName(rois.mat_class)));
+  }
+  const size_t n = rois.numel() == 0 ? 0 : rois.dim(0);
+  std::vector<PoseCnnRoi> rows;
+  for (size_t r = 0; r < n; ++r) {
+    const double cls = rois.At(r, 1);
+    const double score = rois.At(r, 6);
+    const double count = static_cast<double>(run_classes.size());
+    if (!std::isfinite(cls) || cls < 0 || cls != std::floor(cls) || cls >= count) {
+      throw InputError(path, fmt::format("variable 'rois' row {}", r + 1),
+                       fmt::format("expected in column 2 a 0-based position in the run's "
+                                   "object list ({}: 0..{}), got {}",
+                                   objects_source, run_classes.size() - 1, cls));
+    }
+    if (!std::isfinite(score)) {
+      throw InputError(path, fmt::format("variable 'rois' row {}", r + 1),
+                       fmt::format("expected a finite score in column 7, got {}", score));
+    }
+    rows.push_back({run_classes[static_cast<size_t>(cls)], score});
+  }
+  const std::vector<PoseOrDefect> poses =
+      ReadQuaternionPoseRows(file, "poses", n, "variable 'rois' has");
+  return EstimatesFromRois(id, path, rows, poses);
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -41,39 +78,8 @@ class PoseRbpfMatDump : public ResultDump {
   }
 
   FrameEstimates Read(const FrameId& id) const override {
-    const std::string path = PathFor(id);
-    MatFile file = MatFile::Open(path);
-    const MatArray rois = file.ReadNumeric("rois");
-    const bool rois_ok =
-        (rois.numel() == 0 || rois.Matches({kAnyDim, 7})) &&
-        (rois.mat_class == MatClass::kSingle || rois.mat_class == MatClass::kDouble);
-    if (!rois_ok) {
-      throw InputError(path, "variable 'rois'",
-                       fmt::format("expected Nx7 single or double [batch, cls, x1, y1, x2, y2, "
-                                   "score], got {} {}",
-                                   rois.DimsString(), MatClassName(rois.mat_class)));
-    }
-    const size_t n = rois.numel() == 0 ? 0 : rois.dim(0);
-    std::vector<PoseCnnRoi> rows;
-    for (size_t r = 0; r < n; ++r) {
-      const double cls = rois.At(r, 1);
-      const double score = rois.At(r, 6);
-      const double count = static_cast<double>(run_classes_.size());
-      if (!std::isfinite(cls) || cls < 0 || cls != std::floor(cls) || cls >= count) {
-        throw InputError(path, fmt::format("variable 'rois' row {}", r + 1),
-                         fmt::format("expected in column 2 a 0-based position in the run's "
-                                     "object list ({}: 0..{}), got {}",
-                                     objects_source_, run_classes_.size() - 1, cls));
-      }
-      if (!std::isfinite(score)) {
-        throw InputError(path, fmt::format("variable 'rois' row {}", r + 1),
-                         fmt::format("expected a finite score in column 7, got {}", score));
-      }
-      rows.push_back({run_classes_[static_cast<size_t>(cls)], score});
-    }
-    const std::vector<PoseOrDefect> poses =
-        ReadQuaternionPoseRows(file, "poses", n, "variable 'rois' has");
-    return EstimatesFromRois(id, path, rows, poses);
+    MatFile file = MatFile::Open(PathFor(id));
+    return ReadPoseRbpfFile(file, id, run_classes_, objects_source_);
   }
 
  private:
@@ -138,7 +144,7 @@ void ReadLog(const std::string& path, const std::string& file_object, const Obje
   }
   std::string text;
   int line = 0;
-  while (std::getline(in, text)) {
+  while (ReadLine(in, text, path, line + 1)) {
     ++line;
     const std::vector<std::string_view> fields = SplitWhitespace(text);
     if (fields.empty()) continue;

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_input.h"
 
 namespace posebench::nets {
 
@@ -98,13 +99,9 @@ SafetensorsFile SafetensorsFile::Parse(std::string bytes, const std::string& pat
   }
   file.data_start_ = 8 + header_bytes;
   const uint64_t data_bytes = b.size() - file.data_start_;
-  nlohmann::ordered_json header;  // keeps the header order (keys())
-  try {
-    header = nlohmann::ordered_json::parse(b.begin() + 8,
-                                           b.begin() + static_cast<long>(file.data_start_));
-  } catch (const nlohmann::json::exception& e) {
-    Fail(path, "", std::string("header is not valid JSON: ") + e.what());
-  }
+  // Keeps the header order (keys()); strict: no duplicated tensor names, bounded nesting.
+  const nlohmann::ordered_json header = ParseJsonStrict<nlohmann::ordered_json>(
+      std::string_view(b).substr(8, static_cast<size_t>(header_bytes)), path);
   if (!header.is_object()) Fail(path, "", "header is not a JSON object");
   for (auto it = header.begin(); it != header.end(); ++it) {
     const std::string& key = it.key();

@@ -75,6 +75,23 @@ std::string WithHeader(const std::string& json, size_t data_bytes) {
   return out + json + std::string(data_bytes, '\0');
 }
 
+// A tensor named twice would be read as whichever came last (docs/reliability.md).
+TEST(Safetensors, DuplicatedTensorNameAndDeepNestingAreErrors) {
+  const std::string entry = R"({"dtype": "F32", "shape": [1], "data_offsets": [0, 4]})";
+  ExpectInputError(
+      [&] {
+        SafetensorsFile::Parse(WithHeader("{\"w\": " + entry + ", \"w\": " + entry + "}", 4),
+                               "d.safetensors");
+      },
+      {"d.safetensors", "key 'w'", "expected each key once"});
+  ExpectInputError(
+      [&] {
+        SafetensorsFile::Parse(WithHeader(std::string(200, '[') + std::string(200, ']'), 0),
+                               "n.safetensors");
+      },
+      {"n.safetensors", "nested at most 128 levels"});
+}
+
 TEST(Safetensors, OffsetsMustMatchShapeAndDtype) {
   ExpectInputError(
       [&] {

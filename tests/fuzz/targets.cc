@@ -1,0 +1,219 @@
+// The fuzz targets (tests/fuzz/fuzz_targets.h). Each one reads the bytes the way the command
+// that reads such a file does, through the parser's stream or bytes overload, then touches what
+// a command would use next (so that a parser that accepts garbage cannot hide it).
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/object_classes.h"
+#include "eval/results.h"
+#include "gate/gate_config.h"
+#include "loaders/bop_csv_dump.h"
+#include "loaders/bop_dataset.h"
+#include "loaders/box_file.h"
+#include "loaders/dataset.h"
+#include "loaders/mat_file.h"
+#include "loaders/mesh.h"
+#include "loaders/point_set.h"
+#include "loaders/posecnn_dump.h"
+#include "loaders/ycbv_meta.h"
+#include "nets/safetensors.h"
+#include "tests/fuzz/fuzz_targets.h"
+
+namespace posebench::fuzz {
+namespace {
+
+const FrameId kFrame{48, 1};
+
+std::istringstream Stream(std::string_view bytes) {
+  return std::istringstream(std::string(bytes), std::ios::binary);
+}
+
+const ObjectClasses& Classes() {
+  static const ObjectClasses classes = ObjectClasses::Ycbv();
+  return classes;
+}
+
+// Every variable through the generic MatFile API (numeric ones converted, char and cell ones as
+// strings): the MAT v5 reader and matio on whatever classes the bytes claim.
+void MatAny(std::string_view bytes) {
+  MatFile file = MatFile::OpenBytes(bytes, "fuzz.mat");
+  for (const std::string& name : file.VariableNames()) {
+    try {
+      const MatClass mat_class = file.ClassOf(name);
+      if (mat_class == MatClass::kChar || mat_class == MatClass::kCell) {
+        file.ReadStrings(name);
+      } else {
+        const MatArray array = file.ReadNumeric(name);
+        RequireFinite("fuzz.mat", array);
+      }
+    } catch (const InputError&) {
+      // One bad variable: the others are still read.
+    }
+  }
+}
+
+void MatMeta(std::string_view bytes) {
+  MatFile file = MatFile::OpenBytes(bytes, "fuzz-meta.mat");
+  const YcbvMeta meta = ReadYcbvMeta(file);
+  FrameGtFromYcbvMeta(meta, kFrame, file.path(), Classes().size(), RotationMode::kAsStored);
+  FrameGtFromYcbvMeta(meta, kFrame, file.path(), 0, RotationMode::kNearestRotation);
+  ReadYcbvCamFromWorld(file);
+}
+
+void MatPoseCnn(std::string_view bytes) {
+  MatFile file = MatFile::OpenBytes(bytes, "fuzz-posecnn.mat");
+  const std::vector<PoseCnnRoi> rois = ReadPoseCnnRois(file);
+  for (const std::string& name : PoseCnnVariables()) {
+    if (!file.Has(name)) continue;
+    const std::vector<PoseOrDefect> poses =
+        ReadQuaternionPoseRows(file, name, rois.size(), "variable 'rois' has");
+    EstimatesFromRois(kFrame, file.path(), rois, poses);
+  }
+}
+
+// DenseFusion's `poses` rows must match the PoseCNN rois of the same keyframe (another file):
+// the last byte stands for that count.
+void MatDenseFusion(std::string_view bytes) {
+  MatFile file = MatFile::OpenBytes(bytes, "fuzz-densefusion.mat");
+  const size_t rows = bytes.empty() ? 0 : static_cast<unsigned char>(bytes.back()) % 8;
+  ReadQuaternionPoseRows(file, "poses", rows, "'rois' of fuzz-rois.mat has");
+}
+
+void MatVideoPose(std::string_view bytes) {
+  MatFile file = MatFile::OpenBytes(bytes, "fuzz-videopose.mat");
+  ReadVideoPoseFile(file, kFrame);
+}
+
+void MatPoseRbpf(std::string_view bytes) {
+  MatFile file = MatFile::OpenBytes(bytes, "fuzz-poserbpf.mat");
+  std::vector<int> run_classes;
+  for (int c = 1; c <= Classes().size(); ++c) run_classes.push_back(c);
+  ReadPoseRbpfFile(file, kFrame, run_classes, "all classes");
+}
+
+void PointsXyz(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ReadPointsXyz(in, "points.xyz");
+}
+
+void BoxTxt(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ReadBoxFile(in, "box.txt");
+}
+
+void FrameList(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ReadFrameList(in, "keyframe.txt");
+}
+
+void ClassesTxt(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ObjectClasses::Read(in, "classes.txt");
+}
+
+void BopCsv(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  const std::unique_ptr<ResultDump> dump = OpenBopCsvDump(in, "fuzz.csv");
+  if (dump->Has(kFrame)) dump->Read(kFrame);
+}
+
+// The first byte picks the importer (the formats models come in: PLY, OBJ).
+void Mesh(std::string_view bytes) {
+  if (bytes.empty()) return;
+  const char* hint = (static_cast<unsigned char>(bytes[0]) & 1) != 0 ? "obj" : "ply";
+  std::istringstream in = Stream(bytes.substr(1));
+  LoadMesh(in, hint, std::string("fuzz.") + hint);
+}
+
+void BopSceneGt(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ReadBopSceneGt(in, "scene_gt.json", Classes(), RotationMode::kAsStored);
+}
+
+void BopSceneCamera(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ReadBopSceneCamera(in, "scene_camera.json");
+}
+
+void BopModelsInfo(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ReadBopModelsInfo(in, "models_info.json", RotationMode::kAsStored);
+}
+
+void BopTargets(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  std::vector<int> scenes;
+  for (int s = 48; s <= 59; ++s) scenes.push_back(s);
+  ReadBopTargets(in, "test_targets_bop19.json", scenes, Classes());
+}
+
+void ResultsJson(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  const ResultsFile results = ReadResultsJson(in, "results.json");
+  std::ostringstream out;
+  WriteResultsJson(results, out);
+}
+
+void GateConfig(std::string_view bytes) {
+  std::istringstream in = Stream(bytes);
+  ReadGateConfig(in, "gate.json");
+}
+
+void Safetensors(std::string_view bytes) {
+  const nets::SafetensorsFile file = nets::SafetensorsFile::Parse(std::string(bytes), "fuzz.st");
+  for (const std::string& key : file.keys()) {
+    const nets::DType dtype = file.Get(key).dtype;
+    try {
+      if (dtype == nets::DType::kF32) file.Float32(key, file.Get(key).shape);
+      if (dtype == nets::DType::kF64) file.Float64(key, file.Get(key).shape);
+      if (dtype == nets::DType::kI64) file.Int64(key, file.Get(key).shape);
+    } catch (const InputError&) {
+      // One bad tensor: the others are still read.
+    }
+  }
+}
+
+constexpr Target kTargets[] = {
+    {"mat_any", "MatFile (MAT v5 reader, matio): every variable", MatAny},
+    {"mat_meta", "ReadYcbvMeta, FrameGtFromYcbvMeta, ReadYcbvCamFromWorld", MatMeta},
+    {"mat_posecnn", "ReadPoseCnnRois, ReadQuaternionPoseRows (PoseCNN)", MatPoseCnn},
+    {"mat_densefusion", "ReadQuaternionPoseRows (DenseFusion poses)", MatDenseFusion},
+    {"mat_videopose", "ReadVideoPoseFile (VideoPose)", MatVideoPose},
+    {"mat_poserbpf", "ReadPoseRbpfFile (PoseRBPF per-frame .mat)", MatPoseRbpf},
+    {"points_xyz", "ReadPointsXyz", PointsXyz},
+    {"box_txt", "ReadBoxFile", BoxTxt},
+    {"frame_list", "ReadFrameList", FrameList},
+    {"classes_txt", "ObjectClasses::Read", ClassesTxt},
+    {"bop_csv", "OpenBopCsvDump (BOP19 CSV)", BopCsv},
+    {"mesh", "LoadMesh from memory (assimp: PLY, OBJ)", Mesh},
+    {"bop_scene_gt", "ReadBopSceneGt", BopSceneGt},
+    {"bop_scene_camera", "ReadBopSceneCamera", BopSceneCamera},
+    {"bop_models_info", "ReadBopModelsInfo", BopModelsInfo},
+    {"bop_targets", "ReadBopTargets", BopTargets},
+    {"results_json", "ReadResultsJson, WriteResultsJson", ResultsJson},
+    {"gate_config", "ReadGateConfig", GateConfig},
+    {"safetensors", "SafetensorsFile::Parse and typed reads", Safetensors},
+};
+
+}  // namespace
+
+std::span<const Target> Targets() { return kTargets; }
+
+const Target* FindTarget(std::string_view name) {
+  for (const Target& t : kTargets) {
+    if (name == t.name) return &t;
+  }
+  return nullptr;
+}
+
+void RunTarget(const Target& target, std::string_view bytes) {
+  try {
+    target.run(bytes);
+  } catch (const InputError&) {
+    // Bad data refused with a message: the expected outcome.
+  }
+}
+
+}  // namespace posebench::fuzz
