@@ -1,5 +1,5 @@
 posebench_library(posebench_core
-  SRCS atomic_file.cc camera.cc error.cc frame.cc object_classes.cc parallel.cc progress.cc rigid3.cc test_data.cc text.cc
+  SRCS atomic_file.cc camera.cc cancel.cc error.cc frame.cc object_classes.cc parallel.cc progress.cc rigid3.cc test_data.cc text.cc
   DEPS Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
 
 # Defaults for tests and benchmarks run from any folder ($POSEBENCH_DATA / $POSEBENCH_FIXTURES
@@ -8,5 +8,5 @@ set_source_files_properties(test_data.cc PROPERTIES COMPILE_DEFINITIONS
   "POSEBENCH_DEFAULT_DATA=\"${POSEBENCH_TEST_DATA}\";POSEBENCH_DEFAULT_FIXTURES=\"${POSEBENCH_TEST_FIXTURES}\"")
 
 posebench_test(core_test
-  SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc
+  SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc cancel_test.cc
   DEPS posebench_core)

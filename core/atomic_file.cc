@@ -1,6 +1,11 @@
 #include "core/atomic_file.h"
 
+#include <fcntl.h>  // AT_FDCWD
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -31,6 +36,73 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
       throw InputError(path, "", fmt::format("cannot rename temporary file: {}", ec.message()));
   } catch (...) {
     fs::remove(temporary, ec);
+    throw;
+  }
+}
+
+namespace {
+
+std::string TemporaryName(const std::string& path, const char* kind) {
+  std::string trimmed = path;
+  while (trimmed.size() > 1 && trimmed.back() == '/') trimmed.pop_back();
+  return fmt::format("{}.{}-{}", trimmed, kind, static_cast<long>(::getpid()));
+}
+
+// Puts the complete `staging` folder in the place of `target` (see the header).
+void ReplaceDirectory(const std::string& staging, const std::string& target) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (::rename(staging.c_str(), target.c_str()) == 0) return;  // no target, or an empty one
+  const int rename_errno = errno;
+  if (rename_errno != EEXIST && rename_errno != ENOTEMPTY) {
+    throw InputError(target, "",
+                     fmt::format("cannot rename the staging folder {} into place: {}", staging,
+                                 std::strerror(rename_errno)));
+  }
+  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(staging, ec);  // `staging` now names the old output
+    return;
+  }
+  // No RENAME_EXCHANGE here (some network filesystems): two renames.
+  const std::string old = TemporaryName(target, "old");
+  if (::rename(target.c_str(), old.c_str()) != 0 ||
+      ::rename(staging.c_str(), target.c_str()) != 0) {
+    throw InputError(
+        target, "",
+        fmt::format("cannot replace the folder with {}: {}", staging, std::strerror(errno)));
+  }
+  fs::remove_all(old, ec);
+}
+
+}  // namespace
+
+void WriteDirectoryAtomically(const std::string& path, const std::string& marker,
+                              const std::function<void(const std::string& staging)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(target))) {
+    if (!fs::is_directory(target)) throw InputError(path, "", "a folder (it is a file)");
+    if (!fs::is_empty(target, ec) && !fs::exists(target / marker)) {
+      throw InputError(path, "",
+                       fmt::format("an empty folder or a previous output (with {}); it holds "
+                                   "other files, so it is not replaced: choose a new folder or "
+                                   "remove it",
+                                   marker));
+    }
+  }
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  const std::string staging = TemporaryName(path, "tmp");
+  fs::remove_all(staging, ec);  // left by an earlier process with our pid
+  if (!fs::create_directory(staging, ec) || ec) {
+    throw InputError(path, "",
+                     fmt::format("cannot create the staging folder {}: {}", staging, ec.message()));
+  }
+  try {
+    write(staging);
+    ReplaceDirectory(staging, path);
+  } catch (...) {
+    fs::remove_all(staging, ec);
     throw;
   }
 }

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
+
 namespace posebench {
 namespace {
 
@@ -24,6 +26,50 @@ TEST(AtomicFile, FailedWriteLeavesNoFileAndKeepsOld) {
   int files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 1);
+}
+
+TEST(AtomicDirectory, ReplacesACompleteFolderAndKeepsTheOldOneOnFailure) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(testing::TempDir()) / "atomic_dir_test";
+  fs::remove_all(root);
+  const std::string out = (root / "out").string();
+  auto write = [](const std::string& text) {
+    return [text](const std::string& staging) {
+      WriteFileAtomically(staging + "/marker.json", [&](std::ostream& os) { os << text; });
+      WriteFileAtomically(staging + "/sub/" + text, [&](std::ostream& os) { os << text; });
+    };
+  };
+  WriteDirectoryAtomically(out, "marker.json", write("one"));  // first run: a rename
+  EXPECT_EQ(ReadFileToString(out + "/marker.json"), "one");
+  WriteDirectoryAtomically(out, "marker.json", write("two"));  // an exchange
+  EXPECT_EQ(ReadFileToString(out + "/marker.json"), "two");
+  EXPECT_FALSE(fs::exists(out + "/sub/one"));  // the old output is gone, not merged
+  EXPECT_THROW(WriteDirectoryAtomically(out, "marker.json",
+                                        [](const std::string& staging) {
+                                          WriteFileAtomically(staging + "/marker.json",
+                                                              [](std::ostream& os) { os << "x"; });
+                                          throw std::runtime_error("boom");
+                                        }),
+               std::runtime_error);
+  EXPECT_EQ(ReadFileToString(out + "/marker.json"), "two");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(root)) ++entries;
+  EXPECT_EQ(entries, 1);  // no staging folder left beside it
+}
+
+TEST(AtomicDirectory, RefusesToReplaceAFolderThatIsNotAnOutput) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(testing::TempDir()) / "atomic_dir_refuse_test";
+  fs::remove_all(root);
+  fs::create_directories(root / "home");
+  WriteFileAtomically((root / "home/notes.txt").string(), [](std::ostream& os) { os << "mine"; });
+  try {
+    WriteDirectoryAtomically((root / "home").string(), "synth.json", [](const std::string&) {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("synth.json"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadFileToString((root / "home/notes.txt").string()), "mine");
 }
 
 }  // namespace

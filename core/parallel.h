@@ -1,6 +1,8 @@
 // Parallel loops over independent items (OpenMP). Exceptions cannot leave an OpenMP region, so
 // each item's exception is caught and the one of the lowest index is rethrown after the loop:
-// the error a user sees does not depend on the thread count or on timing.
+// the error a user sees does not depend on the thread count or on timing. Each item first polls
+// the cancellation flag (core/cancel.h): after Ctrl-C the remaining items are skipped and the
+// loop throws Cancelled.
 #pragma once
 
 #include <cstdint>

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "core/cancel.h"
+
 namespace posebench {
 
 Progress::Progress(std::string label, int64_t total, std::ostream* out)
@@ -14,6 +16,7 @@ Progress::Progress(std::string label, int64_t total, std::ostream* out)
 Progress::~Progress() { Finish(); }
 
 void Progress::Add(int64_t count) {
+  ThrowIfCancelled();  // every loop that reports progress stops on Ctrl-C (core/cancel.h)
   done_ += count;
   if (out_ == nullptr) return;
   const auto now = std::chrono::steady_clock::now();

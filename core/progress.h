@@ -1,6 +1,6 @@
 // Progress on stderr for long runs: silent for the first second, then a line
 // "label: done/total (rate/s, elapsed s, N s left)" at most every 0.5 s, and a final line.
-// Thread-safe Add().
+// Thread-safe Add(). Add() throws Cancelled after Ctrl-C (core/cancel.h).
 #pragma once
 
 #include <atomic>

@@ -1,6 +1,7 @@
 // posebench: offline benchmark and evaluation suite for 6D object pose estimation in video.
 // Exit codes: 0 ok, 1 gate regression (or incomplete data for verify), 2 input or usage error,
-// 3 internal error.
+// 3 internal error, 130 interrupted (SIGINT or SIGTERM: nothing half-written is left,
+// docs/reliability.md).
 #include <algorithm>
 #include <exception>
 #include <iostream>
@@ -8,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "core/version.h"
@@ -37,7 +39,7 @@ void PrintHelp(const std::vector<Command>& commands, std::ostream& out) {
   out << fmt::format("  {:<10} {}\n", "help", "show this list");
   out << fmt::format("  {:<10} {}\n", "version", "print the version");
   out << "\nexit codes: 0 ok, 1 regression (gate) or incomplete data (verify), 2 input or usage "
-         "error, 3 internal error\ndocs: README.md and docs/\n";
+         "error, 3 internal error, 130 interrupted\ndocs: README.md and docs/\n";
 }
 
 int Main(int argc, char** argv) {
@@ -92,8 +94,13 @@ const std::string& CommandLine() { return MutableCommandLine(); }
 }  // namespace posebench::cli
 
 int main(int argc, char** argv) {
+  posebench::InstallCancelHandlers();
   try {
     return posebench::cli::Main(argc, argv);
+  } catch (const posebench::Cancelled&) {
+    // The temporaries and staging folders were removed while the exception unwound.
+    std::cerr << "posebench: interrupted (no half-written output is left)\n";
+    return 130;
   } catch (const posebench::InputError& e) {
     std::cerr << "posebench: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,54 @@
+#include "core/cancel.h"
+
+#include <atomic>
+#include <csignal>
+
+#include <gtest/gtest.h>
+
+#include "core/parallel.h"
+#include "core/progress.h"
+
+namespace posebench {
+namespace {
+
+TEST(Cancel, ParallelForStopsAfterARequestAndThrowsCancelled) {
+  for (int threads : {1, 2}) {
+    ResetCancelForTesting();
+    std::atomic<int> ran{0};
+    EXPECT_THROW(ParallelFor(1000, threads,
+                             [&](int64_t i) {
+                               ++ran;
+                               if (i == 0) RequestCancel();
+                               // The other threads' first items wait for item 0's request.
+                               while (!CancelRequested()) {
+                               }
+                             }),
+                 Cancelled);
+    // Items already started finish; no item starts after the request.
+    EXPECT_LE(ran.load(), threads);
+  }
+  ResetCancelForTesting();
+}
+
+TEST(Cancel, ProgressAddThrowsOnceRequested) {
+  ResetCancelForTesting();
+  Progress progress("test", 10, nullptr);
+  progress.Add();
+  RequestCancel();
+  EXPECT_THROW(progress.Add(), Cancelled);
+  ResetCancelForTesting();
+  EXPECT_NO_THROW(ThrowIfCancelled());
+}
+
+TEST(Cancel, SigintSetsTheFlagOnly) {
+  ResetCancelForTesting();
+  InstallCancelHandlers();
+  std::raise(SIGINT);  // the handler is installed: the process goes on
+  EXPECT_TRUE(CancelRequested());
+  EXPECT_THROW(ThrowIfCancelled(), Cancelled);
+  ResetCancelForTesting();
+  std::signal(SIGINT, SIG_DFL);
+}
+
+}  // namespace
+}  // namespace posebench
