@@ -11,6 +11,7 @@ endif()
 
 option(POSEBENCH_WERROR "Treat warnings as errors" OFF)
 option(POSEBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(POSEBENCH_TSAN "Build with ThreadSanitizer (the parallel paths; docs/testing.md)" OFF)
 option(POSEBENCH_BUILD_TESTS "Build tests" ON)
 option(POSEBENCH_BUILD_BENCH "Build benchmarks" ON)
 

@@ -14,4 +14,5 @@ if(POSEBENCH_BUILD_TESTS)
 endif()
 posebench_test(baselines_test
   SRCS predictor_contract_test.cc registry_test.cc run_test.cc temporal_smoother_test.cc
-  DEPS posebench_baselines posebench_baselines_testing)
+  DEPS posebench_baselines posebench_baselines_testing
+  TSAN)

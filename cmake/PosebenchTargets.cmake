@@ -11,6 +11,18 @@ if(POSEBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(POSEBENCH_TSAN)
+  if(POSEBENCH_SANITIZE)
+    message(FATAL_ERROR "POSEBENCH_TSAN and POSEBENCH_SANITIZE cannot be combined (ThreadSanitizer "
+      "excludes AddressSanitizer): use two build folders")
+  endif()
+  # GCC 12 warns (-Wtsan) that ThreadSanitizer does not support std::atomic_thread_fence; none is
+  # used here, libstdc++ headers trigger it. core/parallel.cc runs its loops on std::thread in
+  # this build (libgomp is not instrumented; core/CMakeLists.txt, docs/testing.md).
+  list(APPEND POSEBENCH_WARNINGS -Wno-maybe-uninitialized -Wno-tsan)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 # Test data locations: the environment wins; otherwise ../shared next to the source tree.
 if(DEFINED ENV{POSEBENCH_DATA})
@@ -39,9 +51,17 @@ if(NOT TARGET posebench_unit_tests)
   add_custom_target(posebench_unit_tests)
 endif()
 
-# posebench_test(NAME SRCS foo_test.cc DEPS lib [LABELS unit|e2e])
+# `cmake --build . --target posebench_tsan_tests` builds the unit tests of the parallel paths
+# (those declared with TSAN; CTest label `tsan`), for the ThreadSanitizer run of scripts/test.
+if(NOT TARGET posebench_tsan_tests)
+  add_custom_target(posebench_tsan_tests)
+endif()
+
+# posebench_test(NAME SRCS foo_test.cc DEPS lib [LABELS unit|e2e] [TSAN])
+# TSAN: the test exercises a parallel path (evaluate, synth, predictors) and runs under
+# ThreadSanitizer in CI (label `tsan` added).
 function(posebench_test name)
-  cmake_parse_arguments(ARG "" "" "SRCS;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "TSAN" "" "SRCS;DEPS;LABELS" ${ARGN})
   if(NOT POSEBENCH_BUILD_TESTS)
     return()
   endif()
@@ -53,6 +73,10 @@ function(posebench_test name)
   endif()
   if(ARG_LABELS STREQUAL "unit")
     add_dependencies(posebench_unit_tests ${name})
+  endif()
+  if(ARG_TSAN)
+    add_dependencies(posebench_tsan_tests ${name})
+    list(APPEND ARG_LABELS tsan)
   endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60

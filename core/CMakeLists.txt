@@ -7,6 +7,14 @@ posebench_library(posebench_core
 set_source_files_properties(test_data.cc PROPERTIES COMPILE_DEFINITIONS
   "POSEBENCH_DEFAULT_DATA=\"${POSEBENCH_TEST_DATA}\";POSEBENCH_DEFAULT_FIXTURES=\"${POSEBENCH_TEST_FIXTURES}\"")
 
+# ThreadSanitizer build: GCC's libgomp is not instrumented, so TSan would report its barriers as
+# races; ParallelFor runs the same dynamic schedule on std::thread there (core/parallel.cc).
+if(POSEBENCH_TSAN)
+  set_source_files_properties(parallel.cc PROPERTIES COMPILE_DEFINITIONS
+    POSEBENCH_PARALLEL_STD_THREAD)
+endif()
+
 posebench_test(core_test
   SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc cancel_test.cc
-  DEPS posebench_core)
+  DEPS posebench_core
+  TSAN)

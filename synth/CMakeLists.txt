@@ -5,4 +5,5 @@ posebench_library(posebench_synth
 
 posebench_test(synth_test
   SRCS methods_test.cc rasterizer_test.cc shapes_test.cc synth_test.cc
-  DEPS posebench_synth)
+  DEPS posebench_synth
+  TSAN)

@@ -75,3 +75,17 @@ posebench_test(net_predictor_e2e_test
     nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(net_predictor_e2e_test posebench)
+
+# Interruption (docs/reliability.md): SIGKILL at random moments, SIGINT/SIGTERM, exit 130.
+posebench_test(interrupt_e2e_test
+  SRCS interrupt_e2e_test.cc
+  DEPS posebench_test_support nlohmann_json::nlohmann_json fmt::fmt
+  LABELS e2e)
+add_dependencies(interrupt_e2e_test posebench)
+
+# Determinism (docs/reliability.md): the same bytes for --threads 1 and 2 and across runs.
+posebench_test(determinism_e2e_test
+  SRCS determinism_e2e_test.cc
+  DEPS posebench_test_support
+  LABELS e2e)
+add_dependencies(determinism_e2e_test posebench)

@@ -72,10 +72,13 @@ CliResult RunShell(const std::string& command) {
   return result;
 }
 
-CliResult RunPosebench(const std::vector<std::string>& args) {
+std::string PosebenchBinary() {
   const char* env = std::getenv("POSEBENCH_BIN");
-  const std::string bin = (env != nullptr && *env != '\0') ? env : POSEBENCH_DEFAULT_BIN;
-  std::string command = ShellQuote(bin);
+  return (env != nullptr && *env != '\0') ? env : POSEBENCH_DEFAULT_BIN;
+}
+
+CliResult RunPosebench(const std::vector<std::string>& args) {
+  std::string command = ShellQuote(PosebenchBinary());
   for (const std::string& a : args) command = fmt::format("{} {}", command, ShellQuote(a));
   return RunShell(command);
 }

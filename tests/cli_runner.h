@@ -12,6 +12,8 @@ struct CliResult {
   std::string err;  // stderr
 };
 
+// The posebench binary the tests run: $POSEBENCH_BIN, or the one this build made.
+std::string PosebenchBinary();
 // Runs `posebench ARGS...` (arguments are shell-quoted) and captures its output.
 CliResult RunPosebench(const std::vector<std::string>& args);
 // Runs a shell command line and captures its output.

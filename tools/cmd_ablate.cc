@@ -71,22 +71,27 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   ablation.results.provenance.frames = FramesLabel(args.run.frames);
   ablation.results.provenance.command_line = CommandLine();
 
+  // The folder is written into a staging folder beside --out that replaces it in one step:
+  // --out holds the complete old or the complete new ablation, whenever the run stops.
+  WriteDirectoryAtomically(args.out, "ablation.json", [&](const std::string& staging) {
+    const fs::path dir(staging);
+    WriteFileAtomically((dir / "results.json").string(),
+                        [&](std::ostream& os) { WriteResultsJson(ablation.results, os); });
+    for (const AblationLength& a : ablation.runs) {
+      WriteFileAtomically((dir / fmt::format("estimates_L{}.csv", a.length)).string(),
+                          [&](std::ostream& os) { WriteBopCsv(a.run, os); });
+    }
+    WriteFileAtomically((dir / "ablation.json").string(), [&](std::ostream& os) {
+      WriteAblationJson(ablation, "results.json", args.published, os);
+    });
+    WriteFileAtomically((dir / "framerates.json").string(), [&](std::ostream& os) {
+      WriteFrameratesJson(FramerateRows(ablation), MachineDescription(), os);
+    });
+  });
   const fs::path dir(args.out);
   const std::string results_path = (dir / "results.json").string();
   const std::string ablation_path = (dir / "ablation.json").string();
   const std::string framerates_path = (dir / "framerates.json").string();
-  WriteFileAtomically(results_path,
-                      [&](std::ostream& os) { WriteResultsJson(ablation.results, os); });
-  for (const AblationLength& a : ablation.runs) {
-    WriteFileAtomically((dir / fmt::format("estimates_L{}.csv", a.length)).string(),
-                        [&](std::ostream& os) { WriteBopCsv(a.run, os); });
-  }
-  WriteFileAtomically(ablation_path, [&](std::ostream& os) {
-    WriteAblationJson(ablation, "results.json", args.published, os);
-  });
-  WriteFileAtomically(framerates_path, [&](std::ostream& os) {
-    WriteFrameratesJson(FramerateRows(ablation), MachineDescription(), os);
-  });
   if (!args.run.quiet) {
     const std::vector<SummaryMetric> metrics = ParseTableMetrics("ad-s,adds");
     WriteMarkdown({BuildAblationTable(ReadAblationJson(ablation_path), metrics, std::nullopt),
@@ -118,7 +123,10 @@ Command AblateCommand() {
                            "objects scored with ADD-S in ADD(-S): none, densefusion (default), "
                            "bop, or a list");
             app.add_option("--threads", args->threads, "evaluation threads (default: all cores)");
-            app.add_option("--out", args->out, "output folder")->required();
+            app.add_option("--out", args->out,
+                           "output folder: created, or replaced when it holds a previous "
+                           "ablation (ablation.json)")
+                ->required();
             return [args] { return RunAblate(*args, std::cout); };
           }};
 }

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "synth/synth.h"
 #include "tools/command.h"
@@ -22,7 +23,9 @@ Command SynthCommand() {
           synth::SynthOptions options;
         };
         auto args = std::make_shared<Args>();
-        app.add_option("--out", args->out, "dataset root to write (created when missing)")
+        app.add_option("--out", args->out,
+                       "dataset root to write: created, or replaced when it holds a previous synth "
+                       "output (synth.json)")
             ->required();
         app.add_option("--seed", args->options.seed, "random seed (same seed, same files)")
             ->capture_default_str();
@@ -52,8 +55,13 @@ Command SynthCommand() {
                                           .Add("keyframe_step", "--keyframe-step")
                                           .Add("threads", "--threads"));
           const auto start = std::chrono::steady_clock::now();
-          const synth::SynthSummary s =
-              synth::WriteSyntheticDataset(args->options, args->out, &std::cerr);
+          // Written into a staging folder beside --out that replaces it in one step: --out
+          // holds the complete old or the complete new dataset, whenever the run stops.
+          synth::SynthSummary s;
+          WriteDirectoryAtomically(args->out, "synth.json", [&](const std::string& staging) {
+            s = synth::WriteSyntheticDataset(args->options, staging, &std::cerr);
+          });
+          s.root = args->out;
           const double seconds =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           std::cout << fmt::format(
