@@ -1,6 +1,7 @@
 #include "eval/results.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,17 @@ using nlohmann::json;
 using nlohmann::ordered_json;
 
 ordered_json Number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+// {"q_wxyz": [w, x, y, z], "t_m": [x, y, z]} with w >= 0, or null.
+ordered_json EstimateJson(const std::optional<Rigid3>& pose) {
+  if (!pose) return ordered_json(nullptr);
+  std::array<double, 4> q = QuaternionWxyzFromRotation(pose->rotation);
+  if (q[0] < 0) {
+    for (double& v : q) v = -v;
+  }
+  const Eigen::Vector3d& t = pose->translation;
+  return ordered_json{{"q_wxyz", q}, {"t_m", std::array<double, 3>{t.x(), t.y(), t.z()}}};
+}
 
 ordered_json RowJson(const SummaryRow& r) {
   return ordered_json{
@@ -103,6 +115,31 @@ class Reader {
       Fail(Join(path, key), "expected a non-negative number or null (infinite)");
     }
     return v.get<double>();
+  }
+  // "estimate": {"q_wxyz": [4 numbers], "t_m": [3 numbers]} or null (none).
+  std::optional<Rigid3> Estimate(const json& object, const std::string& path) const {
+    const json& v = Field(object, path, "estimate");
+    const std::string epath = Join(path, "estimate");
+    if (v.is_null()) return std::nullopt;
+    const auto numbers = [&](const char* key, size_t n) {
+      const json& a = Field(v, epath, key);
+      std::vector<double> out;
+      if (!a.is_array() || a.size() != n)
+        Fail(Join(epath, key), fmt::format("expected {} numbers", n));
+      for (const json& e : a) {
+        if (!e.is_number()) Fail(Join(epath, key), fmt::format("expected {} numbers", n));
+        out.push_back(e.get<double>());
+      }
+      return out;
+    };
+    const std::vector<double> q = numbers("q_wxyz", 4), t = numbers("t_m", 3);
+    const PoseOrDefect pose =
+        Rigid3FromQuaternion({q[0], q[1], q[2], q[3]}, Eigen::Vector3d(t[0], t[1], t[2]));
+    if (!pose.ok()) {
+      Fail(epath, fmt::format("expected a finite pose with a non-zero quaternion ({})",
+                              PoseDefectName(pose.defect)));
+    }
+    return pose.pose;
   }
   static std::string Join(const std::string& path, const char* key) {
     return path.empty() ? std::string(key) : path + "." + key;
@@ -212,18 +249,20 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                                              {"add_or_adds_auc", mean.add_or_adds_auc}};
     ordered_json instances = ordered_json::array();
     for (const InstanceRecord& r : m.instances) {
-      instances.push_back(ordered_json{{"scene", r.frame.scene},
-                                       {"frame", r.frame.frame},
-                                       {"object", r.object},
-                                       {"class", r.class_index},
-                                       {"status", InstanceStatusName(r.status)},
-                                       {"add", Number(r.errors.add)},
-                                       {"adds", Number(r.errors.adds)},
-                                       {"rot_err_deg", Number(r.errors.rot_err_deg)},
-                                       {"trans_err_m", Number(r.errors.trans_err_m)},
-                                       {"proj_err_px", Number(r.errors.proj_err_px)},
-                                       {"score", r.score},
-                                       {"visible_fraction", r.visible_fraction}});
+      ordered_json record{{"scene", r.frame.scene},
+                          {"frame", r.frame.frame},
+                          {"object", r.object},
+                          {"class", r.class_index},
+                          {"status", InstanceStatusName(r.status)},
+                          {"add", Number(r.errors.add)},
+                          {"adds", Number(r.errors.adds)},
+                          {"rot_err_deg", Number(r.errors.rot_err_deg)},
+                          {"trans_err_m", Number(r.errors.trans_err_m)},
+                          {"proj_err_px", Number(r.errors.proj_err_px)},
+                          {"score", r.score},
+                          {"visible_fraction", r.visible_fraction}};
+      if (results.HasEstimates()) record["estimate"] = EstimateJson(r.cam_from_model_est);
+      instances.push_back(std::move(record));
     }
     method["instances"] = std::move(instances);
     methods.push_back(std::move(method));
@@ -243,8 +282,9 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
   const Reader r(source);
   ResultsFile results;
   results.schema = r.String(root, "", "schema");
-  if (results.schema != kResultsSchema) {
-    r.Fail("schema", fmt::format("expected '{}', got '{}'", kResultsSchema, results.schema));
+  if (results.schema != kResultsSchema && results.schema != kResultsSchemaV1) {
+    r.Fail("schema", fmt::format("expected '{}' (or the older '{}'), got '{}'", kResultsSchema,
+                                 kResultsSchemaV1, results.schema));
   }
   const json& p = r.Field(root, "", "provenance");
   ResultsProvenance& prov = results.provenance;
@@ -366,6 +406,9 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
       rec.errors.proj_err_px = r.Error(ji, ipath, "proj_err_px");
       rec.score = r.Double(ji, ipath, "score");
       rec.visible_fraction = r.Double(ji, ipath, "visible_fraction");
+      if (results.HasEstimates() && r.Has(ji, "estimate")) {
+        rec.cam_from_model_est = r.Estimate(ji, ipath);
+      }
       m.instances.push_back(std::move(rec));
     }
     results.methods.push_back(std::move(m));

@@ -1,6 +1,7 @@
-// The results file (docs/results-format.md): schema "posebench.results/1". Per-instance errors
-// are saved first; summaries are derived from them, and tables, plots and gates read this file
-// without re-evaluating. Infinite errors (misses, invalid estimates) are written as JSON null.
+// The results file (docs/results-format.md): schema "posebench.results/2" (schema 1, read too,
+// lacks the matched estimates' poses). Per-instance errors and poses are saved first; summaries are
+// derived from them, and tables, plots and gates read this file without re-evaluating. Infinite
+// errors (misses, invalid estimates) are written as JSON null.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +16,10 @@
 
 namespace posebench {
 
-inline constexpr const char* kResultsSchema = "posebench.results/1";
+inline constexpr const char* kResultsSchema = "posebench.results/2";
+// The previous schema: the same fields without the instances' "estimate" (still read; a file
+// read as schema 1 is written back as schema 1).
+inline constexpr const char* kResultsSchemaV1 = "posebench.results/1";
 
 // Counted events of one method's run (nothing is skipped silently).
 struct MethodEvents {
@@ -68,6 +72,8 @@ struct ResultsFile {
   std::vector<MethodResult> methods;
 
   const MethodResult* FindMethod(const std::string& name) const;
+  // False for schema-1 files: their instances carry no estimated poses.
+  bool HasEstimates() const { return schema != kResultsSchemaV1; }
 };
 
 // The digest recorded as provenance.frame_list_sha256.

@@ -25,8 +25,11 @@ ResultsFile Sample() {
   a.class_index = 13;
   a.status = InstanceStatus::kMatched;
   a.errors = {0.1234567890123456789, 0.01, 3.5, 0.02, 4.25};
+  a.cam_from_model_est =
+      Rigid3FromQuaternion({0.5, -0.5, 0.5, 0.5}, Eigen::Vector3d(0.1, -0.02, 0.75)).pose;
   InstanceRecord b = a;
   b.status = InstanceStatus::kMissed;
+  b.cam_from_model_est.reset();
   b.errors = PoseErrors::Failure();
   m.instances = {a, b};
   m.summary = Summarize(m.instances, f.options);
@@ -55,17 +58,68 @@ TEST(Results, SchemaMismatchNamesTheField) {
   std::stringstream text;
   WriteResultsJson(Sample(), text);
   std::string s = text.str();
-  s.replace(s.find("posebench.results/1"), 19, "posebench.results/9");
+  s.replace(s.find("posebench.results/2"), 19, "posebench.results/9");
   std::istringstream in(s);
   try {
     ReadResultsJson(in, "old.json");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(
-        std::string(e.what()).find("old.json: field 'schema': expected 'posebench.results/1'"),
+        std::string(e.what()).find("old.json: field 'schema': expected 'posebench.results/2'"),
         std::string::npos)
         << e.what();
   }
+}
+
+TEST(Results, EstimatesRoundTripAndSchemaOneReadsWithout) {
+  const ResultsFile f = Sample();
+  std::stringstream text;
+  WriteResultsJson(f, text);
+  const ResultsFile g = ReadResultsJson(text, "mem.json");
+  EXPECT_TRUE(g.HasEstimates());
+  const InstanceRecord& a = g.methods[0].instances[0];
+  ASSERT_TRUE(a.cam_from_model_est.has_value());
+  EXPECT_LT(
+      (a.cam_from_model_est->rotation - f.methods[0].instances[0].cam_from_model_est->rotation)
+          .cwiseAbs()
+          .maxCoeff(),
+      1e-15);
+  EXPECT_EQ(a.cam_from_model_est->translation, Eigen::Vector3d(0.1, -0.02, 0.75));
+  EXPECT_FALSE(g.methods[0].instances[1].cam_from_model_est.has_value());
+  const nlohmann::json j = nlohmann::json::parse(text.str());
+  EXPECT_EQ(j["methods"][0]["instances"][0]["estimate"]["q_wxyz"][0].get<double>(), 0.5);
+  EXPECT_TRUE(j["methods"][0]["instances"][1]["estimate"].is_null());
+
+  // A schema-1 file (no "estimate" fields) reads, has no estimates and is written back as one.
+  nlohmann::json old = j;
+  old["schema"] = "posebench.results/1";
+  for (auto& inst : old["methods"][0]["instances"]) inst.erase("estimate");
+  std::istringstream in(old.dump());
+  const ResultsFile h = ReadResultsJson(in, "old.json");
+  EXPECT_FALSE(h.HasEstimates());
+  EXPECT_FALSE(h.methods[0].instances[0].cam_from_model_est.has_value());
+  std::stringstream back;
+  WriteResultsJson(h, back);
+  EXPECT_EQ(nlohmann::json::parse(back.str()), old);
+}
+
+TEST(Results, BadEstimateNamesTheField) {
+  std::stringstream text;
+  WriteResultsJson(Sample(), text);
+  nlohmann::json j = nlohmann::json::parse(text.str());
+  j["methods"][0]["instances"][0]["estimate"]["t_m"] = {1, 2};
+  std::istringstream in(j.dump());
+  try {
+    ReadResultsJson(in, "r.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("methods[0].instances[0].estimate.t_m"), std::string::npos)
+        << e.what();
+  }
+  j["methods"][0]["instances"][0]["estimate"]["t_m"] = {1, 2, 3};
+  j["methods"][0]["instances"][0]["estimate"]["q_wxyz"] = {0, 0, 0, 0};
+  std::istringstream zero(j.dump());
+  EXPECT_THROW(ReadResultsJson(zero, "r.json"), InputError);
 }
 
 TEST(Results, MissingFieldAndBadJson) {

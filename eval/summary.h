@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "core/rigid3.h"
 #include "metrics/auc.h"
 #include "metrics/pose_errors.h"
 #include "metrics/symmetry.h"
@@ -32,6 +33,10 @@ struct InstanceRecord {
   PoseErrors errors;               // all +inf unless matched
   double score = 0.0;              // of the matched estimate; 0 when none
   double visible_fraction = -1.0;  // from the dataset when known, else negative
+  // The matched estimate's pose (status kMatched), as the results file keeps it (schema 2:
+  // quaternion w-first and translation in metres), so that figures and re-scoring never need the
+  // dump again. Empty for misses, invalid estimates and records read from schema-1 files.
+  std::optional<Rigid3> cam_from_model_est;
 };
 
 // AUCs are x100 (the paper's convention) at full precision; shares are fractions in [0, 1].

@@ -43,9 +43,10 @@ std::vector<std::string> ObjectNames(const Summary& s) {
 }
 
 void CheckSchema(const ResultsFile& f, const std::string& source) {
-  if (f.schema != kResultsSchema) {
-    throw InputError(source, "field 'schema'",
-                     fmt::format("expected '{}', got '{}'", kResultsSchema, f.schema));
+  if (f.schema != kResultsSchema && f.schema != kResultsSchemaV1) {
+    throw InputError(
+        source, "field 'schema'",
+        fmt::format("expected '{}' or '{}', got '{}'", kResultsSchema, kResultsSchemaV1, f.schema));
   }
 }
 

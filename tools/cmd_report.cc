@@ -67,7 +67,7 @@ Command ReportCommand() {
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<ReportArgs>();
             app.add_option("--results", args->results,
-                           "results files (posebench.results/1), repeatable; PATH, NAME=PATH or "
+                           "results files (posebench.results/2 or /1), repeatable; PATH, NAME=PATH or "
                            "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
                 ->required();
             app.add_option("--out", args->out, "output folder (writes report.html)")->required();
