@@ -1,0 +1,13 @@
+# ROI features from an ONNX backbone through OpenCV's dnn module (docs/features.md): crops and
+# ROI align (exact to torchvision), the network, one frame's features, the feature dump.
+find_library(OPENCV_dnn_LIBRARY opencv_dnn REQUIRED)  # libopencv-dnn-dev (scripts/install-deps)
+posebench_library(posebench_features
+  SRCS roi_align.cc extractor.cc feature_options.cc frame_features.cc
+  DEPS posebench_nets posebench_loaders posebench_core posebench_opencv ${OPENCV_dnn_LIBRARY}
+    fmt::fmt)
+
+posebench_test(features_test
+  SRCS features_test.cc
+  DEPS posebench_features)
+target_compile_definitions(features_test PRIVATE
+  POSEBENCH_FEATURE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/features")
