@@ -1,29 +1,134 @@
 #include "baselines/net_predictor.h"
 
+#include <algorithm>
+#include <set>
+
 #include <fmt/format.h>
 
+#include "baselines/run.h"
 #include "core/error.h"
+#include "features/frame_features.h"
+#include "loaders/dataset.h"
 #include "nets/feature_dump.h"
 
 namespace posebench {
 namespace {
 
+// backbone=MODEL.onnx: the window frames' features computed from the dataset's images when a
+// frame is shown (so its time counts the backbone), kept while later windows can reach them.
+class BackboneFeatures {
+ public:
+  BackboneFeatures(const PredictorContext& c, const std::vector<int64_t>& head_shape,
+                   const std::string& head_name)
+      : dataset_(c.dataset),
+        extractor_(c.options.GetString("backbone"), BackboneOptions(c.options)),
+        boxes_(OpenBoxSource(c.options.GetString("boxes"), c.dataset)),
+        box_source_(c.options.GetString("boxes").rfind("posecnn:", 0) == 0
+                        ? "posecnn"
+                        : c.options.GetString("boxes")),
+        head_shape_(head_shape),
+        head_name_(head_name) {}
+
+  static features::FeatureOptions BackboneOptions(const PredictorOptions& options) {
+    std::map<std::string, std::string> settings;
+    for (const features::FeatureOptionInfo& info : features::FeatureOptionTable()) {
+      if (options.values().count(info.name)) settings[info.name] = options.GetString(info.name);
+    }
+    features::FeatureOptions out = features::ParseFeatureOptions(settings);
+    out.threads = options.GetInt("threads");
+    return out;
+  }
+
+  void BeginSequence(int scene) {
+    scene_ = scene;
+    first_ = dataset_.HasFrame({scene, 0}) ? 0 : 1;
+    cache_.clear();
+  }
+
+  // The dump of frame t's window: its frames (every id the window names), computed on demand.
+  nets::FeatureDump WindowDump(int64_t t, const nets::WindowRules& rules) {
+    const std::vector<int64_t> ids = nets::WindowFrameIds(t, rules.length, rules.step, first_);
+    const std::set<int64_t> unique(ids.begin(), ids.end());
+    std::vector<features::FrameFeatures> frames;
+    for (int64_t id : unique) {
+      auto it = cache_.find(id);
+      if (it == cache_.end()) it = cache_.emplace(id, Compute(static_cast<int>(id))).first;
+      frames.push_back(it->second);
+    }
+    // Frames before this window are never needed again (windows only move forward).
+    cache_.erase(cache_.begin(), cache_.lower_bound(*unique.begin()));
+    nets::FeatureDump dump =
+        features::AssembleDump(frames, head_shape_, extractor_.Description(), box_source_);
+    dump.path = extractor_.path();
+    return dump;
+  }
+
+  int64_t CachedFrames() const { return static_cast<int64_t>(cache_.size()); }
+
+ private:
+  features::FrameFeatures Compute(int frame) {
+    const FrameId id{scene_, frame};
+    if (!dataset_.HasFrame(id)) {
+      throw InputError(
+          dataset_.AnnotationPath(id), "",
+          fmt::format("frame {} (in a window; backbone= reads every window frame)", id.ToString()));
+    }
+    std::vector<features::RoiBox> rois;
+    for (const ObjectBox& b : boxes_->Boxes(dataset_.LoadFrameGt(id))) {
+      rois.push_back({b.class_index,
+                      {static_cast<float>(b.x1), static_cast<float>(b.y1), static_cast<float>(b.x2),
+                       static_cast<float>(b.y2)},
+                      b.score});
+    }
+    features::FrameFeatures f = features::ExtractFrame(extractor_, dataset_, id, rois);
+    if (!f.classes.empty() && f.shape != head_shape_) {
+      throw InputError(extractor_.path(), "output",
+                       fmt::format("per-object features of the shape the head takes: the backbone "
+                                   "gives {} ({}), the head {} takes {}",
+                                   features::ShapeString(f.shape), extractor_.Description(),
+                                   head_name_, features::ShapeString(head_shape_)));
+    }
+    return f;
+  }
+
+  const Dataset& dataset_;
+  features::FeatureExtractor extractor_;
+  std::unique_ptr<BoxSource> boxes_;
+  std::string box_source_;
+  std::vector<int64_t> head_shape_;
+  std::string head_name_;
+  int scene_ = 0;
+  int64_t first_ = 1;
+  std::map<int64_t, features::FrameFeatures> cache_;
+};
+
 class NetPredictor : public Predictor {
  public:
   NetPredictor(std::unique_ptr<nets::TemporalHead> head, std::string folder,
-               nets::WindowRules rules, nets::TranslationMode translation)
+               nets::WindowRules rules, nets::TranslationMode translation,
+               std::unique_ptr<BackboneFeatures> backbone)
       : head_(std::move(head)),
         folder_(std::move(folder)),
         rules_(rules),
-        translation_(translation) {}
+        translation_(translation),
+        backbone_(std::move(backbone)) {}
 
   void BeginSequence(const SequenceInfo& sequence) override {
-    dump_ = nets::ReadFeatureDump(FeatureDumpPath(folder_, sequence.scene));
-    nets::CheckDumpFitsHead(dump_, *head_);
+    if (backbone_) {
+      backbone_->BeginSequence(sequence.scene);
+    } else {
+      dump_ = nets::ReadFeatureDump(FeatureDumpPath(folder_, sequence.scene));
+      nets::CheckDumpFitsHead(dump_, *head_);
+    }
     head_->BeginSequence();
   }
 
   PredictorOutput Predict(const FrameInput& frame) override {
+    if (backbone_) {
+      // A fresh dump per window: the head's per-frame cache is keyed by dump index.
+      dump_ = backbone_->WindowDump(frame.id().frame, rules_);
+      head_->BeginSequence();
+    }
     const int64_t key = dump_.IndexOf(frame.id().frame);
     if (key < 0) {
       throw InputError(
@@ -51,14 +156,18 @@ class NetPredictor : public Predictor {
     dump_ = {};
   }
 
-  // The per-frame encodings kept for later windows (bounded by L·step frames).
-  int64_t StateSize() const override { return head_->CachedFrames(); }
+  // The per-frame encodings (and with backbone=, features) kept for later windows (bounded by
+  // L·step frames).
+  int64_t StateSize() const override {
+    return head_->CachedFrames() + (backbone_ ? backbone_->CachedFrames() : 0);
+  }
 
  private:
   std::unique_ptr<nets::TemporalHead> head_;
   std::string folder_;
   nets::WindowRules rules_;
   nets::TranslationMode translation_;
+  std::unique_ptr<BackboneFeatures> backbone_;
   nets::FeatureDump dump_;
 };
 
@@ -71,7 +180,24 @@ std::string FeatureDumpPath(const std::string& folder, int scene) {
 std::vector<OptionSpec> NetPredictorOptions(nets::HeadKind kind) {
   std::vector<OptionSpec> options = {
       {"weights", OptionType::kPath, "", "the head's weights (.safetensors)", true, {}},
-      {"features", OptionType::kPath, "", "folder of feature dumps, SSSS.safetensors", true, {}},
+      {"features",
+       OptionType::kPath,
+       "",
+       "folder of feature dumps, SSSS.safetensors (or backbone=)",
+       false,
+       {}},
+      {"backbone",
+       OptionType::kPath,
+       "",
+       "ONNX backbone run on the images instead of features= (docs/features.md)",
+       false,
+       {}},
+      {"boxes",
+       OptionType::kString,
+       "gt",
+       "backbone=: boxes of every window frame, gt or posecnn:DIR",
+       false,
+       {}},
       {"translation",
        OptionType::kChoice,
        "learn_refine",
@@ -111,6 +237,15 @@ std::vector<OptionSpec> NetPredictorOptions(nets::HeadKind kind) {
                        false,
                        {}});
   }
+  for (const features::FeatureOptionInfo& info : features::FeatureOptionTable()) {
+    const OptionType type = info.kind == 'i'   ? OptionType::kInt
+                            : info.kind == 'd' ? OptionType::kDouble
+                            : info.kind == 'b' ? OptionType::kBool
+                            : info.kind == 'c' ? OptionType::kChoice
+                                               : OptionType::kString;
+    options.push_back(
+        {info.name, type, info.default_value, "backbone=: " + info.meaning, false, info.choices});
+  }
   return options;
 }
 
@@ -134,8 +269,23 @@ std::unique_ptr<Predictor> CreateNetPredictor(nets::HeadKind kind, const Predict
   const nets::TranslationMode translation = c.options.GetString("translation") == "absolute"
                                                 ? nets::TranslationMode::kAbsolute
                                                 : nets::TranslationMode::kLearnRefine;
-  return std::make_unique<NetPredictor>(std::move(head), c.options.GetString("features"), rules,
-                                        translation);
+  const bool has_features = c.options.Has("features");
+  const bool has_backbone = c.options.Has("backbone");
+  if (has_features == has_backbone) {
+    throw UsageError(
+        fmt::format("--set: give exactly one of features=DIR and backbone=MODEL.onnx "
+                    "({} given)",
+                    has_features ? "both" : "neither"));
+  }
+  std::unique_ptr<BackboneFeatures> backbone;
+  if (has_backbone) {
+    backbone = std::make_unique<BackboneFeatures>(
+        c, head->FeatureShape(),
+        fmt::format("{} ({})", nets::HeadKindName(kind), c.options.GetString("weights")));
+  }
+  return std::make_unique<NetPredictor>(std::move(head),
+                                        has_features ? c.options.GetString("features") : "", rules,
+                                        translation, std::move(backbone));
 }
 
 }  // namespace posebench

@@ -25,3 +25,18 @@ endif()
 posebench_bench(nets_bench
   SRCS nets_bench.cc
   DEPS posebench_nets fmt::fmt)
+
+# Backbone + head (docs/performance.md): the small fixture backbone, and a VGG16-sized one with
+# random weights exported at bench time (needs Debian's python3-torch; never stored).
+posebench_bench(features_bench
+  SRCS features_bench.cc
+  DEPS posebench_features posebench_nets)
+target_compile_definitions(features_bench PRIVATE
+  POSEBENCH_SMALL_BACKBONE="${PROJECT_SOURCE_DIR}/tests/data/features/small_backbone.onnx"
+  POSEBENCH_VGG16_BACKBONE="${CMAKE_CURRENT_BINARY_DIR}/vgg16_random.onnx")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/vgg16_random.onnx
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make-onnx-fixtures --vgg16
+    ${CMAKE_CURRENT_BINARY_DIR}/vgg16_random.onnx
+  DEPENDS ${PROJECT_SOURCE_DIR}/scripts/make-onnx-fixtures
+  COMMENT "Exporting a random-weight VGG16 backbone (python3-torch)")
+add_custom_target(features_bench_vgg16 DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/vgg16_random.onnx)

@@ -75,3 +75,12 @@ posebench_test(net_predictor_e2e_test
     nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(net_predictor_e2e_test posebench)
+
+# posebench features (docs/features.md): ONNX backbone -> feature dump -> the heads, end to end.
+posebench_test(features_e2e_test
+  SRCS features_e2e_test.cc
+  DEPS posebench_test_support posebench_synth posebench_nets
+  LABELS e2e)
+target_compile_definitions(features_e2e_test PRIVATE
+  POSEBENCH_FEATURE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/features")
+add_dependencies(features_e2e_test posebench)

@@ -34,5 +34,6 @@ Command GateCommand();
 Command PredictCommand();
 Command AblateCommand();
 Command PredictorsCommand();
+Command FeaturesCommand();
 
 }  // namespace posebench::cli
