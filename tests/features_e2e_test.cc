@@ -133,6 +133,7 @@ TEST_F(FeaturesE2e, BadKeysAndBadModelsAreErrorsWithoutOutput) {
   EXPECT_EQ(map.exit_code, 2);
   EXPECT_NE(map.err.find("got [1, 16]"), std::string::npos) << map.err;
   EXPECT_FALSE(std::filesystem::exists(*root_ + "/bad_map"));
+  EXPECT_FALSE(std::filesystem::exists(*root_ + "/bad_map.partial"));
 }
 
 }  // namespace

@@ -56,6 +56,15 @@ int RunFeatures(const FeaturesArgs& args) {
   const fs::path staging = args.out + ".partial";
   fs::remove_all(staging);
   fs::create_directories(staging);
+  // A failed run leaves no output: neither OUT (untouched) nor the staging folder.
+  struct RemoveOnFailure {
+    fs::path path;
+    bool armed = true;
+    ~RemoveOnFailure() {
+      std::error_code ignored;
+      if (armed) fs::remove_all(path, ignored);
+    }
+  } cleanup{staging};
   Progress bar("features", static_cast<int64_t>(listed.size()), args.quiet ? nullptr : &std::cerr);
   int64_t objects = 0;
   int64_t dropped = 0;
@@ -92,6 +101,7 @@ int RunFeatures(const FeaturesArgs& args) {
   }
   bar.Finish();
   Publish(staging, args.out);
+  cleanup.armed = false;
   if (!args.quiet) {
     std::cout << fmt::format(
         "{} frames, {} objects of shape {} in {} sequences{}\nwrote {}\n", listed.size(), objects,
