@@ -197,6 +197,10 @@ bool EvaluateOptions::Check(std::string* error) const {
                             summary.max_threshold));
   }
   if (threads < 0) return fail(fmt::format("EvaluateOptions.threads = {}: must be >= 0", threads));
+  std::string bootstrap_error;
+  if (!summary.bootstrap.Check(&bootstrap_error)) {
+    return fail("EvaluateOptions.summary.bootstrap." + bootstrap_error);
+  }
   return true;
 }
 
@@ -272,6 +276,7 @@ ResultsFile Evaluate(const Dataset& dataset, const std::vector<FrameId>& frames,
   const auto models = BuildModels(dataset, gt, options.threads);
   // Diameters of the objects present, for ADD(-S) < 0.1 d (eval/summary.h).
   EvaluateOptions scored = options;
+  scored.summary.bootstrap.threads = options.threads;
   for (const auto& [cls, model] : models) {
     scored.summary.diameter_m[dataset.classes().Name(cls)] = ModelDiameter(model->points());
   }

@@ -23,17 +23,25 @@ using nlohmann::ordered_json;
 ordered_json Number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 ordered_json RowJson(const SummaryRow& r) {
-  return ordered_json{
-      {"n", r.n},
-      {"misses", r.misses},
-      {"invalid", r.invalid},
-      {"add_auc", r.add_auc},
-      {"adds_auc", r.adds_auc},
-      {"add_or_adds_auc", r.add_or_adds_auc},
-      {"add_lt_2cm", r.add_lt_2cm},
-      {"adds_lt_2cm", r.adds_lt_2cm},
-      {"add_or_adds_lt_01d",
-       r.add_or_adds_lt_01d ? ordered_json(*r.add_or_adds_lt_01d) : ordered_json(nullptr)}};
+  ordered_json row{{"n", r.n},
+                   {"misses", r.misses},
+                   {"invalid", r.invalid},
+                   {"add_auc", r.add_auc},
+                   {"adds_auc", r.adds_auc},
+                   {"add_or_adds_auc", r.add_or_adds_auc},
+                   {"add_lt_2cm", r.add_lt_2cm},
+                   {"adds_lt_2cm", r.adds_lt_2cm},
+                   {"add_or_adds_lt_01d", r.add_or_adds_lt_01d ? ordered_json(*r.add_or_adds_lt_01d)
+                                                               : ordered_json(nullptr)}};
+  // Optional (docs/results-format.md, "Confidence intervals"): only with a bootstrap.
+  if (!r.ci.empty()) {
+    ordered_json ci = ordered_json::object();
+    for (const auto& [metric, interval] : r.ci) {
+      ci[SummaryMetricName(metric)] = ordered_json::array({interval.lo, interval.hi});
+    }
+    row["ci"] = std::move(ci);
+  }
+  return row;
 }
 
 ordered_json RowsJson(const SummaryRows& rows) {
@@ -127,6 +135,24 @@ SummaryRow ReadRow(const Reader& r, const json& j, const std::string& path) {
   if (lt01d != j.end() && !lt01d->is_null()) {
     row.add_or_adds_lt_01d = r.Double(j, path, "add_or_adds_lt_01d");
   }
+  // Optional: the bootstrap intervals, [lo, hi] per metric name.
+  if (r.Has(j, "ci")) {
+    const json& ci = j["ci"];
+    const std::string ci_path = path + ".ci";
+    if (!ci.is_object()) r.Fail(ci_path, "expected an object of [lo, hi] pairs");
+    for (const auto& [name, pair] : ci.items()) {
+      const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
+      if (!metric || name != SummaryMetricName(*metric)) {
+        r.Fail(ci_path + "." + name,
+               fmt::format("expected a metric name ({})", SummaryMetricNames()));
+      }
+      if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number() ||
+          !(pair[0].get<double>() <= pair[1].get<double>())) {
+        r.Fail(ci_path + "." + name, "expected [lo, hi], two numbers with lo <= hi");
+      }
+      row.ci[*metric] = {pair[0].get<double>(), pair[1].get<double>()};
+    }
+  }
   return row;
 }
 
@@ -186,6 +212,14 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                    {"allow_missing", results.allow_missing},
                    {"by_scene", results.options.by_scene},
                    {"diameter_m", results.options.diameter_m}};
+  const BootstrapOptions& boot = results.options.bootstrap;
+  if (boot.Enabled()) {
+    root["options"]["bootstrap"] = ordered_json{{"resamples", boot.resamples},
+                                                {"unit", BootstrapUnitName(boot.unit)},
+                                                {"block_frames", boot.block_frames},
+                                                {"seed", boot.seed},
+                                                {"confidence", boot.confidence}};
+  }
   ordered_json methods = ordered_json::array();
   for (const MethodResult& m : results.methods) {
     ordered_json method;
@@ -314,6 +348,30 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     }
   }
   if (r.Has(o, "allow_missing")) results.allow_missing = r.Bool(o, "options", "allow_missing");
+  // Optional: absent means no intervals were computed (resamples 0).
+  results.options.bootstrap.resamples = 0;
+  if (r.Has(o, "bootstrap")) {
+    const json& b = o["bootstrap"];
+    const std::string bpath = "options.bootstrap";
+    BootstrapOptions& boot = results.options.bootstrap;
+    boot.resamples = static_cast<int>(r.Int(b, bpath, "resamples"));
+    const std::string unit = r.String(b, bpath, "unit");
+    const std::optional<BootstrapUnit> parsed = ParseBootstrapUnit(unit);
+    if (!parsed) {
+      r.Fail(bpath + ".unit",
+             fmt::format("expected block, sequence, frame or instance, got '{}'", unit));
+    }
+    boot.unit = *parsed;
+    boot.block_frames = static_cast<int>(r.Int(b, bpath, "block_frames"));
+    const json& seed = r.Field(b, bpath, "seed");
+    if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<int64_t>() >= 0)) {
+      r.Fail(bpath + ".seed", "expected an integer >= 0");
+    }
+    boot.seed = seed.get<uint64_t>();
+    boot.confidence = r.Double(b, bpath, "confidence");
+    std::string error;
+    if (!boot.Check(&error)) r.Fail(bpath, error);
+  }
   const json& methods = r.Field(root, "", "methods");
   if (!methods.is_array()) r.Fail("methods", "expected an array");
   for (size_t i = 0; i < methods.size(); ++i) {

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
 
 namespace posebench {
 namespace {
@@ -16,14 +21,42 @@ std::string Normalise(std::string_view name) {
   return out;
 }
 
+// Whether every instance's object has a known diameter (for ADD(-S) < 0.1 d).
+bool DiametersKnown(const std::vector<const InstanceRecord*>& instances,
+                    const SummaryOptions& options) {
+  for (const InstanceRecord* r : instances) {
+    if (!options.diameter_m.contains(r->object)) return false;
+  }
+  return !instances.empty();
+}
+
+// The bootstrap intervals of one row (named `name` in the resample seeds).
+void AddIntervals(const std::string& name, const std::vector<const InstanceRecord*>& instances,
+                  const SummaryOptions& options, SummaryRow& row) {
+  if (!options.bootstrap.Enabled() || instances.empty()) return;
+  const RowUnits keyed = CollectRowUnits(instances, options);
+  std::vector<UnitStats> units;
+  units.reserve(keyed.size());
+  for (const auto& [key, stats] : keyed) units.push_back(stats);
+  const auto ci =
+      RowIntervals(units, name, options.max_threshold, options.auc_kind, options.bootstrap);
+  const bool lt01d = DiametersKnown(instances, options);
+  for (size_t k = 0; k < ci.size(); ++k) {
+    const SummaryMetric metric = AllSummaryMetrics()[k];
+    if (metric == SummaryMetric::kAddOrAddsLt01d && !lt01d) continue;
+    row.ci[metric] = ci[k];
+  }
+}
+
 Summary SummarizeRows(const std::vector<const InstanceRecord*>& instances,
-                      const SummaryOptions& options) {
+                      const SummaryOptions& options, bool intervals) {
   std::map<std::string, std::vector<const InstanceRecord*>> by_object;
   for (const InstanceRecord* r : instances) by_object[r->object].push_back(r);
   Summary summary;
   MeanOfObjects& mean = summary.mean_of_objects;
   for (const auto& [object, records] : by_object) {
-    const SummaryRow row = SummarizeRow(records, options);
+    SummaryRow row = SummarizeRow(records, options);
+    if (intervals) AddIntervals(object, records, options, row);
     summary.rows[object] = row;
     ++mean.objects;
     mean.add_auc += row.add_auc;
@@ -38,6 +71,7 @@ Summary SummarizeRows(const std::vector<const InstanceRecord*>& instances,
   // ALL pools every instance into one curve; for ADD(-S) each instance uses its own object's
   // choice of ADD or ADD-S.
   summary.rows[kAllObjects] = SummarizeRow(instances, options);
+  if (intervals) AddIntervals(kAllObjects, instances, options, summary.rows[kAllObjects]);
   return summary;
 }
 
@@ -193,15 +227,95 @@ Summary Summarize(const std::vector<InstanceRecord>& instances, const SummaryOpt
   std::vector<const InstanceRecord*> all;
   all.reserve(instances.size());
   for (const InstanceRecord& r : instances) all.push_back(&r);
-  Summary summary = SummarizeRows(all, options);
+  Summary summary = SummarizeRows(all, options, /*intervals=*/true);
   if (options.by_scene) {
     std::map<int, std::vector<const InstanceRecord*>> scenes;
     for (const InstanceRecord* r : all) scenes[r->frame.scene].push_back(r);
     for (const auto& [scene, records] : scenes) {
-      summary.by_scene[scene] = SummarizeRows(records, options).rows;
+      summary.by_scene[scene] = SummarizeRows(records, options, /*intervals=*/false).rows;
     }
   }
   return summary;
+}
+
+RowUnits CollectRowUnits(const std::vector<const InstanceRecord*>& instances,
+                         const SummaryOptions& options) {
+  std::map<UnitKey, UnitStats> units;
+  std::map<std::tuple<int, int, int>, int> seen;  // (scene, frame, class) -> instances so far
+  for (const InstanceRecord* r : instances) {
+    const int occurrence = seen[{r->frame.scene, r->frame.frame, r->class_index}]++;
+    const UnitKey key =
+        UnitOf(r->frame.scene, r->frame.frame, r->class_index, occurrence, options.bootstrap);
+    const double mixed = r->errors.AddOrAdds(options.symmetric.Contains(r->object));
+    const auto d = options.diameter_m.find(r->object);
+    // The same strict comparisons as SummarizeRow and AccuracyBelow.
+    const bool lt01d = d != options.diameter_m.end() && mixed < 0.1 * d->second;
+    units[key].Add({r->errors.add, r->errors.adds, mixed},
+                   {r->errors.add < 0.02, r->errors.adds < 0.02, lt01d}, options.max_threshold);
+  }
+  return RowUnits(units.begin(), units.end());
+}
+
+std::vector<PairedRowComparison> ComparePaired(const std::vector<InstanceRecord>& a,
+                                               const std::vector<InstanceRecord>& b,
+                                               const SummaryOptions& options,
+                                               const std::string& b_source) {
+  using Id = std::tuple<int, int, std::string>;
+  std::vector<Id> ids_a, ids_b;
+  for (const InstanceRecord& r : a) ids_a.emplace_back(r.frame.scene, r.frame.frame, r.object);
+  for (const InstanceRecord& r : b) ids_b.emplace_back(r.frame.scene, r.frame.frame, r.object);
+  std::sort(ids_a.begin(), ids_a.end());
+  std::sort(ids_b.begin(), ids_b.end());
+  if (ids_a != ids_b) {
+    throw InputError(b_source, "field 'instances'",
+                     fmt::format("the same ground-truth instances (scene, frame, object) as the "
+                                 "method it is compared with, for a paired bootstrap; got {} "
+                                 "instances against {}, not the same set",
+                                 b.size(), a.size()));
+  }
+  std::map<std::string,
+           std::pair<std::vector<const InstanceRecord*>, std::vector<const InstanceRecord*>>>
+      rows;
+  auto& all = rows[kAllObjects];
+  for (const InstanceRecord& r : a) {
+    rows[r.object].first.push_back(&r);
+    all.first.push_back(&r);
+  }
+  for (const InstanceRecord& r : b) {
+    rows[r.object].second.push_back(&r);
+    all.second.push_back(&r);
+  }
+  std::vector<PairedRowComparison> out;
+  auto compare = [&](const std::string& object) {
+    const auto& [ra, rb] = rows.at(object);
+    const RowUnits ua = CollectRowUnits(ra, options);
+    const RowUnits ub = CollectRowUnits(rb, options);
+    POSEBENCH_CHECK(ua.size() == ub.size());
+    std::vector<UnitStats> sa, sb;
+    for (size_t i = 0; i < ua.size(); ++i) {
+      POSEBENCH_CHECK(ua[i].first == ub[i].first && ua[i].second.n == ub[i].second.n);
+      sa.push_back(ua[i].second);
+      sb.push_back(ub[i].second);
+    }
+    const auto paired =
+        PairedRow(sa, sb, object, options.max_threshold, options.auc_kind, options.bootstrap);
+    PairedRowComparison row;
+    row.object = object;
+    row.n = static_cast<int64_t>(ra.size());
+    row.units = static_cast<int64_t>(ua.size());
+    const bool lt01d = DiametersKnown(ra, options);
+    for (size_t k = 0; k < paired.size(); ++k) {
+      const SummaryMetric metric = AllSummaryMetrics()[k];
+      if (metric == SummaryMetric::kAddOrAddsLt01d && !lt01d) continue;
+      row.metrics[metric] = paired[k];
+    }
+    out.push_back(std::move(row));
+  };
+  for (const auto& [object, unused] : rows) {
+    if (object != kAllObjects) compare(object);
+  }
+  if (!a.empty()) compare(kAllObjects);
+  return out;
 }
 
 }  // namespace posebench

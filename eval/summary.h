@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "eval/bootstrap.h"
 #include "metrics/auc.h"
 #include "metrics/pose_errors.h"
 #include "metrics/symmetry.h"
@@ -34,6 +35,17 @@ struct InstanceRecord {
   double visible_fraction = -1.0;  // from the dataset when known, else negative
 };
 
+// The summary numbers, one spelling each on every command (table, compare, plot, gate); the
+// canonical name is the results file's field name (docs/metrics.md lists them with the older
+// spellings that are still accepted).
+enum class SummaryMetric {
+  kAddAuc,
+  kAddsAuc,
+  kAddOrAddsAuc,
+  kAddLt2cm,
+  kAddsLt2cm,
+  kAddOrAddsLt01d
+};
 // AUCs are x100 (the paper's convention) at full precision; shares are fractions in [0, 1].
 struct SummaryRow {
   int64_t n = 0;
@@ -47,19 +59,11 @@ struct SummaryRow {
   // Share with ADD(-S) < 0.1 * the object's diameter (strict; LINEMOD's convention); empty when
   // a diameter of one of the row's objects is unknown.
   std::optional<double> add_or_adds_lt_01d;
+  // Bootstrap percentile intervals (eval/bootstrap.h), same units as the values; empty when
+  // the bootstrap is off, and without add_or_adds_lt_01d when that value is unknown.
+  std::map<SummaryMetric, ConfidenceInterval> ci;
 };
 
-// The summary numbers, one spelling each on every command (table, compare, plot, gate); the
-// canonical name is the results file's field name (docs/metrics.md lists them with the older
-// spellings that are still accepted).
-enum class SummaryMetric {
-  kAddAuc,
-  kAddsAuc,
-  kAddOrAddsAuc,
-  kAddLt2cm,
-  kAddsLt2cm,
-  kAddOrAddsLt01d
-};
 const std::vector<SummaryMetric>& AllSummaryMetrics();
 const char* SummaryMetricName(SummaryMetric metric);   // "add_auc", ..., "add_or_adds_lt_01d"
 const char* SummaryMetricLabel(SummaryMetric metric);  // "ADD", "ADD-S", "ADD(-S)", "ADD < 2 cm"
@@ -87,6 +91,8 @@ struct SummaryOptions {
   // Object -> diameter in metres (max pairwise distance of the model points), for 0.1 d.
   std::map<std::string, double> diameter_m;
   bool by_scene = false;  // also summarise each scene (sequence) separately
+  // Intervals on every per-object and ALL row (not on by-scene rows nor the mean of objects).
+  BootstrapOptions bootstrap;
 };
 
 using SummaryRows = std::map<std::string, SummaryRow>;  // object name -> row, plus kAllObjects
@@ -102,5 +108,25 @@ Summary Summarize(const std::vector<InstanceRecord>& instances, const SummaryOpt
 // One row over `instances`, each scored with its own object's ADD or ADD-S for ADD(-S).
 SummaryRow SummarizeRow(const std::vector<const InstanceRecord*>& instances,
                         const SummaryOptions& options);
+
+// Per-unit sufficient statistics of a row's instances (eval/bootstrap.h), ordered by unit.
+using RowUnits = std::vector<std::pair<UnitKey, UnitStats>>;
+RowUnits CollectRowUnits(const std::vector<const InstanceRecord*>& instances,
+                         const SummaryOptions& options);
+
+// The paired bootstrap of method a minus method b on one row (an object or ALL), resampling the
+// same units for both. Shares (add_lt_2cm, ...) are differences of fractions.
+struct PairedRowComparison {
+  std::string object;
+  int64_t n = 0;
+  int64_t units = 0;
+  std::map<SummaryMetric, PairedResult> metrics;  // no add_or_adds_lt_01d without diameters
+};
+// Rows: every object of `a`, then ALL. Throws InputError naming `b_source` when the two do not
+// hold the same ground-truth instances (scene, frame, object), as a paired test needs.
+std::vector<PairedRowComparison> ComparePaired(const std::vector<InstanceRecord>& a,
+                                               const std::vector<InstanceRecord>& b,
+                                               const SummaryOptions& options,
+                                               const std::string& b_source);
 
 }  // namespace posebench

@@ -66,7 +66,10 @@ const FlagNames& EvaluateFlagNames() {
                                      .Add("threads", "--threads")
                                      .Add("duplicate_policy", "--duplicates")
                                      .Add("allow_missing", "--allow-missing")
-                                     .Add("invalid_is_error", "--invalid-estimates");
+                                     .Add("invalid_is_error", "--invalid-estimates")
+                                     .Add("summary.bootstrap.resamples", "--bootstrap")
+                                     .Add("summary.bootstrap.block_frames", "--bootstrap-block")
+                                     .Add("summary.bootstrap.confidence", "--confidence");
   return names;
 }
 
@@ -109,6 +112,17 @@ void PrintSummary(const ResultsFile& results, std::ostream& out) {
     const SummaryRow& all = m.summary.rows.at(kAllObjects);
     out << fmt::format("{:<24} {:>7} {:>7} {:>8.2f} {:>8.2f} {:>10.2f}\n", m.name, all.n,
                        all.misses, all.add_auc, all.adds_auc, all.add_or_adds_auc);
+    if (!all.ci.empty()) {
+      const BootstrapOptions& b = results.options.bootstrap;
+      std::string line;
+      for (SummaryMetric metric :
+           {SummaryMetric::kAddAuc, SummaryMetric::kAddsAuc, SummaryMetric::kAddOrAddsAuc}) {
+        const ConfidenceInterval& ci = all.ci.at(metric);
+        line += fmt::format("  {} [{:.2f}, {:.2f}]", SummaryMetricLabel(metric), ci.lo, ci.hi);
+      }
+      out << fmt::format("  {:g}% CI ({} {} resamples):{}\n", 100.0 * b.confidence, b.resamples,
+                         BootstrapUnitName(b.unit), line);
+    }
     const MethodEvents& e = m.events;
     if (e.duplicates + e.ignored_estimates + e.invalid_estimates + e.missing_frames > 0) {
       out << fmt::format(
@@ -170,6 +184,29 @@ Command EvaluateCommand() {
                    [request](const std::string&) { request->options.summary.by_scene = true; },
                    "scene: also write a summary per scene (sequence) into the results file")
                 ->check(OneOf({"scene"}, "breakdown"));
+            BootstrapOptions& boot = request->options.summary.bootstrap;
+            app.add_option("--bootstrap", boot.resamples,
+                           "bootstrap resamples for the confidence interval of every summary "
+                           "number (0: none; docs/statistics.md)")
+                ->capture_default_str();
+            app.add_option_function<std::string>(
+                   "--bootstrap-unit",
+                   [request](const std::string& unit) {
+                     request->options.summary.bootstrap.unit = ParseBootstrapUnit(unit).value();
+                   },
+                   "what the bootstrap resamples: block (consecutive frames of a sequence), "
+                   "sequence, frame or instance")
+                ->check(OneOf({"block", "sequence", "frame", "instance"}, "bootstrap unit"))
+                ->default_str("block");
+            app.add_option("--bootstrap-block", boot.block_frames,
+                           "block length in frames of the video (block k of a sequence holds "
+                           "frames k*L to k*L+L-1)")
+                ->capture_default_str();
+            app.add_option("--bootstrap-seed", boot.seed, "seed of the resamples")
+                ->capture_default_str();
+            app.add_option("--confidence", boot.confidence,
+                           "level of the two-sided percentile intervals")
+                ->capture_default_str();
             app.add_option("--duplicates", request->duplicates,
                            "several estimates of one class in a frame: highest-score (the valid "
                            "one with the highest score), first (file order), error")

@@ -1,0 +1,258 @@
+#include "eval/bootstrap.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/parallel.h"
+
+namespace posebench {
+namespace {
+
+// SplitMix64 (Steele, Lea, Flood 2014): a counter-based generator, so resample b's stream is a
+// pure function of (seed, row, b).
+uint64_t Mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+class Draws {
+ public:
+  Draws(uint64_t seed, uint64_t row_key, int b)
+      : state_(Mix(Mix(seed) ^ Mix(row_key + 0x632be59bd9b4e019ULL * static_cast<uint64_t>(b)))) {}
+  // Uniform in [0, k): Lemire's multiply-shift (bias below k / 2^64); unlike
+  // std::uniform_int_distribution the same on every standard library.
+  uint32_t Below(size_t k) {
+    state_ += 0x9e3779b97f4a7c15ULL;
+    const uint64_t r = Mix(state_);
+    return static_cast<uint32_t>((static_cast<unsigned __int128>(r) * k) >> 64);
+  }
+
+ private:
+  uint64_t state_;
+};
+
+void Accumulate(UnitStats& total, const UnitStats& u) {
+  total.n += u.n;
+  for (int c = 0; c < kCurves; ++c) {
+    total.finite[c] += u.finite[c];
+    total.sum[c] += u.sum[c];
+    total.largest[c] = std::max(total.largest[c], u.largest[c]);
+  }
+  for (int s = 0; s < kShares; ++s) total.below[s] += u.below[s];
+}
+
+UnitStats PoolDraws(std::span<const UnitStats> units, uint64_t seed, uint64_t row_key, int b) {
+  Draws draws(seed, row_key, b);
+  UnitStats total;
+  for (size_t i = 0; i < units.size(); ++i) Accumulate(total, units[draws.Below(units.size())]);
+  return total;
+}
+
+using Values = std::vector<RowValues>;
+
+// values[b] for each resample b. In parallel over chunks of resamples (each writes its own
+// slots, so the values do not depend on the thread count); small jobs run on the calling thread,
+// as starting threads would cost more than the work.
+Values ResampledValues(std::span<const UnitStats> units, uint64_t row_key, double max_threshold,
+                       AucKind kind, const BootstrapOptions& o) {
+  const int64_t resamples = o.resamples;
+  Values values(static_cast<size_t>(resamples));
+  auto run = [&](int64_t begin, int64_t end) {
+    for (int64_t b = begin; b < end; ++b) {
+      values[static_cast<size_t>(b)] =
+          ValuesOf(PoolDraws(units, o.seed, row_key, static_cast<int>(b)), max_threshold, kind);
+    }
+  };
+  constexpr int64_t kSerialWork = 1 << 18;  // unit draws
+  constexpr int64_t kChunk = 32;            // resamples per parallel task
+  if (static_cast<int64_t>(units.size()) * resamples < kSerialWork || o.threads == 1) {
+    run(0, resamples);
+  } else {
+    ParallelFor((resamples + kChunk - 1) / kChunk, o.threads, [&](int64_t chunk) {
+      run(chunk * kChunk, std::min(resamples, (chunk + 1) * kChunk));
+    });
+  }
+  return values;
+}
+
+ConfidenceInterval Percentiles(std::vector<double> v, double confidence) {
+  std::sort(v.begin(), v.end());
+  const double alpha = 1.0 - confidence;
+  return {SortedQuantile(v, alpha / 2.0), SortedQuantile(v, 1.0 - alpha / 2.0)};
+}
+
+}  // namespace
+
+const char* BootstrapUnitName(BootstrapUnit unit) {
+  switch (unit) {
+    case BootstrapUnit::kBlock:
+      return "block";
+    case BootstrapUnit::kSequence:
+      return "sequence";
+    case BootstrapUnit::kFrame:
+      return "frame";
+    case BootstrapUnit::kInstance:
+      return "instance";
+  }
+  return "?";
+}
+
+std::optional<BootstrapUnit> ParseBootstrapUnit(const std::string& name) {
+  for (BootstrapUnit u : {BootstrapUnit::kBlock, BootstrapUnit::kSequence, BootstrapUnit::kFrame,
+                          BootstrapUnit::kInstance}) {
+    if (name == BootstrapUnitName(u)) return u;
+  }
+  return std::nullopt;
+}
+
+bool BootstrapOptions::Check(std::string* error) const {
+  if (resamples < 0) {
+    *error = fmt::format("resamples = {}: must be >= 0 (0 disables the intervals)", resamples);
+    return false;
+  }
+  if (block_frames < 1) {
+    *error = fmt::format("block_frames = {}: must be >= 1", block_frames);
+    return false;
+  }
+  if (!(confidence > 0.0 && confidence < 1.0)) {
+    *error = fmt::format("confidence = {}: must be in (0, 1), e.g. 0.95", confidence);
+    return false;
+  }
+  return true;
+}
+
+bool BootstrapOptions::SameSettings(const BootstrapOptions& other) const {
+  return resamples == other.resamples && unit == other.unit && seed == other.seed &&
+         confidence == other.confidence &&
+         (unit != BootstrapUnit::kBlock || block_frames == other.block_frames);
+}
+
+UnitKey UnitOf(int scene, int frame, int class_index, int occurrence, const BootstrapOptions& o) {
+  switch (o.unit) {
+    case BootstrapUnit::kBlock:
+      return {scene, frame / o.block_frames, 0, 0};
+    case BootstrapUnit::kSequence:
+      return {scene, 0, 0, 0};
+    case BootstrapUnit::kFrame:
+      return {scene, frame, 0, 0};
+    case BootstrapUnit::kInstance:
+      return {scene, frame, class_index, occurrence};
+  }
+  return {scene, frame, class_index, occurrence};
+}
+
+void UnitStats::Add(const std::array<double, kCurves>& distance,
+                    const std::array<bool, kShares>& is_below, double max_threshold) {
+  ++n;
+  for (int c = 0; c < kCurves; ++c) {
+    const double d = distance[c];
+    // As metrics/auc.cc: NaN, inf and d > max are failures; d == max stays finite.
+    if (std::isfinite(d) && !(d > max_threshold)) {
+      ++finite[c];
+      sum[c] += d;
+      largest[c] = std::max(largest[c], d);
+    }
+  }
+  for (int s = 0; s < kShares; ++s) below[s] += is_below[s] ? 1 : 0;
+}
+
+RowValues ValuesOf(const UnitStats& t, double max_threshold, AucKind kind) {
+  RowValues v{};
+  if (t.n == 0) return v;
+  const double n = static_cast<double>(t.n);
+  for (int c = 0; c < kCurves; ++c) {
+    const double m = static_cast<double>(t.finite[c]);
+    if (t.finite[c] == 0) continue;
+    // metrics/auc.h: toolbox (VOCap) drops the largest finite distance, the exact area keeps it.
+    const double s = kind == AucKind::kToolbox ? t.sum[c] - t.largest[c] : t.sum[c];
+    v[c] = 100.0 * (m - s / max_threshold) / n;
+  }
+  for (int s = 0; s < kShares; ++s) v[kCurves + s] = static_cast<double>(t.below[s]) / n;
+  return v;
+}
+
+uint64_t RowKey(const std::string& row) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char ch : row) h = (h ^ ch) * 0x100000001b3ULL;
+  return h;
+}
+
+std::vector<uint32_t> ResampleIndices(uint64_t seed, uint64_t row_key, int b, size_t units) {
+  Draws draws(seed, row_key, b);
+  std::vector<uint32_t> indices(units);
+  for (uint32_t& i : indices) i = draws.Below(units);
+  return indices;
+}
+
+UnitStats Pool(std::span<const UnitStats> units, std::span<const uint32_t> indices) {
+  UnitStats total;
+  for (uint32_t i : indices) Accumulate(total, units[i]);
+  return total;
+}
+
+double SortedQuantile(std::span<const double> sorted, double q) {
+  POSEBENCH_CHECK(!sorted.empty());
+  const double h = q * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  const size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+std::array<ConfidenceInterval, kCurves + kShares> RowIntervals(std::span<const UnitStats> units,
+                                                               const std::string& row,
+                                                               double max_threshold, AucKind kind,
+                                                               const BootstrapOptions& options) {
+  std::array<ConfidenceInterval, kCurves + kShares> out{};
+  if (!options.Enabled() || units.empty()) return out;
+  const Values values = ResampledValues(units, RowKey(row), max_threshold, kind, options);
+  std::vector<double> v(values.size());
+  for (size_t k = 0; k < out.size(); ++k) {
+    for (size_t b = 0; b < values.size(); ++b) v[b] = values[b][k];
+    out[k] = Percentiles(v, options.confidence);
+  }
+  return out;
+}
+
+std::array<PairedResult, kCurves + kShares> PairedRow(std::span<const UnitStats> a,
+                                                      std::span<const UnitStats> b,
+                                                      const std::string& row, double max_threshold,
+                                                      AucKind kind,
+                                                      const BootstrapOptions& options) {
+  POSEBENCH_CHECK(a.size() == b.size());
+  std::array<PairedResult, kCurves + kShares> out{};
+  UnitStats total_a, total_b;
+  for (const UnitStats& u : a) Accumulate(total_a, u);
+  for (const UnitStats& u : b) Accumulate(total_b, u);
+  const RowValues va = ValuesOf(total_a, max_threshold, kind);
+  const RowValues vb = ValuesOf(total_b, max_threshold, kind);
+  for (size_t k = 0; k < out.size(); ++k) {
+    out[k].delta = va[k] - vb[k];
+    out[k].ci = {out[k].delta, out[k].delta};
+  }
+  if (!options.Enabled() || a.empty()) return out;
+  // The same draws for both methods: the same seed, row key and resample index.
+  const uint64_t key = RowKey(row);
+  const Values ra = ResampledValues(a, key, max_threshold, kind, options);
+  const Values rb = ResampledValues(b, key, max_threshold, kind, options);
+  std::vector<double> d(ra.size());
+  const double resamples = static_cast<double>(ra.size());
+  for (size_t k = 0; k < out.size(); ++k) {
+    int64_t at_most_0 = 0, at_least_0 = 0;
+    for (size_t r = 0; r < ra.size(); ++r) {
+      d[r] = ra[r][k] - rb[r][k];
+      at_most_0 += d[r] <= 0.0 ? 1 : 0;
+      at_least_0 += d[r] >= 0.0 ? 1 : 0;
+    }
+    out[k].ci = Percentiles(d, options.confidence);
+    const double tail = static_cast<double>(std::min(at_most_0, at_least_0) + 1);
+    out[k].p_value = std::min(1.0, 2.0 * tail / (resamples + 1.0));
+  }
+  return out;
+}
+
+}  // namespace posebench
