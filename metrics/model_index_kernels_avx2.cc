@@ -9,6 +9,30 @@
 namespace posebench::model_index_kernels {
 namespace {
 
+// For each 4-bit mask of kept lanes: the kept lanes' indices first, in order (kLanes), and the
+// same as a permutation of eight 32-bit halves (kCompact: lane i = halves 2i, 2i + 1).
+struct alignas(32) CompactTable {
+  int32_t halves[16][8];
+  int32_t lanes[16][4];
+};
+constexpr CompactTable MakeCompactTable() {
+  CompactTable t{};
+  for (int mask = 0; mask < 16; ++mask) {
+    int n = 0;
+    for (int lane = 0; lane < 4; ++lane) {
+      if ((mask >> lane & 1) == 0) continue;
+      t.lanes[mask][n] = lane;
+      t.halves[mask][2 * n] = 2 * lane;
+      t.halves[mask][2 * n + 1] = 2 * lane + 1;
+      ++n;
+    }
+  }
+  return t;
+}
+alignas(32) constexpr CompactTable kTable = MakeCompactTable();
+constexpr const int32_t (&kCompact)[16][8] = kTable.halves;
+constexpr const int32_t (&kLanes)[16][4] = kTable.lanes;
+
 uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, const double* q1,
                     const double* q2, const double* best, uint32_t m, double* s0, double* s1,
                     double* s2, double* sbest, uint32_t* active, double* others_max) {
@@ -32,16 +56,23 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
     const __m256d b = _mm256_loadu_pd(best + k);
     const __m256d in = _mm256_cmp_pd(lower, b, _CMP_LT_OQ);
     others_v = _mm256_max_pd(others_v, _mm256_andnot_pd(in, b));
-    int mask = _mm256_movemask_pd(in);
-    while (mask != 0) {
-      const uint32_t i = k + static_cast<uint32_t>(__builtin_ctz(static_cast<unsigned>(mask)));
-      mask &= mask - 1;
-      s0[count] = q0[i];
-      s1[count] = q1[i];
-      s2[count] = q2[i];
-      sbest[count] = best[i];
-      active[count++] = i;
-    }
+    const int mask = _mm256_movemask_pd(in);
+    if (mask == 0) continue;
+    // Branch-free compaction, in order: the kept lanes moved to the front (a permutation from
+    // the table), four entries stored at `count` (the buffers hold m entries, and count <= k),
+    // count advanced by the number kept.
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompact[mask]));
+    const auto compact = [&](__m256d v) {
+      return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), perm));
+    };
+    _mm256_storeu_pd(s0 + count, compact(x0));
+    _mm256_storeu_pd(s1 + count, compact(x1));
+    _mm256_storeu_pd(s2 + count, compact(x2));
+    _mm256_storeu_pd(sbest + count, compact(b));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(active + count),
+                     _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)),
+                                   _mm_load_si128(reinterpret_cast<const __m128i*>(kLanes[mask]))));
+    count += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
   double lanes[4];
   _mm256_storeu_pd(lanes, others_v);
