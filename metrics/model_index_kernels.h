@@ -20,8 +20,9 @@ namespace posebench::model_index_kernels {
 // entries must have best[k] = 0 so they never qualify), lower_k = squared distance from query k
 // (q0[k], q1[k], q2[k]) to the box [lo, hi] (a lower bound of its squared distance to every
 // point in the box). The queries with lower_k < best[k] are copied, in order, to s0, s1, s2,
-// sbest and their k to active; returns their count. *others_max = the largest best[k] of the
-// other queries (0 when none).
+// sbest and their k to active; returns their count. Those five arrays hold m entries; the entries
+// past the count may be overwritten (the AVX2 version stores four at a time). *others_max = the
+// largest best[k] of the other queries (0 when none).
 using FilterFn = uint32_t (*)(const double lo[3], const double hi[3], const double* q0,
                               const double* q1, const double* q2, const double* best, uint32_t m,
                               double* s0, double* s1, double* s2, double* sbest, uint32_t* active,
