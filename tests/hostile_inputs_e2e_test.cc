@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -75,18 +76,26 @@ TEST_F(HostileInputsE2e, SymlinkLoopInTheDataset) {
   ExpectRefused(Evaluate(root_), {meta});
 }
 
+std::vector<fs::path> ModelFolders(const std::string& root) {
+  std::vector<fs::path> folders;
+  for (const fs::directory_entry& e : fs::directory_iterator(root + "/models")) {
+    folders.push_back(e.path());
+  }
+  return folders;
+}
+
 TEST_F(HostileInputsE2e, SymlinkLoopForAModelFolder) {
   // Every synthetic frame shows several objects: loop every model folder so that one is hit.
-  for (const fs::directory_entry& e : fs::directory_iterator(root_ + "/models")) {
-    fs::remove_all(e.path());
-    fs::create_directory_symlink(e.path().filename(), e.path());
+  for (const fs::path& folder : ModelFolders(root_)) {
+    fs::remove_all(folder);
+    fs::create_directory_symlink(folder.filename(), folder);
   }
   ExpectRefused(Evaluate(root_), {root_ + "/models/", "points.xyz"});
 }
 
 TEST_F(HostileInputsE2e, ModelWithAllPointsEqual) {
-  for (const fs::directory_entry& e : fs::directory_iterator(root_ + "/models")) {
-    WriteText((e.path() / "points.xyz").string(), "0.1 0.2 0.3\n0.1 0.2 0.3\n");
+  for (const fs::path& folder : ModelFolders(root_)) {
+    WriteText((folder / "points.xyz").string(), "0.1 0.2 0.3\n0.1 0.2 0.3\n");
   }
   ExpectRefused(Evaluate(root_), {"points.xyz", "2 points all at (0.1, 0.2, 0.3)"});
 }

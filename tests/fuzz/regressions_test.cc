@@ -75,14 +75,15 @@ TEST_P(FuzzInputs, SeedsAreAccepted) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzInputs, ::testing::ValuesIn(TargetNames()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           return info.param;
-                         });
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 // The links fuzz_<target> that CMake makes (tests/fuzz/CMakeLists.txt) are the targets here.
 TEST(FuzzInputs, CMakeListsEveryTarget) {
   std::string names;
-  for (const Target& t : Targets()) names += (names.empty() ? "" : ",") + std::string(t.name);
+  for (const Target& t : Targets()) {
+    if (!names.empty()) names += ',';
+    names += t.name;
+  }
   EXPECT_EQ(names, POSEBENCH_FUZZ_CMAKE_NAMES);
 }
 
@@ -92,6 +93,7 @@ TEST(FuzzInputs, EveryFolderNamesATarget) {
     std::error_code ec;
     if (!fs::is_directory(kRoot / kind, ec)) continue;
     for (const fs::directory_entry& e : fs::directory_iterator(kRoot / kind)) {
+      if (!e.is_directory()) continue;  // README.md
       EXPECT_NE(FindTarget(e.path().filename().string()), nullptr)
           << e.path() << " names no fuzz target (tests/fuzz/targets.cc)";
     }

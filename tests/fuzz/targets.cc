@@ -1,6 +1,7 @@
 // The fuzz targets (tests/fuzz/fuzz_targets.h). Each one reads the bytes the way the command
 // that reads such a file does, through the parser's stream or bytes overload, then touches what
 // a command would use next (so that a parser that accepts garbage cannot hide it).
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "loaders/mesh.h"
 #include "loaders/point_set.h"
 #include "loaders/posecnn_dump.h"
+#include "loaders/result_dump.h"
 #include "loaders/ycbv_meta.h"
 #include "nets/safetensors.h"
 #include "tests/fuzz/fuzz_targets.h"
