@@ -1,5 +1,6 @@
 #include "baselines/ablate.h"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <thread>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "baselines/registry.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text.h"
 
@@ -111,6 +113,58 @@ void WriteFrameratesJson(const std::vector<FramerateRow>& rows, const std::strin
     root["rates"].push_back(e);
   }
   out << root.dump(1) << '\n';
+}
+
+void MergeFrameratesJson(const std::vector<std::string>& paths, std::ostream& out) {
+  std::vector<FramerateRow> rows;
+  std::vector<std::string> machines;
+  std::string machine;
+  for (size_t k = 0; k < paths.size(); ++k) {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(ReadFileToString(paths[k]));
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(paths[k], "", "expected a posebench.framerates/1 JSON file");
+    }
+    if (!j.is_object() || j.value("schema", "") != "posebench.framerates/1" ||
+        !j.contains("rates") || !j["rates"].is_array() || !j.contains("machine") ||
+        !j["machine"].is_string()) {
+      throw InputError(paths[k], "field 'schema'", "expected a posebench.framerates/1 file");
+    }
+    const std::string m = j["machine"].get<std::string>();
+    if (std::find(machines.begin(), machines.end(), m) == machines.end()) {
+      machine += (machines.empty() ? "" : " + ") + m;
+      machines.push_back(m);
+    }
+    const nlohmann::json& rates = j["rates"];
+    if (k > 0 && rates.size() != rows.size()) {
+      throw InputError(paths[k], "field 'rates'",
+                       fmt::format("expected {} rates, as in {}", rows.size(), paths[0]));
+    }
+    for (size_t i = 0; i < rates.size(); ++i) {
+      const nlohmann::json& r = rates[i];
+      try {
+        FramerateRow row{r.at("method").get<std::string>(), r.value("published_method", ""),
+                         r.at("frames").get<int64_t>(), r.at("seconds").get<double>(),
+                         r.at("objects").get<int64_t>()};
+        if (k == 0) {
+          rows.push_back(row);
+          continue;
+        }
+        if (row.method != rows[i].method) {
+          throw InputError(paths[k], fmt::format("field 'rates[{}].method'", i),
+                           fmt::format("expected '{}', as in {}", rows[i].method, paths[0]));
+        }
+        rows[i].frames += row.frames;
+        rows[i].seconds += row.seconds;
+        rows[i].objects += row.objects;
+      } catch (const nlohmann::json::exception&) {
+        throw InputError(paths[k], fmt::format("field 'rates[{}]'", i),
+                         "expected method, frames, seconds and objects");
+      }
+    }
+  }
+  WriteFrameratesJson(rows, machine, out);
 }
 
 std::string MachineDescription() {

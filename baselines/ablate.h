@@ -64,6 +64,12 @@ void WriteFrameratesJson(const std::vector<FramerateRow>& rows, const std::strin
                          std::ostream& out);
 std::vector<FramerateRow> FramerateRows(const Ablation& ablation);
 
+// `posebench merge` of ablate shards: the framerates.json of each shard (same methods, in the same
+// order) as one file: frames, objects and seconds (total predictor time) summed per method, the
+// machine the shards' machines (distinct ones joined with " + "). InputError naming the file for
+// a file that is not posebench.framerates/1 or lists other methods.
+void MergeFrameratesJson(const std::vector<std::string>& paths, std::ostream& out);
+
 // "N x CPU model" from /proc/cpuinfo (or "unknown machine").
 std::string MachineDescription();
 

@@ -177,6 +177,11 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                                     {"missing_frames", p.missing_frames},
                                     {"missing_frame_list", p.missing_frame_list},
                                     {"command_line", p.command_line}};
+  if (p.shard) root["provenance"]["shard"] = ordered_json::parse(ShardRecordToJson(*p.shard));
+  if (p.merged_shards > 0) {
+    root["provenance"]["merged_from"] =
+        ordered_json{{"shards", p.merged_shards}, {"run_fingerprint", p.merged_run_fingerprint}};
+  }
   root["options"] =
       ordered_json{{"max_threshold_m", results.options.max_threshold},
                    {"symmetric", ordered_json{{"name", results.options.symmetric.name},
@@ -267,6 +272,13 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     }
   }
   prov.command_line = r.String(p, "provenance", "command_line");
+  if (r.Has(p, "shard"))
+    prov.shard = ParseShardRecord(p["shard"].dump(), source, "provenance.shard");
+  if (r.Has(p, "merged_from")) {
+    const json& m = r.Field(p, "provenance", "merged_from");
+    prov.merged_shards = static_cast<int>(r.Int(m, "provenance.merged_from", "shards"));
+    prov.merged_run_fingerprint = r.String(m, "provenance.merged_from", "run_fingerprint");
+  }
   const json& o = r.Field(root, "", "options");
   results.options.max_threshold = r.Double(o, "options", "max_threshold_m");
   const json& sym = r.Field(o, "options", "symmetric");

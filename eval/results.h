@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "core/rigid3.h"
+#include "eval/shard.h"
 #include "eval/summary.h"
 
 namespace posebench {
@@ -51,6 +54,12 @@ struct ResultsProvenance {
   int64_t missing_frames = 0;
   std::vector<std::string> missing_frame_list;  // their ids, "SSSS/FFFFFF", in list order
   std::string command_line;
+  // A partial of `evaluate --shard i/n` (docs/sweeps.md); absent in whole runs.
+  std::optional<ShardRecord> shard;
+  // Written by `posebench merge`: the number of shards joined and their run fingerprint; 0 and
+  // empty (and absent from the file) otherwise.
+  int merged_shards = 0;
+  std::string merged_run_fingerprint;
 };
 
 struct ResultsFile {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -44,14 +45,20 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   spec.name = args.name;
   std::string error;
   if (!RunSettings{1, spec.step}.Check(&error)) throw UsageError("--" + error);
+  const std::optional<ShardSpec> shard = ParseShardArg(args.run.shard);
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.run.dataset, args.run.layout);
   // Made once here to check the options and learn the predictor's needs before any work.
   const std::unique_ptr<Predictor> probe =
       CreatePredictor(spec.predictor, spec.settings, *dataset, RunSettings{1, spec.step});
   const std::vector<FrameId> listed = SelectPredictFrames(*dataset, args.run.frames);
   if (listed.empty()) throw InputError(FramesLabel(args.run.frames), "", "a non-empty frame list");
-  const std::vector<SequenceFrames> schedule =
-      ScheduleFrames(listed, spec.step, FramesLabel(args.run.frames));
+  const ShardedSchedule sharded = ShardSchedule(
+      ScheduleFrames(listed, spec.step, FramesLabel(args.run.frames)), shard, "ablate",
+      PredictorRunJson(args.run, {{"lengths", args.lengths},
+                                  {"name", args.name},
+                                  {"published", args.published},
+                                  {"symmetric", args.symmetric}}));
+  const std::vector<SequenceFrames>& schedule = sharded.schedule;
   std::vector<FrameId> frames;
   for (const SequenceFrames& s : schedule)
     frames.insert(frames.end(), s.frames.begin(), s.frames.end());
@@ -70,6 +77,7 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   ablation.results.provenance.created = UtcNowIso8601();
   ablation.results.provenance.frames = FramesLabel(args.run.frames);
   ablation.results.provenance.command_line = CommandLine();
+  ablation.results.provenance.shard = sharded.record;
 
   const fs::path dir(args.out);
   const std::string results_path = (dir / "results.json").string();
@@ -87,6 +95,7 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   WriteFileAtomically(framerates_path, [&](std::ostream& os) {
     WriteFrameratesJson(FramerateRows(ablation), MachineDescription(), os);
   });
+  WriteShardSidecar((dir / "shard.json").string(), sharded.record, dir.filename().string());
   if (!args.run.quiet) {
     const std::vector<SummaryMetric> metrics = ParseTableMetrics("ad-s,adds");
     WriteMarkdown({BuildAblationTable(ReadAblationJson(ablation_path), metrics, std::nullopt),
@@ -96,7 +105,9 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
       out << fmt::format("{}: {}\n", a.method, RateLine(a.run));
     }
     out << "wrote " << results_path << ", " << ablation_path << ", " << framerates_path
-        << " and estimates_L*.csv\n";
+        << " and estimates_L*.csv";
+    if (sharded.record) out << fmt::format(" (shard {}/{}: a partial)", shard->index, shard->count);
+    out << "\n";
   }
   return 0;
 }

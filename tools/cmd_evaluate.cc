@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -10,6 +11,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "core/version.h"
+#include "eval/merge.h"
 #include "eval/method_spec.h"
 #include "tools/command.h"
 #include "tools/evaluate_run.h"
@@ -82,10 +84,15 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
       }
     }
   }
+  const std::optional<ShardSpec> shard =
+      request.shard.empty() ? std::nullopt : std::optional(ParseShardSpec(request.shard));
   const std::unique_ptr<Dataset> dataset =
       OpenDataset(request.dataset, request.layout, request.rotations);
-  const std::vector<FrameId> frames = SelectFrames(*dataset, request.frames);
-  if (frames.empty()) throw InputError(request.frames, "", "the frame list is empty");
+  const std::vector<FrameId> all_frames = SelectFrames(*dataset, request.frames);
+  if (all_frames.empty()) throw InputError(request.frames, "", "the frame list is empty");
+  // --shard: this shard's sequences only (an empty shard is a valid empty partial).
+  const ShardFrames part = shard ? SelectShard(all_frames, *shard) : ShardFrames{};
+  const std::vector<FrameId>& frames = shard ? part.frames : all_frames;
   EvaluateOptions options = request.options;
   options.summary.symmetric = SymmetricSetFor(request.symmetric, *dataset);
   std::vector<MethodInput> methods;
@@ -97,6 +104,10 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
   results.provenance.frames = request.frames.empty() ? "keyframes" : request.frames;
   results.provenance.command_line = CommandLine();
   results.rotations = request.rotations;
+  if (shard) {
+    results.provenance.shard =
+        MakeShardRecord(*shard, "evaluate", EvaluateRunJson(results), all_frames, part);
+  }
   return results;
 }
 
@@ -118,6 +129,12 @@ void PrintSummary(const ResultsFile& results, std::ostream& out) {
     }
   }
   const ResultsProvenance& p = results.provenance;
+  if (p.shard) {
+    out << fmt::format(
+        "shard {}/{}: {} sequences, {} frames (a partial: posebench merge joins "
+        "the shards)\n",
+        p.shard->index, p.shard->count, p.shard->sequences.size(), p.shard->frames.size());
+  }
   if (p.missing_frames > 0) {
     out << fmt::format(
         "{} of {} frames of the list are missing from the dataset and were skipped "
@@ -189,6 +206,9 @@ Command EvaluateCommand() {
                 [request](std::int64_t) { request->rotations = RotationMode::kNearestRotation; },
                 "replace stored rotation matrices (ground truth, bop R) by the nearest rotation "
                 "(SVD) instead of using them as stored");
+            app.add_option("--shard", request->shard,
+                           "i/n: evaluate the i-th of n parts of the sequences (1 <= i <= n) "
+                           "and write a partial for posebench merge (docs/sweeps.md)");
             app.add_option("--threads", request->options.threads, "threads (0: all cores)")
                 ->capture_default_str();
             app.add_flag("--quiet", *quiet,

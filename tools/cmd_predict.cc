@@ -1,7 +1,9 @@
 // posebench predict: run a predictor causally over a dataset's frames and write its estimates as
 // a BOP19 results CSV (docs/predictors.md).
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -27,19 +29,29 @@ int RunPredict(const PredictArgs& args) {
   RunSettings settings{args.window, args.run.step};
   std::string error;
   if (!settings.Check(&error)) throw UsageError("--" + error);
+  const std::optional<ShardSpec> shard = ParseShardArg(args.run.shard);
+  if (shard && !args.framerates.empty()) {
+    throw UsageError(
+        "--framerates with --shard: a shard's frame rate is not the run's (the shards may run "
+        "on different machines); measure it on a whole run");
+  }
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.run.dataset, args.run.layout);
   const std::map<std::string, std::string> options = ParseSettings(args.run.settings);
   std::unique_ptr<Predictor> predictor =
       CreatePredictor(args.run.predictor, options, *dataset, settings);
   const std::vector<FrameId> listed = SelectPredictFrames(*dataset, args.run.frames);
   if (listed.empty()) throw InputError(FramesLabel(args.run.frames), "", "a non-empty frame list");
-  const std::vector<SequenceFrames> schedule =
-      ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames));
+  const ShardedSchedule sharded = ShardSchedule(
+      ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames)), shard, "predict",
+      PredictorRunJson(args.run, {{"window", std::to_string(args.window)}}));
+  const std::vector<SequenceFrames>& schedule = sharded.schedule;
   std::ostream* progress = args.run.quiet ? nullptr : &std::cerr;
   const std::unique_ptr<BoxSource> boxes = OpenBoxSource(args.run.boxes, *dataset);
   const PreparedRun prepared = PrepareRun(*dataset, schedule, *boxes, predictor->Needs(), progress);
   const PredictionRun run = RunPredictor(*predictor, prepared, settings, progress);
   WriteFileAtomically(args.out, [&](std::ostream& os) { WriteBopCsv(run, os); });
+  WriteShardSidecar(args.out + ".shard.json", sharded.record,
+                    std::filesystem::path(args.out).filename().string());
   if (!args.framerates.empty()) {
     const std::string name = DisplayName(*predictor, args.run.predictor);
     const FramerateRow row{fmt::format("{} L={}", name, args.window), "",
@@ -49,7 +61,9 @@ int RunPredict(const PredictArgs& args) {
     });
   }
   if (!args.run.quiet) {
-    std::cout << RateLine(run) << "\nwrote " << args.out << "\n";
+    std::cout << RateLine(run) << "\nwrote " << args.out;
+    if (sharded.record) std::cout << " and " << args.out << ".shard.json (a partial)";
+    std::cout << "\n";
   }
   return 0;
 }

@@ -23,6 +23,7 @@ struct Command {
 const std::string& CommandLine();
 
 Command EvaluateCommand();
+Command MergeCommand();
 Command VerifyCommand();
 Command SynthCommand();
 Command DemoCommand();

@@ -20,6 +20,7 @@ struct EvaluateRequest {
   std::string duplicates = "highest-score";
   std::string invalid_estimates = "count";
   RotationMode rotations = RotationMode::kAsStored;  // of the dataset and of bop dumps
+  std::string shard;  // --shard i/n (docs/sweeps.md); empty: the whole run
   EvaluateOptions options;
 };
 

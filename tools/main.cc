@@ -23,9 +23,9 @@ std::string& MutableCommandLine() {
 
 // The command table: the order here is the order of `posebench help`.
 std::vector<Command> Commands() {
-  return {EvaluateCommand(), VerifyCommand(),  SynthCommand(),  DemoCommand(),
-          TableCommand(),    CompareCommand(), PlotCommand(),   ReportCommand(),
-          GateCommand(),     PredictCommand(), AblateCommand(), PredictorsCommand()};
+  return {EvaluateCommand(), MergeCommand(),   VerifyCommand(),    SynthCommand(),  DemoCommand(),
+          TableCommand(),    CompareCommand(), PlotCommand(),      ReportCommand(), GateCommand(),
+          PredictCommand(),  AblateCommand(),  PredictorsCommand()};
 }
 
 void PrintHelp(const std::vector<Command>& commands, std::ostream& out) {

@@ -1,6 +1,14 @@
 #include "tools/predict_run.h"
 
+#include <algorithm>
+#include <filesystem>
+
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "baselines/registry.h"
+#include "core/atomic_file.h"
+#include "core/version.h"
 
 namespace posebench::cli {
 
@@ -19,6 +27,9 @@ void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args) {
                  "keyframes (default: the dataset's image_sets/keyframe.txt), all (every frame "
                  "of those sequences) or a list file of SSSS/FFFFFF lines in time order");
   app.add_option("--step", args.step, "show every S-th frame of each sequence (default 1)");
+  app.add_option("--shard", args.shard,
+                 "i/n: run the i-th of n parts of the sequences (1 <= i <= n) and write a "
+                 "partial for posebench merge (docs/sweeps.md)");
   app.add_flag("--quiet", args.quiet, "no progress on stderr");
 }
 
@@ -29,6 +40,57 @@ std::vector<FrameId> SelectPredictFrames(const Dataset& dataset, const std::stri
 }
 
 std::string FramesLabel(const std::string& frames) { return frames.empty() ? "keyframes" : frames; }
+
+std::string PredictorRunJson(const PredictorRunArgs& args,
+                             const std::map<std::string, std::string>& extra) {
+  nlohmann::json run;
+  run["dataset"] = args.dataset;
+  run["layout"] = args.layout;
+  run["predictor"] = args.predictor;
+  run["settings"] = ParseSettings(args.settings);
+  run["boxes"] = args.boxes;
+  run["frames"] = FramesLabel(args.frames);
+  run["step"] = args.step;
+  run["posebench_version"] = kVersion;
+  for (const auto& [key, value] : extra) run[key] = value;
+  return run.dump();
+}
+
+std::optional<ShardSpec> ParseShardArg(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return ParseShardSpec(text);
+}
+
+ShardedSchedule ShardSchedule(const std::vector<SequenceFrames>& schedule,
+                              const std::optional<ShardSpec>& shard, const std::string& command,
+                              const std::string& run_json) {
+  ShardedSchedule out;
+  if (!shard) {
+    out.schedule = schedule;
+    return out;
+  }
+  std::vector<FrameId> all;
+  for (const SequenceFrames& s : schedule) all.insert(all.end(), s.frames.begin(), s.frames.end());
+  const ShardFrames part = SelectShard(all, *shard);
+  for (const SequenceFrames& s : schedule) {
+    if (std::binary_search(part.sequences.begin(), part.sequences.end(), s.scene)) {
+      out.schedule.push_back(s);
+    }
+  }
+  out.record = MakeShardRecord(*shard, command, run_json, all, part);
+  return out;
+}
+
+void WriteShardSidecar(const std::string& path, const std::optional<ShardRecord>& record,
+                       const std::string& output_name) {
+  if (!record) {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    return;
+  }
+  WriteFileAtomically(path,
+                      [&](std::ostream& os) { os << ShardSidecarJson(*record, output_name); });
+}
 
 std::string RateLine(const PredictionRun& run) {
   return fmt::format("{} frames in {:.3f} s: {:.1f} frames/s, {:.1f} object-windows/s",

@@ -4,12 +4,14 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "baselines/run.h"
+#include "eval/shard.h"
 #include "loaders/dataset.h"
 
 namespace posebench::cli {
@@ -22,15 +24,35 @@ struct PredictorRunArgs {
   std::string boxes = "gt";
   std::string frames;  // empty or "keyframes": the dataset's default frames; "all"; a list file
   int step = 1;
+  std::string shard;  // --shard i/n (docs/sweeps.md); empty: the whole run
   bool quiet = false;
 };
 
-// Adds --dataset, --layout, --predictor, --set, --boxes, --frames, --step, --quiet.
+// Adds --dataset, --layout, --predictor, --set, --boxes, --frames, --step, --shard, --quiet.
 void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args);
 
 // The frames before the step: keyframes, all, or the list file (order checked by the schedule).
 std::vector<FrameId> SelectPredictFrames(const Dataset& dataset, const std::string& frames);
 std::string FramesLabel(const std::string& frames);
+
+// --shard of predict and ablate: the run's settings as a JSON object (dataset, layout, predictor,
+// --set, boxes, frames, step, posebench version, plus `extra` as strings: window, lengths, ...).
+std::string PredictorRunJson(const PredictorRunArgs& args,
+                             const std::map<std::string, std::string>& extra);
+// The shard's whole sequences of `schedule` and its record; without --shard the whole schedule
+// and no record. A shard without sequences is a valid empty part.
+struct ShardedSchedule {
+  std::vector<SequenceFrames> schedule;
+  std::optional<ShardRecord> record;
+};
+ShardedSchedule ShardSchedule(const std::vector<SequenceFrames>& schedule,
+                              const std::optional<ShardSpec>& shard, const std::string& command,
+                              const std::string& run_json);
+std::optional<ShardSpec> ParseShardArg(const std::string& text);
+// Writes the sidecar (posebench.shard/1) of a partial at `path`; without a record removes a
+// stale one, so that a whole run's output is never taken for a partial.
+void WriteShardSidecar(const std::string& path, const std::optional<ShardRecord>& record,
+                       const std::string& output_name);
 
 // A human-readable rate line: "N frames in S s: F frames/s, O object-windows/s".
 std::string RateLine(const PredictionRun& run);

@@ -1,0 +1,249 @@
+#include "eval/shard.h"
+
+#include <algorithm>
+#include <set>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "eval/results.h"
+#include "loaders/sha256.h"
+
+namespace posebench {
+namespace {
+
+using nlohmann::json;
+
+// The first differing path of two JSON values, with both values; empty when equal.
+std::string FirstDifference(const json& a, const json& b, const std::string& path,
+                            std::string* a_text, std::string* b_text) {
+  if (a.is_object() && b.is_object()) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a.items()) keys.insert(k);
+    for (const auto& [k, v] : b.items()) keys.insert(k);
+    for (const std::string& k : keys) {
+      const std::string sub = path.empty() ? k : path + "." + k;
+      if (!a.contains(k) || !b.contains(k)) {
+        *a_text = a.contains(k) ? a[k].dump() : "absent";
+        *b_text = b.contains(k) ? b[k].dump() : "absent";
+        return sub;
+      }
+      const std::string d = FirstDifference(a[k], b[k], sub, a_text, b_text);
+      if (!d.empty()) return d;
+    }
+    return "";
+  }
+  if (a.is_array() && b.is_array() && a.size() == b.size()) {
+    for (size_t i = 0; i < a.size(); ++i) {
+      const std::string d =
+          FirstDifference(a[i], b[i], fmt::format("{}[{}]", path, i), a_text, b_text);
+      if (!d.empty()) return d;
+    }
+    return "";
+  }
+  if (a == b) return "";
+  *a_text = a.dump();
+  *b_text = b.dump();
+  return path;
+}
+
+}  // namespace
+
+ShardSpec ParseShardSpec(const std::string& text) {
+  const std::string rule = fmt::format(
+      "--shard '{}': expected i/n with whole numbers 1 <= i <= n (the i-th of n shards, "
+      "counted from 1)",
+      text);
+  const std::vector<std::string_view> parts = Split(text, '/');
+  if (parts.size() != 2) throw UsageError(rule);
+  const std::optional<long long> i = ParseInt(Trim(parts[0]));
+  const std::optional<long long> n = ParseInt(Trim(parts[1]));
+  if (!i || !n || *n < 1 || *n > 1000000 || *i < 1 || *i > *n) throw UsageError(rule);
+  return ShardSpec{static_cast<int>(*i), static_cast<int>(*n)};
+}
+
+std::map<int, int> AssignSequences(const std::vector<FrameId>& frames, int count) {
+  std::map<int, int64_t> sizes;
+  for (const FrameId& id : frames) ++sizes[id.scene];
+  std::vector<std::pair<int, int64_t>> order(sizes.begin(), sizes.end());
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::vector<int64_t> load(static_cast<size_t>(std::max(count, 1)), 0);
+  std::map<int, int> shard_of;
+  for (const auto& [scene, size] : order) {
+    const size_t best = static_cast<size_t>(std::min_element(load.begin(), load.end()) -
+                                            load.begin());  // first minimum: lowest index
+    load[best] += size;
+    shard_of[scene] = static_cast<int>(best) + 1;
+  }
+  return shard_of;
+}
+
+ShardFrames SelectShard(const std::vector<FrameId>& frames, const ShardSpec& shard) {
+  const std::map<int, int> shard_of = AssignSequences(frames, shard.count);
+  ShardFrames out;
+  for (const auto& [scene, index] : shard_of) {
+    if (index == shard.index) out.sequences.push_back(scene);
+  }
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (shard_of.at(frames[i].scene) != shard.index) continue;
+    out.frames.push_back(frames[i]);
+    out.positions.push_back(static_cast<int64_t>(i));
+  }
+  return out;
+}
+
+std::string FrameOrderSha256(const std::vector<FrameId>& frames) {
+  std::string text;
+  for (const FrameId& id : frames) text += id.ToString() + "\n";
+  return Sha256HexOfString(text);
+}
+
+ShardRecord MakeShardRecord(const ShardSpec& spec, const std::string& command,
+                            const std::string& run_json, const std::vector<FrameId>& all_frames,
+                            const ShardFrames& part) {
+  json run = json::parse(run_json);
+  run["command"] = command;
+  run["frame_count"] = static_cast<int64_t>(all_frames.size());
+  run["frame_list_sha256"] = FrameListSha256(all_frames);
+  run["frame_order_sha256"] = FrameOrderSha256(all_frames);
+  ShardRecord r;
+  r.index = spec.index;
+  r.count = spec.count;
+  r.command = command;
+  r.run = run.dump();  // nlohmann::json keeps keys sorted: canonical
+  r.run_fingerprint = Sha256HexOfString(r.run);
+  r.sequences = part.sequences;
+  r.frames = part.frames;
+  r.positions = part.positions;
+  return r;
+}
+
+std::string ShardRecordToJson(const ShardRecord& record) {
+  nlohmann::ordered_json j;
+  j["index"] = record.index;
+  j["count"] = record.count;
+  j["command"] = record.command;
+  j["run_fingerprint"] = record.run_fingerprint;
+  j["run"] = nlohmann::ordered_json::parse(record.run);
+  j["sequences"] = record.sequences;
+  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+  for (const FrameId& id : record.frames) frames.push_back(id.ToString());
+  j["frames"] = std::move(frames);
+  // Positions as [start, length] runs of consecutive positions: one run per sequence for a list
+  // that keeps each sequence together.
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < record.positions.size();) {
+    size_t k = i + 1;
+    while (k < record.positions.size() && record.positions[k] == record.positions[k - 1] + 1) ++k;
+    runs.push_back({record.positions[i], static_cast<int64_t>(k - i)});
+    i = k;
+  }
+  j["positions"] = std::move(runs);
+  return j.dump();
+}
+
+ShardRecord ParseShardRecord(const std::string& json_text, const std::string& source,
+                             const std::string& field) {
+  auto fail = [&](const std::string& key, const std::string& expected) {
+    throw InputError(source, fmt::format("field '{}.{}'", field, key), expected);
+  };
+  json j;
+  try {
+    j = json::parse(json_text);
+  } catch (const json::parse_error&) {
+    throw InputError(source, fmt::format("field '{}'", field), "expected a JSON object");
+  }
+  if (!j.is_object()) throw InputError(source, fmt::format("field '{}'", field), "an object");
+  auto get = [&](const char* key) -> const json& {
+    if (!j.contains(key)) fail(key, "missing");
+    return j[key];
+  };
+  ShardRecord r;
+  if (!get("index").is_number_integer() || !get("count").is_number_integer()) {
+    fail("index", "expected integers index and count");
+  }
+  r.index = get("index").get<int>();
+  r.count = get("count").get<int>();
+  if (r.count < 1 || r.index < 1 || r.index > r.count) {
+    fail("index", fmt::format("expected 1 <= index <= count, got {}/{}", r.index, r.count));
+  }
+  if (!get("command").is_string()) fail("command", "expected a string");
+  r.command = get("command").get<std::string>();
+  if (!get("run_fingerprint").is_string()) fail("run_fingerprint", "expected a string");
+  r.run_fingerprint = get("run_fingerprint").get<std::string>();
+  if (!get("run").is_object()) fail("run", "expected an object");
+  r.run = get("run").dump();
+  if (Sha256HexOfString(r.run) != r.run_fingerprint) {
+    fail("run_fingerprint", "expected the SHA-256 of the run record (the file was edited)");
+  }
+  const json& sequences = get("sequences");
+  if (!sequences.is_array()) fail("sequences", "expected an array of scene numbers");
+  for (const json& s : sequences) {
+    if (!s.is_number_integer()) fail("sequences", "expected an array of scene numbers");
+    r.sequences.push_back(s.get<int>());
+  }
+  const json& frames = get("frames");
+  if (!frames.is_array()) fail("frames", "expected an array of 'SSSS/FFFFFF'");
+  for (const json& f : frames) {
+    const std::optional<FrameId> id =
+        f.is_string() ? FrameId::Parse(f.get<std::string>()) : std::nullopt;
+    if (!id) fail("frames", "expected an array of 'SSSS/FFFFFF'");
+    r.frames.push_back(*id);
+  }
+  const json& runs = get("positions");
+  if (!runs.is_array()) fail("positions", "expected an array of [start, length]");
+  for (const json& run : runs) {
+    if (!run.is_array() || run.size() != 2 || !run[0].is_number_integer() ||
+        !run[1].is_number_integer() || run[0].get<int64_t>() < 0 || run[1].get<int64_t>() < 1 ||
+        run[1].get<int64_t>() > static_cast<int64_t>(r.frames.size())) {
+      fail("positions", "expected an array of [start >= 0, length >= 1]");
+    }
+    for (int64_t k = 0; k < run[1].get<int64_t>(); ++k) {
+      r.positions.push_back(run[0].get<int64_t>() + k);
+    }
+    if (r.positions.size() > r.frames.size()) break;
+  }
+  if (r.positions.size() != r.frames.size()) {
+    fail("positions", fmt::format("expected {} positions (one per frame), got {}", r.frames.size(),
+                                  r.positions.size()));
+  }
+  return r;
+}
+
+std::string ShardSidecarJson(const ShardRecord& record, const std::string& output_name) {
+  nlohmann::ordered_json j;
+  j["schema"] = kShardSidecarSchema;
+  j["output"] = output_name;
+  j["shard"] = nlohmann::ordered_json::parse(ShardRecordToJson(record));
+  return j.dump(1) + "\n";
+}
+
+ShardRecord ReadShardSidecar(const std::string& path) {
+  json j;
+  try {
+    j = json::parse(ReadFileToString(path));
+  } catch (const json::parse_error& e) {
+    throw InputError(path, fmt::format("byte {}", e.byte), "expected valid JSON");
+  }
+  if (!j.is_object() || !j.contains("schema") || j["schema"] != kShardSidecarSchema) {
+    throw InputError(path, "field 'schema'", fmt::format("expected '{}'", kShardSidecarSchema));
+  }
+  if (!j.contains("shard")) throw InputError(path, "field 'shard'", "missing");
+  return ParseShardRecord(j["shard"].dump(), path, "shard");
+}
+
+std::string RunDifference(const std::string& run, const std::string& other_run,
+                          const std::string& other_source) {
+  std::string here;
+  std::string there;
+  const std::string path =
+      FirstDifference(json::parse(run), json::parse(other_run), "", &here, &there);
+  if (path.empty()) return "";
+  return fmt::format("field '{}': {} here, {} in {}", path, here, there, other_source);
+}
+
+}  // namespace posebench
