@@ -157,15 +157,20 @@ std::string Json(const ResultsFile& f) {
 TEST(MergeResults, EqualsTheWholeRunApartFromMergedFrom) {
   const std::vector<FrameId> all =
       Frames({{48, 1}, {49, 1}, {48, 2}, {50, 1}, {49, 2}, {51, 4}, {50, 2}});
-  std::vector<ResultsFile> parts = FakeShards(all, 3);
-  std::reverse(parts.begin(), parts.end());  // any order on the command line
-  ResultsFile merged = MergeResults(parts, {"c.json", "b.json", "a.json"});
-  EXPECT_EQ(merged.provenance.merged_shards, 3);
-  EXPECT_EQ(merged.provenance.merged_run_fingerprint, parts[0].provenance.shard->run_fingerprint);
-  EXPECT_FALSE(merged.provenance.shard.has_value());
-  merged.provenance.merged_shards = 0;
-  merged.provenance.merged_run_fingerprint.clear();
-  EXPECT_EQ(Json(merged), Json(FakeRun(all, all)));
+  // 4 sequences: 3 shards, and 6 shards of which 2 are empty.
+  for (int n : {3, 6}) {
+    std::vector<ResultsFile> parts = FakeShards(all, n);
+    std::reverse(parts.begin(), parts.end());  // any order on the command line
+    std::vector<std::string> sources;
+    for (int i = n; i >= 1; --i) sources.push_back(std::to_string(i) + ".json");
+    ResultsFile merged = MergeResults(parts, sources);
+    EXPECT_EQ(merged.provenance.merged_shards, n);
+    EXPECT_EQ(merged.provenance.merged_run_fingerprint, parts[0].provenance.shard->run_fingerprint);
+    EXPECT_FALSE(merged.provenance.shard.has_value());
+    merged.provenance.merged_shards = 0;
+    merged.provenance.merged_run_fingerprint.clear();
+    EXPECT_EQ(Json(merged), Json(FakeRun(all, all))) << n;
+  }
 }
 
 std::string MergeError(const std::vector<ResultsFile>& parts,

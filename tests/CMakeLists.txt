@@ -75,3 +75,12 @@ posebench_test(net_predictor_e2e_test
     nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(net_predictor_e2e_test posebench)
+
+# Sharded runs and merge (docs/sweeps.md): evaluate, predict, ablate --shard i/4 + merge equal the
+# unsharded outputs; merge's refusals; a sweep through GNU parallel when it is installed.
+posebench_test(shard_e2e_test
+  SRCS shard_e2e_test.cc
+  DEPS posebench_test_support posebench_core nlohmann_json::nlohmann_json fmt::fmt
+  LABELS e2e)
+target_compile_definitions(shard_e2e_test PRIVATE POSEBENCH_TEST_BIN="$<TARGET_FILE:posebench>")
+add_dependencies(shard_e2e_test posebench)
