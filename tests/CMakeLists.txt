@@ -106,3 +106,12 @@ posebench_test(features_e2e_test
 target_compile_definitions(features_e2e_test PRIVATE
   POSEBENCH_FEATURE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/features")
 add_dependencies(features_e2e_test posebench)
+
+# Sharded runs and merge (docs/sweeps.md): evaluate, predict, ablate --shard i/4 + merge equal the
+# unsharded outputs; merge's refusals; a sweep through GNU parallel when it is installed.
+posebench_test(shard_e2e_test
+  SRCS shard_e2e_test.cc
+  DEPS posebench_test_support posebench_core nlohmann_json::nlohmann_json fmt::fmt
+  LABELS e2e)
+target_compile_definitions(shard_e2e_test PRIVATE POSEBENCH_TEST_BIN="$<TARGET_FILE:posebench>")
+add_dependencies(shard_e2e_test posebench)
