@@ -1,132 +1,14 @@
 // posebench evaluate: evaluate one or more methods' result files against a dataset and write a
 // results file (docs/results-format.md). docs/evaluate.md documents every option.
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/text.h"
-#include "core/version.h"
-#include "eval/method_spec.h"
 #include "tools/command.h"
 #include "tools/evaluate_run.h"
 #include "tools/flags.h"
 
 namespace posebench::cli {
-
-std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout,
-                                     RotationMode rotations) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(root, ec)) throw InputError(root, "", "--dataset: expected a folder");
-  std::string chosen = layout;
-  if (chosen == "auto") {
-    chosen = (!fs::is_directory(fs::path(root) / "data", ec) &&
-              fs::is_directory(fs::path(root) / "test", ec))
-                 ? "bop"
-                 : "ycbv";
-  }
-  if (chosen == "ycbv") return OpenYcbvDataset(root, rotations);
-  if (chosen == "bop") return OpenBopDataset(root, "test", rotations);
-  throw UsageError(fmt::format("--layout: expected ycbv, bop or auto, got '{}'", layout));
-}
-
-namespace {
-
-// --symmetric models_info: the objects the dataset's models_info.json gives symmetries
-// (symmetries_discrete or symmetries_continuous), docs/formats-bop.md.
-SymmetricSet SymmetricSetFor(const std::string& spec, const Dataset& dataset) {
-  if (spec != "models_info") return ParseSymmetricSet(spec, dataset.classes());
-  const std::optional<std::vector<int>> classes = dataset.SymmetricClasses();
-  if (!classes) {
-    throw UsageError(
-        fmt::format("--symmetric models_info: the dataset {} ({} layout) has no "
-                    "models_info.json to take symmetries from",
-                    dataset.root(), dataset.layout()));
-  }
-  SymmetricSet set;
-  set.name = "models_info";
-  for (const int c : *classes) set.objects.insert(dataset.classes().Name(c));
-  return set;
-}
-
-}  // namespace
-
-std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames) {
-  if (frames.empty() || frames == "keyframes") return dataset.DefaultFrames();
-  return ReadFrameList(frames);
-}
-
-const FlagNames& EvaluateFlagNames() {
-  static const FlagNames names = FlagNames()
-                                     .Add("summary.max_threshold", "--max-threshold")
-                                     .Add("threads", "--threads")
-                                     .Add("duplicate_policy", "--duplicates")
-                                     .Add("allow_missing", "--allow-missing")
-                                     .Add("invalid_is_error", "--invalid-estimates");
-  return names;
-}
-
-ResultsFile RunEvaluation(const EvaluateRequest& request) {
-  // Usage errors first, before any file is read.
-  CheckOptions(request.options, EvaluateFlagNames());
-  std::vector<MethodSpec> specs;
-  for (const std::string& text : request.methods) {
-    specs.push_back(ParseMethodSpec(text));
-    for (size_t i = 0; i + 1 < specs.size(); ++i) {
-      if (specs[i].name == specs.back().name) {
-        throw UsageError(fmt::format("--method: the name '{}' is used twice", specs[i].name));
-      }
-    }
-  }
-  const std::unique_ptr<Dataset> dataset =
-      OpenDataset(request.dataset, request.layout, request.rotations);
-  const std::vector<FrameId> frames = SelectFrames(*dataset, request.frames);
-  if (frames.empty()) throw InputError(request.frames, "", "the frame list is empty");
-  EvaluateOptions options = request.options;
-  options.summary.symmetric = SymmetricSetFor(request.symmetric, *dataset);
-  std::vector<MethodInput> methods;
-  for (const MethodSpec& spec : specs)
-    methods.push_back(OpenMethod(spec, *dataset, request.rotations));
-  ResultsFile results = Evaluate(*dataset, frames, methods, options);
-  results.provenance.posebench_version = kVersion;
-  results.provenance.created = UtcNowIso8601();
-  results.provenance.frames = request.frames.empty() ? "keyframes" : request.frames;
-  results.provenance.command_line = CommandLine();
-  results.rotations = request.rotations;
-  return results;
-}
-
-void PrintSummary(const ResultsFile& results, std::ostream& out) {
-  out << fmt::format("{} x100, max threshold {} m\n", AucKindLabel(results.options.auc_kind),
-                     results.options.max_threshold);
-  out << fmt::format("{:<24} {:>7} {:>7} {:>8} {:>8} {:>10}\n", "method", "n", "misses", "ADD",
-                     "ADD-S", "ADD(-S)");
-  for (const MethodResult& m : results.methods) {
-    const SummaryRow& all = m.summary.rows.at(kAllObjects);
-    out << fmt::format("{:<24} {:>7} {:>7} {:>8.2f} {:>8.2f} {:>10.2f}\n", m.name, all.n,
-                       all.misses, all.add_auc, all.adds_auc, all.add_or_adds_auc);
-    const MethodEvents& e = m.events;
-    if (e.duplicates + e.ignored_estimates + e.invalid_estimates + e.missing_frames > 0) {
-      out << fmt::format(
-          "  events: {} duplicates, {} ignored (class not in frame), {} invalid, "
-          "{} missing frames\n",
-          e.duplicates, e.ignored_estimates, e.invalid_estimates, e.missing_frames);
-    }
-  }
-  const ResultsProvenance& p = results.provenance;
-  if (p.missing_frames > 0) {
-    out << fmt::format(
-        "{} of {} frames of the list are missing from the dataset and were skipped "
-        "(--allow-missing): their ground-truth instances cannot be known, so they are in no n "
-        "and ALL is over fewer instances than the full list has (first: {}; all listed in the "
-        "results file's provenance.missing_frame_list)\n",
-        p.missing_frames, p.frame_count, p.missing_frame_list.front());
-  }
-}
 
 Command EvaluateCommand() {
   return {"evaluate", "evaluate one or more methods' results against a dataset",
@@ -199,7 +81,8 @@ Command EvaluateCommand() {
               request->options.duplicate_policy = ParseDuplicatePolicy(request->duplicates);
               request->options.invalid_is_error = request->invalid_estimates == "error";
               request->options.progress = *quiet ? nullptr : &std::cerr;
-              const ResultsFile results = RunEvaluation(*request);
+              ResultsFile results = RunEvaluation(*request);
+              results.provenance.command_line = CommandLine();
               WriteFileAtomically(*out, [&](std::ostream& os) { WriteResultsJson(results, os); });
               if (!*quiet) {
                 PrintSummary(results, std::cout);

@@ -1,4 +1,5 @@
-// The evaluation that `posebench evaluate` runs, shared with `posebench demo`.
+// The evaluation that `posebench evaluate` runs, shared with the Python module
+// (posebench.evaluate, python/): library posebench_evaluate_run (tools/evaluate_run.cc).
 #pragma once
 
 #include <memory>
@@ -25,6 +26,8 @@ struct EvaluateRequest {
 
 std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout,
                                      RotationMode rotations = RotationMode::kAsStored);
+// Fills every field of the results file but provenance.command_line (the caller's: the CLI's
+// command line, or the Python call).
 ResultsFile RunEvaluation(const EvaluateRequest& request);
 void PrintSummary(const ResultsFile& results, std::ostream& out);
 
