@@ -13,10 +13,24 @@ option(POSEBENCH_WERROR "Treat warnings as errors" OFF)
 option(POSEBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(POSEBENCH_BUILD_TESTS "Build tests" ON)
 option(POSEBENCH_BUILD_BENCH "Build benchmarks" ON)
+option(POSEBENCH_BUILD_PYTHON
+  "Build the Python module (python/; off by itself when Python3 Development + NumPy or pybind11 are missing)"
+  ON)
+
+# One version: project() above, core/version.h (posebench::kVersion, `posebench --version`, every
+# results file), the package config, CHANGELOG.md.
+file(STRINGS core/version.h posebench_version_line REGEX "kVersion = \"[^\"]*\"")
+if(NOT posebench_version_line MATCHES "\"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "core/version.h (${posebench_version_line}) differs from project() "
+                      "VERSION ${PROJECT_VERSION}")
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PosebenchDependencies)
 include(PosebenchTargets)
+include(PosebenchInstall)
+posebench_install_interface(posebench_nanoflann nanoflann)
+posebench_install_interface(posebench_opencv opencv)
 
 if(POSEBENCH_BUILD_TESTS)
   enable_testing()
@@ -33,9 +47,30 @@ add_subdirectory(baselines)
 add_subdirectory(synth)
 add_subdirectory(reports)
 add_subdirectory(tools)
+if(POSEBENCH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(POSEBENCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(POSEBENCH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+posebench_install_package()
+# The installed package, used by a consumer project (tests/package/): installs this build tree
+# into a temporary prefix, builds and runs tests/package/consumer.cc against it.
+if(POSEBENCH_BUILD_TESTS)
+  set(posebench_package_python "")
+  if(TARGET posebench_python)
+    set(posebench_package_python ${Python3_EXECUTABLE})
+  endif()
+  add_test(NAME package_install_test
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/package
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/package_test -DCXX=${CMAKE_CXX_COMPILER}
+      -DDATA=${POSEBENCH_TEST_DATA} -DPYTHON=${posebench_package_python}
+      -DPYTHON_DIR=${POSEBENCH_PYTHON_INSTALL_DIR} "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      -P ${PROJECT_SOURCE_DIR}/tests/package/run_package_test.cmake)
+  set_tests_properties(package_install_test PROPERTIES LABELS e2e)
 endif()

@@ -15,3 +15,4 @@ endif()
 posebench_test(baselines_test
   SRCS predictor_contract_test.cc registry_test.cc run_test.cc temporal_smoother_test.cc
   DEPS posebench_baselines posebench_baselines_testing)
+posebench_install_library(posebench_baselines baselines)

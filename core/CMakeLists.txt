@@ -10,3 +10,4 @@ set_source_files_properties(test_data.cc PROPERTIES COMPILE_DEFINITIONS
 posebench_test(core_test
   SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc
   DEPS posebench_core)
+posebench_install_library(posebench_core core)

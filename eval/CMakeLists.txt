@@ -5,3 +5,4 @@ posebench_library(posebench_eval
 posebench_test(eval_test
   SRCS evaluate_test.cc method_spec_test.cc results_test.cc summary_test.cc
   DEPS posebench_eval)
+posebench_install_library(posebench_eval eval)

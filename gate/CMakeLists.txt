@@ -5,3 +5,4 @@ posebench_library(posebench_gate
 posebench_test(gate_test
   SRCS gate_test.cc gate_config_test.cc gate_conventions_test.cc gate_report_test.cc
   DEPS posebench_gate)
+posebench_install_library(posebench_gate gate)

@@ -45,3 +45,4 @@ if(POSEBENCH_LOADERS_MAT_TESTS OR POSEBENCH_LOADERS_BOP_TESTS)
     SRCS ${POSEBENCH_LOADERS_MAT_TESTS} ${POSEBENCH_LOADERS_BOP_TESTS}
     DEPS posebench_loaders)
 endif()
+posebench_install_library(posebench_loaders loaders)

@@ -22,3 +22,4 @@ if(POSEBENCH_BUILD_TESTS)
   set_tests_properties(metrics_test_simd_sse2 PROPERTIES LABELS unit
     ENVIRONMENT "POSEBENCH_SIMD=sse2;POSEBENCH_DATA=${POSEBENCH_TEST_DATA}")
 endif()
+posebench_install_library(posebench_metrics metrics)

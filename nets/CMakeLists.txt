@@ -20,3 +20,4 @@ if(POSEBENCH_BUILD_TESTS)
   set_tests_properties(nets_fixtures_env_sse2 PROPERTIES LABELS unit
     ENVIRONMENT "POSEBENCH_SIMD=sse2;POSEBENCH_EXPECT_SIMD=sse2")
 endif()
+posebench_install_library(posebench_nets nets)

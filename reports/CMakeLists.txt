@@ -19,3 +19,4 @@ posebench_library(posebench_reports
        ${POSEBENCH_PUBLISHED_CC}
   DEPS posebench_eval posebench_metrics posebench_core posebench_opencv
        nlohmann_json::nlohmann_json fmt::fmt)
+posebench_install_library(posebench_reports reports)

@@ -6,3 +6,4 @@ posebench_library(posebench_synth
 posebench_test(synth_test
   SRCS methods_test.cc rasterizer_test.cc shapes_test.cc synth_test.cc
   DEPS posebench_synth)
+posebench_install_library(posebench_synth synth)
