@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""ADD-S from Python against the same work in C++, in one process (docs/python.md, "Cost").
+
+Times posebench.Models.adds over a batch of B poses (default 10 000, near-ground-truth: a few
+degrees and about 1 cm off) against posebench._bench_adds_cpp, a plain C++ loop over the same
+poses converted to C++ beforehand (ModelIndex::MeanNearestDistance per pose, as evaluate runs
+it). Both run on one thread; the fastest of --repeats runs counts. The ratio is the cost of the
+binding: argument checks, reading the numpy arrays in place, the result array.
+
+usage: PYTHONPATH=build/python python3 bench/python_adds_bench.py [--models DIR] [--obj NAME]
+       [--batch B] [--repeats R]
+"""
+import argparse
+import os
+import time
+
+import numpy as np
+
+import posebench
+
+
+def small_rotations(rng, n, max_deg):
+    axis = rng.normal(size=(n, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    half = np.radians(rng.uniform(0, max_deg, size=n)) / 2
+    return np.concatenate([np.cos(half)[:, None], np.sin(half)[:, None] * axis], axis=1)
+
+
+def quat_to_matrix(q):
+    w, x, y, z = q.T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+    ], 1)
+
+
+def best_of(repeats, fn):
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - start)
+    return best, out
+
+
+def main():
+    data = os.environ.get("POSEBENCH_DATA", os.path.join(os.path.dirname(__file__), "..", "..",
+                                                          "shared", "data"))
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--models", default=os.path.join(data, "ycbv", "models"))
+    parser.add_argument("--obj", default="002_master_chef_can")
+    parser.add_argument("--batch", type=int, default=10000)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+
+    rng = np.random.default_rng(1)
+    if os.path.isdir(args.models):
+        models = posebench.Models.from_dir(args.models)
+        source = args.models
+    else:
+        models = posebench.Models.from_points(
+            {args.obj: rng.uniform(-0.05, 0.05, size=(2620, 3))})
+        source = "2620 random points (no models folder)"
+    n = args.batch
+    q_gt = small_rotations(rng, n, 180.0)
+    q_est = small_rotations(rng, n, 5.0)
+    r_gt = quat_to_matrix(q_gt)
+    r_est = np.einsum("bij,bjk->bik", quat_to_matrix(q_est), r_gt)
+    t_gt = rng.uniform([-0.1, -0.1, 0.6], [0.1, 0.1, 1.0], size=(n, 3))
+    t_est = t_gt + rng.normal(scale=0.006, size=(n, 3))
+
+    cpp, cpp_sum = posebench._bench_adds_cpp(models, args.obj, r_est, t_est, r_gt, t_gt,
+                                             args.repeats)
+    py, errors = best_of(args.repeats, lambda: models.adds(args.obj, r_est, t_est, r_gt, t_gt))
+    assert abs(errors.sum() - cpp_sum) <= 1e-9 * abs(cpp_sum), "not the same work"
+    r32, t32 = r_est.astype(np.float32), t_est.astype(np.float32)
+    py32, _ = best_of(args.repeats, lambda: models.adds(args.obj, r32, t32, r_gt, t_gt))
+    calls = min(n, 2000)
+    single, _ = best_of(1, lambda: [models.adds(args.obj, r_est[i:i + 1], t_est[i:i + 1],
+                                                r_gt[i:i + 1], t_gt[i:i + 1])
+                                    for i in range(calls)])
+
+    print(f"model {args.obj} ({len(models.points(args.obj))} points) from {source}")
+    print(f"batch of {n} near-ground-truth poses, one thread, fastest of {args.repeats}")
+    print(f"C++ loop (same process)           {cpp * 1e3:9.2f} ms  {cpp / n * 1e6:7.3f} us/pose")
+    print(f"Models.adds float64 (B,3,3)       {py * 1e3:9.2f} ms  {py / n * 1e6:7.3f} us/pose"
+          f"  ratio {py / cpp:.3f}")
+    print(f"Models.adds float32 R, t          {py32 * 1e3:9.2f} ms  {py32 / n * 1e6:7.3f} us/pose"
+          f"  ratio {py32 / cpp:.3f}")
+    print(f"{calls} calls of Models.adds, B = 1 {single * 1e3:9.2f} ms  "
+          f"{single / calls * 1e6:7.3f} us/pose  ratio {single / calls / (cpp / n):.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,22 @@
+// The parts of the Python module `posebench` (docs/python.md), one Bind* function per file.
+// Everything computed here is done by the library functions the CLI uses (metrics/, eval/,
+// gate/, synth/, baselines/); this folder only converts arguments and results.
+#pragma once
+
+#include <string>
+
+#include <pybind11/pybind11.h>
+
+namespace posebench::python {
+
+void BindMetrics(pybind11::module_& m);  // metrics_bindings.cc: Models, errors, AUC
+void BindResults(pybind11::module_& m);  // results_bindings.cc: evaluate, load_results, gate
+void BindData(pybind11::module_& m);     // data_bindings.cc: Dataset, synth, predictors
+
+// JSON text to Python objects and back, through Python's json module: generic, so every field
+// of a results file (new ones included) flows through unchanged. PythonToJson raises
+// posebench.InputError naming `what` for a value JSON cannot hold (NaN, inf, a non-string key).
+pybind11::object JsonToPython(const std::string& text);
+std::string PythonToJson(const pybind11::handle& value, const std::string& what);
+
+}  // namespace posebench::python

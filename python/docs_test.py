@@ -1,0 +1,25 @@
+# The examples of docs/python.md run as written (their /tmp paths moved under pytest's tmp_path).
+import os
+import re
+
+DOC = os.path.join(os.path.dirname(__file__), "..", "docs", "python.md")
+
+
+def python_blocks():
+    with open(DOC) as f:
+        return re.findall(r"```python\n(.*?)```", f.read(), re.S)
+
+
+def test_the_validation_loop_and_the_pytest_gate_run(tmp_path, capsys):
+    blocks = python_blocks()
+    assert len(blocks) == 2
+    for block in blocks:
+        code = block.replace('"/tmp/', f'"{tmp_path}/')
+        scope = {}
+        exec(compile(code, DOC, "exec"), scope)
+        tests = [f for name, f in scope.items() if name.startswith("test_")]
+        for test in tests:
+            test()  # the gate: baseline made on the first call, then checked
+            test()
+    out = capsys.readouterr().out
+    assert "epoch 2: ADD-S AUC ALL" in out

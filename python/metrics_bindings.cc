@@ -1,0 +1,316 @@
+// posebench.Models (ADD, ADD-S, projection error over batches of poses), rot_err_deg, trans_err,
+// auc and accuracy_curve: metrics/ behind numpy arrays (docs/python.md).
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "core/camera.h"
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/text.h"
+#include "loaders/point_set.h"
+#include "metrics/auc.h"
+#include "metrics/model_index.h"
+#include "metrics/pose_errors.h"
+#include "python/arrays.h"
+#include "python/bindings.h"
+#include "python/models.h"
+
+namespace py = pybind11;
+
+namespace posebench::python {
+namespace {
+
+// The model of each batch entry: one name for the whole batch, or one per entry.
+std::vector<const ModelIndex*> ModelsFor(const Models& models, const py::object& obj,
+                                         py::ssize_t size) {
+  if (py::isinstance<py::str>(obj)) {
+    return std::vector<const ModelIndex*>(size, &models.Find(obj.cast<std::string>()));
+  }
+  std::vector<const ModelIndex*> out;
+  for (const py::handle item : obj) out.push_back(&models.Find(py::str(item).cast<std::string>()));
+  if (static_cast<py::ssize_t>(out.size()) != size) {
+    throw InputError(
+        fmt::format("obj: expected one object name or B = {} names, got {}", size, out.size()));
+  }
+  return out;
+}
+
+// A ground-truth pose must be a pose (an estimate may be invalid: its errors are +inf).
+void CheckGt(const PoseOrDefect& gt, py::ssize_t i) {
+  if (!gt.ok()) {
+    throw InputError(fmt::format("R_gt[{}], t_gt[{}]: expected a ground-truth pose, got {}", i, i,
+                                 PoseDefectName(gt.defect)));
+  }
+}
+
+// Runs error(i) for every batch entry with the GIL released, threads as ParallelFor.
+template <typename F>
+py::array_t<double> ForEach(py::ssize_t size, int threads, F error) {
+  py::array_t<double> out = NewVector(size);
+  double* values = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    ParallelFor(size, threads, [&](int64_t i) { values[i] = error(i); });
+  }
+  return out;
+}
+
+// ADD / ADD-S / projection error of every entry.
+enum class PointMetric { kAdd, kAdds, kProj };
+
+py::array_t<double> PointErrors(const Models& models, PointMetric metric, const py::object& obj,
+                                const py::array& r_est, const py::array& t_est,
+                                const py::array& r_gt, const py::array& t_gt,
+                                const Intrinsics& intrinsics, int threads) {
+  const PoseBatch est(r_est, t_est, "R_est", "t_est");
+  const PoseBatch gt(r_gt, t_gt, "R_gt", "t_gt", est.size());
+  const std::vector<const ModelIndex*> index = ModelsFor(models, obj, est.size());
+  return ForEach(est.size(), threads, [&](int64_t i) {
+    const PoseOrDefect g = gt.Pose(i);
+    CheckGt(g, i);
+    const PoseOrDefect e = est.Pose(i);
+    if (!e.ok()) return PoseErrors::kInf;
+    switch (metric) {
+      case PointMetric::kAdd:
+        return Add(index[i]->points(), g.pose, e.pose);
+      case PointMetric::kAdds:
+        return index[i]->MeanNearestDistance(g.pose, e.pose);
+      case PointMetric::kProj:
+        return ComputePoseErrors(*index[i], g.pose, e.pose, intrinsics).proj_err_px;
+    }
+    return PoseErrors::kInf;
+  });
+}
+
+Intrinsics IntrinsicsFrom(const py::array& k) {
+  const ArrayView view = ViewFloatArray(k, "K", "(3,3)");
+  if (k.ndim() != 2 || k.shape(0) != 3 || k.shape(1) != 3) {
+    throw InputError("K: expected an array of shape (3,3) (fx 0 cx; 0 fy cy; 0 0 1)");
+  }
+  Eigen::Matrix3d m;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) m(a, b) = view.At(a, b);
+  }
+  const Intrinsics intrinsics = Intrinsics::FromMatrix(m);
+  if (!intrinsics.IsValid()) throw InputError("K: expected fx, fy > 0 and finite cx, cy");
+  return intrinsics;
+}
+
+// A 1-D float array as a span: in place for contiguous float64, else converted once.
+class Distances {
+ public:
+  Distances(const py::array& array, const std::string& name) {
+    const ArrayView view = ViewFloatArray(array, name, "(N,)");
+    if (array.ndim() != 1) {
+      throw InputError(fmt::format("{}: expected an array of shape (N,), got {} dimensions", name,
+                                   array.ndim()));
+    }
+    if (!view.is_float32 && view.strides[0] == static_cast<py::ssize_t>(sizeof(double))) {
+      span_ = {reinterpret_cast<const double*>(view.data), static_cast<size_t>(view.shape[0])};
+      return;
+    }
+    copy_.resize(view.shape[0]);
+    for (py::ssize_t i = 0; i < view.shape[0]; ++i) copy_[i] = view.At(i);
+    span_ = copy_;
+  }
+  std::span<const double> span() const { return span_; }
+
+ private:
+  std::vector<double> copy_;
+  std::span<const double> span_;
+};
+
+AucKind AucKindFrom(const std::string& kind) {
+  const std::optional<AucKind> parsed = ParseAucKind(kind);
+  if (!parsed)
+    throw InputError("kind: " + UnknownChoiceMessage("AUC kind", kind, {"toolbox", "exact-area"}));
+  return *parsed;
+}
+
+void CheckMaxThreshold(double max_threshold) {
+  if (!(std::isfinite(max_threshold) && max_threshold > 0)) {
+    throw InputError(fmt::format("max_threshold = {}: must be a finite number > 0", max_threshold));
+  }
+}
+
+}  // namespace
+
+void BindMetrics(py::module_& m) {
+  const char* pose_args =
+      "R_*: (B,3,3) rotation matrices or (B,4) w-first quaternions; t_*: (B,3) metres; float32 "
+      "or float64. An invalid estimate (zero quaternion, NaN/inf, not a rotation) gives +inf, as "
+      "evaluate counts it; an invalid ground truth raises InputError. threads: 1 (default), or 0 "
+      "for all cores (same numbers).";
+  py::class_<Models, std::shared_ptr<Models>>(m, "Models",
+                                              "Object models (point sets in metres, object frame) "
+                                              "with their ADD-S index, built once.")
+      .def_static("from_dir", &Models::FromDir, py::arg("root"),
+                  "Every ROOT/<name>/points.xyz (YCB-Video models/; ROOT may also be a dataset "
+                  "root that holds models/).")
+      .def_static("from_points", &Models::FromPoints, py::arg("points"),
+                  "{name: (N,3) float array in metres}.")
+      .def("names", &Models::Names)
+      .def("__len__", [](const Models& self) { return self.Names().size(); })
+      .def("__contains__",
+           [](const Models& self, const std::string& name) { return self.Has(name); })
+      .def("points", &Models::Points, py::arg("obj"), "The (N,3) model points of OBJ (a copy).")
+      .def(
+          "add",
+          [](const Models& self, const py::object& obj, const py::array& r_est,
+             const py::array& t_est, const py::array& r_gt, const py::array& t_gt, int threads) {
+            return PointErrors(self, PointMetric::kAdd, obj, r_est, t_est, r_gt, t_gt, {}, threads);
+          },
+          py::arg("obj"), py::arg("R_est"), py::arg("t_est"), py::arg("R_gt"), py::arg("t_gt"),
+          py::kw_only(), py::arg("threads") = 1,
+          (std::string("ADD (m) of each pose, (B,). obj: one name or B names. ") + pose_args)
+              .c_str())
+      .def(
+          "adds",
+          [](const Models& self, const py::object& obj, const py::array& r_est,
+             const py::array& t_est, const py::array& r_gt, const py::array& t_gt, int threads) {
+            return PointErrors(self, PointMetric::kAdds, obj, r_est, t_est, r_gt, t_gt, {},
+                               threads);
+          },
+          py::arg("obj"), py::arg("R_est"), py::arg("t_est"), py::arg("R_gt"), py::arg("t_gt"),
+          py::kw_only(), py::arg("threads") = 1,
+          (std::string("ADD-S (m) of each pose, (B,), exact, as the YCB-Video toolbox (rotations "
+                       "as stored). ") +
+           pose_args)
+              .c_str())
+      .def(
+          "proj_err",
+          [](const Models& self, const py::object& obj, const py::array& k, const py::array& r_est,
+             const py::array& t_est, const py::array& r_gt, const py::array& t_gt, int threads) {
+            return PointErrors(self, PointMetric::kProj, obj, r_est, t_est, r_gt, t_gt,
+                               IntrinsicsFrom(k), threads);
+          },
+          py::arg("obj"), py::arg("K"), py::arg("R_est"), py::arg("t_est"), py::arg("R_gt"),
+          py::arg("t_gt"), py::kw_only(), py::arg("threads") = 1,
+          (std::string("Mean 2-D projection error (px) of the model points, (B,). K: (3,3). ") +
+           pose_args)
+              .c_str());
+
+  m.def(
+      "rot_err_deg",
+      [](const py::array& r_est, const py::array& r_gt) {
+        const PoseBatch est(r_est, "R_est");
+        const PoseBatch gt(r_gt, "R_gt", est.size());
+        return ForEach(est.size(), 1, [&](int64_t i) {
+          const PoseOrDefect g = gt.Pose(i);
+          CheckGt(g, i);
+          const PoseOrDefect e = est.Pose(i);
+          return e.ok() ? RotationErrorDeg(e.pose.rotation, g.pose.rotation) : PoseErrors::kInf;
+        });
+      },
+      py::arg("R_est"), py::arg("R_gt"),
+      "Rotation error (deg) of each pose, (B,): acos(clamp((trace(R_e R_g^T) - 1) / 2)). R_*: "
+      "(B,3,3) or (B,4) w-first quaternions.");
+  m.def(
+      "trans_err",
+      [](const py::array& t_est, const py::array& t_gt) {
+        const ArrayView e = ViewFloatArray(t_est, "t_est", "(B,3)");
+        const ArrayView g = ViewFloatArray(t_gt, "t_gt", "(B,3)");
+        if (t_est.ndim() != 2 || t_est.shape(1) != 3)
+          throw InputError("t_est: expected an array of shape (B,3)");
+        if (t_gt.ndim() != 2 || t_gt.shape(1) != 3 || t_gt.shape(0) != t_est.shape(0)) {
+          throw InputError(
+              fmt::format("t_gt: expected an array of shape (B,3) with B = {}", t_est.shape(0)));
+        }
+        return ForEach(t_est.shape(0), 1, [&](int64_t i) {
+          const Eigen::Vector3d d(e.At(i, 0) - g.At(i, 0), e.At(i, 1) - g.At(i, 1),
+                                  e.At(i, 2) - g.At(i, 2));
+          return std::isfinite(d.norm()) ? d.norm() : PoseErrors::kInf;
+        });
+      },
+      py::arg("t_est"), py::arg("t_gt"), "Translation error ||t_e - t_g|| (m) of each pose, (B,).");
+
+  m.def(
+      "auc",
+      [](const py::array& errors, double max_threshold, const std::string& kind) {
+        CheckMaxThreshold(max_threshold);
+        const AucKind k = AucKindFrom(kind);
+        const Distances d(errors, "errors");
+        py::gil_scoped_release release;
+        return Auc(d.span(), max_threshold, k);
+      },
+      py::arg("errors"), py::arg("max_threshold") = kDefaultMaxThreshold,
+      py::arg("kind") = "toolbox",
+      "Area under the accuracy-threshold curve as a fraction in [0, 1] (tables show x100). kind: "
+      "toolbox (the YCB-Video toolbox's VOCap, the paper's) or exact-area. NaN and inf count as "
+      "failures.");
+  m.def(
+      "accuracy_curve",
+      [](const py::array& errors, const py::object& thresholds, double max_threshold, int count) {
+        const Distances d(errors, "errors");
+        std::vector<double> t;
+        if (thresholds.is_none()) {
+          CheckMaxThreshold(max_threshold);
+          if (count < 2) throw InputError(fmt::format("count = {}: must be >= 2", count));
+          t = LinearThresholds(max_threshold, count);
+        } else {
+          const Distances given(thresholds.cast<py::array>(), "thresholds");
+          t.assign(given.span().begin(), given.span().end());
+          for (size_t i = 1; i < t.size(); ++i) {
+            if (!(t[i - 1] <= t[i])) throw InputError("thresholds: expected ascending values");
+          }
+        }
+        std::vector<double> accuracy;
+        {
+          py::gil_scoped_release release;
+          accuracy = AccuracyAtThresholds(d.span(), t);
+        }
+        return py::make_tuple(
+            py::array_t<double>(static_cast<py::ssize_t>(t.size()), t.data()),
+            py::array_t<double>(static_cast<py::ssize_t>(accuracy.size()), accuracy.data()));
+      },
+      py::arg("errors"), py::arg("thresholds") = py::none(),
+      py::arg("max_threshold") = kDefaultMaxThreshold, py::arg("count") = 101,
+      "(thresholds, accuracy): the share of errors <= each threshold; thresholds default to "
+      "COUNT values evenly spaced from 0 to max_threshold.");
+
+  // For bench/python_adds_bench.py only: the same ADD-S batch as Models.adds, as a plain C++
+  // loop over poses converted beforehand (not timed), timed with steady_clock; the fastest of
+  // `repeats` runs, in seconds, and the sum of the errors (to check it did the same work).
+  m.def(
+      "_bench_adds_cpp",
+      [](const Models& self, const std::string& obj, const py::array& r_est, const py::array& t_est,
+         const py::array& r_gt, const py::array& t_gt, int repeats) {
+        const PoseBatch est(r_est, t_est, "R_est", "t_est");
+        const PoseBatch gt(r_gt, t_gt, "R_gt", "t_gt", est.size());
+        const ModelIndex& index = self.Find(obj);
+        std::vector<Rigid3> est_poses;
+        std::vector<Rigid3> gt_poses;
+        for (py::ssize_t i = 0; i < est.size(); ++i) {
+          est_poses.push_back(est.Pose(i).pose);
+          gt_poses.push_back(gt.Pose(i).pose);
+        }
+        py::gil_scoped_release release;
+        double best = PoseErrors::kInf;
+        double sum = 0.0;
+        for (int r = 0; r < repeats; ++r) {
+          const auto start = std::chrono::steady_clock::now();
+          std::vector<double> errors(est_poses.size());
+          for (size_t i = 0; i < est_poses.size(); ++i) {
+            errors[i] = index.MeanNearestDistance(gt_poses[i], est_poses[i]);
+          }
+          const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
+          best = std::min(best, took.count());
+          sum = 0.0;
+          for (const double e : errors) sum += e;
+        }
+        return std::make_pair(best, sum);
+      },
+      py::arg("models"), py::arg("obj"), py::arg("R_est"), py::arg("t_est"), py::arg("R_gt"),
+      py::arg("t_gt"), py::arg("repeats") = 5);
+}
+
+}  // namespace posebench::python
