@@ -18,3 +18,4 @@ posebench_test(core_test
   SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc cancel_test.cc
   DEPS posebench_core
   TSAN)
+posebench_install_library(posebench_core core)

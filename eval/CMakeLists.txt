@@ -7,3 +7,4 @@ posebench_test(eval_test
     summary_test.cc
   DEPS posebench_eval
   TSAN)
+posebench_install_library(posebench_eval eval)

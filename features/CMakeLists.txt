@@ -6,6 +6,8 @@ posebench_library(posebench_features
   DEPS posebench_nets posebench_loaders posebench_core posebench_opencv ${OPENCV_dnn_LIBRARY}
     fmt::fmt)
 
+posebench_install_library(posebench_features features)
+
 posebench_test(features_test
   SRCS features_test.cc
   DEPS posebench_features)

@@ -7,3 +7,4 @@ posebench_test(synth_test
   SRCS methods_test.cc rasterizer_test.cc shapes_test.cc synth_test.cc
   DEPS posebench_synth
   TSAN)
+posebench_install_library(posebench_synth synth)
