@@ -24,6 +24,8 @@ const char* PageCss() {
          "div.plots svg{border:1px solid #ddd;max-width:100%;height:auto}"
          "details{margin:6px 0}summary{cursor:pointer;font-weight:600}"
          "p.meta{color:#555;margin:0 0 12px}"
+         "figure.frames{margin:0}figure.frames img{border:1px solid #ddd;max-width:100%}"
+         "figcaption{font-size:12px;color:#444;max-width:420px}"
          "span.swatch{display:inline-block;width:12px;height:12px;margin-right:6px;"
          "vertical-align:middle;border-radius:2px}";
 }
@@ -116,6 +118,12 @@ void WriteHtmlReport(const MethodSet& methods, const ReportOptions& options, std
 
   out << "<h2 id=\"statistics\">Instance statistics</h2>\n";
   WriteHtmlTables(BuildStatsTables(methods), out);
+
+  if (options.dataset != nullptr) {
+    out << "<h2 id=\"frames\">Worst and best frames</h2>\n<div class=\"plots\">\n";
+    WriteHtmlFrameExamples(methods, *options.dataset, options.example_frames, 200, out);
+    out << "</div>\n";
+  }
 
   if (options.per_object_plots) {
     out << "<h2 id=\"per-object\">Curves per object</h2>\n";

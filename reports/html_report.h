@@ -11,6 +11,7 @@
 #include "reports/plot.h"
 #include "reports/published.h"
 #include "reports/tables.h"
+#include "reports/visualize.h"
 
 namespace posebench {
 
@@ -26,6 +27,10 @@ struct ReportOptions {
   // A per-scene table: always with true, else when a results file was made with --by scene.
   bool by_scene = false;
   std::string generated;  // timestamp shown on the page (ISO 8601 UTC)
+  // With the dataset the results were evaluated on: each method's worst and best frames by mean
+  // ADD-S drawn as a small grid (reports/visualize.h), `example_frames` of each.
+  const Dataset* dataset = nullptr;
+  int example_frames = 2;
 };
 
 void WriteHtmlReport(const MethodSet& methods, const ReportOptions& options, std::ostream& out);

@@ -96,6 +96,16 @@ void WriteImages(const FrameView& frame, const Rasterizer& rasterizer, const std
   const int w = rasterizer.width(), h = rasterizer.height();
   cv::Mat depth(h, w, CV_16UC1), label(h, w, CV_8UC1), color(h, w, CV_8UC3);
   const Eigen::Vector3d table_color(0.55, 0.45, 0.33), background(0.12, 0.12, 0.14);
+  const Intrinsics& k = frame.intrinsics;
+  // The surface point under a pixel, camera frame, from its depth (the textures live on it).
+  const auto x_in_cam = [&](int x, int y, double z) {
+    return Eigen::Vector3d((x - k.cx) / k.fx * z, (y - k.cy) / k.fy * z, z);
+  };
+  std::vector<Rigid3> model_from_cam;
+  for (const InstanceView& inst : frame.instances) {
+    model_from_cam.push_back(inst.cam_from_model.Inverse());
+  }
+  const Rigid3 world_from_cam = frame.cam_from_world.Inverse();
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
@@ -106,10 +116,14 @@ void WriteImages(const FrameView& frame, const Rasterizer& rasterizer, const std
       Eigen::Vector3d rgb = background;
       uint8_t cls = 0;
       if (id == kTableId) {
-        rgb = table_color * (0.5 + 0.5 * rasterizer.shade()[i]);
+        // Wooden planks 10 cm wide along the world's x.
+        const Eigen::Vector3d x_in_world = world_from_cam * x_in_cam(x, y, z);
+        const bool plank = (static_cast<long>(std::floor(x_in_world.y() / 0.1)) & 1) != 0;
+        rgb = table_color * (plank ? 0.88 : 1.0) * (0.45 + 0.55 * rasterizer.shade()[i]);
       } else if (id > 0) {
         cls = static_cast<uint8_t>(frame.instances[id - 1].class_index);
-        rgb = ShapeColor(cls) * (0.3 + 0.7 * rasterizer.shade()[i]);
+        const Eigen::Vector3d x_in_model = model_from_cam[id - 1] * x_in_cam(x, y, z);
+        rgb = ShapeTexture(cls, x_in_model) * (0.25 + 0.75 * rasterizer.shade()[i]);
       }
       label.at<uint8_t>(y, x) = cls;
       color.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(std::lround(255 * rgb.z())),

@@ -86,8 +86,8 @@ SimEstimate FalsePositive(const FrameView& frame, Rng& rng) {
   const double depth = rng.Uniform(0.6, 1.2);
   e.cam_from_model.rotation = rng.Rotation();
   e.cam_from_model.translation =
-      Eigen::Vector3d((x + w / 2 - kYcbvCamera1.cx) / kYcbvCamera1.fx,
-                      (y + h / 2 - kYcbvCamera1.cy) / kYcbvCamera1.fy, 1.0) *
+      Eigen::Vector3d((x + w / 2 - frame.intrinsics.cx) / frame.intrinsics.fx,
+                      (y + h / 2 - frame.intrinsics.cy) / frame.intrinsics.fy, 1.0) *
       depth;
   e.score = rng.Uniform(0.05, 0.35);
   e.gross = true;

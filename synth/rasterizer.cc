@@ -30,6 +30,11 @@ Rasterizer::Rasterizer(const Intrinsics& intrinsics, int width, int height)
   stamp_.assign(n, 0);
 }
 
+void Rasterizer::SetLight(const Eigen::Vector3d& light_in_cam) {
+  const double norm = light_in_cam.norm();
+  light_ = norm > 0 ? Eigen::Vector3d(light_in_cam / norm) : Eigen::Vector3d::Zero();
+}
+
 void Rasterizer::Clear() {
   // Only the rectangle drawn into since the last Clear() can hold anything.
   if (dirty_.count > 0) {
@@ -75,8 +80,13 @@ void Rasterizer::Rasterize(const TriangleMesh& mesh, const Rigid3& cam_from_mode
     if (x_lo > x_hi || y_lo > y_hi) continue;
     const Eigen::Vector3d normal = (c1 - c0).cross(c2 - c0);
     const Eigen::Vector3d centroid = c0 + c1 + c2;
-    const float face_shade =
-        static_cast<float>(std::abs(normal.dot(centroid)) / (normal.norm() * centroid.norm()));
+    const double facing = normal.dot(centroid) / (normal.norm() * centroid.norm());
+    float face_shade = static_cast<float>(std::abs(facing));
+    if (light_.squaredNorm() > 0) {
+      // The normal turned towards the camera (faces are two-sided), lit by a directional light.
+      const double lit = -(facing > 0 ? 1.0 : -1.0) * normal.dot(light_) / normal.norm();
+      face_shade = static_cast<float>(0.3 * std::abs(facing) + 0.7 * std::max(0.0, lit));
+    }
     // Barycentric weights as edge functions divided by the signed area; 1/z is affine in them.
     const double inv_area = 1.0 / area;
     const double iz0 = 1.0 / c0.z(), iz1 = 1.0 / c1.z(), iz2 = 1.0 / c2.z();

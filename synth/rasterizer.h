@@ -33,10 +33,16 @@ class Rasterizer {
   int width() const { return width_; }
   int height() const { return height_; }
 
+  // The camera of the next Draw / Coverage calls (the buffers keep their size).
+  void SetIntrinsics(const Intrinsics& intrinsics) { intrinsics_ = intrinsics; }
+  // Direction towards a light, camera frame (normalised here). With a light, a face's shade is
+  // 0.3 |cos(normal, viewing ray)| + 0.7 max(0, cos(normal facing the camera, light)); without
+  // (the default, or a zero vector), |cos(normal, viewing ray)|.
+  void SetLight(const Eigen::Vector3d& light_in_cam);
   // Resets depth to 0 (nothing), ids to 0 and shades to 0.
   void Clear();
   // Draws `mesh` placed by `cam_from_model` with depth test; pixels it wins take `id` (> 0) and
-  // the face's shade |cos(angle between face normal and viewing ray)|. With `only_empty`, only
+  // the face's shade (SetLight). With `only_empty`, only
   // pixels that nothing covers yet are drawn (a background that must not change what is
   // visible of the objects drawn before). Returns the pixels the mesh covers (its silhouette
   // inside the image, whatever the depth test decided), as Coverage() would.
@@ -67,6 +73,7 @@ class Rasterizer {
   std::vector<uint32_t> stamp_;  // Coverage(): pixel seen in the current call when == token_
   uint32_t token_ = 0;
   PixelBox dirty_;  // bounds of everything drawn since Clear()
+  Eigen::Vector3d light_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace posebench::synth

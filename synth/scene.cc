@@ -155,6 +155,10 @@ TriangleMesh MakeTable() {
 
 }  // namespace
 
+Intrinsics SceneCamera(int scene_id) { return scene_id < 60 ? kYcbvCamera1 : kYcbvCamera2; }
+
+Eigen::Vector3d LightInWorld() { return Eigen::Vector3d(0.35, -0.45, 1.0).normalized(); }
+
 const TriangleMesh& TableMesh() {
   static const TriangleMesh table = MakeTable();
   return table;
@@ -206,7 +210,7 @@ Scene MakeScene(const SceneLayoutOptions& options, uint64_t seed, int scene_id,
     }
     for (int path_attempt = 0; path_attempt < 20; ++path_attempt) {
       scene.cam_from_world = MakeCameraPath(options.frames, radius, rng);
-      if (AllInView(scene, kYcbvCamera1)) return scene;
+      if (AllInView(scene, SceneCamera(scene_id))) return scene;
     }
     POSEBENCH_CHECK_MSG(attempt < 1000, "no synthetic scene layout fits the view");
   }
@@ -217,7 +221,10 @@ FrameView RenderFrame(const Scene& scene, int frame_index, const std::vector<Tri
   POSEBENCH_CHECK(frame_index >= 0 && frame_index < static_cast<int>(scene.cam_from_world.size()));
   FrameView view;
   view.id = FrameId{scene.scene_id, frame_index + 1};
+  view.intrinsics = intrinsics;
   view.cam_from_world = scene.cam_from_world[frame_index];
+  rasterizer.SetIntrinsics(intrinsics);
+  rasterizer.SetLight(view.cam_from_world.rotation * LightInWorld());
   rasterizer.Clear();
   const int n = static_cast<int>(scene.objects.size());
   for (int i = 0; i < n; ++i) {

@@ -48,8 +48,8 @@ std::vector<std::vector<int>> DealSceneClasses(const SceneLayoutOptions& options
                                                int num_scenes);
 
 // A scene of the given classes (distinct, 1..21); `shapes[c - 1]` is the mesh of class c.
-// Deterministic in (seed, scene_id, classes). Every object's centre projects at least 40 pixels
-// inside the image in every frame, at 0.4-1.6 m depth.
+// Deterministic in (seed, scene_id, classes). Every object's centre projects (with the scene's
+// camera, SceneCamera) at least 40 pixels inside the image in every frame, at 0.4-1.6 m depth.
 Scene MakeScene(const SceneLayoutOptions& options, uint64_t seed, int scene_id,
                 const std::vector<int>& classes, const std::vector<TriangleMesh>& shapes);
 
@@ -65,8 +65,17 @@ struct InstanceView {
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  // projection of the model origin
 };
 
+// The camera of a scene, as in YCB-Video (core/camera.h): scenes 0000-0059 were filmed with
+// camera 1, scenes 0060-0091 (and, here, any later number) with camera 2.
+Intrinsics SceneCamera(int scene_id);
+
+// Direction towards the light of the colour images, in the world frame (+z up): from above, a
+// little to the side, so that faces are shaded by their normal.
+Eigen::Vector3d LightInWorld();
+
 struct FrameView {
   FrameId id;
+  Intrinsics intrinsics;  // the scene's camera (SceneCamera)
   Rigid3 cam_from_world;
   std::vector<InstanceView> instances;  // in Scene::objects order
 };

@@ -372,6 +372,19 @@ Eigen::Vector3d ShapeColor(int class_index) {
   return {c[0], c[1], c[2]};
 }
 
+Eigen::Vector3d ShapeTexture(int class_index, const Eigen::Vector3d& x_in_model) {
+  const Eigen::Vector3d base = ShapeColor(class_index);
+  const double height_m = YcbvExtentMm(class_index).z() / 1000.0;
+  Eigen::Vector3d rgb = base;
+  if (std::abs(x_in_model.z()) < 0.2 * height_m) {
+    const Eigen::Vector3d accent = Eigen::Vector3d::Ones() * 0.9 - base * 0.7;
+    rgb = 0.35 * base + 0.65 * accent;
+  }
+  const auto cell = [](double v) { return static_cast<long>(std::floor(v / 0.01)); };
+  const bool odd = ((cell(x_in_model.x()) + cell(x_in_model.y()) + cell(x_in_model.z())) & 1) != 0;
+  return rgb * (odd ? 0.9 : 1.0);
+}
+
 TriangleMesh MakeYcbvShape(int class_index) {
   TriangleMesh mesh = RawShape(class_index);
   Eigen::Vector3d lo = mesh.vertices.front(), hi = mesh.vertices.front();

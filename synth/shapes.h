@@ -25,6 +25,10 @@ TriangleMesh MakeYcbvShape(int class_index);
 
 // A flat RGB colour (0..1) for shading the class in -color.png.
 Eigen::Vector3d ShapeColor(int class_index);
+// The procedural texture of the colour images at a surface point (model frame, metres): the
+// shape's colour with a printed-label band around the middle of its height in a contrasting
+// colour, and a faint 1 cm checker so that motion and rotation show. RGB in [0, 1].
+Eigen::Vector3d ShapeTexture(int class_index, const Eigen::Vector3d& x_in_model);
 
 // `count` points uniformly distributed over the mesh surface (by area), deterministic for a
 // given seed (triangle chosen by inverse CDF of the areas, then uniform barycentric coordinates).

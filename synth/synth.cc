@@ -163,7 +163,6 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
                                    std::ostream* progress) {
   std::string error;
   if (!options.Check(&error)) throw UsageError(error);
-  const Intrinsics intrinsics = kYcbvCamera1;
   std::vector<TriangleMesh> shapes;
   for (int c = 1; c <= 21; ++c) shapes.push_back(MakeYcbvShape(c));
 
@@ -203,6 +202,7 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
     ParallelFor(total_frames, options.threads, [&](int64_t item) {
       const int s = static_cast<int>(item / frames), f = static_cast<int>(item % frames);
       thread_local std::unique_ptr<Rasterizer> rasterizer;
+      const Intrinsics intrinsics = SceneCamera(scenes[s].scene_id);
       if (!rasterizer)
         rasterizer = std::make_unique<Rasterizer>(intrinsics, kImageWidth, kImageHeight);
       const bool images = wants_images(f);

@@ -75,3 +75,11 @@ posebench_test(net_predictor_e2e_test
     nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(net_predictor_e2e_test posebench)
+
+# posebench visualize (docs/visualize.md): projections against the synthetic renderer, pixel
+# equality with the ground truth, a pixel hash, the command end to end.
+posebench_test(visualize_e2e_test
+  SRCS visualize_e2e_test.cc
+  DEPS posebench_test_support posebench_synth posebench_reports posebench_eval posebench_opencv
+  LABELS e2e)
+add_dependencies(visualize_e2e_test posebench)

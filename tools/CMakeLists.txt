@@ -5,7 +5,7 @@ posebench_test(cli_flags_test SRCS flags_test.cc DEPS posebench_cli_flags)
 add_executable(posebench
   main.cc
   cmd_compare.cc cmd_demo.cc cmd_evaluate.cc cmd_gate.cc cmd_plot.cc cmd_report.cc
-  cmd_synth.cc cmd_table.cc cmd_verify.cc
+  cmd_synth.cc cmd_table.cc cmd_verify.cc cmd_visualize.cc
   cmd_ablate.cc cmd_predict.cc cmd_predictors.cc predict_run.cc demo_heads.cc)
 target_compile_options(posebench PRIVATE ${POSEBENCH_WARNINGS})
 target_link_libraries(posebench PRIVATE posebench_eval posebench_loaders posebench_metrics

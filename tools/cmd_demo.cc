@@ -45,9 +45,9 @@ int RunSubcommand(const Command& command, const std::vector<std::string>& args) 
   return run();
 }
 
-// The dataset is regenerated only when its stamp (seed, version) differs.
+// The dataset is regenerated only when its stamp (seed, version, images) differs.
 std::string Stamp(const DemoArgs& args) {
-  return fmt::format("posebench {} synth seed {}\n", kVersion, args.seed);
+  return fmt::format("posebench {} synth seed {} images keyframes\n", kVersion, args.seed);
 }
 
 int RunDemo(const DemoArgs& args) {
@@ -59,8 +59,9 @@ int RunDemo(const DemoArgs& args) {
   if (args.regenerate || stamp != Stamp(args)) {
     std::error_code ec;
     fs::remove(stamp_path, ec);
-    RunSubcommand(SynthCommand(), {"--out", root, "--seed", std::to_string(args.seed), "--threads",
-                                   std::to_string(args.threads)});
+    // Keyframe images for the qualitative figure (visualize, and the report's frames).
+    RunSubcommand(SynthCommand(), {"--out", root, "--seed", std::to_string(args.seed), "--images",
+                                   "keyframes", "--threads", std::to_string(args.threads)});
     WriteFileAtomically(stamp_path, [&](std::ostream& out) { out << Stamp(args); });
   } else {
     std::cerr << "reusing the synthetic dataset in " << root << " (--regenerate to rebuild)\n";
@@ -87,7 +88,13 @@ int RunDemo(const DemoArgs& args) {
                                  (out / "stats.md").string()});
   RunSubcommand(PlotCommand(),
                 {"--results", results, "--format", "svg,png", "--out", (out / "plots").string()});
-  RunSubcommand(ReportCommand(), {"--results", results, "--out", (out / "report").string()});
+  RunSubcommand(ReportCommand(),
+                {"--results", results, "--dataset", root, "--out", (out / "report").string()});
+  // The paper's qualitative figure: three methods and the ground truth over scene 0048.
+  RunSubcommand(VisualizeCommand(),
+                {"--dataset", root, "--results", results, "--methods",
+                 "SimPoseCNN,SimDenseFusion,SimVideoPose", "--sequence", "0048", "--every", "25",
+                 "--cell-width", "200", "--out", (out / "figure").string()});
   RunSubcommand(TableCommand(),
                 {"--results", results, "--format", "md", "--out", (out / "table.md").string()});
 
@@ -119,6 +126,8 @@ int RunDemo(const DemoArgs& args) {
       "  stats.md          misses, duplicates, ADD-S < 2 cm per method\n"
       "  plots/            accuracy-threshold curves (SVG and PNG), ALL and per object\n"
       "  report/           one self-contained HTML page: open report/report.html\n"
+      "  figure/           estimates and ground truth drawn on scene 0048: grid.png, one PNG per "
+      "frame\n"
       "  ablation/         temporal_smoother over SimPoseCNN at L = 1, 2, 5, 10: results.json,\n"
       "                    ablation.json, framerates.json, estimates_L*.csv (docs/predictors.md)\n"
       "  heads/            videopose_transformer and convgru at the paper's sizes, random "

@@ -11,6 +11,7 @@
 #include "reports/method_set.h"
 #include "reports/tables.h"
 #include "tools/command.h"
+#include "tools/evaluate_run.h"
 
 namespace posebench::cli {
 namespace {
@@ -30,6 +31,8 @@ struct ReportArgs {
   std::string title = "posebench report";
   double projection_max_px = 50.0;
   bool no_per_object = false;
+  std::string dataset;
+  std::string layout = "auto";
 };
 
 int RunReport(const ReportArgs& args) {
@@ -54,6 +57,11 @@ int RunReport(const ReportArgs& args) {
   options.plot.projection_max_px = args.projection_max_px;
   options.per_object_plots = !args.no_per_object;
   options.generated = UtcNowIso8601();
+  std::unique_ptr<Dataset> dataset;
+  if (!args.dataset.empty()) {
+    dataset = OpenDataset(args.dataset, args.layout);
+    options.dataset = dataset.get();
+  }
   const std::string path = args.out + "/report.html";
   WriteFileAtomically(path, [&](std::ostream& out) { WriteHtmlReport(methods, options, out); });
   if (!args.quiet) std::cerr << "posebench report: wrote " << path << "\n";
@@ -66,9 +74,10 @@ Command ReportCommand() {
   return {"report", "one self-contained HTML page: tables, plots and provenance",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<ReportArgs>();
-            app.add_option("--results", args->results,
-                           "results files (posebench.results/2 or /1), repeatable; PATH, NAME=PATH or "
-                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
+            app.add_option(
+                   "--results", args->results,
+                   "results files (posebench.results/2 or /1), repeatable; PATH, NAME=PATH or "
+                   "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
                 ->required();
             app.add_option("--out", args->out, "output folder (writes report.html)")->required();
             app.add_option("--methods", args->methods, "comma-separated method names")
@@ -99,6 +108,12 @@ Command ReportCommand() {
                 ->capture_default_str();
             app.add_flag("--no-per-object-plots", args->no_per_object,
                          "only the ALL curves (smaller page)");
+            app.add_option("--dataset", args->dataset,
+                           "the dataset evaluated: adds each method's worst and best frames "
+                           "(results of schema 2)");
+            app.add_option("--layout", args->layout, "with --dataset: auto, ycbv or bop")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"auto", "ycbv", "bop"}));
             app.add_flag("--quiet", args->quiet, "no 'wrote report.html' line on stderr");
             return [args] { return RunReport(*args); };
           }};

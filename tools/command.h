@@ -30,6 +30,7 @@ Command TableCommand();
 Command CompareCommand();
 Command PlotCommand();
 Command ReportCommand();
+Command VisualizeCommand();
 Command GateCommand();
 Command PredictCommand();
 Command AblateCommand();

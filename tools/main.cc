@@ -23,9 +23,10 @@ std::string& MutableCommandLine() {
 
 // The command table: the order here is the order of `posebench help`.
 std::vector<Command> Commands() {
-  return {EvaluateCommand(), VerifyCommand(),  SynthCommand(),  DemoCommand(),
-          TableCommand(),    CompareCommand(), PlotCommand(),   ReportCommand(),
-          GateCommand(),     PredictCommand(), AblateCommand(), PredictorsCommand()};
+  return {EvaluateCommand(),  VerifyCommand(),  SynthCommand(),   DemoCommand(),
+          TableCommand(),     CompareCommand(), PlotCommand(),    ReportCommand(),
+          VisualizeCommand(), GateCommand(),    PredictCommand(), AblateCommand(),
+          PredictorsCommand()};
 }
 
 void PrintHelp(const std::vector<Command>& commands, std::ostream& out) {

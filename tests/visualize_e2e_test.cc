@@ -1,0 +1,229 @@
+// posebench visualize (docs/visualize.md) on a tiny synthetic dataset: the drawing's projection
+// agrees with the synthetic renderer (both cameras), a method equal to the ground truth draws on
+// the ground truth's pixels, a small fixed case keeps its pixel hash, and the command's outputs
+// and errors.
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "eval/evaluate.h"
+#include "loaders/dataset.h"
+#include "loaders/sha256.h"
+#include "loaders/ycbv_images.h"
+#include "reports/method_set.h"
+#include "reports/visualize.h"
+#include "synth/synth.h"
+#include "tests/cli_runner.h"
+
+namespace posebench {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_support::RunPosebench;
+
+// The ground truth as a method's estimates.
+class GroundTruthDump : public ResultDump {
+ public:
+  explicit GroundTruthDump(const Dataset& dataset) : dataset_(dataset) {}
+  std::string PathFor(const FrameId& id) const override { return "gt:" + id.ToString(); }
+  bool Has(const FrameId& id) const override { return dataset_.HasFrame(id); }
+  FrameEstimates Read(const FrameId& id) const override {
+    FrameEstimates out;
+    out.id = id;
+    for (const GtInstance& inst : dataset_.LoadFrameGt(id).instances) {
+      Estimate e;
+      e.class_index = inst.class_index;
+      e.pose.pose = inst.cam_from_model;
+      e.origin = PathFor(id);
+      out.estimates.push_back(e);
+    }
+    return out;
+  }
+
+ private:
+  const Dataset& dataset_;
+};
+
+// Scenes 0059 (camera 1) and 0060 (camera 2), two frames each, with images.
+class VisualizeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new std::string(testing_support::FreshDir("visualize"));
+    synth::SynthOptions options;
+    options.first_scene = 59;
+    options.num_scenes = 2;
+    options.frames_per_scene = 2;
+    options.keyframe_step = 1;
+    options.min_objects = 3;
+    options.max_objects = 3;
+    options.model_points = 600;
+    options.images = synth::SynthImages::kAll;
+    options.threads = 1;
+    synth::WriteSyntheticDataset(options, *root_);
+  }
+  static void TearDownTestSuite() { delete root_; }
+  static std::string* root_;
+};
+std::string* VisualizeTest::root_ = nullptr;
+
+TEST_F(VisualizeTest, GroundTruthPointsFallInsideTheirRenderedLabel) {
+  const auto dataset = OpenYcbvDataset(*root_);
+  for (const FrameId& id : dataset->DefaultFrames()) {
+    const FrameGt gt = dataset->LoadFrameGt(id);
+    EXPECT_EQ(gt.intrinsics.fx, (id.scene < 60 ? kYcbvCamera1 : kYcbvCamera2).fx) << id.ToString();
+    const cv::Mat label = YcbvFrameImages(*root_, id, 1.0).Label();
+    for (const GtInstance& inst : gt.instances) {
+      // A point counts as inside when its pixel or a neighbour (rounding at the silhouette's edge)
+      // has the object's label; points on another object's label are hidden behind it.
+      int64_t inside = 0, total = 0;
+      for (const cv::Point2d& p : ProjectModelPoints(dataset->LoadModelPoints(inst.class_index),
+                                                     inst.cam_from_model, gt.intrinsics)) {
+        const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
+        if (x < 0 || y < 0 || x >= label.cols || y >= label.rows) continue;
+        bool near = false;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = std::clamp(x + dx, 0, label.cols - 1);
+            const int yy = std::clamp(y + dy, 0, label.rows - 1);
+            near = near || label.at<uint8_t>(yy, xx) == inst.class_index;
+          }
+        }
+        if (!near && label.at<uint8_t>(y, x) != 0) continue;  // occluded by another object
+        ++total;
+        inside += near ? 1 : 0;
+      }
+      ASSERT_GT(total, 100) << id.ToString() << " class " << inst.class_index;
+      EXPECT_GE(static_cast<double>(inside) / static_cast<double>(total), 0.99)
+          << id.ToString() << " class " << inst.class_index << ": " << inside << "/" << total;
+    }
+  }
+}
+
+TEST_F(VisualizeTest, MethodEqualToTheGroundTruthDrawsOnTheSamePixels) {
+  const auto dataset = OpenYcbvDataset(*root_);
+  std::vector<MethodInput> inputs(1);
+  inputs[0].name = "gt";
+  inputs[0].dump = std::make_unique<GroundTruthDump>(*dataset);
+  // Through the results file, as visualize reads it.
+  std::stringstream text;
+  WriteResultsJson(Evaluate(*dataset, dataset->DefaultFrames(), inputs, {}), text);
+  const MethodSet set =
+      MethodSet::FromResults({ReadResultsJson(text, "mem.json")}, {"mem.json"}, MethodSetOptions{});
+  const FrameId id = dataset->DefaultFrames().back();
+  const cv::Mat background = YcbvFrameImages(*root_, id, 1.0).Color();
+  for (OverlayStyle style :
+       {OverlayStyle::kPoints, OverlayStyle::kContour, OverlayStyle::kAxes, OverlayStyle::kBox3d}) {
+    VisualizeOptions options;
+    options.style = style;
+    options.labels = false;
+    // One colour for both columns: anti-aliased fringes depend on the colour, the pixels drawn
+    // must not.
+    std::vector<VisualColumn> columns = VisualColumns(set);
+    columns[0].color = columns[1].color;
+    Visualizer v(*dataset, columns, options);
+    const auto drawn = [&](const cv::Mat& cell) {
+      cv::Mat diff, mask;
+      cv::absdiff(cell, background, diff);
+      cv::cvtColor(diff, mask, cv::COLOR_BGR2GRAY);
+      return cv::Mat(mask > 0);
+    };
+    const cv::Mat method = drawn(v.Cell(id, 0, 1.0)), truth = drawn(v.Cell(id, 1, 1.0));
+    EXPECT_GT(cv::countNonZero(truth), 200) << OverlayStyleName(style);
+    EXPECT_EQ(cv::countNonZero(method != truth), 0) << OverlayStyleName(style);
+  }
+}
+
+// A cube of 4 cm seen from 30 cm on a 96x72 grey image, in the first palette colour.
+TEST(VisualizeGolden, SmallFixedCaseKeepsItsPixelHash) {
+  OverlayModel cube;
+  for (int i = 0; i < 8; ++i) {
+    cube.points.emplace_back(i & 1 ? 0.02 : -0.02, i & 2 ? 0.02 : -0.02, i & 4 ? 0.02 : -0.02);
+  }
+  cube.mesh.vertices = cube.points;
+  const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                            {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+  for (const auto& f : faces) cube.mesh.faces.emplace_back(f[0], f[1], f[2]);
+  Rigid3 pose;
+  pose.rotation = (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix();
+  pose.translation = Eigen::Vector3d(0.005, -0.003, 0.3);
+  const Intrinsics k{160.0, 160.0, 47.5, 35.5};
+  std::map<std::string, std::string> hashes;
+  for (OverlayStyle style :
+       {OverlayStyle::kPoints, OverlayStyle::kContour, OverlayStyle::kAxes, OverlayStyle::kBox3d}) {
+    cv::Mat image(72, 96, CV_8UC3, cv::Scalar(128, 128, 128));
+    DrawOverlay(cube, pose, k, style, BgrFromHex(MethodPalette()[0]), 2, image);
+    hashes[OverlayStyleName(style)] = Sha256HexOfString(
+        std::string(reinterpret_cast<const char*>(image.data), image.total() * image.elemSize()));
+  }
+  // Hashes of the pixels (not of PNG bytes, which depend on the zlib version). A change here is
+  // a change in what users see: look at the images before updating them.
+  EXPECT_EQ(hashes["points"], "8d6eda0c12706283a864d6861d732c8746397fe41fb96795a63b7743c3bbb5d4");
+  EXPECT_EQ(hashes["contour"], "098a88062e30b352d45948434b604653054780417edddf462e0e2c5a5de59514");
+  EXPECT_EQ(hashes["axes"], "2938ba2d40ab3302b74bedc25a6208721df0cd3e055ed7581cfb229be5263ff8");
+  EXPECT_EQ(hashes["box3d"], "c431fe69e483a8c030186727a27f153e2c50d27da64a9afd4767d2d82510c71d");
+}
+
+TEST_F(VisualizeTest, CommandWritesFramesAndGridAndRejectsBadInput) {
+  const std::string out = testing_support::FreshDir("visualize_cli");
+  const std::string results = out + "/results.json";
+  const auto ok =
+      RunPosebench({"evaluate", "--dataset", *root_, "--method",
+                    "SimPoseCNN=posecnn:" + *root_ + "/results_PoseCNN_RSS2018:poses", "--method",
+                    "SimBOP=bop:" + *root_ + "/results_bop19/simbop_ycbv-test.csv", "--out",
+                    results, "--threads", "1"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"visualize", "--dataset", *root_, "--results", results};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunPosebench(args);
+  };
+  const auto v = run({"--sequence", "0060", "--every", "1", "--style", "box3d", "--cell-width",
+                      "160", "--out", out + "/fig"});
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  for (const char* f : {"fig/0060_000001.png", "fig/0060_000002.png", "fig/grid.png"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+  const cv::Mat grid = cv::imread(out + "/fig/grid.png");
+  EXPECT_EQ(grid.cols, 3 * 160);  // SimPoseCNN, SimBOP, ground truth
+  const cv::Mat frame = cv::imread(out + "/fig/0060_000001.png");
+  EXPECT_EQ(frame.cols, 3 * 640);
+  EXPECT_FALSE(fs::exists(out + "/fig.tmp-" + std::to_string(::getpid())));
+
+  const auto bad_method =
+      run({"--methods", "SimPoseCN", "--frames", "0059/000001", "--out", out + "/bad1"});
+  EXPECT_EQ(bad_method.exit_code, 2);
+  EXPECT_NE(bad_method.err.find("SimPoseCNN"), std::string::npos) << bad_method.err;
+  const auto bad_frame = run({"--frames", "0059/000009", "--out", out + "/bad2"});
+  EXPECT_EQ(bad_frame.exit_code, 2);
+  EXPECT_NE(bad_frame.err.find("0059/000009"), std::string::npos) << bad_frame.err;
+  const auto bad_style = run({"--frames", "0059/000001", "--style", "boxes", "--out", out + "/b"});
+  EXPECT_EQ(bad_style.exit_code, 2);
+  EXPECT_NE(bad_style.err.find("--style"), std::string::npos) << bad_style.err;
+  EXPECT_FALSE(fs::exists(out + "/bad1") || fs::exists(out + "/bad2") || fs::exists(out + "/b"));
+
+  // A schema-1 file has no estimates: exit 2, saying to re-run evaluate.
+  std::string old = testing_support::ReadFile(results);
+  old.replace(old.find("posebench.results/2"), 19, "posebench.results/1");
+  testing_support::WriteText(out + "/old.json", old);
+  const auto v1 = RunPosebench({"visualize", "--dataset", *root_, "--results", out + "/old.json",
+                                "--frames", "0059/000001", "--out", out + "/old"});
+  EXPECT_EQ(v1.exit_code, 2);
+  EXPECT_NE(v1.err.find("re-run posebench evaluate"), std::string::npos) << v1.err;
+
+  // Without colour images: grey backgrounds, not an error.
+  fs::remove(fs::path(*root_) / "data/0059/000001-color.png");
+  const auto grey = run({"--frames", "0059/000001", "--style", "points", "--out", out + "/grey"});
+  EXPECT_EQ(grey.exit_code, 0) << grey.err;
+  EXPECT_NE(grey.err.find("grey background"), std::string::npos) << grey.err;
+}
+
+}  // namespace
+}  // namespace posebench
