@@ -341,13 +341,17 @@ cv::Mat Visualizer::Cell(const FrameId& id, size_t column, double scale) {
     return cv::Point(static_cast<int>(std::lround(p.x())) + 4,
                      static_cast<int>(std::lround(p.y())));
   };
+  // Small cells (grids) carry short labels: the ADD-S alone, and none in the ground truth.
+  const bool small = scale < 0.5;
   if (col.method == nullptr) {
     for (const GtInstance& inst : frame.gt.instances) {
       const std::string& object = dataset_.classes().Name(inst.class_index);
       if (!Wanted(object)) continue;
       DrawOverlay(Model(inst.class_index), inst.cam_from_model, k, options_.style, bgr, thickness,
                   image);
-      if (options_.labels) Label(image, object, label_at(inst.cam_from_model), text_size, bgr);
+      if (options_.labels && !small) {
+        Label(image, object, label_at(inst.cam_from_model), text_size, bgr);
+      }
     }
     return image;
   }
@@ -366,7 +370,9 @@ cv::Mat Visualizer::Cell(const FrameId& id, size_t column, double scale) {
       DrawOverlay(Model(r->class_index), *r->cam_from_model_est, k, options_.style, bgr, thickness,
                   image);
       if (options_.labels) {
-        Label(image, fmt::format("{} {:.1f} mm", r->object, r->errors.adds * 1000.0),
+        Label(image,
+              small ? fmt::format("{:.1f}", r->errors.adds * 1000.0)
+                    : fmt::format("{} {:.1f} mm", r->object, r->errors.adds * 1000.0),
               label_at(*r->cam_from_model_est), text_size, bgr);
       }
     } else if (options_.labels) {
@@ -374,7 +380,7 @@ cv::Mat Visualizer::Cell(const FrameId& id, size_t column, double scale) {
       const char* what = r->status == InstanceStatus::kMissed    ? "missed"
                          : r->status == InstanceStatus::kInvalid ? "invalid"
                                                                  : "no pose";
-      Label(image, fmt::format("{} {}", r->object, what),
+      Label(image, small ? std::string(what) : fmt::format("{} {}", r->object, what),
             gt != nullptr ? label_at(gt->cam_from_model) : cv::Point(4, 16), text_size, bgr);
     }
   }
@@ -401,8 +407,11 @@ cv::Mat Visualizer::Grid(const std::vector<FrameId>& frames) {
   cv::Mat grid(header + cell_h * static_cast<int>(frames.size()), cell_w * cols, CV_8UC3,
                cv::Scalar(32, 32, 32));
   for (int c = 0; c < cols; ++c) {
-    Label(grid, columns_[static_cast<size_t>(c)].name, cv::Point(c * cell_w + 6, header - 8),
-          text_size, BgrFromHex(columns_[static_cast<size_t>(c)].color));
+    const VisualColumn& col = columns_[static_cast<size_t>(c)];
+    // The labels' numbers are ADD-S: say so once, in the header.
+    Label(grid, col.name + (col.method != nullptr ? "  (ADD-S, mm)" : ""),
+          cv::Point(c * cell_w + 6, header - 8), text_size,
+          BgrFromHex(columns_[static_cast<size_t>(c)].color));
   }
   for (size_t r = 0; r < cells.size(); ++r) {
     const int y = header + static_cast<int>(r) * cell_h;
@@ -460,17 +469,21 @@ void WriteHtmlFrameExamples(const MethodSet& methods, const Dataset& dataset, in
     std::vector<FrameId> ids;
     std::string caption;
     for (size_t i = 0; i < worst + best; ++i) {
-      const auto& [id, mean] = i < worst ? frames[i] : frames[frames.size() - best + (i - worst)];
+      // The worst first, then the best first.
+      const auto& [id, mean] = i < worst ? frames[i] : frames[frames.size() - 1 - (i - worst)];
       ids.push_back(id);
       caption += fmt::format("{}{} {} ({})", i == 0 ? "worst: " : (i == worst ? "; best: " : ", "),
                              id.ToString(), MeanText(mean), i < worst ? "worst" : "best");
     }
     Visualizer v(dataset, {all[c], all.back()}, options);
-    std::vector<uchar> png;
-    cv::imencode(".png", v.Grid(ids), png);
+    // JPEG: these are photographs of a sort, and the page stays small (~50 kB per method).
+    std::vector<uchar> jpeg;
+    if (!cv::imencode(".jpg", v.Grid(ids), jpeg, {cv::IMWRITE_JPEG_QUALITY, 85})) {
+      throw InputError(all[c].results_path, "", "cannot encode the frames' JPEG");
+    }
     out << "<figure class=\"frames\"><img alt=\""
-        << HtmlEscape(all[c].name + ": worst and best frames") << "\" src=\"data:image/png;base64,"
-        << Base64(png) << "\"><figcaption>"
+        << HtmlEscape(all[c].name + ": worst and best frames") << "\" src=\"data:image/jpeg;base64,"
+        << Base64(jpeg) << "\"><figcaption>"
         << "<span class=\"swatch\" style=\"background:" << all[c].color << "\"></span>"
         << HtmlEscape(all[c].name) << ": mean ADD-S per frame, " << HtmlEscape(caption)
         << "</figcaption></figure>\n";

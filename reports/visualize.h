@@ -91,7 +91,7 @@ std::vector<std::pair<FrameId, double>> MeanAddsPerFrame(const MethodResult& met
 
 // The report's "Worst and best frames" section (docs/reports.md): for each method, a small grid
 // (cells `cell_width` wide; columns: the method, the ground truth) of its `count` worst frames
-// by mean ADD-S (MeanAddsPerFrame; misses first) and its `count` best ones, each an embedded PNG
+// by mean ADD-S (MeanAddsPerFrame; misses first) and its `count` best ones, each an embedded JPEG
 // (a data: URI, so the page stays one self-contained file).
 void WriteHtmlFrameExamples(const MethodSet& methods, const Dataset& dataset, int count,
                             int cell_width, std::ostream& out);

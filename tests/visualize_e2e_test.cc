@@ -197,6 +197,19 @@ TEST_F(VisualizeTest, CommandWritesFramesAndGridAndRejectsBadInput) {
   EXPECT_EQ(frame.cols, 3 * 640);
   EXPECT_FALSE(fs::exists(out + "/fig.tmp-" + std::to_string(::getpid())));
 
+  // The report embeds each method's worst and best frames.
+  const auto report = RunPosebench({"report", "--results", results, "--dataset", *root_, "--out",
+                                    out + "/report", "--no-per-object-plots", "--quiet"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string html = testing_support::ReadFile(out + "/report/report.html");
+  size_t images = 0;
+  for (size_t at = html.find("data:image/jpeg;base64,"); at != std::string::npos;
+       at = html.find("data:image/jpeg;base64,", at + 1)) {
+    ++images;
+  }
+  EXPECT_EQ(images, 2u);  // SimPoseCNN, SimBOP
+  EXPECT_NE(html.find("SimBOP: mean ADD-S per frame, worst: "), std::string::npos);
+
   const auto bad_method =
       run({"--methods", "SimPoseCN", "--frames", "0059/000001", "--out", out + "/bad1"});
   EXPECT_EQ(bad_method.exit_code, 2);
