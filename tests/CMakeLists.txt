@@ -115,3 +115,11 @@ posebench_test(shard_e2e_test
   LABELS e2e)
 target_compile_definitions(shard_e2e_test PRIVATE POSEBENCH_TEST_BIN="$<TARGET_FILE:posebench>")
 add_dependencies(shard_e2e_test posebench)
+
+# posebench visualize (docs/visualize.md): projections against the synthetic renderer, pixel
+# equality with the ground truth, a pixel hash, the command end to end.
+posebench_test(visualize_e2e_test
+  SRCS visualize_e2e_test.cc
+  DEPS posebench_test_support posebench_synth posebench_reports posebench_eval posebench_opencv
+  LABELS e2e)
+add_dependencies(visualize_e2e_test posebench)

@@ -8,7 +8,7 @@ posebench_library(posebench_evaluate_run SRCS evaluate_run.cc
 add_executable(posebench
   main.cc
   cmd_compare.cc cmd_demo.cc cmd_evaluate.cc cmd_gate.cc cmd_merge.cc cmd_plot.cc cmd_report.cc
-  cmd_synth.cc cmd_table.cc cmd_verify.cc
+  cmd_synth.cc cmd_table.cc cmd_verify.cc cmd_visualize.cc
   cmd_ablate.cc cmd_predict.cc cmd_predictors.cc predict_run.cc demo_heads.cc
   cmd_features.cc)
 target_compile_options(posebench PRIVATE ${POSEBENCH_WARNINGS})
