@@ -64,6 +64,7 @@ class BackboneFeatures {
   }
 
   int64_t CachedFrames() const { return static_cast<int64_t>(cache_.size()); }
+  bool UsesDepth() const { return extractor_.options().depth; }
 
  private:
   features::FrameFeatures Compute(int frame) {
@@ -112,6 +113,14 @@ class NetPredictor : public Predictor {
         rules_(rules),
         translation_(translation),
         backbone_(std::move(backbone)) {}
+
+  // backbone= reads the images (the runner checks the YCB-Video layout before any frame).
+  PredictorNeeds Needs() const override {
+    PredictorNeeds needs;
+    needs.color = backbone_ != nullptr;
+    needs.depth = backbone_ != nullptr && backbone_->UsesDepth();
+    return needs;
+  }
 
   void BeginSequence(const SequenceInfo& sequence) override {
     if (backbone_) {

@@ -110,7 +110,9 @@ void Run(benchmark::State& state, const Model& model, bool with_head) {
 
 void Args(benchmark::internal::Benchmark* b, bool large) {
   for (int64_t threads : {1, 2}) {
-    for (int64_t n : {1, 3, 6}) b->Args({n, threads});
+    for (int64_t n : {1, 3, 6}) {
+      if (!large || n < 6) b->Args({n, threads});  // VGG16: ~31 GFLOP a crop
+    }
   }
   b->ArgNames({"objects", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
   if (large) b->Iterations(3);
