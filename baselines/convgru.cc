@@ -7,8 +7,8 @@ namespace posebench {
 
 PredictorInfo ConvGruPredictorInfo() {
   return {"convgru",
-          "ConvGRU video baseline + pose regressor over a feature dump of ROI maps (--set "
-          "weights= --set features=)",
+          "ConvGRU video baseline + pose regressor over a feature dump of ROI maps or an "
+          "ONNX backbone (--set weights= and features= or backbone=)",
           NetPredictorOptions(nets::HeadKind::kConvGru), [](const PredictorContext& c) {
             return CreateNetPredictor(nets::HeadKind::kConvGru, c);
           }};

@@ -7,8 +7,8 @@ namespace posebench {
 
 PredictorInfo VideoPoseTransformerPredictorInfo() {
   return {"videopose_transformer",
-          "VideoPose GPT-2 temporal head + pose regressor over a feature dump (--set weights= "
-          "--set features=)",
+          "VideoPose GPT-2 temporal head + pose regressor over a feature dump or an ONNX "
+          "backbone (--set weights= and features= or backbone=)",
           NetPredictorOptions(nets::HeadKind::kTransformer), [](const PredictorContext& c) {
             return CreateNetPredictor(nets::HeadKind::kTransformer, c);
           }};

@@ -40,13 +40,20 @@ class FeaturesE2e : public ::testing::Test {
     nets::RandomTransformerWeights(sizes, 3).Write(*root_ + "/head16.safetensors");
     sizes.d_in = 32;
     nets::RandomTransformerWeights(sizes, 3).Write(*root_ + "/head32.safetensors");
+    nets::ConvGruSizes gru;
+    gru.c_in = 8;  // small_encoder.onnx's channels
+    gru.roi = 3;
+    gru.hidden = {4};
+    gru.regressor_hidden = 8;
+    nets::RandomConvGruWeights(gru, 5).Write(*root_ + "/convgru.safetensors");
   }
   static void TearDownTestSuite() { delete root_; }
 
-  static void Predict(const std::vector<std::string>& extra, testing_support::CliResult* result) {
+  static void Predict(const std::vector<std::string>& extra, testing_support::CliResult* result,
+                      const std::string& predictor = "videopose_transformer") {
     std::vector<std::string> args = {
         "predict",  "--dataset", *root_ + "/data", "--frames",    "all",
-        "--window", "3",         "--quiet",        "--predictor", "videopose_transformer"};
+        "--window", "3",         "--quiet",        "--predictor", predictor};
     args.insert(args.end(), extra.begin(), extra.end());
     *result = RunPosebench(args);
   }
@@ -91,6 +98,29 @@ TEST_F(FeaturesE2e, DumpThenPredictEqualsPredictFromTheBackbone) {
   const std::string b = WithoutTimes(testing_support::ReadFile(*root_ + "/images.csv"));
   EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 5);  // header + estimates of 5 frames
   EXPECT_EQ(a, b);
+}
+
+// The PoseCNN path: the encoder on whole images, ROI align on its map, the ConvGRU head.
+TEST_F(FeaturesE2e, FeatureMapDumpThenConvGruEqualsConvGruFromTheBackbone) {
+  const std::string encoder = kFixtures + "/small_encoder.onnx";
+  const testing_support::CliResult features = RunPosebench(
+      {"features", "--dataset", *root_ + "/data", "--backbone", encoder, "--set", "roi=feature_map",
+       "--set", "roi_size=3", "--quiet", "--out", *root_ + "/maps"});
+  ASSERT_EQ(features.exit_code, 0) << features.err;
+  EXPECT_EQ(nets::ReadFeatureDump(*root_ + "/maps/0048.safetensors").feature_shape,
+            (std::vector<int64_t>{8, 3, 3}));
+  testing_support::CliResult from_dump, from_images;
+  Predict({"--set", "weights=" + *root_ + "/convgru.safetensors", "--set",
+           "features=" + *root_ + "/maps", "--out", *root_ + "/gru_dump.csv"},
+          &from_dump, "convgru");
+  ASSERT_EQ(from_dump.exit_code, 0) << from_dump.err;
+  Predict({"--set", "weights=" + *root_ + "/convgru.safetensors", "--set", "backbone=" + encoder,
+           "--set", "roi=feature_map", "--set", "roi_size=3", "--out", *root_ + "/gru_images.csv"},
+          &from_images, "convgru");
+  ASSERT_EQ(from_images.exit_code, 0) << from_images.err;
+  const std::string a = WithoutTimes(testing_support::ReadFile(*root_ + "/gru_dump.csv"));
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 5);
+  EXPECT_EQ(a, WithoutTimes(testing_support::ReadFile(*root_ + "/gru_images.csv")));
 }
 
 TEST_F(FeaturesE2e, BackboneOutputThatDoesNotFitTheHeadNamesBothShapes) {
