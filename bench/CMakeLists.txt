@@ -25,3 +25,7 @@ endif()
 posebench_bench(nets_bench
   SRCS nets_bench.cc
   DEPS posebench_nets fmt::fmt)
+
+posebench_bench(bootstrap_bench
+  SRCS bootstrap_bench.cc
+  DEPS posebench_eval posebench_loaders posebench_core)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -216,6 +217,55 @@ std::array<ConfidenceInterval, kCurves + kShares> RowIntervals(std::span<const U
     out[k] = Percentiles(v, options.confidence);
   }
   return out;
+}
+
+CurveBand AccuracyBand(std::span<const std::vector<double>> unit_errors,
+                       std::span<const double> thresholds, const std::string& row,
+                       const BootstrapOptions& options) {
+  CurveBand band;
+  if (!options.Enabled() || unit_errors.empty() || thresholds.empty()) return band;
+  const size_t t_count = thresholds.size();
+  // counts[u * T + t]: unit u's instances with error <= thresholds[t].
+  std::vector<int32_t> counts(unit_errors.size() * t_count);
+  std::vector<int32_t> sizes(unit_errors.size());
+  for (size_t u = 0; u < unit_errors.size(); ++u) {
+    std::vector<double> d = unit_errors[u];
+    for (double& v : d) v = std::isnan(v) ? std::numeric_limits<double>::infinity() : v;
+    std::sort(d.begin(), d.end());
+    sizes[u] = static_cast<int32_t>(d.size());
+    for (size_t t = 0; t < t_count; ++t) {
+      counts[u * t_count + t] =
+          static_cast<int32_t>(std::upper_bound(d.begin(), d.end(), thresholds[t]) - d.begin());
+    }
+  }
+  const size_t resamples = static_cast<size_t>(options.resamples);
+  std::vector<double> accuracy(resamples * t_count);  // [b * T + t]
+  const uint64_t key = RowKey(row);
+  ParallelFor(options.resamples, options.threads, [&](int64_t b) {
+    Draws draws(options.seed, key, static_cast<int>(b));
+    std::vector<int64_t> total(t_count, 0);
+    int64_t n = 0;
+    for (size_t i = 0; i < unit_errors.size(); ++i) {
+      const size_t u = draws.Below(unit_errors.size());
+      n += sizes[u];
+      const int32_t* c = &counts[u * t_count];
+      for (size_t t = 0; t < t_count; ++t) total[t] += c[t];
+    }
+    double* out = &accuracy[static_cast<size_t>(b) * t_count];
+    for (size_t t = 0; t < t_count; ++t) {
+      out[t] = n == 0 ? 0.0 : static_cast<double>(total[t]) / static_cast<double>(n);
+    }
+  });
+  band.lo.resize(t_count);
+  band.hi.resize(t_count);
+  std::vector<double> v(resamples);
+  for (size_t t = 0; t < t_count; ++t) {
+    for (size_t b = 0; b < resamples; ++b) v[b] = accuracy[b * t_count + t];
+    const ConfidenceInterval ci = Percentiles(v, options.confidence);
+    band.lo[t] = ci.lo;
+    band.hi[t] = ci.hi;
+  }
+  return band;
 }
 
 std::array<PairedResult, kCurves + kShares> PairedRow(std::span<const UnitStats> a,

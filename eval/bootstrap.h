@@ -94,6 +94,17 @@ std::array<ConfidenceInterval, kCurves + kShares> RowIntervals(std::span<const U
                                                                double max_threshold, AucKind kind,
                                                                const BootstrapOptions& options);
 
+// Pointwise percentile band of an accuracy-threshold curve (the share of instances with error
+// <= t, as AccuracyAtThresholds): unit_errors[u] holds unit u's errors (NaN counts as +inf),
+// thresholds ascending. Resample b draws the same units as the row's intervals (RowKey(row)).
+// Costs O(units x thresholds) per resample. Empty vectors when the bootstrap is off.
+struct CurveBand {
+  std::vector<double> lo, hi;
+};
+CurveBand AccuracyBand(std::span<const std::vector<double>> unit_errors,
+                       std::span<const double> thresholds, const std::string& row,
+                       const BootstrapOptions& options);
+
 // The paired bootstrap of a - b over the same units (a[i] and b[i] are one unit's statistics for
 // the two methods); delta is a's value minus b's on all units.
 struct PairedResult {
@@ -102,8 +113,6 @@ struct PairedResult {
   // Two-sided percentile-bootstrap p-value of "no difference":
   // min(1, 2 * min(#{d* <= 0} + 1, #{d* >= 0} + 1) / (B + 1)). Identical methods give 1.
   double p_value = 1.0;
-  // Half the interval's width: about the smallest difference the test set can tell from 0.
-  double MinDetectable() const { return 0.5 * (ci.hi - ci.lo); }
 };
 std::array<PairedResult, kCurves + kShares> PairedRow(std::span<const UnitStats> a,
                                                       std::span<const UnitStats> b,

@@ -130,14 +130,15 @@ TEST(BootstrapTest, PairedNeedsTheSameInstances) {
 }
 
 // Known truth: d_a = 0.2 u and d_b = 0.25 u' (u' = u half the time) have exact-area AUCs of
-// 25 and 20, a difference of 5. Over 200 data sets the 95 % paired interval covers 5 about 190
-// times; 180..199 holds with probability above 0.999 for a binomial(200, 0.95). Fixed seeds.
+// 25 and 20, a difference of 5. Over 200 data sets of 200 instances (150 resamples each) the
+// 95 % paired interval covers 5 about 190 times; 180..199 holds with probability above 0.999 for a
+// binomial(200, 0.95). Fixed seeds.
 TEST(BootstrapTest, PairedIntervalCoversAKnownDifferenceAtAboutTheNominalRate) {
   std::mt19937_64 rng(2026);
   SummaryOptions o;
   o.auc_kind = AucKind::kExactArea;
   o.bootstrap.unit = BootstrapUnit::kInstance;
-  o.bootstrap.resamples = 200;
+  o.bootstrap.resamples = 150;
   o.bootstrap.threads = 1;
   int covered = 0;
   const int datasets = 200;

@@ -518,6 +518,31 @@ void ApplyRenames(const ResultsArg& arg, ResultsFile& file) {
   }
 }
 
+static std::string BootstrapText(const BootstrapOptions& b) {
+  if (!b.Enabled()) return "none";
+  std::string unit = BootstrapUnitName(b.unit);
+  if (b.unit == BootstrapUnit::kBlock) unit += fmt::format(" of {} frames", b.block_frames);
+  return fmt::format("{} resamples of {}, seed {}, confidence {}", b.resamples, unit, b.seed,
+                     b.confidence);
+}
+
+BootstrapOptions PairedBootstrapSettings(const ResultsFile& baseline, const ResultsFile& current,
+                                         const std::string& baseline_source,
+                                         const std::string& current_source) {
+  const BootstrapOptions& b = baseline.options.bootstrap;
+  const BootstrapOptions& c = current.options.bootstrap;
+  if (b.Enabled() && c.Enabled() && !b.SameSettings(c)) {
+    throw InputError(current_source, "field 'options.bootstrap'",
+                     fmt::format("the bootstrap settings of {} ({}) for a paired test, got {} "
+                                 "(evaluate both with the same --bootstrap, --bootstrap-unit, "
+                                 "--bootstrap-block, --bootstrap-seed and --confidence)",
+                                 baseline_source, BootstrapText(b), BootstrapText(c)));
+  }
+  if (b.Enabled()) return b;
+  if (c.Enabled()) return c;
+  return BootstrapOptions();
+}
+
 ResultsFile LoadResults(const ResultsArg& arg) {
   ResultsFile file = ReadResultsJson(arg.path);
   ApplyRenames(arg, file);

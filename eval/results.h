@@ -98,6 +98,14 @@ ResultsArg ParseResultsArg(const std::string& text);
 // without exactly one method, an OLD the file lacks (with the closest name), an OLD given twice,
 // or renames that leave two methods with one name.
 void ApplyRenames(const ResultsArg& arg, ResultsFile& file);
+// The bootstrap settings of a paired test between the files (gate --require-significance, compare
+// --paired): those the files were evaluated with (evaluate --bootstrap ...), the defaults when
+// neither records any. Throws InputError naming `current_source` and both settings when both files
+// record different ones, since the intervals of the two would not be comparable.
+BootstrapOptions PairedBootstrapSettings(const ResultsFile& baseline, const ResultsFile& current,
+                                         const std::string& baseline_source,
+                                         const std::string& current_source);
+
 // ParseResultsArg, ReadResultsJson(path), ApplyRenames.
 ResultsFile LoadResults(const ResultsArg& arg);
 

@@ -121,7 +121,8 @@ class GateRunner {
         continue;
       }
       if (b.n != c.n) CountChanged(name, object, b.n, c.n);
-      for (GateMetric metric : options_.metrics) CheckDrop(name, object, b, c, metric);
+      const PairedRowComparison* paired = options_.Paired() ? Paired(base, cur, object) : nullptr;
+      for (GateMetric metric : options_.metrics) CheckDrop(name, object, b, c, metric, paired);
     }
     if (options_.exact) {
       if (options_.objects.empty()) ExtraRowsFail(base, cur);
@@ -146,8 +147,70 @@ class GateRunner {
     result_.notes.push_back(what + " (allowed by --allow-count-change)");
   }
 
+  // The paired bootstrap of current - baseline of `object`, computed once per method.
+  const PairedRowComparison* Paired(const MethodResult& base, const MethodResult& cur,
+                                    const std::string& object) {
+    if (paired_method_ != base.name) {
+      for (const auto& [m, source] :
+           {std::pair{&base, &result_.baseline_source}, std::pair{&cur, &result_.current_source}}) {
+        if (m->instances.empty()) {
+          throw InputError(*source, fmt::format("method '{}': instances", m->name),
+                           "per-instance records, which --require-significance and "
+                           "--min-detectable resample (this file has none: trimmed?)");
+        }
+      }
+      SummaryOptions summary = baseline_.options;
+      summary.bootstrap = PairedBootstrapSettings(baseline_, current_, result_.baseline_source,
+                                                  result_.current_source);
+      paired_rows_ = ComparePaired(cur.instances, base.instances, summary, result_.baseline_source);
+      baseline_intervals_ = Summarize(base.instances, summary).rows;
+      paired_method_ = base.name;
+      paired_confidence_ = summary.bootstrap.confidence;
+    }
+    for (const PairedRowComparison& row : paired_rows_) {
+      if (row.object == object) return &row;
+    }
+    return nullptr;
+  }
+
+  // Under GateOptions::Paired(): the interval of the change, and the verdict it implies.
+  void ApplyPaired(const PairedRowComparison& paired, GateMetric metric, double scale,
+                   GateCheck& check) {
+    const auto it = paired.metrics.find(*ParseSummaryMetric(GateMetricName(metric)));
+    if (it == paired.metrics.end()) return;
+    const PairedResult& r = it->second;
+    check.ci_lo = r.ci.lo * scale;
+    check.ci_hi = r.ci.hi * scale;
+    check.p_value = r.p_value;
+    const std::string interval =
+        fmt::format("{:g}% CI of the change [{}, {}], p = {:.3g}", 100.0 * paired_confidence_,
+                    Points(check.ci_lo), Points(check.ci_hi), r.p_value);
+    if (options_.require_significance && check.verdict == GateVerdict::kFail && check.ci_hi >= 0) {
+      check.verdict = GateVerdict::kWarn;
+      check.reason += fmt::format(", but not significant: {} includes 0", interval);
+      return;
+    }
+    if (check.verdict == GateVerdict::kFail) {
+      check.reason += " (" + interval + ")";
+      return;
+    }
+    // The test set's noise: half the width of the baseline value's own interval.
+    const auto row = baseline_intervals_.find(paired.object);
+    if (row == baseline_intervals_.end()) return;
+    const auto own = row->second.ci.find(it->first);
+    if (own == row->second.ci.end()) return;
+    const double detectable = 0.5 * (own->second.hi - own->second.lo) * scale;
+    if (options_.min_detectable && check.verdict == GateVerdict::kOk && detectable > check.limit) {
+      check.verdict = GateVerdict::kWarn;
+      check.reason = fmt::format(
+          "the test set cannot detect a drop of the limit {}: the baseline's {:g}% interval is "
+          "+-{} wide (smallest detectable drop)",
+          Points(check.limit), 100.0 * paired_confidence_, Points(detectable));
+    }
+  }
+
   void CheckDrop(const std::string& method, const std::string& object, const SummaryRow& b,
-                 const SummaryRow& c, GateMetric metric) {
+                 const SummaryRow& c, GateMetric metric, const PairedRowComparison* paired) {
     const double scale = GateUnitsScale(metric);
     const double b_stored =
         Finite(StoredMetricValue(b, metric), result_.baseline_source, method, object, metric);
@@ -178,6 +241,7 @@ class GateRunner {
       check.reason = fmt::format("improved by {} > {}: consider updating the baseline",
                                  Points(check.delta), Points(options_.warn_improvement));
     }
+    if (paired != nullptr) ApplyPaired(*paired, metric, scale, check);
     result_.checks.push_back(std::move(check));
   }
 
@@ -322,6 +386,10 @@ class GateRunner {
   const GateOptions& options_;
   GateResult& result_;
   std::set<std::string> checked_objects_;
+  std::string paired_method_;
+  std::vector<PairedRowComparison> paired_rows_;
+  SummaryRows baseline_intervals_;
+  double paired_confidence_ = 0.95;
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 // ResultsFile values; reporters (gate/gate_report.h) print the decision.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,11 @@ struct GateCheck {
   double limit = 0.0;     // drop: the allowed drop; floor: the minimum; exact: 0
   GateVerdict verdict = GateVerdict::kOk;
   std::string reason;  // why it failed or warned; empty when ok
+  // Drop checks under GateOptions::Paired(): the paired bootstrap of the change (gate units);
+  // NaN otherwise.
+  double ci_lo = std::numeric_limits<double>::quiet_NaN();
+  double ci_hi = std::numeric_limits<double>::quiet_NaN();
+  double p_value = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct GateResult {

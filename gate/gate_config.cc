@@ -154,6 +154,10 @@ bool GateOptions::Check(std::string* error) const {
     return false;
   };
   if (!exact && metrics.empty()) return fail("metrics is empty: name at least one metric");
+  if (exact && Paired()) {
+    return fail(fmt::format("{} = true: not with exact (zero tolerance has no noise to test)",
+                            require_significance ? "require_significance" : "min_detectable"));
+  }
   if (!IsNonNegative(max_drop)) return fail(FormatLimit("max_drop", max_drop));
   if (!IsNonNegative(per_object_max_drop)) {
     return fail(FormatLimit("per_object_max_drop", per_object_max_drop));
@@ -231,10 +235,11 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
   }
   const ConfigReader r(source);
   if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
-  r.OnlyKeys(root, "",
-             {"schema", "comment", "metrics", "methods", "objects", "max_drop",
-              "per_object_max_drop", "metric_limits", "object_limits", "floors", "warn_improvement",
-              "warn_near_limit", "exact", "allow_count_change", "allow_symmetric_change"});
+  r.OnlyKeys(
+      root, "",
+      {"schema", "comment", "metrics", "methods", "objects", "max_drop", "per_object_max_drop",
+       "metric_limits", "object_limits", "floors", "warn_improvement", "warn_near_limit", "exact",
+       "allow_count_change", "allow_symmetric_change", "require_significance", "min_detectable"});
   if (root.contains("schema")) {
     const std::string schema = r.String(root["schema"], "schema");
     if (schema != kConfigSchema) {
@@ -323,6 +328,12 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
   if (root.contains("exact")) options.exact = r.Bool(root["exact"], "exact");
   if (root.contains("allow_count_change")) {
     options.allow_count_change = r.Bool(root["allow_count_change"], "allow_count_change");
+  }
+  if (root.contains("require_significance")) {
+    options.require_significance = r.Bool(root["require_significance"], "require_significance");
+  }
+  if (root.contains("min_detectable")) {
+    options.min_detectable = r.Bool(root["min_detectable"], "min_detectable");
   }
   if (root.contains("allow_symmetric_change")) {
     options.allow_symmetric_change =

@@ -76,6 +76,15 @@ struct GateOptions {
   // valid only when nothing gated depends on the set: no add_or_adds_auc metric or floor, not
   // exact (gate/gate_conventions.h).
   bool allow_symmetric_change = false;
+  // Paired bootstrap of current - baseline on the same units (eval/bootstrap.h, with the files'
+  // bootstrap settings; docs/statistics.md). require_significance: a drop over its limit fails
+  // only when the interval of the change excludes 0 (lies below it); otherwise it warns.
+  // min_detectable: warn when half the width of the baseline value's own interval (about the
+  // smallest drop the test set can tell from noise) exceeds the drop limit. Both need per-instance
+  // records in both files.
+  bool require_significance = false;
+  bool min_detectable = false;
+  bool Paired() const { return require_significance || min_detectable; }
 
   // False with `error` naming the field, its value and the rule, e.g.
   // "max_drop = -1: must be a finite number >= 0".

@@ -177,26 +177,34 @@ void WriteGateJson(const GateResult& result, std::ostream& out) {
                                   {"warn_improvement", o.warn_improvement},
                                   {"warn_near_limit", o.warn_near_limit},
                                   {"allow_count_change", o.allow_count_change},
-                                  {"allow_symmetric_change", o.allow_symmetric_change}};
+                                  {"allow_symmetric_change", o.allow_symmetric_change},
+                                  {"require_significance", o.require_significance},
+                                  {"min_detectable", o.min_detectable}};
   root["counts"] = ordered_json{{"checks", result.checks.size()},
                                 {"failed", result.Count(GateVerdict::kFail)},
                                 {"warnings", result.Count(GateVerdict::kWarn)},
                                 {"ok", result.Count(GateVerdict::kOk)}};
   ordered_json checks = ordered_json::array();
   for (const GateCheck* c : result.Ordered()) {
-    checks.push_back(ordered_json{{"verdict", c->verdict == GateVerdict::kFail   ? "fail"
-                                              : c->verdict == GateVerdict::kWarn ? "warn"
-                                                                                 : "ok"},
-                                  {"kind", GateCheckKindName(c->kind)},
-                                  {"method", c->method},
-                                  {"object", c->object},
-                                  {"metric", c->quantity},
-                                  {"unit", c->unit},
-                                  {"baseline", Number(c->baseline)},
-                                  {"current", Number(c->current)},
-                                  {"delta", Number(c->delta)},
-                                  {"limit", c->limit},
-                                  {"reason", c->reason}});
+    ordered_json check = ordered_json{{"verdict", c->verdict == GateVerdict::kFail   ? "fail"
+                                                  : c->verdict == GateVerdict::kWarn ? "warn"
+                                                                                     : "ok"},
+                                      {"kind", GateCheckKindName(c->kind)},
+                                      {"method", c->method},
+                                      {"object", c->object},
+                                      {"metric", c->quantity},
+                                      {"unit", c->unit},
+                                      {"baseline", Number(c->baseline)},
+                                      {"current", Number(c->current)},
+                                      {"delta", Number(c->delta)},
+                                      {"limit", c->limit},
+                                      {"reason", c->reason}};
+    // Only under --require-significance / --min-detectable (docs/ci-gates.md).
+    if (!std::isnan(c->p_value)) {
+      check["ci"] = ordered_json::array({c->ci_lo, c->ci_hi});
+      check["p_value"] = c->p_value;
+    }
+    checks.push_back(std::move(check));
   }
   root["checks"] = std::move(checks);
   root["notes"] = result.notes;

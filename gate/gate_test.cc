@@ -1,6 +1,7 @@
 #include "gate/gate.h"
 
 #include <cmath>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -305,6 +306,83 @@ TEST(Gate, InvalidOptionsAreUsageErrors) {
   GateOptions options;
   options.max_drop = -1.0;
   EXPECT_THROW(RunGate(Sample(), Sample(), options), UsageError);
+}
+
+// Results files with per-instance records: 400 instances of one object, one per frame.
+ResultsFile WithInstances(const std::function<double(int)>& add_of_frame) {
+  ResultsFile f = Sample();
+  f.options.bootstrap.resamples = 400;
+  f.options.bootstrap.unit = BootstrapUnit::kInstance;
+  MethodResult& m = f.methods.at(0);
+  m.instances.clear();
+  for (int frame = 0; frame < 400; ++frame) {
+    InstanceRecord r;
+    r.frame = {48, frame};
+    r.object = "002_master_chef_can";
+    r.class_index = 1;
+    r.status = InstanceStatus::kMatched;
+    r.errors.add = r.errors.adds = add_of_frame(frame);
+    m.instances.push_back(r);
+  }
+  m.summary = Summarize(m.instances, f.options);
+  return f;
+}
+
+double Spread(int frame) { return 0.05 * static_cast<double>((frame * 37) % 100) / 100.0; }
+
+TEST(Gate, RequireSignificanceTurnsANoiseLevelDropIntoAWarning) {
+  const ResultsFile base = WithInstances(Spread);
+  // Two instances of 400 become misses: a drop of about 0.3 points, over a 0.1 limit, that a
+  // resample misses entirely about e^-2 = 14 % of the time: not significant at 95 %.
+  const ResultsFile cur = WithInstances([](int f) { return f == 10 || f == 20 ? 1.0 : Spread(f); });
+  GateOptions options;
+  options.metrics = {GateMetric::kAddAuc};
+  options.objects = {kAllObjects};
+  options.max_drop = 0.1;
+  EXPECT_EQ(Find(RunGate(base, cur, options), kAllObjects, "add_auc")->verdict, GateVerdict::kFail);
+  options.require_significance = true;
+  const GateResult r = RunGate(base, cur, options);
+  const GateCheck* c = Find(r, kAllObjects, "add_auc");
+  EXPECT_EQ(c->verdict, GateVerdict::kWarn) << c->reason;
+  EXPECT_NE(c->reason.find("not significant"), std::string::npos) << c->reason;
+  EXPECT_LE(c->ci_lo, c->delta);
+  EXPECT_EQ(c->ci_hi, 0.0);  // no resample improves
+  EXPECT_TRUE(r.Passed());
+  // Every distance 40 % larger: a significant drop still fails.
+  const ResultsFile worse = WithInstances([](int f) { return 1.4 * Spread(f); });
+  const GateResult worse_result = RunGate(base, worse, options);
+  const GateCheck* w = Find(worse_result, kAllObjects, "add_auc");
+  EXPECT_EQ(w->verdict, GateVerdict::kFail) << w->reason;
+  EXPECT_LT(w->ci_hi, 0.0);
+}
+
+TEST(Gate, MinDetectableWarnsWhenTheLimitIsWithinTheNoise) {
+  const ResultsFile base = WithInstances(Spread);
+  GateOptions options;
+  options.metrics = {GateMetric::kAddAuc};
+  options.objects = {kAllObjects};
+  options.min_detectable = true;
+  options.max_drop = 0.5;  // the interval of 400 spread-out instances is about +-1.4 points
+  const GateResult result = RunGate(base, base, options);
+  const GateCheck* c = Find(result, kAllObjects, "add_auc");
+  EXPECT_EQ(c->verdict, GateVerdict::kWarn);
+  EXPECT_NE(c->reason.find("cannot detect"), std::string::npos) << c->reason;
+  options.max_drop = 5.0;
+  EXPECT_EQ(Find(RunGate(base, base, options), kAllObjects, "add_auc")->verdict, GateVerdict::kOk);
+}
+
+TEST(Gate, PairedChecksNeedInstancesAndTheSameBootstrapSettings) {
+  const ResultsFile base = WithInstances(Spread);
+  ResultsFile cur = base;
+  cur.options.bootstrap.seed = 2;
+  GateOptions options;
+  options.require_significance = true;
+  EXPECT_NE(InputErrorOf(base, cur, options).find("options.bootstrap"), std::string::npos);
+  cur = base;
+  cur.methods[0].instances.clear();
+  EXPECT_NE(InputErrorOf(base, cur, options).find("per-instance records"), std::string::npos);
+  options.exact = true;
+  EXPECT_THROW(RunGate(base, base, options), UsageError);
 }
 
 }  // namespace

@@ -15,7 +15,8 @@ const char* const kEmbeddedPublishedTsv = R\"posebench_tsv(@POSEBENCH_PUBLISHED_
 
 posebench_library(posebench_reports
   SRCS html_report.cc method_set.cc plot.cc plot_png.cc published.cc table.cc table_inputs.cc
-       table_writers.cc tables.cc compare_table.cc reference_values.cc scene_table.cc
+       table_writers.cc tables.cc compare_table.cc paired_table.cc reference_values.cc
+       scene_table.cc
        ${POSEBENCH_PUBLISHED_CC}
   DEPS posebench_eval posebench_metrics posebench_core posebench_opencv
        nlohmann_json::nlohmann_json fmt::fmt)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -209,7 +211,32 @@ Plot BuildPlot(const MethodSet& methods, PlotMetric metric, const std::string& o
                                              : std::string());
     s.x = thresholds;
     s.y = AccuracyAtThresholds(errors, thresholds);
+    if (object == kAllObjects && file_options.bootstrap.Enabled()) {
+      // The units of the ALL row's intervals (eval/summary.cc CollectRowUnits), same draws.
+      std::map<UnitKey, std::vector<double>> units;
+      std::map<std::tuple<int, int, int>, int> seen;
+      size_t k = 0;
+      for (const InstanceRecord& r : m.result.instances) {
+        const int occurrence = seen[{r.frame.scene, r.frame.frame, r.class_index}]++;
+        units[UnitOf(r.frame.scene, r.frame.frame, r.class_index, occurrence,
+                     file_options.bootstrap)]
+            .push_back(errors[k++]);
+      }
+      std::vector<std::vector<double>> unit_errors;
+      for (auto& [key, e] : units) unit_errors.push_back(std::move(e));
+      const CurveBand band =
+          AccuracyBand(unit_errors, thresholds, kAllObjects, file_options.bootstrap);
+      s.y_lo = band.lo;
+      s.y_hi = band.hi;
+    }
     plot.series.push_back(std::move(s));
+  }
+  for (const ReportMethod& m : methods.methods()) {
+    if (object == kAllObjects && m.file->options.bootstrap.Enabled()) {
+      plot.legend_title +=
+          fmt::format("; bands: {:g}% bootstrap", 100.0 * m.file->options.bootstrap.confidence);
+      break;
+    }
   }
   return plot;
 }
@@ -264,6 +291,19 @@ void WriteSvg(const Plot& plot, std::ostream& out, bool inline_svg) {
       "<text x=\"16\" y=\"{0}\" font-size=\"13\" text-anchor=\"middle\" fill=\"#111111\" "
       "transform=\"rotate(-90 16 {0})\">{1}</text>\n",
       kTop + kPlotH / 2, HtmlEscape(plot.y_label));
+  // Bootstrap bands under the curves.
+  for (const PlotSeries& s : plot.series) {
+    if (s.y_lo.size() != s.x.size() || s.y_hi.size() != s.x.size()) continue;
+    out << "<polygon fill=\"" << s.color
+        << "\" fill-opacity=\"0.18\" stroke=\"none\" class=\"band\" points=\"";
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      out << fmt::format("{}{:.2f},{:.2f}", i ? " " : "", px(s.x[i]), py(s.y_hi[i]));
+    }
+    for (size_t i = s.x.size(); i-- > 0;) {
+      out << fmt::format(" {:.2f},{:.2f}", px(s.x[i]), py(s.y_lo[i]));
+    }
+    out << "\"/>\n";
+  }
   // Curves.
   for (const PlotSeries& s : plot.series) {
     out << "<polyline fill=\"none\" stroke=\"" << s.color

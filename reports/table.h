@@ -14,6 +14,9 @@ struct TableCell {
   bool bold = false;
   bool underline = false;
   bool flagged = false;  // a dagger: e.g. an AUC over too few instances (the table's notes say)
+  // A double dagger: not significantly different from a reference column's value (the paired
+  // bootstrap interval of the difference includes 0; table --significance).
+  bool not_significant = false;
 };
 
 struct TableColumn {

@@ -174,7 +174,8 @@ void WriteMarkdown(const std::vector<Table>& tables, std::ostream& out) {
         std::string text = cell.value ? FormatValue(*cell.value, t.columns[c]) : kEnDash;
         if (cell.underline) text = "<ins>" + text + "</ins>";
         if (cell.bold) text = "**" + text + "**";
-        if (cell.flagged) text += "\xE2\x80\xA0";  // dagger
+        if (cell.flagged) text += "\xE2\x80\xA0";          // dagger
+        if (cell.not_significant) text += "\xE2\x80\xA1";  // double dagger
         out << ' ' << text << " |";
       }
       out << '\n';
@@ -233,6 +234,7 @@ void WriteLatex(const std::vector<Table>& tables, std::ostream& out, bool standa
         if (cell.underline) text = "\\underline{" + text + "}";
         if (cell.bold) text = "\\textbf{" + text + "}";
         if (cell.flagged) text += "$^\\dagger$";
+        if (cell.not_significant) text += "$^\\ddagger$";
         out << " & " << text;
       }
       out << " \\\\\n";
@@ -292,6 +294,7 @@ void WriteJson(const std::vector<Table>& tables, std::ostream& out) {
              {"bold", cell.bold},
              {"underline", cell.underline},
              {"flagged", cell.flagged}});
+        if (cell.not_significant) cells.back()["not_significant"] = true;
       }
       rows.push_back({{"name", t.rows[r]}, {"cells", std::move(cells)}});
     }
@@ -358,6 +361,7 @@ void WriteHtmlTables(const std::vector<Table>& tables, std::ostream& out) {
         if (cell.underline) text = "<u>" + text + "</u>";
         if (cell.bold) text = "<b>" + text + "</b>";
         if (cell.flagged) text += "<sup>\xE2\x80\xA0</sup>";
+        if (cell.not_significant) text += "<sup>\xE2\x80\xA1</sup>";
         out << "<td class=\"" << cls << "\">" << text << "</td>";
       }
       out << "</tr>\n";

@@ -214,6 +214,16 @@ Table BuildObjectsTable(const MethodSet& methods, const ObjectsTableOptions& opt
     }
   }
   reports_internal::AddConventionNotes(methods, reference != nullptr, t);
+  if (!options.significance_reference.empty()) {
+    MarkNotSignificant(
+        methods, options.significance_reference,
+        [&](size_t, size_t c) -> std::optional<SignificanceCell> {
+          const ColumnSource& cs = column_sources[c];
+          if (cs.source->measured == nullptr) return std::nullopt;
+          return SignificanceCell{cs.source->measured, cs.metric};
+        },
+        t);
+  }
   return t;
 }
 

@@ -6,6 +6,7 @@
 //   framerate - Table 3: measured frame rates beside the published ones (BuildFramerateTable)
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -42,6 +43,9 @@ struct ObjectsTableOptions {
   std::vector<MethodGroup> groups;
   std::optional<ReferenceSpec> reference;
   int min_instances = kDefaultMinInstances;  // AUC cells over fewer instances are flagged
+  // A measured method: every other measured method's cell whose paired bootstrap difference
+  // from this method's includes 0 gets a double dagger and a note (table --significance).
+  std::string significance_reference;
 };
 Table BuildObjectsTable(const MethodSet& methods, const ObjectsTableOptions& options);
 
@@ -62,6 +66,25 @@ MethodMapping ParseMethodMapping(const std::vector<std::string>& texts);  // NAM
 Table BuildCompareTable(const MethodSet& methods, const ReferenceSpec& reference,
                         const MethodMapping& mapping, const std::vector<SummaryMetric>& metrics,
                         int min_instances = kDefaultMinInstances);
+
+// "paired": per object and ALL, method `a` minus method `b` (names in `methods`) with the
+// paired bootstrap interval and p-value (eval/summary.h ComparePaired; docs/statistics.md),
+// under the files' bootstrap settings (PairedBootstrapSettings). Differences whose interval
+// includes 0 are flagged with a dagger. InputError for a file without instance records or
+// with other instances; UsageError for an unknown name.
+Table BuildPairedTable(const MethodSet& methods, const std::string& a, const std::string& b,
+                       const std::vector<SummaryMetric>& metrics);
+
+// Marks the cells of `table` (TableCell::not_significant) where `cell(r, c)` names a measured
+// method other than `reference` and a metric (else nullopt) whose paired difference from
+// `reference` on row r includes 0; adds the note. Used by BuildObjectsTable.
+struct SignificanceCell {
+  const ReportMethod* method;
+  SummaryMetric metric;
+};
+void MarkNotSignificant(
+    const MethodSet& methods, const std::string& reference,
+    const std::function<std::optional<SignificanceCell>(size_t r, size_t c)>& cell, Table& table);
 
 // "stats": n, misses, invalid, ADD < 2 cm, ADD-S < 2 cm (%) per object and method;
 // "events": estimates, duplicates, ignored, invalid estimates, missing frames per method.

@@ -38,7 +38,7 @@ posebench_library(posebench_report_fixture SRCS report_fixture.cc
 target_compile_definitions(posebench_report_fixture
   PUBLIC POSEBENCH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 foreach(report_test report_table_test report_plot_test report_browser_test
-    report_conventions_test)
+    report_conventions_test report_statistics_test)
   posebench_test(${report_test}
     SRCS ${report_test}.cc
     DEPS posebench_report_fixture posebench_reports nlohmann_json::nlohmann_json posebench_opencv

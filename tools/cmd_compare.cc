@@ -21,6 +21,7 @@ struct CompareArgs {
   std::string metric = "add_auc,adds_auc";
   int min_instances = kDefaultMinInstances;
   std::string symmetric;
+  std::string paired;  // "A,B": A minus B with the paired bootstrap instead of the published
   std::string format = "md";
   std::string out;
 };
@@ -38,8 +39,17 @@ int RunCompare(const CompareArgs& args) {
   if (!args.method_file.empty()) mapping = ReadMethodMappingFile(args.method_file);
   for (auto& pair : ParseMethodMapping(args.mappings)) mapping.push_back(std::move(pair));
   const std::vector<SummaryMetric> metrics = ParseTableMetrics(args.metric);
-  const std::vector<Table> tables = {
-      BuildCompareTable(methods, reference, mapping, metrics, args.min_instances)};
+  std::vector<Table> tables;
+  if (!args.paired.empty()) {
+    const std::vector<std::string> pair = SplitCommaList(args.paired);
+    if (pair.size() != 2 || pair[0] == pair[1]) {
+      throw UsageError(
+          fmt::format("--paired: expected A,B, two method names, got '{}'", args.paired));
+    }
+    tables.push_back(BuildPairedTable(methods, pair[0], pair[1], metrics));
+  } else {
+    tables.push_back(BuildCompareTable(methods, reference, mapping, metrics, args.min_instances));
+  }
   if (args.out.empty()) {
     WriteTables(tables, format, std::cout);
   } else {
@@ -51,7 +61,8 @@ int RunCompare(const CompareArgs& args) {
 }  // namespace
 
 Command CompareCommand() {
-  return {"compare", "per object, measured minus published AUCs", [](CLI::App& app) -> RunFunction {
+  return {"compare", "per object, measured minus published AUCs (or --paired A,B)",
+          [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<CompareArgs>();
             app.add_option("--results", args->results,
                            "results files (posebench.results/1), repeatable; PATH, NAME=PATH or "
@@ -76,6 +87,11 @@ Command CompareCommand() {
             app.add_option("--min-instances", args->min_instances,
                            "flag AUCs over fewer instances with a dagger")
                 ->capture_default_str();
+            app.add_option("--paired", args->paired,
+                           "A,B: instead of the published numbers, method A minus method B per "
+                           "object and ALL with the paired bootstrap interval and p-value "
+                           "(docs/statistics.md); any --metric")
+                ->type_name("A,B");
             app.add_option("--format", args->format, "md, latex, csv, json or html")
                 ->capture_default_str();
             app.add_option("--out", args->out, "output file")->default_str("standard output");

@@ -35,6 +35,8 @@ struct GateFlags {
   bool exact = false;
   bool allow_count_change = false;
   bool allow_symmetric_change = false;
+  bool require_significance = false;
+  bool min_detectable = false;
   bool verbose = false;
   bool quiet = false;
   std::string format = "text";
@@ -85,6 +87,8 @@ GateOptions BuildOptions(const GateFlags& f) {
   if (f.exact) options.exact = true;
   if (f.allow_count_change) options.allow_count_change = true;
   if (f.allow_symmetric_change) options.allow_symmetric_change = true;
+  if (f.require_significance) options.require_significance = true;
+  if (f.min_detectable) options.min_detectable = true;
   // A config file's values are checked (and named) by ReadGateConfig; what fails here came
   // from a flag.
   CheckOptions(options, FlagNames()
@@ -95,6 +99,8 @@ GateOptions BuildOptions(const GateFlags& f) {
                             .Add("warn_improvement", "--warn-improvement")
                             .Add("warn_near_limit", "--warn-near-limit")
                             .Add("exact", "--exact")
+                            .Add("require_significance", "--require-significance")
+                            .Add("min_detectable", "--min-detectable")
                             .Add("allow_symmetric_change", "--allow-symmetric-change"));
   return options;
 }
@@ -191,6 +197,12 @@ Command GateCommand() {
             app.add_flag("--allow-symmetric-change", f->allow_symmetric_change,
                          "gate files evaluated with different --symmetric sets; only with "
                          "--metric limited to ADD and ADD-S metrics (otherwise exit 2)");
+            app.add_flag("--require-significance", f->require_significance,
+                         "a drop over its limit fails only when the paired bootstrap interval "
+                         "of the change excludes 0; otherwise it warns (docs/statistics.md)");
+            app.add_flag("--min-detectable", f->min_detectable,
+                         "warn where the test set cannot detect a drop of the limit: half the "
+                         "width of the baseline value's interval exceeds it");
             app.add_option("--format", f->format,
                            "text, or github to add ::error/::warning annotation lines")
                 ->check(OneOf({"text", "github"}, "format"))

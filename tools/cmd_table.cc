@@ -33,6 +33,7 @@ struct TableArgs {
   std::string ablation;
   std::string framerates;
   bool latex_fragment = false;
+  std::string significance;  // a measured method: mark values not significantly different
 };
 
 void Emit(const std::vector<Table>& tables, const TableArgs& args) {
@@ -92,6 +93,9 @@ int RunTable(const TableArgs& args) {
   set_options.methods = SplitCommaList(args.methods);
   set_options.symmetric = args.symmetric;
   const MethodSet methods = MethodSet::Load(set_options);
+  if (!args.significance.empty() && (args.kind != "objects" || !args.by.empty())) {
+    throw UsageError("--significance: only with --kind objects and no --by");
+  }
   if (args.kind == "stats") {
     Emit(BuildStatsTables(methods), args);
     return 0;
@@ -110,6 +114,7 @@ int RunTable(const TableArgs& args) {
   for (const std::string& g : args.groups) options.groups.push_back(ParseMethodGroup(g));
   options.reference = reference;
   options.min_instances = args.min_instances;
+  options.significance_reference = args.significance;
   Emit({BuildObjectsTable(methods, options)}, args);
   return 0;
 }
@@ -126,6 +131,11 @@ Command TableCommand() {
             app.add_option("--kind", args->kind,
                            "objects (Tables 1/2), stats, ablation (Table 4) or framerate (Table 3)")
                 ->capture_default_str();
+            app.add_option("--significance", args->significance,
+                           "METHOD: mark (double dagger, with a note) every other measured "
+                           "method's value whose paired bootstrap difference from METHOD's "
+                           "includes 0 (docs/statistics.md)")
+                ->type_name("METHOD");
             app.add_option("--by", args->by,
                            "scene: one row per scene (sequence) instead of per object")
                 ->check(CLI::IsMember({"scene"}));
