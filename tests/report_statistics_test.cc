@@ -24,7 +24,8 @@ TEST_F(ReportStatisticsTest, FixtureCarriesIntervals) {
   const ResultsFile file = ReadResultsJson(results_);
   EXPECT_EQ(file.options.bootstrap.resamples, 1000);
   const SummaryRow& all = file.methods[0].summary.rows.at(kAllObjects);
-  ASSERT_EQ(all.ci.size(), 6u);
+  ASSERT_EQ(all.ci.size(), 5u);  // no diameters in the fixture: no add_or_adds_lt_01d
+  EXPECT_EQ(all.ci.count(SummaryMetric::kAddOrAddsLt01d), 0u);
   EXPECT_LE(all.ci.at(SummaryMetric::kAddAuc).lo, all.add_auc);
   EXPECT_GE(all.ci.at(SummaryMetric::kAddAuc).hi, all.add_auc);
 }
