@@ -40,3 +40,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/vgg16_random.onnx
   DEPENDS ${PROJECT_SOURCE_DIR}/scripts/make-onnx-fixtures
   COMMENT "Exporting a random-weight VGG16 backbone (python3-torch)")
 add_custom_target(features_bench_vgg16 DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/vgg16_random.onnx)
+
+posebench_bench(bootstrap_bench
+  SRCS bootstrap_bench.cc
+  DEPS posebench_eval posebench_loaders posebench_core)
