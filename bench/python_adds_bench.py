@@ -4,7 +4,8 @@
 Times posebench.Models.adds over a batch of B poses (default 10 000, near-ground-truth: a few
 degrees and about 1 cm off) against posebench._bench_adds_cpp, a plain C++ loop over the same
 poses converted to C++ beforehand (ModelIndex::MeanNearestDistance per pose, as evaluate runs
-it). Both run on one thread; the fastest of --repeats runs counts. The ratio is the cost of the
+it). Both run on one thread and are timed in thread CPU time (time.thread_time and
+CLOCK_THREAD_CPUTIME_ID), interleaved; the fastest of --repeats runs counts. The ratio is the cost of the
 binding: argument checks, reading the numpy arrays in place, the result array.
 
 usage: PYTHONPATH=build/python python3 bench/python_adds_bench.py [--models DIR] [--obj NAME]
@@ -35,12 +36,21 @@ def quat_to_matrix(q):
     ], 1)
 
 
+def quat_mul(a, b):
+    """Hamilton products of w-first quaternions: R(quat_mul(a, b)) = R(a) @ R(b)."""
+    aw, ax, ay, az = a.T
+    bw, bx, by, bz = b.T
+    return np.stack([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw],
+                    axis=1)
+
+
 def best_of(repeats, fn):
     best = float("inf")
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.thread_time()
         out = fn()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.thread_time() - start)
     return best, out
 
 
@@ -70,12 +80,16 @@ def main():
     t_gt = rng.uniform([-0.1, -0.1, 0.6], [0.1, 0.1, 1.0], size=(n, 3))
     t_est = t_gt + rng.normal(scale=0.006, size=(n, 3))
 
-    cpp, cpp_sum = posebench._bench_adds_cpp(models, args.obj, r_est, t_est, r_gt, t_gt,
-                                             args.repeats)
-    py, errors = best_of(args.repeats, lambda: models.adds(args.obj, r_est, t_est, r_gt, t_gt))
+    # Interleaved (C++, then Python, R times), fastest of each: a busy machine slows both alike.
+    q32, t32 = quat_mul(q_est, q_gt).astype(np.float32), t_est.astype(np.float32)
+    cpp = py = py32 = float("inf")
+    for _ in range(args.repeats):
+        seconds, cpp_sum = posebench._bench_adds_cpp(models, args.obj, r_est, t_est, r_gt, t_gt, 1)
+        cpp = min(cpp, seconds)
+        seconds, errors = best_of(1, lambda: models.adds(args.obj, r_est, t_est, r_gt, t_gt))
+        py = min(py, seconds)
+        py32 = min(py32, best_of(1, lambda: models.adds(args.obj, q32, t32, r_gt, t_gt))[0])
     assert abs(errors.sum() - cpp_sum) <= 1e-9 * abs(cpp_sum), "not the same work"
-    r32, t32 = r_est.astype(np.float32), t_est.astype(np.float32)
-    py32, _ = best_of(args.repeats, lambda: models.adds(args.obj, r32, t32, r_gt, t_gt))
     calls = min(n, 2000)
     single, _ = best_of(1, lambda: [models.adds(args.obj, r_est[i:i + 1], t_est[i:i + 1],
                                                 r_gt[i:i + 1], t_gt[i:i + 1])
@@ -86,7 +100,7 @@ def main():
     print(f"C++ loop (same process)           {cpp * 1e3:9.2f} ms  {cpp / n * 1e6:7.3f} us/pose")
     print(f"Models.adds float64 (B,3,3)       {py * 1e3:9.2f} ms  {py / n * 1e6:7.3f} us/pose"
           f"  ratio {py / cpp:.3f}")
-    print(f"Models.adds float32 R, t          {py32 * 1e3:9.2f} ms  {py32 / n * 1e6:7.3f} us/pose"
+    print(f"Models.adds float32 q_wxyz, t     {py32 * 1e3:9.2f} ms  {py32 / n * 1e6:7.3f} us/pose"
           f"  ratio {py32 / cpp:.3f}")
     print(f"{calls} calls of Models.adds, B = 1 {single * 1e3:9.2f} ms  "
           f"{single / calls * 1e6:7.3f} us/pose  ratio {single / calls / (cpp / n):.3f}")

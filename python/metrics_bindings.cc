@@ -1,6 +1,7 @@
 // posebench.Models (ADD, ADD-S, projection error over batches of poses), rot_err_deg, trans_err,
 // auc and accuracy_curve: metrics/ behind numpy arrays (docs/python.md).
-#include <chrono>
+#include <time.h>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -278,8 +279,9 @@ void BindMetrics(py::module_& m) {
       "COUNT values evenly spaced from 0 to max_threshold.");
 
   // For bench/python_adds_bench.py only: the same ADD-S batch as Models.adds, as a plain C++
-  // loop over poses converted beforehand (not timed), timed with steady_clock; the fastest of
-  // `repeats` runs, in seconds, and the sum of the errors (to check it did the same work).
+  // loop over poses converted beforehand (not timed), timed in thread CPU time (as the script
+  // times the Python call: time.thread_time, robust to a busy machine); the fastest of `repeats`
+  // runs, in seconds, and the sum of the errors (to check it did the same work).
   m.def(
       "_bench_adds_cpp",
       [](const Models& self, const std::string& obj, const py::array& r_est, const py::array& t_est,
@@ -297,13 +299,17 @@ void BindMetrics(py::module_& m) {
         double best = PoseErrors::kInf;
         double sum = 0.0;
         for (int r = 0; r < repeats; ++r) {
-          const auto start = std::chrono::steady_clock::now();
+          timespec start;
+          clock_gettime(CLOCK_THREAD_CPUTIME_ID, &start);
           std::vector<double> errors(est_poses.size());
           for (size_t i = 0; i < est_poses.size(); ++i) {
             errors[i] = index.MeanNearestDistance(gt_poses[i], est_poses[i]);
           }
-          const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
-          best = std::min(best, took.count());
+          timespec end;
+          clock_gettime(CLOCK_THREAD_CPUTIME_ID, &end);
+          const double took = static_cast<double>(end.tv_sec - start.tv_sec) +
+                              1e-9 * static_cast<double>(end.tv_nsec - start.tv_nsec);
+          best = std::min(best, took);
           sum = 0.0;
           for (const double e : errors) sum += e;
         }
