@@ -48,7 +48,7 @@ struct GateResult {
 };
 
 // Runs every check of `options` (see GateOptions). Throws InputError naming the file (by its
-// source name) for unusable input: a schema other than posebench.results/2 or /1, a method or object
+// source name) for unusable input: an unknown results schema (not /2 or /1), a method or object
 // to check that the baseline or the current file lacks, a floor on a missing method or object,
 // a non-finite value, a changed instance count n (unless options.allow_count_change or exact).
 // Throws UsageError when options fail GateOptions::Check.

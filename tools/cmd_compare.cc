@@ -54,7 +54,7 @@ Command CompareCommand() {
   return {"compare", "per object, measured minus published AUCs", [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<CompareArgs>();
             app.add_option("--results", args->results,
-                           "results files (posebench.results/2 or /1), repeatable; PATH, NAME=PATH or "
+                           "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
                            "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
                 ->required();
             app.add_option("--reference", args->reference,

@@ -93,7 +93,7 @@ Command PlotCommand() {
   return {"plot", "accuracy-threshold curves (SVG, PNG) from results files",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<PlotArgs>();
-            app.add_option("--results", args->results, "results files (posebench.results/2 or /1)")
+            app.add_option("--results", args->results, "results files (posebench.results/2)")
                 ->required();
             app.add_option("--out", args->out, "output folder")->required();
             app.add_option("--format", args->format, "svg, png or svg,png")->capture_default_str();

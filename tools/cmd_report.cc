@@ -74,10 +74,9 @@ Command ReportCommand() {
   return {"report", "one self-contained HTML page: tables, plots and provenance",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<ReportArgs>();
-            app.add_option(
-                   "--results", args->results,
-                   "results files (posebench.results/2 or /1), repeatable; PATH, NAME=PATH or "
-                   "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
+            app.add_option("--results", args->results,
+                           "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
+                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
                 ->required();
             app.add_option("--out", args->out, "output folder (writes report.html)")->required();
             app.add_option("--methods", args->methods, "comma-separated method names")

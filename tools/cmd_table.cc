@@ -121,7 +121,7 @@ Command TableCommand() {
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<TableArgs>();
             app.add_option("--results", args->results,
-                           "results files (posebench.results/2 or /1), repeatable; PATH, NAME=PATH or "
+                           "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
                            "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load");
             app.add_option("--kind", args->kind,
                            "objects (Tables 1/2), stats, ablation (Table 4) or framerate (Table 3)")
