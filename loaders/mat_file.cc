@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -217,6 +218,46 @@ void RequireFinite(const std::string& file, const MatArray& array) {
   }
 }
 
+// matio opens whatever is not MAT v5 or v7.3 as MAT v4 and allocates each variable's name and
+// data from its 20-byte header (type, mrows, ncols, imagf, namlen) before checking them against
+// the file: fuzzed files asked for 1.6 and 2 GB there. Every v4 header is walked first and must
+// fit in the file (the byte order as matio takes it: the type word M*1000+O*100+P*10+T is
+// below 5000 in the file's own order).
+static void CheckMat4Headers(const std::string& open_path, const std::string& path) {
+  std::ifstream in(open_path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 20 || bytes.compare(0, 6, "MATLAB") == 0) return;  // matio decides
+  const auto word = [&](size_t at, bool big) {
+    uint32_t v = 0;
+    for (size_t k = 0; k < 4; ++k) {
+      const auto byte = static_cast<unsigned char>(bytes[at + (big ? k : 3 - k)]);
+      v = v << 8 | byte;
+    }
+    return v;
+  };
+  const bool big = word(0, false) >= 5000;
+  uint64_t offset = 0;
+  for (int variable = 1; offset + 20 <= bytes.size(); ++variable) {
+    const uint32_t type = word(offset, big);
+    const uint64_t rows = word(offset + 4, big), cols = word(offset + 8, big);
+    const uint64_t parts = word(offset + 12, big) != 0 ? 2 : 1;
+    const uint64_t name_length = word(offset + 16, big);
+    static constexpr uint64_t kSize[] = {8, 4, 4, 2, 2, 1};
+    const uint32_t p = type / 10 % 10;
+    const uint64_t element = p < 6 ? kSize[p] : 8;
+    const uint64_t left = bytes.size() - offset - 20;
+    const bool fits = name_length <= left && rows <= left && cols <= left && rows * cols <= left &&
+                      rows * cols * element * parts <= left - name_length;
+    if (type >= 5000 || !fits) {
+      throw InputError(path, fmt::format("variable {}", variable),
+                       fmt::format("expected a MAT file, but as MAT v4 its header (type {}, {}x{}, "
+                                   "name length {}) does not fit in the file's {} bytes",
+                                   type, rows, cols, name_length, bytes.size()));
+    }
+    offset += 20 + name_length + rows * cols * element * parts;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // MatFile
 
@@ -372,6 +413,7 @@ MatFile MatFile::Open(std::unique_ptr<Impl> impl) {
   // naming the variable that is cut) without matio.
   impl->v5 = mat_v5::File::Open(impl->open_path, path);
   if (impl->v5 != nullptr) return MatFile(std::move(impl));
+  CheckMat4Headers(impl->open_path, path);
   impl->OpenMatio();
   if (Mat_GetVersion(impl->mat) == MAT_FT_MAT4 && impl->Names().empty()) {
     // matio opens any file it cannot otherwise place (an empty one included) as MAT v4.
