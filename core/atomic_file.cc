@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "core/cancel.h"
 #include "core/error.h"
 
 namespace posebench {
@@ -31,6 +32,7 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
     out.flush();
     if (!out) throw InputError(path, "", "write failed (disk full?)");
     out.close();
+    ThrowIfCancelled();  // Ctrl-C while writing: the old file stays (core/cancel.h)
     fs::rename(temporary, target, ec);
     if (ec)
       throw InputError(path, "", fmt::format("cannot rename temporary file: {}", ec.message()));
@@ -76,21 +78,27 @@ void ReplaceDirectory(const std::string& staging, const std::string& target) {
 
 }  // namespace
 
+void CheckDirectoryReplaceable(const std::string& path, const std::string& marker) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(target))) return;
+  if (!fs::is_directory(target)) throw InputError(path, "", "a folder (it is a file)");
+  if (!fs::is_empty(target, ec) && !fs::exists(target / marker)) {
+    throw InputError(path, "",
+                     fmt::format("an empty folder or a previous output (with {}); it holds "
+                                 "other files, so it is not replaced: choose a new folder or "
+                                 "remove it",
+                                 marker));
+  }
+}
+
 void WriteDirectoryAtomically(const std::string& path, const std::string& marker,
                               const std::function<void(const std::string& staging)>& write) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   std::error_code ec;
-  if (fs::exists(fs::symlink_status(target))) {
-    if (!fs::is_directory(target)) throw InputError(path, "", "a folder (it is a file)");
-    if (!fs::is_empty(target, ec) && !fs::exists(target / marker)) {
-      throw InputError(path, "",
-                       fmt::format("an empty folder or a previous output (with {}); it holds "
-                                   "other files, so it is not replaced: choose a new folder or "
-                                   "remove it",
-                                   marker));
-    }
-  }
+  CheckDirectoryReplaceable(path, marker);
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
   const std::string staging = TemporaryName(path, "tmp");
   fs::remove_all(staging, ec);  // left by an earlier process with our pid
@@ -100,6 +108,7 @@ void WriteDirectoryAtomically(const std::string& path, const std::string& marker
   }
   try {
     write(staging);
+    ThrowIfCancelled();
     ReplaceDirectory(staging, path);
   } catch (...) {
     fs::remove_all(staging, ec);

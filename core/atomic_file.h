@@ -12,7 +12,8 @@ namespace posebench {
 // Calls `write` with a stream on "<path>.tmp-<pid>"; on success flushes and renames onto `path`.
 // If `write` throws, or the stream fails, the temporary is removed and the exception (or an
 // InputError naming the path) propagates; `path` is untouched. Creates missing parent folders.
-// A SIGKILL leaves at most the temporary "<path>.tmp-<pid>" beside an intact `path`.
+// A SIGKILL leaves at most the temporary "<path>.tmp-<pid>" beside an intact `path`. After
+// Ctrl-C (core/cancel.h) the file is not renamed: Cancelled is thrown, `path` stays as it was.
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 // A multi-file output (a folder) replaced in one step. Calls `write` with a fresh staging folder
@@ -20,7 +21,7 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
 // `path`: a plain rename when `path` does not exist, otherwise an exchange of the two names
 // (Linux renameat2 RENAME_EXCHANGE) after which the old output is deleted. At every moment
 // `path` holds the complete old or the complete new output. If `write` throws, the staging
-// folder is removed and the exception propagates; `path` is untouched.
+// folder is removed and the exception propagates; `path` is untouched (also after Ctrl-C).
 //
 // An existing `path` is replaced only when it is empty or holds `marker` (a file every output of
 // this kind has, e.g. "synth.json"): anything else is an InputError, so that `--out ~` never
@@ -29,6 +30,10 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
 // never half-written).
 void WriteDirectoryAtomically(const std::string& path, const std::string& marker,
                               const std::function<void(const std::string& staging)>& write);
+
+// The check WriteDirectoryAtomically makes first (InputError when `path` is a file, or a folder
+// that is neither empty nor holds `marker`); for commands that work long before they write.
+void CheckDirectoryReplaceable(const std::string& path, const std::string& marker);
 
 // Reads a whole file; InputError naming the path when it cannot be opened.
 std::string ReadFileToString(const std::string& path);

@@ -1,10 +1,15 @@
 #include "core/cancel.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
+#include <filesystem>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 
@@ -38,6 +43,21 @@ TEST(Cancel, ProgressAddThrowsOnceRequested) {
   EXPECT_THROW(progress.Add(), Cancelled);
   ResetCancelForTesting();
   EXPECT_NO_THROW(ThrowIfCancelled());
+}
+
+TEST(Cancel, AnInterruptedWriteKeepsTheOldFile) {
+  const std::string path = ::testing::TempDir() + "/cancel_test_out.txt";
+  ResetCancelForTesting();
+  WriteFileAtomically(path, [](std::ostream& out) { out << "old"; });
+  EXPECT_THROW(WriteFileAtomically(path,
+                                   [](std::ostream& out) {
+                                     out << "new";
+                                     RequestCancel();  // Ctrl-C while the file is written
+                                   }),
+               Cancelled);
+  ResetCancelForTesting();
+  EXPECT_EQ(ReadFileToString(path), "old");
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp-" + std::to_string(::getpid())));
 }
 
 TEST(Cancel, SigintSetsTheFlagOnly) {

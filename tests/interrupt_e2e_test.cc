@@ -229,5 +229,20 @@ TEST_F(Interrupt, SigintAndSigtermStopALongRunWithExit130AndLeaveNothing) {
   }
 }
 
+TEST_F(Interrupt, SynthAndAblateRefuseToReplaceAFolderThatIsNotTheirOutput) {
+  const std::string mine = dir_ + "/mine";
+  testing_support::WriteText(mine + "/notes.txt", "keep me");
+  CliResult r = RunPosebench(SynthArgs(mine, 1));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("synth.json"), std::string::npos) << r.err;
+  r = RunPosebench({"ablate", "--dataset", *refs_dir_ + "/ref1", "--predictor", "posecnn", "--set",
+                    "path=" + *refs_dir_ + "/ref1/results_PoseCNN_RSS2018", "--lengths", "1",
+                    "--quiet", "--out", mine});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ablation.json"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(mine + "/notes.txt"), "keep me");
+  EXPECT_EQ(RemoveLeftovers(dir_, "mine", {}), 0);
+}
+
 }  // namespace
 }  // namespace posebench

@@ -44,6 +44,7 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   spec.name = args.name;
   std::string error;
   if (!RunSettings{1, spec.step}.Check(&error)) throw UsageError("--" + error);
+  CheckDirectoryReplaceable(args.out, "ablation.json");  // before the work, not after it
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.run.dataset, args.run.layout);
   // Made once here to check the options and learn the predictor's needs before any work.
   const std::unique_ptr<Predictor> probe =
