@@ -51,7 +51,7 @@ TEST(DenseFusionDumpErrors, RowCountMismatchNamesBothFiles) {
   {
     MatWriter out = MatWriter::Create(rois_dir + "/000000.mat", MatCompression::kZlib);
     // Two rois, classes 4 and 9: [0 cls x1 y1 x2 y2 score] column-major.
-    out.WriteSingle("rois", std::vector<float>{0, 0, 4, 9, 1, 1, 1, 1, 2, 2, 2, 2, 0.5, 0.7},
+    out.WriteSingle("rois", std::vector<float>{0, 0, 4, 9, 1, 1, 1, 1, 2, 2, 2, 2, 0.5f, 0.7f},
                     {2, 7});
     out.Close();
   }

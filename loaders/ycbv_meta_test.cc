@@ -183,8 +183,9 @@ TEST(YcbvMetaErrors, CutInsideVertmapNamesVertmap) {
   spec.vertmap = true;
   const std::string bytes = ReadFileToString(WriteMeta("cut_vertmap_full-meta.mat", spec));
   const auto [begin, end] = ElementPayload(bytes, 3);  // cls_indexes, factor_depth, K, vertmap
+  const size_t cut = (begin + end) / 2;  // clang 14 cannot capture structured bindings
   const std::string path = TestDir() + "/cut_vertmap-meta.mat";
-  WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, (begin + end) / 2); });
+  WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, cut); });
   try {
     ReadYcbvMeta(path);
     ADD_FAILURE() << "expected an InputError";
