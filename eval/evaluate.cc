@@ -144,7 +144,7 @@ MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& 
         r.status = e.pose.ok() ? InstanceStatus::kMatched : InstanceStatus::kInvalid;
         r.errors = ComputePoseErrors(*models.at(inst.class_index), inst.cam_from_model, e.pose,
                                      frame_gt.intrinsics);
-        if (e.pose.ok()) r.cam_from_model_est = e.pose.pose;
+        if (e.pose.ok()) SetEstimate(r, e.pose.pose);
       }
       records.push_back(std::move(r));
     }

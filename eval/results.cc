@@ -25,14 +25,11 @@ using nlohmann::ordered_json;
 ordered_json Number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 // {"q_wxyz": [w, x, y, z], "t_m": [x, y, z]} with w >= 0, or null.
-ordered_json EstimateJson(const std::optional<Rigid3>& pose) {
-  if (!pose) return ordered_json(nullptr);
-  std::array<double, 4> q = QuaternionWxyzFromRotation(pose->rotation);
-  if (q[0] < 0) {
-    for (double& v : q) v = -v;
-  }
-  const Eigen::Vector3d& t = pose->translation;
-  return ordered_json{{"q_wxyz", q}, {"t_m", std::array<double, 3>{t.x(), t.y(), t.z()}}};
+ordered_json EstimateJson(const InstanceRecord& r) {
+  if (!r.cam_from_model_est) return ordered_json(nullptr);
+  const Eigen::Vector3d& t = r.cam_from_model_est->translation;
+  return ordered_json{{"q_wxyz", r.est_q_wxyz},
+                      {"t_m", std::array<double, 3>{t.x(), t.y(), t.z()}}};
 }
 
 ordered_json RowJson(const SummaryRow& r) {
@@ -126,10 +123,11 @@ class Reader {
     return v.get<double>();
   }
   // "estimate": {"q_wxyz": [4 numbers], "t_m": [3 numbers]} or null (none).
-  std::optional<Rigid3> Estimate(const json& object, const std::string& path) const {
+  // Sets the record's estimate; the quaternion is kept as read (InstanceRecord::est_q_wxyz).
+  void Estimate(const json& object, const std::string& path, InstanceRecord& rec) const {
     const json& v = Field(object, path, "estimate");
     const std::string epath = Join(path, "estimate");
-    if (v.is_null()) return std::nullopt;
+    if (v.is_null()) return;
     const auto numbers = [&](const char* key, size_t n) {
       const json& a = Field(v, epath, key);
       std::vector<double> out;
@@ -148,7 +146,8 @@ class Reader {
       Fail(epath, fmt::format("expected a finite pose with a non-zero quaternion ({})",
                               PoseDefectName(pose.defect)));
     }
-    return pose.pose;
+    rec.cam_from_model_est = pose.pose;
+    rec.est_q_wxyz = {q[0], q[1], q[2], q[3]};
   }
   static std::string Join(const std::string& path, const char* key) {
     return path.empty() ? std::string(key) : path + "." + key;
@@ -301,7 +300,7 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
                           {"proj_err_px", Number(r.errors.proj_err_px)},
                           {"score", r.score},
                           {"visible_fraction", r.visible_fraction}};
-      if (results.HasEstimates()) record["estimate"] = EstimateJson(r.cam_from_model_est);
+      if (results.HasEstimates()) record["estimate"] = EstimateJson(r);
       instances.push_back(std::move(record));
     }
     method["instances"] = std::move(instances);
@@ -475,7 +474,7 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
       rec.score = r.Double(ji, ipath, "score");
       rec.visible_fraction = r.Double(ji, ipath, "visible_fraction");
       if (results.HasEstimates() && r.Has(ji, "estimate")) {
-        rec.cam_from_model_est = r.Estimate(ji, ipath);
+        r.Estimate(ji, ipath, rec);
       }
       m.instances.push_back(std::move(rec));
     }

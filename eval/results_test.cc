@@ -25,8 +25,8 @@ ResultsFile Sample() {
   a.class_index = 13;
   a.status = InstanceStatus::kMatched;
   a.errors = {0.1234567890123456789, 0.01, 3.5, 0.02, 4.25};
-  a.cam_from_model_est =
-      Rigid3FromQuaternion({0.5, -0.5, 0.5, 0.5}, Eigen::Vector3d(0.1, -0.02, 0.75)).pose;
+  SetEstimate(a,
+              Rigid3FromQuaternion({0.5, -0.5, 0.5, 0.5}, Eigen::Vector3d(0.1, -0.02, 0.75)).pose);
   InstanceRecord b = a;
   b.status = InstanceStatus::kMissed;
   b.cam_from_model_est.reset();

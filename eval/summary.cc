@@ -9,6 +9,14 @@
 #include "core/error.h"
 
 namespace posebench {
+
+void SetEstimate(InstanceRecord& record, const Rigid3& cam_from_model) {
+  record.cam_from_model_est = cam_from_model;
+  record.est_q_wxyz = QuaternionWxyzFromRotation(cam_from_model.rotation);
+  if (record.est_q_wxyz[0] < 0) {
+    for (double& v : record.est_q_wxyz) v = -v;
+  }
+}
 namespace {
 
 // Lower case with '-' for '_' and without spaces, so "ADD < 2cm" and "add_lt_2cm" compare.

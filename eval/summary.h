@@ -4,6 +4,7 @@
 // labelled as such.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -38,7 +39,14 @@ struct InstanceRecord {
   // quaternion w-first and translation in metres), so that figures and re-scoring never need the
   // dump again. Empty for misses, invalid estimates and records read from schema-1 files.
   std::optional<Rigid3> cam_from_model_est;
+  // The same estimate's rotation as the results file keeps it: a unit quaternion with w >= 0,
+  // written as it was read, so that a file read and written again (merge) keeps its bits. Set both
+  // fields with SetEstimate.
+  std::array<double, 4> est_q_wxyz{};
 };
+
+// Sets the record's estimate (cam_from_model_est and est_q_wxyz) from a pose.
+void SetEstimate(InstanceRecord& record, const Rigid3& cam_from_model);
 
 // The summary numbers, one spelling each on every command (table, compare, plot, gate); the
 // canonical name is the results file's field name (docs/metrics.md lists them with the older
