@@ -64,7 +64,11 @@ template <int MR>
 void Tile(const float* a, int64_t lda, const float* b, int64_t kc, const float* bias, bool first,
           float* c, int64_t ldc, int64_t ncols) {
   HalfTile<MR>(a, lda, b, kc, bias, first, c, ldc, std::min<int64_t>(ncols, 8));
-  if (ncols > 8) HalfTile<MR>(a, lda, b + 8, kc, bias + 8, first, c + 8, ldc, ncols - 8);
+  // bias is only read when `first`; a null bias (later k blocks) must not be offset (UB).
+  if (ncols > 8) {
+    HalfTile<MR>(a, lda, b + 8, kc, bias != nullptr ? bias + 8 : nullptr, first, c + 8, ldc,
+                 ncols - 8);
+  }
 }
 
 void PortableTile(int64_t rows, const float* a, int64_t lda, const float* b, int64_t kc,
@@ -121,8 +125,9 @@ void GemmPanelsPortable(const float* a, int64_t m, int64_t lda, const float* pac
       const int64_t col = p * kNr;
       const int64_t ncols = std::min(kNr, n - col);
       for (int64_t i = 0; i < m; i += kMr) {
-        PortableTile(std::min(kMr, m - i), a + i * lda + k0, lda, b, kc, bias + col, k0 == 0,
-                     c + i * ldc + col, ldc, ncols);
+        PortableTile(std::min(kMr, m - i), a + i * lda + k0, lda, b, kc,
+                     bias != nullptr ? bias + col : nullptr, k0 == 0, c + i * ldc + col, ldc,
+                     ncols);
       }
     }
     if (k == 0) break;

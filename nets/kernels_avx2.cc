@@ -94,8 +94,8 @@ void GemmPanelsAvx2Fma(const float* a, int64_t m, int64_t lda, const float* pack
       const int64_t col = p * kNr;
       const int64_t ncols = Min(kNr, n - col);
       for (int64_t i = 0; i < m; i += kMr) {
-        Tile(Min(kMr, m - i), a + i * lda + k0, lda, b, kc, bias + col, k0 == 0, c + i * ldc + col,
-             ldc, ncols);
+        Tile(Min(kMr, m - i), a + i * lda + k0, lda, b, kc, bias != nullptr ? bias + col : nullptr,
+             k0 == 0, c + i * ldc + col, ldc, ncols);
       }
     }
     if (k == 0) break;
