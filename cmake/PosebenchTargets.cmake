@@ -73,7 +73,7 @@ endif()
 
 # posebench_test(NAME SRCS foo_test.cc DEPS lib [LABELS unit|e2e] [TSAN])
 # TSAN: the test exercises a parallel path (evaluate, synth, predictors) and runs under
-# ThreadSanitizer in CI (label `tsan` added).
+# ThreadSanitizer in CI (target posebench_tsan_tests).
 function(posebench_test name)
   cmake_parse_arguments(ARG "TSAN" "" "SRCS;DEPS;LABELS" ${ARGN})
   if(NOT POSEBENCH_BUILD_TESTS)
@@ -88,9 +88,11 @@ function(posebench_test name)
   if(ARG_LABELS STREQUAL "unit")
     add_dependencies(posebench_unit_tests ${name})
   endif()
+  # TSAN tests keep their `unit` label: gtest_discover_tests cannot take a list of labels, and
+  # build-tsan/ builds only these tests, so `ctest -L unit` there runs exactly them (the tests
+  # of binaries not built have no label).
   if(ARG_TSAN)
     add_dependencies(posebench_tsan_tests ${name})
-    list(APPEND ARG_LABELS tsan)
   endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
