@@ -66,7 +66,7 @@ if(NOT TARGET posebench_unit_tests)
 endif()
 
 # `cmake --build . --target posebench_tsan_tests` builds the unit tests of the parallel paths
-# (those declared with TSAN; CTest label `tsan`), for the ThreadSanitizer run of scripts/test.
+# (those declared with TSAN; the TSAN keyword below), for the ThreadSanitizer run of scripts/test.
 if(NOT TARGET posebench_tsan_tests)
   add_custom_target(posebench_tsan_tests)
 endif()

@@ -64,10 +64,11 @@ template <int MR>
 void Tile(const float* a, int64_t lda, const float* b, int64_t kc, const float* bias, bool first,
           float* c, int64_t ldc, int64_t ncols) {
   HalfTile<MR>(a, lda, b, kc, bias, first, c, ldc, std::min<int64_t>(ncols, 8));
-  // bias is only read when `first`; a null bias (later k blocks) must not be offset (UB).
+  // A null pointer must not be offset (UB): bias is null after the first k block, and the
+  // packed b is null when k is 0.
   if (ncols > 8) {
-    HalfTile<MR>(a, lda, b + 8, kc, bias != nullptr ? bias + 8 : nullptr, first, c + 8, ldc,
-                 ncols - 8);
+    HalfTile<MR>(a, lda, b != nullptr ? b + 8 : nullptr, kc, bias != nullptr ? bias + 8 : nullptr,
+                 first, c + 8, ldc, ncols - 8);
   }
 }
 
