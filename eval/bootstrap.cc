@@ -8,28 +8,23 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/splitmix64.h"
 
 namespace posebench {
 namespace {
 
-// SplitMix64 (Steele, Lea, Flood 2014): a counter-based generator, so resample b's stream is a
-// pure function of (seed, row, b).
-uint64_t Mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
+// SplitMix64 is counter-based, so resample b's stream is a pure function of (seed, row, b).
 class Draws {
  public:
   Draws(uint64_t seed, uint64_t row_key, int b)
-      : state_(Mix(Mix(seed) ^ Mix(row_key + 0x632be59bd9b4e019ULL * static_cast<uint64_t>(b)))) {}
+      : state_(SplitMix64(SplitMix64(seed) ^
+                          SplitMix64(row_key + 0x632be59bd9b4e019ULL * static_cast<uint64_t>(b)))) {
+  }
   // Uniform in [0, k): Lemire's multiply-shift (bias below k / 2^64); unlike
   // std::uniform_int_distribution the same on every standard library.
   uint32_t Below(size_t k) {
     state_ += 0x9e3779b97f4a7c15ULL;
-    const uint64_t r = Mix(state_);
+    const uint64_t r = SplitMix64(state_);
     return static_cast<uint32_t>((static_cast<unsigned __int128>(r) * k) >> 64);
   }
 

@@ -5,17 +5,9 @@
 
 #include <Eigen/Geometry>
 
+#include "core/splitmix64.h"
+
 namespace posebench::synth {
-namespace {
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
 
 uint64_t DeriveSeed(uint64_t seed, std::initializer_list<uint64_t> tags) {
   uint64_t h = SplitMix64(seed);
