@@ -3,8 +3,10 @@
 // orthonormal, on real models; bit-identical to the model-frame path for orthonormal ones.
 // Named ModelIndex.* so metrics_test_simd_sse2 runs them with the portable kernels as well.
 #include <cmath>
+#include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -68,13 +70,20 @@ TEST(ModelIndex, AddsAsStoredEqualsCameraFrameBruteForce) {
   double old_path_gap = 0.0;  // relative, of the model-frame path with R_e^T as R_e^-1
   for (const char* name : kModels) {
     const auto points = ReadPointsXyz(*dir + "/models/" + name + "/points.xyz");
-    for (int leaf_size : {1, 7, 64}) {
-      const auto index = ModelIndex::Create(points, {.leaf_size = leaf_size});
-      for (double off : {1e-7, 1e-6, 1e-5, 1e-4}) {
-        for (bool near_gt : {true, false}) {
-          const Case c = MakeCase(rng, near_gt, off);
-          ASSERT_GT(OffOrthonormal(c.est.rotation), 0.5 * off);
-          const double brute = MeanNearestDistanceCameraBruteForce(points, c.gt, c.est);
+    const std::vector<int> leaf_sizes = {1, 7, 64};
+    std::vector<std::unique_ptr<ModelIndex>> indexes;
+    for (int leaf_size : leaf_sizes) {
+      indexes.push_back(ModelIndex::Create(points, {.leaf_size = leaf_size}));
+    }
+    for (double off : {1e-7, 1e-6, 1e-5, 1e-4}) {
+      for (bool near_gt : {true, false}) {
+        const Case c = MakeCase(rng, near_gt, off);
+        ASSERT_GT(OffOrthonormal(c.est.rotation), 0.5 * off);
+        // One brute force per case (the test's cost), against every leaf size's tree.
+        const double brute = MeanNearestDistanceCameraBruteForce(points, c.gt, c.est);
+        for (size_t k = 0; k < indexes.size(); ++k) {
+          const auto& index = indexes[k];
+          const int leaf_size = leaf_sizes[k];
           const double tree = index->MeanNearestDistance(c.gt, c.est);
           EXPECT_NEAR(tree, brute, 1e-12 * brute)
               << name << " leaf " << leaf_size << " off " << off << " near " << near_gt;

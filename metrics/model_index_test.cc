@@ -97,14 +97,16 @@ TEST(ModelIndex, EqualsBruteForceOnRealModels) {
   for (std::string_view name : kYcbvClassNames) {
     const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
     ASSERT_GE(points.size(), 2620u);
-    for (int leaf_size : {1, 2, 7, 8, 32, 64, 200}) {
-      const auto index = ModelIndex::Create(points, {.leaf_size = leaf_size});
-      for (int trial = 0; trial < 4; ++trial) {
-        const bool near_gt = trial < 2;
-        const Rigid3 pose =
-            near_gt ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
-        const double tree = index->MeanNearestDistance(pose);
-        const double brute = MeanNearestDistanceBruteForce(points, pose);
+    // Each pose's brute force once (it is the cost of the test, 40x more under the sanitizers),
+    // against the tree of every leaf size.
+    for (int trial = 0; trial < 8; ++trial) {
+      const bool near_gt = trial < 4;
+      const Rigid3 pose =
+          near_gt ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
+      const double brute = MeanNearestDistanceBruteForce(points, pose);
+      for (int leaf_size : {1, 2, 7, 8, 32, 64, 200}) {
+        const double tree =
+            ModelIndex::Create(points, {.leaf_size = leaf_size})->MeanNearestDistance(pose);
         EXPECT_NEAR(tree, brute, 1e-12 * brute)
             << name << " leaf " << leaf_size << " trial " << trial;
       }
@@ -134,7 +136,10 @@ TEST(ModelIndex, Avx2AndPortableKernelsAreBitIdentical) {
         const double a = avx2->MeanNearestDistance(pose);
         const double b = portable->MeanNearestDistance(pose);
         EXPECT_EQ(a, b) << name << " leaf " << leaf_size << " trial " << trial;
-        EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a);
+        // Brute force for one leaf size (EqualsBruteForceOnRealModels covers every size).
+        if (leaf_size == 7) {
+          EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a);
+        }
       }
     }
   }
