@@ -177,6 +177,16 @@ std::vector<FrameId> AllFrames(const Dataset& dataset) {
   return out;
 }
 
+std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames) {
+  std::vector<FrameId> listed = frames.empty() || frames == "keyframes" ? dataset.DefaultFrames()
+                                : frames == "all"                       ? AllFrames(dataset)
+                                                                        : ReadFrameList(frames);
+  if (listed.empty()) throw InputError(FramesLabel(frames), "", "a non-empty frame list");
+  return listed;
+}
+
+std::string FramesLabel(const std::string& frames) { return frames.empty() ? "keyframes" : frames; }
+
 std::unique_ptr<BoxSource> OpenBoxSource(const std::string& spec, const Dataset& dataset) {
   if (spec == "gt") return std::make_unique<GtBoxes>(dataset);
   if (spec.rfind("posecnn:", 0) == 0 && spec.size() > 8) {

@@ -182,10 +182,7 @@ py::list Predict(const std::string& root, const std::string& predictor,
     dataset = cli::OpenDataset(root, layout);
     std::unique_ptr<Predictor> p = CreatePredictor(predictor, settings, *dataset, run);
     // The frames as `posebench predict --frames` takes them (docs/predictors.md).
-    const std::vector<FrameId> listed = frames == "keyframes" ? dataset->DefaultFrames()
-                                        : frames == "all"     ? AllFrames(*dataset)
-                                                              : ReadFrameList(frames);
-    if (listed.empty()) throw InputError(frames, "", "a non-empty frame list");
+    const std::vector<FrameId> listed = SelectFrames(*dataset, frames);
     const std::vector<SequenceFrames> schedule = ScheduleFrames(listed, run.step, frames);
     const std::unique_ptr<BoxSource> box_source = OpenBoxSource(boxes, *dataset);
     const PreparedRun prepared = PrepareRun(*dataset, schedule, *box_source, p->Needs(), nullptr);

@@ -39,8 +39,7 @@ int RunPredict(const PredictArgs& args) {
   const std::map<std::string, std::string> options = ParseSettings(args.run.settings);
   std::unique_ptr<Predictor> predictor =
       CreatePredictor(args.run.predictor, options, *dataset, settings);
-  const std::vector<FrameId> listed = SelectPredictFrames(*dataset, args.run.frames);
-  if (listed.empty()) throw InputError(FramesLabel(args.run.frames), "", "a non-empty frame list");
+  const std::vector<FrameId> listed = SelectFrames(*dataset, args.run.frames);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames)), shard, "predict",
       PredictorRunJson(args.run, {{"window", std::to_string(args.window)}}));

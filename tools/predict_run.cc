@@ -33,14 +33,6 @@ void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args) {
   app.add_flag("--quiet", args.quiet, "no progress on stderr");
 }
 
-std::vector<FrameId> SelectPredictFrames(const Dataset& dataset, const std::string& frames) {
-  if (frames.empty() || frames == "keyframes") return dataset.DefaultFrames();
-  if (frames == "all") return AllFrames(dataset);
-  return ReadFrameList(frames);
-}
-
-std::string FramesLabel(const std::string& frames) { return frames.empty() ? "keyframes" : frames; }
-
 std::string PredictorRunJson(const PredictorRunArgs& args,
                              const std::map<std::string, std::string>& extra) {
   nlohmann::json run;

@@ -32,8 +32,6 @@ struct PredictorRunArgs {
 void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args);
 
 // The frames before the step: keyframes, all, or the list file (order checked by the schedule).
-std::vector<FrameId> SelectPredictFrames(const Dataset& dataset, const std::string& frames);
-std::string FramesLabel(const std::string& frames);
 
 // --shard of predict and ablate: the run's settings as a JSON object (dataset, layout, predictor,
 // --set, boxes, frames, step, posebench version, plus `extra` as strings: window, lengths, ...).
