@@ -386,4 +386,43 @@ GateFloor ParseFloorSpec(const std::string& spec) {
   return floor;
 }
 
+std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
+                                            const std::string& what) {
+  std::vector<GateMetric> out;
+  for (const std::string& name : names) {
+    if (name == "all") {
+      out.insert(out.end(), AllGateMetrics().begin(), AllGateMetrics().end());
+      continue;
+    }
+    const std::optional<GateMetric> m = ParseGateMetric(name);
+    if (!m) {
+      std::vector<std::string> choices;
+      for (GateMetric g : AllGateMetrics()) choices.emplace_back(GateMetricName(g));
+      choices.emplace_back("all");
+      throw UsageError(what + ": " + UnknownChoiceMessage("metric", name, choices) +
+                       " (older spellings add, adds, ad-s work; docs/metrics.md)");
+    }
+    out.push_back(*m);
+  }
+  if (out.empty()) throw UsageError(what + ": name at least one metric");
+  return out;
+}
+
+GateOptions ApplyGateOverrides(GateOptions options, const GateOverrides& o) {
+  if (o.metrics) options.metrics = *o.metrics;
+  if (o.methods) options.methods = *o.methods;
+  if (o.objects) options.objects = *o.objects;
+  if (o.max_drop) options.max_drop = *o.max_drop;
+  if (o.per_object_max_drop) options.per_object_max_drop = *o.per_object_max_drop;
+  if (o.warn_improvement) options.warn_improvement = *o.warn_improvement;
+  if (o.warn_near_limit) options.warn_near_limit = *o.warn_near_limit;
+  for (const std::string& spec : o.floors) options.floors.push_back(ParseFloorSpec(spec));
+  if (o.exact) options.exact = true;
+  if (o.allow_count_change) options.allow_count_change = true;
+  if (o.allow_symmetric_change) options.allow_symmetric_change = true;
+  if (o.require_significance) options.require_significance = true;
+  if (o.min_detectable) options.min_detectable = true;
+  return options;
+}
+
 }  // namespace posebench

@@ -107,4 +107,32 @@ GateOptions ReadGateConfig(const std::string& path, GateOptions options = {});
 // every checked method). Throws UsageError explaining the syntax.
 GateFloor ParseFloorSpec(const std::string& spec);
 
+// Metric names as `--metric` and posebench.gate's `metrics` take them ("all" for every metric;
+// the older spellings add, adds, ad-s too). UsageError beginning with `what` ("--metric") for an
+// unknown name or an empty list.
+std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
+                                            const std::string& what);
+
+// Settings given one at a time, over those of a config file (or the defaults): posebench gate's
+// flags and posebench.gate's keyword arguments. What is set replaces the config's value; floors
+// are added to the config's; a flag that is true switches its option on.
+struct GateOverrides {
+  std::optional<std::vector<GateMetric>> metrics;
+  std::optional<std::vector<std::string>> methods;
+  std::optional<std::vector<std::string>> objects;
+  std::optional<double> max_drop;
+  std::optional<double> per_object_max_drop;
+  std::optional<double> warn_improvement;
+  std::optional<double> warn_near_limit;
+  std::vector<std::string> floors;  // ParseFloorSpec's syntax
+  bool exact = false;
+  bool allow_count_change = false;
+  bool allow_symmetric_change = false;
+  bool require_significance = false;
+  bool min_detectable = false;
+};
+// `options` with the overrides applied; not checked (GateOptions::Check: the caller names the
+// fields its own way).
+GateOptions ApplyGateOverrides(GateOptions options, const GateOverrides& overrides);
+
 }  // namespace posebench

@@ -2,6 +2,7 @@
 // gate (gate/gate.h) over Python objects. Results cross as the results file's JSON
 // (docs/results-format.md), converted generically, so every field flows through.
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -100,12 +101,8 @@ py::object Evaluate(const std::string& dataset, const py::object& methods,
   return ResultsToPython(results);
 }
 
-GateOptions GateOptionsFrom(const py::object& config, const py::object& metrics,
-                            const py::object& methods, const py::object& objects,
-                            const py::object& max_drop, const py::object& per_object_max_drop,
-                            const std::vector<std::string>& floors, bool exact,
-                            bool allow_count_change, bool allow_symmetric_change,
-                            const py::object& warn_improvement, const py::object& warn_near_limit) {
+// The config (a path, a dict or None) with the keyword arguments over it, checked.
+GateOptions GateOptionsFrom(const py::object& config, const GateOverrides& overrides) {
   GateOptions options;
   if (py::isinstance<py::dict>(config)) {
     std::istringstream in(PythonToJson(config, "config"));
@@ -113,37 +110,16 @@ GateOptions GateOptionsFrom(const py::object& config, const py::object& metrics,
   } else if (!config.is_none()) {
     options = ReadGateConfig(py::str(config).cast<std::string>(), options);
   }
-  if (!metrics.is_none()) {
-    options.metrics.clear();
-    for (const std::string& name : metrics.cast<std::vector<std::string>>()) {
-      if (name == "all") {
-        options.metrics = AllGateMetrics();
-        break;
-      }
-      const std::optional<GateMetric> metric = ParseGateMetric(name);
-      if (!metric) {
-        throw InputError(
-            fmt::format("metrics: unknown metric '{}' (add_auc, adds_auc, "
-                        "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all)",
-                        name));
-      }
-      options.metrics.push_back(*metric);
-    }
-  }
-  if (!methods.is_none()) options.methods = methods.cast<std::vector<std::string>>();
-  if (!objects.is_none()) options.objects = objects.cast<std::vector<std::string>>();
-  if (!max_drop.is_none()) options.max_drop = max_drop.cast<double>();
-  if (!per_object_max_drop.is_none())
-    options.per_object_max_drop = per_object_max_drop.cast<double>();
-  if (!warn_improvement.is_none()) options.warn_improvement = warn_improvement.cast<double>();
-  if (!warn_near_limit.is_none()) options.warn_near_limit = warn_near_limit.cast<double>();
-  for (const std::string& spec : floors) options.floors.push_back(ParseFloorSpec(spec));
-  if (exact) options.exact = true;
-  if (allow_count_change) options.allow_count_change = true;
-  if (allow_symmetric_change) options.allow_symmetric_change = true;
+  options = ApplyGateOverrides(options, overrides);
   std::string error;
   if (!options.Check(&error)) throw InputError(error);
   return options;
+}
+
+template <typename T>
+std::optional<T> Optional(const py::object& value) {
+  if (value.is_none()) return std::nullopt;
+  return value.cast<T>();
 }
 
 }  // namespace
@@ -173,12 +149,25 @@ void BindResults(py::module_& m) {
       [](const py::object& baseline, const py::object& current, const py::object& config,
          const py::object& metrics, const py::object& methods, const py::object& objects,
          const py::object& max_drop, const py::object& per_object_max_drop,
-         const std::vector<std::string>& floors, bool exact, bool allow_count_change,
-         bool allow_symmetric_change, const py::object& warn_improvement,
+         const py::object& floors, bool exact, bool allow_count_change, bool allow_symmetric_change,
+         bool require_significance, bool min_detectable, const py::object& warn_improvement,
          const py::object& warn_near_limit) {
-        const GateOptions options = GateOptionsFrom(
-            config, metrics, methods, objects, max_drop, per_object_max_drop, floors, exact,
-            allow_count_change, allow_symmetric_change, warn_improvement, warn_near_limit);
+        using Strings = std::vector<std::string>;
+        GateOverrides o;
+        if (!metrics.is_none()) o.metrics = ParseGateMetricList(metrics.cast<Strings>(), "metrics");
+        o.methods = Optional<Strings>(methods);
+        o.objects = Optional<Strings>(objects);
+        o.max_drop = Optional<double>(max_drop);
+        o.per_object_max_drop = Optional<double>(per_object_max_drop);
+        o.warn_improvement = Optional<double>(warn_improvement);
+        o.warn_near_limit = Optional<double>(warn_near_limit);
+        o.floors = Optional<Strings>(floors).value_or(Strings{});
+        o.exact = exact;
+        o.allow_count_change = allow_count_change;
+        o.allow_symmetric_change = allow_symmetric_change;
+        o.require_significance = require_significance;
+        o.min_detectable = min_detectable;
+        const GateOptions options = GateOptionsFrom(config, o);
         std::string baseline_source;
         std::string current_source;
         const ResultsFile b = ResultsFrom(baseline, "baseline", &baseline_source);
@@ -200,9 +189,10 @@ void BindResults(py::module_& m) {
       py::arg("baseline"), py::arg("current"), py::kw_only(), py::arg("config") = py::none(),
       py::arg("metrics") = py::none(), py::arg("methods") = py::none(),
       py::arg("objects") = py::none(), py::arg("max_drop") = py::none(),
-      py::arg("per_object_max_drop") = py::none(), py::arg("floors") = std::vector<std::string>{},
+      py::arg("per_object_max_drop") = py::none(), py::arg("floors") = py::none(),
       py::arg("exact") = false, py::arg("allow_count_change") = false,
-      py::arg("allow_symmetric_change") = false, py::arg("warn_improvement") = py::none(),
+      py::arg("allow_symmetric_change") = false, py::arg("require_significance") = false,
+      py::arg("min_detectable") = false, py::arg("warn_improvement") = py::none(),
       py::arg("warn_near_limit") = py::none(),
       "posebench gate from Python (docs/ci-gates.md): baseline and current are results dicts "
       "or paths; config a gate config path or dict; the others as the CLI's flags (limits in "

@@ -42,6 +42,16 @@ def test_gate_passes_on_equal_results_and_fails_on_a_drop(cli_results, tmp_path)
     assert {k: v for k, v in ours.items() if k not in ("passed", "failing")} == cli_verdict
     # A floor, as --floor takes it.
     assert not posebench.gate(cli, cli, floors=["adds_auc>=100.5"])["passed"]
+    # The significance options, as --require-significance and --min-detectable take them.
+    cli_run = subprocess.run([posebench_bin(), "gate", "--baseline", path, "--current",
+                              str(worse_path), "--metric", "adds_auc", "--require-significance",
+                              "--min-detectable", "--json", "--quiet"],
+                             capture_output=True, text=True)
+    assert cli_run.returncode in (0, 1), cli_run.stderr
+    ours = posebench.gate(path, str(worse_path), metrics=["adds_auc"], require_significance=True,
+                          min_detectable=True)
+    assert {k: v for k, v in ours.items() if k not in ("passed", "failing")} == \
+        json.loads(cli_run.stdout)
 
 
 def test_unusable_results_raise_input_errors(cli_results, tmp_path):

@@ -52,43 +52,24 @@ struct GateFlags {
   CLI::Option* warn_near_limit_opt = nullptr;
 };
 
-std::vector<GateMetric> ParseMetrics(const std::vector<std::string>& names) {
-  std::vector<GateMetric> out;
-  for (const std::string& name : names) {
-    if (name == "all") {
-      out.insert(out.end(), AllGateMetrics().begin(), AllGateMetrics().end());
-      continue;
-    }
-    const std::optional<GateMetric> m = ParseGateMetric(name);
-    if (!m) {
-      std::vector<std::string> choices;
-      for (GateMetric g : AllGateMetrics()) choices.emplace_back(GateMetricName(g));
-      choices.emplace_back("all");
-      throw UsageError("--metric: " + UnknownChoiceMessage("metric", name, choices) +
-                       " (older spellings add, adds, ad-s work; docs/metrics.md)");
-    }
-    out.push_back(*m);
-  }
-  if (out.empty()) throw UsageError("--metric: name at least one metric");
-  return out;
-}
-
 GateOptions BuildOptions(const GateFlags& f) {
   GateOptions options;
   if (!f.config.empty()) options = ReadGateConfig(f.config, options);
-  if (f.metrics_opt->count() > 0) options.metrics = ParseMetrics(f.metrics);
-  if (f.methods_opt->count() > 0) options.methods = f.methods;
-  if (f.objects_opt->count() > 0) options.objects = f.objects;
-  if (f.max_drop_opt->count() > 0) options.max_drop = f.max_drop;
-  if (f.per_object_opt->count() > 0) options.per_object_max_drop = f.per_object_max_drop;
-  if (f.warn_improvement_opt->count() > 0) options.warn_improvement = f.warn_improvement;
-  if (f.warn_near_limit_opt->count() > 0) options.warn_near_limit = f.warn_near_limit;
-  for (const std::string& spec : f.floors) options.floors.push_back(ParseFloorSpec(spec));
-  if (f.exact) options.exact = true;
-  if (f.allow_count_change) options.allow_count_change = true;
-  if (f.allow_symmetric_change) options.allow_symmetric_change = true;
-  if (f.require_significance) options.require_significance = true;
-  if (f.min_detectable) options.min_detectable = true;
+  GateOverrides o;
+  if (f.metrics_opt->count() > 0) o.metrics = ParseGateMetricList(f.metrics, "--metric");
+  if (f.methods_opt->count() > 0) o.methods = f.methods;
+  if (f.objects_opt->count() > 0) o.objects = f.objects;
+  if (f.max_drop_opt->count() > 0) o.max_drop = f.max_drop;
+  if (f.per_object_opt->count() > 0) o.per_object_max_drop = f.per_object_max_drop;
+  if (f.warn_improvement_opt->count() > 0) o.warn_improvement = f.warn_improvement;
+  if (f.warn_near_limit_opt->count() > 0) o.warn_near_limit = f.warn_near_limit;
+  o.floors = f.floors;
+  o.exact = f.exact;
+  o.allow_count_change = f.allow_count_change;
+  o.allow_symmetric_change = f.allow_symmetric_change;
+  o.require_significance = f.require_significance;
+  o.min_detectable = f.min_detectable;
+  options = ApplyGateOverrides(options, o);
   // A config file's values are checked (and named) by ReadGateConfig; what fails here came
   // from a flag.
   CheckOptions(options, FlagNames()
