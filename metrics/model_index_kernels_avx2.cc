@@ -57,7 +57,6 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
     const __m256d in = _mm256_cmp_pd(lower, b, _CMP_LT_OQ);
     others_v = _mm256_max_pd(others_v, _mm256_andnot_pd(in, b));
     const int mask = _mm256_movemask_pd(in);
-    if (mask == 0) continue;
     // Branch-free compaction, in order: the kept lanes moved to the front (a permutation from
     // the table), four entries stored at `count` (the buffers hold m entries, and count <= k),
     // count advanced by the number kept.
