@@ -59,7 +59,9 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
     const int mask = _mm256_movemask_pd(in);
     // Branch-free compaction, in order: the kept lanes moved to the front (a permutation from
     // the table), four entries stored at `count` (the buffers hold m entries, and count <= k),
-    // count advanced by the number kept.
+    // count advanced by the number kept. An empty mask (zero permutation) stores four entries
+    // that the next group overwrites and advances by 0: no branch, which mispredicted as often
+    // as the masks vary (docs/performance.md, "Third pass on issue 12").
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompact[mask]));
     const auto compact = [&](__m256d v) {
       return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), perm));
