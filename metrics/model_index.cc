@@ -367,12 +367,10 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
         s2[i] = s2[0];
         sbest[i] = sbest[0];
       }
-      kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
-      for (uint32_t i = 0; i < count; ++i) {
-        best[active[i]] = sbest[i];
-        new_bound = std::max(new_bound, sbest[i]);
-      }
-      bound = new_bound;
+      const double scanned_max =
+          kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
+      for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
+      bound = std::max(new_bound, scanned_max);
     }
     for (uint32_t k = 0; k < m; ++k) sum += std::sqrt(best[k]);
   }

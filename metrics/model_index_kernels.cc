@@ -69,9 +69,10 @@ uint32_t FilterPortable(const double lo[3], const double hi[3], const double* q0
 
 // One query at a time, two points a lane (measured faster than two queries a lane with SSE2's
 // two lanes; docs/performance.md).
-void ScanLeafPortable(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                      uint32_t end, const double* c0, const double* c1, const double* c2,
-                      uint32_t count, double* best) {
+double ScanLeafPortable(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                        uint32_t end, const double* c0, const double* c1, const double* c2,
+                        uint32_t count, double* best) {
+  double largest = 0.0;
   for (uint32_t i = 0; i < count; ++i) {
     const double q0 = c0[i], q1 = c1[i], q2 = c2[i];
     double b = best[i];
@@ -108,7 +109,9 @@ void ScanLeafPortable(const double* x0, const double* x1, const double* x2, uint
       b = std::min(b, d0 * d0 + d1 * d1 + d2 * d2);
     }
     best[i] = b;
+    largest = std::max(largest, b);
   }
+  return largest;
 }
 
 }  // namespace

@@ -83,11 +83,12 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
   return count;
 }
 
-void ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                  uint32_t end, const double* c0, const double* c1, const double* c2,
-                  uint32_t count, double* best) {
+double ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                    uint32_t end, const double* c0, const double* c1, const double* c2,
+                    uint32_t count, double* best) {
   // Four queries a lane (the arrays are padded to a multiple of 4), every point of the leaf
   // broadcast against them.
+  __m256d largest = _mm256_setzero_pd();
   for (uint32_t i = 0; i < count; i += 4) {
     const __m256d v0 = _mm256_loadu_pd(c0 + i), v1 = _mm256_loadu_pd(c1 + i);
     const __m256d v2 = _mm256_loadu_pd(c2 + i);
@@ -101,7 +102,13 @@ void ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t
                                       _mm256_mul_pd(d2, d2)));
     }
     _mm256_storeu_pd(best + i, b);
+    largest = _mm256_max_pd(largest, b);
   }
+  double lanes[4];
+  _mm256_storeu_pd(lanes, largest);
+  double result = lanes[0];
+  for (int l = 1; l < 4; ++l) result = lanes[l] > result ? lanes[l] : result;
+  return result;
 }
 
 }  // namespace
