@@ -57,10 +57,11 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
     const __m256d in = _mm256_cmp_pd(lower, b, _CMP_LT_OQ);
     others_v = _mm256_max_pd(others_v, _mm256_andnot_pd(in, b));
     const int mask = _mm256_movemask_pd(in);
-    if (mask == 0) continue;
     // Branch-free compaction, in order: the kept lanes moved to the front (a permutation from
     // the table), four entries stored at `count` (the buffers hold m entries, and count <= k),
-    // count advanced by the number kept.
+    // count advanced by the number kept. An empty mask (zero permutation) stores four entries
+    // that the next group overwrites and advances by 0: no branch, which mispredicted as often
+    // as the masks vary (docs/performance.md, "Third pass on issue 12").
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompact[mask]));
     const auto compact = [&](__m256d v) {
       return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), perm));
@@ -82,11 +83,12 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
   return count;
 }
 
-void ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                  uint32_t end, const double* c0, const double* c1, const double* c2,
-                  uint32_t count, double* best) {
+double ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                    uint32_t end, const double* c0, const double* c1, const double* c2,
+                    uint32_t count, double* best) {
   // Four queries a lane (the arrays are padded to a multiple of 4), every point of the leaf
   // broadcast against them.
+  __m256d largest = _mm256_setzero_pd();
   for (uint32_t i = 0; i < count; i += 4) {
     const __m256d v0 = _mm256_loadu_pd(c0 + i), v1 = _mm256_loadu_pd(c1 + i);
     const __m256d v2 = _mm256_loadu_pd(c2 + i);
@@ -100,7 +102,13 @@ void ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t
                                       _mm256_mul_pd(d2, d2)));
     }
     _mm256_storeu_pd(best + i, b);
+    largest = _mm256_max_pd(largest, b);
   }
+  double lanes[4];
+  _mm256_storeu_pd(lanes, largest);
+  double result = lanes[0];
+  for (int l = 1; l < 4; ++l) result = lanes[l] > result ? lanes[l] : result;
+  return result;
 }
 
 }  // namespace
