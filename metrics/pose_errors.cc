@@ -31,6 +31,16 @@ PoseErrors ComputePoseErrors(const ModelIndex& model, const Rigid3& cam_from_mod
   return errors;
 }
 
+double ProjectionError(std::span<const Eigen::Vector3d> points, const Rigid3& gt, const Rigid3& est,
+                       const Intrinsics& intrinsics) {
+  double proj_sum = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    proj_sum += (intrinsics.Project(est * p) - intrinsics.Project(gt * p)).norm();
+  }
+  const double n = static_cast<double>(points.size());
+  return std::isfinite(proj_sum) ? proj_sum / n : PoseErrors::kInf;
+}
+
 PoseErrors ComputePoseErrors(const ModelIndex& model, const Rigid3& cam_from_model_gt,
                              const PoseOrDefect& estimate, const Intrinsics& intrinsics) {
   if (!estimate.ok()) return PoseErrors::Failure();

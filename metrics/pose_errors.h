@@ -40,5 +40,9 @@ PoseErrors ComputePoseErrors(const ModelIndex& model, const Rigid3& cam_from_mod
                              const PoseOrDefect& estimate, const Intrinsics& intrinsics);
 
 double Add(std::span<const Eigen::Vector3d> points, const Rigid3& gt, const Rigid3& est);
+// The projection error alone (ComputePoseErrors' proj_err_px, the same bits): the mean pixel
+// distance of the points projected with both poses, +inf when a point has no projection (z = 0).
+double ProjectionError(std::span<const Eigen::Vector3d> points, const Rigid3& gt, const Rigid3& est,
+                       const Intrinsics& intrinsics);
 
 }  // namespace posebench

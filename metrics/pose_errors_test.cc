@@ -35,6 +35,18 @@ TEST(PoseErrors, IdentityIsZero) {
   EXPECT_EQ(e.proj_err_px, 0.0);
 }
 
+TEST(PoseErrors, ProjectionErrorAloneHasTheSameBits) {
+  const auto index = ModelIndex::Create(SampledCylinder(5, 36));
+  const Rigid3 gt = Pose(0.4, {1, 2, 3}, {0.05, -0.02, 0.8});
+  const Rigid3 est = Pose(0.5, {1, 2, 2.5}, {0.06, -0.01, 0.82});
+  const double alone = ProjectionError(index->points(), gt, est, kYcbvCamera1);
+  EXPECT_GT(alone, 1.0);
+  EXPECT_EQ(alone, ComputePoseErrors(*index, gt, est, kYcbvCamera1).proj_err_px);
+  // A ring of the cylinder in the camera's plane z = 0: no projection, +inf (not NaN).
+  const Rigid3 in_plane = Pose(0.0, {0, 0, 1}, {0.0, 0.0, 0.0});
+  EXPECT_EQ(ProjectionError(index->points(), gt, in_plane, kYcbvCamera1), PoseErrors::kInf);
+}
+
 TEST(PoseErrors, PureTranslationGivesAddEqualToDistance) {
   const auto index = ModelIndex::Create(SampledCylinder(5, 36));
   const Rigid3 gt = Pose(0.4, {1, 2, 3}, {0.05, -0.02, 0.8});

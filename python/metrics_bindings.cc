@@ -86,7 +86,7 @@ py::array_t<double> PointErrors(const Models& models, PointMetric metric, const 
       case PointMetric::kAdds:
         return index[i]->MeanNearestDistance(g.pose, e.pose);
       case PointMetric::kProj:
-        return ComputePoseErrors(*index[i], g.pose, e.pose, intrinsics).proj_err_px;
+        return ProjectionError(index[i]->points(), g.pose, e.pose, intrinsics);
     }
     return PoseErrors::kInf;
   });
