@@ -26,7 +26,7 @@ std::string_view EmbeddedDataManifest() {
 }  // namespace posebench
 ]==] @ONLY)
 set(POSEBENCH_LOADERS_BOP_SRCS
-  bop_csv_dump.cc bop_dataset.cc bop_json.cc bop_targets.cc manifest.cc mesh.cc sha256.cc
+  bop_csv_dump.cc bop_dataset.cc bop_json.cc bop_targets.cc manifest.cc mesh.cc mesh_check.cc sha256.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_manifest.cc)
 set(POSEBENCH_LOADERS_BOP_DEPS assimp::assimp nlohmann_json::nlohmann_json OpenSSL::Crypto fmt::fmt)
 

@@ -1,7 +1,9 @@
 #include "loaders/mesh.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <memory>
 
@@ -12,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "loaders/mesh_check.h"
 
 namespace posebench {
 namespace {
@@ -123,23 +126,33 @@ TriangleMesh LoadMesh(const std::string& path, double scale) {
 }
 
 TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
-  const unsigned flags = ImportFlags(options);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "cannot open file");
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, flags);
-  return FromScene(scene, importer, path, options);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  std::string extension = std::filesystem::path(path).extension().string();
+  if (!extension.empty()) extension.erase(0, 1);  // the dot
+  return LoadMesh(in, extension, path, options);
 }
 
 TriangleMesh LoadMesh(std::istream& in, const std::string& format_hint, const std::string& source,
                       const MeshLoadOptions& options) {
   const unsigned flags = ImportFlags(options);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string extension = format_hint;
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(source, "", "cannot read stream");
-  if (bytes.empty()) throw InputError(source, "", "expected a mesh file, got an empty stream");
+  if (bytes.empty()) throw InputError(source, "", "expected a mesh file, got an empty file");
+  // Assimp reads only bytes checked here (loaders/mesh_check.h), in the format they were
+  // checked as: the hint names exactly one importer.
+  if (DetectMeshFormat(bytes, extension, source) == MeshFormat::kPly) {
+    CheckPly(bytes, source);
+  } else {
+    bytes = CheckObj(bytes, source);
+  }
   Assimp::Importer importer;
   const aiScene* scene =
-      importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, format_hint.c_str());
+      importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, extension.c_str());
   return FromScene(scene, importer, source, options);
 }
 

@@ -168,16 +168,129 @@ TEST(Mesh, ErrorsNameTheFile) {
   const std::string path = (dir / "broken.ply").string();
   {
     std::ofstream out(path);
-    out << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\nnot numbers\n";
+    out << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+           "property float z\nend_header\nnot numbers\n";
   }
   try {
     LoadMesh(path);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(path + ": expected a mesh file assimp can import"));
+    EXPECT_THAT(e.what(), HasSubstr(path + ": line 8: element vertex 0: expected 3 values"));
   }
   std::istringstream empty;
   EXPECT_THROW(LoadMesh(empty, "obj", "empty.obj"), InputError);
+}
+
+// What loaders/mesh_check.h refuses before assimp sees the bytes (each class of refusal once).
+void ExpectRefused(const std::string& bytes, const std::string& hint, const std::string& message) {
+  std::istringstream in(bytes);
+  try {
+    LoadMesh(in, hint, "m." + hint);
+    ADD_FAILURE() << "expected InputError containing '" << message << "' for:\n" << bytes;
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("m." + hint + ": " + message)) << bytes;
+  }
+}
+
+const std::string kPlyHeader =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+const std::string kVertices = "0 0 0\n1 0 0\n0 1 0\n";
+
+TEST(MeshRefusal, OnlyPlyAndObjByMagicAndExtension) {
+  ExpectRefused("solid x\nendsolid x\n", "stl", "expected a mesh file named .ply or .obj");
+  ExpectRefused("v 0 0 0\n", "ply", "line 1: expected the PLY magic line 'ply'");
+  ExpectRefused(kPlyHeader + kVertices + "3 0 1 2\n", "obj",
+                "line 1: expected a Wavefront OBJ, got a PLY file");
+  std::istringstream upper(kPlyHeader + kVertices + "3 0 1 2\n");
+  EXPECT_EQ(LoadMesh(upper, "PLY", "m.PLY").faces.size(), 1u);  // extensions ignore case
+}
+
+TEST(MeshRefusal, PlyHeaderOutsideWhatBopWrites) {
+  ExpectRefused("ply\nformat binary_big_endian 1.0\nelement vertex 0\nend_header\n", "ply",
+                "line 2: expected one 'format ascii 1.0' or 'format binary_little_endian 1.0'");
+  ExpectRefused("ply\nformat ascii 1.0\nelement tristrips 1\nend_header\n", "ply",
+                "line 3: expected 'element vertex N', then optionally 'element face N'");
+  ExpectRefused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n", "ply",
+                "line 5: expected a vertex property 'y'");
+  ExpectRefused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\n", "ply",
+                "expected a PLY header ending in 'end_header' in its first 64 kB");
+  ExpectRefused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "ply",
+                "line 4: expected 'property TYPE NAME' or 'property list");
+  ExpectRefused("ply\nformat ascii 1.0\nmagic 1\nend_header\n", "ply",
+                "line 3: expected format, element, property, comment or end_header, got 'magic'");
+}
+
+// Counts are checked against the data, so that no count makes assimp allocate or loop for more
+// than the file holds.
+TEST(MeshRefusal, PlyCountsBeyondTheData) {
+  std::string ascii = kPlyHeader;
+  ascii.replace(ascii.find("vertex 3"), 8, "vertex 2000000000");
+  ExpectRefused(ascii + kVertices, "ply",
+                "line 13: expected element vertex 3 of 2000000000, got the end of the file");
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2147483647\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
+  binary.append(12, '\0');
+  ExpectRefused(binary, "ply",
+                "element vertex 1: expected the data the header declares, got the end");
+  ExpectRefused(kPlyHeader + kVertices + "3 0 1 2\n0 0 0\n", "ply",
+                "line 14: expected the end of the file after the last element");
+}
+
+TEST(MeshRefusal, PlyFacesAndValues) {
+  ExpectRefused(kPlyHeader + kVertices + "3 0 1 3\n", "ply",
+                "line 13: element face 0: expected a face of 3 to 64 vertex indices, each below "
+                "the vertex count, got index 3");
+  ExpectRefused(kPlyHeader + kVertices + "2 0 1\n", "ply", "line 13: element face 0: expected");
+  ExpectRefused(kPlyHeader + "0 0 0\n1 0 nan\n", "ply",
+                "line 11: element vertex 1: expected 3 values, float 'z' is not a number");
+  ExpectRefused(kPlyHeader + "0 0 0 0\n", "ply", "line 10: element vertex 0: expected 3 values");
+  // Binary: 65 corners in a uint8-counted list.
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty uchar x\n"
+      "property uchar y\nproperty uchar z\nelement face 1\n"
+      "property list uchar uchar vertex_indices\nend_header\n";
+  binary.append(3, '\0');
+  binary += static_cast<char>(65);
+  binary.append(65, '\0');
+  ExpectRefused(binary, "ply", "element face 0: expected a face of 3 to 64 vertex indices");
+}
+
+TEST(MeshRefusal, ObjStatementsNumbersAndIndices) {
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  ExpectRefused(v + "curv 0 1 1 2\n", "obj", "line 4: expected an OBJ statement");
+  ExpectRefused("v 0 0 zero\n", "obj", "line 1: expected 'v' and 3 (or 6, with a colour) numbers");
+  ExpectRefused("vn 0 0\n", "obj", "line 1: expected 'vn' and 3 numbers");
+  ExpectRefused(v + "f 1 2 4\n", "obj",
+                "line 4: expected vertex indices from 1 to 3 or -3 to -1, got '4'");
+  ExpectRefused(v + "f 1 2 -4\n", "obj",
+                "line 4: expected vertex indices from 1 to 3 or -3 to -1, got '-4'");
+  ExpectRefused("f 1 2 3\n" + v, "obj", "line 1: expected a vertex defined above '1'");
+  ExpectRefused(v + "f 1 2 03\n", "obj",
+                "line 4: expected vertex indices from 1 to 3 or -3 to -1, got '03'");
+  ExpectRefused(v + "f 1/1 2/1 3/1\n", "obj", "line 4: expected a uv defined above '1/1'");
+  ExpectRefused(v + "vn 0 0 1\nf 1 2 3\nf 1//1 2//1 3//1\n", "obj",
+                "line 6: expected every face corner as v, v/vt, v//vn or v/vt/vn, the same in "
+                "every face, got '1//1'");
+  ExpectRefused(v + "f 1 2\n", "obj", "line 4: expected 'f' and 3 to 64 corners, got 2");
+  std::string big = v + "f";
+  for (int i = 0; i < 65; ++i) big += " 1";
+  ExpectRefused(big + "\n", "obj", "line 4: expected 'f' and 3 to 64 corners, got 65");
+  ExpectRefused(v + "# a comment \\\nf 1 2 3\n", "obj",
+                "line 4: expected text without control bytes or '\\', got byte 0x5c");
+  ExpectRefused(v + std::string("g a\0b\n", 6), "obj", "line 4: expected text without control");
+}
+
+// Negative (relative) indices and a .mtl that is not there are fine: mtllib never reaches
+// assimp, which would open the file it names (a fuzzed "mtllib /dev/zero" would never end).
+TEST(MeshRefusal, ObjRelativeIndicesAndMtllibAccepted) {
+  std::istringstream in(
+      "mtllib /dev/zero\nmtllib missing.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+      "usemtl material_0\ns off\nf -4 -3 -2\nf 2 4 3\n");
+  const TriangleMesh mesh = LoadMesh(in, "obj", "m.obj");
+  EXPECT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_EQ(mesh.faces.size(), 2u);
 }
 
 // The 21 YCB-Video meshes of the shared data: 16384 triangles each (counted with grep on the
@@ -192,6 +305,9 @@ TEST(Mesh, RealYcbvTexturedObjLoad) {
     SCOPED_TRACE(dir);
     const TriangleMesh mesh = LoadMesh(dir + "/textured.obj");
     EXPECT_EQ(mesh.faces.size(), 16384u);
+    if (name == "002_master_chef_can") {
+      EXPECT_EQ(mesh.vertices.size(), 16141u);  // as before the checks (docs/formats-bop.md)
+    }
     EXPECT_GT(mesh.vertices.size(), 8000u);
     EXPECT_EQ(mesh.normals.size(), mesh.vertices.size());
     EXPECT_EQ(mesh.uvs.size(), mesh.vertices.size());
