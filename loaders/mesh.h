@@ -1,6 +1,7 @@
-// Triangle meshes: YCB-Video models/<obj>/textured.obj, BOP models/obj_0000XX.ply and anything
-// else assimp imports; and an ASCII OBJ writer (synthetic datasets). Assimp stays out of this
-// header. Every reader has a stream overload and a path overload.
+// Triangle meshes: YCB-Video models/<obj>/textured.obj and BOP models/obj_0000XX.ply, read by
+// assimp once loaders/mesh_check.h has checked the bytes; and an ASCII OBJ writer (synthetic
+// datasets). Assimp stays out of this header. Every reader has a stream overload and a path
+// overload.
 #pragma once
 
 #include <istream>
@@ -31,14 +32,15 @@ struct MeshLoadOptions {
   bool join_identical_vertices = true;
 };
 
-// Throws InputError naming the file when it cannot be read or imported, when it holds no
-// vertex, or when a coordinate is not finite. Several meshes in one file are concatenated, each
-// placed by its node transform. Points and lines in the file add vertices but no faces;
-// polygons are triangulated.
+// Throws InputError naming the file when it cannot be read, when it is not a .ply (ascii or
+// binary_little_endian) or .obj file consistent with itself (CheckPly, CheckObj), when assimp
+// cannot import it, when it holds no vertex, or when a coordinate is not finite. Several meshes in
+// one file are concatenated, each placed by its node transform. A PLY without faces is a point
+// cloud; polygons (at most kMaxMeshPolygonCorners corners) are triangulated.
 TriangleMesh LoadMesh(const std::string& path, double scale = 1.0);
 TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options);
-// `format_hint` is the file extension assimp should assume ("obj", "ply"); `source` names the
-// stream in errors. An OBJ read this way cannot find its .mtl (materials are not used anyway).
+// `format_hint` is the file's extension ("obj", "ply", any case); `source` names the stream in
+// errors. Materials are never read (mtllib lines are skipped), from a path or a stream.
 TriangleMesh LoadMesh(std::istream& in, const std::string& format_hint, const std::string& source,
                       const MeshLoadOptions& options = {});
 
