@@ -1,5 +1,6 @@
 #include "loaders/mesh_check.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -297,7 +298,9 @@ void CheckPly(std::string_view bytes, const std::string& source) {
   while (true) {
     if (!lines.Next(&line)) lines.Fail("expected 'end_header'");
     const std::vector<std::string_view> t = Tokens(line);
-    if (t.empty()) lines.Fail("expected a PLY header line, got an empty line");
+    if (t.empty() || line[0] == ' ' || line[0] == '\t') {
+      lines.Fail("expected a PLY header line, starting with its keyword");
+    }
     if (t[0] == "comment" || t[0] == "obj_info") continue;
     if (t[0] == "end_header") {
       if (t.size() != 1) lines.Fail("expected 'end_header' alone on its line");
@@ -367,7 +370,7 @@ void CheckPly(std::string_view bytes, const std::string& source) {
     lines.Fail("expected a face property 'list COUNT_TYPE INT_TYPE vertex_indices'");
   }
   if (binary) {
-    CheckPlyBinary(bytes.substr(lines.offset()), elements, source);
+    CheckPlyBinary(bytes.substr(std::min(lines.offset(), bytes.size())), elements, source);
   } else {
     CheckPlyAscii(lines, elements);
   }
@@ -386,6 +389,9 @@ std::string CheckObj(std::string_view bytes, const std::string& source) {
       out.append(line).push_back('\n');
       continue;
     }
+    // Assimp picks a statement by the line's first byte and skips a line starting with a space.
+    if (line[0] == ' ' || line[0] == '\t')
+      lines.Fail("expected a statement at the start of the line");
     const std::string_view key = t[0];
     if (key == "v" || key == "vt" || key == "vn") {
       const bool ok_size = key == "v"    ? (t.size() == 4 || t.size() == 7)

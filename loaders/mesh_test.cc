@@ -217,6 +217,12 @@ TEST(MeshRefusal, PlyHeaderOutsideWhatBopWrites) {
                 "expected a PLY header ending in 'end_header' in its first 64 kB");
   ExpectRefused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "ply",
                 "line 4: expected 'property TYPE NAME' or 'property list");
+  ExpectRefused("ply\n format ascii 1.0\nend_header\n", "ply",
+                "line 2: expected a PLY header line, starting with its keyword");
+  ExpectRefused(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+      "property float y\nproperty float z\nend_header",
+      "ply", "element vertex 0: expected the data the header declares, got the end");
   ExpectRefused("ply\nformat ascii 1.0\nmagic 1\nend_header\n", "ply",
                 "line 3: expected format, element, property, comment or end_header, got 'magic'");
 }
@@ -280,6 +286,7 @@ TEST(MeshRefusal, ObjStatementsNumbersAndIndices) {
   ExpectRefused(v + "# a comment \\\nf 1 2 3\n", "obj",
                 "line 4: expected text without control bytes or '\\', got byte 0x5c");
   ExpectRefused(v + std::string("g a\0b\n", 6), "obj", "line 4: expected text without control");
+  ExpectRefused(v + " f 1 2 3\n", "obj", "line 4: expected a statement at the start of the line");
 }
 
 // Negative (relative) indices and a .mtl that is not there are fine: mtllib never reaches
