@@ -146,8 +146,16 @@ struct PlyElement {
   std::string name;
   long long count = 0;
   std::vector<PlyProperty> properties;
-  int indices = -1;  // face: the vertex_indices (or vertex_index) list
+  int indices = -1;   // face: the vertex_indices (or vertex_index) list
+  int texcoord = -1;  // face: the optional texcoord list (u v per corner, bop_toolkit)
 };
+
+// Assimp's PLY importer reads a face's texcoord list by corner without checking its length
+// against the corners (a heap overflow otherwise): it must hold 2 values per corner.
+std::string TexcoordExpected(long long corners, long long texcoords) {
+  return fmt::format("expected a texcoord list of 2 values per corner ({}), got {}", 2 * corners,
+                     texcoords);
+}
 
 // The longest header and the most properties accepted: BOP's headers are under 1 kB.
 constexpr size_t kMaxPlyHeaderBytes = 65536;
@@ -174,6 +182,8 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
   for (const PlyElement& e : elements) {
     for (long long i = 0; i < e.count; ++i) {
       const std::string where = fmt::format("element {} {}", e.name, i);
+      long long corners = 0;
+      long long texcoords = 0;
       for (size_t p = 0; p < e.properties.size(); ++p) {
         const PlyProperty& prop = e.properties[p];
         long long n = 1;
@@ -183,6 +193,8 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
           }
           n = ReadLeInt(data + pos, *prop.count_type);
           pos += static_cast<size_t>(prop.count_type->bytes);
+          if (static_cast<int>(p) == e.indices) corners = n;
+          if (static_cast<int>(p) == e.texcoord) texcoords = n;
           const bool is_indices = static_cast<int>(p) == e.indices;
           if (n < 0 || (is_indices && (n < 3 || n > kMaxMeshPolygonCorners))) {
             throw InputError(source, where,
@@ -207,6 +219,9 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
         }
         pos += bytes;
       }
+      if (e.texcoord >= 0 && texcoords != 2 * corners) {
+        throw InputError(source, where, TexcoordExpected(corners, texcoords));
+      }
     }
   }
 }
@@ -222,6 +237,8 @@ void CheckPlyAscii(Lines& lines, const std::vector<PlyElement>& elements) {
       }
       const std::vector<std::string_view> tokens = Tokens(line);
       size_t t = 0;
+      long long corners = 0;
+      long long texcoords = 0;
       for (size_t p = 0; p < e.properties.size(); ++p) {
         const PlyProperty& prop = e.properties[p];
         long long n = 1;
@@ -236,6 +253,8 @@ void CheckPlyAscii(Lines& lines, const std::vector<PlyElement>& elements) {
           }
           n = *count;
           ++t;
+          if (static_cast<int>(p) == e.indices) corners = n;
+          if (static_cast<int>(p) == e.texcoord) texcoords = n;
         }
         for (long long k = 0; k < n; ++k, ++t) {
           const bool ok =
@@ -254,6 +273,9 @@ void CheckPlyAscii(Lines& lines, const std::vector<PlyElement>& elements) {
             }
           }
         }
+      }
+      if (e.texcoord >= 0 && texcoords != 2 * corners) {
+        lines.Fail(fmt::format("element face {}: {}", i, TexcoordExpected(corners, texcoords)));
       }
       if (t != tokens.size()) {
         lines.Fail(fmt::format("element {} {}: expected {} values, got {} more", e.name, i, t,
@@ -320,7 +342,7 @@ void CheckPly(std::string_view bytes, const std::string& source) {
           (index == 1 && t[1] != "face") || index > 1) {
         lines.Fail("expected 'element vertex N', then optionally 'element face N' (N >= 0)");
       }
-      elements.push_back(PlyElement{std::string(t[1]), *count, {}, -1});
+      elements.push_back(PlyElement{std::string(t[1]), *count, {}, -1, -1});
     } else if (t[0] == "property") {
       if (elements.empty()) lines.Fail("expected 'element' before 'property'");
       PlyElement& e = elements.back();
@@ -349,6 +371,10 @@ void CheckPly(std::string_view bytes, const std::string& source) {
           lines.Fail("expected one 'property list COUNT_TYPE INT_TYPE vertex_indices'");
         }
         e.indices = static_cast<int>(e.properties.size());
+      } else if (e.name == "face" && prop.name == "texcoord") {
+        if (prop.count_type == nullptr)
+          lines.Fail("expected 'property list COUNT_TYPE TYPE texcoord'");
+        e.texcoord = static_cast<int>(e.properties.size());
       } else if (e.name == "vertex" && prop.count_type != nullptr) {
         lines.Fail("expected scalar vertex properties, got a list");
       }

@@ -252,6 +252,14 @@ TEST(MeshRefusal, PlyFacesAndValues) {
   ExpectRefused(kPlyHeader + "0 0 0\n1 0 nan\n", "ply",
                 "line 11: element vertex 1: expected 3 values, float 'z' is not a number");
   ExpectRefused(kPlyHeader + "0 0 0 0\n", "ply", "line 10: element vertex 0: expected 3 values");
+  // bop_toolkit's per-face uvs: 2 values per corner (assimp would read past the corners).
+  std::string texcoord = kPlyHeader;
+  texcoord.insert(texcoord.find("end_header"), "property list uchar float texcoord\n");
+  ExpectRefused(texcoord + kVertices + "3 0 1 2 8 0 0 1 0 0 1 1 1\n", "ply",
+                "line 14: element face 0: expected a texcoord list of 2 values per corner (6), "
+                "got 8");
+  std::istringstream uv(texcoord + kVertices + "3 0 1 2 6 0 0 1 0 0 1\n");
+  EXPECT_EQ(LoadMesh(uv, "ply", "m.ply").faces.size(), 1u);
   // Binary: 65 corners in a uint8-counted list.
   std::string binary =
       "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty uchar x\n"
