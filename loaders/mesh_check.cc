@@ -150,8 +150,8 @@ struct PlyElement {
   int texcoord = -1;  // face: the optional texcoord list (u v per corner, bop_toolkit)
 };
 
-// Assimp's PLY importer reads a face's texcoord list by corner without checking its length
-// against the corners (a heap overflow otherwise): it must hold 2 values per corner.
+// Assimp 5.2.5's PLY importer reads a face's texcoord values as pairs per corner, indexing the
+// face's vertex indices without checking their count: the list must hold 2 values per corner.
 std::string TexcoordExpected(long long corners, long long texcoords) {
   return fmt::format("expected a texcoord list of 2 values per corner ({}), got {}", 2 * corners,
                      texcoords);
@@ -181,7 +181,8 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
   const long long vertices = elements[0].count;
   for (const PlyElement& e : elements) {
     for (long long i = 0; i < e.count; ++i) {
-      const std::string where = fmt::format("element {} {}", e.name, i);
+      // Formatted only for an error: a BOP model has a million elements.
+      const auto where = [&] { return fmt::format("element {} {}", e.name, i); };
       long long corners = 0;
       long long texcoords = 0;
       for (size_t p = 0; p < e.properties.size(); ++p) {
@@ -189,7 +190,7 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
         long long n = 1;
         if (prop.count_type != nullptr) {
           if (body.size() - pos < static_cast<size_t>(prop.count_type->bytes)) {
-            throw InputError(source, where, "expected the data the header declares, got the end");
+            throw InputError(source, where(), "expected the data the header declares, got the end");
           }
           n = ReadLeInt(data + pos, *prop.count_type);
           pos += static_cast<size_t>(prop.count_type->bytes);
@@ -197,7 +198,7 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
           if (static_cast<int>(p) == e.texcoord) texcoords = n;
           const bool is_indices = static_cast<int>(p) == e.indices;
           if (n < 0 || (is_indices && (n < 3 || n > kMaxMeshPolygonCorners))) {
-            throw InputError(source, where,
+            throw InputError(source, where(),
                              is_indices
                                  ? fmt::format("expected {}, got {} indices", kPlyFaceExpected, n)
                                  : fmt::format("expected a list length >= 0, got {}", n));
@@ -205,14 +206,14 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
         }
         const size_t bytes = static_cast<size_t>(n) * static_cast<size_t>(prop.type->bytes);
         if (body.size() - pos < bytes) {
-          throw InputError(source, where, "expected the data the header declares, got the end");
+          throw InputError(source, where(), "expected the data the header declares, got the end");
         }
         if (static_cast<int>(p) == e.indices) {
           for (long long k = 0; k < n; ++k) {
             const long long v =
                 ReadLeInt(data + pos + static_cast<size_t>(k * prop.type->bytes), *prop.type);
             if (v < 0 || v >= vertices) {
-              throw InputError(source, where,
+              throw InputError(source, where(),
                                fmt::format("expected {}, got index {}", kPlyFaceExpected, v));
             }
           }
@@ -220,7 +221,7 @@ void CheckPlyBinary(std::string_view body, const std::vector<PlyElement>& elemen
         pos += bytes;
       }
       if (e.texcoord >= 0 && texcoords != 2 * corners) {
-        throw InputError(source, where, TexcoordExpected(corners, texcoords));
+        throw InputError(source, where(), TexcoordExpected(corners, texcoords));
       }
     }
   }
