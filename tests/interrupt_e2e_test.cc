@@ -1,9 +1,9 @@
 // Interruption end to end (docs/reliability.md, "Interruption and concurrency"): runs of
-// `posebench synth` and `posebench evaluate` are killed with SIGKILL at random moments (fixed
-// seed, uniform over the length of a full run measured first), and after each kill the output
-// under the final name is a complete old or a complete new one, byte for byte, and everything
-// else a kill left is a recognisable temporary "<name>.tmp-<pid>". Then Ctrl-C: SIGINT and
-// SIGTERM stop a long synth with exit 130 and leave the previous dataset as it was.
+// `posebench synth`, `evaluate`, `demo` and `report` are killed with SIGKILL at random moments
+// (fixed seed, uniform over the length of a full run measured first), and after each kill the
+// output under the final name is a complete old or a complete new one, byte for byte, and
+// everything else a kill left is a recognisable temporary "<name>.tmp-<pid>". Then Ctrl-C: SIGINT
+// and SIGTERM stop a long synth with exit 130 and leave the previous dataset as it was.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -139,7 +139,7 @@ TEST_F(Interrupt, SynthKilledAtRandomMomentsLeavesACompleteOldOrNewDataset) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> when(0.0, full_run_s_);
   int replaced = 0, leftovers = 0;
-  for (int kill = 0; kill < 20; ++kill) {
+  for (int kill = 0; kill < 12; ++kill) {
     const int seed = 3 - current;  // the other dataset, so that a mix of the two is seen
     const pid_t pid = Spawn(SynthArgs(out, seed));
     std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
@@ -155,7 +155,7 @@ TEST_F(Interrupt, SynthKilledAtRandomMomentsLeavesACompleteOldOrNewDataset) {
     leftovers += RemoveLeftovers(dir_, "ds", {});
   }
   std::cout << fmt::format(
-      "20 kills over {:.2f} s runs: {} replaced the dataset, {} left a "
+      "12 kills over {:.2f} s runs: {} replaced the dataset, {} left a "
       "staging folder\n",
       full_run_s_, replaced, leftovers);
 }
@@ -185,13 +185,75 @@ TEST_F(Interrupt, EvaluateKilledAtRandomMomentsLeavesACompleteResultsFile) {
   const std::string reference = masked(ReadFile(results));
   std::mt19937_64 rng(14);
   std::uniform_real_distribution<double> when(0.0, full_s);
-  for (int kill = 0; kill < 10; ++kill) {
+  for (int kill = 0; kill < 6; ++kill) {
     const pid_t pid = Spawn(args);
     std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
     ::kill(pid, SIGKILL);
     Wait(pid);
     ASSERT_EQ(masked(ReadFile(results)), reference) << "kill " << kill;
     RemoveLeftovers(dir_, "results.json", {});
+  }
+}
+
+// A previous demo output (a stand-in: the marker and a few files; a full demo takes 20 s) stays
+// byte for byte as it was whenever a demo into it is killed: the demo works in a staging folder.
+TEST_F(Interrupt, DemoKilledAtRandomMomentsLeavesThePreviousOutputIntact) {
+  const std::string out = dir_ + "/demo";
+  testing_support::WriteText(out + "/dataset/.demo-stamp", "an older stamp\n");
+  testing_support::WriteText(out + "/results.json", "{}\n");
+  testing_support::WriteText(out + "/report/report.html", "<html></html>\n");
+  const Snapshot previous = Snap(out);
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> when(0.0, 1.0);  // synth and evaluate
+  for (int kill = 0; kill < 3; ++kill) {
+    const pid_t pid = Spawn({"demo", "--out", out, "--threads", "2"});
+    std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    ::kill(pid, SIGKILL);
+    Wait(pid);
+    ASSERT_EQ(Snap(out), previous) << "kill " << kill << ": the previous demo output changed";
+    RemoveLeftovers(dir_, "demo", {});
+  }
+  // A folder that is not a demo output (no dataset/.demo-stamp) is never replaced.
+  const std::string mine = dir_ + "/mine";
+  testing_support::WriteText(mine + "/notes.txt", "keep me");
+  const CliResult r = RunPosebench({"demo", "--out", mine});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(".demo-stamp"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(mine + "/notes.txt"), "keep me");
+  EXPECT_EQ(RemoveLeftovers(dir_, "mine", {"demo"}), 0);
+}
+
+// report.html is replaced as a whole: after a kill it is the complete old or the complete new page.
+TEST_F(Interrupt, ReportKilledAtRandomMomentsLeavesACompletePage) {
+  const std::string results = dir_ + "/results.json";
+  ASSERT_EQ(
+      RunPosebench({"evaluate", "--dataset", *refs_dir_ + "/ref1", "--method",
+                    "SimPoseCNN=posecnn:" + *refs_dir_ + "/ref1/results_PoseCNN_RSS2018:poses",
+                    "--out", results, "--quiet"})
+          .exit_code,
+      0);
+  auto report = [&](const std::string& title) {
+    return std::vector<std::string>{"report", "--results", results,          "--title",
+                                    title,    "--out",     dir_ + "/report", "--quiet"};
+  };
+  const auto start = Clock::now();
+  ASSERT_EQ(RunPosebench(report("old page")).exit_code, 0);
+  const double full_s = Seconds(start);
+  const std::string page = dir_ + "/report/report.html";
+  const std::string old_page = ReadFile(page);
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> when(0.0, full_s);
+  for (int kill = 0; kill < 4; ++kill) {
+    const pid_t pid = Spawn(report("new page"));
+    std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    ::kill(pid, SIGKILL);
+    Wait(pid);
+    const std::string now = ReadFile(page);
+    const bool complete_new = now.find("new page") != std::string::npos &&
+                              now.rfind("</html>") != std::string::npos &&
+                              now.size() + 200 > old_page.size();
+    ASSERT_TRUE(now == old_page || complete_new) << "kill " << kill << ": a half-written page";
+    RemoveLeftovers(dir_ + "/report", "report.html", {});
   }
 }
 

@@ -3,10 +3,8 @@
 // table, and prints each one, so the demo doubles as a worked example (docs/demo.md).
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -21,6 +19,9 @@ namespace posebench::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Every demo output holds its dataset's stamp: a folder without it is not replaced.
+constexpr const char* kDemoMarker = "dataset/.demo-stamp";
 
 struct DemoArgs {
   std::string out = "demo-out";
@@ -50,24 +51,61 @@ std::string Stamp(const DemoArgs& args) {
   return fmt::format("posebench {} synth seed {} images keyframes\n", kVersion, args.seed);
 }
 
-int RunDemo(const DemoArgs& args) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::string root = (fs::path(args.out) / "dataset").string();
-  const std::string stamp_path = root + "/.demo-stamp";
-  std::string stamp;
-  if (fs::exists(stamp_path)) stamp = ReadFileToString(stamp_path);
-  if (args.regenerate || stamp != Stamp(args)) {
+// Hard-links every file of the previous output's dataset into the staging folder (a copy where
+// links are not possible). Every posebench writer replaces files by renaming, never in place, so
+// the previous output's files stay exactly as they were.
+void LinkTree(const fs::path& from, const fs::path& to) {
+  fs::create_directories(to);
+  for (const fs::directory_entry& entry : fs::recursive_directory_iterator(from)) {
+    const fs::path target = to / fs::relative(entry.path(), from);
+    if (entry.is_directory()) {
+      fs::create_directories(target);
+      continue;
+    }
     std::error_code ec;
-    fs::remove(stamp_path, ec);
+    fs::create_hard_link(entry.path(), target, ec);
+    if (ec) fs::copy_file(entry.path(), target);
+  }
+}
+
+// The steps run inside the staging folder (the current folder while they run), with paths
+// relative to it: what they record (the results' provenance and method specs, the printed
+// commands) names the demo folder's own files, whatever --out is and whatever the staging folder
+// is called. Restores the previous current folder on every exit.
+class WorkingDirectory {
+ public:
+  explicit WorkingDirectory(const fs::path& dir) : previous_(fs::current_path()) {
+    fs::current_path(dir);
+  }
+  ~WorkingDirectory() {
+    std::error_code ignored;
+    fs::current_path(previous_, ignored);
+  }
+  WorkingDirectory(const WorkingDirectory&) = delete;
+  WorkingDirectory& operator=(const WorkingDirectory&) = delete;
+
+ private:
+  fs::path previous_;
+};
+
+void RunSteps(const DemoArgs& args, const fs::path& previous) {
+  const std::string root = "dataset";
+  const std::string stamp_path = root + "/.demo-stamp";
+  const fs::path previous_stamp = previous / stamp_path;
+  std::string stamp;
+  if (fs::is_regular_file(previous_stamp)) stamp = ReadFileToString(previous_stamp.string());
+  if (args.regenerate || stamp != Stamp(args)) {
     // Keyframe images for the qualitative figure (visualize, and the report's frames).
     RunSubcommand(SynthCommand(), {"--out", root, "--seed", std::to_string(args.seed), "--images",
                                    "keyframes", "--threads", std::to_string(args.threads)});
     WriteFileAtomically(stamp_path, [&](std::ostream& out) { out << Stamp(args); });
   } else {
-    std::cerr << "reusing the synthetic dataset in " << root << " (--regenerate to rebuild)\n";
+    std::cerr << "reusing the synthetic dataset of " << args.out << "/dataset (--regenerate to "
+              << "rebuild)\n";
+    LinkTree(previous / root, root);
   }
 
-  const std::string results = (fs::path(args.out) / "results.json").string();
+  const std::string results = "results.json";
   std::vector<std::string> evaluate = {"--dataset", root,        "--out",
                                        results,     "--threads", std::to_string(args.threads)};
   for (const synth::SynthMethod& m : synth::SynthMethods()) {
@@ -76,45 +114,52 @@ int RunDemo(const DemoArgs& args) {
   }
   RunSubcommand(EvaluateCommand(), evaluate);
 
-  const fs::path out(args.out);
   for (const char* format : {"latex", "csv", "html"}) {
     const std::string ext = std::string(format) == "latex" ? "tex" : format;
-    RunSubcommand(TableCommand(), {"--results", results, "--format", format, "--out",
-                                   (out / ("table." + ext)).string()});
+    RunSubcommand(TableCommand(),
+                  {"--results", results, "--format", format, "--out", "table." + ext});
   }
   RunSubcommand(TableCommand(), {"--results", results, "--metric", "ad-s,adds", "--format", "md",
-                                 "--out", (out / "table_add-s.md").string()});
-  RunSubcommand(TableCommand(), {"--results", results, "--kind", "stats", "--format", "md", "--out",
-                                 (out / "stats.md").string()});
-  RunSubcommand(PlotCommand(),
-                {"--results", results, "--format", "svg,png", "--out", (out / "plots").string()});
-  RunSubcommand(ReportCommand(),
-                {"--results", results, "--dataset", root, "--out", (out / "report").string()});
-  // The paper's qualitative figure: three methods and the ground truth over scene 0048.
-  RunSubcommand(VisualizeCommand(),
-                {"--dataset", root, "--results", results, "--methods",
-                 "SimPoseCNN,SimDenseFusion,SimVideoPose", "--sequence", "0048", "--every", "25",
-                 "--cell-width", "200", "--out", (out / "figure").string()});
+                                 "--out", "table_add-s.md"});
   RunSubcommand(TableCommand(),
-                {"--results", results, "--format", "md", "--out", (out / "table.md").string()});
+                {"--results", results, "--kind", "stats", "--format", "md", "--out", "stats.md"});
+  RunSubcommand(PlotCommand(), {"--results", results, "--format", "svg,png", "--out", "plots"});
+  RunSubcommand(ReportCommand(), {"--results", results, "--dataset", root, "--out", "report"});
+  // The paper's qualitative figure: three methods and the ground truth over scene 0048.
+  RunSubcommand(VisualizeCommand(), {"--dataset", root, "--results", results, "--methods",
+                                     "SimPoseCNN,SimDenseFusion,SimVideoPose", "--sequence", "0048",
+                                     "--every", "25", "--cell-width", "200", "--out", "figure"});
+  RunSubcommand(TableCommand(), {"--results", results, "--format", "md", "--out", "table.md"});
 
-  std::cout << ReadFileToString((out / "table.md").string()) << "\n";
+  std::cout << ReadFileToString("table.md") << "\n";
 
   // The video half: the classical temporal-fusion control over the simulated PoseCNN, as a
   // video-length ablation (Table 4) with its frame rates (Table 3).
   for (const synth::SynthMethod& m : synth::SynthMethods()) {
     if (m.name != "SimPoseCNN") continue;
-    RunSubcommand(
-        AblateCommand(),
-        {"--dataset", root, "--predictor", "temporal_smoother", "--set", "base=posecnn", "--set",
-         "base.path=" + (fs::path(root) / m.path).string(), "--set", "base.variable=" + m.option,
-         "--set", "motion=odometry", "--lengths", "1,2,5,10", "--threads",
-         std::to_string(args.threads), "--out", (out / "ablation").string()});
+    RunSubcommand(AblateCommand(),
+                  {"--dataset", root, "--predictor", "temporal_smoother", "--set", "base=posecnn",
+                   "--set", "base.path=" + (fs::path(root) / m.path).string(), "--set",
+                   "base.variable=" + m.option, "--set", "motion=odometry", "--lengths", "1,2,5,10",
+                   "--threads", std::to_string(args.threads), "--out", "ablation"});
   }
   // The paper's two video models at its sizes (random weights) beside the control: frame rates.
-  std::cout << RunDemoHeads(root, args.out, (out / "ablation" / "framerates.json").string(),
-                            args.threads, RunSubcommand)
+  std::cout << RunDemoHeads(root, ".", "ablation/framerates.json", args.threads, RunSubcommand)
             << "\n";
+}
+
+int RunDemo(const DemoArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  if (args.out.empty()) throw UsageError("--out: expected a folder name, got an empty one");
+  const fs::path out = fs::absolute(args.out).lexically_normal();
+  // The whole output folder is staged and replaced in one step (core/atomic_file.h): a failed,
+  // interrupted or killed demo leaves the previous output exactly as it was.
+  WriteDirectoryAtomically(out.string(), kDemoMarker, [&](const std::string& staging) {
+    std::cerr << "(the steps run in the staging folder " << staging << ", which becomes "
+              << args.out << " at the end; their paths are relative to it)\n";
+    const WorkingDirectory in_staging(staging);
+    RunSteps(args, out);
+  });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << fmt::format(
