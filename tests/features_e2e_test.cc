@@ -82,7 +82,7 @@ TEST_F(FeaturesE2e, DumpThenPredictEqualsPredictFromTheBackbone) {
   EXPECT_EQ(dump.metadata.at("backbone"), "small_backbone.onnx, roi=crop 32");
   EXPECT_EQ(dump.metadata.at("box_source"), "gt");
   EXPECT_GT(dump.slots, 0);
-  EXPECT_FALSE(std::filesystem::exists(*root_ + "/dumps.partial"));
+  EXPECT_TRUE(std::filesystem::exists(*root_ + "/dumps/features.json"));
 
   testing_support::CliResult from_dump, from_images;
   Predict({"--set", "weights=" + *root_ + "/head16.safetensors", "--set",
@@ -162,8 +162,18 @@ TEST_F(FeaturesE2e, BadKeysAndBadModelsAreErrorsWithoutOutput) {
                     "--set", "roi=feature_map", "--quiet", "--out", *root_ + "/bad_map"});
   EXPECT_EQ(map.exit_code, 2);
   EXPECT_NE(map.err.find("got [1, 16]"), std::string::npos) << map.err;
+  // A folder that is not a previous features output (no features.json) is never replaced.
+  testing_support::WriteText(*root_ + "/mine/notes.txt", "keep me");
+  const testing_support::CliResult foreign =
+      RunPosebench({"features", "--dataset", data, "--backbone", kFixtures + "/small_backbone.onnx",
+                    "--set", "input_size=32", "--quiet", "--out", *root_ + "/mine"});
+  EXPECT_EQ(foreign.exit_code, 2);
+  EXPECT_NE(foreign.err.find("features.json"), std::string::npos) << foreign.err;
+  EXPECT_EQ(testing_support::ReadFile(*root_ + "/mine/notes.txt"), "keep me");
   EXPECT_FALSE(std::filesystem::exists(*root_ + "/bad_map"));
-  EXPECT_FALSE(std::filesystem::exists(*root_ + "/bad_map.partial"));
+  for (const auto& e : std::filesystem::directory_iterator(*root_)) {
+    EXPECT_EQ(e.path().filename().string().find("bad_map."), std::string::npos) << e.path();
+  }
 }
 
 }  // namespace

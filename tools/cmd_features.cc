@@ -5,10 +5,12 @@
 #include <memory>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "baselines/net_predictor.h"
 #include "baselines/registry.h"
 #include "baselines/run.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "features/frame_features.h"
@@ -21,6 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Every output folder holds this summary of the run: a folder without it is not replaced.
+constexpr const char* kFeaturesMarker = "features.json";
+
 struct FeaturesArgs {
   std::string dataset;
   std::string backbone;
@@ -31,15 +36,6 @@ struct FeaturesArgs {
   std::string out;
   bool quiet = false;
 };
-
-// The dumps go to OUT.partial first; OUT is replaced only when every sequence is written.
-void Publish(const fs::path& staging, const fs::path& out) {
-  const fs::path old = out.string() + ".old";
-  fs::remove_all(old);
-  if (fs::exists(out)) fs::rename(out, old);
-  fs::rename(staging, out);
-  fs::remove_all(old);
-}
 
 int RunFeatures(const FeaturesArgs& args) {
   if (args.threads < 0) throw UsageError(fmt::format("--threads {}: must be >= 0", args.threads));
@@ -53,55 +49,57 @@ int RunFeatures(const FeaturesArgs& args) {
   const std::unique_ptr<BoxSource> boxes = OpenBoxSource(args.boxes, *dataset);
   const std::string box_source = args.boxes.rfind("posecnn:", 0) == 0 ? "posecnn" : args.boxes;
 
-  const fs::path staging = args.out + ".partial";
-  fs::remove_all(staging);
-  fs::create_directories(staging);
-  // A failed run leaves no output: neither OUT (untouched) nor the staging folder.
-  struct RemoveOnFailure {
-    fs::path path;
-    bool armed = true;
-    ~RemoveOnFailure() {
-      std::error_code ignored;
-      if (armed) fs::remove_all(path, ignored);
-    }
-  } cleanup{staging};
-  Progress bar("features", static_cast<int64_t>(listed.size()), args.quiet ? nullptr : &std::cerr);
+  // The dumps are written into a staging folder that takes the place of OUT in one step when every
+  // sequence is done (core/atomic_file.h); an existing OUT must be a previous output.
+  CheckDirectoryReplaceable(args.out, kFeaturesMarker);
   int64_t objects = 0;
   int64_t dropped = 0;
   std::vector<int64_t> shape;
-  for (const SequenceFrames& sequence : schedule) {
-    std::vector<features::FrameFeatures> frames;
-    for (const FrameId& id : sequence.frames) {
-      if (!dataset->HasFrame(id)) {
-        throw InputError(dataset->AnnotationPath(id), "",
-                         fmt::format("frame {} of the frame list in the dataset", id.ToString()));
+  WriteDirectoryAtomically(args.out, kFeaturesMarker, [&](const std::string& staging) {
+    Progress bar("features", static_cast<int64_t>(listed.size()),
+                 args.quiet ? nullptr : &std::cerr);
+    for (const SequenceFrames& sequence : schedule) {
+      std::vector<features::FrameFeatures> frames;
+      for (const FrameId& id : sequence.frames) {
+        if (!dataset->HasFrame(id)) {
+          throw InputError(dataset->AnnotationPath(id), "",
+                           fmt::format("frame {} of the frame list in the dataset", id.ToString()));
+        }
+        std::vector<features::RoiBox> rois;
+        for (const ObjectBox& b : boxes->Boxes(dataset->LoadFrameGt(id))) {
+          rois.push_back({b.class_index,
+                          {static_cast<float>(b.x1), static_cast<float>(b.y1),
+                           static_cast<float>(b.x2), static_cast<float>(b.y2)},
+                          b.score});
+        }
+        frames.push_back(features::ExtractFrame(extractor, *dataset, id, rois));
+        if (!frames.back().classes.empty()) shape = frames.back().shape;
+        objects += static_cast<int64_t>(frames.back().classes.size());
+        dropped += frames.back().dropped;
+        bar.Add();
       }
-      std::vector<features::RoiBox> rois;
-      for (const ObjectBox& b : boxes->Boxes(dataset->LoadFrameGt(id))) {
-        rois.push_back({b.class_index,
-                        {static_cast<float>(b.x1), static_cast<float>(b.y1),
-                         static_cast<float>(b.x2), static_cast<float>(b.y2)},
-                        b.score});
+      if (shape.empty()) {
+        throw InputError(
+            dataset->root(), fmt::format("sequence {:04d}", sequence.scene),
+            fmt::format("an object box (--boxes {}) in one of its frames or an earlier sequence's",
+                        args.boxes));
       }
-      frames.push_back(features::ExtractFrame(extractor, *dataset, id, rois));
-      if (!frames.back().classes.empty()) shape = frames.back().shape;
-      objects += static_cast<int64_t>(frames.back().classes.size());
-      dropped += frames.back().dropped;
-      bar.Add();
+      const nets::FeatureDump dump =
+          features::AssembleDump(frames, shape, extractor.Description(), box_source);
+      nets::WriteFeatureDump(dump, FeatureDumpPath(staging, sequence.scene));
     }
-    if (shape.empty()) {
-      throw InputError(
-          dataset->root(), fmt::format("sequence {:04d}", sequence.scene),
-          fmt::format("an object box (--boxes {}) in one of its frames or an earlier sequence's",
-                      args.boxes));
-    }
-    const nets::FeatureDump dump =
-        features::AssembleDump(frames, shape, extractor.Description(), box_source);
-    nets::WriteFeatureDump(dump, FeatureDumpPath(staging.string(), sequence.scene));
-  }
-  bar.Finish();
-  Publish(staging, args.out);
-  cleanup.armed = false;
+    bar.Finish();
+    nlohmann::ordered_json manifest = {{"schema", "posebench.features/1"},
+                                       {"backbone", extractor.Description()},
+                                       {"box_source", box_source},
+                                       {"frames", listed.size()},
+                                       {"objects", objects},
+                                       {"feature_shape", shape},
+                                       {"sequences", schedule.size()}};
+    WriteFileAtomically((fs::path(staging) / kFeaturesMarker).string(), [&](std::ostream& os) {
+      os << manifest.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    });
+  });
   if (!args.quiet) {
     std::cout << fmt::format(
         "{} frames, {} objects of shape {} in {} sequences{}\nwrote {}\n", listed.size(), objects,
