@@ -120,22 +120,24 @@ int MergeAblate(const std::vector<std::string>& parts, const std::string& out) {
       throw InputError(path, "", fmt::format("expected the same ablation.json as {}", parts[0]));
     }
   }
-  const fs::path dir(out);
-  WriteFileAtomically((dir / "results.json").string(),
-                      [&](std::ostream& os) { WriteResultsJson(merged, os); });
-  for (const MethodResult& m : merged.methods) {
-    // Methods are "NAME L=<n>", their CSVs estimates_L<n>.csv.
-    const std::string csv_name = "estimates_L" + m.name.substr(m.name.rfind('=') + 1) + ".csv";
-    std::vector<std::string> csvs;
-    for (const std::string& p : parts) csvs.push_back((fs::path(p) / csv_name).string());
-    const std::string csv = MergeCsvFiles(csvs, infos, all_frames);
-    WriteFileAtomically((dir / csv_name).string(), [&](std::ostream& os) { os << csv; });
-  }
-  WriteFileAtomically((dir / "ablation.json").string(), [&](std::ostream& os) { os << ablation; });
-  WriteFileAtomically((dir / "framerates.json").string(),
-                      [&](std::ostream& os) { MergeFrameratesJson(framerates, os); });
-  std::error_code ec;
-  fs::remove(dir / "shard.json", ec);
+  // The merged folder is staged and replaces OUT in one step, as ablate's own output does.
+  WriteDirectoryAtomically(out, "ablation.json", [&](const std::string& staging) {
+    const fs::path dir(staging);
+    WriteFileAtomically((dir / "results.json").string(),
+                        [&](std::ostream& os) { WriteResultsJson(merged, os); });
+    for (const MethodResult& m : merged.methods) {
+      // Methods are "NAME L=<n>", their CSVs estimates_L<n>.csv.
+      const std::string csv_name = "estimates_L" + m.name.substr(m.name.rfind('=') + 1) + ".csv";
+      std::vector<std::string> csvs;
+      for (const std::string& p : parts) csvs.push_back((fs::path(p) / csv_name).string());
+      const std::string csv = MergeCsvFiles(csvs, infos, all_frames);
+      WriteFileAtomically((dir / csv_name).string(), [&](std::ostream& os) { os << csv; });
+    }
+    WriteFileAtomically((dir / "ablation.json").string(),
+                        [&](std::ostream& os) { os << ablation; });
+    WriteFileAtomically((dir / "framerates.json").string(),
+                        [&](std::ostream& os) { MergeFrameratesJson(framerates, os); });
+  });
   return static_cast<int>(infos.size());
 }
 
