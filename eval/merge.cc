@@ -116,7 +116,7 @@ std::string EvaluateRunJson(const ResultsFile& partial) {
   run["layout"] = p.layout;
   run["frames"] = p.frames;
   run["posebench_version"] = p.posebench_version;
-  return run.dump();
+  return run.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 ResultsFile MergeResults(const std::vector<ResultsFile>& parts,

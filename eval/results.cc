@@ -509,12 +509,15 @@ ResultsArg ParseResultsArg(const std::string& text) {
       const std::string old_name(Trim(pair.substr(0, eq)));
       const std::string new_name(Trim(pair.substr(eq + 1)));
       if (old_name.empty() || new_name.empty()) throw UsageError(syntax + ": empty OLD or NEW");
+      // Method names go into results files, tables and JSON verdicts: UTF-8 text only.
+      if (!IsValidUtf8(new_name)) throw UsageError(syntax + ": NEW is not UTF-8 text");
       arg.renames.emplace_back(old_name, new_name);
     }
   } else if (const size_t eq = text.find('='); eq != std::string::npos) {
     arg.name = std::string(Trim(std::string_view(text).substr(0, eq)));
     arg.path = text.substr(eq + 1);
     if (arg.name.empty()) throw UsageError(syntax + ": empty NAME");
+    if (!IsValidUtf8(arg.name)) throw UsageError(syntax + ": NAME is not UTF-8 text");
   }
   if (arg.path.empty()) throw UsageError(syntax + ": empty PATH");
   return arg;

@@ -114,7 +114,9 @@ ShardRecord MakeShardRecord(const ShardSpec& spec, const std::string& command,
   r.index = spec.index;
   r.count = spec.count;
   r.command = command;
-  r.run = run.dump();  // nlohmann::json keeps keys sorted: canonical
+  r.run = run.dump(
+      -1, ' ', false,
+      nlohmann::json::error_handler_t::replace);  // nlohmann::json keeps keys sorted: canonical
   r.run_fingerprint = Sha256HexOfString(r.run);
   r.sequences = part.sequences;
   r.frames = part.frames;
@@ -143,7 +145,7 @@ std::string ShardRecordToJson(const ShardRecord& record) {
     i = k;
   }
   j["positions"] = std::move(runs);
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 ShardRecord ParseShardRecord(const std::string& json_text, const std::string& source,
@@ -219,7 +221,7 @@ std::string ShardSidecarJson(const ShardRecord& record, const std::string& outpu
   j["schema"] = kShardSidecarSchema;
   j["output"] = output_name;
   j["shard"] = nlohmann::ordered_json::parse(ShardRecordToJson(record));
-  return j.dump(1) + "\n";
+  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 ShardRecord ReadShardSidecar(const std::string& path) {

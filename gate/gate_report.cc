@@ -208,7 +208,7 @@ void WriteGateJson(const GateResult& result, std::ostream& out) {
   }
   root["checks"] = std::move(checks);
   root["notes"] = result.notes;
-  out << root.dump(1) << '\n';
+  out << root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
 }  // namespace posebench

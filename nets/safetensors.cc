@@ -264,7 +264,7 @@ std::string SafetensorsWriter::Serialize() const {
                         {"data_offsets", {offset, offset + item.bytes.size()}}};
     offset += item.bytes.size();
   }
-  std::string json = header.dump();
+  std::string json = header.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   while ((8 + json.size()) % 8 != 0) json.push_back(' ');
   const uint64_t n = json.size();
   std::string out(8, '\0');

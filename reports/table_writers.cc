@@ -303,7 +303,7 @@ void WriteJson(const std::vector<Table>& tables, std::ostream& out) {
     jtables.push_back(std::move(jt));
   }
   root["tables"] = std::move(jtables);
-  out << root.dump(1) << '\n';
+  out << root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
 const char* TableCss() {

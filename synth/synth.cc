@@ -279,7 +279,9 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
       summary.keyframe_instances > 0 ? visible_sum / summary.keyframe_instances : 0.0;
   summary.methods = SynthMethods();
   WriteFileAtomically(Join(out_dir, "synth.json"), [&](std::ostream& out) {
-    out << DescriptionJson(options, summary).dump(2) << "\n";
+    out << DescriptionJson(options, summary)
+               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace)
+        << "\n";
   });
   return summary;
 }

@@ -80,7 +80,7 @@ add_subdirectory(fuzz)
 # Issue 13: hostile inputs end to end (docs/reliability.md).
 posebench_test(hostile_inputs_e2e_test
   SRCS hostile_inputs_e2e_test.cc
-  DEPS posebench_test_support
+  DEPS posebench_test_support nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(hostile_inputs_e2e_test posebench)
 

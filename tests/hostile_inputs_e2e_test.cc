@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/cli_runner.h"
 
@@ -117,6 +118,80 @@ TEST_F(HostileInputsE2e, NonUtf8DatasetPathStillGivesAReadableResultsFile) {
   const CliResult gate = RunPosebench({"gate", "--baseline", out_, "--current", out_});
   EXPECT_EQ(gate.exit_code, 0) << gate.err;
   EXPECT_NE(ReadFile(out_).find("data\xef\xbf\xbd"), std::string::npos);
+}
+
+// nlohmann's dump() throws on invalid UTF-8 (type_error 316, an exit 3 before): every JSON
+// writer replaces such bytes of a path with U+FFFD, and the file stays valid JSON.
+void ExpectValidJson(const std::string& path) {
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << path << " is not valid (UTF-8) JSON";
+}
+
+TEST_F(HostileInputsE2e, NonUtf8PathsInGateTableAndPredictJson) {
+  const std::string odd = dir_ + "/data\xff";
+  fs::rename(root_, odd);
+  ASSERT_EQ(Evaluate(odd).exit_code, 0);
+  const std::string verdict = odd + "/gate.json";
+  CliResult r = RunPosebench(
+      {"gate", "--baseline", out_, "--current", out_, "--quiet", "--json-out", verdict, "--json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ExpectValidJson(verdict);
+  r = RunPosebench({"table", "--results", out_, "--format", "json", "--out", odd + "/t.json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ExpectValidJson(odd + "/t.json");
+  for (const char* flag : {"--framerates", "--shard"}) {
+    const bool shard = std::string(flag) == "--shard";
+    r = RunPosebench({"predict", "--dataset", odd, "--predictor", "posecnn", "--set",
+                      "path=" + odd + "/results_PoseCNN_RSS2018", "--quiet", flag,
+                      shard ? "1/1" : odd + "/rates.json", "--out", odd + "/est.csv"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  ExpectValidJson(odd + "/rates.json");
+  ExpectValidJson(odd + "/est.csv.shard.json");
+}
+
+TEST_F(HostileInputsE2e, NonUtf8PathsInShardsAblateAndMerge) {
+  const std::string odd = dir_ + "/data\xff";
+  fs::rename(root_, odd);
+  const std::string part = odd + "/part.json";
+  CliResult r = RunPosebench({"evaluate", "--dataset", odd, "--quiet", "--method",
+                              "P=posecnn:" + odd + "/results_PoseCNN_RSS2018", "--shard", "1/1",
+                              "--out", part});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunPosebench({"merge", part, "--quiet", "--out", out_});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ExpectValidJson(out_);
+  r = RunPosebench({"ablate", "--dataset", odd, "--predictor", "posecnn", "--set",
+                    "path=" + odd + "/results_PoseCNN_RSS2018", "--lengths", "1", "--quiet",
+                    "--shard", "1/1", "--out", odd + "/abl"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunPosebench({"merge", odd + "/abl", "--quiet", "--out", odd + "/merged"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* file : {"results.json", "ablation.json", "framerates.json"}) {
+    ExpectValidJson(odd + "/merged/" + file);
+  }
+}
+
+// Names typed on the command line are refused early (exit 2) when they are not UTF-8: a rename's
+// NEW name (--results/--current PATH:OLD=NEW, NAME=PATH), a method or object to select.
+TEST_F(HostileInputsE2e, NonUtf8MethodAndObjectNamesOnTheCommandLine) {
+  ASSERT_EQ(Evaluate(root_).exit_code, 0);
+  const std::string bad = "Pose\xfe";
+  CliResult r =
+      RunPosebench({"gate", "--baseline", out_, "--current", out_ + ":PoseCNN=" + bad, "--json"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("NEW is not UTF-8"), std::string::npos) << r.err;
+  r = RunPosebench({"table", "--results", bad + "=" + out_, "--format", "json"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("NAME is not UTF-8"), std::string::npos) << r.err;
+  r = RunPosebench({"gate", "--baseline", out_, "--current", out_, "--objects", bad, "--json"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = RunPosebench({"table", "--results", out_, "--methods", bad, "--format", "json"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = RunPosebench({"plot", "--results", out_, "--objects", bad, "--out", dir_ + "/plots"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("unknown object"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/plots"));
 }
 
 TEST_F(HostileInputsE2e, JsonWithDuplicatedKeysOrDeepNesting) {

@@ -1,10 +1,12 @@
 // posebench plot: accuracy-threshold curves (SVG, PNG) from results files (docs/reports.md).
+#include <algorithm>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "reports/method_set.h"
 #include "reports/plot.h"
 #include "tools/command.h"
@@ -61,6 +63,13 @@ int RunPlot(const PlotArgs& args) {
     }
   } else {
     objects = SplitCommaList(args.objects);
+    const std::vector<std::string> known = methods.RowObjects();
+    for (const std::string& o : objects) {
+      if (std::find(known.begin(), known.end(), o) == known.end()) {
+        throw UsageError("--objects: " + UnknownChoiceMessage("object", o, known) +
+                         " (the results files have no such row)");
+      }
+    }
   }
   PlotOptions options;
   options.projection_max_px = args.projection_max_px;

@@ -86,7 +86,9 @@ std::string RunDemoHeads(const std::string& dataset_root, const std::string& out
     fs::remove_all(features);
   }
   const std::string combined = (dir / "framerates.json").string();
-  WriteFileAtomically(combined, [&](std::ostream& os) { os << table.dump(1) << "\n"; });
+  WriteFileAtomically(combined, [&](std::ostream& os) {
+    os << table.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  });
   const std::string md = (dir / "table3.md").string();
   run(TableCommand(), {"--kind", "framerate", "--framerates", combined, "--reference", "published",
                        "--format", "md", "--out", md});

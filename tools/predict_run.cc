@@ -53,7 +53,7 @@ std::string PredictorRunJson(const PredictorRunArgs& args,
   run["step"] = args.step;
   run["posebench_version"] = kVersion;
   for (const auto& [key, value] : extra) run[key] = value;
-  return run.dump();
+  return run.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::optional<ShardSpec> ParseShardArg(const std::string& text) {
