@@ -7,6 +7,7 @@
 
 #include "baselines/run.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "features/frame_features.h"
 #include "loaders/dataset.h"
 #include "nets/feature_dump.h"
@@ -261,6 +262,12 @@ std::vector<OptionSpec> NetPredictorOptions(nets::HeadKind kind) {
 std::unique_ptr<Predictor> CreateNetPredictor(nets::HeadKind kind, const PredictorContext& c) {
   nets::HeadOptions head_options;
   head_options.threads = c.options.GetInt("threads");
+  if (head_options.threads < 0 || head_options.threads > kMaxThreads) {
+    throw UsageError(
+        fmt::format("--set threads={}: expected a thread count in [0, {}] (0: OpenMP's "
+                    "default)",
+                    head_options.threads, kMaxThreads));
+  }
   if (kind == nets::HeadKind::kTransformer) head_options.n_head = c.options.GetInt("n_head");
   std::unique_ptr<nets::TemporalHead> head =
       nets::LoadHead(c.options.GetString("weights"), head_options, &kind);

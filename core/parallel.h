@@ -13,6 +13,10 @@ namespace posebench {
 // Runs body(i) for i in [0, n) on `threads` threads (0: OpenMP's default), dynamic schedule.
 void ParallelFor(int64_t n, int threads, const std::function<void(int64_t)>& body);
 
+// The most threads a user may ask for (--threads, threads=): far beyond any machine, and below the
+// point where starting the threads fails (100000 OpenMP threads crashed in libgomp).
+constexpr int kMaxThreads = 4096;
+
 // The number of threads ParallelFor(…, threads, …) uses.
 int ResolveThreads(int threads);
 

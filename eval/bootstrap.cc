@@ -107,8 +107,12 @@ std::optional<BootstrapUnit> ParseBootstrapUnit(const std::string& name) {
 }
 
 bool BootstrapOptions::Check(std::string* error) const {
-  if (resamples < 0) {
-    *error = fmt::format("resamples = {}: must be >= 0 (0 disables the intervals)", resamples);
+  // The upper bound keeps the resampled values (B per metric and row) in memory: 10^9 resamples
+  // ended in std::bad_alloc (exit 3); percentile intervals settle long before 10^5.
+  constexpr int kMaxResamples = 100000;
+  if (resamples < 0 || resamples > kMaxResamples) {
+    *error = fmt::format("resamples = {}: must be in [0, {}] (0 disables the intervals)", resamples,
+                         kMaxResamples);
     return false;
   }
   if (block_frames < 1) {

@@ -197,7 +197,10 @@ bool EvaluateOptions::Check(std::string* error) const {
     return fail(fmt::format("EvaluateOptions.summary.max_threshold = {}: must be finite and > 0",
                             summary.max_threshold));
   }
-  if (threads < 0) return fail(fmt::format("EvaluateOptions.threads = {}: must be >= 0", threads));
+  if (threads < 0 || threads > kMaxThreads) {
+    return fail(
+        fmt::format("EvaluateOptions.threads = {}: must be in [0, {}]", threads, kMaxThreads));
+  }
   std::string bootstrap_error;
   if (!summary.bootstrap.Check(&bootstrap_error)) {
     return fail("EvaluateOptions.summary.bootstrap." + bootstrap_error);

@@ -145,5 +145,18 @@ TEST(SceneTest, ObjectsRestOnTheTableAndTheCameraMovesSmoothly) {
   }
 }
 
+// `synth --scenes 2 --frames 300` aborted on "no synthetic scene layout fits the view": a long
+// video's orbit went all the way round. Now the orbit of a long video sweeps no further than a
+// 120-frame one, and every layout of the first scenes fits (seed 1 failed at 240 frames before).
+TEST(SceneTest, LongVideosFitTheView) {
+  const std::vector<TriangleMesh> shapes = Shapes();
+  SceneLayoutOptions options;
+  options.frames = 300;
+  const std::vector<std::vector<int>> classes = DealSceneClasses(options, 1, 2);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_EQ(MakeScene(options, 1, 48 + s, classes[s], shapes).cam_from_world.size(), 300u);
+  }
+}
+
 }  // namespace
 }  // namespace posebench::synth

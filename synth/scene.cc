@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
 #include <Eigen/Geometry>
 
 #include "core/error.h"
@@ -84,7 +85,13 @@ std::vector<SceneObject> MakeLayout(const std::vector<int>& classes,
 // slowly, the camera looks at a point that wanders a little around the cluster.
 std::vector<Rigid3> MakeCameraPath(int frames, double layout_radius, Rng& rng) {
   const double azimuth0 = rng.Uniform(0, 2 * kPi);
-  const double azimuth_rate = (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(0.4, 1.0) * kDeg;
+  // Long videos orbit no further than a kFullSweepFrames-frame one does (at most ~120 degrees):
+  // a whole circle around a spread-out layout rarely keeps every object in view. Shorter paths
+  // are unchanged (same draws, same rate).
+  constexpr double kFullSweepFrames = 120.0;
+  const double sweep_scale = std::min(1.0, kFullSweepFrames / std::max(frames, 1));
+  const double azimuth_rate =
+      (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(0.4, 1.0) * kDeg * sweep_scale;
   const double elevation0 = rng.Uniform(35, 60) * kDeg;
   const double elevation_amp = rng.Uniform(3, 8) * kDeg;
   const double distance0 = std::max(rng.Uniform(0.7, 1.0), 0.35 + 2.2 * layout_radius);
@@ -202,17 +209,26 @@ Scene MakeScene(const SceneLayoutOptions& options, uint64_t seed, int scene_id,
   Rng rng(DeriveSeed(seed, {0x5CE7E, static_cast<uint64_t>(scene_id)}));
   Scene scene;
   scene.scene_id = scene_id;
+  constexpr int kMaxLayoutAttempts = 1000, kPathAttempts = 20;
   for (int attempt = 0;; ++attempt) {
     scene.objects = MakeLayout(classes, shapes, rng);
     double radius = 0.0;
     for (const SceneObject& o : scene.objects) {
       radius = std::max(radius, o.world_from_model.translation.head<2>().norm());
     }
-    for (int path_attempt = 0; path_attempt < 20; ++path_attempt) {
+    for (int path_attempt = 0; path_attempt < kPathAttempts; ++path_attempt) {
       scene.cam_from_world = MakeCameraPath(options.frames, radius, rng);
       if (AllInView(scene, SceneCamera(scene_id))) return scene;
     }
-    POSEBENCH_CHECK_MSG(attempt < 1000, "no synthetic scene layout fits the view");
+    if (attempt >= kMaxLayoutAttempts) {
+      // Reachable from the command line (synth --frames): a usage error, never an abort.
+      throw UsageError(fmt::format(
+          "--frames {}: no layout of synthetic scene {:04d} ({} objects, --seed {}) keeps every "
+          "object in view for {} frames ({} layouts, {} camera paths each, tried); use fewer "
+          "frames per scene (more --scenes for more data) or another --seed",
+          options.frames, scene_id, classes.size(), seed, options.frames, kMaxLayoutAttempts,
+          kPathAttempts));
+    }
   }
 }
 

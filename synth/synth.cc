@@ -129,7 +129,7 @@ bool SynthOptions::Check(std::string* error) const {
   if (!CheckRange("max_objects", max_objects, min_objects, 9, error)) return false;
   if (!CheckRange("video_window", video_window, 1, 1000, error)) return false;
   if (!CheckRange("model_points", model_points, 1, 1000000, error)) return false;
-  if (!CheckRange("threads", threads, 0, 4096, error)) return false;
+  if (!CheckRange("threads", threads, 0, kMaxThreads, error)) return false;
   return true;
 }
 

@@ -276,7 +276,7 @@ TEST_F(EvaluateE2e, MessagesNameTheFlagAndSuggestTheClosestChoice) {
   const std::string method = "PoseCNN=posecnn:" + Results();
   ExpectInputError(Evaluate(method, {"--max-threshold", "0"}),
                    {"--max-threshold 0: must be finite and > 0"});
-  ExpectInputError(Evaluate(method, {"--threads", "-1"}), {"--threads -1: must be >= 0"});
+  ExpectInputError(Evaluate(method, {"--threads", "-1"}), {"--threads -1: must be in [0, 4096]"});
   for (const auto& args : {std::vector<std::string>{"--max-threshold", "0"},
                            std::vector<std::string>{"--threads", "-1"}}) {
     const CliResult r = Evaluate(method, args);

@@ -194,6 +194,24 @@ TEST_F(HostileInputsE2e, NonUtf8MethodAndObjectNamesOnTheCommandLine) {
   EXPECT_FALSE(fs::exists(dir_ + "/plots"));
 }
 
+// Flags past what the machine can do were internal errors: --threads 100000 crashed in libgomp
+// (SIGSEGV), --bootstrap 1000000000 ended in std::bad_alloc (exit 3). Now usage errors naming the
+// flag and its limit, before any work.
+TEST_F(HostileInputsE2e, FlagsPastTheirLimitsAreUsageErrors) {
+  const std::string method = "P=posecnn:" + root_ + "/results_PoseCNN_RSS2018";
+  CliResult r = RunPosebench(
+      {"evaluate", "--dataset", root_, "--method", method, "--threads", "100000", "--out", out_});
+  ExpectRefused(r, {"--threads 100000: must be in [0, 4096]"});
+  r = RunPosebench({"evaluate", "--dataset", root_, "--method", method, "--bootstrap", "1000000000",
+                    "--out", out_});
+  ExpectRefused(r, {"--bootstrap 1000000000: must be in [0, 100000]"});
+  r = RunPosebench({"ablate", "--dataset", root_, "--predictor", "posecnn", "--set",
+                    "path=" + root_ + "/results_PoseCNN_RSS2018", "--lengths", "1", "--threads",
+                    "100000", "--out", dir_ + "/abl"});
+  ExpectRefused(r, {"--threads 100000: must be in [0, 4096]"});
+  EXPECT_FALSE(fs::exists(dir_ + "/abl"));
+}
+
 TEST_F(HostileInputsE2e, JsonWithDuplicatedKeysOrDeepNesting) {
   ASSERT_EQ(Evaluate(root_).exit_code, 0);
   const std::string config = dir_ + "/gate.json";

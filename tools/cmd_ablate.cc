@@ -11,6 +11,7 @@
 #include "baselines/registry.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/text.h"
 #include "core/version.h"
 #include "eval/summary.h"
@@ -45,6 +46,9 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   spec.name = args.name;
   std::string error;
   if (!RunSettings{1, spec.step}.Check(&error)) throw UsageError("--" + error);
+  if (args.threads < 0 || args.threads > kMaxThreads) {
+    throw UsageError(fmt::format("--threads {}: must be in [0, {}]", args.threads, kMaxThreads));
+  }
   CheckDirectoryReplaceable(args.out, "ablation.json");  // before the work, not after it
   const std::optional<ShardSpec> shard = ParseShardArg(args.run.shard);
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.run.dataset, args.run.layout);

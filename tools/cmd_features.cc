@@ -12,6 +12,7 @@
 #include "baselines/run.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "features/frame_features.h"
 #include "tools/command.h"
@@ -38,7 +39,9 @@ struct FeaturesArgs {
 };
 
 int RunFeatures(const FeaturesArgs& args) {
-  if (args.threads < 0) throw UsageError(fmt::format("--threads {}: must be >= 0", args.threads));
+  if (args.threads < 0 || args.threads > kMaxThreads) {
+    throw UsageError(fmt::format("--threads {}: must be in [0, {}]", args.threads, kMaxThreads));
+  }
   features::FeatureOptions options = features::ParseFeatureOptions(ParseSettings(args.settings));
   options.threads = args.threads;
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.dataset, "ycbv");
