@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/test_data.h"
 
 namespace posebench {
 namespace {
@@ -46,7 +47,7 @@ TEST(Cancel, ProgressAddThrowsOnceRequested) {
 }
 
 TEST(Cancel, AnInterruptedWriteKeepsTheOldFile) {
-  const std::string path = ::testing::TempDir() + "/cancel_test_out.txt";
+  const std::string path = posebench::TestTempDir() + "/cancel_test_out.txt";
   ResetCancelForTesting();
   WriteFileAtomically(path, [](std::ostream& out) { out << "old"; });
   EXPECT_THROW(WriteFileAtomically(path,

@@ -1,7 +1,11 @@
 #include "core/test_data.h"
 
+#include <stdlib.h>  // mkdtemp
+
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
+#include <vector>
 
 namespace posebench {
 namespace {
@@ -22,6 +26,29 @@ std::string EnvOr(const char* name, const char* fallback) {
 
 std::string SharedDataDir() { return EnvOr("POSEBENCH_DATA", POSEBENCH_DEFAULT_DATA); }
 std::string SharedFixturesDir() { return EnvOr("POSEBENCH_FIXTURES", POSEBENCH_DEFAULT_FIXTURES); }
+
+std::string TestTempDir() {
+  struct Folder {
+    std::string path;
+    Folder() {
+      std::string base = EnvOr("TEST_TMPDIR", EnvOr("TMPDIR", "/tmp").c_str());
+      while (base.size() > 1 && base.back() == '/') base.pop_back();
+      std::string pattern = base + "/posebench-test-XXXXXX";
+      std::vector<char> buffer(pattern.begin(), pattern.end());
+      buffer.push_back('\0');
+      if (::mkdtemp(buffer.data()) == nullptr) {
+        throw std::runtime_error("cannot create a temporary folder " + pattern);
+      }
+      path = buffer.data();
+    }
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder folder;
+  return folder.path;
+}
 
 std::optional<std::string> RealYcbvDir() {
   const std::string dir = SharedDataDir() + "/ycbv";

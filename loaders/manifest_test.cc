@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(testing::TempDir()) / ("manifest_test_" + name + "_" + std::to_string(getpid()));
+  const fs::path dir = fs::path(posebench::TestTempDir()) /
+                       ("manifest_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

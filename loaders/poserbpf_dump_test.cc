@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/input_error_testing.h"
 #include "core/object_classes.h"
+#include "core/test_data.h"
 #include "loaders/mat_file.h"
 #include "loaders/result_dump.h"
 
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 using testing_support::ExpectInputError;
 
 std::string TestDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / "poserbpf_dump_test" / name;
+  const fs::path dir = fs::path(posebench::TestTempDir()) / "poserbpf_dump_test" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

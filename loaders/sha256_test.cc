@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/test_data.h"
 
 namespace posebench {
 namespace {
@@ -25,7 +26,7 @@ TEST(Sha256, KnownVectors) {
 }
 
 TEST(Sha256, FileMatchesStringAndMissingFileNamesPath) {
-  const std::string path = (std::filesystem::path(testing::TempDir()) /
+  const std::string path = (std::filesystem::path(posebench::TestTempDir()) /
                             ("sha256_test_" + std::to_string(getpid()) + ".bin"))
                                .string();
   std::string bytes;

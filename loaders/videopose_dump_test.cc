@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/input_error_testing.h"
+#include "core/test_data.h"
 #include "loaders/mat_file.h"
 #include "loaders/result_dump.h"
 
@@ -11,7 +12,7 @@ namespace posebench {
 namespace {
 
 std::string TestDir() {
-  const auto dir = std::filesystem::path(testing::TempDir()) / "videopose_dump_test";
+  const auto dir = std::filesystem::path(posebench::TestTempDir()) / "videopose_dump_test";
   std::filesystem::create_directories(dir);
   return dir.string();
 }

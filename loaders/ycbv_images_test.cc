@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/input_error_testing.h"
+#include "core/test_data.h"
 
 namespace posebench {
 namespace {
@@ -14,7 +15,8 @@ namespace {
 using testing_support::ExpectInputError;
 
 TEST(YcbvImages, ReadsColorDepthAndLabel) {
-  const std::string root = (std::filesystem::path(testing::TempDir()) / "ycbv_images").string();
+  const std::string root =
+      (std::filesystem::path(posebench::TestTempDir()) / "ycbv_images").string();
   std::filesystem::create_directories(root + "/data/0048");
   const FrameId id{48, 1};
   const YcbvFrameImages images(root, id, 10000.0, {4, 3});

@@ -1,4 +1,5 @@
 #include "nets/windows.h"
+#include "core/test_data.h"
 
 #include <filesystem>
 
@@ -76,7 +77,8 @@ TEST(BuildWindows, AFrameMissingFromTheDumpIsAnError) {
 
 TEST(FeatureDump, RoundTripAndValidation) {
   const std::string path =
-      (std::filesystem::temp_directory_path() / "posebench_nets_dump_test.safetensors").string();
+      (std::filesystem::path(posebench::TestTempDir()) / "posebench_nets_dump_test.safetensors")
+          .string();
   FeatureDump d = SmallDump();
   WriteFeatureDump(d, path);
   const FeatureDump r = ReadFeatureDump(path);

@@ -1,5 +1,5 @@
 # Shared by the end-to-end tests: runs the posebench binary ($POSEBENCH_BIN, set by CTest).
-posebench_library(posebench_test_support SRCS cli_runner.cc DEPS GTest::gtest fmt::fmt)
+posebench_library(posebench_test_support SRCS cli_runner.cc DEPS GTest::gtest fmt::fmt posebench_core)
 target_compile_definitions(posebench_test_support PRIVATE
   POSEBENCH_DEFAULT_BIN="$<TARGET_FILE:posebench>")
 
