@@ -2,9 +2,12 @@
 // InputError naming the file and the variable, field or line, never a crash, a hang or a huge
 // allocation. MAT files are built byte by byte here (MatWriter writes only what the suite
 // writes) and read from memory (MatFile::OpenBytes).
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <istream>
 #include <sstream>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -161,6 +164,40 @@ TEST(HostileText, LineLongerThanTheLimitIsRefusedBeforeItIsRead) {
                          std::string(2 * kMaxLineBytes, '1'));
   ExpectInputError([&] { ReadBopCsv(csv, "results.csv"); },
                    {"results.csv", "line 2", "expected a line of at most 1048576 bytes"});
+}
+
+// A stream of `prefix` then `length` bytes of '1' (a 1 GB line), served 64 kB at a time from one
+// buffer: nothing of the size of the line is ever allocated, and it counts what was read.
+class LongLineStream : public std::streambuf {
+ public:
+  LongLineStream(std::string prefix, uint64_t length)
+      : prefix_(std::move(prefix)), left_(length), chunk_(64 * 1024, '1') {
+    setg(prefix_.data(), prefix_.data(), prefix_.data() + prefix_.size());
+  }
+  uint64_t served() const { return served_; }
+
+ private:
+  int_type underflow() override {
+    if (left_ == 0) return traits_type::eof();
+    const uint64_t n = std::min<uint64_t>(left_, chunk_.size());
+    left_ -= n;
+    served_ += n;
+    setg(chunk_.data(), chunk_.data(), chunk_.data() + n);
+    return traits_type::to_int_type(chunk_[0]);
+  }
+  std::string prefix_;
+  uint64_t left_;
+  std::string chunk_;
+  uint64_t served_ = 0;
+};
+
+TEST(HostileText, OneGigabyteLineIsRefusedAfterReadingAboutTheLimit) {
+  LongLineStream line("scene_id,im_id,obj_id,score,R,t,time\n", uint64_t{1} << 30);
+  std::istream csv(&line);
+  ExpectInputError([&] { ReadBopCsv(csv, "results.csv"); },
+                   {"results.csv", "line 2", "expected a line of at most 1048576 bytes"});
+  // The reader stopped near the cap: it neither read nor held the gigabyte.
+  EXPECT_LT(line.served(), 4 * kMaxLineBytes);
 }
 
 TEST(HostileText, CsvWithOneHundredThousandColumns) {

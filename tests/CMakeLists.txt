@@ -94,7 +94,7 @@ add_dependencies(interrupt_e2e_test posebench)
 # Determinism (docs/reliability.md): the same bytes for --threads 1 and 2 and across runs.
 posebench_test(determinism_e2e_test
   SRCS determinism_e2e_test.cc
-  DEPS posebench_test_support
+  DEPS posebench_test_support fmt::fmt
   LABELS e2e)
 add_dependencies(determinism_e2e_test posebench)
 

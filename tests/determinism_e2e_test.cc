@@ -6,10 +6,12 @@
 //  - BOP CSV estimates written by predict/ablate: the `time` column (measured seconds);
 //  - framerates files: "machine" (the CPU) and the measured "seconds" and "objects_per_second".
 #include <filesystem>
+#include <map>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "tests/cli_runner.h"
@@ -138,6 +140,27 @@ TEST_F(Determinism, AblateIsTheSameOnOneAndTwoThreadsAndAcrossRuns) {
   }
   ExpectSameOutput(Out("ablate_t1"), Out("ablate_t2"));
   ExpectSameOutput(Out("ablate_t2"), Out("ablate_t2_again"));
+}
+
+// merge: partials made on 1 and on 2 threads merge into the same file, byte for byte (masked).
+TEST_F(Determinism, MergeIsTheSameForShardsMadeOnOneAndTwoThreads) {
+  const std::string method = "SimPoseCNN=posecnn:" + Root() + "/results_PoseCNN_RSS2018:poses";
+  for (const char* threads : {"1", "2"}) {
+    std::vector<std::string> merge = {"merge", "--quiet"};
+    for (const char* shard : {"1/2", "2/2"}) {
+      const std::string part = Out(fmt::format("part_t{}_{}.json", threads, shard[0]));
+      const CliResult r =
+          RunPosebench({"evaluate", "--dataset", Root(), "--method", method, "--shard", shard,
+                        "--threads", threads, "--quiet", "--out", part});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      merge.push_back(part);
+    }
+    merge.push_back("--out");
+    merge.push_back(Out(fmt::format("merged_t{}.json", threads)));
+    const CliResult r = RunPosebench(merge);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  ExpectSameOutput(Out("merged_t1.json"), Out("merged_t2.json"));
 }
 
 }  // namespace
