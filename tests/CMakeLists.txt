@@ -1,5 +1,5 @@
 # Shared by the end-to-end tests: runs the posebench binary ($POSEBENCH_BIN, set by CTest).
-posebench_library(posebench_test_support SRCS cli_runner.cc DEPS GTest::gtest fmt::fmt)
+posebench_library(posebench_test_support SRCS cli_runner.cc DEPS GTest::gtest fmt::fmt posebench_core)
 target_compile_definitions(posebench_test_support PRIVATE
   POSEBENCH_DEFAULT_BIN="$<TARGET_FILE:posebench>")
 
@@ -80,7 +80,7 @@ add_subdirectory(fuzz)
 # Issue 13: hostile inputs end to end (docs/reliability.md).
 posebench_test(hostile_inputs_e2e_test
   SRCS hostile_inputs_e2e_test.cc
-  DEPS posebench_test_support
+  DEPS posebench_test_support nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(hostile_inputs_e2e_test posebench)
 
@@ -94,7 +94,7 @@ add_dependencies(interrupt_e2e_test posebench)
 # Determinism (docs/reliability.md): the same bytes for --threads 1 and 2 and across runs.
 posebench_test(determinism_e2e_test
   SRCS determinism_e2e_test.cc
-  DEPS posebench_test_support
+  DEPS posebench_test_support fmt::fmt
   LABELS e2e)
 add_dependencies(determinism_e2e_test posebench)
 
