@@ -1,8 +1,9 @@
 # Two groups of sources, kept apart so that they can be worked on independently.
 # MAT-file based: YCB-Video layout, meta.mat, PoseCNN / DenseFusion / VideoPose dumps.
 set(POSEBENCH_LOADERS_MAT_SRCS
-  box_file.cc densefusion_dump.cc frame_list.cc mat_file.cc mat_v5_reader.cc point_set.cc
-  posecnn_dump.cc poserbpf_dump.cc videopose_dump.cc ycbv_dataset.cc ycbv_images.cc ycbv_meta.cc)
+  box_file.cc densefusion_dump.cc frame_list.cc mat_file.cc mat_v5_reader.cc mat_v5_strings.cc
+  point_set.cc posecnn_dump.cc poserbpf_dump.cc videopose_dump.cc ycbv_dataset.cc ycbv_images.cc
+  ycbv_meta.cc)
 set(POSEBENCH_LOADERS_MAT_DEPS PkgConfig::MATIO ZLIB::ZLIB posebench_opencv)
 # JSON / CSV / mesh based: BOP layout, BOP19 CSV, meshes (assimp), data manifest.
 # data_manifest.txt is compiled in (EmbeddedDataManifest()), so that `posebench verify` works

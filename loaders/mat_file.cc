@@ -265,9 +265,9 @@ struct MatFile::Impl {
   std::string path;       // named in every message
   std::string open_path;  // opened: `path`, or /proc/self/fd/N of OpenBytes' memory file
   int memory_fd = -1;     // OpenBytes' memory file, closed with the MatFile
-  // MAT v5 files (every YCB-Video file) are listed and their numeric variables read by the
-  // direct reader (loaders/mat_v5_reader.h); matio is opened only for what it alone reads
-  // (char and cell arrays) and for MAT v4 / v7.3 files.
+  // MAT v5 files (every YCB-Video file) are listed and read by the direct reader
+  // (loaders/mat_v5_reader.h: numeric, char and cell-of-string variables); matio is opened only
+  // for MAT v4 and v7.3 files.
   std::unique_ptr<mat_v5::File> v5;
   mat_t* mat = nullptr;
   std::vector<std::string> variables_read;
@@ -318,14 +318,12 @@ struct MatFile::Impl {
     }
   }
 
-  // Reads the variable's data through Mat_VarRead (only this variable is decompressed).
+  // Reads the variable's data of a MAT v4 or v7.3 file through Mat_VarRead (only this variable
+  // is decompressed).
   VarPtr Read(const std::string& name) {
+    POSEBENCH_CHECK(v5 == nullptr);
     variables_read.push_back(name);
-    if (v5 != nullptr) {
-      const mat_v5::Variable* v = v5->Find(name);
-      if (v == nullptr) ThrowAbsent(name);
-      CheckDeclaredSize(name, v->dims, v->mat_class, v->nbytes, v->type == 15);
-    } else if (VarPtr info = ReadInfo(name); info != nullptr) {
+    if (VarPtr info = ReadInfo(name); info != nullptr) {
       // MAT v4 is stored uncompressed; v7.3 (HDF5) may be compressed.
       std::error_code ec;
       const uintmax_t size = std::filesystem::file_size(open_path, ec);
@@ -537,24 +535,28 @@ MatArray MatFile::ReadNumeric(const std::string& name, std::initializer_list<lon
 
 namespace {
 
-// The characters of a char matvar_t, column-major; nullopt when the encoding is not one byte or
-// one UTF-16 unit per character.
+// The characters of a char matvar_t of a MAT v4 or v7.3 file (v5 files: mat_v5_strings.cc),
+// column-major; nullopt when the encoding is not one byte or one UTF-16 unit per character. The
+// element count (saturated) is checked against the bytes matio read before anything is
+// allocated.
 std::optional<std::string> CharData(const matvar_t& var) {
   const size_t n = Product(DimsOf(var));
-  std::string out(n, ' ');
-  if (n == 0) return out;
+  if (n == 0) return std::string();
   if (var.data == nullptr) return std::nullopt;
   switch (var.data_type) {
     case MAT_T_UINT8:
     case MAT_T_INT8:
-    case MAT_T_UTF8:
+    case MAT_T_UTF8: {
       if (var.nbytes != n) return std::nullopt;
+      std::string out(n, ' ');
       std::memcpy(out.data(), var.data, n);
       return out;
+    }
     case MAT_T_UINT16:
     case MAT_T_INT16:
     case MAT_T_UTF16: {
-      if (var.nbytes != 2 * n) return std::nullopt;
+      if (var.nbytes % 2 != 0 || var.nbytes / 2 != n) return std::nullopt;
+      std::string out(n, ' ');
       const uint16_t* units = static_cast<const uint16_t*>(var.data);
       for (size_t i = 0; i < n; ++i) {
         if (units[i] > 127) return std::nullopt;
@@ -568,11 +570,13 @@ std::optional<std::string> CharData(const matvar_t& var) {
 }
 
 // The rows of an M x L char array, trailing spaces removed; a 1xL or Lx1 array is one string.
-std::optional<std::vector<std::string>> CharRows(const matvar_t& var) {
+// An M x 0 array is M empty strings, so M is bounded by `max_rows` (the bytes that hold it).
+std::optional<std::vector<std::string>> CharRows(const matvar_t& var, uint64_t max_rows) {
   const std::optional<std::string> data = CharData(var);
   if (!data) return std::nullopt;
   const std::vector<size_t> dims = DimsOf(var);
   if (dims.size() != 2) return std::nullopt;
+  if (dims[1] == 0 && dims[0] > std::max<uint64_t>(max_rows, 1)) return std::nullopt;
   if (dims[1] == 1 || dims[0] == 1) return std::vector<std::string>{*data};
   std::vector<std::string> rows(dims[0]);
   for (size_t r = 0; r < dims[0]; ++r) {
@@ -585,11 +589,20 @@ std::optional<std::vector<std::string>> CharRows(const matvar_t& var) {
 }  // namespace
 
 std::vector<std::string> MatFile::ReadStrings(const std::string& name) {
+  if (impl_->v5 != nullptr) {
+    impl_->variables_read.push_back(name);
+    const mat_v5::Variable* v = impl_->v5->Find(name);
+    if (v == nullptr) impl_->ThrowAbsent(name);
+    return impl_->v5->ReadStrings(*v);
+  }
   VarPtr var = impl_->Read(name);
+  std::error_code ec;
+  const uint64_t file_size = std::filesystem::file_size(impl_->open_path, ec);
+  const uint64_t max_rows = ec ? 0 : file_size;
   const MatClass mat_class = FromMatio(*var);
   const std::string got = JoinDims(DimsOf(*var)) + " " + MatClassName(mat_class);
   if (mat_class == MatClass::kChar) {
-    auto rows = CharRows(*var);
+    auto rows = CharRows(*var, max_rows);
     if (!rows) {
       throw InputError(impl_->path, VariableLocation(name),
                        fmt::format("expected an ASCII char array (a string or rows of strings), "
@@ -604,7 +617,7 @@ std::vector<std::string> MatFile::ReadStrings(const std::string& name) {
     for (size_t i = 0; i < n; ++i) {
       const matvar_t* cell = Mat_VarGetCell(var.get(), static_cast<int>(i));
       std::optional<std::vector<std::string>> rows;
-      if (cell != nullptr && cell->class_type == MAT_C_CHAR) rows = CharRows(*cell);
+      if (cell != nullptr && cell->class_type == MAT_C_CHAR) rows = CharRows(*cell, max_rows);
       if (!rows || rows->size() != 1) {
         throw InputError(impl_->path, VariableLocation(name),
                          fmt::format("expected a cell array of strings, element {} is not a "

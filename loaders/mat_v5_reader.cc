@@ -15,24 +15,26 @@
 #include "core/error.h"
 
 namespace posebench::mat_v5 {
-namespace {
-
-// Data types (matfile_format.pdf, table 1-1).
-constexpr uint32_t kMiInt8 = 1, kMiUint8 = 2, kMiInt16 = 3, kMiUint16 = 4, kMiInt32 = 5;
-constexpr uint32_t kMiUint32 = 6, kMiSingle = 7, kMiDouble = 9, kMiInt64 = 12, kMiUint64 = 13;
-constexpr uint32_t kMiMatrix = 14, kMiCompressed = 15, kMiUtf8 = 16;
-// Bytes of a compressed element inflated to read its array header (flags, dims, name: a few
-// dozen bytes for the arrays in practice); more is inflated only when a header is longer.
-constexpr size_t kHeaderProbe = 512;
-// Bytes read at once for headers and small variables: the small elements before and after a
-// -meta.mat's vertmap, or a whole result file, come with one pread.
-constexpr size_t kReadAhead = 16384;
+namespace detail {
 
 uint32_t Get32(const uint8_t* b, bool swap) {
   uint32_t v;
   std::memcpy(&v, b, 4);
   return swap ? __builtin_bswap32(v) : v;
 }
+
+}  // namespace detail
+
+using namespace detail;  // NOLINT(google-build-using-namespace): this file defines it
+
+namespace {
+
+// Bytes of a compressed element inflated to read its array header (flags, dims, name: a few
+// dozen bytes for the arrays in practice); more is inflated only when a header is longer.
+constexpr size_t kHeaderProbe = 512;
+// Bytes read at once for headers and small variables: the small elements before and after a
+// -meta.mat's vertmap, or a whole result file, come with one pread.
+constexpr size_t kReadAhead = 16384;
 
 MatClass ClassFromCode(uint32_t code) {
   switch (code) {
@@ -67,16 +69,10 @@ MatClass ClassFromCode(uint32_t code) {
   }
 }
 
-// A sub-element of a miMATRIX at m[pos]: its data type, byte count, where its data starts and
-// where the next sub-element starts (8-byte aligned from the start of the miMATRIX's tag).
-struct SubElement {
-  uint32_t type = 0;
-  uint32_t nbytes = 0;
-  size_t data = 0;
-  size_t next = 0;
-};
+}  // namespace
 
-// nullopt when the sub-element's tag or data runs past `len`.
+namespace detail {
+
 std::optional<SubElement> ReadSubElement(const uint8_t* m, size_t len, size_t pos, bool swap) {
   if (pos + 8 > len) return std::nullopt;
   SubElement e;
@@ -98,10 +94,6 @@ std::optional<SubElement> ReadSubElement(const uint8_t* m, size_t len, size_t po
   return e;
 }
 
-enum class Parse { kOk, kNeedMore, kCorrupt };
-
-// The array header of the miMATRIX whose tag is at m[0]: class, dims, name; `real_part` = where
-// the real part's sub-element starts.
 Parse ParseHeader(const uint8_t* m, size_t len, bool swap, Variable& v, size_t& real_part) {
   if (len < 8) return Parse::kNeedMore;
   if (Get32(m, swap) != kMiMatrix) return Parse::kCorrupt;
@@ -130,6 +122,10 @@ Parse ParseHeader(const uint8_t* m, size_t len, bool swap, Variable& v, size_t& 
   return Parse::kOk;
 }
 
+}  // namespace detail
+
+namespace {
+
 // Inflates `in` into `out` until `out` is full or the stream ends; returns the bytes written,
 // or nullopt (and the zlib message) on corrupt data. A stream cut short is not an error here.
 std::optional<size_t> Inflate(const uint8_t* in, size_t in_size, uint8_t* out, size_t out_size,
@@ -153,6 +149,46 @@ std::optional<size_t> Inflate(const uint8_t* in, size_t in_size, uint8_t* out, s
   }
   inflateEnd(&z);
   return written;
+}
+
+// Inflates `in` into `out`, at most `want` bytes: false (and the zlib message, if any) when the
+// data is corrupt, or when the stream is cut before either `want` bytes or its end. A complete
+// stream may hold less than `want` (matio writes compressed char arrays whose inner tag counts 8
+// bytes more than follow it; the header and data checks after this see the real length). `out`
+// grows as the inflated data arrives (from 4x the stored size), so a corrupt declared size costs
+// at most what the stream really holds.
+bool InflateUpTo(const uint8_t* in, size_t in_size, size_t want, std::vector<uint8_t>& out,
+                    std::string* message) {
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) {
+    *message = "zlib: inflateInit failed";
+    return false;
+  }
+  z.next_in = const_cast<Bytef*>(in);
+  z.avail_in = static_cast<uInt>(in_size);
+  out.assign(std::min(want, std::max<size_t>(4096, 4 * in_size)), 0);
+  size_t done = 0;
+  bool ok = true;
+  bool ended = false;
+  while (done < want) {
+    if (done == out.size()) out.resize(std::min(want, 2 * out.size()));
+    z.next_out = out.data() + done;
+    z.avail_out = static_cast<uInt>(std::min<size_t>(out.size() - done, size_t{1} << 30));
+    const uInt before = z.avail_out;
+    const int rc = inflate(&z, Z_NO_FLUSH);
+    done += before - z.avail_out;
+    ended = rc == Z_STREAM_END;
+    if (ended || rc == Z_BUF_ERROR) break;
+    if (rc != Z_OK) {
+      *message = fmt::format("zlib: {}", z.msg != nullptr ? z.msg : "inflate failed");
+      ok = false;
+      break;
+    }
+    if (z.avail_out > 0 && z.avail_in == 0) break;  // the input is used up
+  }
+  inflateEnd(&z);
+  out.resize(done);
+  return ok && (done == want || ended);
 }
 
 size_t DataTypeSize(uint32_t type) {
@@ -334,47 +370,50 @@ const Variable* File::Find(const std::string& name) const {
   return nullptr;
 }
 
-std::vector<double> File::ReadReal(const Variable& variable) const {
+std::vector<uint8_t> File::ReadMatrix(const Variable& variable) const {
   const auto corrupt = [&](const std::string& what) {
     return InputError(path_, VariableLocation(variable.name),
                       "cannot read its data (corrupt file): " + what);
   };
   std::vector<uint8_t> element = ReadBytes(variable.offset, size_t{8} + variable.nbytes);
   if (element.size() < size_t{8} + variable.nbytes) throw corrupt("the file ends inside it");
-  std::vector<uint8_t> inflated;
-  const uint8_t* m = element.data();
-  size_t len = element.size();
-  if (variable.type == kMiCompressed) {
-    std::string message;
-    uint8_t tag[8];
-    // The inner miMATRIX tag gives the inflated size.
-    const auto n = Inflate(element.data() + 8, variable.nbytes, tag, 8, &message);
-    if (!n || *n < 8) throw corrupt(message.empty() ? "short compressed data" : message);
-    // deflate compresses at most 1032:1, so a larger declared size is a corrupt tag (and must
-    // not become a huge allocation).
-    const uint64_t inner = Get32(tag + 4, swap_);
-    if (inner > uint64_t{1032} * variable.nbytes + 1024) {
-      throw corrupt(fmt::format("its compressed data ({} bytes) declares {} bytes inflated",
-                                variable.nbytes, inner));
-    }
-    inflated.resize(size_t{8} + static_cast<size_t>(inner));
-    const auto all =
-        Inflate(element.data() + 8, variable.nbytes, inflated.data(), inflated.size(), &message);
-    if (!all || *all < inflated.size()) {
-      throw corrupt(message.empty() ? "the compressed data ends early" : message);
-    }
-    m = inflated.data();
-    len = inflated.size();
+  if (variable.type != kMiCompressed) return element;
+  std::string message;
+  uint8_t tag[8];
+  // The inner miMATRIX tag gives the inflated size.
+  const auto n = Inflate(element.data() + 8, variable.nbytes, tag, 8, &message);
+  if (!n || *n < 8) throw corrupt(message.empty() ? "short compressed data" : message);
+  // deflate compresses at most 1032:1, so a larger declared size is a corrupt tag (and must
+  // not become a huge allocation).
+  const uint64_t inner = Get32(tag + 4, swap_);
+  if (inner > uint64_t{1032} * variable.nbytes + 1024) {
+    throw corrupt(fmt::format("its compressed data ({} bytes) declares {} bytes inflated",
+                              variable.nbytes, inner));
   }
+  std::vector<uint8_t> inflated;
+  if (!InflateUpTo(element.data() + 8, variable.nbytes, size_t{8} + inner, inflated, &message)) {
+    throw corrupt(message.empty() ? "the compressed data ends early" : message);
+  }
+  return inflated;
+}
+
+std::vector<double> File::ReadReal(const Variable& variable) const {
+  const std::vector<uint8_t> element = ReadMatrix(variable);
+  const uint8_t* m = element.data();
+  const size_t len = element.size();
   Variable header;
   size_t real_part = 0;
   if (ParseHeader(m, len, swap_, header, real_part) != Parse::kOk) {
-    throw corrupt("bad array header");
+    throw InputError(path_, VariableLocation(variable.name),
+                     "cannot read its data (corrupt file): bad array header");
   }
   size_t numel = 1;
   bool overflow = false;
   for (size_t d : header.dims) overflow = overflow || __builtin_mul_overflow(numel, d, &numel);
-  if (overflow) throw corrupt("its dimensions overflow");
+  if (overflow) {
+    throw InputError(path_, VariableLocation(variable.name),
+                     "cannot read its data (corrupt file): its dimensions overflow");
+  }
   if (numel == 0) return {};
   // Checked before allocating: the data must hold numel values.
   const auto real = ReadSubElement(m, len, real_part, swap_);

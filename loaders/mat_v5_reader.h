@@ -8,8 +8,10 @@
 // loading was dominated by them (docs/performance.md, "Where the loading time goes"). This reader
 // opens the file once, reads each top-level element's tag and array header with one pread
 // (inflating only the first bytes of a compressed element, never its data), and reads a
-// variable with one pread and one inflate. matio still reads everything else (char and cell
-// arrays, MAT v4 and v7.3 files) through MatFile.
+// variable with one pread and one inflate. It also reads char arrays and cell arrays of strings
+// (loaders/mat_v5_strings.cc): matio's cell reader allocates from inner headers it has not
+// checked against their bytes (docs/reliability.md, the fuzz findings), so MatFile never calls
+// matio for a MAT v5 file; matio reads MAT v4 and v7.3 files only.
 //
 // Format: "MAT-File Format", The MathWorks (matfile_format.pdf): a 128-byte header (bytes
 // 126-127 'IM' for little-endian files), then elements of an 8-byte tag (type, byte count) and
@@ -20,6 +22,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,8 +63,20 @@ class File {
   // corrupt or its size does not match its dimensions.
   std::vector<double> ReadReal(const Variable& variable) const;
 
+  // The strings of a char array or a cell array of strings (MatFile::ReadStrings' rules), read
+  // as MATLAB and scipy write them: char data as miUTF8, miUINT8 or miINT8 (one byte per
+  // character) or miUINT16, miINT16 or miUTF16 (one unit per character, ASCII); cell elements as
+  // nested miMATRIX elements (a miMATRIX of 0 bytes, and a 0x0 char, is an empty string). Every
+  // inner size is checked against the bytes that hold it before anything is allocated.
+  // InputError naming the file and the variable otherwise (mat_v5_strings.cc).
+  std::vector<std::string> ReadStrings(const Variable& variable) const;
+
  private:
   File() = default;
+  // The variable's miMATRIX element (tag at [0]), inflated when compressed: its declared inflated
+  // size is at most what deflate can expand the stored bytes to, and the buffer grows with the
+  // inflated data, never ahead of it. InputError naming the variable when corrupt or short.
+  std::vector<uint8_t> ReadMatrix(const Variable& variable) const;
   std::vector<uint8_t> ReadBytes(uint64_t offset, size_t n) const;  // short at end of file
   // The last bytes read ahead by ReadBytes (so a File is used by one thread at a time).
   mutable std::vector<uint8_t> window_;
@@ -73,4 +88,31 @@ class File {
   std::vector<Variable> variables_;
 };
 
+// The element-level format, shared by mat_v5_reader.cc and mat_v5_strings.cc.
+namespace detail {
+
+inline constexpr uint32_t kMiInt8 = 1, kMiUint8 = 2, kMiInt16 = 3, kMiUint16 = 4, kMiInt32 = 5;
+inline constexpr uint32_t kMiUint32 = 6, kMiSingle = 7, kMiDouble = 9, kMiInt64 = 12;
+inline constexpr uint32_t kMiUint64 = 13, kMiMatrix = 14, kMiCompressed = 15, kMiUtf8 = 16;
+inline constexpr uint32_t kMiUtf16 = 17;
+
+uint32_t Get32(const uint8_t* b, bool swap);
+
+// A sub-element of a miMATRIX at m[pos]: its data type, byte count, where its data starts and
+// where the next sub-element starts (8-byte aligned from the start of the miMATRIX's tag).
+struct SubElement {
+  uint32_t type = 0;
+  uint32_t nbytes = 0;
+  size_t data = 0;
+  size_t next = 0;
+};
+// nullopt when the sub-element's tag or data runs past `len`.
+std::optional<SubElement> ReadSubElement(const uint8_t* m, size_t len, size_t pos, bool swap);
+
+enum class Parse { kOk, kNeedMore, kCorrupt };
+// The array header of the miMATRIX whose tag is at m[0] and whose bytes end at m[len]: class,
+// dims, name; `real_part` = where the sub-element after the name starts.
+Parse ParseHeader(const uint8_t* m, size_t len, bool swap, Variable& v, size_t& real_part);
+
+}  // namespace detail
 }  // namespace posebench::mat_v5
