@@ -1,9 +1,10 @@
 // Hostile inputs to the loaders (docs/reliability.md, "Hostile inputs"): each must be an
 // InputError naming the file and the variable, field or line, never a crash, a hang or a huge
-// allocation. MAT files are built byte by byte here (MatWriter writes only what the suite
-// writes) and read from memory (MatFile::OpenBytes).
+// allocation. MAT files are built byte by byte (loaders/mat_bytes_testing.h; MatWriter writes
+// only what the suite writes) and read from memory (MatFile::OpenBytes).
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "core/text.h"
 #include "loaders/bop_csv_dump.h"
 #include "loaders/bop_dataset.h"
+#include "loaders/mat_bytes_testing.h"
 #include "loaders/mat_file.h"
 #include "loaders/point_set.h"
 #include "loaders/ycbv_meta.h"
@@ -25,64 +27,7 @@ namespace {
 
 using testing_support::ExpectInputError;
 
-// MATLAB array classes and flags ("MAT-File Format", Table 1-3 and 1-4).
-constexpr uint32_t kCellClass = 1, kStructClass = 2, kCharClass = 4, kSparseClass = 5;
-constexpr uint32_t kDoubleClass = 6, kComplexFlag = 0x0800;
-constexpr uint32_t kMiInt8 = 1, kMiUint16 = 4, kMiInt32 = 5, kMiUint32 = 6, kMiDouble = 9;
-
-void Put32(std::string& out, uint32_t v) {
-  char b[4];
-  std::memcpy(b, &v, 4);
-  out.append(b, 4);
-}
-
-void Pad8(std::string& out) {
-  while (out.size() % 8 != 0) out.push_back('\0');
-}
-
-void SubElement(std::string& out, uint32_t type, const std::string& data) {
-  Put32(out, type);
-  Put32(out, static_cast<uint32_t>(data.size()));
-  out += data;
-  Pad8(out);
-}
-
-// One uncompressed miMATRIX variable: flags, dims, name, then `parts` (already encoded).
-std::string Variable(const std::string& name, uint32_t flags, const std::vector<int32_t>& dims,
-                     const std::string& parts) {
-  std::string body;
-  std::string f;
-  Put32(f, flags);
-  Put32(f, 0);
-  SubElement(body, kMiUint32, f);
-  std::string d;
-  for (int32_t v : dims) Put32(d, static_cast<uint32_t>(v));
-  SubElement(body, kMiInt32, d);
-  SubElement(body, kMiInt8, name);
-  body += parts;
-  std::string element;
-  Put32(element, 14);  // miMATRIX
-  Put32(element, static_cast<uint32_t>(body.size()));
-  return element + body;
-}
-
-std::string Doubles(const std::vector<double>& values) {
-  std::string bytes(values.size() * 8, '\0');
-  std::memcpy(bytes.data(), values.data(), bytes.size());
-  std::string out;
-  SubElement(out, kMiDouble, bytes);
-  return out;
-}
-
-std::string MatBytes(const std::vector<std::string>& variables) {
-  std::string out = "MATLAB 5.0 MAT-file, hand-made by posebench's hostile_inputs_test";
-  out.resize(124, ' ');
-  out.replace(116, 8, std::string(8, '\0'));
-  out += std::string("\x00\x01", 2);
-  out += "IM";
-  for (const std::string& v : variables) out += v;
-  return out;
-}
+using namespace mat_bytes;  // NOLINT(google-build-using-namespace): the test's vocabulary
 
 std::vector<double> Identity34() { return {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1}; }
 
@@ -102,7 +47,7 @@ TEST(HostileMat, VariableClaimingTwoToTheFortyElements) {
                   "poses", "expected 1099511627776 values");
   // The same claim on a char array, which matio would read.
   std::string chars;
-  SubElement(chars, kMiUint16, std::string(2, 'a'));
+  chars += SubElement(kMiUint16, std::string(2, 'a'));
   ExpectInputError(
       [&] {
         MatFile file = MatFile::OpenBytes(
@@ -112,23 +57,84 @@ TEST(HostileMat, VariableClaimingTwoToTheFortyElements) {
       {"v.mat", "variable 'filenames'", "declares 1048576x1048576 char elements"});
 }
 
+// Each inner size of a char array or a cell of strings is checked against the bytes that hold
+// it before anything is allocated (loaders/mat_v5_strings.cc), compressed or not.
+void ExpectStringsError(const std::string& element, std::initializer_list<std::string> parts) {
+  for (const bool compressed : {false, true}) {
+    SCOPED_TRACE(compressed ? "miCOMPRESSED" : "miMATRIX");
+    ExpectInputError(
+        [&] {
+          MatFile file =
+              MatFile::OpenBytes(MatBytes({compressed ? Compressed(element) : element}), "v.mat");
+          file.ReadStrings("filenames");
+        },
+        parts);
+  }
+}
+
+std::string Cell(const std::vector<int32_t>& dims, const std::string& elements) {
+  return Variable("filenames", kCellClass, dims, elements);
+}
+
+// Overwrites the 32-bit word at `offset` of `bytes`.
+std::string With32(std::string bytes, size_t offset, uint32_t value) {
+  std::memcpy(bytes.data() + offset, &value, 4);
+  return bytes;
+}
+
+TEST(HostileMat, CharAndCellSizesAreCheckedAgainstTheirBytes) {
+  // CI's fuzz finding (mat_any): a cell's char element declaring 2^60 characters in 8 bytes.
+  ExpectStringsError(
+      Cell({1, 1}, Variable("", kCharClass, {1 << 30, 1 << 30}, Chars(kMiUtf8, "ab"))),
+      {"v.mat", "variable 'filenames'", "element 1 of the cell",
+       "declares 1073741824x1073741824 char elements, more than its 64 stored bytes"});
+  ExpectStringsError(Cell({1 << 20, 1 << 20}, CharRow("", kMiUtf8, "a")),
+                     {"declares 1048576x1048576 cell elements, more than its 64 stored bytes"});
+  // An element longer than what is left of its cell.
+  ExpectStringsError(Cell({1, 1}, With32(CharRow("", kMiUtf8, "a"), 4, 0x7FFFFFF8)),
+                     {"element 1 of the cell declares 2147483640 bytes, more than the 56 left"});
+  // The mat_videopose finding: an element's name declaring 2 GB (matio allocated it).
+  ExpectStringsError(
+      Cell({1, 2}, CharRow("", kMiUtf8, "a") + With32(CharRow("", kMiUtf8, "b"), 44, 0x7FFFFFF0)),
+      {"element 2 of the cell has a bad array header"});
+  ExpectStringsError(Cell({1, 1}, With32(CharRow("", kMiUtf8, "a"), 0, kMiDouble)),
+                     {"element 1 of the cell is not a MATLAB array (data type 9"});
+  // M x 0: M empty strings, so M is bounded too.
+  ExpectStringsError(Variable("filenames", kCharClass, {0x7FFFFFFF, 0}, ""),
+                     {"declares 2147483647x0 char elements"});
+  ExpectStringsError(
+      Variable("filenames", kCharClass, {1, 1}, SubElement(kMiUtf16, std::string("\xE9\0", 2))),
+      {"expected an ASCII char array", "U+00E9, not ASCII"});
+  ExpectStringsError(Cell({1, 1}, Cell({1, 1}, CharRow("", kMiUtf8, "a"))),
+                     {"element 1 is not a string (1xL char), got 1x1 cell"});
+  // A compressed element whose inner tag declares 4 GB inflated: refused before inflating.
+  ExpectInputError(
+      [&] {
+        MatFile file = MatFile::OpenBytes(
+            MatBytes({Compressed(With32(CharRow("filenames", kMiUtf8, "a"), 4, 0xFFFFFFF0))}),
+            "v.mat");
+        file.ReadStrings("filenames");
+      },
+      {"v.mat", "variable 'filenames'", "declares 4294967280 bytes inflated"});
+}
+
 TEST(HostileMat, WrongClasses) {
   std::string chars;
-  SubElement(chars, kMiUint16, std::string(24, 'a'));
+  chars += SubElement(kMiUint16, std::string(24, 'a'));
   ExpectMetaError(MatBytes({Variable("poses", kCharClass, {3, 4}, chars)}), "poses",
                   "expected a real numeric array, got 3x4 char");
   ExpectMetaError(MatBytes({Variable("poses", kCellClass, {1, 1},
                                      Variable("", kDoubleClass, {1, 1}, Doubles({1})))}),
                   "poses", "got 1x1 cell");
   std::string fields;
-  SubElement(fields, kMiInt32, std::string("\x02\x00\x00\x00", 4));  // field name length
-  SubElement(fields, kMiInt8, std::string("a\0", 2));
+  fields += SubElement(kMiInt32, std::string("\x02\x00\x00\x00", 4));  // field name length
+  fields += SubElement(kMiInt8, std::string("a\0", 2));
   fields += Variable("", kDoubleClass, {1, 1}, Doubles({1}));
   ExpectMetaError(MatBytes({Variable("poses", kStructClass, {1, 1}, fields)}), "poses",
                   "got 1x1 struct");
   std::string sparse;
-  SubElement(sparse, kMiInt32, std::string(4, '\0'));   // ir
-  SubElement(sparse, kMiInt32, std::string(20, '\0'));  // jc
+  sparse += SubElement(kMiInt32, std::string(4, '\0'));   // ir
+  sparse += SubElement(kMiInt32, std::string(20, '\0'));  // jc
   sparse += Doubles({1});
   ExpectMetaError(MatBytes({Variable("poses", kSparseClass, {3, 4}, sparse)}), "poses",
                   "expected a real numeric array");

@@ -7,10 +7,12 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <matio.h>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/input_error_testing.h"
+#include "loaders/mat_bytes_testing.h"
 
 namespace posebench {
 namespace {
@@ -310,6 +312,113 @@ TEST(MatFile, CellOfStringsIsSeveralStrings) {
   MatFile file = MatFile::Open(path);
   EXPECT_EQ(file.ReadStrings("c"), (std::vector<std::string>{"0048/000001", "0048/000002"}));
   ExpectInputError([&] { file.ReadString("c"); }, {"variable 'c'", "expected one string"});
+}
+
+// The strings of char or cell variable `name` as matio reads them (the reader MatFile used for
+// MAT v5 char and cell arrays before loaders/mat_v5_strings.cc): rows of a char matrix with
+// trailing spaces removed, a 1xL or Lx1 char one string, a cell its elements' strings.
+std::vector<std::string> MatioStrings(const std::string& path, const std::string& name) {
+  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  if (mat == nullptr) return {"<matio cannot open the file>"};
+  matvar_t* var = Mat_VarRead(mat, name.c_str());
+  const auto rows = [](const matvar_t& v) {
+    const size_t m = v.dims[0], n = v.dims[1];
+    std::string chars(m * n, ' ');
+    for (size_t i = 0; i < m * n; ++i) {
+      chars[i] = v.data_size == 2 ? static_cast<char>(static_cast<const uint16_t*>(v.data)[i])
+                                  : static_cast<const char*>(v.data)[i];
+    }
+    if (m == 1 || n == 1) return std::vector<std::string>{chars};
+    std::vector<std::string> out(m);
+    for (size_t r = 0; r < m; ++r) {
+      for (size_t c = 0; c < n; ++c) out[r] += chars[r + m * c];
+      out[r].erase(out[r].find_last_not_of(' ') + 1);
+    }
+    return out;
+  };
+  std::vector<std::string> out;
+  if (var != nullptr && var->class_type == MAT_C_CHAR) out = rows(*var);
+  if (var != nullptr && var->class_type == MAT_C_CELL) {
+    for (size_t i = 0; i < var->dims[0] * var->dims[1]; ++i) {
+      const matvar_t* cell = Mat_VarGetCell(var, static_cast<int>(i));
+      out.push_back(cell != nullptr && cell->class_type == MAT_C_CHAR ? rows(*cell).at(0) : "?");
+    }
+  }
+  Mat_VarFree(var);
+  Mat_Close(mat);
+  return out;
+}
+
+// Our reader against matio on char and cell variables as matio (MatWriter), MATLAB and scipy
+// write them: every char encoding, char matrices, cells of 1xL and Lx1 elements, compressed or
+// not. (No MAT file under POSEBENCH_DATA has char or cell variables: data/ycbv/README.md.)
+TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
+  using namespace mat_bytes;  // NOLINT(google-build-using-namespace)
+  const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
+      {"utf8", {"0048/000001"}},
+      {"u8", {"a b"}},
+      {"u16", {"abcde"}},
+      {"utf16", {"xyz"}},
+      {"rows", {"ab", "cde"}},
+      {"column", {"abc"}},
+      {"cell", {"a", "bc", "0048/000002"}},
+      {"cell21", {"0048/000003", "0048/000004"}},
+      {"writer_text", {"0048/000001"}},
+      {"writer_cell", {"p", "", "qr s"}}};
+  const std::vector<std::string> elements = {
+      CharRow("utf8", kMiUtf8, "0048/000001"), CharRow("u8", kMiUint8, "a b"),
+      CharRow("u16", kMiUint16, "abcde"), CharRow("utf16", kMiUtf16, "xyz"),
+      // ["ab "; "cde"], column-major.
+      Variable("rows", kCharClass, {2, 3}, Chars(kMiUint16, "acbd e")),
+      Variable("column", kCharClass, {3, 1}, Chars(kMiUtf8, "abc")),
+      Variable("cell", kCellClass, {1, 3},
+               CharRow("", kMiUtf8, "a") + CharRow("", kMiUint16, "bc") +
+                   CharRow("", kMiUtf16, "0048/000002")),
+      Variable("cell21", kCellClass, {2, 1},
+               Variable("", kCharClass, {11, 1}, Chars(kMiUtf8, "0048/000003")) +
+                   CharRow("", kMiUint8, "0048/000004"))};
+  for (const MatCompression compression : {MatCompression::kNone, MatCompression::kZlib}) {
+    const bool zlib = compression == MatCompression::kZlib;
+    const std::string written = TestDir() + (zlib ? "/strings_z.mat" : "/strings.mat");
+    {
+      MatWriter out = MatWriter::Create(written, compression);
+      out.WriteString("writer_text", "0048/000001");
+      out.WriteStringCell("writer_cell", {"p", "", "qr s"}, {3, 1});
+      out.Close();
+    }
+    std::string bytes = ReadFileToString(written);
+    for (const std::string& e : elements) bytes += zlib ? Compressed(e) : e;
+    const std::string path = TestDir() + (zlib ? "/strings_all_z.mat" : "/strings_all.mat");
+    WriteFileAtomically(path, [&](std::ostream& out) { out << bytes; });
+    MatFile file = MatFile::Open(path);
+    for (const auto& [name, strings] : expected) {
+      SCOPED_TRACE(name + (zlib ? " (compressed)" : ""));
+      EXPECT_EQ(file.ReadStrings(name), strings);
+      EXPECT_EQ(MatioStrings(path, name), strings);
+    }
+  }
+}
+
+// What matio refused and MATLAB writes: an empty cell element (a miMATRIX of 0 bytes) and a 0x0
+// char ('') in a cell are empty strings; a 0x0 char variable is no strings, a 1x0 one "".
+TEST(MatFileStrings, EmptyElementsAreEmptyStrings) {
+  using namespace mat_bytes;  // NOLINT(google-build-using-namespace)
+  std::string empty_element;
+  Put32(empty_element, 14);
+  Put32(empty_element, 0);
+  const std::string cell =
+      Variable("c", kCellClass, {1, 3},
+               empty_element + Variable("", kCharClass, {0, 0}, "") + CharRow("", kMiUtf8, "x"));
+  for (const bool zlib : {false, true}) {
+    MatFile file = MatFile::OpenBytes(
+        MatBytes({zlib ? Compressed(cell) : cell, Variable("none", kCharClass, {0, 0}, ""),
+                  CharRow("blank", kMiUtf8, "")}),
+        "e.mat");
+    EXPECT_EQ(file.ReadStrings("c"), (std::vector<std::string>{"", "", "x"}));
+    EXPECT_EQ(file.ReadStrings("none"), std::vector<std::string>{});
+    EXPECT_EQ(file.ReadString("blank"), "");
+    EXPECT_EQ(file.variables_read(), (std::vector<std::string>{"c", "none", "blank"}));
+  }
 }
 
 }  // namespace

@@ -158,7 +158,7 @@ std::optional<size_t> Inflate(const uint8_t* in, size_t in_size, uint8_t* out, s
 // grows as the inflated data arrives (from 4x the stored size), so a corrupt declared size costs
 // at most what the stream really holds.
 bool InflateUpTo(const uint8_t* in, size_t in_size, size_t want, std::vector<uint8_t>& out,
-                    std::string* message) {
+                 std::string* message) {
   z_stream z{};
   if (inflateInit(&z) != Z_OK) {
     *message = "zlib: inflateInit failed";
@@ -318,7 +318,9 @@ std::unique_ptr<File> File::Open(const std::string& open_path, const std::string
     v.type = Get32(chunk.data(), swap);
     v.nbytes = Get32(chunk.data() + 4, swap);
     uint64_t end = offset + 8 + v.nbytes;
-    if (v.type != kMiCompressed && end % 8 != 0) end += 8 - end % 8;
+    // Padding to 8 bytes counts from the element's own start (one that follows an unpadded
+    // miCOMPRESSED element need not start at a multiple of 8).
+    if (v.type != kMiCompressed) end += (8 - v.nbytes % 8) % 8;
     // The last uncompressed element may lack its padding.
     const bool fits = end <= size + (v.type != kMiCompressed ? 7 : 0);
     const uint64_t present = std::min<uint64_t>(v.nbytes, size - offset - 8);
