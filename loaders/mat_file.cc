@@ -318,8 +318,7 @@ struct MatFile::Impl {
     }
   }
 
-  // Reads the variable's data of a MAT v4 or v7.3 file through Mat_VarRead (only this variable
-  // is decompressed).
+  // MAT v4 / v7.3 only: the variable's data through Mat_VarRead (only it is decompressed).
   VarPtr Read(const std::string& name) {
     POSEBENCH_CHECK(v5 == nullptr);
     variables_read.push_back(name);
@@ -535,10 +534,8 @@ MatArray MatFile::ReadNumeric(const std::string& name, std::initializer_list<lon
 
 namespace {
 
-// The characters of a char matvar_t of a MAT v4 or v7.3 file (v5 files: mat_v5_strings.cc),
-// column-major; nullopt when the encoding is not one byte or one UTF-16 unit per character. The
-// element count (saturated) is checked against the bytes matio read before anything is
-// allocated.
+// The characters of a char matvar_t (MAT v4 / v7.3), column-major; nullopt when the encoding is
+// not one byte or one UTF-16 unit per character, checked against matio's bytes before allocating.
 std::optional<std::string> CharData(const matvar_t& var) {
   const size_t n = Product(DimsOf(var));
   if (n == 0) return std::string();
@@ -597,8 +594,7 @@ std::vector<std::string> MatFile::ReadStrings(const std::string& name) {
   }
   VarPtr var = impl_->Read(name);
   std::error_code ec;
-  const uint64_t file_size = std::filesystem::file_size(impl_->open_path, ec);
-  const uint64_t max_rows = ec ? 0 : file_size;
+  const uint64_t size = std::filesystem::file_size(impl_->open_path, ec), max_rows = ec ? 0 : size;
   const MatClass mat_class = FromMatio(*var);
   const std::string got = JoinDims(DimsOf(*var)) + " " + MatClassName(mat_class);
   if (mat_class == MatClass::kChar) {

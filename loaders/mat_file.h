@@ -1,5 +1,6 @@
-// MATLAB MAT files (v4, v5 compressed or not, v7.3 where matio reads them) through matio, hidden
-// from every other header. Readers read ONE named variable at a time (matio's Mat_VarRead), so a
+// MATLAB MAT files: v5, compressed or not, through posebench's own reader
+// (loaders/mat_v5_reader.h); v4 and v7.3 (where matio reads them) through matio, hidden from
+// every other header. Readers read ONE named variable at a time (matio's Mat_VarRead), so a
 // large variable nobody asks for (YCB-Video's `vertmap`, 480x640x3 float in every -meta.mat) is
 // never decompressed. MatWriter writes MAT v5 files in the formats the loaders read.
 //
@@ -103,13 +104,15 @@ class MatFile {
   MatArray ReadNumeric(const std::string& name, std::initializer_list<long> shape,
                        std::initializer_list<MatClass> classes = {});
   // A char array: 1xL (or Lx1) gives one string; an MxL char matrix gives its M rows.
-  // A cell array of char arrays gives its elements (column-major). Rows of a char matrix keep
-  // MATLAB's trailing-space padding removed. InputError for anything else.
+  // A cell array of char arrays gives its elements (column-major); an empty element (MATLAB's
+  // [] or '') is "". Rows of a char matrix have MATLAB's trailing-space padding removed.
+  // Characters are ASCII (one byte, or one UTF-16 unit, each). InputError for anything else,
+  // and for any inner size its stored bytes cannot hold (checked before allocating).
   std::vector<std::string> ReadStrings(const std::string& name);
   // A single string (a 1xL char array, or a cell with one string).
   std::string ReadString(const std::string& name);
 
-  // Names passed to matio's Mat_VarRead so far, in order: the only way this class reads data.
+  // Names of the variables whose data was read so far (ReadNumeric, ReadStrings), in order.
   // Tests use it to show that a reader never reads a variable it does not need.
   const std::vector<std::string>& variables_read() const;
 

@@ -393,7 +393,8 @@ std::vector<uint8_t> File::ReadMatrix(const Variable& variable) const {
                               variable.nbytes, inner));
   }
   std::vector<uint8_t> inflated;
-  if (!InflateUpTo(element.data() + 8, variable.nbytes, size_t{8} + inner, inflated, &message)) {
+  if (!InflateUpTo(element.data() + 8, variable.nbytes, size_t{8} + inner, inflated, &message) ||
+      inflated.size() < 8) {
     throw corrupt(message.empty() ? "the compressed data ends early" : message);
   }
   return inflated;
