@@ -221,8 +221,11 @@ void RequireFinite(const std::string& file, const MatArray& array) {
 // matio opens whatever is not MAT v5 or v7.3 as MAT v4 and allocates each variable's name and
 // data from its 20-byte header (type, mrows, ncols, imagf, namlen) before checking them against
 // the file: fuzzed files asked for 1.6 and 2 GB there. Every v4 header is walked first and must
-// fit in the file (the byte order as matio takes it: the type word M*1000+O*100+P*10+T is
-// below 5000 in the file's own order).
+// fit in the file, in the byte order matio reads it (mat4.c, Mat_VarReadNextInfo4): the type
+// word M*1000+O*100+P*10+T is read little-endian and byte-swapped when it is not in 0..4052; its
+// digit M then says how the rest of that header is read (0 little-, 1 big-endian), whichever
+// order the type word itself had (a fuzzed file's big-endian type 1 made matio read a
+// little-endian name length of 1.9 GB).
 static void CheckMat4Headers(const std::string& open_path, const std::string& path) {
   std::ifstream in(open_path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -235,10 +238,11 @@ static void CheckMat4Headers(const std::string& open_path, const std::string& pa
     }
     return v;
   };
-  const bool big = word(0, false) >= 5000;
   uint64_t offset = 0;
   for (int variable = 1; offset + 20 <= bytes.size(); ++variable) {
-    const uint32_t type = word(offset, big);
+    uint32_t type = word(offset, false);
+    if (type > 4052) type = __builtin_bswap32(type);
+    const bool big = type / 1000 == 1;
     const uint64_t rows = word(offset + 4, big), cols = word(offset + 8, big);
     const uint64_t parts = word(offset + 12, big) != 0 ? 2 : 1;
     const uint64_t name_length = word(offset + 16, big);
@@ -248,7 +252,7 @@ static void CheckMat4Headers(const std::string& open_path, const std::string& pa
     const uint64_t left = bytes.size() - offset - 20;
     const bool fits = name_length <= left && rows <= left && cols <= left && rows * cols <= left &&
                       rows * cols * element * parts <= left - name_length;
-    if (type >= 5000 || !fits) {
+    if (type > 4052 || type / 1000 > 1 || !fits) {
       throw InputError(path, fmt::format("variable {}", variable),
                        fmt::format("expected a MAT file, but as MAT v4 its header (type {}, {}x{}, "
                                    "name length {}) does not fit in the file's {} bytes",
