@@ -47,7 +47,19 @@ void ExpectMetaError(const std::string& bytes, const std::string& variable,
 TEST(HostileMat, VariableClaimingTwoToTheFortyElements) {
   // 2^20 x 2^20 doubles declared, 8 bytes stored: refused before any allocation.
   ExpectMetaError(MatBytes({Variable("poses", kDoubleClass, {1 << 20, 1 << 20}, Doubles({1}))}),
-                  "poses", "expected 1099511627776 values");
+                  "poses",
+                  "expected at most 33554432 values (poses, boxes, camera data), got "
+                  "1099511627776");
+  // Dimensions the stored bytes cannot hold, below that cap.
+  ExpectMetaError(MatBytes({Variable("poses", kDoubleClass, {1 << 10, 1 << 10}, Doubles({1}))}),
+                  "poses", "expected 1048576 values of double data, got 8 bytes");
+  // A compressed uint8 variable that really holds 2^25 + 4096 values (33 MB, 33 kB compressed):
+  // refused before its values become 268 MB of doubles.
+  const uint32_t kUint8Class = 9;
+  ExpectMetaError(
+      MatBytes({Compressed(Variable("poses", kUint8Class, {8192, 4097},
+                                    SubElement(kMiUint8, std::string(8192 * 4097, '\0'))))}),
+      "poses", "expected at most 33554432 values");
   // The same claim on a char array, which matio would read.
   std::string chars;
   chars += SubElement(kMiUint16, std::string(2, 'a'));

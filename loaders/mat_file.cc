@@ -479,6 +479,11 @@ MatArray MatFile::ReadNumeric(const std::string& name) {
   }
   const size_t n = Product(out.dims);
   if (n == 0) return out;
+  if (n > kMaxMatValues) {  // also keeps n * element_size below from overflowing
+    throw InputError(impl_->path, VariableLocation(name),
+                     fmt::format("expected at most {} values (poses, boxes, camera data), got {}",
+                                 kMaxMatValues, n));
+  }
   const size_t element_size = Mat_SizeOfClass(var->class_type);
   if (var->data == nullptr || element_size == 0 || var->nbytes < n * element_size) {
     throw InputError(impl_->path, VariableLocation(name),

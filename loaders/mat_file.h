@@ -43,6 +43,11 @@ const char* MatClassName(MatClass mat_class);
 
 // A dimension in a shape pattern that matches any size (written "N" in messages).
 inline constexpr long kAnyDim = -1;
+// The most values a numeric variable may hold (2^25, 256 MB as doubles): posebench reads poses,
+// boxes and camera data; the largest YCB-Video variable, `vertmap`, has 921600. A variable
+// declaring more is refused before its values are converted (a 64 kB compressed file can
+// inflate to 67 million bytes).
+inline constexpr size_t kMaxMatValues = size_t{1} << 25;
 
 // A real numeric variable converted to double.
 struct MatArray {

@@ -418,6 +418,11 @@ std::vector<double> File::ReadReal(const Variable& variable) const {
                      "cannot read its data (corrupt file): its dimensions overflow");
   }
   if (numel == 0) return {};
+  if (numel > kMaxMatValues) {
+    throw InputError(path_, VariableLocation(variable.name),
+                     fmt::format("expected at most {} values (poses, boxes, camera data), got {}",
+                                 kMaxMatValues, numel));
+  }
   // Checked before allocating: the data must hold numel values.
   const auto real = ReadSubElement(m, len, real_part, swap_);
   const size_t type_size = real ? DataTypeSize(real->type) : 0;
