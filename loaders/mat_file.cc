@@ -102,15 +102,6 @@ size_t Product(const std::vector<size_t>& dims) {
   return n;
 }
 
-std::string JoinDims(const std::vector<size_t>& dims) {
-  std::string out;
-  for (size_t d = 0; d < dims.size(); ++d) {
-    if (d > 0) out += 'x';
-    out += std::to_string(dims[d]);
-  }
-  return out;
-}
-
 // Owns a matvar_t.
 struct VarDeleter {
   void operator()(matvar_t* var) const { Mat_VarFree(var); }
@@ -184,6 +175,15 @@ double MatArray::At(size_t i, size_t j) const { return At(i, j, 0); }
 double MatArray::At(size_t i, size_t j, size_t k) const {
   POSEBENCH_CHECK(i < dim(0) && j < dim(1) && k < numel() / std::max<size_t>(1, dim(0) * dim(1)));
   return values[i + dim(0) * (j + dim(1) * k)];
+}
+
+std::string JoinDims(const std::vector<size_t>& dims) {
+  std::string out;
+  for (size_t d = 0; d < dims.size(); ++d) {
+    if (d > 0) out += 'x';
+    out += std::to_string(dims[d]);
+  }
+  return out;
 }
 
 std::string MatArray::DimsString() const { return JoinDims(dims); }

@@ -72,6 +72,8 @@ struct MatArray {
 
 // "3x4xN" for {3, 4, kAnyDim}.
 std::string ShapeString(std::initializer_list<long> pattern);
+// "480x640x3": dimensions as messages name them.
+std::string JoinDims(const std::vector<size_t>& dims);
 
 // An open MAT file, read only. Errors are InputError naming the path and the variable.
 class MatFile {

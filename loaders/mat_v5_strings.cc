@@ -27,15 +27,6 @@ using detail::Parse;
 using detail::ParseHeader;
 using detail::ReadSubElement;
 
-std::string JoinDims(const std::vector<size_t>& dims) {
-  std::string out;
-  for (size_t d = 0; d < dims.size(); ++d) {
-    if (d > 0) out += 'x';
-    out += std::to_string(dims[d]);
-  }
-  return out;
-}
-
 // Saturates at SIZE_MAX instead of wrapping (a hostile header's dimensions).
 size_t Product(const std::vector<size_t>& dims) {
   size_t n = 1;
