@@ -29,6 +29,11 @@ void WritePng(const cv::Mat& image, const std::string& path) {
 
 }  // namespace
 
+void InitPngEncoder() {
+  std::vector<uchar> bytes;
+  cv::imencode(".png", cv::Mat(1, 1, CV_8UC1, cv::Scalar(0)), bytes);
+}
+
 std::array<double, 7> PoseRow(const Rigid3& pose) {
   std::array<double, 4> q = QuaternionWxyzFromRotation(pose.rotation);
   if (q[0] < 0) {

@@ -23,6 +23,11 @@ void WriteBoxes(const FrameView& frame, const std::string& path);
 // -depth.png (uint16, z * factor_depth, 0 = nothing), -label.png (uint8 class index, 0 = table
 // or background), -color.png (8-bit BGR, flat-shaded class colours) from the rendered buffers.
 void WriteImages(const FrameView& frame, const Rasterizer& rasterizer, const std::string& prefix);
+// Encodes a 1x1 PNG in memory. OpenCV builds its table of codecs on first use, in a
+// function-local static of the (uninstrumented) library; called once before frames are written
+// in parallel, the table is built before any worker thread starts, so ThreadSanitizer sees the
+// order (it cannot see the library's own guard and reported its first reads as races).
+void InitPngEncoder();
 
 // results_PoseCNN_RSS2018/%06d.mat (compressed): rois Nx7 single [0 cls x1 y1 x2 y2 score],
 // poses Nx7 single [q_wxyz * signed norm, t], poses_icp Nx7 single (unit quaternions).

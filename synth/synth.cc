@@ -199,6 +199,7 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
   std::vector<std::vector<FrameView>> views(options.num_scenes, std::vector<FrameView>(frames));
   {
     Progress bar("synth: frames", total_frames, progress);
+    InitPngEncoder();  // before the worker threads (synth/formats.h)
     ParallelFor(total_frames, options.threads, [&](int64_t item) {
       const int s = static_cast<int>(item / frames), f = static_cast<int>(item % frames);
       thread_local std::unique_ptr<Rasterizer> rasterizer;
