@@ -11,6 +11,7 @@
 #include "baselines/registry.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_output.h"
 #include "core/text.h"
 
 namespace posebench {
@@ -83,7 +84,7 @@ void WriteAblationJson(const Ablation& ablation, const std::string& results_name
     e["results_method"] = a.method;
     root["entries"].push_back(e);
   }
-  out << root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  out << DumpJson(root, 1) << '\n';
 }
 
 std::vector<FramerateRow> FramerateRows(const Ablation& ablation) {
@@ -112,7 +113,7 @@ void WriteFrameratesJson(const std::vector<FramerateRow>& rows, const std::strin
     e["objects_per_second"] = r.seconds > 0.0 ? static_cast<double>(r.objects) / r.seconds : 0.0;
     root["rates"].push_back(e);
   }
-  out << root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  out << DumpJson(root, 1) << '\n';
 }
 
 void MergeFrameratesJson(const std::vector<std::string>& paths, std::ostream& out) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_output.h"
 #include "core/text.h"
 
 namespace posebench {
@@ -116,7 +117,7 @@ std::string EvaluateRunJson(const ResultsFile& partial) {
   run["layout"] = p.layout;
   run["frames"] = p.frames;
   run["posebench_version"] = p.posebench_version;
-  return run.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return DumpJson(run);
 }
 
 ResultsFile MergeResults(const std::vector<ResultsFile>& parts,

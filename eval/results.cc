@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/json_input.h"
+#include "core/json_output.h"
 #include "core/text.h"
 #include "loaders/sha256.h"
 
@@ -310,7 +311,7 @@ void WriteResultsJson(const ResultsFile& results, std::ostream& out) {
   // nlohmann writes doubles with the shortest text that round-trips (full precision).
   // Paths in provenance are bytes, not always UTF-8: invalid bytes become U+FFFD rather than an
   // exception (names are checked at input: ParseMethodSpec, ObjectClasses::Read).
-  out << root.dump(1, ' ', false, json::error_handler_t::replace) << '\n';
+  out << DumpJson(root, 1) << '\n';
 }
 
 ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_output.h"
 #include "core/text.h"
 #include "eval/results.h"
 #include "loaders/sha256.h"
@@ -114,9 +115,7 @@ ShardRecord MakeShardRecord(const ShardSpec& spec, const std::string& command,
   r.index = spec.index;
   r.count = spec.count;
   r.command = command;
-  r.run = run.dump(
-      -1, ' ', false,
-      nlohmann::json::error_handler_t::replace);  // nlohmann::json keeps keys sorted: canonical
+  r.run = DumpJson(run);  // nlohmann::json keeps keys sorted: canonical
   r.run_fingerprint = Sha256HexOfString(r.run);
   r.sequences = part.sequences;
   r.frames = part.frames;
@@ -145,7 +144,7 @@ std::string ShardRecordToJson(const ShardRecord& record) {
     i = k;
   }
   j["positions"] = std::move(runs);
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return DumpJson(j);
 }
 
 ShardRecord ParseShardRecord(const std::string& json_text, const std::string& source,
@@ -221,7 +220,7 @@ std::string ShardSidecarJson(const ShardRecord& record, const std::string& outpu
   j["schema"] = kShardSidecarSchema;
   j["output"] = output_name;
   j["shard"] = nlohmann::ordered_json::parse(ShardRecordToJson(record));
-  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  return DumpJson(j, 1) + "\n";
 }
 
 ShardRecord ReadShardSidecar(const std::string& path) {

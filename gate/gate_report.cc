@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/json_output.h"
 #include "eval/results.h"
 
 namespace posebench {
@@ -208,7 +209,7 @@ void WriteGateJson(const GateResult& result, std::ostream& out) {
   }
   root["checks"] = std::move(checks);
   root["notes"] = result.notes;
-  out << root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  out << DumpJson(root, 1) << '\n';
 }
 
 }  // namespace posebench

@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_input.h"
+#include "core/json_output.h"
 
 namespace posebench::nets {
 
@@ -264,7 +265,7 @@ std::string SafetensorsWriter::Serialize() const {
                         {"data_offsets", {offset, offset + item.bytes.size()}}};
     offset += item.bytes.size();
   }
-  std::string json = header.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string json = DumpJson(header);
   while ((8 + json.size()) % 8 != 0) json.push_back(' ');
   const uint64_t n = json.size();
   std::string out(8, '\0');

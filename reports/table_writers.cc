@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_output.h"
 
 namespace posebench {
 namespace {
@@ -303,7 +304,7 @@ void WriteJson(const std::vector<Table>& tables, std::ostream& out) {
     jtables.push_back(std::move(jt));
   }
   root["tables"] = std::move(jtables);
-  out << root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  out << DumpJson(root, 1) << '\n';
 }
 
 const char* TableCss() {

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_output.h"
 #include "core/object_classes.h"
 #include "core/parallel.h"
 #include "core/progress.h"
@@ -280,9 +281,7 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
       summary.keyframe_instances > 0 ? visible_sum / summary.keyframe_instances : 0.0;
   summary.methods = SynthMethods();
   WriteFileAtomically(Join(out_dir, "synth.json"), [&](std::ostream& out) {
-    out << DescriptionJson(options, summary)
-               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace)
-        << "\n";
+    out << DumpJson(DescriptionJson(options, summary), 2) << "\n";
   });
   return summary;
 }

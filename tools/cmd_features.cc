@@ -12,6 +12,7 @@
 #include "baselines/run.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_output.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "features/frame_features.h"
@@ -98,9 +99,8 @@ int RunFeatures(const FeaturesArgs& args) {
                                        {"objects", objects},
                                        {"feature_shape", shape},
                                        {"sequences", schedule.size()}};
-    WriteFileAtomically((fs::path(staging) / kFeaturesMarker).string(), [&](std::ostream& os) {
-      os << manifest.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    });
+    WriteFileAtomically((fs::path(staging) / kFeaturesMarker).string(),
+                        [&](std::ostream& os) { os << DumpJson(manifest, 1) << "\n"; });
   });
   if (!args.quiet) {
     std::cout << fmt::format(

@@ -8,6 +8,7 @@
 
 #include "baselines/synthetic_features.h"
 #include "core/atomic_file.h"
+#include "core/json_output.h"
 #include "loaders/dataset.h"
 #include "nets/synthetic_weights.h"
 
@@ -86,9 +87,7 @@ std::string RunDemoHeads(const std::string& dataset_root, const std::string& out
     fs::remove_all(features);
   }
   const std::string combined = (dir / "framerates.json").string();
-  WriteFileAtomically(combined, [&](std::ostream& os) {
-    os << table.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-  });
+  WriteFileAtomically(combined, [&](std::ostream& os) { os << DumpJson(table, 1) << "\n"; });
   const std::string md = (dir / "table3.md").string();
   run(TableCommand(), {"--kind", "framerate", "--framerates", combined, "--reference", "published",
                        "--format", "md", "--out", md});

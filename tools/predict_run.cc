@@ -8,6 +8,7 @@
 
 #include "baselines/registry.h"
 #include "core/atomic_file.h"
+#include "core/json_output.h"
 #include "core/version.h"
 
 namespace posebench::cli {
@@ -45,7 +46,7 @@ std::string PredictorRunJson(const PredictorRunArgs& args,
   run["step"] = args.step;
   run["posebench_version"] = kVersion;
   for (const auto& [key, value] : extra) run[key] = value;
-  return run.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return DumpJson(run);
 }
 
 std::optional<ShardSpec> ParseShardArg(const std::string& text) {
