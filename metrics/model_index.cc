@@ -48,6 +48,31 @@ inline double BoxBoxDist2(const Node& node, const double lo[3], const double hi[
 // most one entry per level.
 constexpr int kMaxDepth = 64;
 
+// Up to this many leaves, MeanNearestDistance finds the leaves a bucket of queries must visit
+// with one vectorised pass over every leaf's box instead of walking the tree
+// (docs/performance.md, "Fourth pass on issue 12"); above it, the pass would cost more than the
+// walk it replaces.
+constexpr size_t kFlatLeaves = 256;
+
+// MeanNearestDistance's working arrays, kept per thread between calls (no allocation per pose).
+struct Scratch {
+  std::vector<double> buffer;
+  std::vector<uint32_t> active;
+  std::vector<double> leaf_dist2;
+  std::vector<uint64_t> leaf_keys, keys;
+};
+Scratch& ThreadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+// Adds the square roots of best[0, m) to sum, in order (the roots computed first, several at a
+// time; the sum stays sequential).
+inline void AddRoots(const double* best, uint32_t m, double* roots, double& sum) {
+  for (uint32_t k = 0; k < m; ++k) roots[k] = std::sqrt(best[k]);
+  for (uint32_t k = 0; k < m; ++k) sum += roots[k];
+}
+
 }  // namespace
 
 bool ModelIndexOptions::Check(std::string* error) const {
@@ -95,6 +120,10 @@ struct ModelIndex::Tree {
   std::vector<uint32_t> original;  // leaf order -> index into points()
   std::vector<uint32_t> leaves;    // the leaf nodes, in leaf order
   uint32_t max_leaf_points = 0;
+  // The leaves' boxes as coordinate arrays (leaf order, padded to a multiple of 4 with empty
+  // boxes) for the flat pass of MeanNearestDistance; empty when the tree has more than
+  // kFlatLeaves leaves (the walk is used then).
+  std::vector<double> leaf_lo0, leaf_lo1, leaf_lo2, leaf_hi0, leaf_hi1, leaf_hi2;
   const model_index_kernels::Kernels* kernels = nullptr;
 
   uint32_t Build(const std::vector<Eigen::Vector3d>& points, std::vector<uint32_t>& order,
@@ -237,6 +266,25 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
   tree.kernels = &ChooseKernels(options.simd);
   tree.Build(index->points_, order, 0, n, options.leaf_size, 0);
   tree.original = order;
+  if (tree.leaves.size() <= kFlatLeaves) {
+    const size_t padded = (tree.leaves.size() + 3) & ~size_t{3};
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    for (std::vector<double>* v : {&tree.leaf_lo0, &tree.leaf_lo1, &tree.leaf_lo2}) {
+      v->assign(padded, kInf);
+    }
+    for (std::vector<double>* v : {&tree.leaf_hi0, &tree.leaf_hi1, &tree.leaf_hi2}) {
+      v->assign(padded, -kInf);
+    }
+    for (size_t l = 0; l < tree.leaves.size(); ++l) {
+      const Node& node = tree.nodes[tree.leaves[l]];
+      tree.leaf_lo0[l] = node.lo[0];
+      tree.leaf_lo1[l] = node.lo[1];
+      tree.leaf_lo2[l] = node.lo[2];
+      tree.leaf_hi0[l] = node.hi[0];
+      tree.leaf_hi1[l] = node.hi[1];
+      tree.leaf_hi2[l] = node.hi[2];
+    }
+  }
   tree.x0.resize(n);
   tree.x1.resize(n);
   tree.x2.resize(n);
@@ -281,8 +329,12 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   // scan (compacted: s0, s1, s2, sbest, their indices in `active`); lengths a multiple of 4.
   const model_index_kernels::Kernels& kernels = *tree.kernels;
   const size_t stride = (tree.max_leaf_points + 3) & ~size_t{3};
-  std::vector<double> buffer(8 * stride, 0.0);
-  double* q0 = buffer.data();
+  Scratch& scratch = ThreadScratch();
+  scratch.buffer.resize(8 * stride);
+  scratch.active.resize(stride);
+  std::vector<uint32_t>& active = scratch.active;
+  double* const buffer_start = scratch.buffer.data();
+  double* q0 = buffer_start;
   double* q1 = q0 + stride;
   double* q2 = q1 + stride;
   double* best = q2 + stride;
@@ -290,12 +342,22 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   double* s1 = s0 + stride;
   double* s2 = s1 + stride;
   double* sbest = s2 + stride;
-  std::vector<uint32_t> active(stride);
   struct Entry {
     uint32_t node;
     double dist2;
   };
   Entry stack[kMaxDepth];
+  static const bool noflat = std::getenv("DBG_NOFLAT") != nullptr;
+  static const bool nosort = std::getenv("DBG_NOSORT") != nullptr;
+
+  const bool flat = !tree.leaf_lo0.empty() && !noflat;
+  const auto num_flat = static_cast<uint32_t>(tree.leaf_lo0.size());
+  scratch.leaf_dist2.resize(num_flat);
+  scratch.leaf_keys.resize(num_flat);
+  scratch.keys.resize(num_flat);
+  std::vector<double>& leaf_dist2 = scratch.leaf_dist2;
+  std::vector<uint64_t>& leaf_keys = scratch.leaf_keys;
+  std::vector<uint64_t>& keys = scratch.keys;
 
   double sum = 0.0;
   for (const uint32_t query_leaf : tree.leaves) {
@@ -326,6 +388,44 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     }
 
     const double c0 = 0.5 * (lo[0] + hi[0]), c1 = 0.5 * (lo[1] + hi[1]), c2 = 0.5 * (lo[2] + hi[2]);
+    // The queries whose best could improve in a reached leaf, scanned together (each against
+    // every point of the leaf: the same operations per pair as a query-by-query scan).
+    const auto visit_leaf = [&](const Node& leaf) {
+      double new_bound = 0.0;
+      const uint32_t count = kernels.filter(leaf.lo, leaf.hi, q0, q1, q2, best, m4, s0, s1, s2,
+                                            sbest, active.data(), &new_bound);
+      if (count == 0) return;
+      for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
+        s0[i] = s0[0];
+        s1[i] = s1[0];
+        s2[i] = s2[0];
+        sbest[i] = sbest[0];
+      }
+      const double scanned_max =
+          kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
+      for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
+      bound = std::max(new_bound, scanned_max);
+    };
+    if (flat) {
+      // One pass over every leaf's box: first the leaf nearest to the queries' centre, then
+      // every leaf still closer to the queries' box than the bound, nearest to the centre first
+      // (one that the bound has passed meanwhile is skipped).
+      const double c[3] = {c0, c1, c2};
+      const uint32_t first = kernels.leaf_distances(
+          tree.leaf_lo0.data(), tree.leaf_lo1.data(), tree.leaf_lo2.data(), tree.leaf_hi0.data(),
+          tree.leaf_hi1.data(), tree.leaf_hi2.data(), num_flat, lo, hi, c, leaf_dist2.data(),
+          leaf_keys.data());
+      visit_leaf(nodes[tree.leaves[first]]);
+      const uint32_t num =
+          kernels.select_leaves(leaf_dist2.data(), leaf_keys.data(), num_flat, bound, keys.data());
+      if (!nosort) std::sort(keys.begin(), keys.begin() + num);
+      for (uint32_t i = 0; i < num; ++i) {
+        const auto l = static_cast<uint32_t>(keys[i]);
+        if (l != first && leaf_dist2[l] < bound) visit_leaf(nodes[tree.leaves[l]]);
+      }
+      AddRoots(best, m, s0, sum);
+      continue;
+    }
     int size = 0;
     stack[size++] = {0, BoxBoxDist2(nodes[0], lo, hi)};
     while (size > 0) {
@@ -353,26 +453,9 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
         }
         n = near;
       }
-      if (!reached_leaf) continue;
-      const Node& leaf = nodes[n];
-      // The queries whose best could improve in this leaf, scanned together (each against
-      // every point of the leaf: the same operations per pair as a query-by-query scan).
-      double new_bound = 0.0;
-      const uint32_t count = kernels.filter(leaf.lo, leaf.hi, q0, q1, q2, best, m4, s0, s1, s2,
-                                            sbest, active.data(), &new_bound);
-      if (count == 0) continue;
-      for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
-        s0[i] = s0[0];
-        s1[i] = s1[0];
-        s2[i] = s2[0];
-        sbest[i] = sbest[0];
-      }
-      const double scanned_max =
-          kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
-      for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
-      bound = std::max(new_bound, scanned_max);
+      if (reached_leaf) visit_leaf(nodes[n]);
     }
-    for (uint32_t k = 0; k < m; ++k) sum += std::sqrt(best[k]);
+    AddRoots(best, m, s0, sum);
   }
   return sum / static_cast<double>(tree.x0.size());
 }

@@ -37,10 +37,28 @@ using ScanLeafFn = double (*)(const double* x0, const double* x1, const double* 
                               uint32_t end, const double* c0, const double* c1, const double* c2,
                               uint32_t count, double* best);
 
+// The flat pass over every leaf box (MeanNearestDistance on trees of few leaves), in two steps.
+// LeafDistances: for the nl boxes [lo_l, hi_l] (coordinate arrays lo0..hi2 of nl entries, nl a
+// multiple of 4; a padding box has lo = +inf, hi = -inf), d[l] = the squared distance between
+// box l and the queries' box [qlo, qhi] (a lower bound for every pair of a query and a point of
+// leaf l), and keys[l] = (bits of (float)e_l) << 32 | l, e_l = the squared distance from the
+// queries' centre c to box l: a visiting order (the bits of a non-negative float order as
+// integers). Returns the l of the smallest key.
+using LeafDistancesFn = uint32_t (*)(const double* lo0, const double* lo1, const double* lo2,
+                                     const double* hi0, const double* hi1, const double* hi2,
+                                     uint32_t nl, const double qlo[3], const double qhi[3],
+                                     const double c[3], double* d, uint64_t* keys);
+// SelectLeaves: the keys[l] with d[l] < bound, in increasing l, to out; returns their count (out
+// holds nl entries; the AVX2 version stores four at a time).
+using SelectLeavesFn = uint32_t (*)(const double* d, const uint64_t* keys, uint32_t nl,
+                                    double bound, uint64_t* out);
+
 struct Kernels {
   const char* name;  // "avx2", "sse2" or "scalar"
   FilterFn filter;
   ScanLeafFn scan_leaf;
+  LeafDistancesFn leaf_distances;
+  SelectLeavesFn select_leaves;
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

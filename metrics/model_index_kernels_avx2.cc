@@ -111,10 +111,73 @@ double ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
   return result;
 }
 
+// Squared distance from the boxes [lo, hi] (four lanes) to the box [blo, bhi].
+inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, __m256d hi1,
+                           __m256d hi2, __m256d blo0, __m256d blo1, __m256d blo2, __m256d bhi0,
+                           __m256d bhi1, __m256d bhi2) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d d0 =
+      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo0, bhi0), _mm256_sub_pd(blo0, hi0)));
+  const __m256d d1 =
+      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo1, bhi1), _mm256_sub_pd(blo1, hi1)));
+  const __m256d d2 =
+      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo2, bhi2), _mm256_sub_pd(blo2, hi2)));
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                       _mm256_mul_pd(d2, d2));
+}
+
+uint32_t LeafDistancesAvx2(const double* lo0, const double* lo1, const double* lo2,
+                           const double* hi0, const double* hi1, const double* hi2, uint32_t nl,
+                           const double qlo[3], const double qhi[3], const double c[3], double* d,
+                           uint64_t* keys) {
+  const __m256d qlo0 = _mm256_set1_pd(qlo[0]), qlo1 = _mm256_set1_pd(qlo[1]);
+  const __m256d qlo2 = _mm256_set1_pd(qlo[2]), qhi0 = _mm256_set1_pd(qhi[0]);
+  const __m256d qhi1 = _mm256_set1_pd(qhi[1]), qhi2 = _mm256_set1_pd(qhi[2]);
+  const __m256d c0 = _mm256_set1_pd(c[0]), c1 = _mm256_set1_pd(c[1]), c2 = _mm256_set1_pd(c[2]);
+  // Keys are below 2^63 (a non-negative float's bits in the high half), so signed compares
+  // order them.
+  __m256i smallest = _mm256_set1_epi64x(INT64_MAX);
+  for (uint32_t l = 0; l < nl; l += 4) {  // nl is a multiple of 4
+    const __m256d l0 = _mm256_loadu_pd(lo0 + l), l1 = _mm256_loadu_pd(lo1 + l);
+    const __m256d l2 = _mm256_loadu_pd(lo2 + l), h0 = _mm256_loadu_pd(hi0 + l);
+    const __m256d h1 = _mm256_loadu_pd(hi1 + l), h2 = _mm256_loadu_pd(hi2 + l);
+    _mm256_storeu_pd(d + l,
+                     BoxBoxDist2(l0, l1, l2, h0, h1, h2, qlo0, qlo1, qlo2, qhi0, qhi1, qhi2));
+    const __m256d e = BoxBoxDist2(l0, l1, l2, h0, h1, h2, c0, c1, c2, c0, c1, c2);
+    const __m128i e_bits = _mm_castps_si128(_mm256_cvtpd_ps(e));
+    const __m256i key = _mm256_or_si256(
+        _mm256_slli_epi64(_mm256_cvtepu32_epi64(e_bits), 32),
+        _mm256_add_epi64(_mm256_set1_epi64x(l), _mm256_set_epi64x(3, 2, 1, 0)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + l), key);
+    smallest = _mm256_blendv_epi8(smallest, key, _mm256_cmpgt_epi64(smallest, key));
+  }
+  alignas(32) int64_t lanes[4];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), smallest);
+  int64_t result = lanes[0];
+  for (int i = 1; i < 4; ++i) result = lanes[i] < result ? lanes[i] : result;
+  return static_cast<uint32_t>(result);
+}
+
+uint32_t SelectLeavesAvx2(const double* d, const uint64_t* keys, uint32_t nl, double bound,
+                          uint64_t* out) {
+  const __m256d b = _mm256_set1_pd(bound);
+  uint32_t count = 0;
+  for (uint32_t l = 0; l < nl; l += 4) {
+    const int mask = _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(d + l), b, _CMP_LT_OQ));
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompact[mask]));
+    const __m256i key = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + l));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + count),
+                        _mm256_permutevar8x32_epi32(key, perm));
+    count += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(mask)));
+  }
+  return count;
+}
+
 }  // namespace
 
 const Kernels& Avx2Kernels() {
-  static constexpr Kernels kKernels{"avx2", &FilterAvx2, &ScanLeafAvx2};
+  static constexpr Kernels kKernels{"avx2", &FilterAvx2, &ScanLeafAvx2, &LeafDistancesAvx2,
+                                    &SelectLeavesAvx2};
   return kKernels;
 }
 
