@@ -285,9 +285,10 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
       tree.leaf_hi2[l] = node.hi[2];
     }
   }
-  tree.x0.resize(n);
-  tree.x1.resize(n);
-  tree.x2.resize(n);
+  // Three more (zero) entries: the leaf kernels read whole groups of four.
+  tree.x0.assign(n + 3, 0.0);
+  tree.x1.assign(n + 3, 0.0);
+  tree.x2.assign(n + 3, 0.0);
   for (uint32_t i = 0; i < n; ++i) {
     tree.x0[i] = index->points_[order[i]].x();
     tree.x1[i] = index->points_[order[i]].y();
@@ -316,10 +317,8 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   const Tree& tree = *tree_;
   const Eigen::Matrix3d& r = a_from_b.rotation;
   const Eigen::Vector3d& t = a_from_b.translation;
-  const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2);
-  const double r10 = r(1, 0), r11 = r(1, 1), r12 = r(1, 2);
-  const double r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
-  const double t0 = t.x(), t1 = t.y(), t2 = t.z();
+  const double moved[12] = {r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2),
+                            r(2, 0), r(2, 1), r(2, 2), t.x(),   t.y(),   t.z()};
   const std::vector<Node>& nodes = tree.nodes;
   const double* x0 = tree.x0.data();
   const double* x1 = tree.x1.data();
@@ -347,10 +346,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     double dist2;
   };
   Entry stack[kMaxDepth];
-  static const bool noflat = std::getenv("DBG_NOFLAT") != nullptr;
-  static const bool nosort = std::getenv("DBG_NOSORT") != nullptr;
-
-  const bool flat = !tree.leaf_lo0.empty() && !noflat;
+  const bool flat = kernels.flat_pass && !tree.leaf_lo0.empty();
   const auto num_flat = static_cast<uint32_t>(tree.leaf_lo0.size());
   scratch.leaf_dist2.resize(num_flat);
   scratch.leaf_keys.resize(num_flat);
@@ -364,28 +360,10 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     const uint32_t begin = nodes[query_leaf].begin;
     const uint32_t m = nodes[query_leaf].end - begin;
     const uint32_t m4 = (m + 3) & ~uint32_t{3};
-    for (uint32_t k = m; k < m4; ++k) best[k] = 0.0;  // padding: never scans a leaf
-    double lo[3] = {std::numeric_limits<double>::infinity(),
-                    std::numeric_limits<double>::infinity(),
-                    std::numeric_limits<double>::infinity()};
-    double hi[3] = {-lo[0], -lo[1], -lo[2]};
-    double bound = 0.0;  // max over the leaf's queries of their best squared distance
-    for (uint32_t k = 0; k < m; ++k) {
-      const double p0 = x0[begin + k], p1 = x1[begin + k], p2 = x2[begin + k];
-      q0[k] = r00 * p0 + r01 * p1 + r02 * p2 + t0;
-      q1[k] = r10 * p0 + r11 * p1 + r12 * p2 + t1;
-      q2[k] = r20 * p0 + r21 * p1 + r22 * p2 + t2;
-      lo[0] = std::min(lo[0], q0[k]);
-      lo[1] = std::min(lo[1], q1[k]);
-      lo[2] = std::min(lo[2], q2[k]);
-      hi[0] = std::max(hi[0], q0[k]);
-      hi[1] = std::max(hi[1], q1[k]);
-      hi[2] = std::max(hi[2], q2[k]);
-      // Seed: the point itself is a real candidate (close for near-ground-truth poses).
-      const double d0 = q0[k] - p0, d1 = q1[k] - p1, d2 = q2[k] - p2;
-      best[k] = d0 * d0 + d1 * d1 + d2 * d2;
-      bound = std::max(bound, best[k]);
-    }
+    double lo[3], hi[3];
+    // Max over the leaf's queries of their best squared distance; the queries are seeded with
+    // their own point (a real candidate, close for near-ground-truth poses).
+    double bound = kernels.move_leaf(x0, x1, x2, begin, m, moved, q0, q1, q2, best, lo, hi);
 
     const double c0 = 0.5 * (lo[0] + hi[0]), c1 = 0.5 * (lo[1] + hi[1]), c2 = 0.5 * (lo[2] + hi[2]);
     // The queries whose best could improve in a reached leaf, scanned together (each against
@@ -418,7 +396,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
       visit_leaf(nodes[tree.leaves[first]]);
       const uint32_t num =
           kernels.select_leaves(leaf_dist2.data(), leaf_keys.data(), num_flat, bound, keys.data());
-      if (!nosort) std::sort(keys.begin(), keys.begin() + num);
+      std::sort(keys.begin(), keys.begin() + num);
       for (uint32_t i = 0; i < num; ++i) {
         const auto l = static_cast<uint32_t>(keys[i]);
         if (l != first && leaf_dist2[l] < bound) visit_leaf(nodes[tree.leaves[l]]);
@@ -457,7 +435,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     }
     AddRoots(best, m, s0, sum);
   }
-  return sum / static_cast<double>(tree.x0.size());
+  return sum / static_cast<double>(points_.size());
 }
 
 double ModelIndex::MeanNearestDistance(const Rigid3& cam_from_model_gt,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -149,15 +150,47 @@ uint32_t SelectLeavesPortable(const double* d, const uint64_t* keys, uint32_t nl
   return count;
 }
 
+double MoveLeafPortable(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                        uint32_t m, const double r[12], double* q0, double* q1, double* q2,
+                        double* best, double lo[3], double hi[3]) {
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = std::numeric_limits<double>::infinity();
+    hi[d] = -std::numeric_limits<double>::infinity();
+  }
+  double bound = 0.0;
+  for (uint32_t k = 0; k < m; ++k) {
+    const double p0 = x0[begin + k], p1 = x1[begin + k], p2 = x2[begin + k];
+    q0[k] = r[0] * p0 + r[1] * p1 + r[2] * p2 + r[9];
+    q1[k] = r[3] * p0 + r[4] * p1 + r[5] * p2 + r[10];
+    q2[k] = r[6] * p0 + r[7] * p1 + r[8] * p2 + r[11];
+    lo[0] = std::min(lo[0], q0[k]);
+    lo[1] = std::min(lo[1], q1[k]);
+    lo[2] = std::min(lo[2], q2[k]);
+    hi[0] = std::max(hi[0], q0[k]);
+    hi[1] = std::max(hi[1], q1[k]);
+    hi[2] = std::max(hi[2], q2[k]);
+    const double d0 = q0[k] - p0, d1 = q1[k] - p1, d2 = q2[k] - p2;
+    best[k] = d0 * d0 + d1 * d1 + d2 * d2;
+    bound = std::max(bound, best[k]);
+  }
+  for (uint32_t k = m; k % 4 != 0; ++k) {
+    q0[k] = q1[k] = q2[k] = 0.0;
+    best[k] = 0.0;
+  }
+  return bound;
+}
+
 }  // namespace
 
 const Kernels& PortableKernels() {
 #if defined(__SSE2__)
-  static constexpr Kernels kKernels{"sse2", &FilterPortable, &ScanLeafPortable,
-                                    &LeafDistancesPortable, &SelectLeavesPortable};
+  static constexpr Kernels kKernels{"sse2", false, &FilterPortable, &ScanLeafPortable,
+                                    &LeafDistancesPortable, &SelectLeavesPortable,
+                                    &MoveLeafPortable};
 #else
-  static constexpr Kernels kKernels{"scalar", &FilterPortable, &ScanLeafPortable,
-                                    &LeafDistancesPortable, &SelectLeavesPortable};
+  static constexpr Kernels kKernels{"scalar", false, &FilterPortable, &ScanLeafPortable,
+                                    &LeafDistancesPortable, &SelectLeavesPortable,
+                                    &MoveLeafPortable};
 #endif
   return kKernels;
 }

@@ -53,12 +53,27 @@ using LeafDistancesFn = uint32_t (*)(const double* lo0, const double* lo1, const
 using SelectLeavesFn = uint32_t (*)(const double* d, const uint64_t* keys, uint32_t nl,
                                     double bound, uint64_t* out);
 
+// The queries of a leaf and their seeds: for k < m, with p = (x0, x1, x2)[begin + k],
+//   q_i[k] = ((r[3i] p0 + r[3i+1] p1) + r[3i+2] p2) + r[9+i]   (R p + t, R row-major, t = r[9..11])
+//   best[k] = (d0 d0 + d1 d1) + d2 d2, d = q[k] - p                 (the point itself, a candidate)
+// and best[k] = 0 for m <= k < m rounded up to 4 (padding: never scans a leaf; its q values are
+// finite but otherwise unspecified). lo, hi = the box of the m queries. Returns the largest
+// best[k]. The x arrays must be readable up to begin + m rounded up to 4.
+using MoveLeafFn = double (*)(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                              uint32_t m, const double r[12], double* q0, double* q1, double* q2,
+                              double* best, double lo[3], double hi[3]);
+
 struct Kernels {
   const char* name;  // "avx2", "sse2" or "scalar"
+  // Whether MeanNearestDistance takes the flat pass (leaf_distances, select_leaves) on trees of
+  // few leaves; otherwise it walks the tree. Both visit leaves until no query can improve, so
+  // the result is the same; the portable kernels walk (measured faster with SSE2's two lanes).
+  bool flat_pass;
   FilterFn filter;
   ScanLeafFn scan_leaf;
   LeafDistancesFn leaf_distances;
   SelectLeavesFn select_leaves;
+  MoveLeafFn move_leaf;
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

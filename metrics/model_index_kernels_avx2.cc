@@ -173,11 +173,76 @@ uint32_t SelectLeavesAvx2(const double* d, const uint64_t* keys, uint32_t nl, do
   return count;
 }
 
+double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
+                    uint32_t m, const double r[12], double* q0, double* q1, double* q2,
+                    double* best, double lo[3], double hi[3]) {
+  // Four points a lane, the same operations in the same order as the portable version (no FMA).
+  const __m256d r0 = _mm256_set1_pd(r[0]), r1 = _mm256_set1_pd(r[1]), r2 = _mm256_set1_pd(r[2]);
+  const __m256d r3 = _mm256_set1_pd(r[3]), r4 = _mm256_set1_pd(r[4]), r5 = _mm256_set1_pd(r[5]);
+  const __m256d r6 = _mm256_set1_pd(r[6]), r7 = _mm256_set1_pd(r[7]), r8 = _mm256_set1_pd(r[8]);
+  const __m256d t0 = _mm256_set1_pd(r[9]), t1 = _mm256_set1_pd(r[10]);
+  const __m256d t2 = _mm256_set1_pd(r[11]);
+  const __m256d inf = _mm256_set1_pd(__builtin_inf());
+  __m256d lo0 = inf, lo1 = inf, lo2 = inf;
+  __m256d hi0 = _mm256_sub_pd(_mm256_setzero_pd(), inf), hi1 = hi0, hi2 = hi0;
+  __m256d bound = _mm256_setzero_pd();
+  const __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+  for (uint32_t k = 0; k < m; k += 4) {
+    const __m256d p0 = _mm256_loadu_pd(x0 + begin + k), p1 = _mm256_loadu_pd(x1 + begin + k);
+    const __m256d p2 = _mm256_loadu_pd(x2 + begin + k);
+    const auto row = [&](__m256d a, __m256d b, __m256d c, __m256d t) {
+      return _mm256_add_pd(
+          _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a, p0), _mm256_mul_pd(b, p1)),
+                        _mm256_mul_pd(c, p2)),
+          t);
+    };
+    const __m256d v0 = row(r0, r1, r2, t0), v1 = row(r3, r4, r5, t1), v2 = row(r6, r7, r8, t2);
+    const __m256d d0 = _mm256_sub_pd(v0, p0), d1 = _mm256_sub_pd(v1, p1);
+    const __m256d d2 = _mm256_sub_pd(v2, p2);
+    __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                              _mm256_mul_pd(d2, d2));
+    // Lanes past m: best 0, and left out of the box.
+    const __m256d valid =
+        _mm256_cmp_pd(_mm256_add_pd(_mm256_set1_pd(static_cast<double>(k)), lane),
+                      _mm256_set1_pd(static_cast<double>(m)), _CMP_LT_OQ);
+    b = _mm256_and_pd(b, valid);
+    _mm256_storeu_pd(q0 + k, v0);
+    _mm256_storeu_pd(q1 + k, v1);
+    _mm256_storeu_pd(q2 + k, v2);
+    _mm256_storeu_pd(best + k, b);
+    bound = _mm256_max_pd(bound, b);
+    lo0 = _mm256_min_pd(lo0, _mm256_blendv_pd(inf, v0, valid));
+    lo1 = _mm256_min_pd(lo1, _mm256_blendv_pd(inf, v1, valid));
+    lo2 = _mm256_min_pd(lo2, _mm256_blendv_pd(inf, v2, valid));
+    const __m256d minus_inf = _mm256_sub_pd(_mm256_setzero_pd(), inf);
+    hi0 = _mm256_max_pd(hi0, _mm256_blendv_pd(minus_inf, v0, valid));
+    hi1 = _mm256_max_pd(hi1, _mm256_blendv_pd(minus_inf, v1, valid));
+    hi2 = _mm256_max_pd(hi2, _mm256_blendv_pd(minus_inf, v2, valid));
+  }
+  double l[4], h[4];
+  const __m256d los[3] = {lo0, lo1, lo2}, his[3] = {hi0, hi1, hi2};
+  for (int d = 0; d < 3; ++d) {
+    _mm256_storeu_pd(l, los[d]);
+    _mm256_storeu_pd(h, his[d]);
+    lo[d] = l[0];
+    hi[d] = h[0];
+    for (int i = 1; i < 4; ++i) {
+      lo[d] = l[i] < lo[d] ? l[i] : lo[d];
+      hi[d] = h[i] > hi[d] ? h[i] : hi[d];
+    }
+  }
+  double lanes[4];
+  _mm256_storeu_pd(lanes, bound);
+  double result = lanes[0];
+  for (int i = 1; i < 4; ++i) result = lanes[i] > result ? lanes[i] : result;
+  return result;
+}
+
 }  // namespace
 
 const Kernels& Avx2Kernels() {
-  static constexpr Kernels kKernels{"avx2", &FilterAvx2, &ScanLeafAvx2, &LeafDistancesAvx2,
-                                    &SelectLeavesAvx2};
+  static constexpr Kernels kKernels{"avx2", true, &FilterAvx2, &ScanLeafAvx2, &LeafDistancesAvx2,
+                                    &SelectLeavesAvx2, &MoveLeafAvx2};
   return kKernels;
 }
 
