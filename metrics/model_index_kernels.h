@@ -63,6 +63,18 @@ using MoveLeafFn = double (*)(const double* x0, const double* x1, const double* 
                               uint32_t m, const double r[12], double* q0, double* q1, double* q2,
                               double* best, double lo[3], double hi[3]);
 
+// One reached leaf for a bucket of queries, the two kernels above and the bookkeeping between
+// them: the queries k < m (m a multiple of 4, padding with best[k] = 0) whose box distance to
+// the leaf is below best[k] are compacted into the scratch arrays s0, s1, s2, sbest (m entries
+// each) and active, padded with copies of the first, scanned against points [begin, end), and
+// their new bests stored back into best. Returns the largest best[k] over all k < m (the
+// bucket's new bound), or `bound` unchanged when no query was kept.
+using VisitLeafFn = double (*)(const double lo[3], const double hi[3], const double* q0,
+                               const double* q1, const double* q2, double* best, uint32_t m,
+                               const double* x0, const double* x1, const double* x2,
+                               uint32_t begin, uint32_t end, double* s0, double* s1, double* s2,
+                               double* sbest, uint32_t* active, double bound);
+
 struct Kernels {
   const char* name;  // "avx2", "sse2" or "scalar"
   // Whether MeanNearestDistance takes the flat pass (leaf_distances, select_leaves) on trees of
@@ -74,6 +86,7 @@ struct Kernels {
   LeafDistancesFn leaf_distances;
   SelectLeavesFn select_leaves;
   MoveLeafFn move_leaf;
+  VisitLeafFn visit_leaf;
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

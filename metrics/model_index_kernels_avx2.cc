@@ -238,11 +238,30 @@ double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
   return result;
 }
 
+double VisitLeafAvx2(const double lo[3], const double hi[3], const double* q0, const double* q1,
+                    const double* q2, double* best, uint32_t m, const double* x0,
+                    const double* x1, const double* x2, uint32_t begin, uint32_t end, double* s0,
+                    double* s1, double* s2, double* sbest, uint32_t* active, double bound) {
+  double others = 0.0;
+  const uint32_t count = FilterAvx2(lo, hi, q0, q1, q2, best, m, s0, s1, s2, sbest, active, &others);
+  if (count == 0) return bound;
+  for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
+    s0[i] = s0[0];
+    s1[i] = s1[0];
+    s2[i] = s2[0];
+    sbest[i] = sbest[0];
+  }
+  const double scanned = ScanLeafAvx2(x0, x1, x2, begin, end, s0, s1, s2, count, sbest);
+  for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
+  return others > scanned ? others : scanned;
+}
+
 }  // namespace
 
 const Kernels& Avx2Kernels() {
   static constexpr Kernels kKernels{"avx2", true, &FilterAvx2, &ScanLeafAvx2, &LeafDistancesAvx2,
-                                    &SelectLeavesAvx2, &MoveLeafAvx2};
+                                    &SelectLeavesAvx2, &MoveLeafAvx2,
+                                    &VisitLeafAvx2};
   return kKernels;
 }
 
