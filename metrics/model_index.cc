@@ -381,7 +381,10 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
           tree.leaf_lo0.data(), tree.leaf_lo1.data(), tree.leaf_lo2.data(), tree.leaf_hi0.data(),
           tree.leaf_hi1.data(), tree.leaf_hi2.data(), num_flat, lo, hi, c, leaf_dist2.data(),
           leaf_keys.data());
-      visit_leaf(nodes[tree.leaves[first]]);
+      // The nearest leaf for every query (no filter: nearly all of them need it; the padding
+      // queries keep their best of 0).
+      const Node& nearest = nodes[tree.leaves[first]];
+      bound = kernels.scan_leaf(x0, x1, x2, nearest.begin, nearest.end, q0, q1, q2, m4, best);
       const uint32_t num =
           kernels.select_leaves(leaf_dist2.data(), leaf_keys.data(), num_flat, bound, keys.data());
       std::sort(keys.begin(), keys.begin() + num);
