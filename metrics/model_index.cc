@@ -60,6 +60,7 @@ struct Scratch {
   std::vector<uint32_t> active;
   std::vector<double> leaf_dist2;
   std::vector<uint64_t> leaf_keys, keys;
+  std::vector<double> terms;  // SumPointErrors
 };
 Scratch& ThreadScratch() {
   thread_local Scratch scratch;
@@ -116,6 +117,7 @@ const model_index_kernels::Kernels& ChooseKernels(SimdPath path) {
 // arrays in leaf order so a leaf is one contiguous run; every node keeps its tight bounding box.
 struct ModelIndex::Tree {
   std::vector<Node> nodes;
+  std::vector<double> p0, p1, p2;  // the points in the order of points(), three more (zero)
   std::vector<double> x0, x1, x2;  // the points in leaf order
   std::vector<uint32_t> original;  // leaf order -> index into points()
   std::vector<uint32_t> leaves;    // the leaf nodes, in leaf order
@@ -286,6 +288,14 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
     }
   }
   // Three more (zero) entries: the leaf kernels read whole groups of four.
+  tree.p0.assign(n + 3, 0.0);
+  tree.p1.assign(n + 3, 0.0);
+  tree.p2.assign(n + 3, 0.0);
+  for (uint32_t i = 0; i < n; ++i) {
+    tree.p0[i] = index->points_[i].x();
+    tree.p1[i] = index->points_[i].y();
+    tree.p2[i] = index->points_[i].z();
+  }
   tree.x0.assign(n + 3, 0.0);
   tree.x1.assign(n + 3, 0.0);
   tree.x2.assign(n + 3, 0.0);
@@ -300,6 +310,25 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
 ModelIndex::~ModelIndex() = default;
 
 const char* ModelIndex::simd_path() const { return tree_->kernels->name; }
+
+void ModelIndex::SumPointErrors(const Rigid3& est, const Rigid3& gt, const Intrinsics& camera,
+                                double* add_sum, double* proj_sum) const {
+  const auto row_major = [](const Rigid3& pose, double out[12]) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) out[3 * i + j] = pose.rotation(i, j);
+      out[9 + i] = pose.translation(i);
+    }
+  };
+  double e[12], g[12];
+  row_major(est, e);
+  row_major(gt, g);
+  const double k[4] = {camera.fx, camera.fy, camera.cx, camera.cy};
+  Scratch& scratch = ThreadScratch();
+  scratch.terms.resize(2 * (points_.size() + 3));
+  tree_->kernels->point_errors(tree_->p0.data(), tree_->p1.data(), tree_->p2.data(),
+                               static_cast<uint32_t>(points_.size()), e, g, k, scratch.terms.data(),
+                               add_sum, proj_sum);
+}
 
 std::pair<size_t, double> ModelIndex::Nearest(const Eigen::Vector3d& x) const {
   uint32_t best = 0;
@@ -377,10 +406,10 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
       // every leaf still closer to the queries' box than the bound, nearest to the centre first
       // (one that the bound has passed meanwhile is skipped).
       const double c[3] = {c0, c1, c2};
-      const uint32_t first = kernels.leaf_distances(
-          tree.leaf_lo0.data(), tree.leaf_lo1.data(), tree.leaf_lo2.data(), tree.leaf_hi0.data(),
-          tree.leaf_hi1.data(), tree.leaf_hi2.data(), num_flat, lo, hi, c, leaf_dist2.data(),
-          leaf_keys.data());
+      const uint32_t first =
+          kernels.leaf_distances(tree.leaf_lo0.data(), tree.leaf_lo1.data(), tree.leaf_lo2.data(),
+                                 tree.leaf_hi0.data(), tree.leaf_hi1.data(), tree.leaf_hi2.data(),
+                                 num_flat, lo, hi, c, leaf_dist2.data(), leaf_keys.data());
       // The nearest leaf for every query (no filter: nearly all of them need it; the padding
       // queries keep their best of 0).
       const Node& nearest = nodes[tree.leaves[first]];

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "core/camera.h"
 #include "core/rigid3.h"
 
 namespace posebench {
@@ -69,6 +70,14 @@ class ModelIndex {
   // (docs/metrics.md, "ADD-S with rotations as stored").
   double MeanNearestDistance(const Rigid3& cam_from_model_gt,
                              const Rigid3& cam_from_model_est) const;
+
+  // For ComputePoseErrors (ADD and the projection error, one transform of each point by each
+  // pose): the sums over points(), in order, of ||E p - G p|| and of the pixel distance between
+  // the projections of E p and G p with `camera` (fx x / z + cx, fy y / z + cy; inf or NaN for
+  // a point at z = 0). Computed with the same kernels as MeanNearestDistance (the same bits on
+  // every path).
+  void SumPointErrors(const Rigid3& est, const Rigid3& gt, const Intrinsics& camera,
+                      double* add_sum, double* proj_sum) const;
 
   // Index of the model point nearest to `x` and the squared distance to it (dist2).
   std::pair<size_t, double> Nearest(const Eigen::Vector3d& x) const;

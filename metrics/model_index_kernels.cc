@@ -3,6 +3,7 @@
 #include "metrics/model_index_kernels.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -119,9 +120,9 @@ double ScanLeafPortable(const double* x0, const double* x1, const double* x2, ui
 // Plain loops (the compiler vectorises the distances); the keys only order the visits, so this
 // version gives the same set of leaves as the AVX2 one, which is all the result depends on.
 uint32_t LeafDistancesPortable(const double* lo0, const double* lo1, const double* lo2,
-                               const double* hi0, const double* hi1, const double* hi2,
-                               uint32_t nl, const double qlo[3], const double qhi[3],
-                               const double c[3], double* d, uint64_t* keys) {
+                               const double* hi0, const double* hi1, const double* hi2, uint32_t nl,
+                               const double qlo[3], const double qhi[3], const double c[3],
+                               double* d, uint64_t* keys) {
   uint32_t first = 0;
   for (uint32_t l = 0; l < nl; ++l) {
     const double d0 = std::max(0.0, std::max(lo0[l] - qhi[0], qlo[0] - hi0[l]));
@@ -181,11 +182,13 @@ double MoveLeafPortable(const double* x0, const double* x1, const double* x2, ui
 }
 
 double VisitLeafPortable(const double lo[3], const double hi[3], const double* q0, const double* q1,
-                    const double* q2, double* best, uint32_t m, const double* x0,
-                    const double* x1, const double* x2, uint32_t begin, uint32_t end, double* s0,
-                    double* s1, double* s2, double* sbest, uint32_t* active, double bound) {
+                         const double* q2, double* best, uint32_t m, const double* x0,
+                         const double* x1, const double* x2, uint32_t begin, uint32_t end,
+                         double* s0, double* s1, double* s2, double* sbest, uint32_t* active,
+                         double bound) {
   double others = 0.0;
-  const uint32_t count = FilterPortable(lo, hi, q0, q1, q2, best, m, s0, s1, s2, sbest, active, &others);
+  const uint32_t count =
+      FilterPortable(lo, hi, q0, q1, q2, best, m, s0, s1, s2, sbest, active, &others);
   if (count == 0) return bound;
   for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
     s0[i] = s0[0];
@@ -198,17 +201,53 @@ double VisitLeafPortable(const double lo[3], const double hi[3], const double* q
   return others > scanned ? others : scanned;
 }
 
+void PointErrorsPortable(const double* p0, const double* p1, const double* p2, uint32_t n,
+                         const double est[12], const double gt[12], const double camera[4],
+                         double* /*terms*/, double* add_sum, double* proj_sum) {
+  double add = 0.0, proj = 0.0;
+  for (uint32_t k = 0; k < n; ++k) {
+    // Rows 0 and 1 summed left to right, row 2 as a0 + (a1 + a2): the order of Eigen's
+    // Matrix3d * Vector3d in this build (two rows a packet, the third a scalar tail), so ADD
+    // keeps the bits of the formula `((est * p) - (gt * p)).norm()` (pose_errors_test.cc).
+    const double e0 = est[0] * p0[k] + est[1] * p1[k] + est[2] * p2[k] + est[9];
+    const double e1 = est[3] * p0[k] + est[4] * p1[k] + est[5] * p2[k] + est[10];
+    const double e2 = (est[6] * p0[k] + (est[7] * p1[k] + est[8] * p2[k])) + est[11];
+    const double g0 = gt[0] * p0[k] + gt[1] * p1[k] + gt[2] * p2[k] + gt[9];
+    const double g1 = gt[3] * p0[k] + gt[4] * p1[k] + gt[5] * p2[k] + gt[10];
+    const double g2 = (gt[6] * p0[k] + (gt[7] * p1[k] + gt[8] * p2[k])) + gt[11];
+    const double d0 = e0 - g0, d1 = e1 - g1, d2 = e2 - g2;
+    add += std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    const double du = (camera[0] * e0 / e2 + camera[2]) - (camera[0] * g0 / g2 + camera[2]);
+    const double dv = (camera[1] * e1 / e2 + camera[3]) - (camera[1] * g1 / g2 + camera[3]);
+    proj += std::sqrt(du * du + dv * dv);
+  }
+  *add_sum = add;
+  *proj_sum = proj;
+}
+
 }  // namespace
 
 const Kernels& PortableKernels() {
 #if defined(__SSE2__)
-  static constexpr Kernels kKernels{"sse2", false, &FilterPortable, &ScanLeafPortable,
-                                    &LeafDistancesPortable, &SelectLeavesPortable,
-                                    &MoveLeafPortable, &VisitLeafPortable};
+  static constexpr Kernels kKernels{"sse2",
+                                    false,
+                                    &FilterPortable,
+                                    &ScanLeafPortable,
+                                    &LeafDistancesPortable,
+                                    &SelectLeavesPortable,
+                                    &MoveLeafPortable,
+                                    &VisitLeafPortable,
+                                    &PointErrorsPortable};
 #else
-  static constexpr Kernels kKernels{"scalar", false, &FilterPortable, &ScanLeafPortable,
-                                    &LeafDistancesPortable, &SelectLeavesPortable,
-                                    &MoveLeafPortable, &VisitLeafPortable};
+  static constexpr Kernels kKernels{"scalar",
+                                    false,
+                                    &FilterPortable,
+                                    &ScanLeafPortable,
+                                    &LeafDistancesPortable,
+                                    &SelectLeavesPortable,
+                                    &MoveLeafPortable,
+                                    &VisitLeafPortable,
+                                    &PointErrorsPortable};
 #endif
   return kKernels;
 }

@@ -71,9 +71,21 @@ using MoveLeafFn = double (*)(const double* x0, const double* x1, const double* 
 // bucket's new bound), or `bound` unchanged when no query was kept.
 using VisitLeafFn = double (*)(const double lo[3], const double hi[3], const double* q0,
                                const double* q1, const double* q2, double* best, uint32_t m,
-                               const double* x0, const double* x1, const double* x2,
-                               uint32_t begin, uint32_t end, double* s0, double* s1, double* s2,
-                               double* sbest, uint32_t* active, double bound);
+                               const double* x0, const double* x1, const double* x2, uint32_t begin,
+                               uint32_t end, double* s0, double* s1, double* s2, double* sbest,
+                               uint32_t* active, double bound);
+
+// The per-point errors of ComputePoseErrors, for the n points p = (p0, p1, p2)[k] (arrays
+// readable up to n rounded up to 4), with E p and G p computed as q in MoveLeafFn (est, gt:
+// R row-major, then t) except their third coordinate, ((r6 p0 + (r7 p1 + r8 p2)) + t2) (the
+// order of Eigen's product in this build, so ADD keeps its bits), and camera = (fx, fy, cx, cy):
+//   add_sum  = sum over k, in order, of sqrt((d0 d0 + d1 d1) + d2 d2), d = E p - G p
+//   proj_sum = sum over k, in order, of sqrt(du du + dv dv), (u, v) = ((fx x) / z + cx,
+//              (fy y) / z + cy) of E p minus that of G p
+// `terms` is scratch of 2 n rounded up to 4 entries.
+using PointErrorsFn = void (*)(const double* p0, const double* p1, const double* p2, uint32_t n,
+                               const double est[12], const double gt[12], const double camera[4],
+                               double* terms, double* add_sum, double* proj_sum);
 
 struct Kernels {
   const char* name;  // "avx2", "sse2" or "scalar"
@@ -87,6 +99,7 @@ struct Kernels {
   SelectLeavesFn select_leaves;
   MoveLeafFn move_leaf;
   VisitLeafFn visit_leaf;
+  PointErrorsFn point_errors;
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

@@ -145,9 +145,9 @@ uint32_t LeafDistancesAvx2(const double* lo0, const double* lo1, const double* l
                      BoxBoxDist2(l0, l1, l2, h0, h1, h2, qlo0, qlo1, qlo2, qhi0, qhi1, qhi2));
     const __m256d e = BoxBoxDist2(l0, l1, l2, h0, h1, h2, c0, c1, c2, c0, c1, c2);
     const __m128i e_bits = _mm_castps_si128(_mm256_cvtpd_ps(e));
-    const __m256i key = _mm256_or_si256(
-        _mm256_slli_epi64(_mm256_cvtepu32_epi64(e_bits), 32),
-        _mm256_add_epi64(_mm256_set1_epi64x(l), _mm256_set_epi64x(3, 2, 1, 0)));
+    const __m256i key =
+        _mm256_or_si256(_mm256_slli_epi64(_mm256_cvtepu32_epi64(e_bits), 32),
+                        _mm256_add_epi64(_mm256_set1_epi64x(l), _mm256_set_epi64x(3, 2, 1, 0)));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + l), key);
     smallest = _mm256_blendv_epi8(smallest, key, _mm256_cmpgt_epi64(smallest, key));
   }
@@ -191,10 +191,9 @@ double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
     const __m256d p0 = _mm256_loadu_pd(x0 + begin + k), p1 = _mm256_loadu_pd(x1 + begin + k);
     const __m256d p2 = _mm256_loadu_pd(x2 + begin + k);
     const auto row = [&](__m256d a, __m256d b, __m256d c, __m256d t) {
-      return _mm256_add_pd(
-          _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a, p0), _mm256_mul_pd(b, p1)),
-                        _mm256_mul_pd(c, p2)),
-          t);
+      return _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a, p0), _mm256_mul_pd(b, p1)),
+                                         _mm256_mul_pd(c, p2)),
+                           t);
     };
     const __m256d v0 = row(r0, r1, r2, t0), v1 = row(r3, r4, r5, t1), v2 = row(r6, r7, r8, t2);
     const __m256d d0 = _mm256_sub_pd(v0, p0), d1 = _mm256_sub_pd(v1, p1);
@@ -202,9 +201,8 @@ double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
     __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
                               _mm256_mul_pd(d2, d2));
     // Lanes past m: best 0, and left out of the box.
-    const __m256d valid =
-        _mm256_cmp_pd(_mm256_add_pd(_mm256_set1_pd(static_cast<double>(k)), lane),
-                      _mm256_set1_pd(static_cast<double>(m)), _CMP_LT_OQ);
+    const __m256d valid = _mm256_cmp_pd(_mm256_add_pd(_mm256_set1_pd(static_cast<double>(k)), lane),
+                                        _mm256_set1_pd(static_cast<double>(m)), _CMP_LT_OQ);
     b = _mm256_and_pd(b, valid);
     _mm256_storeu_pd(q0 + k, v0);
     _mm256_storeu_pd(q1 + k, v1);
@@ -239,11 +237,12 @@ double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
 }
 
 double VisitLeafAvx2(const double lo[3], const double hi[3], const double* q0, const double* q1,
-                    const double* q2, double* best, uint32_t m, const double* x0,
-                    const double* x1, const double* x2, uint32_t begin, uint32_t end, double* s0,
-                    double* s1, double* s2, double* sbest, uint32_t* active, double bound) {
+                     const double* q2, double* best, uint32_t m, const double* x0, const double* x1,
+                     const double* x2, uint32_t begin, uint32_t end, double* s0, double* s1,
+                     double* s2, double* sbest, uint32_t* active, double bound) {
   double others = 0.0;
-  const uint32_t count = FilterAvx2(lo, hi, q0, q1, q2, best, m, s0, s1, s2, sbest, active, &others);
+  const uint32_t count =
+      FilterAvx2(lo, hi, q0, q1, q2, best, m, s0, s1, s2, sbest, active, &others);
   if (count == 0) return bound;
   for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
     s0[i] = s0[0];
@@ -256,12 +255,65 @@ double VisitLeafAvx2(const double lo[3], const double hi[3], const double* q0, c
   return others > scanned ? others : scanned;
 }
 
+void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint32_t n,
+                     const double est[12], const double gt[12], const double camera[4],
+                     double* terms, double* add_sum, double* proj_sum) {
+  // The terms four points a lane (the same operations as the portable version, no FMA), then
+  // the two sums in order.
+  // Rows 0 and 1 left to right, row 2 as a0 + (a1 + a2) (see the header).
+  const auto moved = [](const double* m, __m256d x, __m256d y, __m256d z, int row) {
+    const __m256d a0 = _mm256_mul_pd(_mm256_set1_pd(m[3 * row]), x);
+    const __m256d a1 = _mm256_mul_pd(_mm256_set1_pd(m[3 * row + 1]), y);
+    const __m256d a2 = _mm256_mul_pd(_mm256_set1_pd(m[3 * row + 2]), z);
+    const __m256d sum = row == 2 ? _mm256_add_pd(a0, _mm256_add_pd(a1, a2))
+                                 : _mm256_add_pd(_mm256_add_pd(a0, a1), a2);
+    return _mm256_add_pd(sum, _mm256_set1_pd(m[9 + row]));
+  };
+  const __m256d fx = _mm256_set1_pd(camera[0]), fy = _mm256_set1_pd(camera[1]);
+  const __m256d cx = _mm256_set1_pd(camera[2]), cy = _mm256_set1_pd(camera[3]);
+  const uint32_t n4 = (n + 3) & ~uint32_t{3};
+  double* add_terms = terms;
+  double* proj_terms = terms + n4;
+  for (uint32_t k = 0; k < n4; k += 4) {
+    const __m256d x = _mm256_loadu_pd(p0 + k), y = _mm256_loadu_pd(p1 + k);
+    const __m256d z = _mm256_loadu_pd(p2 + k);
+    const __m256d e0 = moved(est, x, y, z, 0), e1 = moved(est, x, y, z, 1);
+    const __m256d e2 = moved(est, x, y, z, 2);
+    const __m256d g0 = moved(gt, x, y, z, 0), g1 = moved(gt, x, y, z, 1);
+    const __m256d g2 = moved(gt, x, y, z, 2);
+    const __m256d d0 = _mm256_sub_pd(e0, g0), d1 = _mm256_sub_pd(e1, g1);
+    const __m256d d2 = _mm256_sub_pd(e2, g2);
+    _mm256_storeu_pd(add_terms + k, _mm256_sqrt_pd(_mm256_add_pd(
+                                        _mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                                        _mm256_mul_pd(d2, d2))));
+    const __m256d du = _mm256_sub_pd(_mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fx, e0), e2), cx),
+                                     _mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fx, g0), g2), cx));
+    const __m256d dv = _mm256_sub_pd(_mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fy, e1), e2), cy),
+                                     _mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fy, g1), g2), cy));
+    _mm256_storeu_pd(proj_terms + k,
+                     _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(du, du), _mm256_mul_pd(dv, dv))));
+  }
+  double add = 0.0, proj = 0.0;
+  for (uint32_t k = 0; k < n; ++k) {
+    add += add_terms[k];
+    proj += proj_terms[k];
+  }
+  *add_sum = add;
+  *proj_sum = proj;
+}
+
 }  // namespace
 
 const Kernels& Avx2Kernels() {
-  static constexpr Kernels kKernels{"avx2", true, &FilterAvx2, &ScanLeafAvx2, &LeafDistancesAvx2,
-                                    &SelectLeavesAvx2, &MoveLeafAvx2,
-                                    &VisitLeafAvx2};
+  static constexpr Kernels kKernels{"avx2",
+                                    true,
+                                    &FilterAvx2,
+                                    &ScanLeafAvx2,
+                                    &LeafDistancesAvx2,
+                                    &SelectLeavesAvx2,
+                                    &MoveLeafAvx2,
+                                    &VisitLeafAvx2,
+                                    &PointErrorsAvx2};
   return kKernels;
 }
 

@@ -15,12 +15,7 @@ PoseErrors ComputePoseErrors(const ModelIndex& model, const Rigid3& cam_from_mod
   PoseErrors errors;
   double add_sum = 0.0;
   double proj_sum = 0.0;
-  for (const Eigen::Vector3d& p : model.points()) {
-    const Eigen::Vector3d x_est = cam_from_model_est * p;
-    const Eigen::Vector3d x_gt = cam_from_model_gt * p;
-    add_sum += (x_est - x_gt).norm();
-    proj_sum += (intrinsics.Project(x_est) - intrinsics.Project(x_gt)).norm();
-  }
+  model.SumPointErrors(cam_from_model_est, cam_from_model_gt, intrinsics, &add_sum, &proj_sum);
   const double n = static_cast<double>(model.size());
   errors.add = add_sum / n;
   // A point behind the camera has no projection; the error is then +inf, not NaN.

@@ -1,6 +1,8 @@
 #include "metrics/pose_errors.h"
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -102,6 +104,37 @@ TEST(PoseErrors, AddOrAdds) {
   e.adds = 1.0;
   EXPECT_EQ(e.AddOrAdds(true), 1.0);
   EXPECT_EQ(e.AddOrAdds(false), 2.0);
+}
+
+// ADD and the projection error are summed by the ModelIndex kernels four points a lane (AVX2)
+// or one at a time; both must give, bit for bit, the plain per-point formula with Eigen.
+TEST(PoseErrors, KernelSumsEqualThePlainFormulaBitForBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-0.12, 0.12);
+  std::vector<Eigen::Vector3d> cloud;
+  for (int i = 0; i < 1001; ++i) cloud.emplace_back(coord(rng), coord(rng), coord(rng));
+  std::vector<SimdPath> paths = {SimdPath::kPortable};
+  if (SimdAvx2Supported()) paths.push_back(SimdPath::kAvx2);
+  for (const SimdPath path : paths) {
+    const auto index = ModelIndex::Create(cloud, {.simd = path});
+    for (int trial = 0; trial < 50; ++trial) {
+      const Rigid3 gt = Pose(coord(rng) * 20, {coord(rng), coord(rng), 1.0},
+                             {coord(rng), coord(rng), 0.6 + coord(rng)});
+      const Rigid3 est = Pose(coord(rng) * 20, {1.0, coord(rng), coord(rng)},
+                              {coord(rng), coord(rng), 0.6 + coord(rng)});
+      double add = 0.0, proj = 0.0;
+      for (const Eigen::Vector3d& p : cloud) {
+        const Eigen::Vector3d x_est = est * p;
+        const Eigen::Vector3d x_gt = gt * p;
+        add += (x_est - x_gt).norm();
+        proj += (kYcbvCamera1.Project(x_est) - kYcbvCamera1.Project(x_gt)).norm();
+      }
+      double add_sum = -1.0, proj_sum = -1.0;
+      index->SumPointErrors(est, gt, kYcbvCamera1, &add_sum, &proj_sum);
+      EXPECT_EQ(add_sum, add) << index->simd_path() << " trial " << trial;
+      EXPECT_EQ(proj_sum, proj) << index->simd_path() << " trial " << trial;
+    }
+  }
 }
 
 }  // namespace
