@@ -145,6 +145,31 @@ TEST(ModelIndex, Avx2AndPortableKernelsAreBitIdentical) {
   }
 }
 
+// With the AVX2 kernels a tree of at most 256 leaves takes the flat pass over every leaf box,
+// a larger one the walk; the portable kernels always walk. 3000 points make 256 leaves of at
+// most 12 points and 512 of at most 11: both sides of the threshold give the same bits as the
+// walk, and brute force. Needs no data.
+TEST(ModelIndex, FlatPassAndWalkAreBitIdenticalAroundTheThreshold) {
+  if (!SimdAvx2Supported()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> normal(0.0, 0.04);
+  std::vector<Eigen::Vector3d> points(3000);
+  for (auto& p : points) p = Eigen::Vector3d(normal(rng), normal(rng), 2.0 * normal(rng));
+  for (int leaf_size : {11, 12}) {
+    const auto walk =
+        ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
+    const auto avx2 = ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kAvx2});
+    for (int trial = 0; trial < 6; ++trial) {
+      const Rigid3 pose =
+          trial < 3 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
+      const double a = avx2->MeanNearestDistance(pose);
+      EXPECT_EQ(a, walk->MeanNearestDistance(pose)) << "leaf " << leaf_size << " trial " << trial;
+      EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a)
+          << "leaf " << leaf_size << " trial " << trial;
+    }
+  }
+}
+
 // POSEBENCH_SIMD=sse2 forces the portable kernels (ctest runs the ModelIndex tests once more
 // with it: metrics_test_simd_sse2); otherwise kAuto takes AVX2 where the CPU has it.
 TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
