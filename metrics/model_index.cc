@@ -398,8 +398,20 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     // The queries whose best could improve in a reached leaf, scanned together (each against
     // every point of the leaf: the same operations per pair as a query-by-query scan).
     const auto visit_leaf = [&](const Node& leaf) {
-      bound = kernels.visit_leaf(leaf.lo, leaf.hi, q0, q1, q2, best, m4, x0, x1, x2, leaf.begin,
-                                 leaf.end, s0, s1, s2, sbest, active.data(), bound);
+      double others = 0.0;
+      const uint32_t count = kernels.filter(leaf.lo, leaf.hi, q0, q1, q2, best, m4, s0, s1, s2,
+                                            sbest, active.data(), &others);
+      if (count == 0) return;
+      for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
+        s0[i] = s0[0];
+        s1[i] = s1[0];
+        s2[i] = s2[0];
+        sbest[i] = sbest[0];
+      }
+      const double scanned =
+          kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
+      for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
+      bound = std::max(others, scanned);
     };
     if (flat) {
       // One pass over every leaf's box: first the leaf nearest to the queries' centre, then

@@ -181,26 +181,6 @@ double MoveLeafPortable(const double* x0, const double* x1, const double* x2, ui
   return bound;
 }
 
-double VisitLeafPortable(const double lo[3], const double hi[3], const double* q0, const double* q1,
-                         const double* q2, double* best, uint32_t m, const double* x0,
-                         const double* x1, const double* x2, uint32_t begin, uint32_t end,
-                         double* s0, double* s1, double* s2, double* sbest, uint32_t* active,
-                         double bound) {
-  double others = 0.0;
-  const uint32_t count =
-      FilterPortable(lo, hi, q0, q1, q2, best, m, s0, s1, s2, sbest, active, &others);
-  if (count == 0) return bound;
-  for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
-    s0[i] = s0[0];
-    s1[i] = s1[0];
-    s2[i] = s2[0];
-    sbest[i] = sbest[0];
-  }
-  const double scanned = ScanLeafPortable(x0, x1, x2, begin, end, s0, s1, s2, count, sbest);
-  for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
-  return others > scanned ? others : scanned;
-}
-
 void PointErrorsPortable(const double* p0, const double* p1, const double* p2, uint32_t n,
                          const double est[12], const double gt[12], const double camera[4],
                          double* /*terms*/, double* add_sum, double* proj_sum) {
@@ -229,26 +209,18 @@ void PointErrorsPortable(const double* p0, const double* p1, const double* p2, u
 
 const Kernels& PortableKernels() {
 #if defined(__SSE2__)
-  static constexpr Kernels kKernels{"sse2",
-                                    false,
-                                    &FilterPortable,
-                                    &ScanLeafPortable,
-                                    &LeafDistancesPortable,
-                                    &SelectLeavesPortable,
-                                    &MoveLeafPortable,
-                                    &VisitLeafPortable,
-                                    &PointErrorsPortable};
+  static constexpr const char* kName = "sse2";
 #else
-  static constexpr Kernels kKernels{"scalar",
+  static constexpr const char* kName = "scalar";
+#endif
+  static constexpr Kernels kKernels{kName,
                                     false,
                                     &FilterPortable,
                                     &ScanLeafPortable,
                                     &LeafDistancesPortable,
                                     &SelectLeavesPortable,
                                     &MoveLeafPortable,
-                                    &VisitLeafPortable,
                                     &PointErrorsPortable};
-#endif
   return kKernels;
 }
 

@@ -63,18 +63,6 @@ using MoveLeafFn = double (*)(const double* x0, const double* x1, const double* 
                               uint32_t m, const double r[12], double* q0, double* q1, double* q2,
                               double* best, double lo[3], double hi[3]);
 
-// One reached leaf for a bucket of queries, the two kernels above and the bookkeeping between
-// them: the queries k < m (m a multiple of 4, padding with best[k] = 0) whose box distance to
-// the leaf is below best[k] are compacted into the scratch arrays s0, s1, s2, sbest (m entries
-// each) and active, padded with copies of the first, scanned against points [begin, end), and
-// their new bests stored back into best. Returns the largest best[k] over all k < m (the
-// bucket's new bound), or `bound` unchanged when no query was kept.
-using VisitLeafFn = double (*)(const double lo[3], const double hi[3], const double* q0,
-                               const double* q1, const double* q2, double* best, uint32_t m,
-                               const double* x0, const double* x1, const double* x2, uint32_t begin,
-                               uint32_t end, double* s0, double* s1, double* s2, double* sbest,
-                               uint32_t* active, double bound);
-
 // The per-point errors of ComputePoseErrors, for the n points p = (p0, p1, p2)[k] (arrays
 // readable up to n rounded up to 4), with E p and G p computed as q in MoveLeafFn (est, gt:
 // R row-major, then t) except their third coordinate, ((r6 p0 + (r7 p1 + r8 p2)) + t2) (the
@@ -98,7 +86,6 @@ struct Kernels {
   LeafDistancesFn leaf_distances;
   SelectLeavesFn select_leaves;
   MoveLeafFn move_leaf;
-  VisitLeafFn visit_leaf;
   PointErrorsFn point_errors;
 };
 

@@ -33,6 +33,21 @@ alignas(32) constexpr CompactTable kTable = MakeCompactTable();
 constexpr const int32_t (&kCompact)[16][8] = kTable.halves;
 constexpr const int32_t (&kLanes)[16][4] = kTable.lanes;
 
+// Squared distance from the boxes [lo, hi] (four lanes) to the box [blo, bhi].
+inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, __m256d hi1,
+                           __m256d hi2, __m256d blo0, __m256d blo1, __m256d blo2, __m256d bhi0,
+                           __m256d bhi1, __m256d bhi2) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d d0 =
+      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo0, bhi0), _mm256_sub_pd(blo0, hi0)));
+  const __m256d d1 =
+      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo1, bhi1), _mm256_sub_pd(blo1, hi1)));
+  const __m256d d2 =
+      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo2, bhi2), _mm256_sub_pd(blo2, hi2)));
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                       _mm256_mul_pd(d2, d2));
+}
+
 uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, const double* q1,
                     const double* q2, const double* best, uint32_t m, double* s0, double* s1,
                     double* s2, double* sbest, uint32_t* active, double* others_max) {
@@ -45,14 +60,8 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
   for (uint32_t k = 0; k < m; k += 4) {  // m is a multiple of 4
     const __m256d x0 = _mm256_loadu_pd(q0 + k), x1 = _mm256_loadu_pd(q1 + k);
     const __m256d x2 = _mm256_loadu_pd(q2 + k);
-    const __m256d d0 =
-        _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo0, x0), _mm256_sub_pd(x0, hi0)));
-    const __m256d d1 =
-        _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo1, x1), _mm256_sub_pd(x1, hi1)));
-    const __m256d d2 =
-        _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo2, x2), _mm256_sub_pd(x2, hi2)));
-    const __m256d lower = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
-                                        _mm256_mul_pd(d2, d2));
+    // The point as a box of its own: max(0, lo - x, x - hi) per dimension, as for two boxes.
+    const __m256d lower = BoxBoxDist2(lo0, lo1, lo2, hi0, hi1, hi2, x0, x1, x2, x0, x1, x2);
     const __m256d b = _mm256_loadu_pd(best + k);
     const __m256d in = _mm256_cmp_pd(lower, b, _CMP_LT_OQ);
     others_v = _mm256_max_pd(others_v, _mm256_andnot_pd(in, b));
@@ -109,21 +118,6 @@ double ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
   double result = lanes[0];
   for (int l = 1; l < 4; ++l) result = lanes[l] > result ? lanes[l] : result;
   return result;
-}
-
-// Squared distance from the boxes [lo, hi] (four lanes) to the box [blo, bhi].
-inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, __m256d hi1,
-                           __m256d hi2, __m256d blo0, __m256d blo1, __m256d blo2, __m256d bhi0,
-                           __m256d bhi1, __m256d bhi2) {
-  const __m256d zero = _mm256_setzero_pd();
-  const __m256d d0 =
-      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo0, bhi0), _mm256_sub_pd(blo0, hi0)));
-  const __m256d d1 =
-      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo1, bhi1), _mm256_sub_pd(blo1, hi1)));
-  const __m256d d2 =
-      _mm256_max_pd(zero, _mm256_max_pd(_mm256_sub_pd(lo2, bhi2), _mm256_sub_pd(blo2, hi2)));
-  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
-                       _mm256_mul_pd(d2, d2));
 }
 
 uint32_t LeafDistancesAvx2(const double* lo0, const double* lo1, const double* lo2,
@@ -236,25 +230,6 @@ double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
   return result;
 }
 
-double VisitLeafAvx2(const double lo[3], const double hi[3], const double* q0, const double* q1,
-                     const double* q2, double* best, uint32_t m, const double* x0, const double* x1,
-                     const double* x2, uint32_t begin, uint32_t end, double* s0, double* s1,
-                     double* s2, double* sbest, uint32_t* active, double bound) {
-  double others = 0.0;
-  const uint32_t count =
-      FilterAvx2(lo, hi, q0, q1, q2, best, m, s0, s1, s2, sbest, active, &others);
-  if (count == 0) return bound;
-  for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
-    s0[i] = s0[0];
-    s1[i] = s1[0];
-    s2[i] = s2[0];
-    sbest[i] = sbest[0];
-  }
-  const double scanned = ScanLeafAvx2(x0, x1, x2, begin, end, s0, s1, s2, count, sbest);
-  for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
-  return others > scanned ? others : scanned;
-}
-
 void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint32_t n,
                      const double est[12], const double gt[12], const double camera[4],
                      double* terms, double* add_sum, double* proj_sum) {
@@ -312,7 +287,6 @@ const Kernels& Avx2Kernels() {
                                     &LeafDistancesAvx2,
                                     &SelectLeavesAvx2,
                                     &MoveLeafAvx2,
-                                    &VisitLeafAvx2,
                                     &PointErrorsAvx2};
   return kKernels;
 }
