@@ -206,6 +206,48 @@ struct ModelIndex::Tree {
     }
   }
 
+  // The walk MeanNearestDistance shares between a leaf's queries: a node skipped when the
+  // distance between its box and the queries' box [lo, hi] is at least `bound`, which
+  // visit_leaf(leaf) may lower (read again after every leaf); children nearer to the queries'
+  // centre c first (box distances often tie at 0: finding good candidates early tightens the
+  // bounds sooner).
+  template <typename VisitLeaf>
+  void WalkForBox(const double lo[3], const double hi[3], double c0, double c1, double c2,
+                  const double& bound, VisitLeaf&& visit_leaf) const {
+    struct Entry {
+      uint32_t node;
+      double dist2;
+    };
+    Entry stack[kMaxDepth];
+    int size = 0;
+    stack[size++] = {0, BoxBoxDist2(nodes[0], lo, hi)};
+    while (size > 0) {
+      const Entry entry = stack[--size];
+      if (entry.dist2 >= bound) continue;
+      uint32_t n = entry.node;
+      bool reached_leaf = true;
+      while (nodes[n].second != 0) {
+        uint32_t near = n + 1;
+        uint32_t far = nodes[n].second;
+        double near_dist2 = BoxBoxDist2(nodes[near], lo, hi);
+        double far_dist2 = BoxBoxDist2(nodes[far], lo, hi);
+        if (far_dist2 < near_dist2 ||
+            (far_dist2 == near_dist2 &&
+             BoxDist2(nodes[far], c0, c1, c2) < BoxDist2(nodes[near], c0, c1, c2))) {
+          std::swap(near, far);
+          std::swap(near_dist2, far_dist2);
+        }
+        if (far_dist2 < bound) stack[size++] = {far, far_dist2};
+        if (near_dist2 >= bound) {
+          reached_leaf = false;
+          break;
+        }
+        n = near;
+      }
+      if (reached_leaf) visit_leaf(nodes[n]);
+    }
+  }
+
   // Exact nearest neighbour of x: on entry (best, best_dist2) is a real candidate or
   // (any, +inf); on exit the nearest point (leaf order) and its squared distance. A node is
   // skipped only when its box is at least best_dist2 away, so nothing strictly closer is missed.
@@ -361,8 +403,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   scratch.buffer.resize(8 * stride);
   scratch.active.resize(stride);
   std::vector<uint32_t>& active = scratch.active;
-  double* const buffer_start = scratch.buffer.data();
-  double* q0 = buffer_start;
+  double* q0 = scratch.buffer.data();
   double* q1 = q0 + stride;
   double* q2 = q1 + stride;
   double* best = q2 + stride;
@@ -370,11 +411,6 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   double* s1 = s0 + stride;
   double* s2 = s1 + stride;
   double* sbest = s2 + stride;
-  struct Entry {
-    uint32_t node;
-    double dist2;
-  };
-  Entry stack[kMaxDepth];
   const bool flat = kernels.flat_pass && !tree.leaf_lo0.empty();
   const auto num_flat = static_cast<uint32_t>(tree.leaf_lo0.size());
   scratch.leaf_dist2.resize(num_flat);
@@ -433,37 +469,8 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
         const auto l = static_cast<uint32_t>(keys[i]);
         if (l != first && leaf_dist2[l] < bound) visit_leaf(nodes[tree.leaves[l]]);
       }
-      AddRoots(best, m, s0, sum);
-      continue;
-    }
-    int size = 0;
-    stack[size++] = {0, BoxBoxDist2(nodes[0], lo, hi)};
-    while (size > 0) {
-      const Entry entry = stack[--size];
-      if (entry.dist2 >= bound) continue;
-      uint32_t n = entry.node;
-      bool reached_leaf = true;
-      while (nodes[n].second != 0) {
-        uint32_t near = n + 1;
-        uint32_t far = nodes[n].second;
-        double near_dist2 = BoxBoxDist2(nodes[near], lo, hi);
-        double far_dist2 = BoxBoxDist2(nodes[far], lo, hi);
-        // Visit first the child nearer to the queries' centre (box distances often tie at 0):
-        // finding good candidates early tightens the bounds sooner.
-        if (far_dist2 < near_dist2 ||
-            (far_dist2 == near_dist2 &&
-             BoxDist2(nodes[far], c0, c1, c2) < BoxDist2(nodes[near], c0, c1, c2))) {
-          std::swap(near, far);
-          std::swap(near_dist2, far_dist2);
-        }
-        if (far_dist2 < bound) stack[size++] = {far, far_dist2};
-        if (near_dist2 >= bound) {
-          reached_leaf = false;
-          break;
-        }
-        n = near;
-      }
-      if (reached_leaf) visit_leaf(nodes[n]);
+    } else {
+      tree.WalkForBox(lo, hi, c0, c1, c2, bound, visit_leaf);
     }
     AddRoots(best, m, s0, sum);
   }

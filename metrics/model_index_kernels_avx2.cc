@@ -33,6 +33,22 @@ alignas(32) constexpr CompactTable kTable = MakeCompactTable();
 constexpr const int32_t (&kCompact)[16][8] = kTable.halves;
 constexpr const int32_t (&kLanes)[16][4] = kTable.lanes;
 
+// The largest and the smallest of the four lanes (exact: no rounding; the values are never NaN).
+inline double LargestLane(__m256d v) {
+  double lanes[4];
+  _mm256_storeu_pd(lanes, v);
+  double result = lanes[0];
+  for (int i = 1; i < 4; ++i) result = lanes[i] > result ? lanes[i] : result;
+  return result;
+}
+inline double SmallestLane(__m256d v) {
+  double lanes[4];
+  _mm256_storeu_pd(lanes, v);
+  double result = lanes[0];
+  for (int i = 1; i < 4; ++i) result = lanes[i] < result ? lanes[i] : result;
+  return result;
+}
+
 // Squared distance from the boxes [lo, hi] (four lanes) to the box [blo, bhi].
 inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, __m256d hi1,
                            __m256d hi2, __m256d blo0, __m256d blo1, __m256d blo2, __m256d bhi0,
@@ -84,11 +100,7 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
                                    _mm_load_si128(reinterpret_cast<const __m128i*>(kLanes[mask]))));
     count += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
-  double lanes[4];
-  _mm256_storeu_pd(lanes, others_v);
-  double others = lanes[0];
-  for (int i = 1; i < 4; ++i) others = lanes[i] > others ? lanes[i] : others;
-  *others_max = others;
+  *others_max = LargestLane(others_v);
   return count;
 }
 
@@ -113,11 +125,7 @@ double ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
     _mm256_storeu_pd(best + i, b);
     largest = _mm256_max_pd(largest, b);
   }
-  double lanes[4];
-  _mm256_storeu_pd(lanes, largest);
-  double result = lanes[0];
-  for (int l = 1; l < 4; ++l) result = lanes[l] > result ? lanes[l] : result;
-  return result;
+  return LargestLane(largest);
 }
 
 uint32_t LeafDistancesAvx2(const double* lo0, const double* lo1, const double* lo2,
@@ -178,7 +186,8 @@ double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
   const __m256d t2 = _mm256_set1_pd(r[11]);
   const __m256d inf = _mm256_set1_pd(__builtin_inf());
   __m256d lo0 = inf, lo1 = inf, lo2 = inf;
-  __m256d hi0 = _mm256_sub_pd(_mm256_setzero_pd(), inf), hi1 = hi0, hi2 = hi0;
+  const __m256d minus_inf = _mm256_sub_pd(_mm256_setzero_pd(), inf);
+  __m256d hi0 = minus_inf, hi1 = hi0, hi2 = hi0;
   __m256d bound = _mm256_setzero_pd();
   const __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
   for (uint32_t k = 0; k < m; k += 4) {
@@ -206,28 +215,17 @@ double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
     lo0 = _mm256_min_pd(lo0, _mm256_blendv_pd(inf, v0, valid));
     lo1 = _mm256_min_pd(lo1, _mm256_blendv_pd(inf, v1, valid));
     lo2 = _mm256_min_pd(lo2, _mm256_blendv_pd(inf, v2, valid));
-    const __m256d minus_inf = _mm256_sub_pd(_mm256_setzero_pd(), inf);
     hi0 = _mm256_max_pd(hi0, _mm256_blendv_pd(minus_inf, v0, valid));
     hi1 = _mm256_max_pd(hi1, _mm256_blendv_pd(minus_inf, v1, valid));
     hi2 = _mm256_max_pd(hi2, _mm256_blendv_pd(minus_inf, v2, valid));
   }
-  double l[4], h[4];
-  const __m256d los[3] = {lo0, lo1, lo2}, his[3] = {hi0, hi1, hi2};
-  for (int d = 0; d < 3; ++d) {
-    _mm256_storeu_pd(l, los[d]);
-    _mm256_storeu_pd(h, his[d]);
-    lo[d] = l[0];
-    hi[d] = h[0];
-    for (int i = 1; i < 4; ++i) {
-      lo[d] = l[i] < lo[d] ? l[i] : lo[d];
-      hi[d] = h[i] > hi[d] ? h[i] : hi[d];
-    }
-  }
-  double lanes[4];
-  _mm256_storeu_pd(lanes, bound);
-  double result = lanes[0];
-  for (int i = 1; i < 4; ++i) result = lanes[i] > result ? lanes[i] : result;
-  return result;
+  lo[0] = SmallestLane(lo0);
+  lo[1] = SmallestLane(lo1);
+  lo[2] = SmallestLane(lo2);
+  hi[0] = LargestLane(hi0);
+  hi[1] = LargestLane(hi1);
+  hi[2] = LargestLane(hi2);
+  return LargestLane(bound);
 }
 
 void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint32_t n,
