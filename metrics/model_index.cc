@@ -169,41 +169,13 @@ struct ModelIndex::Tree {
     return self;
   }
 
-  // The walk both searches share: children nearest first, a node skipped when its box distance
-  // to (q0, q1, q2) is at least `bound`, which visit_leaf(leaf) may lower (it is read again after
-  // every leaf). Nothing in a skipped node can beat the bound.
+  // The walk both searches share: WalkForBox (below) for the point (q0, q1, q2) as a box of its
+  // own (the same distances, so the same order: children nearest first, a node skipped when its
+  // box distance is at least `bound`, which visit_leaf(leaf) may lower).
   template <typename VisitLeaf>
   void Walk(double q0, double q1, double q2, const double& bound, VisitLeaf&& visit_leaf) const {
-    struct Entry {
-      uint32_t node;
-      double dist2;
-    };
-    Entry stack[kMaxDepth];
-    int size = 0;
-    stack[size++] = {0, BoxDist2(nodes[0], q0, q1, q2)};
-    while (size > 0) {
-      const Entry entry = stack[--size];
-      if (entry.dist2 >= bound) continue;
-      uint32_t n = entry.node;
-      bool reached_leaf = true;
-      while (nodes[n].second != 0) {
-        uint32_t near = n + 1;
-        uint32_t far = nodes[n].second;
-        double near_dist2 = BoxDist2(nodes[near], q0, q1, q2);
-        double far_dist2 = BoxDist2(nodes[far], q0, q1, q2);
-        if (far_dist2 < near_dist2) {
-          std::swap(near, far);
-          std::swap(near_dist2, far_dist2);
-        }
-        if (far_dist2 < bound) stack[size++] = {far, far_dist2};
-        if (near_dist2 >= bound) {
-          reached_leaf = false;
-          break;
-        }
-        n = near;
-      }
-      if (reached_leaf) visit_leaf(nodes[n]);
-    }
+    const double q[3] = {q0, q1, q2};
+    WalkForBox(q, q, q0, q1, q2, bound, visit_leaf);
   }
 
   // The walk MeanNearestDistance shares between a leaf's queries: a node skipped when the
