@@ -4,25 +4,31 @@ posebench_library(posebench_metrics
 # sqrt without the errno branch, so MeanNearestDistance's roots vectorise (the values are the
 # same: sqrt is correctly rounded either way).
 set_source_files_properties(model_index.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
-# The AVX2 kernels: their own translation unit, compiled for AVX2/FMA and chosen at run time
-# (metrics/model_index_kernels.h); no fused multiply-add contraction, so they give the same
-# bits as the portable SSE2 kernels.
+# The AVX2 and AVX-512 kernels: their own translation units, compiled for their instruction
+# sets and chosen at run time (metrics/model_index_kernels.h); no fused multiply-add
+# contraction, so they give the same bits as the portable SSE2 kernels.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_sources(posebench_metrics PRIVATE model_index_kernels_avx2.cc)
+  target_sources(posebench_metrics PRIVATE model_index_kernels_avx2.cc
+    model_index_kernels_avx512.cc)
   set_source_files_properties(model_index_kernels_avx2.cc PROPERTIES
     COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+  set_source_files_properties(model_index_kernels_avx512.cc PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx2;-mfma;-ffp-contract=off")
   set_source_files_properties(model_index_kernels.cc PROPERTIES
-    COMPILE_DEFINITIONS POSEBENCH_HAVE_AVX2_KERNELS)
+    COMPILE_DEFINITIONS "POSEBENCH_HAVE_AVX2_KERNELS;POSEBENCH_HAVE_AVX512_KERNELS")
 endif()
 
 posebench_test(metrics_test
   SRCS adds_as_stored_test.cc auc_test.cc diameter_test.cc model_index_test.cc pose_errors_test.cc
     symmetry_test.cc
   DEPS posebench_metrics posebench_loaders)
-# The ModelIndex tests once more with the portable kernels forced by the environment.
+# The ModelIndex tests once more with the portable kernels forced by the environment, and once
+# with the kernels capped at AVX2 (where the CPU has AVX-512, the default runs those).
 if(POSEBENCH_BUILD_TESTS)
-  add_test(NAME metrics_test_simd_sse2 COMMAND metrics_test --gtest_filter=ModelIndex.*)
-  set_tests_properties(metrics_test_simd_sse2 PROPERTIES LABELS unit
-    ENVIRONMENT "POSEBENCH_SIMD=sse2;POSEBENCH_DATA=${POSEBENCH_TEST_DATA}")
+  foreach(simd sse2 avx2)
+    add_test(NAME metrics_test_simd_${simd} COMMAND metrics_test --gtest_filter=ModelIndex.*)
+    set_tests_properties(metrics_test_simd_${simd} PROPERTIES LABELS unit
+      ENVIRONMENT "POSEBENCH_SIMD=${simd};POSEBENCH_DATA=${POSEBENCH_TEST_DATA}")
+  endforeach()
 endif()
 posebench_install_library(posebench_metrics metrics)

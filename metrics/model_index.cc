@@ -89,24 +89,37 @@ bool ModelIndexOptions::Check(std::string* error) const {
     }
     return false;
   }
+  if (simd == SimdPath::kAvx512 && !model_index_kernels::Avx512Supported()) {
+    if (error != nullptr) {
+      *error = "ModelIndexOptions.simd = avx512: this CPU, its OS or this build has no AVX-512 "
+               "(AVX-512F and VL, with AVX2/FMA)";
+    }
+    return false;
+  }
   return true;
 }
 
 bool SimdAvx2Supported() { return model_index_kernels::Avx2Supported(); }
+bool SimdAvx512Supported() { return model_index_kernels::Avx512Supported(); }
 
 namespace {
 
-// kAuto: AVX2 when supported, unless POSEBENCH_SIMD=sse2 (read once).
+// kAuto: the widest kernels this CPU runs, unless POSEBENCH_SIMD=sse2 (the portable ones) or
+// POSEBENCH_SIMD=avx2 (at most AVX2) is set (read once). An explicit path was checked by Check().
 const model_index_kernels::Kernels& ChooseKernels(SimdPath path) {
-  static const bool forced_portable = [] {
+  namespace kernels = model_index_kernels;
+  static const std::string forced = [] {
     const char* env = std::getenv("POSEBENCH_SIMD");
-    return env != nullptr && std::string(env) == "sse2";
+    return env == nullptr ? std::string() : std::string(env);
   }();
-  if (path == SimdPath::kPortable || (path == SimdPath::kAuto && forced_portable) ||
-      !model_index_kernels::Avx2Supported()) {
-    return model_index_kernels::PortableKernels();
+  if (path == SimdPath::kAuto) {
+    path = forced == "sse2"   ? SimdPath::kPortable
+           : forced == "avx2" ? SimdPath::kAvx2
+                              : SimdPath::kAvx512;
   }
-  return model_index_kernels::Avx2Kernels();
+  if (path == SimdPath::kAvx512 && kernels::Avx512Supported()) return kernels::Avx512Kernels();
+  if (path != SimdPath::kPortable && kernels::Avx2Supported()) return kernels::Avx2Kernels();
+  return kernels::PortableKernels();
 }
 
 }  // namespace

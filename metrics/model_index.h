@@ -19,22 +19,25 @@
 
 namespace posebench {
 
-// Which kernels MeanNearestDistance runs (docs/performance.md, "AVX2 kernels"). All give the
-// same bits; kAuto takes AVX2 when the CPU has AVX2 and FMA, unless the environment variable
-// POSEBENCH_SIMD=sse2 forces the portable path (read once per process).
-enum class SimdPath { kAuto, kPortable, kAvx2 };
+// Which kernels MeanNearestDistance and SumPointErrors run (docs/performance.md, "AVX2 kernels"
+// and "Fifth pass on issue 12"). All give the same bits; kAuto takes the widest the CPU runs
+// (AVX-512, else AVX2 with FMA, else the portable ones), unless the environment variable
+// POSEBENCH_SIMD=sse2 forces the portable path or POSEBENCH_SIMD=avx2 caps it at AVX2 (read
+// once per process).
+enum class SimdPath { kAuto, kPortable, kAvx2, kAvx512 };
 
 struct ModelIndexOptions {
   // Most points per KD-tree leaf; MeanNearestDistance also batches its queries by leaf (see
   // docs/performance.md for the measured effect).
   int leaf_size = 64;
-  // kAvx2 on a CPU without AVX2/FMA fails Check().
+  // kAvx2 on a CPU without AVX2/FMA, kAvx512 on one without AVX-512 (F and VL) fail Check().
   SimdPath simd = SimdPath::kAuto;
   bool Check(std::string* error) const;
 };
 
-// Whether this CPU and build can run the AVX2 kernels.
+// Whether this CPU and build can run the AVX2 kernels; the AVX-512 ones.
 bool SimdAvx2Supported();
+bool SimdAvx512Supported();
 
 // Rotations whose R^T R - I has no entry above this (a few ulp) are orthonormal to rounding.
 inline constexpr double kOrthonormalAtRounding = 1e-14;
@@ -82,7 +85,7 @@ class ModelIndex {
   // Index of the model point nearest to `x` and the squared distance to it (dist2).
   std::pair<size_t, double> Nearest(const Eigen::Vector3d& x) const;
 
-  // The kernels MeanNearestDistance runs: "avx2", "sse2" or "scalar".
+  // The kernels MeanNearestDistance runs: "avx512", "avx2", "sse2" or "scalar".
   const char* simd_path() const;
 
  private:

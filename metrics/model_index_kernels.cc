@@ -1,5 +1,5 @@
 // The portable kernels of metrics/model_index_kernels.h: SSE2 (two doubles a lane) on x86-64,
-// scalar elsewhere; and the run-time check for the AVX2 ones.
+// scalar elsewhere; and the run-time checks for the AVX2 and AVX-512 ones.
 #include "metrics/model_index_kernels.h"
 
 #include <algorithm>
@@ -235,6 +235,20 @@ bool Avx2Supported() {
 
 #if !defined(POSEBENCH_HAVE_AVX2_KERNELS)
 const Kernels& Avx2Kernels() { return PortableKernels(); }
+#endif
+
+bool Avx512Supported() {
+#if defined(POSEBENCH_HAVE_AVX512_KERNELS)
+  static const bool supported = Avx2Supported() && __builtin_cpu_supports("avx512f") &&
+                                __builtin_cpu_supports("avx512vl");
+  return supported;
+#else
+  return false;
+#endif
+}
+
+#if !defined(POSEBENCH_HAVE_AVX512_KERNELS)
+const Kernels& Avx512Kernels() { return PortableKernels(); }
 #endif
 
 }  // namespace posebench::model_index_kernels

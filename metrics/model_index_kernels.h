@@ -1,15 +1,19 @@
-// Internal to metrics/model_index.cc: the two inner loops of MeanNearestDistance, in a portable
-// version (SSE2, the x86-64 baseline; scalar elsewhere) and an AVX2 version chosen at run time.
+// Internal to metrics/model_index.cc: the inner loops of MeanNearestDistance and
+// SumPointErrors, in a portable version (SSE2, the x86-64 baseline; scalar elsewhere), an AVX2
+// version and an AVX-512 version, chosen at run time.
 //
-// The AVX2 version lives in its own translation unit (model_index_kernels_avx2.cc) compiled with
-// -mavx2 -mfma -ffp-contract=off, and this header holds only plain declarations: no Eigen, no
-// inline function or template of the standard library is shared with the SSE2 translation units.
-// (An inline function compiled in both kinds of TU would be emitted twice, and the linker may
-// keep the AVX2 copy for every caller: an illegal instruction on a CPU without AVX2.)
+// The AVX2 and AVX-512 versions live in their own translation units
+// (model_index_kernels_avx2.cc, model_index_kernels_avx512.cc) compiled with their instruction
+// sets and -ffp-contract=off, and this header holds only plain declarations: no Eigen, no inline
+// function or template of the standard library is shared with the SSE2 translation units. (An
+// inline function compiled in two kinds of TU would be emitted twice, and the linker may keep
+// the wider copy for every caller: an illegal instruction on a CPU without it.)
 //
-// Both versions do, per (query, point) pair and per lane, the same IEEE operations in the same
-// order ((d0*d0 + d1*d1) + d2*d2, no fused multiply-add) and `min` does not round, so they give
-// the same bits; model_index_test.cc runs both on the real models and compares them bit for bit.
+// All versions do, per (query, point) pair and per lane, the same IEEE operations in the same
+// order ((d0*d0 + d1*d1) + d2*d2, no fused multiply-add that rounds differently) and `min` does
+// not round, so they give the same bits; model_index_test.cc runs them on the real models and
+// compares them bit for bit. (The AVX-512 scan computes one difference as fma(b, -1, a): the
+// product is exact, so it rounds once, to the bits of a - b.)
 #pragma once
 
 #include <cstdint>
@@ -76,7 +80,7 @@ using PointErrorsFn = void (*)(const double* p0, const double* p1, const double*
                                double* terms, double* add_sum, double* proj_sum);
 
 struct Kernels {
-  const char* name;  // "avx2", "sse2" or "scalar"
+  const char* name;  // "avx512", "avx2", "sse2" or "scalar"
   // Whether MeanNearestDistance takes the flat pass (leaf_distances, select_leaves) on trees of
   // few leaves; otherwise it walks the tree. Both visit leaves until no query can improve, so
   // the result is the same; the portable kernels walk (measured faster with SSE2's two lanes).
@@ -96,5 +100,11 @@ const Kernels& Avx2Kernels();
 // Whether this CPU runs the AVX2 kernels (__builtin_cpu_supports("avx2") && ("fma")) and this
 // build has them (x86-64 with GCC or Clang).
 bool Avx2Supported();
+// The AVX-512 kernels (eight doubles a lane); only call them when Avx512Supported().
+const Kernels& Avx512Kernels();
+// Whether this CPU and its operating system run the AVX-512 kernels (AVX2 and FMA, and
+// __builtin_cpu_supports("avx512f") && ("avx512vl"), which also checks that the OS saves the
+// 512-bit registers) and this build has them.
+bool Avx512Supported();
 
 }  // namespace posebench::model_index_kernels

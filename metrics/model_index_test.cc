@@ -114,43 +114,56 @@ TEST(ModelIndex, EqualsBruteForceOnRealModels) {
   }
 }
 
-// The AVX2 and the portable kernels give the same bits (both do the same IEEE operations per
-// pair, no fused multiply-add) on every real model, near ground truth and for random poses.
-TEST(ModelIndex, Avx2AndPortableKernelsAreBitIdentical) {
-  if (!SimdAvx2Supported()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
+// The vector kernels this CPU runs (AVX2, AVX-512), each with the name simd_path() reports.
+std::vector<std::pair<SimdPath, std::string>> VectorPaths() {
+  std::vector<std::pair<SimdPath, std::string>> paths;
+  if (SimdAvx2Supported()) paths.emplace_back(SimdPath::kAvx2, "avx2");
+  if (SimdAvx512Supported()) paths.emplace_back(SimdPath::kAvx512, "avx512");
+  return paths;
+}
+
+// The AVX2, the AVX-512 and the portable kernels give the same bits (all do the same IEEE
+// operations per pair, no fused multiply-add that rounds differently) on every real model, near
+// ground truth and for random poses.
+TEST(ModelIndex, VectorAndPortableKernelsAreBitIdentical) {
+  if (VectorPaths().empty()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
   const auto dir = RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
-  std::mt19937_64 rng(12);
-  for (std::string_view name : kYcbvClassNames) {
-    const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
-    for (int leaf_size : {1, 7, 64}) {
-      const auto portable =
-          ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
-      const auto avx2 =
-          ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kAvx2});
-      EXPECT_STREQ(avx2->simd_path(), "avx2");
-      EXPECT_STRNE(portable->simd_path(), "avx2");
-      for (int trial = 0; trial < 4; ++trial) {
-        const Rigid3 pose =
-            trial < 2 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
-        const double a = avx2->MeanNearestDistance(pose);
-        const double b = portable->MeanNearestDistance(pose);
-        EXPECT_EQ(a, b) << name << " leaf " << leaf_size << " trial " << trial;
-        // Brute force for one leaf size (EqualsBruteForceOnRealModels covers every size).
-        if (leaf_size == 7) {
-          EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a);
+  for (const auto& [path, path_name] : VectorPaths()) {
+    std::mt19937_64 rng(12);
+    for (std::string_view name : kYcbvClassNames) {
+      const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
+      for (int leaf_size : {1, 7, 64}) {
+        const auto portable =
+            ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
+        const auto vector = ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = path});
+        EXPECT_EQ(vector->simd_path(), path_name);
+        EXPECT_STRNE(portable->simd_path(), "avx2");
+        EXPECT_STRNE(portable->simd_path(), "avx512");
+        for (int trial = 0; trial < 4; ++trial) {
+          const Rigid3 pose =
+              trial < 2 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
+          const double a = vector->MeanNearestDistance(pose);
+          const double b = portable->MeanNearestDistance(pose);
+          EXPECT_EQ(a, b) << path_name << " " << name << " leaf " << leaf_size << " trial "
+                          << trial;
+          // Brute force for one leaf size (EqualsBruteForceOnRealModels covers every size).
+          if (leaf_size == 7) {
+            EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a);
+          }
         }
       }
     }
   }
 }
 
-// With the AVX2 kernels a tree of at most 256 leaves takes the flat pass over every leaf box,
+// With the vector kernels a tree of at most 256 leaves takes the flat pass over every leaf box,
 // a larger one the walk; the portable kernels always walk. 3000 points make 256 leaves of at
 // most 12 points and 512 of at most 11: both sides of the threshold give the same bits as the
-// walk, and brute force. Needs no data.
+// walk, and brute force. Needs no data. Leaf sizes 1 to 9 around them cover every tail of the
+// eight-lane kernels (a leaf's queries, rounded up to 4, and the leaf count).
 TEST(ModelIndex, FlatPassAndWalkAreBitIdenticalAroundTheThreshold) {
-  if (!SimdAvx2Supported()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
+  if (VectorPaths().empty()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
   std::mt19937_64 rng(21);
   std::normal_distribution<double> normal(0.0, 0.04);
   std::vector<Eigen::Vector3d> points(3000);
@@ -158,33 +171,59 @@ TEST(ModelIndex, FlatPassAndWalkAreBitIdenticalAroundTheThreshold) {
   for (int leaf_size : {11, 12}) {
     const auto walk =
         ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
-    const auto avx2 = ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kAvx2});
-    for (int trial = 0; trial < 6; ++trial) {
-      const Rigid3 pose =
-          trial < 3 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
-      const double a = avx2->MeanNearestDistance(pose);
-      EXPECT_EQ(a, walk->MeanNearestDistance(pose)) << "leaf " << leaf_size << " trial " << trial;
-      EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a)
-          << "leaf " << leaf_size << " trial " << trial;
+    for (const auto& [path, path_name] : VectorPaths()) {
+      const auto vector = ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = path});
+      for (int trial = 0; trial < 6; ++trial) {
+        const Rigid3 pose =
+            trial < 3 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
+        const double a = vector->MeanNearestDistance(pose);
+        EXPECT_EQ(a, walk->MeanNearestDistance(pose))
+            << path_name << " leaf " << leaf_size << " trial " << trial;
+        EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a)
+            << path_name << " leaf " << leaf_size << " trial " << trial;
+      }
+    }
+  }
+  // Small clouds: every leaf size from 1 to 9 on 37 points (a flat pass of 5 to 37 leaves).
+  const std::vector<Eigen::Vector3d> small(points.begin(), points.begin() + 37);
+  for (int leaf_size = 1; leaf_size <= 9; ++leaf_size) {
+    const auto walk =
+        ModelIndex::Create(small, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
+    for (const auto& [path, path_name] : VectorPaths()) {
+      const auto vector = ModelIndex::Create(small, {.leaf_size = leaf_size, .simd = path});
+      for (int trial = 0; trial < 4; ++trial) {
+        const Rigid3 pose =
+            trial < 2 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
+        EXPECT_EQ(vector->MeanNearestDistance(pose), walk->MeanNearestDistance(pose))
+            << path_name << " leaf " << leaf_size << " trial " << trial;
+      }
     }
   }
 }
 
-// POSEBENCH_SIMD=sse2 forces the portable kernels (ctest runs the ModelIndex tests once more
-// with it: metrics_test_simd_sse2); otherwise kAuto takes AVX2 where the CPU has it.
+// POSEBENCH_SIMD=sse2 forces the portable kernels and POSEBENCH_SIMD=avx2 caps them at AVX2
+// (ctest runs the ModelIndex tests once more with each: metrics_test_simd_sse2,
+// metrics_test_simd_avx2); otherwise kAuto takes the widest the CPU has.
 TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
   const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}};
-  const char* env = std::getenv("POSEBENCH_SIMD");
+  const char* env_value = std::getenv("POSEBENCH_SIMD");
+  const std::string env = env_value == nullptr ? "" : env_value;
   const std::string chosen = ModelIndex::Create(points)->simd_path();
-  if (env != nullptr && std::string(env) == "sse2") {
-    EXPECT_NE(chosen, "avx2");
+  const std::string portable = ModelIndex::Create(points, {.simd = SimdPath::kPortable})->simd_path();
+  EXPECT_TRUE(portable == "sse2" || portable == "scalar") << portable;
+  if (env == "sse2") {
+    EXPECT_EQ(chosen, portable);
+  } else if (env == "avx2" || !SimdAvx512Supported()) {
+    EXPECT_EQ(chosen, SimdAvx2Supported() ? "avx2" : portable);
   } else {
-    EXPECT_EQ(chosen == "avx2", SimdAvx2Supported());
+    EXPECT_EQ(chosen, "avx512");
   }
-  EXPECT_NE(std::string(ModelIndex::Create(points, {.simd = SimdPath::kPortable})->simd_path()),
-            "avx2");
   std::string error;
   EXPECT_EQ(ModelIndexOptions{.simd = SimdPath::kAvx2}.Check(&error), SimdAvx2Supported());
+  EXPECT_EQ(ModelIndexOptions{.simd = SimdPath::kAvx512}.Check(&error), SimdAvx512Supported());
+  if (!SimdAvx512Supported()) {
+    EXPECT_NE(error.find("ModelIndexOptions.simd = avx512"), std::string::npos) << error;
+  }
 }
 
 }  // namespace

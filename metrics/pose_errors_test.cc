@@ -106,8 +106,8 @@ TEST(PoseErrors, AddOrAdds) {
   EXPECT_EQ(e.AddOrAdds(false), 2.0);
 }
 
-// ADD and the projection error are summed by the ModelIndex kernels four points a lane (AVX2)
-// or one at a time; both must give, bit for bit, the plain per-point formula with Eigen.
+// ADD and the projection error are summed by the ModelIndex kernels eight (AVX-512) or four
+// (AVX2) points a lane, or one at a time; both must give, bit for bit, the plain per-point formula with Eigen.
 TEST(PoseErrors, KernelSumsEqualThePlainFormulaBitForBit) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> coord(-0.12, 0.12);
@@ -115,6 +115,7 @@ TEST(PoseErrors, KernelSumsEqualThePlainFormulaBitForBit) {
   for (int i = 0; i < 1001; ++i) cloud.emplace_back(coord(rng), coord(rng), coord(rng));
   std::vector<SimdPath> paths = {SimdPath::kPortable};
   if (SimdAvx2Supported()) paths.push_back(SimdPath::kAvx2);
+  if (SimdAvx512Supported()) paths.push_back(SimdPath::kAvx512);
   for (const SimdPath path : paths) {
     const auto index = ModelIndex::Create(cloud, {.simd = path});
     for (int trial = 0; trial < 50; ++trial) {
