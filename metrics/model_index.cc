@@ -91,8 +91,9 @@ bool ModelIndexOptions::Check(std::string* error) const {
   }
   if (simd == SimdPath::kAvx512 && !model_index_kernels::Avx512Supported()) {
     if (error != nullptr) {
-      *error = "ModelIndexOptions.simd = avx512: this CPU, its OS or this build has no AVX-512 "
-               "(AVX-512F and VL, with AVX2/FMA)";
+      *error =
+          "ModelIndexOptions.simd = avx512: this CPU, its OS or this build has no AVX-512 "
+          "(AVX-512F and VL, with AVX2/FMA)";
     }
     return false;
   }

@@ -239,8 +239,8 @@ const Kernels& Avx2Kernels() { return PortableKernels(); }
 
 bool Avx512Supported() {
 #if defined(POSEBENCH_HAVE_AVX512_KERNELS)
-  static const bool supported = Avx2Supported() && __builtin_cpu_supports("avx512f") &&
-                                __builtin_cpu_supports("avx512vl");
+  static const bool supported =
+      Avx2Supported() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
   return supported;
 #else
   return false;

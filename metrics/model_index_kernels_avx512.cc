@@ -110,8 +110,8 @@ double ScanLeafAvx512(const double* x0, const double* x1, const double* x2, uint
 
 uint32_t LeafDistancesAvx512(const double* lo0, const double* lo1, const double* lo2,
                              const double* hi0, const double* hi1, const double* hi2, uint32_t nl,
-                             const double qlo[3], const double qhi[3], const double c[3],
-                             double* d, uint64_t* keys) {
+                             const double qlo[3], const double qhi[3], const double c[3], double* d,
+                             uint64_t* keys) {
   const __m512d qlo0 = _mm512_set1_pd(qlo[0]), qlo1 = _mm512_set1_pd(qlo[1]);
   const __m512d qlo2 = _mm512_set1_pd(qlo[2]), qhi0 = _mm512_set1_pd(qhi[0]);
   const __m512d qhi1 = _mm512_set1_pd(qhi[1]), qhi2 = _mm512_set1_pd(qhi[2]);
@@ -129,8 +129,8 @@ uint32_t LeafDistancesAvx512(const double* lo0, const double* lo1, const double*
     const __m512d h0 = _mm512_maskz_loadu_pd(tail, hi0 + l);
     const __m512d h1 = _mm512_maskz_loadu_pd(tail, hi1 + l);
     const __m512d h2 = _mm512_maskz_loadu_pd(tail, hi2 + l);
-    _mm512_mask_storeu_pd(
-        d + l, tail, BoxBoxDist2(l0, l1, l2, h0, h1, h2, qlo0, qlo1, qlo2, qhi0, qhi1, qhi2));
+    _mm512_mask_storeu_pd(d + l, tail,
+                          BoxBoxDist2(l0, l1, l2, h0, h1, h2, qlo0, qlo1, qlo2, qhi0, qhi1, qhi2));
     const __m512d e = BoxBoxDist2(l0, l1, l2, h0, h1, h2, c0, c1, c2, c0, c1, c2);
     const __m256i e_bits = _mm256_castps_si256(_mm512_cvtpd_ps(e));
     const __m512i key =
@@ -241,16 +241,17 @@ void PointErrorsAvx512(const double* p0, const double* p1, const double* p2, uin
     const __m512d g2 = moved(gt, x, y, z, 2);
     const __m512d d0 = _mm512_sub_pd(e0, g0), d1 = _mm512_sub_pd(e1, g1);
     const __m512d d2 = _mm512_sub_pd(e2, g2);
-    _mm512_mask_storeu_pd(add_terms + k, tail,
-                          _mm512_sqrt_pd(_mm512_add_pd(
-                              _mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)),
-                              _mm512_mul_pd(d2, d2))));
+    _mm512_mask_storeu_pd(
+        add_terms + k, tail,
+        _mm512_sqrt_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)),
+                                     _mm512_mul_pd(d2, d2))));
     const __m512d du = _mm512_sub_pd(_mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fx, e0), e2), cx),
                                      _mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fx, g0), g2), cx));
     const __m512d dv = _mm512_sub_pd(_mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fy, e1), e2), cy),
                                      _mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fy, g1), g2), cy));
-    _mm512_mask_storeu_pd(proj_terms + k, tail,
-                          _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(du, du), _mm512_mul_pd(dv, dv))));
+    _mm512_mask_storeu_pd(
+        proj_terms + k, tail,
+        _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(du, du), _mm512_mul_pd(dv, dv))));
   }
   double add = 0.0, proj = 0.0;
   for (uint32_t k = 0; k < n; ++k) {

@@ -209,7 +209,8 @@ TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
   const char* env_value = std::getenv("POSEBENCH_SIMD");
   const std::string env = env_value == nullptr ? "" : env_value;
   const std::string chosen = ModelIndex::Create(points)->simd_path();
-  const std::string portable = ModelIndex::Create(points, {.simd = SimdPath::kPortable})->simd_path();
+  const std::string portable =
+      ModelIndex::Create(points, {.simd = SimdPath::kPortable})->simd_path();
   EXPECT_TRUE(portable == "sse2" || portable == "scalar") << portable;
   if (env == "sse2") {
     EXPECT_EQ(chosen, portable);

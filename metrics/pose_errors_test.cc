@@ -107,7 +107,8 @@ TEST(PoseErrors, AddOrAdds) {
 }
 
 // ADD and the projection error are summed by the ModelIndex kernels eight (AVX-512) or four
-// (AVX2) points a lane, or one at a time; both must give, bit for bit, the plain per-point formula with Eigen.
+// (AVX2) points a lane, or one at a time; both must give, bit for bit, the plain per-point formula
+// with Eigen.
 TEST(PoseErrors, KernelSumsEqualThePlainFormulaBitForBit) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> coord(-0.12, 0.12);
