@@ -10,10 +10,8 @@
 // the wider copy for every caller: an illegal instruction on a CPU without it.)
 //
 // All versions do, per (query, point) pair and per lane, the same IEEE operations in the same
-// order ((d0*d0 + d1*d1) + d2*d2, no fused multiply-add that rounds differently) and `min` does
-// not round, so they give the same bits; model_index_test.cc runs them on the real models and
-// compares them bit for bit. (The AVX-512 scan computes one difference as fma(b, -1, a): the
-// product is exact, so it rounds once, to the bits of a - b.)
+// order ((d0*d0 + d1*d1) + d2*d2, no fused multiply-add) and `min` does not round, so they give the
+// same bits; model_index_test.cc runs them on the real models and compares them bit for bit.
 #pragma once
 
 #include <cstdint>

@@ -25,13 +25,6 @@ inline __mmask8 TailMask(uint32_t k, uint32_t n) {
 // The first `count` lanes.
 inline __mmask8 FirstLanes(int count) { return static_cast<__mmask8>((1u << count) - 1u); }
 
-// a - b, rounded once: the same bits as _mm512_sub_pd (b * -1 is exact), computed on the
-// multiply pipes, which the scan's distances leave half idle (docs/performance.md, "Fifth pass
-// on issue 12").
-inline __m512d SubOnMulPipe(__m512d a, __m512d b) {
-  return _mm512_fmadd_pd(b, _mm512_set1_pd(-1.0), a);
-}
-
 // Squared distance from the boxes [lo, hi] (eight lanes) to the box [blo, bhi].
 inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, __m512d hi1,
                            __m512d hi2, __m512d blo0, __m512d blo1, __m512d blo2, __m512d bhi0,
@@ -95,7 +88,7 @@ double ScanLeafAvx512(const double* x0, const double* x1, const double* x2, uint
     const __m512d v2 = _mm512_maskz_loadu_pd(tail, c2 + i);
     __m512d b = _mm512_maskz_loadu_pd(tail, best + i);
     for (uint32_t j = begin; j < end; ++j) {
-      const __m512d d0 = SubOnMulPipe(_mm512_set1_pd(x0[j]), v0);
+      const __m512d d0 = _mm512_sub_pd(_mm512_set1_pd(x0[j]), v0);
       const __m512d d1 = _mm512_sub_pd(_mm512_set1_pd(x1[j]), v1);
       const __m512d d2 = _mm512_sub_pd(_mm512_set1_pd(x2[j]), v2);
       b = _mm512_min_pd(b,
