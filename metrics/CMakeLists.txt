@@ -1,9 +1,8 @@
 posebench_library(posebench_metrics
   SRCS auc.cc diameter.cc model_index.cc model_index_kernels.cc pose_errors.cc symmetry.cc
   DEPS posebench_core posebench_nanoflann)
-# sqrt without the errno branch, so MeanNearestDistance's roots vectorise (the values are the
-# same: sqrt is correctly rounded either way).
-set_source_files_properties(model_index.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# sqrt without the errno branch (the values are the same: sqrt is correctly rounded either way).
+set_source_files_properties(model_index_kernels.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # The AVX2 and AVX-512 kernels: their own translation units, compiled for their instruction
 # sets and chosen at run time (metrics/model_index_kernels.h); no fused multiply-add
 # contraction, so they give the same bits as the portable SSE2 kernels.

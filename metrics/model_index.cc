@@ -67,11 +67,15 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
-// Adds the square roots of best[0, m) to sum, in order (the roots computed first, several at a
-// time; the sum stays sequential).
-inline void AddRoots(const double* best, uint32_t m, double* roots, double& sum) {
-  for (uint32_t k = 0; k < m; ++k) roots[k] = std::sqrt(best[k]);
-  for (uint32_t k = 0; k < m; ++k) sum += roots[k];
+// Sorts the few candidate keys of a flat pass (distinct: each holds its leaf's index), by
+// insertion: faster than std::sort for the dozen or so a group selects.
+inline void SortKeys(uint64_t* keys, uint32_t n) {
+  for (uint32_t i = 1; i < n; ++i) {
+    const uint64_t key = keys[i];
+    uint32_t j = i;
+    for (; j > 0 && keys[j - 1] > key; --j) keys[j] = keys[j - 1];
+    keys[j] = key;
+  }
 }
 
 }  // namespace
@@ -450,7 +454,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
       bound = kernels.scan_leaf(x0, x1, x2, nearest.begin, nearest.end, q0, q1, q2, m4, best);
       const uint32_t num =
           kernels.select_leaves(leaf_dist2.data(), leaf_keys.data(), num_flat, bound, keys.data());
-      std::sort(keys.begin(), keys.begin() + num);
+      SortKeys(keys.data(), num);
       for (uint32_t i = 0; i < num; ++i) {
         const auto l = static_cast<uint32_t>(keys[i]);
         if (l != first && leaf_dist2[l] < bound) visit_leaf(nodes[tree.leaves[l]]);
@@ -458,7 +462,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     } else {
       tree.WalkForBox(lo, hi, c0, c1, c2, bound, visit_leaf);
     }
-    AddRoots(best, m, s0, sum);
+    sum = kernels.add_roots(best, m, sum);
   }
   return sum / static_cast<double>(points_.size());
 }

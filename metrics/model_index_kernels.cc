@@ -205,6 +205,20 @@ void PointErrorsPortable(const double* p0, const double* p1, const double* p2, u
   *proj_sum = proj;
 }
 
+double AddRootsPortable(const double* best, uint32_t m, double sum) {
+  uint32_t k = 0;
+#if defined(__SSE2__)
+  for (; k + 2 <= m; k += 2) {
+    double roots[2];
+    _mm_storeu_pd(roots, _mm_sqrt_pd(_mm_loadu_pd(best + k)));
+    sum += roots[0];
+    sum += roots[1];
+  }
+#endif
+  for (; k < m; ++k) sum += std::sqrt(best[k]);
+  return sum;
+}
+
 }  // namespace
 
 const Kernels& PortableKernels() {
@@ -220,7 +234,8 @@ const Kernels& PortableKernels() {
                                     &LeafDistancesPortable,
                                     &SelectLeavesPortable,
                                     &MoveLeafPortable,
-                                    &PointErrorsPortable};
+                                    &PointErrorsPortable,
+                                    &AddRootsPortable};
   return kKernels;
 }
 

@@ -77,6 +77,10 @@ using PointErrorsFn = void (*)(const double* p0, const double* p1, const double*
                                const double est[12], const double gt[12], const double camera[4],
                                double* terms, double* add_sum, double* proj_sum);
 
+// sum + the square roots of best[0, m), added in order (each root correctly rounded, so every
+// version gives the same bits; the vector ones take the roots several at a time).
+using AddRootsFn = double (*)(const double* best, uint32_t m, double sum);
+
 struct Kernels {
   const char* name;  // "avx512", "avx2", "sse2" or "scalar"
   // Whether MeanNearestDistance takes the flat pass (leaf_distances, select_leaves) on trees of
@@ -89,6 +93,7 @@ struct Kernels {
   SelectLeavesFn select_leaves;
   MoveLeafFn move_leaf;
   PointErrorsFn point_errors;
+  AddRootsFn add_roots;
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

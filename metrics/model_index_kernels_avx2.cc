@@ -275,6 +275,17 @@ void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint3
   *proj_sum = proj;
 }
 
+double AddRootsAvx2(const double* best, uint32_t m, double sum) {
+  uint32_t k = 0;
+  for (; k + 4 <= m; k += 4) {
+    double roots[4];
+    _mm256_storeu_pd(roots, _mm256_sqrt_pd(_mm256_loadu_pd(best + k)));
+    for (const double root : roots) sum += root;
+  }
+  for (; k < m; ++k) sum += _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(best[k])));
+  return sum;
+}
+
 }  // namespace
 
 const Kernels& Avx2Kernels() {
@@ -285,7 +296,8 @@ const Kernels& Avx2Kernels() {
                                     &LeafDistancesAvx2,
                                     &SelectLeavesAvx2,
                                     &MoveLeafAvx2,
-                                    &PointErrorsAvx2};
+                                    &PointErrorsAvx2,
+                                    &AddRootsAvx2};
   return kKernels;
 }
 

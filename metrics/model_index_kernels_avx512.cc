@@ -255,6 +255,17 @@ void PointErrorsAvx512(const double* p0, const double* p1, const double* p2, uin
   *proj_sum = proj;
 }
 
+double AddRootsAvx512(const double* best, uint32_t m, double sum) {
+  for (uint32_t k = 0; k < m; k += 8) {
+    const __mmask8 tail = TailMask(k, m);
+    double roots[8];
+    _mm512_storeu_pd(roots, _mm512_sqrt_pd(_mm512_maskz_loadu_pd(tail, best + k)));
+    const uint32_t lanes = m - k < 8 ? m - k : 8;
+    for (uint32_t i = 0; i < lanes; ++i) sum += roots[i];
+  }
+  return sum;
+}
+
 }  // namespace
 
 const Kernels& Avx512Kernels() {
@@ -265,7 +276,8 @@ const Kernels& Avx512Kernels() {
                                     &LeafDistancesAvx512,
                                     &SelectLeavesAvx512,
                                     &MoveLeafAvx512,
-                                    &PointErrorsAvx512};
+                                    &PointErrorsAvx512,
+                                    &AddRootsAvx512};
   return kKernels;
 }
 
