@@ -60,6 +60,7 @@ struct Scratch {
   std::vector<uint32_t> active;
   std::vector<double> leaf_dist2;
   std::vector<uint64_t> leaf_keys, keys;
+  std::vector<double> roots;
   std::vector<double> terms;  // SumPointErrors
 };
 Scratch& ThreadScratch() {
@@ -410,7 +411,8 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   std::vector<uint64_t>& leaf_keys = scratch.leaf_keys;
   std::vector<uint64_t>& keys = scratch.keys;
 
-  double sum = 0.0;
+  scratch.roots.resize(points_.size());
+  double* roots = scratch.roots.data();  // the nearest distance of each point of points()
   for (const uint32_t query_leaf : tree.leaves) {
     const uint32_t begin = nodes[query_leaf].begin;
     const uint32_t m = nodes[query_leaf].end - begin;
@@ -462,8 +464,12 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     } else {
       tree.WalkForBox(lo, hi, c0, c1, c2, bound, visit_leaf);
     }
-    sum = kernels.add_roots(best, m, sum);
+    kernels.scatter_roots(best, m, tree.original.data() + begin, roots);
   }
+  // Summed in the order of points(), whatever the tree: the result does not depend on the leaf
+  // size or the kernels, and equals MeanNearestDistanceBruteForce bit for bit.
+  double sum = 0.0;
+  for (size_t i = 0; i < points_.size(); ++i) sum += roots[i];
   return sum / static_cast<double>(points_.size());
 }
 
@@ -524,11 +530,20 @@ double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> poin
 
 double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
                                      const Rigid3& a_from_b) {
+  // Written out in the operations of the index's kernels (model_index_kernels.h: the rows of
+  // R p + t left to right, the squared distance as (d0 d0 + d1 d1) + d2 d2), so the two agree
+  // bit for bit.
+  const Eigen::Matrix3d& r = a_from_b.rotation;
+  const Eigen::Vector3d& t = a_from_b.translation;
   double sum = 0.0;
   for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3d x = a_from_b * p;
+    double x[3];
+    for (int i = 0; i < 3; ++i) x[i] = r(i, 0) * p.x() + r(i, 1) * p.y() + r(i, 2) * p.z() + t(i);
     double best = std::numeric_limits<double>::max();
-    for (const Eigen::Vector3d& q : points) best = std::min(best, (x - q).squaredNorm());
+    for (const Eigen::Vector3d& q : points) {
+      const double d0 = q.x() - x[0], d1 = q.y() - x[1], d2 = q.z() - x[2];
+      best = std::min(best, d0 * d0 + d1 * d1 + d2 * d2);
+    }
     sum += std::sqrt(best);
   }
   return sum / static_cast<double>(points.size());

@@ -95,7 +95,9 @@ class ModelIndex {
   std::unique_ptr<Tree> tree_;
 };
 
-// Reference implementation for tests and benchmarks: the same quantity by brute force, O(n^2).
+// Reference implementation for tests and benchmarks: the same quantity by brute force, O(n^2),
+// in the same operations and summation order as ModelIndex::MeanNearestDistance, so the two give
+// the same bits.
 double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
                                      const Rigid3& a_from_b);
 

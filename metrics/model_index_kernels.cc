@@ -205,18 +205,17 @@ void PointErrorsPortable(const double* p0, const double* p1, const double* p2, u
   *proj_sum = proj;
 }
 
-double AddRootsPortable(const double* best, uint32_t m, double sum) {
+void ScatterRootsPortable(const double* best, uint32_t m, const uint32_t* index, double* roots) {
   uint32_t k = 0;
 #if defined(__SSE2__)
   for (; k + 2 <= m; k += 2) {
-    double roots[2];
-    _mm_storeu_pd(roots, _mm_sqrt_pd(_mm_loadu_pd(best + k)));
-    sum += roots[0];
-    sum += roots[1];
+    double two[2];
+    _mm_storeu_pd(two, _mm_sqrt_pd(_mm_loadu_pd(best + k)));
+    roots[index[k]] = two[0];
+    roots[index[k + 1]] = two[1];
   }
 #endif
-  for (; k < m; ++k) sum += std::sqrt(best[k]);
-  return sum;
+  for (; k < m; ++k) roots[index[k]] = std::sqrt(best[k]);
 }
 
 }  // namespace
@@ -235,7 +234,7 @@ const Kernels& PortableKernels() {
                                     &SelectLeavesPortable,
                                     &MoveLeafPortable,
                                     &PointErrorsPortable,
-                                    &AddRootsPortable};
+                                    &ScatterRootsPortable};
   return kKernels;
 }
 

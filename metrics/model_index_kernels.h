@@ -77,9 +77,10 @@ using PointErrorsFn = void (*)(const double* p0, const double* p1, const double*
                                const double est[12], const double gt[12], const double camera[4],
                                double* terms, double* add_sum, double* proj_sum);
 
-// sum + the square roots of best[0, m), added in order (each root correctly rounded, so every
-// version gives the same bits; the vector ones take the roots several at a time).
-using AddRootsFn = double (*)(const double* best, uint32_t m, double sum);
+// roots[index[k]] = the square root of best[k] for k < m (correctly rounded, so every version
+// gives the same bits; the vector ones take the roots several at a time).
+using ScatterRootsFn = void (*)(const double* best, uint32_t m, const uint32_t* index,
+                                double* roots);
 
 struct Kernels {
   const char* name;  // "avx512", "avx2", "sse2" or "scalar"
@@ -93,7 +94,7 @@ struct Kernels {
   SelectLeavesFn select_leaves;
   MoveLeafFn move_leaf;
   PointErrorsFn point_errors;
-  AddRootsFn add_roots;
+  ScatterRootsFn scatter_roots;
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

@@ -275,15 +275,16 @@ void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint3
   *proj_sum = proj;
 }
 
-double AddRootsAvx2(const double* best, uint32_t m, double sum) {
+void ScatterRootsAvx2(const double* best, uint32_t m, const uint32_t* index, double* roots) {
   uint32_t k = 0;
   for (; k + 4 <= m; k += 4) {
-    double roots[4];
-    _mm256_storeu_pd(roots, _mm256_sqrt_pd(_mm256_loadu_pd(best + k)));
-    for (const double root : roots) sum += root;
+    double four[4];
+    _mm256_storeu_pd(four, _mm256_sqrt_pd(_mm256_loadu_pd(best + k)));
+    for (uint32_t i = 0; i < 4; ++i) roots[index[k + i]] = four[i];
   }
-  for (; k < m; ++k) sum += _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(best[k])));
-  return sum;
+  for (; k < m; ++k) {
+    roots[index[k]] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(best[k])));
+  }
 }
 
 }  // namespace
@@ -297,7 +298,7 @@ const Kernels& Avx2Kernels() {
                                     &SelectLeavesAvx2,
                                     &MoveLeafAvx2,
                                     &PointErrorsAvx2,
-                                    &AddRootsAvx2};
+                                    &ScatterRootsAvx2};
   return kKernels;
 }
 

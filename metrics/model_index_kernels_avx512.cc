@@ -255,15 +255,13 @@ void PointErrorsAvx512(const double* p0, const double* p1, const double* p2, uin
   *proj_sum = proj;
 }
 
-double AddRootsAvx512(const double* best, uint32_t m, double sum) {
+void ScatterRootsAvx512(const double* best, uint32_t m, const uint32_t* index, double* roots) {
   for (uint32_t k = 0; k < m; k += 8) {
     const __mmask8 tail = TailMask(k, m);
-    double roots[8];
-    _mm512_storeu_pd(roots, _mm512_sqrt_pd(_mm512_maskz_loadu_pd(tail, best + k)));
-    const uint32_t lanes = m - k < 8 ? m - k : 8;
-    for (uint32_t i = 0; i < lanes; ++i) sum += roots[i];
+    const __m256i where = _mm256_maskz_loadu_epi32(tail, index + k);
+    _mm512_mask_i32scatter_pd(roots, tail, where,
+                              _mm512_sqrt_pd(_mm512_maskz_loadu_pd(tail, best + k)), 8);
   }
-  return sum;
 }
 
 }  // namespace
@@ -277,7 +275,7 @@ const Kernels& Avx512Kernels() {
                                     &SelectLeavesAvx512,
                                     &MoveLeafAvx512,
                                     &PointErrorsAvx512,
-                                    &AddRootsAvx512};
+                                    &ScatterRootsAvx512};
   return kKernels;
 }
 

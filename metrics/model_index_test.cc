@@ -62,7 +62,7 @@ TEST(ModelIndex, EqualsBruteForceOnSmallAndDegenerateClouds) {
         const Rigid3 pose = RandomPose(rng, trial < 3 ? 0.1 : M_PI, trial < 3 ? 0.01 : 0.05);
         const double tree = index->MeanNearestDistance(pose);
         const double brute = MeanNearestDistanceBruteForce(cloud, pose);
-        EXPECT_NEAR(tree, brute, 1e-12 * brute) << cloud.size() << " leaf " << leaf_size;
+        EXPECT_EQ(tree, brute) << cloud.size() << " leaf " << leaf_size;
         EXPECT_EQ(index->MeanNearestDistance(pose), tree);
         const Eigen::Vector3d x = pose * cloud[0];
         double best = 1e300;
@@ -88,8 +88,10 @@ TEST(ModelIndex, LeafSizeOptionIsChecked) {
   EXPECT_NE(error.find("leaf_size = 0"), std::string::npos);
 }
 
-// The issue's acceptance test: KD-tree ADD-S equals brute force (relative 1e-12) on the 21 real
-// models, near ground truth and for random poses, for several leaf sizes.
+// The issue's acceptance test: KD-tree ADD-S equals brute force on the 21 real models, near
+// ground truth and for random poses, for several leaf sizes. (The issue asked for relative
+// 1e-12; since the index sums in the order of the points and the brute force does each pair's
+// operations as the kernels do, the two are equal bit for bit.)
 TEST(ModelIndex, EqualsBruteForceOnRealModels) {
   const auto dir = RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
@@ -107,8 +109,7 @@ TEST(ModelIndex, EqualsBruteForceOnRealModels) {
       for (int leaf_size : {1, 2, 7, 8, 32, 64, 200}) {
         const double tree =
             ModelIndex::Create(points, {.leaf_size = leaf_size})->MeanNearestDistance(pose);
-        EXPECT_NEAR(tree, brute, 1e-12 * brute)
-            << name << " leaf " << leaf_size << " trial " << trial;
+        EXPECT_EQ(tree, brute) << name << " leaf " << leaf_size << " trial " << trial;
       }
     }
   }
