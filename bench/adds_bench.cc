@@ -238,21 +238,25 @@ void PrintSummary(const RecordingReporter& reporter) {
   fmt::print("\nSummary (poses/s, {} of repetitions; real time; the 2 cores may be shared):\n",
              reporter.has_medians() ? "median" : "single run, no median");
   bench::PrintLoadAverage(fmt::format("at the end (on {} CPUs)", omp_get_num_procs()).c_str());
-  fmt::print("(a) ran the {} kernels; a sse2 = (a) with the portable kernels\n",
-             Models()[0].index->simd_path());
-  fmt::print("{:<8} {:>12} {:>12} {:>12} {:>8} {:>8} {:>12} {:>8} {:>10} {:>9}\n", "poses",
-             "a static", "b rebuilt", "c brute", "a/b", "a/c", "a 2 threads", "2t/1t", "a sse2",
-             "a/a sse2");
+  fmt::print(
+      "(a) ran the {} kernels; a avx2, a sse2 = (a) with the AVX2 and with the portable kernels\n",
+      Models()[0].index->simd_path());
+  fmt::print("{:<8} {:>12} {:>12} {:>12} {:>8} {:>8} {:>12} {:>8} {:>10} {:>9} {:>10} {:>9}\n",
+             "poses", "a static", "b rebuilt", "c brute", "a/b", "a/c", "a 2 threads", "2t/1t",
+             "a avx2", "a/a avx2", "a sse2", "a/a sse2");
   for (PoseKind kind : {PoseKind::kNearGt, PoseKind::kRandom}) {
     const double a = reporter.PosesPerSecond(Name(kind, "a_static_index"));
     const double b = reporter.PosesPerSecond(Name(kind, "b_rebuilt_tree"));
     const double c = reporter.PosesPerSecond(Name(kind, "c_brute_force"));
     const double omp1 = reporter.PosesPerSecond(Name(kind, "a_static_index_omp/threads:1"));
     const double omp2 = reporter.PosesPerSecond(Name(kind, "a_static_index_omp/threads:2"));
+    const double avx2 = reporter.PosesPerSecond(Name(kind, "a_static_index_avx2"));
     const double sse2 = reporter.PosesPerSecond(Name(kind, "a_static_index_sse2"));
-    fmt::print("{:<8} {:>12.0f} {:>12.0f} {:>12.1f} {:>8} {:>8} {:>12.0f} {:>8} {:>10.0f} {:>9}\n",
-               PoseKindName(kind), a, b, c, ratio(a, b), ratio(a, c), omp2, ratio(omp2, omp1), sse2,
-               ratio(a, sse2));
+    fmt::print(
+        "{:<8} {:>12.0f} {:>12.0f} {:>12.1f} {:>8} {:>8} {:>12.0f} {:>8} {:>10.0f} {:>9} {:>10.0f} "
+        "{:>9}\n",
+        PoseKindName(kind), a, b, c, ratio(a, b), ratio(a, c), omp2, ratio(omp2, omp1), avx2,
+        ratio(a, avx2), sse2, ratio(a, sse2));
   }
 }
 
@@ -303,7 +307,14 @@ int main(int argc, char** argv) {
                                  ModelIndexOptions{})
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
-    // (a) with the portable (SSE2) kernels, for the AVX2/SSE2 ratio in the same run.
+    // (a) with the AVX2 kernels (where the CPU has them) and with the portable (SSE2) ones, for
+    // the ratios between the paths in the same run.
+    if (SimdAvx2Supported()) {
+      benchmark::RegisterBenchmark(Name(kind, "a_static_index_avx2").c_str(), BM_StaticIndex, kind,
+                                   ModelIndexOptions{.simd = SimdPath::kAvx2})
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
     benchmark::RegisterBenchmark(Name(kind, "a_static_index_sse2").c_str(), BM_StaticIndex, kind,
                                  ModelIndexOptions{.simd = SimdPath::kPortable})
         ->Unit(benchmark::kMillisecond)

@@ -307,8 +307,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   Load(*ycbv);
-  fmt::print("ModelIndex kernels: {} (POSEBENCH_SIMD=sse2 forces the portable ones)\n",
-             Clouds().begin()->second[0].index->simd_path());
+  fmt::print(
+      "ModelIndex kernels: {} (POSEBENCH_SIMD=sse2 forces the portable ones, POSEBENCH_SIMD=avx2 "
+      "caps them at AVX2)\n",
+      Clouds().begin()->second[0].index->simd_path());
   bench::PrintLoadAverage("at the start");
   if (!Verify()) {
     fmt::print("adds_scaling_bench: an exact method disagrees; not benchmarking\n");

@@ -173,8 +173,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   const std::vector<Eigen::Vector3d> one = {{0, 0, 0}};
-  std::cout << "ModelIndex kernels: " << posebench::ModelIndex::Create(one)->simd_path()
-            << " (POSEBENCH_SIMD=sse2 forces the portable ones)\n";
+  std::cout
+      << "ModelIndex kernels: " << posebench::ModelIndex::Create(one)->simd_path()
+      << " (POSEBENCH_SIMD=sse2 forces the portable ones, POSEBENCH_SIMD=avx2 caps them at AVX2)\n";
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) == 3) {
     std::cout << "load average at the start: " << load[0] << " " << load[1] << " " << load[2]
