@@ -1,6 +1,12 @@
 posebench_library(posebench_metrics
   SRCS auc.cc diameter.cc model_index.cc model_index_kernels.cc pose_errors.cc symmetry.cc
   DEPS posebench_core posebench_nanoflann)
+# No fused multiply-add contraction anywhere in the module, whatever CMAKE_CXX_FLAGS say
+# (-march=native enables FMA): the kernels of every path, the brute-force references and the
+# Eigen formulas they are tested against must round the same operations the same way.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(posebench_metrics PRIVATE -ffp-contract=off)
+endif()
 # sqrt without the errno branch (the values are the same: sqrt is correctly rounded either way).
 set_source_files_properties(model_index_kernels.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # The AVX2 and AVX-512 kernels: their own translation units, compiled for their instruction
