@@ -161,7 +161,7 @@ TEST(ModelIndex, VectorAndPortableKernelsAreBitIdentical) {
 // With the vector kernels a tree of at most 256 leaves takes the flat pass over every leaf box,
 // a larger one the walk; the portable kernels always walk. 3000 points make 256 leaves of at
 // most 12 points and 512 of at most 11: both sides of the threshold give the same bits as the
-// walk, and brute force. Needs no data. Leaf sizes 1 to 9 around them cover every tail of the
+// walk and as brute force. Needs no data. Leaf sizes 1 to 9 around them cover every tail of the
 // eight-lane kernels (a leaf's queries, rounded up to 4, and the leaf count).
 TEST(ModelIndex, FlatPassAndWalkAreBitIdenticalAroundTheThreshold) {
   if (VectorPaths().empty()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
@@ -169,37 +169,29 @@ TEST(ModelIndex, FlatPassAndWalkAreBitIdenticalAroundTheThreshold) {
   std::normal_distribution<double> normal(0.0, 0.04);
   std::vector<Eigen::Vector3d> points(3000);
   for (auto& p : points) p = Eigen::Vector3d(normal(rng), normal(rng), 2.0 * normal(rng));
-  for (int leaf_size : {11, 12}) {
+  // Every vector path against the walk of the portable kernels and brute force, bit for bit.
+  const auto compare = [&](const std::vector<Eigen::Vector3d>& cloud, int leaf_size) {
     const auto walk =
-        ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
+        ModelIndex::Create(cloud, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
     for (const auto& [path, path_name] : VectorPaths()) {
-      const auto vector = ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = path});
-      for (int trial = 0; trial < 6; ++trial) {
-        const Rigid3 pose =
-            trial < 3 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
-        const double a = vector->MeanNearestDistance(pose);
-        EXPECT_EQ(a, walk->MeanNearestDistance(pose))
-            << path_name << " leaf " << leaf_size << " trial " << trial;
-        EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a)
-            << path_name << " leaf " << leaf_size << " trial " << trial;
-      }
-    }
-  }
-  // Small clouds: every leaf size from 1 to 9 on 37 points (a flat pass of 5 to 37 leaves).
-  const std::vector<Eigen::Vector3d> small(points.begin(), points.begin() + 37);
-  for (int leaf_size = 1; leaf_size <= 9; ++leaf_size) {
-    const auto walk =
-        ModelIndex::Create(small, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
-    for (const auto& [path, path_name] : VectorPaths()) {
-      const auto vector = ModelIndex::Create(small, {.leaf_size = leaf_size, .simd = path});
+      const auto vector = ModelIndex::Create(cloud, {.leaf_size = leaf_size, .simd = path});
       for (int trial = 0; trial < 4; ++trial) {
         const Rigid3 pose =
             trial < 2 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
-        EXPECT_EQ(vector->MeanNearestDistance(pose), walk->MeanNearestDistance(pose))
-            << path_name << " leaf " << leaf_size << " trial " << trial;
+        const double a = vector->MeanNearestDistance(pose);
+        EXPECT_EQ(a, walk->MeanNearestDistance(pose))
+            << path_name << " " << cloud.size() << " points, leaf " << leaf_size << " trial "
+            << trial;
+        EXPECT_EQ(a, MeanNearestDistanceBruteForce(cloud, pose))
+            << path_name << " " << cloud.size() << " points, leaf " << leaf_size << " trial "
+            << trial;
       }
     }
-  }
+  };
+  for (int leaf_size : {11, 12}) compare(points, leaf_size);
+  // Small clouds: every leaf size from 1 to 9 on 37 points (a flat pass of 5 to 37 leaves).
+  const std::vector<Eigen::Vector3d> small(points.begin(), points.begin() + 37);
+  for (int leaf_size = 1; leaf_size <= 9; ++leaf_size) compare(small, leaf_size);
 }
 
 // POSEBENCH_SIMD=sse2 forces the portable kernels and POSEBENCH_SIMD=avx2 caps them at AVX2
