@@ -10,15 +10,15 @@ endif()
 # sqrt without the errno branch (the values are the same: sqrt is correctly rounded either way).
 set_source_files_properties(model_index_kernels.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # The AVX2 and AVX-512 kernels: their own translation units, compiled for their instruction
-# sets and chosen at run time (metrics/model_index_kernels.h); no fused multiply-add
-# contraction, so they give the same bits as the portable SSE2 kernels.
+# sets and chosen at run time (metrics/model_index_kernels.h); with no contraction (above) they
+# give the same bits as the portable SSE2 kernels.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(posebench_metrics PRIVATE model_index_kernels_avx2.cc
     model_index_kernels_avx512.cc)
   set_source_files_properties(model_index_kernels_avx2.cc PROPERTIES
-    COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+    COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(model_index_kernels_avx512.cc PROPERTIES
-    COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx2;-mfma;-ffp-contract=off")
+    COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx2;-mfma")
   set_source_files_properties(model_index_kernels.cc PROPERTIES
     COMPILE_DEFINITIONS "POSEBENCH_HAVE_AVX2_KERNELS;POSEBENCH_HAVE_AVX512_KERNELS")
 endif()

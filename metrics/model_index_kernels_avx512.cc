@@ -1,8 +1,10 @@
 // The AVX-512 kernels of metrics/model_index_kernels.h: eight doubles a lane, the array tails
 // (lengths are multiples of 4, not of 8) under masks. Compiled with -mavx512f -mavx512vl -mavx2
-// -mfma -ffp-contract=off (metrics/CMakeLists.txt); like the AVX2 file it holds intrinsics and
-// plain C++ only, no inline function or template shared with other translation units (see the
-// header). Per lane these are the AVX2 kernels' operations; a masked-off lane is never stored.
+// -mfma, and like all of metrics/ with -ffp-contract=off (metrics/CMakeLists.txt); like the AVX2
+// file it holds intrinsics and plain C++ only, no inline function or template shared with other
+// translation units (see the header). Per lane these are the AVX2 kernels' operations; a masked-off
+// lane is never stored.
+//
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_pd() (a self-initialised variable) to their
 // builtins, which -Wuninitialized reports wherever they are inlined (GCC bug 105593); the
 // values are never read.

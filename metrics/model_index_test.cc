@@ -130,28 +130,30 @@ TEST(ModelIndex, VectorAndPortableKernelsAreBitIdentical) {
   if (VectorPaths().empty()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
   const auto dir = RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
-  for (const auto& [path, path_name] : VectorPaths()) {
-    std::mt19937_64 rng(12);
-    for (std::string_view name : kYcbvClassNames) {
-      const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
-      for (int leaf_size : {1, 7, 64}) {
-        const auto portable =
-            ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
-        const auto vector = ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = path});
-        EXPECT_EQ(vector->simd_path(), path_name);
-        EXPECT_STRNE(portable->simd_path(), "avx2");
-        EXPECT_STRNE(portable->simd_path(), "avx512");
-        for (int trial = 0; trial < 4; ++trial) {
-          const Rigid3 pose =
-              trial < 2 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
-          const double a = vector->MeanNearestDistance(pose);
-          const double b = portable->MeanNearestDistance(pose);
-          EXPECT_EQ(a, b) << path_name << " " << name << " leaf " << leaf_size << " trial "
-                          << trial;
-          // Brute force for one leaf size (EqualsBruteForceOnRealModels covers every size).
-          if (leaf_size == 7) {
-            EXPECT_NEAR(a, MeanNearestDistanceBruteForce(points, pose), 1e-12 * a);
-          }
+  std::mt19937_64 rng(12);
+  for (std::string_view name : kYcbvClassNames) {
+    const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
+    for (int leaf_size : {1, 7, 64}) {
+      const auto portable =
+          ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
+      EXPECT_STRNE(portable->simd_path(), "avx2");
+      EXPECT_STRNE(portable->simd_path(), "avx512");
+      std::vector<std::unique_ptr<ModelIndex>> vectors;
+      for (const auto& [path, path_name] : VectorPaths()) {
+        vectors.push_back(ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = path}));
+        EXPECT_EQ(vectors.back()->simd_path(), path_name);
+      }
+      for (int trial = 0; trial < 4; ++trial) {
+        const Rigid3 pose =
+            trial < 2 ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
+        const double expected = portable->MeanNearestDistance(pose);
+        for (const auto& vector : vectors) {
+          EXPECT_EQ(vector->MeanNearestDistance(pose), expected)
+              << vector->simd_path() << " " << name << " leaf " << leaf_size << " trial " << trial;
+        }
+        // Brute force for one leaf size (EqualsBruteForceOnRealModels covers every size).
+        if (leaf_size == 7) {
+          EXPECT_EQ(expected, MeanNearestDistanceBruteForce(points, pose)) << name;
         }
       }
     }
