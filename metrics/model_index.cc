@@ -59,7 +59,7 @@ struct Scratch {
   std::vector<double> buffer;
   std::vector<uint32_t> active;
   std::vector<double> leaf_dist2;
-  std::vector<uint64_t> leaf_keys, keys;
+  std::vector<uint64_t> leaf_keys, keys, sorted;
   std::vector<double> roots;
   std::vector<double> terms;  // SumPointErrors
 };
@@ -68,14 +68,24 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
-// Sorts the few candidate keys of a flat pass (distinct: each holds its leaf's index), by
-// insertion: faster than std::sort for the dozen or so a group selects.
-inline void SortKeys(uint64_t* keys, uint32_t n) {
-  for (uint32_t i = 1; i < n; ++i) {
+// Sorts the few candidate keys of a flat pass (distinct: each holds its leaf's index) into out:
+// up to 32 by rank (each key's place counted without a branch, faster than insertion for the
+// dozen or so a group selects: docs/performance.md, "Sixth pass on issue 12"), more by insertion.
+inline void SortKeys(const uint64_t* keys, uint32_t n, uint64_t* out) {
+  if (n <= 32) {
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint64_t key = keys[i];
+      uint32_t rank = 0;
+      for (uint32_t j = 0; j < n; ++j) rank += keys[j] < key ? 1u : 0u;
+      out[rank] = key;
+    }
+    return;
+  }
+  for (uint32_t i = 0; i < n; ++i) {
     const uint64_t key = keys[i];
     uint32_t j = i;
-    for (; j > 0 && keys[j - 1] > key; --j) keys[j] = keys[j - 1];
-    keys[j] = key;
+    for (; j > 0 && out[j - 1] > key; --j) out[j] = out[j - 1];
+    out[j] = key;
   }
 }
 
@@ -407,6 +417,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   scratch.leaf_dist2.resize(num_flat);
   scratch.leaf_keys.resize(num_flat);
   scratch.keys.resize(num_flat);
+  scratch.sorted.resize(num_flat);
   std::vector<double>& leaf_dist2 = scratch.leaf_dist2;
   std::vector<uint64_t>& leaf_keys = scratch.leaf_keys;
   std::vector<uint64_t>& keys = scratch.keys;
@@ -456,9 +467,10 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
       bound = kernels.scan_leaf(x0, x1, x2, nearest.begin, nearest.end, q0, q1, q2, m4, best);
       const uint32_t num =
           kernels.select_leaves(leaf_dist2.data(), leaf_keys.data(), num_flat, bound, keys.data());
-      SortKeys(keys.data(), num);
+      uint64_t* sorted = scratch.sorted.data();
+      SortKeys(keys.data(), num, sorted);
       for (uint32_t i = 0; i < num; ++i) {
-        const auto l = static_cast<uint32_t>(keys[i]);
+        const auto l = static_cast<uint32_t>(sorted[i]);
         if (l != first && leaf_dist2[l] < bound) visit_leaf(nodes[tree.leaves[l]]);
       }
     } else {

@@ -72,8 +72,12 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
   const __m256d lo1 = _mm256_set1_pd(lo[1]), hi1 = _mm256_set1_pd(hi[1]);
   const __m256d lo2 = _mm256_set1_pd(lo[2]), hi2 = _mm256_set1_pd(hi[2]);
   __m256d others_v = zero;
-  uint32_t count = 0;
-  for (uint32_t k = 0; k < m; k += 4) {  // m is a multiple of 4
+  // First the mask of every group of four queries (most visits keep none: docs/performance.md,
+  // "Sixth pass on issue 12"), then only if some query is kept, the compaction. m <= 1024
+  // (ModelIndexOptions.leaf_size) and a multiple of 4.
+  int masks[1024 / 4];
+  int any = 0;
+  for (uint32_t k = 0; k < m; k += 4) {
     const __m256d x0 = _mm256_loadu_pd(q0 + k), x1 = _mm256_loadu_pd(q1 + k);
     const __m256d x2 = _mm256_loadu_pd(q2 + k);
     // The point as a box of its own: max(0, lo - x, x - hi) per dimension, as for two boxes.
@@ -81,26 +85,32 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
     const __m256d b = _mm256_loadu_pd(best + k);
     const __m256d in = _mm256_cmp_pd(lower, b, _CMP_LT_OQ);
     others_v = _mm256_max_pd(others_v, _mm256_andnot_pd(in, b));
-    const int mask = _mm256_movemask_pd(in);
+    masks[k / 4] = _mm256_movemask_pd(in);
+    any |= masks[k / 4];
+  }
+  *others_max = LargestLane(others_v);
+  if (any == 0) return 0;
+  uint32_t count = 0;
+  for (uint32_t k = 0; k < m; k += 4) {
     // Branch-free compaction, in order: the kept lanes moved to the front (a permutation from
     // the table), four entries stored at `count` (the buffers hold m entries, and count <= k),
     // count advanced by the number kept. An empty mask (zero permutation) stores four entries
     // that the next group overwrites and advances by 0: no branch, which mispredicted as often
     // as the masks vary (docs/performance.md, "Third pass on issue 12").
+    const int mask = masks[k / 4];
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompact[mask]));
     const auto compact = [&](__m256d v) {
       return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), perm));
     };
-    _mm256_storeu_pd(s0 + count, compact(x0));
-    _mm256_storeu_pd(s1 + count, compact(x1));
-    _mm256_storeu_pd(s2 + count, compact(x2));
-    _mm256_storeu_pd(sbest + count, compact(b));
+    _mm256_storeu_pd(s0 + count, compact(_mm256_loadu_pd(q0 + k)));
+    _mm256_storeu_pd(s1 + count, compact(_mm256_loadu_pd(q1 + k)));
+    _mm256_storeu_pd(s2 + count, compact(_mm256_loadu_pd(q2 + k)));
+    _mm256_storeu_pd(sbest + count, compact(_mm256_loadu_pd(best + k)));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(active + count),
                      _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)),
                                    _mm_load_si128(reinterpret_cast<const __m128i*>(kLanes[mask]))));
     count += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
-  *others_max = LargestLane(others_v);
   return count;
 }
 

@@ -50,7 +50,11 @@ uint32_t FilterAvx512(const double lo[3], const double hi[3], const double* q0, 
   const __m512d lo2 = _mm512_set1_pd(lo[2]), hi2 = _mm512_set1_pd(hi[2]);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   __m512d others_v = _mm512_setzero_pd();
-  uint32_t count = 0;
+  // First the mask of every group of eight queries (most visits keep none: docs/performance.md,
+  // "Sixth pass on issue 12"), then only if some query is kept, the kept lanes compressed to the
+  // front, in order, and only they stored. m <= 1024 (ModelIndexOptions.leaf_size).
+  __mmask8 masks[1024 / 8];
+  unsigned any = 0;
   for (uint32_t k = 0; k < m; k += 8) {
     const __mmask8 tail = TailMask(k, m);
     const __m512d x0 = _mm512_maskz_loadu_pd(tail, q0 + k);
@@ -61,13 +65,23 @@ uint32_t FilterAvx512(const double lo[3], const double hi[3], const double* q0, 
     const __m512d b = _mm512_maskz_loadu_pd(tail, best + k);
     const __mmask8 in = _mm512_cmp_pd_mask(lower, b, _CMP_LT_OQ);
     others_v = _mm512_max_pd(others_v, _mm512_maskz_mov_pd(static_cast<__mmask8>(~in), b));
-    // The kept lanes compressed to the front, in order, and only they stored: no branch.
+    masks[k / 8] = in;
+    any |= in;
+  }
+  uint32_t count = 0;
+  for (uint32_t k = 0; any != 0 && k < m; k += 8) {
+    const __mmask8 in = masks[k / 8];
+    if (in == 0) continue;
     const int kept = __builtin_popcount(static_cast<unsigned>(in));
     const __mmask8 store = FirstLanes(kept);
-    _mm512_mask_storeu_pd(s0 + count, store, _mm512_maskz_compress_pd(in, x0));
-    _mm512_mask_storeu_pd(s1 + count, store, _mm512_maskz_compress_pd(in, x1));
-    _mm512_mask_storeu_pd(s2 + count, store, _mm512_maskz_compress_pd(in, x2));
-    _mm512_mask_storeu_pd(sbest + count, store, _mm512_maskz_compress_pd(in, b));
+    const auto compact = [&](const double* v, double* out) {
+      _mm512_mask_storeu_pd(out + count, store,
+                            _mm512_maskz_compress_pd(in, _mm512_maskz_loadu_pd(in, v + k)));
+    };
+    compact(q0, s0);
+    compact(q1, s1);
+    compact(q2, s2);
+    compact(best, sbest);
     const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane);
     _mm256_mask_storeu_epi32(active + count, store, _mm256_maskz_compress_epi32(in, index));
     count += static_cast<uint32_t>(kept);
