@@ -64,9 +64,8 @@ Values ResampledValues(std::span<const UnitStats> units, uint64_t row_key, doubl
           ValuesOf(PoolDraws(units, o.seed, row_key, static_cast<int>(b)), max_threshold, kind);
     }
   };
-  constexpr int64_t kSerialWork = 1 << 18;  // unit draws
-  constexpr int64_t kChunk = 32;            // resamples per parallel task
-  if (static_cast<int64_t>(units.size()) * resamples < kSerialWork || o.threads == 1) {
+  constexpr int64_t kChunk = 32;  // resamples per parallel task
+  if (BootstrapRunsSerially(units.size(), o) || o.threads == 1) {
     run(0, resamples);
   } else {
     ParallelFor((resamples + kChunk - 1) / kChunk, o.threads, [&](int64_t chunk) {
@@ -75,6 +74,15 @@ Values ResampledValues(std::span<const UnitStats> units, uint64_t row_key, doubl
   }
   return values;
 }
+
+}  // namespace
+
+bool BootstrapRunsSerially(size_t units, const BootstrapOptions& options) {
+  constexpr int64_t kSerialWork = 1 << 18;  // unit draws
+  return static_cast<int64_t>(units) * options.resamples < kSerialWork;
+}
+
+namespace {
 
 ConfidenceInterval Percentiles(std::vector<double> v, double confidence) {
   std::sort(v.begin(), v.end());

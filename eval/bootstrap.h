@@ -88,6 +88,11 @@ UnitStats Pool(std::span<const UnitStats> units, std::span<const uint32_t> indic
 // (Hyndman-Fan type 7, numpy's default). q in [0, 1].
 double SortedQuantile(std::span<const double> sorted, double q);
 
+// Whether RowIntervals and PairedRow of a row of `units` units run on the calling thread only,
+// whatever options.threads: below 2^18 unit draws (units x B), starting threads costs more than
+// the work. Summarize runs such rows side by side instead (eval/summary.cc).
+bool BootstrapRunsSerially(size_t units, const BootstrapOptions& options);
+
 // Per metric, the percentile interval of the row's value over B resamples.
 std::array<ConfidenceInterval, kCurves + kShares> RowIntervals(std::span<const UnitStats> units,
                                                                const std::string& row,

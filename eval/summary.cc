@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/parallel.h"
 
 namespace posebench {
 
@@ -38,22 +39,42 @@ bool DiametersKnown(const std::vector<const InstanceRecord*>& instances,
   return !instances.empty();
 }
 
-// The bootstrap intervals of one row (named `name` in the resample seeds).
-void AddIntervals(const std::string& name, const std::vector<const InstanceRecord*>& instances,
-                  const SummaryOptions& options, SummaryRow& row) {
-  if (!options.bootstrap.Enabled() || instances.empty()) return;
-  const RowUnits keyed = CollectRowUnits(instances, options);
-  std::vector<UnitStats> units;
-  units.reserve(keyed.size());
-  for (const auto& [key, stats] : keyed) units.push_back(stats);
-  const auto ci =
-      RowIntervals(units, name, options.max_threshold, options.auc_kind, options.bootstrap);
-  const bool lt01d = DiametersKnown(instances, options);
-  for (size_t k = 0; k < ci.size(); ++k) {
-    const SummaryMetric metric = AllSummaryMetrics()[k];
-    if (metric == SummaryMetric::kAddOrAddsLt01d && !lt01d) continue;
-    row.ci[metric] = ci[k];
+// The bootstrap intervals of the rows (rows[i] named names[i] in the resample seeds, of the
+// instances sets[i]). A row small enough to run on one thread (BootstrapRunsSerially) runs side
+// by side with the other small rows; a larger one runs alone on every thread. Either way a row's
+// values do not depend on the thread count.
+void AddIntervals(const std::vector<const std::string*>& names,
+                  const std::vector<const std::vector<const InstanceRecord*>*>& sets,
+                  const SummaryOptions& options, const std::vector<SummaryRow*>& rows) {
+  if (!options.bootstrap.Enabled()) return;
+  const auto n = static_cast<int64_t>(rows.size());
+  std::vector<std::vector<UnitStats>> units(rows.size());
+  ParallelFor(n, options.bootstrap.threads, [&](int64_t i) {
+    const RowUnits keyed = CollectRowUnits(*sets[static_cast<size_t>(i)], options);
+    std::vector<UnitStats>& u = units[static_cast<size_t>(i)];
+    u.reserve(keyed.size());
+    for (const auto& [key, stats] : keyed) u.push_back(stats);
+  });
+  const auto interval = [&](size_t i, const BootstrapOptions& bootstrap) {
+    if (units[i].empty()) return;
+    const auto ci =
+        RowIntervals(units[i], *names[i], options.max_threshold, options.auc_kind, bootstrap);
+    const bool lt01d = DiametersKnown(*sets[i], options);
+    for (size_t k = 0; k < ci.size(); ++k) {
+      const SummaryMetric metric = AllSummaryMetrics()[k];
+      if (metric == SummaryMetric::kAddOrAddsLt01d && !lt01d) continue;
+      rows[i]->ci[metric] = ci[k];
+    }
+  };
+  std::vector<size_t> small, large;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    (BootstrapRunsSerially(units[i].size(), options.bootstrap) ? small : large).push_back(i);
   }
+  BootstrapOptions one_thread = options.bootstrap;
+  one_thread.threads = 1;
+  ParallelFor(static_cast<int64_t>(small.size()), options.bootstrap.threads,
+              [&](int64_t j) { interval(small[static_cast<size_t>(j)], one_thread); });
+  for (size_t i : large) interval(i, options.bootstrap);
 }
 
 Summary SummarizeRows(const std::vector<const InstanceRecord*>& instances,
@@ -62,10 +83,13 @@ Summary SummarizeRows(const std::vector<const InstanceRecord*>& instances,
   for (const InstanceRecord* r : instances) by_object[r->object].push_back(r);
   Summary summary;
   MeanOfObjects& mean = summary.mean_of_objects;
+  std::vector<const std::string*> names;
+  std::vector<const std::vector<const InstanceRecord*>*> sets;
   for (const auto& [object, records] : by_object) {
-    SummaryRow row = SummarizeRow(records, options);
-    if (intervals) AddIntervals(object, records, options, row);
+    const SummaryRow row = SummarizeRow(records, options);
     summary.rows[object] = row;
+    names.push_back(&object);
+    sets.push_back(&records);
     ++mean.objects;
     mean.add_auc += row.add_auc;
     mean.adds_auc += row.adds_auc;
@@ -79,7 +103,14 @@ Summary SummarizeRows(const std::vector<const InstanceRecord*>& instances,
   // ALL pools every instance into one curve; for ADD(-S) each instance uses its own object's
   // choice of ADD or ADD-S.
   summary.rows[kAllObjects] = SummarizeRow(instances, options);
-  if (intervals) AddIntervals(kAllObjects, instances, options, summary.rows[kAllObjects]);
+  if (intervals && !instances.empty()) {
+    const std::string all = kAllObjects;
+    names.push_back(&all);
+    sets.push_back(&instances);
+    std::vector<SummaryRow*> rows;
+    for (const std::string* name : names) rows.push_back(&summary.rows.at(*name));
+    AddIntervals(names, sets, options, rows);
+  }
   return summary;
 }
 
