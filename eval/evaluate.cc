@@ -47,9 +47,12 @@ GtFrames LoadGroundTruth(const Dataset& dataset, const std::vector<FrameId>& fra
   return gt;
 }
 
-// One ModelIndex per class that occurs in the ground truth, built in parallel.
-std::map<int, std::unique_ptr<ModelIndex>> BuildModels(const Dataset& dataset, const GtFrames& gt,
-                                                       int threads) {
+// One ModelIndex per class that occurs in the ground truth, and its diameter, built in parallel.
+struct Models {
+  std::map<int, std::unique_ptr<ModelIndex>> index;
+  std::map<int, double> diameter_m;
+};
+Models BuildModels(const Dataset& dataset, const GtFrames& gt, int threads) {
   std::vector<int> classes;
   for (const auto& frame : gt.frames) {
     if (!frame) continue;
@@ -65,12 +68,17 @@ std::map<int, std::unique_ptr<ModelIndex>> BuildModels(const Dataset& dataset, c
   std::sort(classes.begin(), classes.end());
   classes.erase(std::unique(classes.begin(), classes.end()), classes.end());
   std::vector<std::unique_ptr<ModelIndex>> built(classes.size());
+  std::vector<double> diameters(classes.size());
   ParallelFor(static_cast<int64_t>(classes.size()), threads, [&](int64_t i) {
-    built[static_cast<size_t>(i)] =
-        ModelIndex::Create(dataset.LoadModelPoints(classes[static_cast<size_t>(i)]));
+    const auto k = static_cast<size_t>(i);
+    built[k] = ModelIndex::Create(dataset.LoadModelPoints(classes[k]));
+    diameters[k] = ModelDiameter(built[k]->points());
   });
-  std::map<int, std::unique_ptr<ModelIndex>> models;
-  for (size_t i = 0; i < classes.size(); ++i) models[classes[i]] = std::move(built[i]);
+  Models models;
+  for (size_t i = 0; i < classes.size(); ++i) {
+    models.index[classes[i]] = std::move(built[i]);
+    models.diameter_m[classes[i]] = diameters[i];
+  }
   return models;
 }
 
@@ -152,6 +160,9 @@ MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& 
   });
   progress.Finish();
 
+  size_t total = 0;
+  for (const auto& records : per_frame) total += records.size();
+  result.instances.reserve(total);
   for (size_t f = 0; f < n_frames; ++f) {
     const MethodEvents& e = per_frame_events[f];
     result.events.estimates += e.estimates;
@@ -277,16 +288,16 @@ ResultsFile Evaluate(const Dataset& dataset, const std::vector<FrameId>& frames,
     if (!gt.frames[i]) results.provenance.missing_frame_list.push_back(frames[i].ToString());
   }
   results.allow_missing = options.allow_missing;
-  const auto models = BuildModels(dataset, gt, options.threads);
+  const Models models = BuildModels(dataset, gt, options.threads);
   // Diameters of the objects present, for ADD(-S) < 0.1 d (eval/summary.h).
   EvaluateOptions scored = options;
   scored.summary.bootstrap.threads = options.threads;
-  for (const auto& [cls, model] : models) {
-    scored.summary.diameter_m[dataset.classes().Name(cls)] = ModelDiameter(model->points());
+  for (const auto& [cls, diameter] : models.diameter_m) {
+    scored.summary.diameter_m[dataset.classes().Name(cls)] = diameter;
   }
   results.options = scored.summary;
   for (const MethodInput& method : methods) {
-    results.methods.push_back(EvaluateMethod(dataset, frames, gt, models, method, scored));
+    results.methods.push_back(EvaluateMethod(dataset, frames, gt, models.index, method, scored));
   }
   return results;
 }
