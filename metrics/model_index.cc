@@ -68,27 +68,6 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
-// Sorts the few candidate keys of a flat pass (distinct: each holds its leaf's index) into out:
-// up to 32 by rank (each key's place counted without a branch, faster than insertion for the
-// dozen or so a group selects: docs/performance.md, "Sixth pass on issue 12"), more by insertion.
-inline void SortKeys(const uint64_t* keys, uint32_t n, uint64_t* out) {
-  if (n <= 32) {
-    for (uint32_t i = 0; i < n; ++i) {
-      const uint64_t key = keys[i];
-      uint32_t rank = 0;
-      for (uint32_t j = 0; j < n; ++j) rank += keys[j] < key ? 1u : 0u;
-      out[rank] = key;
-    }
-    return;
-  }
-  for (uint32_t i = 0; i < n; ++i) {
-    const uint64_t key = keys[i];
-    uint32_t j = i;
-    for (; j > 0 && out[j - 1] > key; --j) out[j] = out[j - 1];
-    out[j] = key;
-  }
-}
-
 }  // namespace
 
 bool ModelIndexOptions::Check(std::string* error) const {
@@ -468,7 +447,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
       const uint32_t num =
           kernels.select_leaves(leaf_dist2.data(), leaf_keys.data(), num_flat, bound, keys.data());
       uint64_t* sorted = scratch.sorted.data();
-      SortKeys(keys.data(), num, sorted);
+      kernels.sort_keys(keys.data(), num, sorted);
       for (uint32_t i = 0; i < num; ++i) {
         const auto l = static_cast<uint32_t>(sorted[i]);
         if (l != first && leaf_dist2[l] < bound) visit_leaf(nodes[tree.leaves[l]]);

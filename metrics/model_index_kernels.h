@@ -82,6 +82,13 @@ using PointErrorsFn = void (*)(const double* p0, const double* p1, const double*
 using ScatterRootsFn = void (*)(const double* best, uint32_t m, const uint32_t* index,
                                 double* roots);
 
+// The flat pass's n candidate keys (distinct, below 2^63: see LeafDistancesFn), in increasing
+// order, to out. Up to 32 keys each key's place is counted (its rank: how many keys are smaller),
+// with vector compares in the vector versions; more keys go by SortKeysByInsertion. Distinct
+// keys have one order, so every version gives the same.
+using SortKeysFn = void (*)(const uint64_t* keys, uint32_t n, uint64_t* out);
+void SortKeysByInsertion(const uint64_t* keys, uint32_t n, uint64_t* out);
+
 struct Kernels {
   const char* name;  // "avx512", "avx2", "sse2" or "scalar"
   // Whether MeanNearestDistance takes the flat pass (leaf_distances, select_leaves) on trees of
@@ -95,6 +102,7 @@ struct Kernels {
   MoveLeafFn move_leaf;
   PointErrorsFn point_errors;
   ScatterRootsFn scatter_roots;
+  SortKeysFn sort_keys;
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

@@ -297,6 +297,33 @@ void ScatterRootsAvx2(const double* best, uint32_t m, const uint32_t* index, dou
   }
 }
 
+void SortKeysAvx2(const uint64_t* keys, uint32_t n, uint64_t* out) {
+  if (n > 32) {
+    SortKeysByInsertion(keys, n, out);
+    return;
+  }
+  // Padded with INT64_MAX, which no key is above (keys are below 2^63: signed compares order
+  // them).
+  alignas(32) int64_t padded[32];
+  const uint32_t nv = (n + 3) / 4;
+  for (uint32_t k = 0; k < 4 * nv; ++k) {
+    padded[k] = k < n ? static_cast<int64_t>(keys[k]) : INT64_MAX;
+  }
+  __m256i v[8];
+  for (uint32_t k = 0; k < nv; ++k) {
+    v[k] = _mm256_load_si256(reinterpret_cast<const __m256i*>(padded + 4 * k));
+  }
+  for (uint32_t i = 0; i < n; ++i) {
+    const __m256i key = _mm256_set1_epi64x(static_cast<int64_t>(keys[i]));
+    uint32_t rank = 0;
+    for (uint32_t k = 0; k < nv; ++k) {
+      rank += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(
+          _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(key, v[k]))))));
+    }
+    out[rank] = keys[i];
+  }
+}
+
 }  // namespace
 
 const Kernels& Avx2Kernels() {
@@ -308,7 +335,8 @@ const Kernels& Avx2Kernels() {
                                     &SelectLeavesAvx2,
                                     &MoveLeafAvx2,
                                     &PointErrorsAvx2,
-                                    &ScatterRootsAvx2};
+                                    &ScatterRootsAvx2,
+                                    &SortKeysAvx2};
   return kKernels;
 }
 

@@ -280,6 +280,28 @@ void ScatterRootsAvx512(const double* best, uint32_t m, const uint32_t* index, d
   }
 }
 
+void SortKeysAvx512(const uint64_t* keys, uint32_t n, uint64_t* out) {
+  if (n > 32) {
+    SortKeysByInsertion(keys, n, out);
+    return;
+  }
+  // Lanes past n hold UINT64_MAX, which no key is above.
+  const uint32_t nv = (n + 7) / 8;
+  __m512i v[4];
+  for (uint32_t k = 0; k < nv; ++k) {
+    v[k] = _mm512_mask_loadu_epi64(_mm512_set1_epi64(-1), TailMask(8 * k, n), keys + 8 * k);
+  }
+  for (uint32_t i = 0; i < n; ++i) {
+    const __m512i key = _mm512_set1_epi64(static_cast<int64_t>(keys[i]));
+    uint32_t rank = 0;
+    for (uint32_t k = 0; k < nv; ++k) {
+      rank += static_cast<uint32_t>(
+          __builtin_popcount(static_cast<unsigned>(_mm512_cmplt_epu64_mask(v[k], key))));
+    }
+    out[rank] = keys[i];
+  }
+}
+
 }  // namespace
 
 const Kernels& Avx512Kernels() {
@@ -291,7 +313,8 @@ const Kernels& Avx512Kernels() {
                                     &SelectLeavesAvx512,
                                     &MoveLeafAvx512,
                                     &PointErrorsAvx512,
-                                    &ScatterRootsAvx512};
+                                    &ScatterRootsAvx512,
+                                    &SortKeysAvx512};
   return kKernels;
 }
 

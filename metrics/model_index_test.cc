@@ -1,6 +1,8 @@
 #include "metrics/model_index.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <random>
 
@@ -9,6 +11,7 @@
 #include "core/object_classes.h"
 #include "core/test_data.h"
 #include "loaders/point_set.h"
+#include "metrics/model_index_kernels.h"
 
 namespace posebench {
 namespace {
@@ -219,6 +222,36 @@ TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
   EXPECT_EQ(ModelIndexOptions{.simd = SimdPath::kAvx512}.Check(&error), SimdAvx512Supported());
   if (!SimdAvx512Supported()) {
     EXPECT_NE(error.find("ModelIndexOptions.simd = avx512"), std::string::npos) << error;
+  }
+}
+
+// Every kernel set's sort of the flat pass's candidate keys equals std::sort, for every count
+// around the rank path's limit of 32 (and the insertion beyond), with the extreme keys.
+TEST(ModelIndexKernels, SortKeysEqualsStdSort) {
+  namespace kernels = model_index_kernels;
+  std::vector<const kernels::Kernels*> sets = {&kernels::PortableKernels()};
+  if (kernels::Avx2Supported()) sets.push_back(&kernels::Avx2Kernels());
+  if (kernels::Avx512Supported()) sets.push_back(&kernels::Avx512Kernels());
+  std::mt19937_64 rng(7);
+  for (uint32_t n = 0; n <= 40; ++n) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<uint64_t> keys;
+      if (n > 0) keys.push_back(trial % 2 == 0 ? 0 : (uint64_t{1} << 63) - 1);
+      while (keys.size() < n) {
+        const uint64_t key = rng() >> 1;  // below 2^63
+        if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+      }
+      std::shuffle(keys.begin(), keys.end(), rng);
+      std::vector<uint64_t> expected = keys;
+      std::sort(expected.begin(), expected.end());
+      for (const kernels::Kernels* set : sets) {
+        std::vector<uint64_t> out(n + 1, 12345);
+        set->sort_keys(keys.data(), n, out.data());
+        EXPECT_EQ(out.back(), 12345u) << set->name << ", n = " << n << ": wrote past n";
+        out.pop_back();
+        EXPECT_EQ(out, expected) << set->name << ", n = " << n;
+      }
+    }
   }
 }
 
