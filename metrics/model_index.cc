@@ -68,6 +68,20 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
+// The sum of v[0..n) in the order both MeanNearestDistance and MeanNearestDistanceBruteForce
+// use: eight running sums (v[i] into sum i mod 8, in increasing i), combined as
+// ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)). Eight independent additions a step instead
+// of one long chain (docs/performance.md, "Sixth pass on issue 12").
+double SumInEightLanes(const double* v, size_t n) {
+  double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (size_t k = 0; k < 8; ++k) s[k] += v[i + k];
+  }
+  for (size_t k = 0; i < n; ++i, ++k) s[k] += v[i];
+  return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+}
+
 }  // namespace
 
 bool ModelIndexOptions::Check(std::string* error) const {
@@ -457,11 +471,9 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     }
     kernels.scatter_roots(best, m, tree.original.data() + begin, roots);
   }
-  // Summed in the order of points(), whatever the tree: the result does not depend on the leaf
-  // size or the kernels, and equals MeanNearestDistanceBruteForce bit for bit.
-  double sum = 0.0;
-  for (size_t i = 0; i < points_.size(); ++i) sum += roots[i];
-  return sum / static_cast<double>(points_.size());
+  // Summed by the points' indices in points(), whatever the tree: the result does not depend on
+  // the leaf size or the kernels, and equals MeanNearestDistanceBruteForce bit for bit.
+  return SumInEightLanes(roots, points_.size()) / static_cast<double>(points_.size());
 }
 
 double ModelIndex::MeanNearestDistance(const Rigid3& cam_from_model_gt,
@@ -522,11 +534,12 @@ double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> poin
 double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
                                      const Rigid3& a_from_b) {
   // Written out in the operations of the index's kernels (model_index_kernels.h: the rows of
-  // R p + t left to right, the squared distance as (d0 d0 + d1 d1) + d2 d2), so the two agree
-  // bit for bit.
+  // R p + t left to right, the squared distance as (d0 d0 + d1 d1) + d2 d2) and summed as the
+  // index sums (SumInEightLanes), so the two agree bit for bit.
   const Eigen::Matrix3d& r = a_from_b.rotation;
   const Eigen::Vector3d& t = a_from_b.translation;
-  double sum = 0.0;
+  std::vector<double> roots;
+  roots.reserve(points.size());
   for (const Eigen::Vector3d& p : points) {
     double x[3];
     for (int i = 0; i < 3; ++i) x[i] = r(i, 0) * p.x() + r(i, 1) * p.y() + r(i, 2) * p.z() + t(i);
@@ -535,9 +548,9 @@ double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
       const double d0 = q.x() - x[0], d1 = q.y() - x[1], d2 = q.z() - x[2];
       best = std::min(best, d0 * d0 + d1 * d1 + d2 * d2);
     }
-    sum += std::sqrt(best);
+    roots.push_back(std::sqrt(best));
   }
-  return sum / static_cast<double>(points.size());
+  return SumInEightLanes(roots.data(), roots.size()) / static_cast<double>(points.size());
 }
 
 }  // namespace posebench
