@@ -225,15 +225,19 @@ TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
   }
 }
 
-// Every kernel set's sort of the flat pass's candidate keys equals std::sort, for every count
-// around the rank path's limit of 32 (and the insertion beyond), with the extreme keys.
+// Every kernel set's sort of the flat pass's candidate keys equals std::sort, for every count up
+// to 40 (the rank path's limit is 32, insertion beyond) and up to 300 (a flat pass has at most
+// 256 leaves), with the extreme keys.
 TEST(ModelIndexKernels, SortKeysEqualsStdSort) {
   namespace kernels = model_index_kernels;
   std::vector<const kernels::Kernels*> sets = {&kernels::PortableKernels()};
   if (kernels::Avx2Supported()) sets.push_back(&kernels::Avx2Kernels());
   if (kernels::Avx512Supported()) sets.push_back(&kernels::Avx512Kernels());
   std::mt19937_64 rng(7);
-  for (uint32_t n = 0; n <= 40; ++n) {
+  std::vector<uint32_t> counts;
+  for (uint32_t n = 0; n <= 40; ++n) counts.push_back(n);
+  for (uint32_t n : {63u, 64u, 65u, 200u, 255u, 256u, 257u, 300u}) counts.push_back(n);
+  for (const uint32_t n : counts) {
     for (int trial = 0; trial < 20; ++trial) {
       std::vector<uint64_t> keys;
       if (n > 0) keys.push_back(trial % 2 == 0 ? 0 : (uint64_t{1} << 63) - 1);
