@@ -218,19 +218,6 @@ void ScatterRootsPortable(const double* best, uint32_t m, const uint32_t* index,
   for (; k < m; ++k) roots[index[k]] = std::sqrt(best[k]);
 }
 
-void SortKeysPortable(const uint64_t* keys, uint32_t n, uint64_t* out) {
-  if (n > 32) {
-    SortKeysByInsertion(keys, n, out);
-    return;
-  }
-  for (uint32_t i = 0; i < n; ++i) {
-    const uint64_t key = keys[i];
-    uint32_t rank = 0;
-    for (uint32_t j = 0; j < n; ++j) rank += keys[j] < key ? 1u : 0u;
-    out[rank] = key;
-  }
-}
-
 }  // namespace
 
 void SortKeysByInsertion(const uint64_t* keys, uint32_t n, uint64_t* out) {
@@ -257,7 +244,7 @@ const Kernels& PortableKernels() {
                                     &MoveLeafPortable,
                                     &PointErrorsPortable,
                                     &ScatterRootsPortable,
-                                    &SortKeysPortable};
+                                    &SortKeysByInsertion};
   return kKernels;
 }
 

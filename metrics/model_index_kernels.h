@@ -83,9 +83,10 @@ using ScatterRootsFn = void (*)(const double* best, uint32_t m, const uint32_t* 
                                 double* roots);
 
 // The flat pass's n candidate keys (distinct, below 2^63: see LeafDistancesFn), in increasing
-// order, to out. Up to 32 keys each key's place is counted (its rank: how many keys are smaller),
-// with vector compares in the vector versions; more keys go by SortKeysByInsertion. Distinct
-// keys have one order, so every version gives the same.
+// order, to out. The vector versions count each key's place (its rank: how many keys are
+// smaller) with vector compares up to 32 keys and use SortKeysByInsertion beyond; the portable
+// kernels, which never take the flat pass, are SortKeysByInsertion. Distinct keys have one
+// order, so every version gives the same.
 using SortKeysFn = void (*)(const uint64_t* keys, uint32_t n, uint64_t* out);
 void SortKeysByInsertion(const uint64_t* keys, uint32_t n, uint64_t* out);
 

@@ -226,8 +226,8 @@ TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
 }
 
 // Every kernel set's sort of the flat pass's candidate keys equals std::sort, for every count up
-// to 40 (the rank path's limit is 32, insertion beyond) and up to 300 (a flat pass has at most
-// 256 leaves), with the extreme keys.
+// to 40 (the vector rank path's limit is 32, insertion beyond and in the portable set) and up to
+// 300 (a flat pass has at most 256 leaves), with the extreme keys.
 TEST(ModelIndexKernels, SortKeysEqualsStdSort) {
   namespace kernels = model_index_kernels;
   std::vector<const kernels::Kernels*> sets = {&kernels::PortableKernels()};
