@@ -5,6 +5,7 @@
 // part of FORMAT:PATH:OPTION.
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,8 @@ class DumpPredictor : public Predictor {
 
   PredictorOutput Predict(const FrameInput& frame) override {
     PredictorOutput out;
-    if (!dump_->Has(frame.id())) {
+    std::optional<FrameEstimates> read = dump_->ReadIfPresent(frame.id());
+    if (!read) {
       if (missing_is_error_) {
         throw InputError(
             dump_->PathFor(frame.id()), "",
@@ -36,7 +38,7 @@ class DumpPredictor : public Predictor {
       }
       return out;
     }
-    out.estimates = dump_->Read(frame.id()).estimates;
+    out.estimates = std::move(read->estimates);
     // A BOP19 CSV's `time` column is the method's own measurement of the image: reported as the
     // frame's time, so that frame rates of a replayed submission are the submission's.
     const auto it = seconds_.find(frame.id());

@@ -138,7 +138,8 @@ BENCHMARK(BM_Evaluate2949Keyframes)
     ->Repetitions(3);
 
 // Reference: loading alone (every keyframe's ground truth and PoseCNN results, no metrics), on
-// 1 and 2 threads as Evaluate() loads (ParallelFor over frames, dynamic schedule).
+// 1 and 2 threads as Evaluate() loads (ParallelFor over frames, dynamic schedule; one open per
+// file: LoadFrameGtIfPresent, ReadIfPresent).
 void BM_LoadOnly2949Keyframes(benchmark::State& state) {
   Setup* s = GetSetup();
   if (!s->opened) {
@@ -152,8 +153,8 @@ void BM_LoadOnly2949Keyframes(benchmark::State& state) {
     std::vector<size_t> n(s->frames.size());
     ParallelFor(static_cast<int64_t>(s->frames.size()), threads, [&](int64_t i) {
       const FrameId& id = s->frames[static_cast<size_t>(i)];
-      n[static_cast<size_t>(i)] =
-          s->opened->LoadFrameGt(id).instances.size() + dump->Read(id).estimates.size();
+      n[static_cast<size_t>(i)] = s->opened->LoadFrameGtIfPresent(id)->instances.size() +
+                                  dump->ReadIfPresent(id)->estimates.size();
     });
     benchmark::DoNotOptimize(n);
   }

@@ -30,7 +30,9 @@ GtFrames LoadGroundTruth(const Dataset& dataset, const std::vector<FrameId>& fra
   Progress progress("loading ground truth", static_cast<int64_t>(frames.size()), options.progress);
   ParallelFor(static_cast<int64_t>(frames.size()), options.threads, [&](int64_t i) {
     const FrameId& id = frames[static_cast<size_t>(i)];
-    if (!dataset.HasFrame(id)) {
+    std::optional<FrameGt>& frame = gt.frames[static_cast<size_t>(i)];
+    frame = dataset.LoadFrameGtIfPresent(id);
+    if (!frame) {
       if (!options.allow_missing) {
         throw InputError(dataset.AnnotationPath(id), "",
                          fmt::format("frame {} of the frame list is missing from the dataset "
@@ -38,8 +40,6 @@ GtFrames LoadGroundTruth(const Dataset& dataset, const std::vector<FrameId>& fra
                                      "cannot be known, so they are left out of every n)",
                                      id.ToString()));
       }
-    } else {
-      gt.frames[static_cast<size_t>(i)] = dataset.LoadFrameGt(id);
     }
     progress.Add();
   });
@@ -101,18 +101,17 @@ MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& 
     const size_t f = static_cast<size_t>(fi);
     const FrameId& id = frames[f];
     MethodEvents& events = per_frame_events[f];
-    std::optional<FrameEstimates> estimates;
-    if (method.dump->Has(id)) {
-      estimates = method.dump->Read(id);
-    } else if (!options.allow_missing) {
-      const std::string path = method.dump->PathFor(id);
-      const std::string reason = method.dump->MissingReason(id);
-      throw InputError(
-          path.empty() ? method.spec : path, "",
-          fmt::format("method '{}' has no result for frame {}{} (--allow-missing "
-                      "counts its instances as misses)",
-                      method.name, id.ToString(), reason.empty() ? std::string() : ": " + reason));
-    } else {
+    const std::optional<FrameEstimates> estimates = method.dump->ReadIfPresent(id);
+    if (!estimates) {
+      if (!options.allow_missing) {
+        const std::string path = method.dump->PathFor(id);
+        const std::string reason = method.dump->MissingReason(id);
+        throw InputError(path.empty() ? method.spec : path, "",
+                         fmt::format("method '{}' has no result for frame {}{} (--allow-missing "
+                                     "counts its instances as misses)",
+                                     method.name, id.ToString(),
+                                     reason.empty() ? std::string() : ": " + reason));
+      }
       events.missing_frames = 1;
     }
     if (!gt.frames[f]) {

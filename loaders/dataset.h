@@ -40,6 +40,12 @@ class Dataset {
   virtual bool HasFrame(const FrameId& id) const = 0;
   // Ground truth of one frame, metres. Throws InputError naming the file and the field.
   virtual FrameGt LoadFrameGt(const FrameId& id) const = 0;
+  // HasFrame(id) ? LoadFrameGt(id) : nullopt, which a layout may do with fewer file-system calls
+  // (YCB-Video: one open of the -meta.mat, no stat first); evaluation loads through it.
+  virtual std::optional<FrameGt> LoadFrameGtIfPresent(const FrameId& id) const {
+    if (!HasFrame(id)) return std::nullopt;
+    return LoadFrameGt(id);
+  }
 
   // The model's point set in the object frame, metres (YCB-Video: models/<obj>/points.xyz;
   // BOP: the vertices of models_eval/obj_0000XX.ply, or models/ when models_eval is absent).

@@ -19,16 +19,15 @@ class DenseFusionDump : public KeyframeFileDump {
       : KeyframeFileDump(std::move(dir), 4, keyframes, std::move(keyframe_list)),
         rois_dir_(std::move(rois_dir)) {}
 
-  FrameEstimates Read(const FrameId& id) const override {
+ protected:
+  FrameEstimates ReadFile(MatFile& file, const FrameId& id) const override {
     const size_t i = IndexOf(id);
-    const std::string path = PathFor(id);
     const std::string rois_path = fmt::format("{}/{:06d}.mat", rois_dir_, i);
     MatFile rois_file = MatFile::Open(rois_path);
     const std::vector<PoseCnnRoi> rois = ReadPoseCnnRois(rois_file);
-    MatFile file = MatFile::Open(path);
     const std::vector<PoseOrDefect> poses = ReadQuaternionPoseRows(
         file, "poses", rois.size(), fmt::format("'rois' of {} has", rois_path));
-    return EstimatesFromRois(id, path, rois, poses);
+    return EstimatesFromRois(id, file.path(), rois, poses);
   }
 
  private:

@@ -376,14 +376,20 @@ MatFile& MatFile::operator=(MatFile&&) noexcept = default;
 MatFile::~MatFile() = default;
 
 MatFile MatFile::Open(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(path, "", "cannot open file (it does not exist or is not a regular file)");
-  }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->open_path = path;
-  return Open(std::move(impl));
+  return std::move(*Open(std::move(impl), nullptr));
+}
+
+std::optional<MatFile> MatFile::OpenIfPresent(const std::string& path) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->open_path = path;
+  bool absent = false;
+  std::optional<MatFile> file = Open(std::move(impl), &absent);
+  if (absent) return std::nullopt;
+  return file;
 }
 
 MatFile MatFile::OpenBytes(std::string_view bytes, const std::string& source) {
@@ -404,15 +410,17 @@ MatFile MatFile::OpenBytes(std::string_view bytes, const std::string& source) {
     done += static_cast<size_t>(n);
   }
   impl->open_path = fmt::format("/proc/self/fd/{}", impl->memory_fd);
-  return Open(std::move(impl));
+  return std::move(*Open(std::move(impl), nullptr));
 }
 
-MatFile MatFile::Open(std::unique_ptr<Impl> impl) {
+std::optional<MatFile> MatFile::Open(std::unique_ptr<Impl> impl, bool* absent) {
   InstallMatioLogger();
   const std::string& path = impl->path;
   // A MAT v5 file: its element table is read and checked (a truncation anywhere is an error
-  // naming the variable that is cut) without matio.
-  impl->v5 = mat_v5::File::Open(impl->open_path, path);
+  // naming the variable that is cut) without matio. The v5 reader also opens every other file
+  // first, so a path that is absent or not a regular file is reported by it, for every version.
+  impl->v5 = mat_v5::File::Open(impl->open_path, path, absent);
+  if (absent != nullptr && *absent) return std::nullopt;
   if (impl->v5 != nullptr) return MatFile(std::move(impl));
   CheckMat4Headers(impl->open_path, path);
   impl->OpenMatio();

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -84,6 +85,10 @@ class MatFile {
   // is decompressed), so a file cut anywhere, even inside a variable nobody reads (`vertmap`), is
   // an InputError naming the variable that is cut, its declared size and the file's size.
   static MatFile Open(const std::string& path);
+  // The same, but nullopt when `path` does not exist or is not a regular file (any other
+  // failure still throws): one open instead of a stat and an open, for readers that treat an
+  // absent file as a missing frame (evaluation, Dataset::LoadFrameGtIfPresent).
+  static std::optional<MatFile> OpenIfPresent(const std::string& path);
   // The same for a whole file's bytes held in memory (the stream overload: fuzzing, archives);
   // messages name `source`.
   static MatFile OpenBytes(std::string_view bytes, const std::string& source);
@@ -126,7 +131,8 @@ class MatFile {
  private:
   struct Impl;
   explicit MatFile(std::unique_ptr<Impl> impl);
-  static MatFile Open(std::unique_ptr<Impl> impl);
+  // nullopt only when `absent` is given and set (the path is absent).
+  static std::optional<MatFile> Open(std::unique_ptr<Impl> impl, bool* absent);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
+
+#include <sys/stat.h>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -154,6 +157,39 @@ TEST(MatArray, MatchesTreatsTrailingDimsAsOne) {
 TEST(MatFileErrors, MissingFile) {
   ExpectInputError([] { MatFile::Open(TestDir() + "/does_not_exist.mat"); },
                    {"does_not_exist.mat", "cannot open"});
+}
+
+// OpenIfPresent: nullopt for what Open calls absent (no such path, a folder, a FIFO: refused
+// without waiting for a writer), the file for a present one, and every other failure thrown.
+TEST(MatFile, OpenIfPresentTellsAbsentFromBroken) {
+  const std::string dir = TestDir() + "/if_present";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/folder.mat");
+  const std::string fifo = dir + "/fifo.mat";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& absent : {dir + "/none.mat", dir + "/folder.mat", fifo,
+                                    dir + "/none/inside.mat", dir + "/folder.mat/inside.mat"}) {
+    EXPECT_FALSE(MatFile::OpenIfPresent(absent).has_value()) << absent;
+    ExpectInputError([&] { MatFile::Open(absent); },
+                     {absent, "cannot open file (it does not exist or is not a regular file)"});
+  }
+  const std::string loop = dir + "/loop.mat";
+  std::filesystem::create_symlink(loop, loop);
+  EXPECT_FALSE(MatFile::OpenIfPresent(loop).has_value());
+
+  const std::string present = dir + "/present.mat";
+  MatWriter out = MatWriter::Create(present, MatCompression::kZlib);
+  out.WriteDouble("x", std::vector<double>{1, 2, 3}, {3, 1});
+  out.Close();
+  std::optional<MatFile> file = MatFile::OpenIfPresent(present);
+  ASSERT_TRUE(file.has_value());
+  EXPECT_EQ(file->ReadNumeric("x").values, (std::vector<double>{1, 2, 3}));
+
+  const std::string text = dir + "/text.mat";
+  WriteFileAtomically(text, [](std::ostream& o) {
+    for (int i = 0; i < 50; ++i) o << "not a MAT file\n";
+  });
+  ExpectInputError([&] { MatFile::OpenIfPresent(text); }, {text, "expected a MAT file"});
 }
 
 TEST(MatFileErrors, NotAMatFile) {

@@ -236,13 +236,19 @@ File::~File() {
 }
 
 std::vector<uint8_t> File::ReadBytes(uint64_t offset, size_t n) const {
-  // Served from the read-ahead window when it holds the range; otherwise one pread of at least
-  // kReadAhead bytes (docs/performance.md: a -meta.mat then costs 3 preads instead of 10).
-  if (offset >= window_offset_ && offset - window_offset_ <= window_.size() &&
-      n <= window_.size() - (offset - window_offset_)) {
-    const auto first = window_.begin() + static_cast<std::ptrdiff_t>(offset - window_offset_);
+  // Served from the file's start or the read-ahead window when one holds the range; otherwise
+  // one pread of at least kReadAhead bytes (docs/performance.md: a -meta.mat then costs 2
+  // preads instead of 10).
+  const auto from = [&](const std::vector<uint8_t>& bytes,
+                        uint64_t at) -> std::optional<std::vector<uint8_t>> {
+    if (offset < at || offset - at > bytes.size() || n > bytes.size() - (offset - at)) {
+      return std::nullopt;
+    }
+    const auto first = bytes.begin() + static_cast<std::ptrdiff_t>(offset - at);
     return std::vector<uint8_t>(first, first + static_cast<std::ptrdiff_t>(n));
-  }
+  };
+  if (auto bytes = from(head_, 0)) return std::move(*bytes);
+  if (auto bytes = from(window_, window_offset_)) return std::move(*bytes);
   const size_t want =
       offset < size_
           ? static_cast<size_t>(std::min<uint64_t>(std::max(n, kReadAhead), size_ - offset))
@@ -264,23 +270,38 @@ std::vector<uint8_t> File::ReadBytes(uint64_t offset, size_t n) const {
     bytes.resize(std::min(done, n));
     return bytes;
   }
-  window_ = std::move(bytes);
-  window_offset_ = offset;
-  return std::vector<uint8_t>(window_.begin(),
-                              window_.begin() + static_cast<std::ptrdiff_t>(std::min(done, n)));
+  std::vector<uint8_t>& kept = offset == 0 && head_.empty() ? head_ : window_;
+  kept = std::move(bytes);
+  if (&kept == &window_) window_offset_ = offset;
+  return std::vector<uint8_t>(kept.begin(),
+                              kept.begin() + static_cast<std::ptrdiff_t>(std::min(done, n)));
 }
 
-std::unique_ptr<File> File::Open(const std::string& open_path, const std::string& path) {
+std::unique_ptr<File> File::Open(const std::string& open_path, const std::string& path,
+                                 bool* absent) {
+  const auto not_there = [&]() -> std::unique_ptr<File> {
+    if (absent == nullptr) {
+      throw InputError(path, "", "cannot open file (it does not exist or is not a regular file)");
+    }
+    *absent = true;
+    return nullptr;
+  };
+  if (absent != nullptr) *absent = false;
   std::unique_ptr<File> file(new File());
   file->path_ = path;
-  file->fd_ = ::open(open_path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below); reads of a
+  // regular file ignore the flag.
+  file->fd_ = ::open(open_path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (file->fd_ < 0) {
-    throw InputError(path, "", fmt::format("cannot open file: {}", std::strerror(errno)));
+    const int error = errno;
+    if (error == ENOENT || error == ENOTDIR || error == ELOOP) return not_there();
+    throw InputError(path, "", fmt::format("cannot open file: {}", std::strerror(error)));
   }
   struct stat st {};
-  if (::fstat(file->fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-    throw InputError(path, "", "cannot open file (not a regular file)");
+  if (::fstat(file->fd_, &st) != 0) {
+    throw InputError(path, "", fmt::format("cannot open file: {}", std::strerror(errno)));
   }
+  if (!S_ISREG(st.st_mode)) return not_there();
   file->size_ = static_cast<uint64_t>(st.st_size);
   if (file->size_ < 128) return nullptr;
   const std::vector<uint8_t> header = file->ReadBytes(0, 128);

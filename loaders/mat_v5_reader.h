@@ -47,9 +47,15 @@ class File {
   // element's declared size runs past the end of the file (a truncated file, naming the variable
   // that is cut), or when a variable's header is corrupt.
   // A File is used by one thread at a time (its reads share a read-ahead buffer).
+  // The file is opened with one open and one fstat (no stat of the path first: evaluation opens
+  // two files a frame, and every system call costs). A path that does not exist, loops or is
+  // not a regular file (a folder, a FIFO: opened without blocking) is an InputError "cannot open
+  // file (it does not exist or is not a regular file)", or, when `absent` is given, sets *absent
+  // and returns nullptr (MatFile::OpenIfPresent).
   static std::unique_ptr<File> Open(const std::string& path) { return Open(path, path); }
   // Opens `open_path`, naming `path` in messages (MatFile::OpenBytes' memory file).
-  static std::unique_ptr<File> Open(const std::string& open_path, const std::string& path);
+  static std::unique_ptr<File> Open(const std::string& open_path, const std::string& path,
+                                    bool* absent = nullptr);
   ~File();
   File(const File&) = delete;
   File& operator=(const File&) = delete;
@@ -78,7 +84,10 @@ class File {
   // inflated data, never ahead of it. InputError naming the variable when corrupt or short.
   std::vector<uint8_t> ReadMatrix(const Variable& variable) const;
   std::vector<uint8_t> ReadBytes(uint64_t offset, size_t n) const;  // short at end of file
-  // The last bytes read ahead by ReadBytes (so a File is used by one thread at a time).
+  // The bytes read ahead by ReadBytes (so a File is used by one thread at a time): the first
+  // read (the file's start: its header and the small variables before a large one, such as a
+  // -meta.mat's cls_indexes before its vertmap), kept, and the latest other one.
+  mutable std::vector<uint8_t> head_;
   mutable std::vector<uint8_t> window_;
   mutable uint64_t window_offset_ = 0;
   std::string path_;

@@ -101,6 +101,20 @@ bool KeyframeFileDump::Has(const FrameId& id) const {
   return !path.empty() && std::filesystem::is_regular_file(path, ec);
 }
 
+FrameEstimates KeyframeFileDump::Read(const FrameId& id) const {
+  IndexOf(id);
+  MatFile file = MatFile::Open(PathFor(id));
+  return ReadFile(file, id);
+}
+
+std::optional<FrameEstimates> KeyframeFileDump::ReadIfPresent(const FrameId& id) const {
+  const std::string path = PathFor(id);
+  if (path.empty()) return std::nullopt;
+  std::optional<MatFile> file = MatFile::OpenIfPresent(path);
+  if (!file) return std::nullopt;
+  return ReadFile(*file, id);
+}
+
 std::vector<PoseOrDefect> ReadQuaternionPoseRows(MatFile& file, const std::string& name,
                                                  size_t rows, const std::string& rows_source) {
   const MatArray poses = file.ReadNumeric(name);
@@ -134,14 +148,12 @@ class PoseCnnDump : public KeyframeFileDump {
       : KeyframeFileDump(std::move(dir), 6, keyframes, std::move(keyframe_list)),
         variable_(std::move(variable)) {}
 
-  FrameEstimates Read(const FrameId& id) const override {
-    IndexOf(id);
-    const std::string path = PathFor(id);
-    MatFile file = MatFile::Open(path);
+ protected:
+  FrameEstimates ReadFile(MatFile& file, const FrameId& id) const override {
     const std::vector<PoseCnnRoi> rois = ReadPoseCnnRois(file);
     const std::vector<PoseOrDefect> poses =
         ReadQuaternionPoseRows(file, variable_, rois.size(), "variable 'rois' has");
-    return EstimatesFromRois(id, path, rois, poses);
+    return EstimatesFromRois(id, file.path(), rois, poses);
   }
 
  private:

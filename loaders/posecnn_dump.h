@@ -31,7 +31,7 @@ class KeyframeIndex {
 };
 
 // A dump with one MAT file per keyframe, DIR/<0-based keyframe index, `digits` wide>.mat
-// (PoseCNN: 6 digits; DenseFusion and VideoPose: 4). Derived classes implement Read().
+// (PoseCNN: 6 digits; DenseFusion and VideoPose: 4). Derived classes implement ReadFile().
 class KeyframeFileDump : public ResultDump {
  public:
   KeyframeFileDump(std::string dir, int digits, const std::vector<FrameId>& keyframes,
@@ -41,8 +41,14 @@ class KeyframeFileDump : public ResultDump {
   bool Has(const FrameId& id) const override;
   // For a frame that is not in the keyframe list: KeyframeIndex::NotListedMessage.
   std::string MissingReason(const FrameId& id) const override;
+  // InputError for a frame that is not in the keyframe list; ReadFile of its file otherwise.
+  FrameEstimates Read(const FrameId& id) const override;
+  // nullopt for a frame that is not in the keyframe list or whose file is absent (one open).
+  std::optional<FrameEstimates> ReadIfPresent(const FrameId& id) const override;
 
  protected:
+  // The estimates of keyframe `id` from its open file (file.path() = PathFor(id)).
+  virtual FrameEstimates ReadFile(MatFile& file, const FrameId& id) const = 0;
   // The frame's keyframe index; InputError for a frame that is not in the keyframe list.
   size_t IndexOf(const FrameId& id) const { return index_.Get(id, dir_); }
   const std::string& dir() const { return dir_; }

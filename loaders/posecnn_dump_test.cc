@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -178,6 +179,35 @@ TEST(PoseCnnDumpErrors, MissingFileNamesIt) {
   std::filesystem::create_directories(dir);
   ExpectInputError([&] { OpenPoseCnnDump(dir, "poses", kKeyframes)->Read(kKeyframes[2]); },
                    {dir + "/000002.mat", "cannot open"});
+}
+
+// ReadIfPresent (evaluation's read): nullopt where Has() is false (no file, a frame outside the
+// keyframe list), the same estimates as Read() otherwise, and a broken file still an error.
+TEST(PoseCnnDump, ReadIfPresentIsHasThenRead) {
+  const std::string dir = TestDir() + "/if_present";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  WriteResult(dir + "/000000.mat", {{0, 3, 1, 2, 3, 4, 0.9}, {0, 5, 1, 2, 3, 4, 0.5}},
+              {{1, 0, 0, 0, 0.1, 0.2, 1}, {0, 1, 0, 0, 0, 0, 0.8}});
+  WriteResult(dir + "/000001.mat", {{0, 3, 1, 2, 3, 4, 0.9}}, {});
+  const auto dump = OpenPoseCnnDump(dir, "poses", kKeyframes);
+  for (const FrameId& id : {kKeyframes[2], FrameId{50, 1}}) {
+    EXPECT_FALSE(dump->Has(id));
+    EXPECT_FALSE(dump->ReadIfPresent(id).has_value()) << id.ToString();
+  }
+  const std::optional<FrameEstimates> present = dump->ReadIfPresent(kKeyframes[0]);
+  ASSERT_TRUE(present.has_value());
+  const FrameEstimates read = dump->Read(kKeyframes[0]);
+  ASSERT_EQ(present->estimates.size(), 2u);
+  ASSERT_EQ(read.estimates.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(present->estimates[k].class_index, read.estimates[k].class_index);
+    EXPECT_EQ(present->estimates[k].score, read.estimates[k].score);
+    EXPECT_EQ(present->estimates[k].origin, read.estimates[k].origin);
+    EXPECT_EQ(present->estimates[k].pose.pose.translation, read.estimates[k].pose.pose.translation);
+  }
+  ExpectInputError([&] { dump->ReadIfPresent(kKeyframes[1]); },
+                   {dir + "/000001.mat", "variable 'poses'"});
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,12 @@ class ResultDump {
   // The frame's estimates, every row kept (an invalid pose stays, flagged in Estimate::pose).
   // Throws InputError naming the file and the variable or line and what was expected.
   virtual FrameEstimates Read(const FrameId& id) const = 0;
+  // Has(id) ? Read(id) : nullopt, which a dump may do with fewer file-system calls (the dumps of
+  // one MAT file per keyframe: one open, no stat first); evaluation reads through it.
+  virtual std::optional<FrameEstimates> ReadIfPresent(const FrameId& id) const {
+    if (!Has(id)) return std::nullopt;
+    return Read(id);
+  }
 };
 
 // The readers of dumps named by keyframe index take the keyframe list and, for messages, the file

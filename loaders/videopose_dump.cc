@@ -75,9 +75,8 @@ class VideoPoseDump : public KeyframeFileDump {
   VideoPoseDump(std::string dir, const std::vector<FrameId>& keyframes, std::string keyframe_list)
       : KeyframeFileDump(std::move(dir), 4, keyframes, std::move(keyframe_list)) {}
 
-  FrameEstimates Read(const FrameId& id) const override {
-    IndexOf(id);
-    MatFile file = MatFile::Open(PathFor(id));
+ protected:
+  FrameEstimates ReadFile(MatFile& file, const FrameId& id) const override {
     return ReadVideoPoseFile(file, id);
   }
 };

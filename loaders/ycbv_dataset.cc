@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "loaders/dataset.h"
+#include "loaders/mat_file.h"
 #include "loaders/point_set.h"
 #include "loaders/ycbv_meta.h"
 
@@ -49,6 +50,12 @@ class YcbvDataset : public Dataset {
   FrameGt LoadFrameGt(const FrameId& id) const override {
     const std::string path = AnnotationPath(id);
     return FrameGtFromYcbvMeta(ReadYcbvMeta(path), id, path, classes_.size(), rotations_);
+  }
+  std::optional<FrameGt> LoadFrameGtIfPresent(const FrameId& id) const override {
+    const std::string path = AnnotationPath(id);
+    std::optional<MatFile> file = MatFile::OpenIfPresent(path);
+    if (!file) return std::nullopt;
+    return FrameGtFromYcbvMeta(ReadYcbvMeta(*file), id, path, classes_.size(), rotations_);
   }
 
   std::vector<Eigen::Vector3d> LoadModelPoints(int class_index) const override {

@@ -56,6 +56,12 @@ TEST(YcbvDataset, OpensAndLoads) {
     EXPECT_TRUE(dataset->HasFrame({48, 1}));
     EXPECT_FALSE(dataset->HasFrame({48, 5}));
     EXPECT_EQ(dataset->AnnotationPath({48, 5}), root + "/data/0048/000005-meta.mat");
+    EXPECT_FALSE(dataset->LoadFrameGtIfPresent({48, 5}).has_value());
+    const std::optional<FrameGt> present = dataset->LoadFrameGtIfPresent({48, 1});
+    ASSERT_TRUE(present.has_value());
+    ASSERT_EQ(present->instances.size(), 1u);
+    EXPECT_EQ(present->instances[0].cam_from_model.translation,
+              dataset->LoadFrameGt({48, 1}).instances[0].cam_from_model.translation);
     const FrameGt gt = dataset->LoadFrameGt({48, 1});
     ASSERT_EQ(gt.instances.size(), 1u);
     EXPECT_EQ(gt.instances[0].class_index, 2);
