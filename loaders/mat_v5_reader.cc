@@ -126,15 +126,36 @@ Parse ParseHeader(const uint8_t* m, size_t len, bool swap, Variable& v, size_t& 
 
 namespace {
 
+// This thread's zlib stream, reset for a new stream; nullptr (and the message) when zlib could
+// not set one up. One per thread instead of inflateInit and inflateEnd per call: each call would
+// allocate zlib's state and its 32 KiB window and free them again, and a -meta.mat takes about a
+// dozen calls (docs/performance.md, "Seventh pass").
+z_stream* ThreadInflater(std::string* message) {
+  struct Inflater {
+    z_stream z{};
+    bool ok = inflateInit(&z) == Z_OK;
+    Inflater() = default;
+    Inflater(const Inflater&) = delete;
+    Inflater& operator=(const Inflater&) = delete;
+    ~Inflater() {
+      if (ok) inflateEnd(&z);
+    }
+  };
+  thread_local Inflater inflater;
+  if (!inflater.ok || inflateReset(&inflater.z) != Z_OK) {
+    *message = "zlib: inflateInit failed";
+    return nullptr;
+  }
+  return &inflater.z;
+}
+
 // Inflates `in` into `out` until `out` is full or the stream ends; returns the bytes written,
 // or nullopt (and the zlib message) on corrupt data. A stream cut short is not an error here.
 std::optional<size_t> Inflate(const uint8_t* in, size_t in_size, uint8_t* out, size_t out_size,
                               std::string* message) {
-  z_stream z{};
-  if (inflateInit(&z) != Z_OK) {
-    *message = "zlib: inflateInit failed";
-    return std::nullopt;
-  }
+  z_stream* stream = ThreadInflater(message);
+  if (stream == nullptr) return std::nullopt;
+  z_stream& z = *stream;
   z.next_in = const_cast<Bytef*>(in);
   z.avail_in = static_cast<uInt>(in_size);
   z.next_out = out;
@@ -144,10 +165,8 @@ std::optional<size_t> Inflate(const uint8_t* in, size_t in_size, uint8_t* out, s
   const size_t written = out_size - z.avail_out;
   if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) {
     *message = fmt::format("zlib: {}", z.msg != nullptr ? z.msg : "inflate failed");
-    inflateEnd(&z);
     return std::nullopt;
   }
-  inflateEnd(&z);
   return written;
 }
 
@@ -159,11 +178,9 @@ std::optional<size_t> Inflate(const uint8_t* in, size_t in_size, uint8_t* out, s
 // at most what the stream really holds.
 bool InflateUpTo(const uint8_t* in, size_t in_size, size_t want, std::vector<uint8_t>& out,
                  std::string* message) {
-  z_stream z{};
-  if (inflateInit(&z) != Z_OK) {
-    *message = "zlib: inflateInit failed";
-    return false;
-  }
+  z_stream* stream = ThreadInflater(message);
+  if (stream == nullptr) return false;
+  z_stream& z = *stream;
   z.next_in = const_cast<Bytef*>(in);
   z.avail_in = static_cast<uInt>(in_size);
   out.assign(std::min(want, std::max<size_t>(4096, 4 * in_size)), 0);
@@ -186,7 +203,6 @@ bool InflateUpTo(const uint8_t* in, size_t in_size, size_t want, std::vector<uin
     }
     if (z.avail_out > 0 && z.avail_in == 0) break;  // the input is used up
   }
-  inflateEnd(&z);
   out.resize(done);
   return ok && (done == want || ended);
 }
