@@ -144,9 +144,10 @@ struct ModelIndex::Tree {
   std::vector<uint32_t> original;  // leaf order -> index into points()
   std::vector<uint32_t> leaves;    // the leaf nodes, in leaf order
   uint32_t max_leaf_points = 0;
-  // The leaves' boxes as coordinate arrays (leaf order, padded to a multiple of 4 with empty
-  // boxes) for the flat pass of MeanNearestDistance; empty when the tree has more than
-  // kFlatLeaves leaves (the walk is used then).
+  // The leaves' ranges and their boxes as coordinate arrays (leaf order; the boxes padded to a
+  // multiple of 4 with empty boxes) for the flat pass of MeanNearestDistance; empty when the
+  // tree has more than kFlatLeaves leaves (the walk is used then).
+  std::vector<uint32_t> leaf_begin, leaf_end;
   std::vector<double> leaf_lo0, leaf_lo1, leaf_lo2, leaf_hi0, leaf_hi1, leaf_hi2;
   const model_index_kernels::Kernels* kernels = nullptr;
 
@@ -315,6 +316,8 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
     }
     for (size_t l = 0; l < tree.leaves.size(); ++l) {
       const Node& node = tree.nodes[tree.leaves[l]];
+      tree.leaf_begin.push_back(node.begin);
+      tree.leaf_end.push_back(node.end);
       tree.leaf_lo0[l] = node.lo[0];
       tree.leaf_lo1[l] = node.lo[1];
       tree.leaf_lo2[l] = node.lo[2];
@@ -378,6 +381,8 @@ std::pair<size_t, double> ModelIndex::Nearest(const Eigen::Vector3d& x) const {
 // the distance between the queries' box and each node's box, serves all of them. Every query
 // keeps its own best squared distance; a reference leaf is scanned for a query only when its box
 // is closer than that query's best, so the result is the exact nearest distance of every query.
+// On a tree of few leaves the vector kernels replace the traversal by one pass over every
+// leaf's box (FlatPassFn in metrics/model_index_kernels.h), all of it in one kernel call.
 double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   const Tree& tree = *tree_;
   const Eigen::Matrix3d& r = a_from_b.rotation;
@@ -396,80 +401,75 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   Scratch& scratch = ThreadScratch();
   scratch.buffer.resize(8 * stride);
   scratch.active.resize(stride);
-  std::vector<uint32_t>& active = scratch.active;
-  double* q0 = scratch.buffer.data();
-  double* q1 = q0 + stride;
-  double* q2 = q1 + stride;
-  double* best = q2 + stride;
-  double* s0 = best + stride;
-  double* s1 = s0 + stride;
-  double* s2 = s1 + stride;
-  double* sbest = s2 + stride;
-  const bool flat = kernels.flat_pass && !tree.leaf_lo0.empty();
-  const auto num_flat = static_cast<uint32_t>(tree.leaf_lo0.size());
-  scratch.leaf_dist2.resize(num_flat);
-  scratch.leaf_keys.resize(num_flat);
-  scratch.keys.resize(num_flat);
-  scratch.sorted.resize(num_flat);
-  std::vector<double>& leaf_dist2 = scratch.leaf_dist2;
-  std::vector<uint64_t>& leaf_keys = scratch.leaf_keys;
-  std::vector<uint64_t>& keys = scratch.keys;
-
   scratch.roots.resize(points_.size());
   double* roots = scratch.roots.data();  // the nearest distance of each point of points()
-  for (const uint32_t query_leaf : tree.leaves) {
-    const uint32_t begin = nodes[query_leaf].begin;
-    const uint32_t m = nodes[query_leaf].end - begin;
-    const uint32_t m4 = (m + 3) & ~uint32_t{3};
-    double lo[3], hi[3];
-    // Max over the leaf's queries of their best squared distance; the queries are seeded with
-    // their own point (a real candidate, close for near-ground-truth poses).
-    double bound = kernels.move_leaf(x0, x1, x2, begin, m, moved, q0, q1, q2, best, lo, hi);
+  uint32_t* active = scratch.active.data();
 
-    const double c0 = 0.5 * (lo[0] + hi[0]), c1 = 0.5 * (lo[1] + hi[1]), c2 = 0.5 * (lo[2] + hi[2]);
-    // The queries whose best could improve in a reached leaf, scanned together (each against
-    // every point of the leaf: the same operations per pair as a query-by-query scan).
-    const auto visit_leaf = [&](const Node& leaf) {
-      double others = 0.0;
-      const uint32_t count = kernels.filter(leaf.lo, leaf.hi, q0, q1, q2, best, m4, s0, s1, s2,
-                                            sbest, active.data(), &others);
-      if (count == 0) return;
-      for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
-        s0[i] = s0[0];
-        s1[i] = s1[0];
-        s2[i] = s2[0];
-        sbest[i] = sbest[0];
-      }
-      const double scanned =
-          kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
-      for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
-      bound = std::max(others, scanned);
-    };
-    if (flat) {
-      // One pass over every leaf's box: first the leaf nearest to the queries' centre, then
-      // every leaf still closer to the queries' box than the bound, nearest to the centre first
-      // (one that the bound has passed meanwhile is skipped).
-      const double c[3] = {c0, c1, c2};
-      const uint32_t first =
-          kernels.leaf_distances(tree.leaf_lo0.data(), tree.leaf_lo1.data(), tree.leaf_lo2.data(),
-                                 tree.leaf_hi0.data(), tree.leaf_hi1.data(), tree.leaf_hi2.data(),
-                                 num_flat, lo, hi, c, leaf_dist2.data(), leaf_keys.data());
-      // The nearest leaf for every query (no filter: nearly all of them need it; the padding
-      // queries keep their best of 0).
-      const Node& nearest = nodes[tree.leaves[first]];
-      bound = kernels.scan_leaf(x0, x1, x2, nearest.begin, nearest.end, q0, q1, q2, m4, best);
-      const uint32_t num =
-          kernels.select_leaves(leaf_dist2.data(), leaf_keys.data(), num_flat, bound, keys.data());
-      uint64_t* sorted = scratch.sorted.data();
-      kernels.sort_keys(keys.data(), num, sorted);
-      for (uint32_t i = 0; i < num; ++i) {
-        const auto l = static_cast<uint32_t>(sorted[i]);
-        if (l != first && leaf_dist2[l] < bound) visit_leaf(nodes[tree.leaves[l]]);
-      }
-    } else {
-      tree.WalkForBox(lo, hi, c0, c1, c2, bound, visit_leaf);
+  if (kernels.flat_pass != nullptr && !tree.leaf_begin.empty()) {
+    const auto padded = static_cast<uint32_t>(tree.leaf_lo0.size());
+    scratch.leaf_dist2.resize(padded);
+    scratch.leaf_keys.resize(padded);
+    scratch.keys.resize(padded);
+    scratch.sorted.resize(padded);
+    const model_index_kernels::FlatTree flat{x0,
+                                             x1,
+                                             x2,
+                                             tree.leaf_begin.data(),
+                                             tree.leaf_end.data(),
+                                             tree.leaf_lo0.data(),
+                                             tree.leaf_lo1.data(),
+                                             tree.leaf_lo2.data(),
+                                             tree.leaf_hi0.data(),
+                                             tree.leaf_hi1.data(),
+                                             tree.leaf_hi2.data(),
+                                             tree.original.data(),
+                                             static_cast<uint32_t>(tree.leaf_begin.size()),
+                                             padded,
+                                             static_cast<uint32_t>(stride)};
+    const model_index_kernels::FlatScratch flat_scratch{
+        scratch.buffer.data(),     active,
+        scratch.leaf_dist2.data(), scratch.leaf_keys.data(),
+        scratch.keys.data(),       scratch.sorted.data()};
+    kernels.flat_pass(flat, moved, flat_scratch, roots);
+  } else {
+    double* q0 = scratch.buffer.data();
+    double* q1 = q0 + stride;
+    double* q2 = q1 + stride;
+    double* best = q2 + stride;
+    double* s0 = best + stride;
+    double* s1 = s0 + stride;
+    double* s2 = s1 + stride;
+    double* sbest = s2 + stride;
+    for (const uint32_t query_leaf : tree.leaves) {
+      const uint32_t begin = nodes[query_leaf].begin;
+      const uint32_t m = nodes[query_leaf].end - begin;
+      const uint32_t m4 = (m + 3) & ~uint32_t{3};
+      double lo[3], hi[3];
+      // Max over the leaf's queries of their best squared distance; the queries are seeded with
+      // their own point (a real candidate, close for near-ground-truth poses).
+      double bound = kernels.move_leaf(x0, x1, x2, begin, m, moved, q0, q1, q2, best, lo, hi);
+      // The queries whose best could improve in a reached leaf, scanned together (each against
+      // every point of the leaf: the same operations per pair as a query-by-query scan).
+      const auto visit_leaf = [&](const Node& leaf) {
+        double others = 0.0;
+        const uint32_t count = kernels.filter(leaf.lo, leaf.hi, q0, q1, q2, best, m4, s0, s1, s2,
+                                              sbest, active, &others);
+        if (count == 0) return;
+        for (uint32_t i = count; i % 4 != 0; ++i) {  // padding lanes: a copy of the first query
+          s0[i] = s0[0];
+          s1[i] = s1[0];
+          s2[i] = s2[0];
+          sbest[i] = sbest[0];
+        }
+        const double scanned =
+            kernels.scan_leaf(x0, x1, x2, leaf.begin, leaf.end, s0, s1, s2, count, sbest);
+        for (uint32_t i = 0; i < count; ++i) best[active[i]] = sbest[i];
+        bound = std::max(others, scanned);
+      };
+      tree.WalkForBox(lo, hi, 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]),
+                      bound, visit_leaf);
+      kernels.scatter_roots(best, m, tree.original.data() + begin, roots);
     }
-    kernels.scatter_roots(best, m, tree.original.data() + begin, roots);
   }
   // Summed by the points' indices in points(), whatever the tree: the result does not depend on
   // the leaf size or the kernels, and equals MeanNearestDistanceBruteForce bit for bit.

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #if defined(__SSE2__)
@@ -117,40 +116,6 @@ double ScanLeafPortable(const double* x0, const double* x1, const double* x2, ui
   return largest;
 }
 
-// Plain loops (the compiler vectorises the distances); the keys only order the visits, so this
-// version gives the same set of leaves as the AVX2 one, which is all the result depends on.
-uint32_t LeafDistancesPortable(const double* lo0, const double* lo1, const double* lo2,
-                               const double* hi0, const double* hi1, const double* hi2, uint32_t nl,
-                               const double qlo[3], const double qhi[3], const double c[3],
-                               double* d, uint64_t* keys) {
-  uint32_t first = 0;
-  for (uint32_t l = 0; l < nl; ++l) {
-    const double d0 = std::max(0.0, std::max(lo0[l] - qhi[0], qlo[0] - hi0[l]));
-    const double d1 = std::max(0.0, std::max(lo1[l] - qhi[1], qlo[1] - hi1[l]));
-    const double d2 = std::max(0.0, std::max(lo2[l] - qhi[2], qlo[2] - hi2[l]));
-    d[l] = d0 * d0 + d1 * d1 + d2 * d2;
-    const double e0 = std::max(0.0, std::max(lo0[l] - c[0], c[0] - hi0[l]));
-    const double e1 = std::max(0.0, std::max(lo1[l] - c[1], c[1] - hi1[l]));
-    const double e2 = std::max(0.0, std::max(lo2[l] - c[2], c[2] - hi2[l]));
-    const auto e = static_cast<float>(e0 * e0 + e1 * e1 + e2 * e2);
-    uint32_t bits = 0;
-    std::memcpy(&bits, &e, sizeof(bits));
-    keys[l] = uint64_t{bits} << 32 | l;
-    if (keys[l] < keys[first]) first = l;
-  }
-  return first;
-}
-
-uint32_t SelectLeavesPortable(const double* d, const uint64_t* keys, uint32_t nl, double bound,
-                              uint64_t* out) {
-  uint32_t count = 0;
-  for (uint32_t l = 0; l < nl; ++l) {
-    out[count] = keys[l];
-    count += d[l] < bound ? 1 : 0;
-  }
-  return count;
-}
-
 double MoveLeafPortable(const double* x0, const double* x1, const double* x2, uint32_t begin,
                         uint32_t m, const double r[12], double* q0, double* q1, double* q2,
                         double* best, double lo[3], double hi[3]) {
@@ -236,11 +201,9 @@ const Kernels& PortableKernels() {
   static constexpr const char* kName = "scalar";
 #endif
   static constexpr Kernels kKernels{kName,
-                                    false,
+                                    nullptr,  // the portable kernels walk the tree
                                     &FilterPortable,
                                     &ScanLeafPortable,
-                                    &LeafDistancesPortable,
-                                    &SelectLeavesPortable,
                                     &MoveLeafPortable,
                                     &PointErrorsPortable,
                                     &ScatterRootsPortable,

@@ -9,6 +9,10 @@
 // inline function compiled in two kinds of TU would be emitted twice, and the linker may keep
 // the wider copy for every caller: an illegal instruction on a CPU without it.)
 //
+// The AVX2 and AVX-512 versions of the flat pass (FlatPassFn) are one template,
+// model_index_flat_pass.inc, included by both files inside their anonymous namespaces (so each
+// has its own copy, compiled with its instruction set, and shares nothing with another TU).
+//
 // All versions do, per (query, point) pair and per lane, the same IEEE operations in the same
 // order ((d0*d0 + d1*d1) + d2*d2, no fused multiply-add) and `min` does not round, so they give the
 // same bits; model_index_test.cc runs them on the real models and compares them bit for bit.
@@ -39,21 +43,15 @@ using ScanLeafFn = double (*)(const double* x0, const double* x1, const double* 
                               uint32_t end, const double* c0, const double* c1, const double* c2,
                               uint32_t count, double* best);
 
-// The flat pass over every leaf box (MeanNearestDistance on trees of few leaves), in two steps.
+// The flat pass over every leaf box, in two steps (inside FlatPassFn).
 // LeafDistances: for the nl boxes [lo_l, hi_l] (coordinate arrays lo0..hi2 of nl entries, nl a
 // multiple of 4; a padding box has lo = +inf, hi = -inf), d[l] = the squared distance between
 // box l and the queries' box [qlo, qhi] (a lower bound for every pair of a query and a point of
 // leaf l), and keys[l] = (bits of (float)e_l) << 32 | l, e_l = the squared distance from the
 // queries' centre c to box l: a visiting order (the bits of a non-negative float order as
 // integers). Returns the l of the smallest key.
-using LeafDistancesFn = uint32_t (*)(const double* lo0, const double* lo1, const double* lo2,
-                                     const double* hi0, const double* hi1, const double* hi2,
-                                     uint32_t nl, const double qlo[3], const double qhi[3],
-                                     const double c[3], double* d, uint64_t* keys);
 // SelectLeaves: the keys[l] with d[l] < bound, in increasing l, to out; returns their count (out
 // holds nl entries; the AVX2 version stores four at a time).
-using SelectLeavesFn = uint32_t (*)(const double* d, const uint64_t* keys, uint32_t nl,
-                                    double bound, uint64_t* out);
 
 // The queries of a leaf and their seeds: for k < m, with p = (x0, x1, x2)[begin + k],
 //   q_i[k] = ((r[3i] p0 + r[3i+1] p1) + r[3i+2] p2) + r[9+i]   (R p + t, R row-major, t = r[9..11])
@@ -82,7 +80,7 @@ using PointErrorsFn = void (*)(const double* p0, const double* p1, const double*
 using ScatterRootsFn = void (*)(const double* best, uint32_t m, const uint32_t* index,
                                 double* roots);
 
-// The flat pass's n candidate keys (distinct, below 2^63: see LeafDistancesFn), in increasing
+// The flat pass's n candidate keys (distinct, below 2^63: see LeafDistances), in increasing
 // order, to out. The vector versions count each key's place (its rank: how many keys are
 // smaller) with vector compares up to 32 keys and use SortKeysByInsertion beyond; the portable
 // kernels, which never take the flat pass, are SortKeysByInsertion. Distinct keys have one
@@ -90,20 +88,62 @@ using ScatterRootsFn = void (*)(const double* best, uint32_t m, const uint32_t* 
 using SortKeysFn = void (*)(const uint64_t* keys, uint32_t n, uint64_t* out);
 void SortKeysByInsertion(const uint64_t* keys, uint32_t n, uint64_t* out);
 
+// A tree of few leaves, as FlatPassFn reads it: the points in leaf order (x0, x1, x2, readable up
+// to the last leaf's end rounded up to 4), `leaves` ranges [begin[l], end[l]) of at most `stride`
+// points (stride a multiple of 4), the leaves' boxes as coordinate arrays of `padded` entries
+// (leaves rounded up to 4; a padding box has lo = +inf, hi = -inf), and original[j] = the index
+// in the model's points of the point at leaf position j.
+struct FlatTree {
+  const double* x0;
+  const double* x1;
+  const double* x2;
+  const uint32_t* begin;
+  const uint32_t* end;
+  const double* lo0;
+  const double* lo1;
+  const double* lo2;
+  const double* hi0;
+  const double* hi1;
+  const double* hi2;
+  const uint32_t* original;
+  uint32_t leaves;
+  uint32_t padded;
+  uint32_t stride;
+};
+// One thread's scratch for FlatPassFn: `queries` holds 8 stride doubles, `active` stride entries,
+// `dist2`, `keys`, `selected` and `sorted` padded entries each.
+struct FlatScratch {
+  double* queries;
+  uint32_t* active;
+  double* dist2;
+  uint64_t* keys;
+  uint64_t* selected;
+  uint64_t* sorted;
+};
+// MeanNearestDistance on a tree of few leaves: for each leaf, its points moved by r (row-major R,
+// then t) are the queries, seeded with their own point (MoveLeafFn); the leaf nearest to the
+// queries' centre is scanned for all of them, then every leaf still closer to the queries' box
+// than the bound (the largest best of the queries), nearest to the centre first (LeafDistances,
+// SelectLeaves, SortKeysFn; one that the bound has passed meanwhile is skipped), each for the
+// queries FilterFn keeps (ScanLeafFn); then roots[original[j]] = the square root of each query's
+// best (ScatterRootsFn). The same leaves are reached for the same queries as by the walk of the
+// tree, so every query gets its exact nearest squared distance. One call per pose: the kernels
+// it runs are inlined into it (model_index_flat_pass.inc).
+using FlatPassFn = void (*)(const FlatTree& tree, const double r[12], const FlatScratch& scratch,
+                            double* roots);
+
 struct Kernels {
   const char* name;  // "avx512", "avx2", "sse2" or "scalar"
-  // Whether MeanNearestDistance takes the flat pass (leaf_distances, select_leaves) on trees of
-  // few leaves; otherwise it walks the tree. Both visit leaves until no query can improve, so
-  // the result is the same; the portable kernels walk (measured faster with SSE2's two lanes).
-  bool flat_pass;
+  // MeanNearestDistance's pass on trees of few leaves; nullptr: it walks the tree (with filter,
+  // scan_leaf, move_leaf and scatter_roots). Both visit leaves until no query can improve, so the
+  // result is the same; the portable kernels walk (measured faster with SSE2's two lanes).
+  FlatPassFn flat_pass;
   FilterFn filter;
   ScanLeafFn scan_leaf;
-  LeafDistancesFn leaf_distances;
-  SelectLeavesFn select_leaves;
   MoveLeafFn move_leaf;
   PointErrorsFn point_errors;
   ScatterRootsFn scatter_roots;
-  SortKeysFn sort_keys;
+  SortKeysFn sort_keys;  // run inside flat_pass; in the table for its test
 };
 
 // The portable kernels ("sse2" on x86-64, "scalar" elsewhere).

@@ -64,9 +64,11 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
                        _mm256_mul_pd(d2, d2));
 }
 
-uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, const double* q1,
-                    const double* q2, const double* best, uint32_t m, double* s0, double* s1,
-                    double* s2, double* sbest, uint32_t* active, double* others_max) {
+[[gnu::always_inline]] inline uint32_t FilterAvx2(const double lo[3], const double hi[3],
+                                                  const double* q0, const double* q1,
+                                                  const double* q2, const double* best, uint32_t m,
+                                                  double* s0, double* s1, double* s2, double* sbest,
+                                                  uint32_t* active, double* others_max) {
   const __m256d zero = _mm256_setzero_pd();
   const __m256d lo0 = _mm256_set1_pd(lo[0]), hi0 = _mm256_set1_pd(hi[0]);
   const __m256d lo1 = _mm256_set1_pd(lo[1]), hi1 = _mm256_set1_pd(hi[1]);
@@ -114,9 +116,10 @@ uint32_t FilterAvx2(const double lo[3], const double hi[3], const double* q0, co
   return count;
 }
 
-double ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                    uint32_t end, const double* c0, const double* c1, const double* c2,
-                    uint32_t count, double* best) {
+[[gnu::always_inline]] inline double ScanLeafAvx2(const double* x0, const double* x1,
+                                                  const double* x2, uint32_t begin, uint32_t end,
+                                                  const double* c0, const double* c1,
+                                                  const double* c2, uint32_t count, double* best) {
   // Four queries a lane (the arrays are padded to a multiple of 4), every point of the leaf
   // broadcast against them.
   __m256d largest = _mm256_setzero_pd();
@@ -138,10 +141,12 @@ double ScanLeafAvx2(const double* x0, const double* x1, const double* x2, uint32
   return LargestLane(largest);
 }
 
-uint32_t LeafDistancesAvx2(const double* lo0, const double* lo1, const double* lo2,
-                           const double* hi0, const double* hi1, const double* hi2, uint32_t nl,
-                           const double qlo[3], const double qhi[3], const double c[3], double* d,
-                           uint64_t* keys) {
+[[gnu::always_inline]] inline uint32_t LeafDistancesAvx2(const double* lo0, const double* lo1,
+                                                         const double* lo2, const double* hi0,
+                                                         const double* hi1, const double* hi2,
+                                                         uint32_t nl, const double qlo[3],
+                                                         const double qhi[3], const double c[3],
+                                                         double* d, uint64_t* keys) {
   const __m256d qlo0 = _mm256_set1_pd(qlo[0]), qlo1 = _mm256_set1_pd(qlo[1]);
   const __m256d qlo2 = _mm256_set1_pd(qlo[2]), qhi0 = _mm256_set1_pd(qhi[0]);
   const __m256d qhi1 = _mm256_set1_pd(qhi[1]), qhi2 = _mm256_set1_pd(qhi[2]);
@@ -170,8 +175,8 @@ uint32_t LeafDistancesAvx2(const double* lo0, const double* lo1, const double* l
   return static_cast<uint32_t>(result);
 }
 
-uint32_t SelectLeavesAvx2(const double* d, const uint64_t* keys, uint32_t nl, double bound,
-                          uint64_t* out) {
+[[gnu::always_inline]] inline uint32_t SelectLeavesAvx2(const double* d, const uint64_t* keys,
+                                                        uint32_t nl, double bound, uint64_t* out) {
   const __m256d b = _mm256_set1_pd(bound);
   uint32_t count = 0;
   for (uint32_t l = 0; l < nl; l += 4) {
@@ -185,9 +190,11 @@ uint32_t SelectLeavesAvx2(const double* d, const uint64_t* keys, uint32_t nl, do
   return count;
 }
 
-double MoveLeafAvx2(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                    uint32_t m, const double r[12], double* q0, double* q1, double* q2,
-                    double* best, double lo[3], double hi[3]) {
+[[gnu::always_inline]] inline double MoveLeafAvx2(const double* x0, const double* x1,
+                                                  const double* x2, uint32_t begin, uint32_t m,
+                                                  const double r[12], double* q0, double* q1,
+                                                  double* q2, double* best, double lo[3],
+                                                  double hi[3]) {
   // Four points a lane, the same operations in the same order as the portable version (no FMA).
   const __m256d r0 = _mm256_set1_pd(r[0]), r1 = _mm256_set1_pd(r[1]), r2 = _mm256_set1_pd(r[2]);
   const __m256d r3 = _mm256_set1_pd(r[3]), r4 = _mm256_set1_pd(r[4]), r5 = _mm256_set1_pd(r[5]);
@@ -285,7 +292,8 @@ void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint3
   *proj_sum = proj;
 }
 
-void ScatterRootsAvx2(const double* best, uint32_t m, const uint32_t* index, double* roots) {
+[[gnu::always_inline]] inline void ScatterRootsAvx2(const double* best, uint32_t m,
+                                                    const uint32_t* index, double* roots) {
   uint32_t k = 0;
   for (; k + 4 <= m; k += 4) {
     double four[4];
@@ -297,7 +305,7 @@ void ScatterRootsAvx2(const double* best, uint32_t m, const uint32_t* index, dou
   }
 }
 
-void SortKeysAvx2(const uint64_t* keys, uint32_t n, uint64_t* out) {
+[[gnu::always_inline]] inline void SortKeysAvx2(const uint64_t* keys, uint32_t n, uint64_t* out) {
   if (n > 32) {
     SortKeysByInsertion(keys, n, out);
     return;
@@ -324,19 +332,25 @@ void SortKeysAvx2(const uint64_t* keys, uint32_t n, uint64_t* out) {
   }
 }
 
+// The kernels the flat pass runs, inlined into it.
+struct Avx2Ops {
+  static constexpr auto move_leaf = &MoveLeafAvx2;
+  static constexpr auto leaf_distances = &LeafDistancesAvx2;
+  static constexpr auto select_leaves = &SelectLeavesAvx2;
+  static constexpr auto scan_leaf = &ScanLeafAvx2;
+  static constexpr auto sort_keys = &SortKeysAvx2;
+  static constexpr auto filter = &FilterAvx2;
+  static constexpr auto scatter_roots = &ScatterRootsAvx2;
+};
+
+#include "metrics/model_index_flat_pass.inc"
+
 }  // namespace
 
 const Kernels& Avx2Kernels() {
-  static constexpr Kernels kKernels{"avx2",
-                                    true,
-                                    &FilterAvx2,
-                                    &ScanLeafAvx2,
-                                    &LeafDistancesAvx2,
-                                    &SelectLeavesAvx2,
-                                    &MoveLeafAvx2,
-                                    &PointErrorsAvx2,
-                                    &ScatterRootsAvx2,
-                                    &SortKeysAvx2};
+  static constexpr Kernels kKernels{
+      "avx2",        &FlatPass<Avx2Ops>, &FilterAvx2,       &ScanLeafAvx2,
+      &MoveLeafAvx2, &PointErrorsAvx2,   &ScatterRootsAvx2, &SortKeysAvx2};
   return kKernels;
 }
 

@@ -42,9 +42,12 @@ inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, _
                        _mm512_mul_pd(d2, d2));
 }
 
-uint32_t FilterAvx512(const double lo[3], const double hi[3], const double* q0, const double* q1,
-                      const double* q2, const double* best, uint32_t m, double* s0, double* s1,
-                      double* s2, double* sbest, uint32_t* active, double* others_max) {
+[[gnu::always_inline]] inline uint32_t FilterAvx512(const double lo[3], const double hi[3],
+                                                    const double* q0, const double* q1,
+                                                    const double* q2, const double* best,
+                                                    uint32_t m, double* s0, double* s1, double* s2,
+                                                    double* sbest, uint32_t* active,
+                                                    double* others_max) {
   const __m512d lo0 = _mm512_set1_pd(lo[0]), hi0 = _mm512_set1_pd(hi[0]);
   const __m512d lo1 = _mm512_set1_pd(lo[1]), hi1 = _mm512_set1_pd(hi[1]);
   const __m512d lo2 = _mm512_set1_pd(lo[2]), hi2 = _mm512_set1_pd(hi[2]);
@@ -90,9 +93,11 @@ uint32_t FilterAvx512(const double lo[3], const double hi[3], const double* q0, 
   return count;
 }
 
-double ScanLeafAvx512(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                      uint32_t end, const double* c0, const double* c1, const double* c2,
-                      uint32_t count, double* best) {
+[[gnu::always_inline]] inline double ScanLeafAvx512(const double* x0, const double* x1,
+                                                    const double* x2, uint32_t begin, uint32_t end,
+                                                    const double* c0, const double* c1,
+                                                    const double* c2, uint32_t count,
+                                                    double* best) {
   // Eight queries a lane, every point of the leaf broadcast against them; lanes past `count`
   // (rounded up to 4) load best 0, which no distance lowers, and are not stored.
   const uint32_t lanes = (count + 3) & ~uint32_t{3};
@@ -117,10 +122,12 @@ double ScanLeafAvx512(const double* x0, const double* x1, const double* x2, uint
   return _mm512_reduce_max_pd(largest);
 }
 
-uint32_t LeafDistancesAvx512(const double* lo0, const double* lo1, const double* lo2,
-                             const double* hi0, const double* hi1, const double* hi2, uint32_t nl,
-                             const double qlo[3], const double qhi[3], const double c[3], double* d,
-                             uint64_t* keys) {
+[[gnu::always_inline]] inline uint32_t LeafDistancesAvx512(const double* lo0, const double* lo1,
+                                                           const double* lo2, const double* hi0,
+                                                           const double* hi1, const double* hi2,
+                                                           uint32_t nl, const double qlo[3],
+                                                           const double qhi[3], const double c[3],
+                                                           double* d, uint64_t* keys) {
   const __m512d qlo0 = _mm512_set1_pd(qlo[0]), qlo1 = _mm512_set1_pd(qlo[1]);
   const __m512d qlo2 = _mm512_set1_pd(qlo[2]), qhi0 = _mm512_set1_pd(qhi[0]);
   const __m512d qhi1 = _mm512_set1_pd(qhi[1]), qhi2 = _mm512_set1_pd(qhi[2]);
@@ -151,8 +158,9 @@ uint32_t LeafDistancesAvx512(const double* lo0, const double* lo1, const double*
   return static_cast<uint32_t>(_mm512_reduce_min_epi64(smallest));
 }
 
-uint32_t SelectLeavesAvx512(const double* d, const uint64_t* keys, uint32_t nl, double bound,
-                            uint64_t* out) {
+[[gnu::always_inline]] inline uint32_t SelectLeavesAvx512(const double* d, const uint64_t* keys,
+                                                          uint32_t nl, double bound,
+                                                          uint64_t* out) {
   const __m512d b = _mm512_set1_pd(bound);
   uint32_t count = 0;
   for (uint32_t l = 0; l < nl; l += 8) {
@@ -167,9 +175,11 @@ uint32_t SelectLeavesAvx512(const double* d, const uint64_t* keys, uint32_t nl, 
   return count;
 }
 
-double MoveLeafAvx512(const double* x0, const double* x1, const double* x2, uint32_t begin,
-                      uint32_t m, const double r[12], double* q0, double* q1, double* q2,
-                      double* best, double lo[3], double hi[3]) {
+[[gnu::always_inline]] inline double MoveLeafAvx512(const double* x0, const double* x1,
+                                                    const double* x2, uint32_t begin, uint32_t m,
+                                                    const double r[12], double* q0, double* q1,
+                                                    double* q2, double* best, double lo[3],
+                                                    double hi[3]) {
   // Eight points a lane, the operations of the AVX2 and portable versions (no FMA); the stores
   // cover m rounded up to 4, the lanes past m get best 0 and stay out of the box.
   const __m512d r0 = _mm512_set1_pd(r[0]), r1 = _mm512_set1_pd(r[1]), r2 = _mm512_set1_pd(r[2]);
@@ -271,7 +281,8 @@ void PointErrorsAvx512(const double* p0, const double* p1, const double* p2, uin
   *proj_sum = proj;
 }
 
-void ScatterRootsAvx512(const double* best, uint32_t m, const uint32_t* index, double* roots) {
+[[gnu::always_inline]] inline void ScatterRootsAvx512(const double* best, uint32_t m,
+                                                      const uint32_t* index, double* roots) {
   for (uint32_t k = 0; k < m; k += 8) {
     const __mmask8 tail = TailMask(k, m);
     const __m256i where = _mm256_maskz_loadu_epi32(tail, index + k);
@@ -280,7 +291,7 @@ void ScatterRootsAvx512(const double* best, uint32_t m, const uint32_t* index, d
   }
 }
 
-void SortKeysAvx512(const uint64_t* keys, uint32_t n, uint64_t* out) {
+[[gnu::always_inline]] inline void SortKeysAvx512(const uint64_t* keys, uint32_t n, uint64_t* out) {
   if (n > 32) {
     SortKeysByInsertion(keys, n, out);
     return;
@@ -302,19 +313,25 @@ void SortKeysAvx512(const uint64_t* keys, uint32_t n, uint64_t* out) {
   }
 }
 
+// The kernels the flat pass runs, inlined into it.
+struct Avx512Ops {
+  static constexpr auto move_leaf = &MoveLeafAvx512;
+  static constexpr auto leaf_distances = &LeafDistancesAvx512;
+  static constexpr auto select_leaves = &SelectLeavesAvx512;
+  static constexpr auto scan_leaf = &ScanLeafAvx512;
+  static constexpr auto sort_keys = &SortKeysAvx512;
+  static constexpr auto filter = &FilterAvx512;
+  static constexpr auto scatter_roots = &ScatterRootsAvx512;
+};
+
+#include "metrics/model_index_flat_pass.inc"
+
 }  // namespace
 
 const Kernels& Avx512Kernels() {
-  static constexpr Kernels kKernels{"avx512",
-                                    true,
-                                    &FilterAvx512,
-                                    &ScanLeafAvx512,
-                                    &LeafDistancesAvx512,
-                                    &SelectLeavesAvx512,
-                                    &MoveLeafAvx512,
-                                    &PointErrorsAvx512,
-                                    &ScatterRootsAvx512,
-                                    &SortKeysAvx512};
+  static constexpr Kernels kKernels{
+      "avx512",        &FlatPass<Avx512Ops>, &FilterAvx512,       &ScanLeafAvx512,
+      &MoveLeafAvx512, &PointErrorsAvx512,   &ScatterRootsAvx512, &SortKeysAvx512};
   return kKernels;
 }
 
