@@ -61,7 +61,6 @@ struct Scratch {
   std::vector<double> leaf_dist2;
   std::vector<uint64_t> leaf_keys, keys, sorted;
   std::vector<double> roots;
-  std::vector<double> terms;  // SumPointErrors
 };
 Scratch& ThreadScratch() {
   thread_local Scratch scratch;
@@ -362,11 +361,8 @@ void ModelIndex::SumPointErrors(const Rigid3& est, const Rigid3& gt, const Intri
   row_major(est, e);
   row_major(gt, g);
   const double k[4] = {camera.fx, camera.fy, camera.cx, camera.cy};
-  Scratch& scratch = ThreadScratch();
-  scratch.terms.resize(2 * (points_.size() + 3));
   tree_->kernels->point_errors(tree_->p0.data(), tree_->p1.data(), tree_->p2.data(),
-                               static_cast<uint32_t>(points_.size()), e, g, k, scratch.terms.data(),
-                               add_sum, proj_sum);
+                               static_cast<uint32_t>(points_.size()), e, g, k, add_sum, proj_sum);
 }
 
 std::pair<size_t, double> ModelIndex::Nearest(const Eigen::Vector3d& x) const {

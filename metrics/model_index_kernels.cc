@@ -148,7 +148,7 @@ double MoveLeafPortable(const double* x0, const double* x1, const double* x2, ui
 
 void PointErrorsPortable(const double* p0, const double* p1, const double* p2, uint32_t n,
                          const double est[12], const double gt[12], const double camera[4],
-                         double* /*terms*/, double* add_sum, double* proj_sum) {
+                         double* add_sum, double* proj_sum) {
   double add = 0.0, proj = 0.0;
   for (uint32_t k = 0; k < n; ++k) {
     // Rows 0 and 1 summed left to right, row 2 as a0 + (a1 + a2): the order of Eigen's

@@ -70,10 +70,9 @@ using MoveLeafFn = double (*)(const double* x0, const double* x1, const double* 
 //   add_sum  = sum over k, in order, of sqrt((d0 d0 + d1 d1) + d2 d2), d = E p - G p
 //   proj_sum = sum over k, in order, of sqrt(du du + dv dv), (u, v) = ((fx x) / z + cx,
 //              (fy y) / z + cy) of E p minus that of G p
-// `terms` is scratch of 2 n rounded up to 4 entries.
 using PointErrorsFn = void (*)(const double* p0, const double* p1, const double* p2, uint32_t n,
                                const double est[12], const double gt[12], const double camera[4],
-                               double* terms, double* add_sum, double* proj_sum);
+                               double* add_sum, double* proj_sum);
 
 // roots[index[k]] = the square root of best[k] for k < m (correctly rounded, so every version
 // gives the same bits; the vector ones take the roots several at a time).

@@ -247,10 +247,9 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
 
 void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint32_t n,
                      const double est[12], const double gt[12], const double camera[4],
-                     double* terms, double* add_sum, double* proj_sum) {
-  // The terms four points a lane (the same operations as the portable version, no FMA), then
-  // the two sums in order.
-  // Rows 0 and 1 left to right, row 2 as a0 + (a1 + a2) (see the header).
+                     double* add_sum, double* proj_sum) {
+  // The terms four points a lane (the same operations as the portable version, no FMA), summed
+  // in order. Rows 0 and 1 left to right, row 2 as a0 + (a1 + a2) (see the header).
   const auto moved = [](const double* m, __m256d x, __m256d y, __m256d z, int row) {
     const __m256d a0 = _mm256_mul_pd(_mm256_set1_pd(m[3 * row]), x);
     const __m256d a1 = _mm256_mul_pd(_mm256_set1_pd(m[3 * row + 1]), y);
@@ -261,9 +260,10 @@ void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint3
   };
   const __m256d fx = _mm256_set1_pd(camera[0]), fy = _mm256_set1_pd(camera[1]);
   const __m256d cx = _mm256_set1_pd(camera[2]), cy = _mm256_set1_pd(camera[3]);
+  // The sums run in order inside the loop (each group's terms added one by one), so their
+  // dependent additions overlap the next groups' divisions and roots instead of following them.
   const uint32_t n4 = (n + 3) & ~uint32_t{3};
-  double* add_terms = terms;
-  double* proj_terms = terms + n4;
+  double add = 0.0, proj = 0.0;
   for (uint32_t k = 0; k < n4; k += 4) {
     const __m256d x = _mm256_loadu_pd(p0 + k), y = _mm256_loadu_pd(p1 + k);
     const __m256d z = _mm256_loadu_pd(p2 + k);
@@ -273,20 +273,21 @@ void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint3
     const __m256d g2 = moved(gt, x, y, z, 2);
     const __m256d d0 = _mm256_sub_pd(e0, g0), d1 = _mm256_sub_pd(e1, g1);
     const __m256d d2 = _mm256_sub_pd(e2, g2);
-    _mm256_storeu_pd(add_terms + k, _mm256_sqrt_pd(_mm256_add_pd(
-                                        _mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
-                                        _mm256_mul_pd(d2, d2))));
+    double add_terms[4], proj_terms[4];
+    _mm256_storeu_pd(add_terms, _mm256_sqrt_pd(_mm256_add_pd(
+                                    _mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                                    _mm256_mul_pd(d2, d2))));
     const __m256d du = _mm256_sub_pd(_mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fx, e0), e2), cx),
                                      _mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fx, g0), g2), cx));
     const __m256d dv = _mm256_sub_pd(_mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fy, e1), e2), cy),
                                      _mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fy, g1), g2), cy));
-    _mm256_storeu_pd(proj_terms + k,
+    _mm256_storeu_pd(proj_terms,
                      _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(du, du), _mm256_mul_pd(dv, dv))));
-  }
-  double add = 0.0, proj = 0.0;
-  for (uint32_t k = 0; k < n; ++k) {
-    add += add_terms[k];
-    proj += proj_terms[k];
+    const uint32_t lanes = n - k < 4 ? n - k : 4;
+    for (uint32_t i = 0; i < lanes; ++i) {
+      add += add_terms[i];
+      proj += proj_terms[i];
+    }
   }
   *add_sum = add;
   *proj_sum = proj;

@@ -233,9 +233,9 @@ inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, _
 
 void PointErrorsAvx512(const double* p0, const double* p1, const double* p2, uint32_t n,
                        const double est[12], const double gt[12], const double camera[4],
-                       double* terms, double* add_sum, double* proj_sum) {
-  // The terms eight points a lane (the operations of the other versions, no FMA), then the two
-  // sums in order. Rows 0 and 1 left to right, row 2 as a0 + (a1 + a2) (see the header).
+                       double* add_sum, double* proj_sum) {
+  // The terms eight points a lane (the operations of the other versions, no FMA), summed in
+  // order. Rows 0 and 1 left to right, row 2 as a0 + (a1 + a2) (see the header).
   const auto moved = [](const double* m, __m512d x, __m512d y, __m512d z, int row) {
     const __m512d a0 = _mm512_mul_pd(_mm512_set1_pd(m[3 * row]), x);
     const __m512d a1 = _mm512_mul_pd(_mm512_set1_pd(m[3 * row + 1]), y);
@@ -246,11 +246,11 @@ void PointErrorsAvx512(const double* p0, const double* p1, const double* p2, uin
   };
   const __m512d fx = _mm512_set1_pd(camera[0]), fy = _mm512_set1_pd(camera[1]);
   const __m512d cx = _mm512_set1_pd(camera[2]), cy = _mm512_set1_pd(camera[3]);
-  const uint32_t n4 = (n + 3) & ~uint32_t{3};
-  double* add_terms = terms;
-  double* proj_terms = terms + n4;
-  for (uint32_t k = 0; k < n4; k += 8) {
-    const __mmask8 tail = TailMask(k, n4);
+  // The sums run in order inside the loop (each group's terms added one by one), so their
+  // dependent additions overlap the next groups' divisions and roots instead of following them.
+  double add = 0.0, proj = 0.0;
+  for (uint32_t k = 0; k < n; k += 8) {
+    const __mmask8 tail = TailMask(k, n);
     const __m512d x = _mm512_maskz_loadu_pd(tail, p0 + k);
     const __m512d y = _mm512_maskz_loadu_pd(tail, p1 + k);
     const __m512d z = _mm512_maskz_loadu_pd(tail, p2 + k);
@@ -260,29 +260,27 @@ void PointErrorsAvx512(const double* p0, const double* p1, const double* p2, uin
     const __m512d g2 = moved(gt, x, y, z, 2);
     const __m512d d0 = _mm512_sub_pd(e0, g0), d1 = _mm512_sub_pd(e1, g1);
     const __m512d d2 = _mm512_sub_pd(e2, g2);
-    _mm512_mask_storeu_pd(
-        add_terms + k, tail,
-        _mm512_sqrt_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)),
-                                     _mm512_mul_pd(d2, d2))));
+    double add_terms[8], proj_terms[8];
+    _mm512_storeu_pd(add_terms, _mm512_sqrt_pd(_mm512_add_pd(
+                                    _mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)),
+                                    _mm512_mul_pd(d2, d2))));
     const __m512d du = _mm512_sub_pd(_mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fx, e0), e2), cx),
                                      _mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fx, g0), g2), cx));
     const __m512d dv = _mm512_sub_pd(_mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fy, e1), e2), cy),
                                      _mm512_add_pd(_mm512_div_pd(_mm512_mul_pd(fy, g1), g2), cy));
-    _mm512_mask_storeu_pd(
-        proj_terms + k, tail,
-        _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(du, du), _mm512_mul_pd(dv, dv))));
-  }
-  double add = 0.0, proj = 0.0;
-  for (uint32_t k = 0; k < n; ++k) {
-    add += add_terms[k];
-    proj += proj_terms[k];
+    _mm512_storeu_pd(proj_terms,
+                     _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(du, du), _mm512_mul_pd(dv, dv))));
+    const uint32_t lanes = n - k < 8 ? n - k : 8;
+    for (uint32_t i = 0; i < lanes; ++i) {
+      add += add_terms[i];
+      proj += proj_terms[i];
+    }
   }
   *add_sum = add;
   *proj_sum = proj;
 }
 
-[[gnu::always_inline]] inline void ScatterRootsAvx512(const double* best, uint32_t m,
-                                                      const uint32_t* index, double* roots) {
+void ScatterRootsAvx512(const double* best, uint32_t m, const uint32_t* index, double* roots) {
   for (uint32_t k = 0; k < m; k += 8) {
     const __mmask8 tail = TailMask(k, m);
     const __m256i where = _mm256_maskz_loadu_epi32(tail, index + k);
