@@ -3,6 +3,7 @@
 // baselines/ over numpy arrays (docs/python.md).
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -130,12 +131,13 @@ class PyDataset {
       py::gil_scoped_release release;
       const MethodInput method = OpenMethod(ParseMethodSpec(spec), *dataset_, rotations_);
       const FrameId id = ParseFrame(frame);
-      if (!method.dump->Has(id)) {
+      std::optional<FrameEstimates> read = method.dump->ReadIfPresent(id);
+      if (!read) {
         throw InputError(
             method.dump->PathFor(id), "",
             "a result for frame " + id.ToString() + " " + method.dump->MissingReason(id));
       }
-      estimates = method.dump->Read(id);
+      estimates = std::move(*read);
     }
     return EstimateArrays(estimates.estimates, dataset_->classes());
   }
