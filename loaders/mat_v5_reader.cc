@@ -128,8 +128,8 @@ namespace {
 
 // This thread's zlib stream, reset for a new stream; nullptr (and the message) when zlib could
 // not set one up. One per thread instead of inflateInit and inflateEnd per call: each call would
-// allocate zlib's state and its 32 KiB window and free them again, and a -meta.mat takes about a
-// dozen calls (docs/performance.md, "Seventh pass").
+// allocate zlib's state and its 32 KiB window and free them again, and a -meta.mat takes about 15
+// calls: one per element header, two per variable read (docs/performance.md, "Seventh pass").
 z_stream* ThreadInflater(std::string* message) {
   struct Inflater {
     z_stream z{};

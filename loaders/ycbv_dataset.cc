@@ -48,14 +48,13 @@ class YcbvDataset : public Dataset {
   bool HasFrame(const FrameId& id) const override { return IsFile(AnnotationPath(id)); }
 
   FrameGt LoadFrameGt(const FrameId& id) const override {
-    const std::string path = AnnotationPath(id);
-    return FrameGtFromYcbvMeta(ReadYcbvMeta(path), id, path, classes_.size(), rotations_);
+    MatFile file = MatFile::Open(AnnotationPath(id));
+    return FrameGtFromFile(file, id);
   }
   std::optional<FrameGt> LoadFrameGtIfPresent(const FrameId& id) const override {
-    const std::string path = AnnotationPath(id);
-    std::optional<MatFile> file = MatFile::OpenIfPresent(path);
+    std::optional<MatFile> file = MatFile::OpenIfPresent(AnnotationPath(id));
     if (!file) return std::nullopt;
-    return FrameGtFromYcbvMeta(ReadYcbvMeta(*file), id, path, classes_.size(), rotations_);
+    return FrameGtFromFile(*file, id);
   }
 
   std::vector<Eigen::Vector3d> LoadModelPoints(int class_index) const override {
@@ -72,6 +71,10 @@ class YcbvDataset : public Dataset {
   }
 
  private:
+  FrameGt FrameGtFromFile(MatFile& file, const FrameId& id) const {
+    return FrameGtFromYcbvMeta(ReadYcbvMeta(file), id, file.path(), classes_.size(), rotations_);
+  }
+
   std::string root_;
   ObjectClasses classes_;
   std::vector<FrameId> keyframes_;

@@ -143,10 +143,12 @@ struct ModelIndex::Tree {
   std::vector<uint32_t> original;  // leaf order -> index into points()
   std::vector<uint32_t> leaves;    // the leaf nodes, in leaf order
   uint32_t max_leaf_points = 0;
-  // The leaves' ranges and their boxes as coordinate arrays (leaf order; the boxes padded to a
-  // multiple of 4 with empty boxes) for the flat pass of MeanNearestDistance; empty when the
-  // tree has more than kFlatLeaves leaves (the walk is used then).
-  std::vector<uint32_t> leaf_begin, leaf_end;
+  // For the flat pass of MeanNearestDistance: where each leaf starts in leaf order (the leaves
+  // tile the points in order, so leaf l is [leaf_start[l], leaf_start[l + 1]); one more entry,
+  // the point count) and the leaves' boxes as coordinate arrays (leaf order, padded to a
+  // multiple of 4 with empty boxes); empty when the tree has more than kFlatLeaves leaves (the
+  // walk is used then).
+  std::vector<uint32_t> leaf_start;
   std::vector<double> leaf_lo0, leaf_lo1, leaf_lo2, leaf_hi0, leaf_hi1, leaf_hi2;
   const model_index_kernels::Kernels* kernels = nullptr;
 
@@ -315,8 +317,8 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
     }
     for (size_t l = 0; l < tree.leaves.size(); ++l) {
       const Node& node = tree.nodes[tree.leaves[l]];
-      tree.leaf_begin.push_back(node.begin);
-      tree.leaf_end.push_back(node.end);
+      POSEBENCH_CHECK(node.begin == (l == 0 ? 0 : tree.nodes[tree.leaves[l - 1]].end));
+      tree.leaf_start.push_back(node.begin);
       tree.leaf_lo0[l] = node.lo[0];
       tree.leaf_lo1[l] = node.lo[1];
       tree.leaf_lo2[l] = node.lo[2];
@@ -324,6 +326,7 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
       tree.leaf_hi1[l] = node.hi[1];
       tree.leaf_hi2[l] = node.hi[2];
     }
+    tree.leaf_start.push_back(n);
   }
   // Three more (zero) entries: the leaf kernels read whole groups of four.
   tree.p0.assign(n + 3, 0.0);
@@ -401,7 +404,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
   double* roots = scratch.roots.data();  // the nearest distance of each point of points()
   uint32_t* active = scratch.active.data();
 
-  if (kernels.flat_pass != nullptr && !tree.leaf_begin.empty()) {
+  if (kernels.flat_pass != nullptr && !tree.leaf_start.empty()) {
     const auto padded = static_cast<uint32_t>(tree.leaf_lo0.size());
     scratch.leaf_dist2.resize(padded);
     scratch.leaf_keys.resize(padded);
@@ -410,8 +413,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
     const model_index_kernels::FlatTree flat{x0,
                                              x1,
                                              x2,
-                                             tree.leaf_begin.data(),
-                                             tree.leaf_end.data(),
+                                             tree.leaf_start.data(),
                                              tree.leaf_lo0.data(),
                                              tree.leaf_lo1.data(),
                                              tree.leaf_lo2.data(),
@@ -419,7 +421,7 @@ double ModelIndex::MeanNearestDistance(const Rigid3& a_from_b) const {
                                              tree.leaf_hi1.data(),
                                              tree.leaf_hi2.data(),
                                              tree.original.data(),
-                                             static_cast<uint32_t>(tree.leaf_begin.size()),
+                                             static_cast<uint32_t>(tree.leaves.size()),
                                              padded,
                                              static_cast<uint32_t>(stride)};
     const model_index_kernels::FlatScratch flat_scratch{

@@ -2,8 +2,9 @@
 // for the AVX2 and the AVX-512 kernels. Not a header: model_index_kernels_avx2.cc and
 // model_index_kernels_avx512.cc include it inside their anonymous namespaces, after their
 // kernels, so each file instantiates its own copy with its own instruction set and inlines its
-// kernels into it (one call per pose instead of a dozen per leaf: docs/performance.md, "Seventh
-// pass on issue 12"). Plain C++ only, no std:: function or template (the header says why).
+// kernels into it (one call per pose instead of some twenty per leaf: docs/performance.md,
+// "Seventh pass on issue 12"). Plain C++ only, no std:: function or template (the header says
+// why).
 //
 // K provides the file's kernels as static members: move_leaf (MoveLeafFn), leaf_distances and
 // select_leaves (the two steps described in the header), scan_leaf, sort_keys, filter and
@@ -28,8 +29,8 @@ void FlatPass(const FlatTree& tree, const double r[12], const FlatScratch& scrat
   const double* x1 = tree.x1;
   const double* x2 = tree.x2;
   for (uint32_t query_leaf = 0; query_leaf < tree.leaves; ++query_leaf) {
-    const uint32_t begin = tree.begin[query_leaf];
-    const uint32_t m = tree.end[query_leaf] - begin;
+    const uint32_t begin = tree.start[query_leaf];
+    const uint32_t m = tree.start[query_leaf + 1] - begin;
     const uint32_t m4 = (m + 3) & ~uint32_t{3};
     double lo[3], hi[3];
     // The largest best of the leaf's queries; they are seeded with their own point (a real
@@ -43,7 +44,8 @@ void FlatPass(const FlatTree& tree, const double r[12], const FlatScratch& scrat
     const uint32_t first =
         K::leaf_distances(tree.lo0, tree.lo1, tree.lo2, tree.hi0, tree.hi1, tree.hi2,
                           tree.padded, lo, hi, c, scratch.dist2, scratch.keys);
-    bound = K::scan_leaf(x0, x1, x2, tree.begin[first], tree.end[first], q0, q1, q2, m4, best);
+    bound =
+        K::scan_leaf(x0, x1, x2, tree.start[first], tree.start[first + 1], q0, q1, q2, m4, best);
     const uint32_t num =
         K::select_leaves(scratch.dist2, scratch.keys, tree.padded, bound, scratch.selected);
     K::sort_keys(scratch.selected, num, scratch.sorted);
@@ -66,7 +68,7 @@ void FlatPass(const FlatTree& tree, const double r[12], const FlatScratch& scrat
         sbest[k] = sbest[0];
       }
       const double scanned =
-          K::scan_leaf(x0, x1, x2, tree.begin[l], tree.end[l], s0, s1, s2, count, sbest);
+          K::scan_leaf(x0, x1, x2, tree.start[l], tree.start[l + 1], s0, s1, s2, count, sbest);
       for (uint32_t k = 0; k < count; ++k) best[active[k]] = sbest[k];
       bound = others > scanned ? others : scanned;
     }

@@ -88,16 +88,15 @@ using SortKeysFn = void (*)(const uint64_t* keys, uint32_t n, uint64_t* out);
 void SortKeysByInsertion(const uint64_t* keys, uint32_t n, uint64_t* out);
 
 // A tree of few leaves, as FlatPassFn reads it: the points in leaf order (x0, x1, x2, readable up
-// to the last leaf's end rounded up to 4), `leaves` ranges [begin[l], end[l]) of at most `stride`
-// points (stride a multiple of 4), the leaves' boxes as coordinate arrays of `padded` entries
-// (leaves rounded up to 4; a padding box has lo = +inf, hi = -inf), and original[j] = the index
-// in the model's points of the point at leaf position j.
+// to the last leaf's end rounded up to 4), `leaves` ranges [start[l], start[l + 1]) that tile
+// them, of at most `stride` points each (stride a multiple of 4), the leaves' boxes as coordinate
+// arrays of `padded` entries (leaves rounded up to 4; a padding box has lo = +inf, hi = -inf), and
+// original[j] = the index in the model's points of the point at leaf position j.
 struct FlatTree {
   const double* x0;
   const double* x1;
   const double* x2;
-  const uint32_t* begin;
-  const uint32_t* end;
+  const uint32_t* start;  // leaves + 1 entries
   const double* lo0;
   const double* lo1;
   const double* lo2;
