@@ -44,8 +44,8 @@ inline double BoxBoxDist2(const Node& node, const double lo[3], const double hi[
   return d0 * d0 + d1 * d1 + d2 * d2;
 }
 
-// A balanced tree (median splits) has depth <= ceil(log2(n)) + 1 and the search stack holds at
-// most one entry per level.
+// Each split halves the node's leaves (rounded up), so the tree has depth <= ceil(log2(n)) + 1
+// and the search stack holds at most one entry per level.
 constexpr int kMaxDepth = 64;
 
 // Up to this many leaves, MeanNearestDistance finds the leaves a bucket of queries must visit
@@ -180,8 +180,13 @@ struct ModelIndex::Tree {
     for (int d = 1; d < 3; ++d) {
       if (node.hi[d] - node.lo[d] > node.hi[dim] - node.lo[dim]) dim = d;
     }
-    // Median split; ties broken by index so the partition does not depend on the library.
-    const uint32_t mid = begin + (end - begin) / 2;
+    // Split at a multiple of leaf_size near the median: the first child gets half the node's
+    // leaves (rounded up) of exactly leaf_size points, so every leaf but the last holds exactly
+    // leaf_size points (whole vectors for the kernels: docs/performance.md, "Eighth pass on
+    // issue 12"). Ties broken by index so the partition does not depend on the library.
+    const auto size = static_cast<uint32_t>(leaf_size);
+    const uint32_t node_leaves = (end - begin + size - 1) / size;
+    const uint32_t mid = begin + (node_leaves + 1) / 2 * size;
     std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                      [&](uint32_t a, uint32_t b) {
                        return points[a][dim] < points[b][dim] ||

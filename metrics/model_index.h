@@ -27,9 +27,10 @@ namespace posebench {
 enum class SimdPath { kAuto, kPortable, kAvx2, kAvx512 };
 
 struct ModelIndexOptions {
-  // Most points per KD-tree leaf; MeanNearestDistance also batches its queries by leaf (see
-  // docs/performance.md for the measured effect).
-  int leaf_size = 64;
+  // Points per KD-tree leaf: the splits fall at multiples of it, so every leaf but one holds
+  // exactly leaf_size points. MeanNearestDistance also batches its queries by leaf (see
+  // docs/performance.md for the measured effect: 40 is five vectors of eight doubles).
+  int leaf_size = 40;
   // kAvx2 on a CPU without AVX2/FMA, kAvx512 on one without AVX-512 (F and VL) fail Check().
   SimdPath simd = SimdPath::kAuto;
   bool Check(std::string* error) const;

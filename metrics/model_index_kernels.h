@@ -36,9 +36,11 @@ using FilterFn = uint32_t (*)(const double lo[3], const double hi[3], const doub
 
 // For each of the `count` queries (c0[i], c1[i], c2[i]):
 //   best[i] = min(best[i], min over j in [begin, end) of the squared distance to x_j).
-// The arrays c0, c1, c2, best hold `count` entries rounded up to a multiple of 4 (the padding
-// lanes are computed; the caller fills them with copies of query 0). Returns the largest new
-// best[i] over those lanes (the caller's bound: a max without a branch in the caller's loop).
+// The arrays c0, c1, c2, best hold `count` entries rounded up to a multiple of 4 (the caller
+// fills the padding lanes with copies of query 0, or with a best of 0; a version may compute
+// them or leave them alone: the vector ones take the last few queries one at a time, several
+// points a lane, when that is fewer vector steps). Returns the largest new best[i] over the
+// `count` queries (the caller's bound: a max without a branch in the caller's loop).
 using ScanLeafFn = double (*)(const double* x0, const double* x1, const double* x2, uint32_t begin,
                               uint32_t end, const double* c0, const double* c1, const double* c2,
                               uint32_t count, double* best);

@@ -120,10 +120,16 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
                                                   const double* x2, uint32_t begin, uint32_t end,
                                                   const double* c0, const double* c1,
                                                   const double* c2, uint32_t count, double* best) {
-  // Four queries a lane (the arrays are padded to a multiple of 4), every point of the leaf
-  // broadcast against them.
+  // Four queries a lane, every point of the leaf broadcast against them; then the last few
+  // queries (fewer than four) either as one more such group (its padding lanes computed) or one
+  // at a time against four points a lane, whichever takes fewer vector steps (as in the AVX-512
+  // scan).
+  const uint32_t points = end - begin;
+  const uint32_t rest = count & 3u;
+  const bool rest_alone = rest * ((points + 3) / 4 + 2) < points;
+  const uint32_t grouped = rest_alone ? count - rest : (count + 3) & ~uint32_t{3};
   __m256d largest = _mm256_setzero_pd();
-  for (uint32_t i = 0; i < count; i += 4) {
+  for (uint32_t i = 0; i < grouped; i += 4) {
     const __m256d v0 = _mm256_loadu_pd(c0 + i), v1 = _mm256_loadu_pd(c1 + i);
     const __m256d v2 = _mm256_loadu_pd(c2 + i);
     __m256d b = _mm256_loadu_pd(best + i);
@@ -137,6 +143,32 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
     }
     _mm256_storeu_pd(best + i, b);
     largest = _mm256_max_pd(largest, b);
+  }
+  // The lanes of the points' last group of four that lie past `end` (the arrays are readable up
+  // to the last leaf's end rounded up to 4) are replaced by +inf before the minimum.
+  const uint32_t full_end = begin + (points & ~uint32_t{3});
+  const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+  const __m256d past =
+      _mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_add_epi64(lane, _mm256_set1_epi64x(full_end)),
+                                             _mm256_set1_epi64x(static_cast<int64_t>(end) - 1)));
+  const __m256d inf = _mm256_set1_pd(__builtin_inf());
+  for (uint32_t i = grouped; i < count; ++i) {
+    // The same operations per pair, four points a lane: the minimum of the same distances.
+    const __m256d v0 = _mm256_set1_pd(c0[i]), v1 = _mm256_set1_pd(c1[i]);
+    const __m256d v2 = _mm256_set1_pd(c2[i]);
+    const auto dist2 = [&](uint32_t j) {
+      const __m256d d0 = _mm256_sub_pd(_mm256_loadu_pd(x0 + j), v0);
+      const __m256d d1 = _mm256_sub_pd(_mm256_loadu_pd(x1 + j), v1);
+      const __m256d d2 = _mm256_sub_pd(_mm256_loadu_pd(x2 + j), v2);
+      return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1)),
+                           _mm256_mul_pd(d2, d2));
+    };
+    __m256d b = _mm256_set1_pd(best[i]);
+    for (uint32_t j = begin; j < full_end; j += 4) b = _mm256_min_pd(b, dist2(j));
+    if (full_end < end) b = _mm256_min_pd(b, _mm256_blendv_pd(dist2(full_end), inf, past));
+    const double nearest = SmallestLane(b);
+    best[i] = nearest;
+    largest = _mm256_max_pd(largest, _mm256_set1_pd(nearest));
   }
   return LargestLane(largest);
 }

@@ -98,12 +98,19 @@ inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, _
                                                     const double* c0, const double* c1,
                                                     const double* c2, uint32_t count,
                                                     double* best) {
-  // Eight queries a lane, every point of the leaf broadcast against them; lanes past `count`
-  // (rounded up to 4) load best 0, which no distance lowers, and are not stored.
+  // Eight queries a lane, every point of the leaf broadcast against them; then the last few
+  // queries (fewer than eight) either as one more such group, its lanes past `count` (rounded
+  // up to 4) loading best 0, which no distance lowers, and not stored, or one at a time against
+  // eight points a lane, whichever takes fewer vector steps: a group costs one step a point, a
+  // single query one step per eight points and about two for its horizontal minimum.
+  const uint32_t points = end - begin;
   const uint32_t lanes = (count + 3) & ~uint32_t{3};
+  const uint32_t rest = count & 7u;
+  const bool rest_alone = rest * ((points + 7) / 8 + 2) < points;
+  const uint32_t grouped = rest_alone ? count - rest : lanes;
   __m512d largest = _mm512_setzero_pd();
-  for (uint32_t i = 0; i < lanes; i += 8) {
-    const __mmask8 tail = TailMask(i, lanes);
+  for (uint32_t i = 0; i < grouped; i += 8) {
+    const __mmask8 tail = TailMask(i, grouped);
     const __m512d v0 = _mm512_maskz_loadu_pd(tail, c0 + i);
     const __m512d v1 = _mm512_maskz_loadu_pd(tail, c1 + i);
     const __m512d v2 = _mm512_maskz_loadu_pd(tail, c2 + i);
@@ -118,6 +125,30 @@ inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, _
     }
     _mm512_mask_storeu_pd(best + i, tail, b);
     largest = _mm512_max_pd(largest, b);
+  }
+  // The same operations per pair for the queries taken one at a time, eight points a lane; the
+  // lanes of the last group past `end` keep the query's best: the minimum of the same distances,
+  // so the same bits.
+  const uint32_t full_end = begin + (points & ~uint32_t{7});
+  const __mmask8 last = TailMask(full_end, end);
+  for (uint32_t i = grouped; i < count; ++i) {
+    const __m512d v0 = _mm512_set1_pd(c0[i]), v1 = _mm512_set1_pd(c1[i]);
+    const __m512d v2 = _mm512_set1_pd(c2[i]);
+    const auto dist2 = [&](uint32_t j, __mmask8 valid) {
+      const __m512d d0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x0 + j), v0);
+      const __m512d d1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x1 + j), v1);
+      const __m512d d2 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x2 + j), v2);
+      return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)),
+                           _mm512_mul_pd(d2, d2));
+    };
+    __m512d b = _mm512_set1_pd(best[i]);
+    for (uint32_t j = begin; j < full_end; j += 8) {
+      b = _mm512_min_pd(b, dist2(j, static_cast<__mmask8>(0xFF)));
+    }
+    if (full_end < end) b = _mm512_mask_min_pd(b, last, b, dist2(full_end, last));
+    const double nearest = _mm512_reduce_min_pd(b);
+    best[i] = nearest;
+    largest = _mm512_max_pd(largest, _mm512_set1_pd(nearest));
   }
   return _mm512_reduce_max_pd(largest);
 }

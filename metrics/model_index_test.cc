@@ -259,5 +259,66 @@ TEST(ModelIndexKernels, SortKeysEqualsStdSort) {
   }
 }
 
+// Every kernel set's leaf scan equals the portable one for every count of queries up to 20 and
+// every leaf length up to 50 (the vector scans take the last few queries one at a time, eight or
+// four points a lane, when that is fewer steps): the same bests bit for bit and the same largest
+// one. The points just past the leaf coincide with the queries, so a scan that read them into its
+// minimum would give 0.
+TEST(ModelIndexKernels, ScanLeafEqualsPortableForEveryCountAndLength) {
+  namespace kernels = model_index_kernels;
+  std::vector<const kernels::Kernels*> sets;
+  if (kernels::Avx2Supported()) sets.push_back(&kernels::Avx2Kernels());
+  if (kernels::Avx512Supported()) sets.push_back(&kernels::Avx512Kernels());
+  if (sets.empty()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coord(-0.1, 0.1);
+  for (uint32_t count = 1; count <= 20; ++count) {
+    const uint32_t lanes = (count + 3) & ~uint32_t{3};
+    std::vector<double> c0(lanes), c1(lanes), c2(lanes), best(lanes);
+    for (uint32_t i = 0; i < lanes; ++i) {
+      const uint32_t k = i < count ? i : 0;  // padding lanes: copies of query 0
+      if (i < count) {
+        c0[i] = coord(rng);
+        c1[i] = coord(rng);
+        c2[i] = coord(rng);
+        best[i] = i % 5 == 0 ? 1e-6 : 1.0;  // some bests below every distance
+      } else {
+        c0[i] = c0[k];
+        c1[i] = c1[k];
+        c2[i] = c2[k];
+        best[i] = best[k];
+      }
+    }
+    for (uint32_t begin : {0u, 1u, 3u}) {
+      for (uint32_t length = 1; length <= 50; ++length) {
+        const uint32_t end = begin + length;
+        const uint32_t size = ((end + 3) & ~uint32_t{3}) + 8;
+        std::vector<double> x0(size), x1(size), x2(size);
+        for (uint32_t j = 0; j < size; ++j) {
+          const bool inside = j >= begin && j < end;
+          x0[j] = inside ? coord(rng) : c0[j % count];
+          x1[j] = inside ? coord(rng) : c1[j % count];
+          x2[j] = inside ? coord(rng) : c2[j % count];
+        }
+        std::vector<double> expected = best;
+        const double expected_largest = kernels::PortableKernels().scan_leaf(
+            x0.data(), x1.data(), x2.data(), begin, end, c0.data(), c1.data(), c2.data(), count,
+            expected.data());
+        for (const kernels::Kernels* set : sets) {
+          std::vector<double> got = best;
+          const double largest = set->scan_leaf(x0.data(), x1.data(), x2.data(), begin, end,
+                                                c0.data(), c1.data(), c2.data(), count, got.data());
+          EXPECT_EQ(largest, expected_largest)
+              << set->name << ", " << count << " queries, points [" << begin << ", " << end << ")";
+          for (uint32_t i = 0; i < count; ++i) {
+            EXPECT_EQ(got[i], expected[i]) << set->name << ", " << count << " queries, points ["
+                                           << begin << ", " << end << "), query " << i;
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace posebench
