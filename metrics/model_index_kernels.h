@@ -83,7 +83,7 @@ using ScatterRootsFn = void (*)(const double* best, uint32_t m, const uint32_t* 
 
 // The flat pass's n candidate keys (distinct, below 2^63: see LeafDistances), in increasing
 // order, to out. The vector versions count each key's place (its rank: how many keys are
-// smaller) with vector compares up to 32 keys and use SortKeysByInsertion beyond; the portable
+// smaller) with vector compares up to 64 keys and use SortKeysByInsertion beyond; the portable
 // kernels, which never take the flat pass, are SortKeysByInsertion. Distinct keys have one
 // order, so every version gives the same.
 using SortKeysFn = void (*)(const uint64_t* keys, uint32_t n, uint64_t* out);

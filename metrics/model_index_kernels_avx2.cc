@@ -339,18 +339,18 @@ void PointErrorsAvx2(const double* p0, const double* p1, const double* p2, uint3
 }
 
 [[gnu::always_inline]] inline void SortKeysAvx2(const uint64_t* keys, uint32_t n, uint64_t* out) {
-  if (n > 32) {
+  if (n > 64) {
     SortKeysByInsertion(keys, n, out);
     return;
   }
   // Padded with INT64_MAX, which no key is above (keys are below 2^63: signed compares order
   // them).
-  alignas(32) int64_t padded[32];
+  alignas(32) int64_t padded[64];
   const uint32_t nv = (n + 3) / 4;
   for (uint32_t k = 0; k < 4 * nv; ++k) {
     padded[k] = k < n ? static_cast<int64_t>(keys[k]) : INT64_MAX;
   }
-  __m256i v[8];
+  __m256i v[16];
   for (uint32_t k = 0; k < nv; ++k) {
     v[k] = _mm256_load_si256(reinterpret_cast<const __m256i*>(padded + 4 * k));
   }

@@ -321,13 +321,13 @@ void ScatterRootsAvx512(const double* best, uint32_t m, const uint32_t* index, d
 }
 
 [[gnu::always_inline]] inline void SortKeysAvx512(const uint64_t* keys, uint32_t n, uint64_t* out) {
-  if (n > 32) {
+  if (n > 64) {
     SortKeysByInsertion(keys, n, out);
     return;
   }
   // Lanes past n hold UINT64_MAX, which no key is above.
   const uint32_t nv = (n + 7) / 8;
-  __m512i v[4];
+  __m512i v[8];
   for (uint32_t k = 0; k < nv; ++k) {
     v[k] = _mm512_mask_loadu_epi64(_mm512_set1_epi64(-1), TailMask(8 * k, n), keys + 8 * k);
   }

@@ -226,7 +226,7 @@ TEST(ModelIndex, SimdPathFollowsTheEnvironment) {
 }
 
 // Every kernel set's sort of the flat pass's candidate keys equals std::sort, for every count up
-// to 40 (the vector rank path's limit is 32, insertion beyond and in the portable set) and up to
+// to 72 (the vector rank path's limit is 64, insertion beyond and in the portable set) and up to
 // 300 (a flat pass has at most 256 leaves), with the extreme keys.
 TEST(ModelIndexKernels, SortKeysEqualsStdSort) {
   namespace kernels = model_index_kernels;
@@ -235,8 +235,8 @@ TEST(ModelIndexKernels, SortKeysEqualsStdSort) {
   if (kernels::Avx512Supported()) sets.push_back(&kernels::Avx512Kernels());
   std::mt19937_64 rng(7);
   std::vector<uint32_t> counts;
-  for (uint32_t n = 0; n <= 40; ++n) counts.push_back(n);
-  for (uint32_t n : {63u, 64u, 65u, 200u, 255u, 256u, 257u, 300u}) counts.push_back(n);
+  for (uint32_t n = 0; n <= 72; ++n) counts.push_back(n);
+  for (uint32_t n : {200u, 255u, 256u, 257u, 300u}) counts.push_back(n);
   for (const uint32_t n : counts) {
     for (int trial = 0; trial < 20; ++trial) {
       std::vector<uint64_t> keys;
