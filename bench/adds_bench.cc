@@ -332,7 +332,7 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
-    for (int leaf_size : {8, 16, 32, 64, 128}) {
+    for (int leaf_size : {8, 16, 32, 40, 64, 128}) {
       benchmark::RegisterBenchmark(
           Name(kind, fmt::format("a_static_index_leaf/{}", leaf_size)).c_str(), BM_StaticIndex,
           kind, ModelIndexOptions{.leaf_size = leaf_size})

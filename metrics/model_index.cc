@@ -54,6 +54,12 @@ constexpr int kMaxDepth = 64;
 // walk it replaces.
 constexpr size_t kFlatLeaves = 256;
 
+// ModelIndexOptions.leaf_size = 0: leaves of 40 points (five vectors of eight doubles) for models
+// of up to kFlatLeaves * 40 = 10 240 points, which take the flat pass; 64 above, where the walk
+// measured faster with larger leaves (docs/performance.md, "Eighth pass on issue 12").
+constexpr int kSmallModelLeaf = 40;
+constexpr int kLargeModelLeaf = 64;
+
 // MeanNearestDistance's working arrays, kept per thread between calls (no allocation per pose).
 struct Scratch {
   std::vector<double> buffer;
@@ -84,9 +90,12 @@ double SumInEightLanes(const double* v, size_t n) {
 }  // namespace
 
 bool ModelIndexOptions::Check(std::string* error) const {
-  if (leaf_size < 1 || leaf_size > 1024) {
+  if (leaf_size < 0 || leaf_size > 1024) {
     if (error != nullptr) {
-      *error = fmt::format("ModelIndexOptions.leaf_size = {}: must be in [1, 1024]", leaf_size);
+      *error = fmt::format(
+          "ModelIndexOptions.leaf_size = {}: must be 0 (chosen by the model's size) or in "
+          "[1, 1024]",
+          leaf_size);
     }
     return false;
   }
@@ -151,6 +160,7 @@ struct ModelIndex::Tree {
   std::vector<uint32_t> leaf_start;
   std::vector<double> leaf_lo0, leaf_lo1, leaf_lo2, leaf_hi0, leaf_hi1, leaf_hi2;
   const model_index_kernels::Kernels* kernels = nullptr;
+  int points_per_leaf = 0;  // ModelIndexOptions.leaf_size, or the one chosen for 0
 
   uint32_t Build(const std::vector<Eigen::Vector3d>& points, std::vector<uint32_t>& order,
                  uint32_t begin, uint32_t end, int leaf_size, int depth) {
@@ -309,7 +319,10 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
   std::vector<uint32_t> order(n);
   for (uint32_t i = 0; i < n; ++i) order[i] = i;
   tree.kernels = &ChooseKernels(options.simd);
-  tree.Build(index->points_, order, 0, n, options.leaf_size, 0);
+  tree.points_per_leaf = options.leaf_size != 0               ? options.leaf_size
+                         : n <= kFlatLeaves * kSmallModelLeaf ? kSmallModelLeaf
+                                                              : kLargeModelLeaf;
+  tree.Build(index->points_, order, 0, n, tree.points_per_leaf, 0);
   tree.original = order;
   if (tree.leaves.size() <= kFlatLeaves) {
     const size_t padded = (tree.leaves.size() + 3) & ~size_t{3};
@@ -356,6 +369,8 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
 ModelIndex::~ModelIndex() = default;
 
 const char* ModelIndex::simd_path() const { return tree_->kernels->name; }
+
+int ModelIndex::leaf_size() const { return tree_->points_per_leaf; }
 
 void ModelIndex::SumPointErrors(const Rigid3& est, const Rigid3& gt, const Intrinsics& camera,
                                 double* add_sum, double* proj_sum) const {

@@ -28,9 +28,10 @@ enum class SimdPath { kAuto, kPortable, kAvx2, kAvx512 };
 
 struct ModelIndexOptions {
   // Points per KD-tree leaf: the splits fall at multiples of it, so every leaf but one holds
-  // exactly leaf_size points. MeanNearestDistance also batches its queries by leaf (see
-  // docs/performance.md for the measured effect: 40 is five vectors of eight doubles).
-  int leaf_size = 40;
+  // exactly leaf_size points. MeanNearestDistance also batches its queries by leaf. 0 chooses
+  // by the model's size: 40 (five vectors of eight doubles) up to 10 240 points, 64 above (see
+  // docs/performance.md for the measured effect).
+  int leaf_size = 0;
   // kAvx2 on a CPU without AVX2/FMA, kAvx512 on one without AVX-512 (F and VL) fail Check().
   SimdPath simd = SimdPath::kAuto;
   bool Check(std::string* error) const;
@@ -88,6 +89,8 @@ class ModelIndex {
 
   // The kernels MeanNearestDistance runs: "avx512", "avx2", "sse2" or "scalar".
   const char* simd_path() const;
+  // The tree's points per leaf (ModelIndexOptions.leaf_size, or the one chosen for 0).
+  int leaf_size() const;
 
  private:
   ModelIndex() = default;

@@ -87,8 +87,32 @@ TEST(ModelIndex, IdentityGivesZero) {
 TEST(ModelIndex, LeafSizeOptionIsChecked) {
   std::string error;
   EXPECT_TRUE(ModelIndexOptions{}.Check(&error));
-  EXPECT_FALSE(ModelIndexOptions{.leaf_size = 0}.Check(&error));
-  EXPECT_NE(error.find("leaf_size = 0"), std::string::npos);
+  EXPECT_TRUE(ModelIndexOptions{.leaf_size = 1024}.Check(&error));
+  EXPECT_FALSE(ModelIndexOptions{.leaf_size = -1}.Check(&error));
+  EXPECT_NE(error.find("leaf_size = -1"), std::string::npos);
+  EXPECT_FALSE(ModelIndexOptions{.leaf_size = 1025}.Check(&error));
+  EXPECT_NE(error.find("leaf_size = 1025"), std::string::npos);
+}
+
+// leaf_size 0 (the default) takes leaves of 40 points up to 10 240 points (256 leaves, the flat
+// pass) and of 64 above; every leaf but one holds exactly that many points.
+TEST(ModelIndex, DefaultLeafSizeFollowsTheModelSize) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 0.05);
+  const auto cloud = [&](size_t n) {
+    std::vector<Eigen::Vector3d> points(n);
+    for (auto& p : points) p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    return points;
+  };
+  EXPECT_EQ(ModelIndex::Create(cloud(2621))->leaf_size(), 40);
+  EXPECT_EQ(ModelIndex::Create(cloud(10240))->leaf_size(), 40);
+  EXPECT_EQ(ModelIndex::Create(cloud(10241))->leaf_size(), 64);
+  EXPECT_EQ(ModelIndex::Create(cloud(100), {.leaf_size = 7})->leaf_size(), 7);
+  // Exactly 40 points a leaf but one: a nearest-point query still equals brute force.
+  const auto points = cloud(2621);
+  const auto index = ModelIndex::Create(points);
+  const Rigid3 pose = RandomPose(rng, 5.0 * M_PI / 180.0, 0.01);
+  EXPECT_EQ(index->MeanNearestDistance(pose), MeanNearestDistanceBruteForce(points, pose));
 }
 
 // The acceptance test: KD-tree ADD-S equals brute force on the 21 real models, near
@@ -109,7 +133,7 @@ TEST(ModelIndex, EqualsBruteForceOnRealModels) {
       const Rigid3 pose =
           near_gt ? RandomPose(rng, 5.0 * M_PI / 180.0, 0.01) : RandomPose(rng, M_PI, 0.05);
       const double brute = MeanNearestDistanceBruteForce(points, pose);
-      for (int leaf_size : {1, 2, 7, 8, 32, 64, 200}) {
+      for (int leaf_size : {1, 2, 7, 8, 32, 40, 64, 200}) {
         const double tree =
             ModelIndex::Create(points, {.leaf_size = leaf_size})->MeanNearestDistance(pose);
         EXPECT_EQ(tree, brute) << name << " leaf " << leaf_size << " trial " << trial;
@@ -136,7 +160,7 @@ TEST(ModelIndex, VectorAndPortableKernelsAreBitIdentical) {
   std::mt19937_64 rng(12);
   for (std::string_view name : kYcbvClassNames) {
     const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");
-    for (int leaf_size : {1, 7, 64}) {
+    for (int leaf_size : {1, 7, 40, 64}) {
       const auto portable =
           ModelIndex::Create(points, {.leaf_size = leaf_size, .simd = SimdPath::kPortable});
       EXPECT_STRNE(portable->simd_path(), "avx2");
@@ -164,15 +188,15 @@ TEST(ModelIndex, VectorAndPortableKernelsAreBitIdentical) {
 }
 
 // With the vector kernels a tree of at most 256 leaves takes the flat pass over every leaf box,
-// a larger one the walk; the portable kernels always walk. 3000 points make 256 leaves of at
-// most 12 points and 512 of at most 11: both sides of the threshold give the same bits as the
-// walk and as brute force. Needs no data. Leaf sizes 1 to 9 around them cover every tail of the
+// a larger one the walk; the portable kernels always walk. 3072 points make 256 leaves of 12
+// points, 3073 make 257: both sides of the threshold give the same bits as the walk and as brute
+// force. Needs no data. Leaf sizes 1 to 9 around them cover every tail of the
 // eight-lane kernels (a leaf's queries, rounded up to 4, and the leaf count).
 TEST(ModelIndex, FlatPassAndWalkAreBitIdenticalAroundTheThreshold) {
   if (VectorPaths().empty()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
   std::mt19937_64 rng(21);
   std::normal_distribution<double> normal(0.0, 0.04);
-  std::vector<Eigen::Vector3d> points(3000);
+  std::vector<Eigen::Vector3d> points(3073);
   for (auto& p : points) p = Eigen::Vector3d(normal(rng), normal(rng), 2.0 * normal(rng));
   // Every vector path against the walk of the portable kernels and brute force, bit for bit.
   const auto compare = [&](const std::vector<Eigen::Vector3d>& cloud, int leaf_size) {
@@ -193,7 +217,8 @@ TEST(ModelIndex, FlatPassAndWalkAreBitIdenticalAroundTheThreshold) {
       }
     }
   };
-  for (int leaf_size : {11, 12}) compare(points, leaf_size);
+  compare(std::vector<Eigen::Vector3d>(points.begin(), points.begin() + 3072), 12);
+  compare(points, 12);
   // Small clouds: every leaf size from 1 to 9 on 37 points (a flat pass of 5 to 37 leaves).
   const std::vector<Eigen::Vector3d> small(points.begin(), points.begin() + 37);
   for (int leaf_size = 1; leaf_size <= 9; ++leaf_size) compare(small, leaf_size);
