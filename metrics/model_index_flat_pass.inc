@@ -39,9 +39,8 @@ void FlatPass(const FlatTree& tree, const double r[12], const FlatScratch& scrat
     const double c[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     // One pass over every leaf's box: first the leaf nearest to the queries' centre, for every
     // query (no filter: nearly all of them need it; the padding queries past m keep their best
-    // of 0 whether the scan computes them or not),
-    // then every leaf still closer to the queries' box than the bound, nearest to the centre
-    // first.
+    // of 0, whether the scan computes them or not), then every leaf still closer to the
+    // queries' box than the bound, nearest to the centre first.
     const uint32_t first =
         K::leaf_distances(tree.lo0, tree.lo1, tree.lo2, tree.hi0, tree.hi1, tree.hi2,
                           tree.padded, lo, hi, c, scratch.dist2, scratch.keys);

@@ -40,7 +40,9 @@ using FilterFn = uint32_t (*)(const double lo[3], const double hi[3], const doub
 // fills the padding lanes with copies of query 0, or with a best of 0; a version may compute
 // them or leave them alone: the vector ones take the last few queries one at a time, several
 // points a lane, when that is fewer vector steps). Returns the largest new best[i] over the
-// `count` queries (the caller's bound: a max without a branch in the caller's loop).
+// `count` queries (the caller's bound: a max without a branch in the caller's loop). x0, x1, x2
+// must be readable up to end + 3 (the AVX2 version loads a leaf's last points four at a time;
+// the lanes past end do not count).
 using ScanLeafFn = double (*)(const double* x0, const double* x1, const double* x2, uint32_t begin,
                               uint32_t end, const double* c0, const double* c1, const double* c2,
                               uint32_t count, double* best);
@@ -90,7 +92,7 @@ using SortKeysFn = void (*)(const uint64_t* keys, uint32_t n, uint64_t* out);
 void SortKeysByInsertion(const uint64_t* keys, uint32_t n, uint64_t* out);
 
 // A tree of few leaves, as FlatPassFn reads it: the points in leaf order (x0, x1, x2, readable up
-// to the last leaf's end rounded up to 4), `leaves` ranges [start[l], start[l + 1]) that tile
+// to 3 past the last leaf's end), `leaves` ranges [start[l], start[l + 1]) that tile
 // them, of at most `stride` points each (stride a multiple of 4), the leaves' boxes as coordinate
 // arrays of `padded` entries (leaves rounded up to 4; a padding box has lo = +inf, hi = -inf), and
 // original[j] = the index in the model's points of the point at leaf position j.
