@@ -145,12 +145,10 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
     largest = _mm256_max_pd(largest, b);
   }
   // The lanes of the points' last group of four that lie past `end` (the arrays are readable up
-  // to the last leaf's end rounded up to 4) are replaced by +inf before the minimum.
+  // to end + 3: see the header) are replaced by +inf before the minimum.
   const uint32_t full_end = begin + (points & ~uint32_t{3});
-  const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
-  const __m256d past =
-      _mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_add_epi64(lane, _mm256_set1_epi64x(full_end)),
-                                             _mm256_set1_epi64x(static_cast<int64_t>(end) - 1)));
+  const __m256d past = _mm256_castsi256_pd(_mm256_cmpgt_epi64(
+      _mm256_setr_epi64x(1, 2, 3, 4), _mm256_set1_epi64x(static_cast<int64_t>(end - full_end))));
   const __m256d inf = _mm256_set1_pd(__builtin_inf());
   for (uint32_t i = grouped; i < count; ++i) {
     // The same operations per pair, four points a lane: the minimum of the same distances.

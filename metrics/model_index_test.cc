@@ -95,7 +95,7 @@ TEST(ModelIndex, LeafSizeOptionIsChecked) {
 }
 
 // leaf_size 0 (the default) takes leaves of 40 points up to 10 240 points (256 leaves, the flat
-// pass) and of 64 above; every leaf but one holds exactly that many points.
+// pass) and of 64 above; a given size is kept.
 TEST(ModelIndex, DefaultLeafSizeFollowsTheModelSize) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> normal(0.0, 0.05);
