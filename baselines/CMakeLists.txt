@@ -4,7 +4,7 @@ posebench_library(posebench_baselines
   SRCS ablate.cc dump_predictor.cc predictor.cc registry.cc run.cc run_inputs.cc
     temporal_fusion.cc temporal_smoother.cc net_predictor.cc synthetic_features.cc
     videopose_transformer.cc convgru.cc
-  DEPS posebench_eval posebench_nets posebench_features posebench_loaders posebench_core
+  DEPS posebench_eval posebench_nets posebench_features posebench_loaders posebench_loaders_images posebench_core
     posebench_opencv fmt::fmt nlohmann_json::nlohmann_json)
 
 if(POSEBENCH_BUILD_TESTS)

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "baselines/run.h"
-#include "loaders/dataset.h"
+#include "loaders/dataset/dataset.h"
 
 namespace posebench::testing_support {
 

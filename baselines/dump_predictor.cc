@@ -14,7 +14,7 @@
 #include "baselines/registry.h"
 #include "core/error.h"
 #include "eval/method_spec.h"
-#include "loaders/bop_csv_dump.h"
+#include "loaders/dumps/bop_csv_dump.h"
 
 namespace posebench {
 namespace {

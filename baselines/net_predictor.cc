@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "features/frame_features.h"
-#include "loaders/dataset.h"
+#include "loaders/dataset/dataset.h"
 #include "nets/feature_dump.h"
 
 namespace posebench {

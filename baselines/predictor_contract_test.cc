@@ -6,6 +6,7 @@
 #include "baselines/baselines_testing.h"
 #include "baselines/registry.h"
 #include "baselines/synthetic_features.h"
+#include "loaders/open_dataset.h"
 
 namespace posebench {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
-#include "loaders/bop_csv_dump.h"
+#include "loaders/dumps/bop_csv_dump.h"
 
 namespace posebench {
 namespace {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "baselines/predictor.h"
-#include "loaders/dataset.h"
-#include "loaders/result_dump.h"
+#include "loaders/dataset/dataset.h"
+#include "loaders/dumps/result_dump.h"
 
 namespace posebench {
 

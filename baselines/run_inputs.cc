@@ -10,10 +10,10 @@
 #include "baselines/run.h"
 #include "core/error.h"
 #include "core/progress.h"
-#include "loaders/mat_file.h"
-#include "loaders/ycbv_dataset.h"
-#include "loaders/ycbv_images.h"
-#include "loaders/ycbv_meta.h"
+#include "loaders/images/ycbv_images.h"
+#include "loaders/mat/mat_file.h"
+#include "loaders/ycbv/ycbv_dataset.h"
+#include "loaders/ycbv/ycbv_meta.h"
 
 namespace posebench {
 namespace {

@@ -8,7 +8,8 @@
 #include "baselines/baselines_testing.h"
 #include "core/error.h"
 #include "eval/method_spec.h"
-#include "loaders/bop_csv_dump.h"
+#include "loaders/dumps/bop_csv_dump.h"
+#include "loaders/open_dataset.h"
 
 namespace posebench {
 namespace {

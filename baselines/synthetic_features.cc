@@ -6,6 +6,7 @@
 
 #include "baselines/net_predictor.h"
 #include "core/error.h"
+#include "loaders/open_dataset.h"
 #include "nets/feature_dump.h"
 #include "nets/synthetic_weights.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "loaders/dataset.h"
+#include "loaders/dataset/dataset.h"
 
 namespace posebench {
 

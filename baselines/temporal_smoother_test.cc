@@ -11,6 +11,7 @@
 #include "baselines/registry.h"
 #include "baselines/temporal_fusion.h"
 #include "core/error.h"
+#include "loaders/open_dataset.h"
 #include "tests/cli_runner.h"
 
 namespace posebench {

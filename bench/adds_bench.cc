@@ -29,7 +29,7 @@
 #include "core/object_classes.h"
 #include "core/rigid3.h"
 #include "core/test_data.h"
-#include "loaders/point_set.h"
+#include "loaders/models/point_set.h"
 #include "metrics/model_index.h"
 
 namespace posebench {

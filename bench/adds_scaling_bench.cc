@@ -34,8 +34,8 @@
 #include "bench/bench_common.h"
 #include "core/rigid3.h"
 #include "core/test_data.h"
-#include "loaders/mesh.h"
-#include "loaders/point_set.h"
+#include "loaders/models/mesh.h"
+#include "loaders/models/point_set.h"
 #include "metrics/model_index.h"
 
 namespace posebench {

@@ -16,8 +16,8 @@
 
 #include "core/test_data.h"
 #include "eval/summary.h"
-#include "loaders/dataset.h"
-#include "loaders/result_dump.h"
+#include "loaders/dataset/dataset.h"
+#include "loaders/dumps/result_dump.h"
 
 namespace posebench {
 namespace {

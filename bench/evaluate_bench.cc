@@ -21,9 +21,9 @@
 #include "core/parallel.h"
 #include "core/test_data.h"
 #include "eval/evaluate.h"
-#include "loaders/dataset.h"
-#include "loaders/mat_file.h"
-#include "loaders/result_dump.h"
+#include "loaders/dumps/result_dump.h"
+#include "loaders/mat/mat_file.h"
+#include "loaders/open_dataset.h"
 #include "metrics/model_index.h"
 
 namespace posebench {

@@ -11,13 +11,13 @@ set_property(GLOBAL PROPERTY POSEBENCH_INSTALLED_LIBRARIES "")
 
 # posebench_install_library(TARGET EXPORT_NAME): installs the static library as
 # posebench::EXPORT_NAME and the headers of the calling folder (not *_test.h, not *testing*.h)
-# under include/posebench/<folder>/.
+# under include/posebench/<folder>/, <folder> relative to the source tree (loaders/mat).
 function(posebench_install_library target export_name)
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
   install(TARGETS ${target} EXPORT posebenchTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
   list(FILTER headers EXCLUDE REGEX "(_test|testing)[^/]*\\.h$")
   list(TRANSFORM headers PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

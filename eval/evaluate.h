@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "eval/results.h"
-#include "loaders/dataset.h"
-#include "loaders/result_dump.h"
+#include "loaders/dataset/dataset.h"
+#include "loaders/dumps/result_dump.h"
 
 namespace posebench {
 

@@ -15,7 +15,7 @@
 #include "core/json_input.h"
 #include "core/json_output.h"
 #include "core/text.h"
-#include "loaders/sha256.h"
+#include "eval/sha256.h"
 
 namespace posebench {
 namespace {

@@ -11,7 +11,7 @@
 #include "core/json_output.h"
 #include "core/text.h"
 #include "eval/results.h"
-#include "loaders/sha256.h"
+#include "eval/sha256.h"
 
 namespace posebench {
 namespace {

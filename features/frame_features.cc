@@ -3,9 +3,9 @@
 #include <algorithm>
 
 #include "core/error.h"
-#include "loaders/ycbv_dataset.h"
-#include "loaders/ycbv_images.h"
-#include "loaders/ycbv_meta.h"
+#include "loaders/images/ycbv_images.h"
+#include "loaders/ycbv/ycbv_dataset.h"
+#include "loaders/ycbv/ycbv_meta.h"
 
 namespace posebench::features {
 

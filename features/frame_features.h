@@ -9,7 +9,7 @@
 
 #include "core/frame.h"
 #include "features/extractor.h"
-#include "loaders/dataset.h"
+#include "loaders/dataset/dataset.h"
 #include "nets/feature_dump.h"
 
 namespace posebench::features {

@@ -1,6 +1,6 @@
 // Hostile inputs to the loaders (docs/reliability.md, "Hostile inputs"): each must be an
 // InputError naming the file and the variable, field or line, never a crash, a hang or a huge
-// allocation. MAT files are built byte by byte (loaders/mat_bytes_testing.h; MatWriter writes
+// allocation. MAT files are built byte by byte (loaders/mat/mat_bytes_testing.h; MatWriter writes
 // only what the suite writes) and read from memory (MatFile::OpenBytes).
 #include <algorithm>
 #include <cstdint>
@@ -18,12 +18,12 @@
 #include "core/input_error_testing.h"
 #include "core/object_classes.h"
 #include "core/text.h"
-#include "loaders/bop_csv_dump.h"
-#include "loaders/bop_dataset.h"
-#include "loaders/mat_bytes_testing.h"
-#include "loaders/mat_file.h"
-#include "loaders/point_set.h"
-#include "loaders/ycbv_meta.h"
+#include "loaders/bop/bop_dataset.h"
+#include "loaders/dumps/bop_csv_dump.h"
+#include "loaders/mat/mat_bytes_testing.h"
+#include "loaders/mat/mat_file.h"
+#include "loaders/models/point_set.h"
+#include "loaders/ycbv/ycbv_meta.h"
 
 namespace posebench {
 namespace {
@@ -73,7 +73,7 @@ TEST(HostileMat, VariableClaimingTwoToTheFortyElements) {
 }
 
 // Each inner size of a char array or a cell of strings is checked against the bytes that hold
-// it before anything is allocated (loaders/mat_v5_strings.cc), compressed or not.
+// it before anything is allocated (loaders/mat/mat_v5_strings.cc), compressed or not.
 void ExpectStringsError(const std::string& element, std::initializer_list<std::string> parts) {
   for (const bool compressed : {false, true}) {
     SCOPED_TRACE(compressed ? "miCOMPRESSED" : "miMATRIX");

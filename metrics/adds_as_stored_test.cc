@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "core/test_data.h"
-#include "loaders/point_set.h"
+#include "loaders/models/point_set.h"
 #include "metrics/model_index.h"
 
 namespace posebench {

@@ -7,7 +7,7 @@
 
 #include "core/object_classes.h"
 #include "core/test_data.h"
-#include "loaders/point_set.h"
+#include "loaders/models/point_set.h"
 
 namespace posebench {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "core/object_classes.h"
 #include "core/test_data.h"
-#include "loaders/point_set.h"
+#include "loaders/models/point_set.h"
 #include "metrics/model_index_kernels.h"
 
 namespace posebench {

@@ -16,7 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "eval/method_spec.h"
-#include "loaders/dataset.h"
+#include "loaders/open_dataset.h"
 #include "python/bindings.h"
 #include "python/models.h"
 #include "synth/synth.h"
@@ -83,7 +83,7 @@ class PyDataset {
   PyDataset(const std::string& root, const std::string& layout, bool nearest_rotation) {
     py::gil_scoped_release release;
     rotations_ = nearest_rotation ? RotationMode::kNearestRotation : RotationMode::kAsStored;
-    dataset_ = cli::OpenDataset(root, layout, rotations_);
+    dataset_ = OpenDataset(root, layout, rotations_);
   }
   const Dataset& dataset() const { return *dataset_; }
 
@@ -181,7 +181,7 @@ py::list Predict(const std::string& root, const std::string& predictor,
   std::unique_ptr<Dataset> dataset;
   {
     py::gil_scoped_release release;
-    dataset = cli::OpenDataset(root, layout);
+    dataset = OpenDataset(root, layout);
     std::unique_ptr<Predictor> p = CreatePredictor(predictor, settings, *dataset, run);
     // The frames as `posebench predict --frames` takes them (docs/predictors.md).
     const std::vector<FrameId> listed = SelectFrames(*dataset, frames);

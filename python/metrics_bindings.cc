@@ -17,7 +17,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/text.h"
-#include "loaders/point_set.h"
+#include "loaders/models/point_set.h"
 #include "metrics/auc.h"
 #include "metrics/model_index.h"
 #include "metrics/pose_errors.h"

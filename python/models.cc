@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
-#include "loaders/point_set.h"
+#include "loaders/models/point_set.h"
 #include "python/arrays.h"
 
 namespace py = pybind11;

@@ -19,6 +19,6 @@ posebench_library(posebench_reports
        table_writers.cc tables.cc compare_table.cc paired_table.cc reference_values.cc
        scene_table.cc
        ${POSEBENCH_PUBLISHED_CC}
-  DEPS posebench_eval posebench_metrics posebench_core posebench_opencv
+  DEPS posebench_eval posebench_metrics posebench_loaders_images posebench_core posebench_opencv
        nlohmann_json::nlohmann_json fmt::fmt)
 posebench_install_library(posebench_reports reports)

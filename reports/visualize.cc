@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
-#include "loaders/ycbv_images.h"
+#include "loaders/images/ycbv_images.h"
 #include "reports/table_writers.h"
 
 namespace posebench {

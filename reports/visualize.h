@@ -16,8 +16,8 @@
 #include "core/camera.h"
 #include "core/rigid3.h"
 #include "eval/results.h"
-#include "loaders/dataset.h"
-#include "loaders/mesh.h"
+#include "loaders/dataset/dataset.h"
+#include "loaders/models/mesh.h"
 #include "reports/method_set.h"
 
 namespace posebench {

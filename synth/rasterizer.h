@@ -13,7 +13,7 @@
 
 #include "core/camera.h"
 #include "core/rigid3.h"
-#include "loaders/mesh.h"
+#include "loaders/models/mesh.h"
 
 namespace posebench::synth {
 

@@ -13,7 +13,7 @@
 #include "core/camera.h"
 #include "core/frame.h"
 #include "core/rigid3.h"
-#include "loaders/mesh.h"
+#include "loaders/models/mesh.h"
 #include "synth/rasterizer.h"
 
 namespace posebench::synth {

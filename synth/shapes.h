@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "loaders/mesh.h"
+#include "loaders/models/mesh.h"
 
 namespace posebench::synth {
 

@@ -13,7 +13,7 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/version.h"
-#include "loaders/mesh.h"
+#include "loaders/models/mesh.h"
 #include "synth/formats.h"
 #include "synth/methods.h"
 #include "synth/random.h"

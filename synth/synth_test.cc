@@ -8,8 +8,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "loaders/dataset.h"
-#include "loaders/result_dump.h"
+#include "loaders/dumps/result_dump.h"
+#include "loaders/open_dataset.h"
 
 namespace posebench::synth {
 namespace {

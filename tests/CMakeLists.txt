@@ -120,6 +120,6 @@ add_dependencies(shard_e2e_test posebench)
 # equality with the ground truth, a pixel hash, the command end to end.
 posebench_test(visualize_e2e_test
   SRCS visualize_e2e_test.cc
-  DEPS posebench_test_support posebench_synth posebench_reports posebench_eval posebench_opencv
+  DEPS posebench_test_support posebench_synth posebench_reports posebench_eval posebench_loaders_images posebench_opencv
   LABELS e2e)
 add_dependencies(visualize_e2e_test posebench)

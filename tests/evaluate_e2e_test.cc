@@ -12,8 +12,8 @@
 
 #include "core/object_classes.h"
 #include "eval/results.h"
-#include "loaders/dataset.h"
-#include "loaders/mat_file.h"
+#include "loaders/mat/mat_file.h"
+#include "loaders/open_dataset.h"
 #include "metrics/auc.h"
 #include "metrics/diameter.h"
 #include "tests/cli_runner.h"

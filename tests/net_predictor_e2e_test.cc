@@ -15,6 +15,7 @@
 #include "baselines/synthetic_features.h"
 #include "cli_runner.h"
 #include "core/error.h"
+#include "loaders/open_dataset.h"
 #include "nets/feature_dump.h"
 #include "nets/synthetic_weights.h"
 #include "nets/windows.h"

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/results.h"
-#include "loaders/bop_csv_dump.h"
-#include "loaders/mat_file.h"
-#include "loaders/ycbv_meta.h"
+#include "loaders/dumps/bop_csv_dump.h"
+#include "loaders/mat/mat_file.h"
+#include "loaders/ycbv/ycbv_meta.h"
 #include "tests/cli_runner.h"
 
 namespace posebench {

@@ -23,8 +23,8 @@
 #include "core/text.h"
 #include "eval/evaluate.h"
 #include "eval/method_spec.h"
-#include "loaders/dataset.h"
-#include "loaders/mat_file.h"
+#include "loaders/mat/mat_file.h"
+#include "loaders/open_dataset.h"
 
 namespace posebench {
 namespace {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/evaluate.h"
-#include "loaders/dataset.h"
+#include "loaders/open_dataset.h"
 #include "metrics/auc.h"
 #include "synth/synth.h"
 #include "tests/cli_runner.h"

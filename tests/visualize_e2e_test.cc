@@ -13,9 +13,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eval/evaluate.h"
-#include "loaders/dataset.h"
-#include "loaders/sha256.h"
-#include "loaders/ycbv_images.h"
+#include "eval/sha256.h"
+#include "loaders/images/ycbv_images.h"
+#include "loaders/open_dataset.h"
 #include "reports/method_set.h"
 #include "reports/visualize.h"
 #include "synth/synth.h"

@@ -15,6 +15,7 @@
 #include "core/text.h"
 #include "core/version.h"
 #include "eval/summary.h"
+#include "loaders/open_dataset.h"
 #include "reports/table_writers.h"
 #include "reports/tables.h"
 #include "tools/command.h"

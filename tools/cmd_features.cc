@@ -16,6 +16,7 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "features/frame_features.h"
+#include "loaders/open_dataset.h"
 #include "tools/command.h"
 #include "tools/evaluate_run.h"
 #include "tools/predict_run.h"

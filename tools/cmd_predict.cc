@@ -11,6 +11,7 @@
 #include "baselines/registry.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "loaders/open_dataset.h"
 #include "tools/command.h"
 #include "tools/evaluate_run.h"
 #include "tools/predict_run.h"

@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "loaders/open_dataset.h"
 #include "reports/html_report.h"
 #include "reports/method_set.h"
 #include "reports/tables.h"

@@ -9,9 +9,9 @@
 
 #include "core/error.h"
 #include "core/object_classes.h"
-#include "loaders/dataset.h"
-#include "loaders/manifest.h"
-#include "loaders/ycbv_meta.h"
+#include "eval/manifest.h"
+#include "loaders/dataset/dataset.h"
+#include "loaders/ycbv/ycbv_meta.h"
 #include "tools/command.h"
 
 namespace posebench::cli {

@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "loaders/open_dataset.h"
 #include "reports/method_set.h"
 #include "reports/visualize.h"
 #include "tools/command.h"

@@ -9,7 +9,7 @@
 #include "baselines/synthetic_features.h"
 #include "core/atomic_file.h"
 #include "core/json_output.h"
-#include "loaders/dataset.h"
+#include "loaders/open_dataset.h"
 #include "nets/synthetic_weights.h"
 
 namespace posebench::cli {

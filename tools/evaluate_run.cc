@@ -12,26 +12,10 @@
 #include "core/version.h"
 #include "eval/merge.h"
 #include "eval/method_spec.h"
+#include "loaders/open_dataset.h"
 #include "tools/flags.h"
 
 namespace posebench::cli {
-
-std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout,
-                                     RotationMode rotations) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(root, ec)) throw InputError(root, "", "--dataset: expected a folder");
-  std::string chosen = layout;
-  if (chosen == "auto") {
-    chosen = (!fs::is_directory(fs::path(root) / "data", ec) &&
-              fs::is_directory(fs::path(root) / "test", ec))
-                 ? "bop"
-                 : "ycbv";
-  }
-  if (chosen == "ycbv") return OpenYcbvDataset(root, rotations);
-  if (chosen == "bop") return OpenBopDataset(root, "test", rotations);
-  throw UsageError(fmt::format("--layout: expected ycbv, bop or auto, got '{}'", layout));
-}
 
 namespace {
 

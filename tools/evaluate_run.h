@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "eval/evaluate.h"
-#include "loaders/dataset.h"
+#include "loaders/open_dataset.h"
 
 namespace posebench::cli {
 
@@ -25,8 +25,6 @@ struct EvaluateRequest {
   EvaluateOptions options;
 };
 
-std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout,
-                                     RotationMode rotations = RotationMode::kAsStored);
 // Fills every field of the results file but provenance.command_line (the caller's: the CLI's
 // command line, or the Python call).
 ResultsFile RunEvaluation(const EvaluateRequest& request);

@@ -12,7 +12,7 @@
 
 #include "baselines/run.h"
 #include "eval/shard.h"
-#include "loaders/dataset.h"
+#include "loaders/dataset/dataset.h"
 
 namespace posebench::cli {
 

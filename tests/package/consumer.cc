@@ -9,8 +9,8 @@
 #include "core/version.h"
 #include "eval/evaluate.h"
 #include "eval/method_spec.h"
-#include "loaders/dataset.h"
-#include "loaders/point_set.h"
+#include "loaders/models/point_set.h"
+#include "loaders/open_dataset.h"
 #include "metrics/model_index.h"
 #include "synth/synth.h"
 

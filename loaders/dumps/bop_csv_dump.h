@@ -1,0 +1,38 @@
+// BOP19 result CSV (bop_toolkit docs/bop_challenge_2019.md, "Format of results"):
+//   scene_id,im_id,obj_id,score,R,t,time
+// one line per estimate after the header line, R 9 numbers row-major and t 3 numbers in mm,
+// both space-separated; time in seconds (-1 when unknown). Millimetres become metres here.
+// OpenBopCsvDump (loaders/dumps/result_dump.h) serves these rows per frame. docs/formats-bop.md.
+#pragma once
+
+#include <istream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/frame.h"
+#include "loaders/dumps/result_dump.h"
+
+namespace posebench {
+
+struct BopCsvRow {
+  FrameId id;         // {scene_id, im_id}
+  Estimate estimate;  // class_index = obj_id; origin "<source> line N"
+  double time_s = -1.0;
+};
+
+// The header line is required. A rotation that is not one within kRotationTolerance
+// (non-orthonormal, det < 0, NaN) is kept as an invalid estimate (Estimate::pose.defect), not an
+// error; the others are used as stored (bop_toolkit's convention) or, with
+// RotationMode::kNearestRotation, replaced by the nearest rotation. Anything else malformed
+// throws InputError naming `source`, the line and the column, and what was expected.
+std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
+                                  RotationMode rotations = RotationMode::kAsStored);
+std::vector<BopCsvRow> ReadBopCsv(const std::string& path,
+                                  RotationMode rotations = RotationMode::kAsStored);
+
+// The stream overload of OpenBopCsvDump; PathFor() returns `source`.
+std::unique_ptr<ResultDump> OpenBopCsvDump(std::istream& in, const std::string& source,
+                                           RotationMode rotations = RotationMode::kAsStored);
+
+}  // namespace posebench

@@ -1,0 +1,199 @@
+// MATLAB MAT files: v5, compressed or not, through posebench's own reader
+// (loaders/mat/mat_v5_reader.h); v4 and v7.3 (where matio reads them) through matio, hidden from
+// every other header. Readers read ONE named variable at a time (matio's Mat_VarRead), so a
+// large variable nobody asks for (YCB-Video's `vertmap`, 480x640x3 float in every -meta.mat) is
+// never decompressed. MatWriter writes MAT v5 files in the formats the loaders read.
+//
+// Array order is MATLAB's, column-major: element (i, j, k) of a d0 x d1 x d2 array is
+// values[i + d0 * (j + d1 * k)]. Every function that takes or returns a flat array says so.
+//
+// Thread safety: a MatFile / MatWriter is used by one thread at a time; different objects may be
+// used from different threads at once.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace posebench {
+
+// The MATLAB class of a variable.
+enum class MatClass {
+  kDouble,
+  kSingle,
+  kInt8,
+  kUint8,
+  kInt16,
+  kUint16,
+  kInt32,
+  kUint32,
+  kInt64,
+  kUint64,
+  kChar,
+  kCell,
+  kStruct,
+  kOther,  // sparse, function handles, objects, ...
+};
+// "double", "single", "uint8", "char", "cell", ...
+const char* MatClassName(MatClass mat_class);
+
+// A dimension in a shape pattern that matches any size (written "N" in messages).
+inline constexpr long kAnyDim = -1;
+// The most values a numeric variable may hold (2^25, 256 MB as doubles): posebench reads poses,
+// boxes and camera data; the largest YCB-Video variable, `vertmap`, has 921600. A variable
+// declaring more is refused before its values are converted (a 64 kB compressed file can
+// inflate to 67 million bytes).
+inline constexpr size_t kMaxMatValues = size_t{1} << 25;
+
+// A real numeric variable converted to double.
+struct MatArray {
+  std::string name;
+  MatClass mat_class = MatClass::kDouble;  // the class in the file (values are converted)
+  std::vector<size_t> dims;                // as stored: rank >= 2, MATLAB drops trailing 1s
+  std::vector<double> values;              // column-major, size = product of dims
+
+  size_t numel() const { return values.size(); }
+  // Size of dimension d; 1 beyond the rank (MATLAB semantics).
+  size_t dim(size_t d) const { return d < dims.size() ? dims[d] : 1; }
+  // Column-major element access; POSEBENCH_CHECKs the bounds.
+  double At(size_t i, size_t j) const;
+  double At(size_t i, size_t j, size_t k) const;
+  // "3x4x2"
+  std::string DimsString() const;
+  // Whether the dims match `pattern` (kAnyDim matches any size). Dims beyond the array's rank
+  // count as 1, so 3x4 matches {3, 4, kAnyDim}; an array with more non-1 dims than the pattern
+  // does not match.
+  bool Matches(std::initializer_list<long> pattern) const;
+};
+
+// "3x4xN" for {3, 4, kAnyDim}.
+std::string ShapeString(std::initializer_list<long> pattern);
+// "480x640x3": dimensions as messages name them.
+std::string JoinDims(const std::vector<size_t>& dims);
+
+// An open MAT file, read only. Errors are InputError naming the path and the variable.
+class MatFile {
+ public:
+  // Throws InputError naming `path` when it does not exist or is not a readable MAT file
+  // (including a truncated header). A MAT v5 file is also checked to be complete: every
+  // top-level element's declared size must fit in the file (only the 8-byte tags are read, nothing
+  // is decompressed), so a file cut anywhere, even inside a variable nobody reads (`vertmap`), is
+  // an InputError naming the variable that is cut, its declared size and the file's size.
+  static MatFile Open(const std::string& path);
+  // The same, but nullopt when `path` does not exist or is not a regular file (any other
+  // failure still throws): one open instead of a stat and an open, for readers that treat an
+  // absent file as a missing frame (evaluation, Dataset::LoadFrameGtIfPresent).
+  static std::optional<MatFile> OpenIfPresent(const std::string& path);
+  // The same for a whole file's bytes held in memory (the stream overload: fuzzing, archives);
+  // messages name `source`.
+  static MatFile OpenBytes(std::string_view bytes, const std::string& source);
+
+  MatFile(MatFile&&) noexcept;
+  MatFile& operator=(MatFile&&) noexcept;
+  ~MatFile();
+
+  const std::string& path() const;
+
+  // Whether the file has a variable `name` (reads variable headers only, never data).
+  bool Has(const std::string& name);
+  // Names of all variables, in file order (headers only, never data).
+  std::vector<std::string> VariableNames();
+  // The class of variable `name`; InputError when absent.
+  MatClass ClassOf(const std::string& name);
+
+  // Reads variable `name`, which must be a real (not complex, not sparse) numeric array of any
+  // class (double, single, (u)int8..64, logical), converted to double. InputError when absent
+  // (listing the variables present), of another class, or when its data is truncated/corrupt.
+  MatArray ReadNumeric(const std::string& name);
+  // Same, then checks the class (one of `classes`, any numeric class when empty) and the shape
+  // (MatArray::Matches). Message: "<path>: variable 'poses': expected 3x4xN double, got 3x3
+  // double".
+  MatArray ReadNumeric(const std::string& name, std::initializer_list<long> shape,
+                       std::initializer_list<MatClass> classes = {});
+  // A char array: 1xL (or Lx1) gives one string; an MxL char matrix gives its M rows.
+  // A cell array of char arrays gives its elements (column-major); an empty element (MATLAB's
+  // [] or '') is "". Rows of a char matrix have MATLAB's trailing-space padding removed.
+  // Characters are ASCII (one byte, or one UTF-16 unit, each). InputError for anything else,
+  // and for any inner size its stored bytes cannot hold (checked before allocating).
+  std::vector<std::string> ReadStrings(const std::string& name);
+  // A single string (a 1xL char array, or a cell with one string).
+  std::string ReadString(const std::string& name);
+
+  // Names of the variables whose data was read so far (ReadNumeric, ReadStrings), in order.
+  // Tests use it to show that a reader never reads a variable it does not need.
+  const std::vector<std::string>& variables_read() const;
+
+ private:
+  struct Impl;
+  explicit MatFile(std::unique_ptr<Impl> impl);
+  // nullopt only when `absent` is given and set (the path is absent).
+  static std::optional<MatFile> Open(std::unique_ptr<Impl> impl, bool* absent);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Throws InputError(file, "variable '<name>'", "expected <what>, got <values>") when any value
+// of `array` is NaN or infinite.
+void RequireFinite(const std::string& file, const MatArray& array);
+
+enum class MatCompression { kNone, kZlib };
+
+// Writes a MAT v5 file (as MATLAB's `save -v7` / scipy's savemat: what every YCB-Video tool
+// reads). The file is written to "<path>.tmp-<pid>" and renamed onto `path` by Close(), so a
+// failed or abandoned write never leaves half a file. Missing parent folders are created.
+//
+// Every Write* takes the values in column-major (MATLAB) order and the dims (rank >= 1; rank 1
+// {n} is stored as 1 x n, MATLAB's row vector). values.size() must equal the product of dims
+// (POSEBENCH_CHECK: a program error, not a data error). Variable names must be valid MATLAB
+// identifiers and unique within the file (checked).
+//
+// Example, a 2x3 double matrix [1 2 3; 4 5 6]:
+//   MatWriter out = MatWriter::Create("a.mat", MatCompression::kZlib);
+//   out.WriteDouble("m", std::vector<double>{1, 4, 2, 5, 3, 6}, {2, 3});
+//   out.Close();
+class MatWriter {
+ public:
+  // Throws InputError naming `path` when the file cannot be created.
+  static MatWriter Create(const std::string& path,
+                          MatCompression compression = MatCompression::kNone);
+
+  MatWriter(MatWriter&&) noexcept;
+  MatWriter& operator=(MatWriter&&) noexcept;
+  // Without Close(), the temporary file is removed and `path` is untouched.
+  ~MatWriter();
+
+  void WriteDouble(const std::string& name, std::span<const double> column_major,
+                   std::vector<size_t> dims);
+  void WriteSingle(const std::string& name, std::span<const float> column_major,
+                   std::vector<size_t> dims);
+  void WriteInt32(const std::string& name, std::span<const int32_t> column_major,
+                  std::vector<size_t> dims);
+  void WriteUint8(const std::string& name, std::span<const uint8_t> column_major,
+                  std::vector<size_t> dims);
+  void WriteUint16(const std::string& name, std::span<const uint16_t> column_major,
+                   std::vector<size_t> dims);
+  // Converts `column_major` doubles to `mat_class` (kDouble, kSingle, kInt32, kUint8, kUint16)
+  // and writes them; integer classes round to nearest and POSEBENCH_CHECK the range.
+  void WriteNumeric(const std::string& name, MatClass mat_class,
+                    std::span<const double> column_major, std::vector<size_t> dims);
+  // A 1 x L char array (ASCII).
+  void WriteString(const std::string& name, std::string_view text);
+  // A cell array of 1 x L char arrays with dims `dims` (default 1 x n), elements column-major.
+  void WriteStringCell(const std::string& name, const std::vector<std::string>& texts,
+                       std::vector<size_t> dims = {});
+
+  // Finishes the file and renames it onto the target path; InputError when that fails.
+  void Close();
+  const std::string& path() const;
+
+ private:
+  struct Impl;
+  explicit MatWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace posebench

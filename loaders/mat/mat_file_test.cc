@@ -1,0 +1,461 @@
+#include "loaders/mat/mat_file.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+
+#include <sys/stat.h>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <matio.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/input_error_testing.h"
+#include "loaders/mat/mat_bytes_testing.h"
+
+namespace posebench {
+namespace {
+
+std::string TestDir() {
+  const auto dir = std::filesystem::path(testing::TempDir()) / "mat_file_test";
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+using testing_support::ExpectInputError;
+
+class MatWriterRoundTrip : public testing::TestWithParam<MatCompression> {};
+
+TEST_P(MatWriterRoundTrip, EveryTypeReadsBack) {
+  const std::string path = TestDir() + "/round_trip.mat";
+  {
+    MatWriter out = MatWriter::Create(path, GetParam());
+    // [1 2 3; 4 5 6] column-major.
+    out.WriteDouble("d", std::vector<double>{1, 4, 2, 5, 3, 6}, {2, 3});
+    out.WriteSingle("s", std::vector<float>{0.5f, -1.25f}, {2});
+    out.WriteInt32("i", std::vector<int32_t>{-1, 7, 2147483647}, {3, 1});
+    out.WriteUint8("u8", std::vector<uint8_t>{0, 255}, {1, 2});
+    out.WriteUint16("u16", std::vector<uint16_t>{10000}, {1, 1});
+    std::vector<double> cube(3 * 4 * 2);
+    for (size_t n = 0; n < cube.size(); ++n) cube[n] = static_cast<double>(n);
+    out.WriteDouble("cube", cube, {3, 4, 2});
+    out.WriteNumeric("as_u8", MatClass::kUint8, std::vector<double>{1.0, 21.0}, {2, 1});
+    out.WriteDouble("empty", std::vector<double>{}, {0, 7});
+    out.WriteString("text", "0048/000001");
+    out.WriteStringCell("names", {"a", "bc", ""});
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  EXPECT_EQ(file.VariableNames(), (std::vector<std::string>{"d", "s", "i", "u8", "u16", "cube",
+                                                            "as_u8", "empty", "text", "names"}));
+  const MatArray d = file.ReadNumeric("d");
+  EXPECT_EQ(d.mat_class, MatClass::kDouble);
+  EXPECT_EQ(d.DimsString(), "2x3");
+  EXPECT_EQ(d.At(0, 2), 3.0);
+  EXPECT_EQ(d.At(1, 0), 4.0);
+  const MatArray s = file.ReadNumeric("s");
+  EXPECT_EQ(s.mat_class, MatClass::kSingle);
+  EXPECT_EQ(s.DimsString(), "1x2");
+  EXPECT_EQ(s.values, (std::vector<double>{0.5, -1.25}));
+  const MatArray i = file.ReadNumeric("i", {3, 1}, {MatClass::kInt32});
+  EXPECT_EQ(i.values, (std::vector<double>{-1, 7, 2147483647}));
+  EXPECT_EQ(file.ReadNumeric("u8").mat_class, MatClass::kUint8);
+  EXPECT_EQ(file.ReadNumeric("u8").values, (std::vector<double>{0, 255}));
+  EXPECT_EQ(file.ReadNumeric("u16", {1, 1}, {MatClass::kUint16}).values[0], 10000.0);
+  const MatArray cube = file.ReadNumeric("cube", {3, 4, kAnyDim});
+  EXPECT_EQ(cube.DimsString(), "3x4x2");
+  EXPECT_EQ(cube.At(2, 3, 1), 2 + 3 * (3 + 4 * 1));
+  EXPECT_EQ(file.ReadNumeric("as_u8").values, (std::vector<double>{1, 21}));
+  EXPECT_EQ(file.ReadNumeric("as_u8").mat_class, MatClass::kUint8);
+  const MatArray empty = file.ReadNumeric("empty");
+  EXPECT_EQ(empty.DimsString(), "0x7");
+  EXPECT_EQ(empty.numel(), 0u);
+  EXPECT_EQ(file.ReadString("text"), "0048/000001");
+  EXPECT_EQ(file.ClassOf("text"), MatClass::kChar);
+  EXPECT_EQ(file.ReadStrings("names"), (std::vector<std::string>{"a", "bc", ""}));
+  EXPECT_TRUE(file.Has("cube"));
+  EXPECT_FALSE(file.Has("nope"));
+}
+
+// Variables before, across and after the reader's 16 KiB read-ahead window, and one larger than
+// it (read past the window, as a -meta.mat's poses after its vertmap), in any order of reads.
+TEST_P(MatWriterRoundTrip, VariablesAroundTheReadAheadWindowReadBack) {
+  const std::string path = TestDir() + "/window.mat";
+  auto values = [](size_t n, double scale) {
+    std::vector<double> v(n);
+    for (size_t i = 0; i < n; ++i) v[i] = scale * std::sin(static_cast<double>(i) + scale);
+    return v;
+  };
+  MatWriter out = MatWriter::Create(path, GetParam());
+  out.WriteDouble("small", values(3, 1.0), {3, 1});
+  out.WriteDouble("pad", values(1000, 2.0), {1000, 1});     // 8 KB
+  out.WriteDouble("across", values(1200, 3.0), {1200, 1});  // 9.6 KB: from ~8 KB to ~18 KB
+  out.WriteDouble("large", values(6000, 4.0), {6000, 1});   // 48 KB: larger than the window
+  out.WriteDouble("after", values(12, 5.0), {3, 4});
+  out.Close();
+  for (const bool forward : {true, false}) {
+    MatFile file = MatFile::Open(path);
+    const std::vector<std::string> names = {"small", "pad", "across", "large", "after"};
+    for (size_t k = 0; k < names.size(); ++k) {
+      const size_t i = forward ? k : names.size() - 1 - k;
+      const MatArray a = file.ReadNumeric(names[i]);
+      const std::vector<size_t> sizes = {3, 1000, 1200, 6000, 12};
+      EXPECT_EQ(a.values, values(sizes[i], static_cast<double>(i + 1))) << names[i];
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Compression, MatWriterRoundTrip,
+                         testing::Values(MatCompression::kNone, MatCompression::kZlib));
+
+TEST(MatWriter, SameContentGivesIdenticalBytes) {
+  auto write = [](const std::string& path) {
+    MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
+    out.WriteDouble("x", std::vector<double>{1, 2, 3}, {3, 1});
+    out.WriteString("t", "abc");
+    out.Close();
+  };
+  write(TestDir() + "/same_a.mat");
+  write(TestDir() + "/same_b.mat");
+  EXPECT_EQ(ReadFileToString(TestDir() + "/same_a.mat"),
+            ReadFileToString(TestDir() + "/same_b.mat"));
+}
+
+TEST(MatWriter, AbandonedWriterLeavesNoFile) {
+  const std::string path = TestDir() + "/abandoned.mat";
+  std::filesystem::remove(path);
+  {
+    MatWriter out = MatWriter::Create(path);
+    out.WriteDouble("x", std::vector<double>{1}, {1, 1});
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  for (const auto& entry : std::filesystem::directory_iterator(TestDir())) {
+    EXPECT_EQ(entry.path().string().find("abandoned.mat.tmp"), std::string::npos);
+  }
+}
+
+TEST(MatArray, MatchesTreatsTrailingDimsAsOne) {
+  MatArray a;
+  a.dims = {3, 4};
+  a.values.resize(12);
+  EXPECT_TRUE(a.Matches({3, 4}));
+  EXPECT_TRUE(a.Matches({3, 4, kAnyDim}));
+  EXPECT_TRUE(a.Matches({3, 4, 1}));
+  EXPECT_FALSE(a.Matches({3, 4, 2}));
+  EXPECT_FALSE(a.Matches({4, 3}));
+  a.dims = {3, 4, 2};
+  a.values.resize(24);
+  EXPECT_FALSE(a.Matches({3, 4}));
+  EXPECT_TRUE(a.Matches({kAnyDim, kAnyDim, kAnyDim}));
+  EXPECT_EQ(ShapeString({3, 4, kAnyDim}), "3x4xN");
+}
+
+TEST(MatFileErrors, MissingFile) {
+  ExpectInputError([] { MatFile::Open(TestDir() + "/does_not_exist.mat"); },
+                   {"does_not_exist.mat", "cannot open"});
+}
+
+// OpenIfPresent: nullopt for what Open calls absent (no such path, a folder, a FIFO: refused
+// without waiting for a writer), the file for a present one, and every other failure thrown.
+TEST(MatFile, OpenIfPresentTellsAbsentFromBroken) {
+  const std::string dir = TestDir() + "/if_present";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/folder.mat");
+  const std::string fifo = dir + "/fifo.mat";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& absent : {dir + "/none.mat", dir + "/folder.mat", fifo,
+                                    dir + "/none/inside.mat", dir + "/folder.mat/inside.mat"}) {
+    EXPECT_FALSE(MatFile::OpenIfPresent(absent).has_value()) << absent;
+    ExpectInputError([&] { MatFile::Open(absent); },
+                     {absent, "cannot open file (it does not exist or is not a regular file)"});
+  }
+  const std::string loop = dir + "/loop.mat";
+  std::filesystem::create_symlink(loop, loop);
+  EXPECT_FALSE(MatFile::OpenIfPresent(loop).has_value());
+
+  const std::string present = dir + "/present.mat";
+  MatWriter out = MatWriter::Create(present, MatCompression::kZlib);
+  out.WriteDouble("x", std::vector<double>{1, 2, 3}, {3, 1});
+  out.Close();
+  std::optional<MatFile> file = MatFile::OpenIfPresent(present);
+  ASSERT_TRUE(file.has_value());
+  EXPECT_EQ(file->ReadNumeric("x").values, (std::vector<double>{1, 2, 3}));
+
+  const std::string text = dir + "/text.mat";
+  WriteFileAtomically(text, [](std::ostream& o) {
+    for (int i = 0; i < 50; ++i) o << "not a MAT file\n";
+  });
+  ExpectInputError([&] { MatFile::OpenIfPresent(text); }, {text, "expected a MAT file"});
+}
+
+TEST(MatFileErrors, NotAMatFile) {
+  const std::string path = TestDir() + "/not_a_mat.mat";
+  WriteFileAtomically(path, [](std::ostream& out) {
+    for (int i = 0; i < 50; ++i) out << "this is a text file, not a MAT file\n";
+  });
+  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+}
+
+TEST(MatFileErrors, EmptyFile) {
+  const std::string path = TestDir() + "/empty.mat";
+  WriteFileAtomically(path, [](std::ostream&) {});
+  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+}
+
+// Truncating a compressed file inside a variable's data: the header still opens, reading the
+// variable fails with its name.
+TEST(MatFileErrors, TruncatedFile) {
+  for (MatCompression compression : {MatCompression::kZlib, MatCompression::kNone}) {
+    const std::string full = TestDir() + "/full.mat";
+    {
+      MatWriter out = MatWriter::Create(full, compression);
+      out.WriteDouble("first", std::vector<double>{1, 2}, {1, 2});
+      std::vector<double> big(5000);
+      for (size_t i = 0; i < big.size(); ++i) big[i] = std::sin(static_cast<double>(i));
+      out.WriteDouble("poses", big, {1000, 5});
+      out.Close();
+    }
+    const std::string bytes = ReadFileToString(full);
+    const std::string path = TestDir() + "/truncated.mat";
+    WriteFileAtomically(path,
+                        [&](std::ostream& out) { out << bytes.substr(0, bytes.size() * 2 / 3); });
+    ExpectInputError(
+        [&] {
+          MatFile file = MatFile::Open(path);
+          file.ReadNumeric("poses");
+        },
+        {path, "variable 'poses'"});
+    // A file cut inside its 128-byte header is not a MAT file.
+    WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, 60); });
+    ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+  }
+}
+
+// Issue 9: a truncation anywhere is an error when the file is opened, even when only a variable
+// nobody reads is cut, and the message names the variable that is cut, its declared size and
+// the file's size.
+TEST(MatFileErrors, TruncationInAnUnreadVariableIsAnError) {
+  for (MatCompression compression : {MatCompression::kZlib, MatCompression::kNone}) {
+    const std::string full = TestDir() + "/unread_full.mat";
+    {
+      MatWriter out = MatWriter::Create(full, compression);
+      out.WriteDouble("poses", std::vector<double>{1, 2, 3}, {1, 3});
+      std::vector<float> big(20000);
+      for (size_t i = 0; i < big.size(); ++i) big[i] = std::sin(static_cast<float>(i));
+      out.WriteSingle("vertmap", big, {100, 200});
+      out.Close();
+    }
+    const std::string bytes = ReadFileToString(full);
+    const std::string path = TestDir() + "/unread_cut.mat";
+    // Cut inside vertmap's data, then inside its 8-byte tag (poses' element is 48 bytes
+    // uncompressed and shorter compressed, so byte 180 is past it in both cases).
+    for (const size_t keep : {bytes.size() - 100, size_t{128 + 3}}) {
+      WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, keep); });
+      const std::string where =
+          keep > 200 ? "variable 'vertmap'" : "element 1 (cut inside its header";
+      ExpectInputError([&] { MatFile::Open(path); },
+                       {path, where, "truncated", fmt::format("the file has {} bytes", keep)});
+    }
+    WriteFileAtomically(path,
+                        [&](std::ostream& out) { out << bytes.substr(0, bytes.size() - 100); });
+    try {
+      MatFile::Open(path);
+      ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).find("poses"), std::string::npos) << e.what();
+    }
+    // The complete file still opens and reads.
+    MatFile file = MatFile::Open(full);
+    EXPECT_EQ(file.ReadNumeric("poses").numel(), 3u);
+  }
+}
+
+// Corrupt dimensions (a 2x3 double patched to 2147483647 x 2147483647) are an InputError, not
+// an attempt to allocate 4.6e18 values.
+TEST(MatFileErrors, CorruptDimensionsAreAnInputError) {
+  const std::string path = TestDir() + "/corrupt_dims.mat";
+  {
+    MatWriter out = MatWriter::Create(path, MatCompression::kNone);
+    out.WriteDouble("m", std::vector<double>{1, 4, 2, 5, 3, 6}, {2, 3});
+    out.Close();
+  }
+  std::string bytes = ReadFileToString(path);
+  // 128-byte header, miMATRIX tag (8), array flags (16), dims tag (8): dims data at 160.
+  ASSERT_GT(bytes.size(), 168u);
+  for (size_t i = 160; i < 168; ++i) bytes[i] = static_cast<char>(i % 4 == 3 ? 0x7f : 0xff);
+  WriteFileAtomically(path, [&](std::ostream& out) { out << bytes; });
+  MatFile file = MatFile::Open(path);
+  ExpectInputError([&] { file.ReadNumeric("m"); }, {path, "variable 'm'", "expected"});
+}
+
+TEST(MatFileErrors, MissingVariableListsThePresentOnes) {
+  const std::string path = TestDir() + "/missing_var.mat";
+  {
+    MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
+    out.WriteDouble("rois", std::vector<double>(7), {1, 7});
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  ExpectInputError([&] { file.ReadNumeric("poses_icp"); },
+                   {path, "variable 'poses_icp'", "no such variable", "rois"});
+}
+
+TEST(MatFileErrors, WrongClassAndShape) {
+  const std::string path = TestDir() + "/wrong.mat";
+  {
+    MatWriter out = MatWriter::Create(path);
+    out.WriteDouble("poses", std::vector<double>(9), {3, 3});
+    out.WriteString("text", "abc");
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  ExpectInputError(
+      [&] {
+        file.ReadNumeric("poses", {3, 4, kAnyDim}, {MatClass::kDouble});
+      },
+      {path + ": variable 'poses': expected 3x4xN double, got 3x3 double"});
+  ExpectInputError(
+      [&] {
+        file.ReadNumeric("poses", {3, 3}, {MatClass::kSingle});
+      },
+      {"variable 'poses'", "expected 3x3 single, got 3x3 double"});
+  ExpectInputError([&] { file.ReadNumeric("text"); },
+                   {"variable 'text'", "expected a real numeric array, got 1x3 char"});
+  ExpectInputError([&] { file.ReadString("poses"); },
+                   {"variable 'poses'", "expected a char array", "got 3x3 double"});
+}
+
+TEST(MatFileErrors, NonFinite) {
+  MatArray a;
+  a.name = "poses";
+  a.dims = {1, 2};
+  a.values = {1.0, std::numeric_limits<double>::quiet_NaN()};
+  ExpectInputError([&] { RequireFinite("f.mat", a); },
+                   {"f.mat: variable 'poses': expected finite values", "element 2"});
+}
+
+TEST(MatFile, CellOfStringsIsSeveralStrings) {
+  const std::string path = TestDir() + "/cell_of_strings.mat";
+  {
+    MatWriter out = MatWriter::Create(path);
+    out.WriteStringCell("c", {"0048/000001", "0048/000002"}, {2, 1});
+    out.Close();
+  }
+  MatFile file = MatFile::Open(path);
+  EXPECT_EQ(file.ReadStrings("c"), (std::vector<std::string>{"0048/000001", "0048/000002"}));
+  ExpectInputError([&] { file.ReadString("c"); }, {"variable 'c'", "expected one string"});
+}
+
+// The strings of char or cell variable `name` as matio reads them (the reader MatFile used for
+// MAT v5 char and cell arrays before loaders/mat/mat_v5_strings.cc): rows of a char matrix with
+// trailing spaces removed, a 1xL or Lx1 char one string, a cell its elements' strings.
+std::vector<std::string> MatioStrings(const std::string& path, const std::string& name) {
+  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  if (mat == nullptr) return {"<matio cannot open the file>"};
+  matvar_t* var = Mat_VarRead(mat, name.c_str());
+  const auto rows = [](const matvar_t& v) {
+    const size_t m = v.dims[0], n = v.dims[1];
+    std::string chars(m * n, ' ');
+    for (size_t i = 0; i < m * n; ++i) {
+      chars[i] = v.data_size == 2 ? static_cast<char>(static_cast<const uint16_t*>(v.data)[i])
+                                  : static_cast<const char*>(v.data)[i];
+    }
+    if (m == 1 || n == 1) return std::vector<std::string>{chars};
+    std::vector<std::string> out(m);
+    for (size_t r = 0; r < m; ++r) {
+      for (size_t c = 0; c < n; ++c) out[r] += chars[r + m * c];
+      out[r].erase(out[r].find_last_not_of(' ') + 1);
+    }
+    return out;
+  };
+  std::vector<std::string> out;
+  if (var != nullptr && var->class_type == MAT_C_CHAR) out = rows(*var);
+  if (var != nullptr && var->class_type == MAT_C_CELL) {
+    for (size_t i = 0; i < var->dims[0] * var->dims[1]; ++i) {
+      const matvar_t* cell = Mat_VarGetCell(var, static_cast<int>(i));
+      out.push_back(cell != nullptr && cell->class_type == MAT_C_CHAR ? rows(*cell).at(0) : "?");
+    }
+  }
+  Mat_VarFree(var);
+  Mat_Close(mat);
+  return out;
+}
+
+// Our reader against matio on char and cell variables as matio (MatWriter), MATLAB and scipy
+// write them: every char encoding, char matrices, cells of 1xL and Lx1 elements, compressed or
+// not. (No MAT file under POSEBENCH_DATA has char or cell variables: data/ycbv/README.md.)
+TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
+  using namespace mat_bytes;  // NOLINT(google-build-using-namespace)
+  const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
+      {"utf8", {"0048/000001"}},
+      {"u8", {"a b"}},
+      {"u16", {"abcde"}},
+      {"utf16", {"xyz"}},
+      {"rows", {"ab", "cde"}},
+      {"column", {"abc"}},
+      {"cell", {"a", "bc", "0048/000002"}},
+      {"cell21", {"0048/000003", "0048/000004"}},
+      {"writer_text", {"0048/000001"}},
+      {"writer_cell", {"p", "", "qr s"}}};
+  const std::vector<std::string> elements = {
+      CharRow("utf8", kMiUtf8, "0048/000001"), CharRow("u8", kMiUint8, "a b"),
+      CharRow("u16", kMiUint16, "abcde"), CharRow("utf16", kMiUtf16, "xyz"),
+      // ["ab "; "cde"], column-major.
+      Variable("rows", kCharClass, {2, 3}, Chars(kMiUint16, "acbd e")),
+      Variable("column", kCharClass, {3, 1}, Chars(kMiUtf8, "abc")),
+      Variable("cell", kCellClass, {1, 3},
+               CharRow("", kMiUtf8, "a") + CharRow("", kMiUint16, "bc") +
+                   CharRow("", kMiUtf16, "0048/000002")),
+      Variable("cell21", kCellClass, {2, 1},
+               Variable("", kCharClass, {11, 1}, Chars(kMiUtf8, "0048/000003")) +
+                   CharRow("", kMiUint8, "0048/000004"))};
+  for (const MatCompression compression : {MatCompression::kNone, MatCompression::kZlib}) {
+    const bool zlib = compression == MatCompression::kZlib;
+    const std::string written = TestDir() + (zlib ? "/strings_z.mat" : "/strings.mat");
+    {
+      MatWriter out = MatWriter::Create(written, compression);
+      out.WriteString("writer_text", "0048/000001");
+      out.WriteStringCell("writer_cell", {"p", "", "qr s"}, {3, 1});
+      out.Close();
+    }
+    std::string bytes = ReadFileToString(written);
+    for (const std::string& e : elements) bytes += zlib ? Compressed(e) : e;
+    const std::string path = TestDir() + (zlib ? "/strings_all_z.mat" : "/strings_all.mat");
+    WriteFileAtomically(path, [&](std::ostream& out) { out << bytes; });
+    MatFile file = MatFile::Open(path);
+    for (const auto& [name, strings] : expected) {
+      SCOPED_TRACE(name + (zlib ? " (compressed)" : ""));
+      EXPECT_EQ(file.ReadStrings(name), strings);
+      EXPECT_EQ(MatioStrings(path, name), strings);
+    }
+  }
+}
+
+// What matio refused and MATLAB writes: an empty cell element (a miMATRIX of 0 bytes) and a 0x0
+// char ('') in a cell are empty strings; a 0x0 char variable is no strings, a 1x0 one "".
+TEST(MatFileStrings, EmptyElementsAreEmptyStrings) {
+  using namespace mat_bytes;  // NOLINT(google-build-using-namespace)
+  std::string empty_element;
+  Put32(empty_element, 14);
+  Put32(empty_element, 0);
+  const std::string cell =
+      Variable("c", kCellClass, {1, 3},
+               empty_element + Variable("", kCharClass, {0, 0}, "") + CharRow("", kMiUtf8, "x"));
+  for (const bool zlib : {false, true}) {
+    MatFile file = MatFile::OpenBytes(
+        MatBytes({zlib ? Compressed(cell) : cell, Variable("none", kCharClass, {0, 0}, ""),
+                  CharRow("blank", kMiUtf8, "")}),
+        "e.mat");
+    EXPECT_EQ(file.ReadStrings("c"), (std::vector<std::string>{"", "", "x"}));
+    EXPECT_EQ(file.ReadStrings("none"), std::vector<std::string>{});
+    EXPECT_EQ(file.ReadString("blank"), "");
+    EXPECT_EQ(file.variables_read(), (std::vector<std::string>{"c", "none", "blank"}));
+  }
+}
+
+}  // namespace
+}  // namespace posebench
