@@ -30,17 +30,6 @@ struct SequenceFrames {
 std::vector<SequenceFrames> ScheduleFrames(const std::vector<FrameId>& frames, int step,
                                            const std::string& source);
 
-// `--frames all`: every frame of every sequence of the dataset's default frames, from the first
-// present frame number up to the first absent one (YCB-Video numbers frames 1, 2, ...).
-std::vector<FrameId> AllFrames(const Dataset& dataset);
-
-// `--frames` of predict, ablate and features (and posebench.predict): "" or "keyframes" (the
-// dataset's default frames), "all" (AllFrames) or a frame-list file (ReadFrameList). InputError
-// naming the list when it selects no frame.
-std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames);
-// The `--frames` value as messages and provenance name it ("" is "keyframes").
-std::string FramesLabel(const std::string& frames);
-
 // `--boxes`: "gt" (each ground-truth instance's box: the bounding box of its model points
 // projected with the true pose, score 1) or "posecnn:DIR" (the `rois`
 // [batch, cls, x1, y1, x2, y2, score] of DIR/%06d.mat, by keyframe position).

@@ -161,32 +161,6 @@ std::vector<SequenceFrames> ScheduleFrames(const std::vector<FrameId>& frames, i
   return out;
 }
 
-std::vector<FrameId> AllFrames(const Dataset& dataset) {
-  std::vector<int> scenes;
-  for (const FrameId& id : dataset.DefaultFrames()) {
-    if (scenes.empty() || scenes.back() != id.scene) scenes.push_back(id.scene);
-  }
-  std::sort(scenes.begin(), scenes.end());
-  scenes.erase(std::unique(scenes.begin(), scenes.end()), scenes.end());
-  std::vector<FrameId> out;
-  for (int scene : scenes) {
-    int frame = 0;
-    while (frame <= 1 && !dataset.HasFrame({scene, frame})) ++frame;
-    while (dataset.HasFrame({scene, frame})) out.push_back({scene, frame++});
-  }
-  return out;
-}
-
-std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames) {
-  std::vector<FrameId> listed = frames.empty() || frames == "keyframes" ? dataset.DefaultFrames()
-                                : frames == "all"                       ? AllFrames(dataset)
-                                                                        : ReadFrameList(frames);
-  if (listed.empty()) throw InputError(FramesLabel(frames), "", "a non-empty frame list");
-  return listed;
-}
-
-std::string FramesLabel(const std::string& frames) { return frames.empty() ? "keyframes" : frames; }
-
 std::unique_ptr<BoxSource> OpenBoxSource(const std::string& spec, const Dataset& dataset) {
   if (spec == "gt") return std::make_unique<GtBoxes>(dataset);
   if (spec.rfind("posecnn:", 0) == 0 && spec.size() > 8) {

@@ -16,11 +16,11 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "eval/method_spec.h"
+#include "eval/run_evaluation.h"
 #include "loaders/open_dataset.h"
 #include "python/bindings.h"
 #include "python/models.h"
 #include "synth/synth.h"
-#include "tools/evaluate_run.h"
 
 namespace py = pybind11;
 

@@ -1,4 +1,4 @@
-// posebench.evaluate, load_results and gate: the CLI's evaluation (tools/evaluate_run.h) and
+// posebench.evaluate, load_results and gate: the CLI's evaluation (eval/run_evaluation.h) and
 // gate (gate/gate.h) over Python objects. Results cross as the results file's JSON
 // (docs/results-format.md), converted generically, so every field flows through.
 #include <memory>
@@ -12,11 +12,12 @@
 
 #include "core/error.h"
 #include "eval/results.h"
+#include "eval/run_evaluation.h"
 #include "gate/gate.h"
 #include "gate/gate_config.h"
 #include "gate/gate_report.h"
+#include "loaders/open_dataset.h"
 #include "python/bindings.h"
-#include "tools/evaluate_run.h"
 
 namespace py = pybind11;
 
@@ -68,7 +69,7 @@ py::object Evaluate(const std::string& dataset, const py::object& methods,
                     bool by_scene, const std::string& duplicates,
                     const std::string& invalid_estimates, bool allow_missing, bool nearest_rotation,
                     int threads) {
-  cli::EvaluateRequest request;
+  EvaluateRequest request;
   request.dataset = dataset;
   request.layout = layout;
   request.frames = frames;
@@ -95,7 +96,7 @@ py::object Evaluate(const std::string& dataset, const py::object& methods,
   ResultsFile results;
   {
     py::gil_scoped_release release;
-    results = cli::RunEvaluation(request);
+    results = RunEvaluation(request);
   }
   results.provenance.command_line = "python: " + call;
   return ResultsToPython(results);

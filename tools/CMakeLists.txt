@@ -1,9 +1,6 @@
 # Option helpers of the commands (choices with suggestions, Check() errors under flag names).
 posebench_library(posebench_cli_flags SRCS flags.cc DEPS posebench_core CLI11::CLI11)
 posebench_test(cli_flags_test SRCS flags_test.cc DEPS posebench_cli_flags)
-# The evaluation behind `posebench evaluate`, shared with the Python module (python/).
-posebench_library(posebench_evaluate_run SRCS evaluate_run.cc
-  DEPS posebench_eval posebench_loaders posebench_cli_flags fmt::fmt)
 
 add_executable(posebench
   main.cc
@@ -12,7 +9,7 @@ add_executable(posebench
   cmd_ablate.cc cmd_predict.cc cmd_predictors.cc predict_run.cc demo_heads.cc
   cmd_features.cc)
 target_compile_options(posebench PRIVATE ${POSEBENCH_WARNINGS})
-target_link_libraries(posebench PRIVATE posebench_evaluate_run posebench_eval posebench_loaders
+target_link_libraries(posebench PRIVATE posebench_eval posebench_loaders
   posebench_metrics posebench_core posebench_cli_flags CLI11::CLI11 fmt::fmt)
 target_link_libraries(posebench PRIVATE posebench_gate)
 target_link_libraries(posebench PRIVATE posebench_synth)

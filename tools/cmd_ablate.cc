@@ -19,7 +19,6 @@
 #include "reports/table_writers.h"
 #include "reports/tables.h"
 #include "tools/command.h"
-#include "tools/evaluate_run.h"
 #include "tools/predict_run.h"
 
 namespace posebench::cli {

@@ -3,13 +3,78 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <ostream>
+
+#include <fmt/format.h>
 
 #include "core/atomic_file.h"
+#include "eval/run_evaluation.h"
 #include "tools/command.h"
-#include "tools/evaluate_run.h"
 #include "tools/flags.h"
 
 namespace posebench::cli {
+
+namespace {
+
+const FlagNames& EvaluateFlagNames() {
+  static const FlagNames names = FlagNames()
+                                     .Add("summary.max_threshold", "--max-threshold")
+                                     .Add("threads", "--threads")
+                                     .Add("duplicate_policy", "--duplicates")
+                                     .Add("allow_missing", "--allow-missing")
+                                     .Add("invalid_is_error", "--invalid-estimates")
+                                     .Add("summary.bootstrap.resamples", "--bootstrap")
+                                     .Add("summary.bootstrap.block_frames", "--bootstrap-block")
+                                     .Add("summary.bootstrap.confidence", "--confidence");
+  return names;
+}
+
+void PrintSummary(const ResultsFile& results, std::ostream& out) {
+  out << fmt::format("{} x100, max threshold {} m\n", AucKindLabel(results.options.auc_kind),
+                     results.options.max_threshold);
+  out << fmt::format("{:<24} {:>7} {:>7} {:>8} {:>8} {:>10}\n", "method", "n", "misses", "ADD",
+                     "ADD-S", "ADD(-S)");
+  for (const MethodResult& m : results.methods) {
+    const SummaryRow& all = m.summary.rows.at(kAllObjects);
+    out << fmt::format("{:<24} {:>7} {:>7} {:>8.2f} {:>8.2f} {:>10.2f}\n", m.name, all.n,
+                       all.misses, all.add_auc, all.adds_auc, all.add_or_adds_auc);
+    if (!all.ci.empty()) {
+      const BootstrapOptions& b = results.options.bootstrap;
+      std::string line;
+      for (SummaryMetric metric :
+           {SummaryMetric::kAddAuc, SummaryMetric::kAddsAuc, SummaryMetric::kAddOrAddsAuc}) {
+        const ConfidenceInterval& ci = all.ci.at(metric);
+        line += fmt::format("  {} [{:.2f}, {:.2f}]", SummaryMetricLabel(metric), ci.lo, ci.hi);
+      }
+      out << fmt::format("  {:g}% CI ({} {} resamples):{}\n", 100.0 * b.confidence, b.resamples,
+                         BootstrapUnitName(b.unit), line);
+    }
+    const MethodEvents& e = m.events;
+    if (e.duplicates + e.ignored_estimates + e.invalid_estimates + e.missing_frames > 0) {
+      out << fmt::format(
+          "  events: {} duplicates, {} ignored (class not in frame), {} invalid, "
+          "{} missing frames\n",
+          e.duplicates, e.ignored_estimates, e.invalid_estimates, e.missing_frames);
+    }
+  }
+  const ResultsProvenance& p = results.provenance;
+  if (p.shard) {
+    out << fmt::format(
+        "shard {}/{}: {} sequences, {} frames (a partial: posebench merge joins "
+        "the shards)\n",
+        p.shard->index, p.shard->count, p.shard->sequences.size(), p.shard->frames.size());
+  }
+  if (p.missing_frames > 0) {
+    out << fmt::format(
+        "{} of {} frames of the list are missing from the dataset and were skipped "
+        "(--allow-missing): their ground-truth instances cannot be known, so they are in no n "
+        "and ALL is over fewer instances than the full list has (first: {}; all listed in the "
+        "results file's provenance.missing_frame_list)\n",
+        p.missing_frames, p.frame_count, p.missing_frame_list.front());
+  }
+}
+
+}  // namespace
 
 Command EvaluateCommand() {
   return {"evaluate", "evaluate one or more methods' results against a dataset",
@@ -24,8 +89,8 @@ Command EvaluateCommand() {
                 ->check(OneOf({"auto", "ycbv", "bop"}, "layout"))
                 ->capture_default_str();
             app.add_option("--frames", request->frames,
-                           "frame list file (SSSS/FFFFFF lines) or 'keyframes' (the dataset's "
-                           "image_sets/keyframe.txt)")
+                           "frame list file (SSSS/FFFFFF lines), 'keyframes' (the dataset's "
+                           "image_sets/keyframe.txt) or 'all' (every frame of their sequences)")
                 ->default_str("keyframes");
             app.add_option("--method", request->methods,
                            "NAME=FORMAT:PATH[:OPTION]; FORMAT posecnn, densefusion, bop, "
@@ -108,6 +173,8 @@ Command EvaluateCommand() {
               request->options.duplicate_policy = ParseDuplicatePolicy(request->duplicates);
               request->options.invalid_is_error = request->invalid_estimates == "error";
               request->options.progress = *quiet ? nullptr : &std::cerr;
+              // Usage errors first, under the flags' names, before any file is read.
+              CheckOptions(request->options, EvaluateFlagNames());
               ResultsFile results = RunEvaluation(*request);
               results.provenance.command_line = CommandLine();
               WriteFileAtomically(*out, [&](std::ostream& os) { WriteResultsJson(results, os); });

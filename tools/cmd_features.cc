@@ -18,7 +18,6 @@
 #include "features/frame_features.h"
 #include "loaders/open_dataset.h"
 #include "tools/command.h"
-#include "tools/evaluate_run.h"
 #include "tools/predict_run.h"
 
 namespace posebench::cli {

@@ -13,7 +13,6 @@
 #include "core/error.h"
 #include "loaders/open_dataset.h"
 #include "tools/command.h"
-#include "tools/evaluate_run.h"
 #include "tools/predict_run.h"
 
 namespace posebench::cli {

@@ -12,7 +12,6 @@
 #include "reports/method_set.h"
 #include "reports/tables.h"
 #include "tools/command.h"
-#include "tools/evaluate_run.h"
 
 namespace posebench::cli {
 namespace {

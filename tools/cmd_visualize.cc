@@ -17,7 +17,6 @@
 #include "reports/method_set.h"
 #include "reports/visualize.h"
 #include "tools/command.h"
-#include "tools/evaluate_run.h"
 #include "tools/flags.h"
 
 namespace posebench::cli {

@@ -15,6 +15,7 @@
 
 #include "core/frame.h"
 #include "core/object_classes.h"
+#include "loaders/dataset/frame_list.h"
 
 namespace posebench {
 
@@ -58,10 +59,5 @@ class Dataset {
   // such information (the YCB-Video layout, or a BOP copy without models_info.json).
   virtual std::optional<std::vector<int>> SymmetricClasses() const { return std::nullopt; }
 };
-
-// A list of "SSSS/FFFFFF" lines (image_sets/keyframe.txt or a user's subset); blank lines are
-// skipped; anything else is an InputError naming the line.
-std::vector<FrameId> ReadFrameList(std::istream& in, const std::string& source);
-std::vector<FrameId> ReadFrameList(const std::string& path);
 
 }  // namespace posebench

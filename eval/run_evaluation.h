@@ -1,16 +1,15 @@
-// The evaluation that `posebench evaluate` runs, shared with the Python module
-// (posebench.evaluate, python/): library posebench_evaluate_run (tools/evaluate_run.cc).
+// The evaluation that `posebench evaluate` runs, from a request as the CLI and the Python module
+// (posebench.evaluate) take it: method specs, the frame list, the dataset's layout.
 #pragma once
 
 #include <memory>
-#include <ostream>
 #include <string>
 #include <vector>
 
 #include "eval/evaluate.h"
 #include "loaders/open_dataset.h"
 
-namespace posebench::cli {
+namespace posebench {
 
 struct EvaluateRequest {
   std::string dataset;
@@ -26,8 +25,8 @@ struct EvaluateRequest {
 };
 
 // Fills every field of the results file but provenance.command_line (the caller's: the CLI's
-// command line, or the Python call).
+// command line, or the Python call). UsageError for options that break a rule (naming the
+// options field: the CLI checks them under its flag names first), InputError for bad data.
 ResultsFile RunEvaluation(const EvaluateRequest& request);
-void PrintSummary(const ResultsFile& results, std::ostream& out);
 
-}  // namespace posebench::cli
+}  // namespace posebench
