@@ -2,18 +2,12 @@
 # predictor) and each predictor in its own file.
 posebench_library(posebench_baselines
   SRCS ablate.cc dump_predictor.cc predictor.cc registry.cc run.cc run_inputs.cc
-    temporal_fusion.cc temporal_smoother.cc net_predictor.cc synthetic_features.cc
-    videopose_transformer.cc convgru.cc
+    temporal_fusion.cc temporal_smoother.cc net_predictor.cc
   DEPS posebench_eval posebench_nets posebench_features posebench_loaders posebench_loaders_images posebench_core
     posebench_opencv fmt::fmt nlohmann_json::nlohmann_json)
 
-if(POSEBENCH_BUILD_TESTS)
-  posebench_library(posebench_baselines_testing
-    SRCS baselines_testing.cc
-    DEPS posebench_baselines posebench_synth posebench_test_support)
-endif()
 posebench_test(baselines_test
   SRCS predictor_contract_test.cc registry_test.cc run_test.cc temporal_smoother_test.cc
-  DEPS posebench_baselines posebench_baselines_testing
+  DEPS posebench_baselines posebench_testing_baselines
   TSAN)
 posebench_install_library(posebench_baselines baselines)

@@ -3,15 +3,16 @@
 // bounded state (StateSize stays within a window per object class on a long sequence).
 #include <gtest/gtest.h>
 
-#include "baselines/baselines_testing.h"
 #include "baselines/registry.h"
-#include "baselines/synthetic_features.h"
 #include "loaders/open_dataset.h"
+#include "synth/heads/synthetic_features.h"
+#include "tests/support/baselines_testing.h"
 
 namespace posebench {
 namespace {
 
 using testing_support::DumpSettings;
+using testing_support::NetPredictorTestSettings;
 using testing_support::RunOn;
 
 // Settings that make each registered predictor run on the synthetic dataset. A predictor added

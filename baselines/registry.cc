@@ -2,22 +2,42 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "baselines/net_predictor.h"
 #include "core/error.h"
 #include "core/text.h"
 
 namespace posebench {
 namespace {
 
+// The network heads run natively over dumped backbone features or an ONNX backbone
+// (baselines/net_predictor.h, nets/, docs/feature-dump.md): one predictor per head kind.
+PredictorInfo NetPredictorInfo(std::string name, std::string help, nets::HeadKind kind) {
+  return {std::move(name), std::move(help), NetPredictorOptions(kind),
+          [kind](const PredictorContext& c) { return CreateNetPredictor(kind, c); }};
+}
+
 // The table: one line per predictor (a file may contribute several, e.g. one per dump format).
 std::vector<PredictorInfo> MakeTable() {
   std::vector<PredictorInfo> table = DumpPredictorInfos();
   table.push_back(TemporalSmootherInfo());
-  table.push_back(VideoPoseTransformerPredictorInfo());
-  table.push_back(ConvGruPredictorInfo());
+  // The VideoPose temporal transformer head and pose regressor (nets/videopose_transformer.h).
+  table.push_back(NetPredictorInfo(
+      "videopose_transformer",
+      "VideoPose GPT-2 temporal head + pose regressor over a feature dump or an ONNX backbone "
+      "(--set weights= and features= or backbone=)",
+      nets::HeadKind::kTransformer));
+  // The paper's ConvGRU video baseline: stacked ConvGRU cells + the pose regressor over ROI
+  // feature maps (nets/convgru.h).
+  table.push_back(NetPredictorInfo(
+      "convgru",
+      "ConvGRU video baseline + pose regressor over a feature dump of ROI maps or an ONNX "
+      "backbone (--set weights= and features= or backbone=)",
+      nets::HeadKind::kConvGru));
   return table;
 }
 

@@ -13,10 +13,8 @@
 namespace posebench {
 
 // Each predictor file defines one of these; registry.cc lists them in a table.
-std::vector<PredictorInfo> DumpPredictorInfos();    // one per evaluate format (dump_predictor.cc)
-PredictorInfo TemporalSmootherInfo();               // temporal_smoother.cc
-PredictorInfo VideoPoseTransformerPredictorInfo();  // videopose_transformer.cc
-PredictorInfo ConvGruPredictorInfo();               // convgru.cc
+std::vector<PredictorInfo> DumpPredictorInfos();  // one per evaluate format (dump_predictor.cc)
+PredictorInfo TemporalSmootherInfo();             // temporal_smoother.cc
 
 // Every registered predictor, in the order of `posebench predictors`.
 const std::vector<PredictorInfo>& Predictors();

@@ -5,11 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include "baselines/baselines_testing.h"
 #include "core/error.h"
 #include "eval/method_spec.h"
 #include "loaders/dumps/bop_csv_dump.h"
 #include "loaders/open_dataset.h"
+#include "tests/support/baselines_testing.h"
 
 namespace posebench {
 namespace {

@@ -7,12 +7,12 @@
 
 #include <gtest/gtest.h>
 
-#include "baselines/baselines_testing.h"
 #include "baselines/registry.h"
 #include "baselines/temporal_fusion.h"
 #include "core/error.h"
 #include "loaders/open_dataset.h"
-#include "tests/cli_runner.h"
+#include "tests/support/baselines_testing.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

@@ -24,13 +24,13 @@ endif()
 
 posebench_bench(nets_bench
   SRCS nets_bench.cc
-  DEPS posebench_nets fmt::fmt)
+  DEPS posebench_nets posebench_synth_heads fmt::fmt)
 
 # Backbone + head (docs/performance.md): the small fixture backbone, and a VGG16-sized one with
 # random weights exported at bench time (needs Debian's python3-torch; never stored).
 posebench_bench(features_bench
   SRCS features_bench.cc
-  DEPS posebench_features posebench_nets)
+  DEPS posebench_features posebench_nets posebench_synth_heads)
 target_compile_definitions(features_bench PRIVATE
   POSEBENCH_SMALL_BACKBONE="${PROJECT_SOURCE_DIR}/tests/data/features/small_backbone.onnx"
   POSEBENCH_VGG16_BACKBONE="${CMAKE_CURRENT_BINARY_DIR}/vgg16_random.onnx")

@@ -28,9 +28,9 @@
 #include "bench/bench_common.h"
 #include "core/object_classes.h"
 #include "core/rigid3.h"
-#include "core/test_data.h"
 #include "loaders/models/point_set.h"
 #include "metrics/model_index.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -284,12 +284,12 @@ int main(int argc, char** argv) {
   using namespace posebench;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-  const auto ycbv_dir = RealYcbvDir();
+  const auto ycbv_dir = testing_support::RealYcbvDir();
   if (!ycbv_dir) {
     fmt::print(
         "adds_bench: real data absent ({}/ycbv not found); set POSEBENCH_DATA to the folder "
         "holding ycbv/models/*/points.xyz (default ../shared/data). Nothing to benchmark.\n",
-        SharedDataDir());
+        testing_support::SharedDataDir());
     return 0;
   }
   if (!LoadModels(*ycbv_dir)) return 0;

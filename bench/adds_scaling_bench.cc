@@ -33,10 +33,10 @@
 
 #include "bench/bench_common.h"
 #include "core/rigid3.h"
-#include "core/test_data.h"
 #include "loaders/models/mesh.h"
 #include "loaders/models/point_set.h"
 #include "metrics/model_index.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -298,12 +298,12 @@ int main(int argc, char** argv) {
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-  const auto ycbv = RealYcbvDir();
+  const auto ycbv = testing_support::RealYcbvDir();
   if (!ycbv) {
     fmt::print(
         "adds_scaling_bench: real data absent ({}/ycbv); set POSEBENCH_DATA. Nothing to "
         "benchmark.\n",
-        SharedDataDir());
+        testing_support::SharedDataDir());
     return 0;
   }
   Load(*ycbv);

@@ -14,10 +14,10 @@
 #include <random>
 #include <set>
 
-#include "core/test_data.h"
 #include "eval/summary.h"
 #include "loaders/dataset/dataset.h"
 #include "loaders/dumps/result_dump.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -25,7 +25,7 @@ namespace {
 const std::vector<InstanceRecord>* Instances() {
   static const std::vector<InstanceRecord> instances = [] {
     std::vector<InstanceRecord> out;
-    const std::optional<std::string> ycbv = RealYcbvDir();
+    const std::optional<std::string> ycbv = testing_support::RealYcbvDir();
     if (!ycbv) return out;
     const std::vector<FrameId> keyframes = ReadFrameList(*ycbv + "/image_sets/keyframe.txt");
     const auto dump = OpenPoseCnnDump(*ycbv + "/results_PoseCNN_RSS2018", "poses", keyframes);

@@ -19,12 +19,12 @@
 
 #include "core/object_classes.h"
 #include "core/parallel.h"
-#include "core/test_data.h"
 #include "eval/evaluate.h"
 #include "loaders/dumps/result_dump.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/open_dataset.h"
 #include "metrics/model_index.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -95,7 +95,7 @@ void WriteStandIn(const std::string& ycbv, const std::string& root) {
 Setup* GetSetup() {
   static Setup* setup = [] {
     auto* s = new Setup;
-    const auto ycbv = RealYcbvDir();
+    const auto ycbv = testing_support::RealYcbvDir();
     if (!ycbv) return s;
     s->ycbv = *ycbv;
     s->dataset = (fs::temp_directory_path() / "posebench-bench-ycbv-keyframes").string();

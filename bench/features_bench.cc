@@ -15,8 +15,8 @@
 #include <opencv2/core.hpp>
 
 #include "features/extractor.h"
-#include "nets/synthetic_weights.h"
 #include "nets/temporal_head.h"
+#include "synth/heads/synthetic_weights.h"
 
 namespace posebench {
 namespace {
@@ -83,12 +83,12 @@ void Run(benchmark::State& state, const Model& model, bool with_head) {
   const std::vector<std::array<float, 4>> boxes = Boxes(n);
   std::vector<int64_t> shape;
   std::vector<float> features = extractor.Extract(image, {}, boxes, &shape);
-  nets::TransformerSizes sizes;  // the paper's head: D 768, 4 blocks, 4 heads
+  synth::TransformerSizes sizes;  // the paper's head: D 768, 4 blocks, 4 heads
   sizes.d_in = shape[0];
   nets::HeadOptions head_options;
   head_options.threads = threads;
   const nets::SafetensorsFile weights =
-      nets::SafetensorsFile::Parse(nets::RandomTransformerWeights(sizes, 1).Serialize(), "random");
+      nets::SafetensorsFile::Parse(synth::RandomTransformerWeights(sizes, 1).Serialize(), "random");
   const std::unique_ptr<nets::TemporalHead> head = nets::LoadHead(weights, head_options, nullptr);
   nets::WindowRules rules;
   rules.length = kWindow;

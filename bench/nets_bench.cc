@@ -1,5 +1,5 @@
-// The network heads at the paper's sizes with random weights (nets/synthetic_weights.h), run as
-// the predictors run them: one frame at a time, 5 objects a frame, each frame's encoder output
+// The network heads at the paper's sizes with random weights (synth/heads/synthetic_weights.h), run
+// as the predictors run them: one frame at a time, 5 objects a frame, each frame's encoder output
 // reused by later windows (transformer). Reported per benchmark: frames/s, object-windows/s and
 // GFLOP/s (multiply-adds x 2 of what the head computes, nets TemporalHead::MacsPerWindow), on
 // each SIMD path this CPU has and on 1 and 2 threads; the matrix product alone at the head's
@@ -24,8 +24,8 @@
 #include <fmt/format.h>
 
 #include "nets/kernels.h"
-#include "nets/synthetic_weights.h"
 #include "nets/temporal_head.h"
+#include "synth/heads/synthetic_weights.h"
 
 namespace posebench::nets {
 namespace {

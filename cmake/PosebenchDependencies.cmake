@@ -27,7 +27,8 @@ foreach(module core imgproc imgcodecs)
   target_link_libraries(posebench_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
 endforeach()
 
-if(POSEBENCH_BUILD_TESTS)
+# GoogleTest: the tests, and the testing library (tests/support/) the benchmarks link too.
+if(POSEBENCH_BUILD_TESTS OR POSEBENCH_BUILD_BENCH)
   find_package(GTest REQUIRED)
   include(GoogleTest)
 endif()

@@ -81,7 +81,7 @@ function(posebench_test name)
   endif()
   add_executable(${name} ${ARG_SRCS})
   target_compile_options(${name} PRIVATE ${POSEBENCH_WARNINGS})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} posebench_testing GTest::gtest GTest::gtest_main)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
@@ -98,7 +98,7 @@ function(posebench_test name)
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${ARG_LABELS}"
     # gtest_discover_tests cannot pass a list here: the other locations are compiled in as
-    # defaults (core/test_data.cc, tests/cli_runner.cc); the environment still overrides them.
+    # defaults (tests/support/test_data.cc, tests/support/cli_runner_testing.cc); the environment still overrides them.
     ENVIRONMENT "POSEBENCH_DATA=${POSEBENCH_TEST_DATA}")
 endfunction()
 
@@ -107,5 +107,5 @@ function(posebench_bench name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SRCS})
   target_compile_options(${name} PRIVATE ${POSEBENCH_WARNINGS})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} posebench_testing benchmark::benchmark)
 endfunction()

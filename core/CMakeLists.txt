@@ -1,11 +1,6 @@
 posebench_library(posebench_core
-  SRCS atomic_file.cc camera.cc cancel.cc error.cc frame.cc object_classes.cc parallel.cc progress.cc rigid3.cc test_data.cc text.cc
+  SRCS atomic_file.cc camera.cc cancel.cc error.cc frame.cc object_classes.cc parallel.cc progress.cc rigid3.cc text.cc
   DEPS Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
-
-# Defaults for tests and benchmarks run from any folder ($POSEBENCH_DATA / $POSEBENCH_FIXTURES
-# override them).
-set_source_files_properties(test_data.cc PROPERTIES COMPILE_DEFINITIONS
-  "POSEBENCH_DEFAULT_DATA=\"${POSEBENCH_TEST_DATA}\";POSEBENCH_DEFAULT_FIXTURES=\"${POSEBENCH_TEST_FIXTURES}\"")
 
 # ThreadSanitizer build: GCC's libgomp is not instrumented, so TSan would report its barriers as
 # races; ParallelFor runs the same dynamic schedule on std::thread there (core/parallel.cc).

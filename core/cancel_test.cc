@@ -12,7 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "core/progress.h"
-#include "core/test_data.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/test_data.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -30,7 +30,7 @@ TEST(ObjectClasses, ReadRejectsDuplicatesNamingTheLine) {
 }
 
 TEST(ObjectClasses, RealClassListMatchesBuiltIn) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
   const ObjectClasses real = ObjectClasses::Read(*dir + "/image_sets/classes.txt");
   EXPECT_EQ(real.names(), ObjectClasses::Ycbv().names());

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/input_error_testing.h"
+#include "tests/support/input_error_testing.h"
 
 namespace posebench {
 namespace {

@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "core/error.h"
-#include "core/test_data.h"
 #include "eval/sha256.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -246,7 +246,7 @@ TEST_F(VerifyTest, SelectAndContentChecks) {
 // manifest lists with a hash is there and intact; the 2949 meta.mat files are not (the shared
 // data has no keyframe ground truth).
 TEST(VerifyReal, SymlinkedSharedDataIsCompleteButForMetaFiles) {
-  const auto ycbv = RealYcbvDir();
+  const auto ycbv = testing_support::RealYcbvDir();
   if (!ycbv) GTEST_SKIP() << "no real YCB-Video data ($POSEBENCH_DATA/ycbv absent)";
   const fs::path root = FreshDir("real");
   const fs::path real = fs::absolute(*ycbv);

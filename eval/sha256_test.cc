@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
-#include "core/test_data.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {

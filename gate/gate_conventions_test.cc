@@ -4,12 +4,12 @@
 
 #include "core/error.h"
 #include "gate/gate.h"
-#include "gate/gate_test_util.h"
+#include "tests/support/gate_testing.h"
 
 namespace posebench {
 namespace {
 
-using gate_test::Sample;
+using testing_support::Sample;
 
 // A file with two ground-truth instances, evaluated on a 2-frame list.
 ResultsFile WithConventions() {

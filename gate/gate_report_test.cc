@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "gate/gate_test_util.h"
+#include "tests/support/gate_testing.h"
 
 namespace posebench {
 namespace {
 
-using gate_test::Sample;
+using testing_support::Sample;
 
 GateResult Regressed() {
   ResultsFile cur = Sample();
@@ -98,7 +98,7 @@ TEST(GateReport, GithubEscaping) {
 
 TEST(GateReport, NotesBecomeNotices) {
   ResultsFile cur = Sample();
-  cur.methods[0].summary.rows["061_foam_brick"] = gate_test::Row(50.0, 40.0);
+  cur.methods[0].summary.rows["061_foam_brick"] = testing_support::Row(50.0, 40.0);
   std::ostringstream out;
   WriteGateGithub(RunGate(Sample(), cur, GateOptions{}), out);
   EXPECT_EQ(out.str().rfind("::notice title=posebench gate::method 'PoseCNN': object "

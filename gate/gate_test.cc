@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "gate/gate_test_util.h"
+#include "tests/support/gate_testing.h"
 
 namespace posebench {
 namespace {
 
-using gate_test::Sample;
+using testing_support::Sample;
 
 SummaryRow& RowOf(ResultsFile& f, const std::string& object) {
   return f.methods.at(0).summary.rows.at(object);
@@ -169,7 +169,7 @@ TEST(Gate, MissingObjectIsInputError) {
 
 TEST(Gate, ExtraObjectsAndMethodsInCurrentAreNotes) {
   ResultsFile cur = Sample();
-  cur.methods[0].summary.rows["061_foam_brick"] = gate_test::Row(50.0, 40.0);
+  cur.methods[0].summary.rows["061_foam_brick"] = testing_support::Row(50.0, 40.0);
   MethodResult other = cur.methods[0];
   other.name = "PVNet";
   cur.methods.push_back(other);
@@ -257,7 +257,7 @@ TEST(Gate, ExactModeFailsOnExtraRowsAndMethods) {
   GateOptions options;
   options.exact = true;
   ResultsFile cur = Sample();
-  cur.methods[0].summary.rows["061_foam_brick"] = gate_test::Row(50.0, 40.0);
+  cur.methods[0].summary.rows["061_foam_brick"] = testing_support::Row(50.0, 40.0);
   GateResult r = RunGate(Sample(), cur, options);
   EXPECT_FALSE(r.Passed());
   EXPECT_EQ(Find(r, "061_foam_brick", "n", GateCheckKind::kExact)->reason, "not in the baseline");

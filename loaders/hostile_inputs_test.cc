@@ -1,6 +1,6 @@
 // Hostile inputs to the loaders (docs/reliability.md, "Hostile inputs"): each must be an
 // InputError naming the file and the variable, field or line, never a crash, a hang or a huge
-// allocation. MAT files are built byte by byte (loaders/mat/mat_bytes_testing.h; MatWriter writes
+// allocation. MAT files are built byte by byte (tests/support/mat_bytes_testing.h; MatWriter writes
 // only what the suite writes) and read from memory (MatFile::OpenBytes).
 #include <algorithm>
 #include <cstdint>
@@ -15,22 +15,22 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/input_error_testing.h"
 #include "core/object_classes.h"
 #include "core/text.h"
 #include "loaders/bop/bop_dataset.h"
 #include "loaders/dumps/bop_csv_dump.h"
-#include "loaders/mat/mat_bytes_testing.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/models/point_set.h"
 #include "loaders/ycbv/ycbv_meta.h"
+#include "tests/support/input_error_testing.h"
+#include "tests/support/mat_bytes_testing.h"
 
 namespace posebench {
 namespace {
 
 using testing_support::ExpectInputError;
 
-using namespace mat_bytes;  // NOLINT(google-build-using-namespace): the test's vocabulary
+using namespace testing_support;  // NOLINT(google-build-using-namespace): the test's vocabulary
 
 std::vector<double> Identity34() { return {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1}; }
 

@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "core/test_data.h"
 #include "loaders/models/point_set.h"
 #include "metrics/model_index.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -64,7 +64,7 @@ Case MakeCase(std::mt19937_64& rng, bool near_gt, double off) {
 }
 
 TEST(ModelIndex, AddsAsStoredEqualsCameraFrameBruteForce) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
   std::mt19937_64 rng(913);
   double old_path_gap = 0.0;  // relative, of the model-frame path with R_e^T as R_e^-1
@@ -99,7 +99,7 @@ TEST(ModelIndex, AddsAsStoredEqualsCameraFrameBruteForce) {
 }
 
 TEST(ModelIndex, AddsAsStoredIsTheModelFramePathForOrthonormalRotations) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
   std::mt19937_64 rng(14);
   for (const char* name : kModels) {

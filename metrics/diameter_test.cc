@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "core/object_classes.h"
-#include "core/test_data.h"
 #include "loaders/models/point_set.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -32,7 +32,7 @@ TEST(ModelDiameter, KnownShapes) {
 }
 
 TEST(ModelDiameter, EqualsBruteForceOnRealModels) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
   for (std::string_view name : kYcbvClassNames) {
     const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");

@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "core/object_classes.h"
-#include "core/test_data.h"
 #include "loaders/models/point_set.h"
 #include "metrics/model_index_kernels.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -120,7 +120,7 @@ TEST(ModelIndex, DefaultLeafSizeFollowsTheModelSize) {
 // 1e-12; since the index sums in the order of the points and the brute force does each pair's
 // operations as the kernels do, the two are equal bit for bit.)
 TEST(ModelIndex, EqualsBruteForceOnRealModels) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
   std::mt19937_64 rng(2022);
   for (std::string_view name : kYcbvClassNames) {
@@ -155,7 +155,7 @@ std::vector<std::pair<SimdPath, std::string>> VectorPaths() {
 // ground truth and for random poses.
 TEST(ModelIndex, VectorAndPortableKernelsAreBitIdentical) {
   if (VectorPaths().empty()) GTEST_SKIP() << "this CPU or build has no AVX2/FMA";
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
   std::mt19937_64 rng(12);
   for (std::string_view name : kYcbvClassNames) {

@@ -2,7 +2,7 @@
 # transformer head, the ConvGRU baseline, the feature dump and its windows.
 posebench_library(posebench_nets
   SRCS safetensors.cc kernels.cc kernels_avx2.cc ops.cc regressor.cc videopose_transformer.cc
-       convgru.cc feature_dump.cc windows.cc temporal_head.cc synthetic_weights.cc
+       convgru.cc feature_dump.cc windows.cc temporal_head.cc
   DEPS posebench_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # Only this translation unit is compiled for AVX2+FMA; nets::Gemm calls it only after
@@ -12,7 +12,7 @@ set_source_files_properties(kernels_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-
 posebench_test(nets_test
   SRCS safetensors_test.cc kernels_test.cc fixture_test.cc windows_test.cc
        videopose_transformer_test.cc
-  DEPS posebench_nets)
+  DEPS posebench_nets posebench_synth_heads)
 
 # The fixture cases once more with the portable path forced through the environment.
 if(POSEBENCH_BUILD_TESTS)

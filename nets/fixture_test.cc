@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "core/test_data.h"
 #include "nets/convgru.h"
 #include "nets/kernels.h"
 #include "nets/videopose_transformer.h"
+#include "tests/support/test_data.h"
 
 namespace posebench::nets {
 namespace {
@@ -30,7 +30,7 @@ struct FixtureSet {
 
 std::vector<FixtureSet> FindSets() {
   std::vector<FixtureSet> sets;
-  const fs::path root = SharedFixturesDir();
+  const fs::path root = testing_support::SharedFixturesDir();
   if (!fs::is_directory(root)) return sets;
   std::vector<fs::path> dirs;
   for (const auto& entry : fs::directory_iterator(root)) dirs.push_back(entry.path());
@@ -219,7 +219,8 @@ void CheckConvGru(const std::string& dir, int threads) {
 
 TEST(NetsFixture, EverySetOnEveryPath) {
   const std::vector<FixtureSet> sets = FindSets();
-  if (sets.empty()) GTEST_SKIP() << "no fixture sets under " << SharedFixturesDir();
+  if (sets.empty())
+    GTEST_SKIP() << "no fixture sets under " << testing_support::SharedFixturesDir();
   const SimdPath before = ActiveSimdPath();
   int checked = 0;
   for (SimdPath path : PathsToTest()) {
@@ -264,7 +265,7 @@ TEST(NetsFixture, WrongHeadCountIsDetected) {
     EXPECT_GT(diff, 100 * kHiddenTol) << set.dir;
     return;
   }
-  GTEST_SKIP() << "no transformer fixture under " << SharedFixturesDir();
+  GTEST_SKIP() << "no transformer fixture under " << testing_support::SharedFixturesDir();
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/input_error_testing.h"
-#include "nets/synthetic_weights.h"
+#include "synth/heads/synthetic_weights.h"
+#include "tests/support/input_error_testing.h"
 
 namespace posebench::nets {
 namespace {

@@ -1,12 +1,12 @@
 #include "nets/windows.h"
-#include "core/test_data.h"
+#include "tests/support/test_data.h"
 
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
-#include "core/input_error_testing.h"
 #include "nets/feature_dump.h"
+#include "tests/support/input_error_testing.h"
 
 namespace posebench::nets {
 namespace {

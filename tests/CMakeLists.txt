@@ -1,11 +1,9 @@
-# Shared by the end-to-end tests: runs the posebench binary ($POSEBENCH_BIN, set by CTest).
-posebench_library(posebench_test_support SRCS cli_runner.cc DEPS GTest::gtest fmt::fmt posebench_core)
-target_compile_definitions(posebench_test_support PRIVATE
-  POSEBENCH_DEFAULT_BIN="$<TARGET_FILE:posebench>")
+# The end-to-end tests run the posebench binary ($POSEBENCH_BIN, set by CTest) through the
+# testing library (tests/support/, posebench_testing, which every posebench_test links).
 
 posebench_test(evaluate_e2e_test
   SRCS evaluate_e2e_test.cc
-  DEPS posebench_test_support posebench_eval
+  DEPS posebench_testing posebench_eval
   LABELS e2e)
 add_dependencies(evaluate_e2e_test posebench)
 
@@ -16,32 +14,28 @@ posebench_test(rotations_as_stored_test
 
 posebench_test(evaluate_dumps_e2e_test
   SRCS evaluate_dumps_e2e_test.cc
-  DEPS posebench_test_support posebench_eval
+  DEPS posebench_testing posebench_eval
   LABELS e2e)
 add_dependencies(evaluate_dumps_e2e_test posebench)
 
 posebench_test(verify_frames_e2e_test
   SRCS verify_frames_e2e_test.cc
-  DEPS posebench_test_support posebench_loaders
+  DEPS posebench_testing posebench_loaders
   LABELS e2e)
 add_dependencies(verify_frames_e2e_test posebench)
 
 posebench_test(gate_e2e_test
   SRCS gate_e2e_test.cc
-  DEPS posebench_test_support posebench_eval nlohmann_json::nlohmann_json
+  DEPS posebench_testing posebench_eval nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(gate_e2e_test posebench)
 
 # Reports (docs/reports.md): tables, compare, plots and the HTML report, end to end.
-posebench_library(posebench_report_fixture SRCS report_fixture.cc
-  DEPS posebench_eval posebench_test_support fmt::fmt)
-target_compile_definitions(posebench_report_fixture
-  PUBLIC POSEBENCH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 foreach(report_test report_table_test report_plot_test report_browser_test
     report_conventions_test report_statistics_test)
   posebench_test(${report_test}
     SRCS ${report_test}.cc
-    DEPS posebench_report_fixture posebench_reports nlohmann_json::nlohmann_json posebench_opencv
+    DEPS posebench_testing_reports posebench_reports nlohmann_json::nlohmann_json posebench_opencv
     LABELS e2e)
   add_dependencies(${report_test} posebench)
 endforeach()
@@ -49,7 +43,7 @@ endforeach()
 # The demo gated against its committed golden results with zero tolerance (issue: self-gate).
 posebench_test(demo_golden_test
   SRCS demo_golden_test.cc
-  DEPS posebench_test_support
+  DEPS posebench_testing
   LABELS e2e)
 target_compile_definitions(demo_golden_test PRIVATE
   POSEBENCH_DEMO_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden/demo_results.json")
@@ -58,20 +52,20 @@ add_dependencies(demo_golden_test posebench)
 # Known answers on the synthetic dataset, read back through the loaders.
 posebench_test(synth_known_answers_test
   SRCS synth_known_answers_test.cc
-  DEPS posebench_test_support posebench_synth posebench_eval
+  DEPS posebench_testing posebench_synth posebench_eval
   LABELS e2e)
 
 # Predictors (docs/predictors.md): predict, ablate and predictors end to end.
 posebench_test(predict_e2e_test
   SRCS predict_e2e_test.cc
-  DEPS posebench_test_support posebench_eval posebench_loaders nlohmann_json::nlohmann_json
+  DEPS posebench_testing posebench_eval posebench_loaders nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(predict_e2e_test posebench)
 
 # The network predictors (videopose_transformer, convgru) on synthetic feature dumps.
 posebench_test(net_predictor_e2e_test
   SRCS net_predictor_e2e_test.cc
-  DEPS posebench_test_support posebench_synth posebench_baselines posebench_loaders
+  DEPS posebench_testing posebench_synth posebench_synth_heads posebench_baselines posebench_loaders
     nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(net_predictor_e2e_test posebench)
@@ -80,28 +74,28 @@ add_subdirectory(fuzz)
 # Issue 13: hostile inputs end to end (docs/reliability.md).
 posebench_test(hostile_inputs_e2e_test
   SRCS hostile_inputs_e2e_test.cc
-  DEPS posebench_test_support nlohmann_json::nlohmann_json
+  DEPS posebench_testing nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(hostile_inputs_e2e_test posebench)
 
 # Interruption (docs/reliability.md): SIGKILL at random moments, SIGINT/SIGTERM, exit 130.
 posebench_test(interrupt_e2e_test
   SRCS interrupt_e2e_test.cc
-  DEPS posebench_test_support nlohmann_json::nlohmann_json fmt::fmt
+  DEPS posebench_testing nlohmann_json::nlohmann_json fmt::fmt
   LABELS e2e)
 add_dependencies(interrupt_e2e_test posebench)
 
 # Determinism (docs/reliability.md): the same bytes for --threads 1 and 2 and across runs.
 posebench_test(determinism_e2e_test
   SRCS determinism_e2e_test.cc
-  DEPS posebench_test_support fmt::fmt
+  DEPS posebench_testing fmt::fmt
   LABELS e2e)
 add_dependencies(determinism_e2e_test posebench)
 
 # posebench features (docs/features.md): ONNX backbone -> feature dump -> the heads, end to end.
 posebench_test(features_e2e_test
   SRCS features_e2e_test.cc
-  DEPS posebench_test_support posebench_synth posebench_nets
+  DEPS posebench_testing posebench_synth posebench_synth_heads posebench_nets
   LABELS e2e)
 target_compile_definitions(features_e2e_test PRIVATE
   POSEBENCH_FEATURE_FIXTURES="${PROJECT_SOURCE_DIR}/tests/data/features")
@@ -111,7 +105,7 @@ add_dependencies(features_e2e_test posebench)
 # unsharded outputs; merge's refusals; a sweep through GNU parallel when it is installed.
 posebench_test(shard_e2e_test
   SRCS shard_e2e_test.cc
-  DEPS posebench_test_support posebench_core nlohmann_json::nlohmann_json fmt::fmt
+  DEPS posebench_testing posebench_core nlohmann_json::nlohmann_json fmt::fmt
   LABELS e2e)
 target_compile_definitions(shard_e2e_test PRIVATE POSEBENCH_TEST_BIN="$<TARGET_FILE:posebench>")
 add_dependencies(shard_e2e_test posebench)
@@ -120,6 +114,6 @@ add_dependencies(shard_e2e_test posebench)
 # equality with the ground truth, a pixel hash, the command end to end.
 posebench_test(visualize_e2e_test
   SRCS visualize_e2e_test.cc
-  DEPS posebench_test_support posebench_synth posebench_reports posebench_eval posebench_loaders_images posebench_opencv
+  DEPS posebench_testing posebench_synth posebench_reports posebench_eval posebench_loaders_images posebench_opencv
   LABELS e2e)
 add_dependencies(visualize_e2e_test posebench)

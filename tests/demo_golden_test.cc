@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

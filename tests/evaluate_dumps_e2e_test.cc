@@ -13,7 +13,7 @@
 #include "core/object_classes.h"
 #include "eval/results.h"
 #include "loaders/mat/mat_file.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

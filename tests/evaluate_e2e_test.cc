@@ -16,7 +16,7 @@
 #include "loaders/open_dataset.h"
 #include "metrics/auc.h"
 #include "metrics/diameter.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

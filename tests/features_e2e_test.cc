@@ -10,7 +10,7 @@
 
 #include "cli_runner.h"
 #include "nets/feature_dump.h"
-#include "nets/synthetic_weights.h"
+#include "synth/heads/synthetic_weights.h"
 #include "synth/synth.h"
 
 namespace posebench {
@@ -30,22 +30,22 @@ class FeaturesE2e : public ::testing::Test {
     options.model_points = 200;
     options.images = synth::SynthImages::kAll;
     synth::WriteSyntheticDataset(options, *root_ + "/data");
-    nets::TransformerSizes sizes;
+    synth::TransformerSizes sizes;
     sizes.d_in = 16;
     sizes.d_model = 16;
     sizes.layers = 1;
     sizes.heads = 2;
     sizes.positions = 8;
     sizes.regressor_hidden = 8;
-    nets::RandomTransformerWeights(sizes, 3).Write(*root_ + "/head16.safetensors");
+    synth::RandomTransformerWeights(sizes, 3).Write(*root_ + "/head16.safetensors");
     sizes.d_in = 32;
-    nets::RandomTransformerWeights(sizes, 3).Write(*root_ + "/head32.safetensors");
-    nets::ConvGruSizes gru;
+    synth::RandomTransformerWeights(sizes, 3).Write(*root_ + "/head32.safetensors");
+    synth::ConvGruSizes gru;
     gru.c_in = 8;  // small_encoder.onnx's channels
     gru.roi = 3;
     gru.hidden = {4};
     gru.regressor_hidden = 8;
-    nets::RandomConvGruWeights(gru, 5).Write(*root_ + "/convgru.safetensors");
+    synth::RandomConvGruWeights(gru, 5).Write(*root_ + "/convgru.safetensors");
   }
   static void TearDownTestSuite() { delete root_; }
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/results.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

@@ -24,7 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 extern char** environ;
 

@@ -1,8 +1,8 @@
 // The network predictors end to end on the synthetic dataset: feature dumps written from its
 // ground truth, the registered predictors created through the registry and run causally frame
-// by frame. With the pose-encoding transformer weights (nets/synthetic_weights.h) every estimate
-// must be the ground-truth pose, for every window length; objects missing in a window frame get
-// no estimate.
+// by frame. With the pose-encoding transformer weights (synth/heads/synthetic_weights.h) every
+// estimate must be the ground-truth pose, for every window length; objects missing in a window
+// frame get no estimate.
 #include <cmath>
 #include <map>
 
@@ -12,13 +12,13 @@
 
 #include "baselines/net_predictor.h"
 #include "baselines/registry.h"
-#include "baselines/synthetic_features.h"
 #include "cli_runner.h"
 #include "core/error.h"
 #include "loaders/open_dataset.h"
 #include "nets/feature_dump.h"
-#include "nets/synthetic_weights.h"
 #include "nets/windows.h"
+#include "synth/heads/synthetic_features.h"
+#include "synth/heads/synthetic_weights.h"
 #include "synth/synth.h"
 
 namespace posebench {
@@ -37,13 +37,13 @@ class NetPredictorE2e : public ::testing::Test {
     SyntheticFeatureOptions features;
     features.feature_shape = {32};
     WriteSyntheticFeatureDumps(*dataset_, {48}, *root_ + "/features", features);
-    nets::PoseEncodingTransformerWeights(32, 2, 4, 16).Write(*root_ + "/pose.safetensors");
-    nets::ConvGruSizes sizes;
+    synth::PoseEncodingTransformerWeights(32, 2, 4, 16).Write(*root_ + "/pose.safetensors");
+    synth::ConvGruSizes sizes;
     sizes.c_in = 4;
     sizes.roi = 3;
     sizes.hidden = {5, 3};
     sizes.regressor_hidden = 8;
-    nets::RandomConvGruWeights(sizes, 7).Write(*root_ + "/convgru.safetensors");
+    synth::RandomConvGruWeights(sizes, 7).Write(*root_ + "/convgru.safetensors");
     features.encode_pose = false;
     features.feature_shape = {4, 3, 3};
     WriteSyntheticFeatureDumps(*dataset_, {48}, *root_ + "/maps", features);

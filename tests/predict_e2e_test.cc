@@ -13,7 +13,7 @@
 #include "loaders/dumps/bop_csv_dump.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/ycbv/ycbv_meta.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

@@ -8,15 +8,15 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "tests/report_fixture.h"
+#include "tests/support/report_testing.h"
 
 namespace posebench {
 namespace {
 
-using report_testing::ReadFile;
-using report_testing::RunPosebench;
-using report_testing::RunShell;
-using report_testing::ShellQuote;
+using testing_support::ReadFile;
+using testing_support::RunPosebench;
+using testing_support::RunShell;
+using testing_support::ShellQuote;
 
 std::string FindChromium() {
   for (const char* name : {"chromium", "chromium-browser", "google-chrome"}) {
@@ -36,9 +36,9 @@ std::string Chromium(const std::string& binary, const std::string& profile) {
 class ReportBrowserTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = report_testing::FreshDir("report");
+    dir_ = testing_support::FreshDir("report");
     results_ = dir_ + "/fixed.json";
-    report_testing::WriteResults(report_testing::FixedResults(), results_);
+    testing_support::WriteResults(testing_support::FixedResults(), results_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string dir_, results_;

@@ -13,28 +13,28 @@
 
 #include "core/error.h"
 #include "reports/published.h"
-#include "tests/report_fixture.h"
+#include "tests/support/report_testing.h"
 
 namespace posebench {
 namespace {
 
-using report_testing::FreshDir;
-using report_testing::ReadFile;
-using report_testing::RunPosebench;
+using testing_support::FreshDir;
+using testing_support::ReadFile;
+using testing_support::RunPosebench;
 
 constexpr const char* kDagger = "\xE2\x80\xA0";
 
-class ReportConventionsTest : public report_testing::FixedResultsTest {
+class ReportConventionsTest : public testing_support::FixedResultsTest {
  protected:
   ReportConventionsTest() : FixedResultsTest("conventions") {}
   // The fixed results re-summarised with another threshold and AUC kind, written to `name`.
   std::string Variant(const std::string& name, double max_threshold, AucKind kind) {
-    ResultsFile f = report_testing::FixedResults();
+    ResultsFile f = testing_support::FixedResults();
     f.options.max_threshold = max_threshold;
     f.options.auc_kind = kind;
     for (MethodResult& m : f.methods) m.summary = Summarize(m.instances, f.options);
     const std::string path = dir_ + "/" + name;
-    report_testing::WriteResults(f, path);
+    testing_support::WriteResults(f, path);
     return path;
   }
   // The JSON table's cell value at (row name, column index).
@@ -71,7 +71,7 @@ TEST_F(ReportConventionsTest, CaptionsAndLegendsTakeTheThresholdAndKindFromTheFi
   // Files with different conventions: a warning, and each legend label names its own.
   ResultsFile other = ReadResultsJson(Variant("other.json", 0.1, AucKind::kToolbox));
   for (MethodResult& m : other.methods) m.name += "-b";
-  report_testing::WriteResults(other, dir_ + "/other_b.json");
+  testing_support::WriteResults(other, dir_ + "/other_b.json");
   const std::string mixed = Run({"table", "--results", exact, "--results", dir_ + "/other_b.json"});
   EXPECT_NE(mixed.find("Warning: the results files use different AUC conventions"),
             std::string::npos)
@@ -109,7 +109,7 @@ TEST_F(ReportConventionsTest, PublishedAddOrAddsConventionsAreComparedLikeWithLi
       nlohmann::json::parse(Run({"compare", "--results", results_, "--method", "alpha=PoseCNN",
                                  "--metric", "ad-s", "--format", "json"}));
   const auto& t = json["tables"][0];
-  const ResultsFile f = report_testing::FixedResults();
+  const ResultsFile f = testing_support::FixedResults();
   const SummaryRow& bowl = f.methods[0].summary.rows.at("024_bowl");
   ASSERT_NE(bowl.add_auc, bowl.adds_auc);
   EXPECT_DOUBLE_EQ(Cell(t, "024_bowl", 0).get<double>(), bowl.add_auc);
@@ -200,7 +200,7 @@ TEST_F(ReportConventionsTest, OneMetricSpellingOnEveryCommand) {
        "ALL", "--quiet"});
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/p2/add_or_adds_ALL.svg"));
   // The ADD(-S) curve's legend is the file's ADD(-S).
-  const ResultsFile f = report_testing::FixedResults();
+  const ResultsFile f = testing_support::FixedResults();
   EXPECT_NE(ReadFile(dir_ + "/p/add_or_adds_ALL.svg")
                 .find(fmt::format("alpha (AUC {:.1f})",
                                   f.methods[0].summary.rows.at("ALL").add_or_adds_auc)),
@@ -220,11 +220,11 @@ TEST_F(ReportConventionsTest, OneMetricSpellingOnEveryCommand) {
 }
 
 TEST_F(ReportConventionsTest, SharesAndTheTenthOfTheDiameterAsColumns) {
-  ResultsFile f = report_testing::FixedResults();
+  ResultsFile f = testing_support::FixedResults();
   for (const std::string_view name : kYcbvClassNames) f.options.diameter_m[std::string(name)] = 0.2;
   for (MethodResult& m : f.methods) m.summary = Summarize(m.instances, f.options);
   const std::string path = dir_ + "/diameters.json";
-  report_testing::WriteResults(f, path);
+  testing_support::WriteResults(f, path);
   const auto json =
       nlohmann::json::parse(Run({"table", "--results", path, "--methods", "alpha", "--metric",
                                  "adds_lt_2cm,add_or_adds_lt_01d", "--format", "json"}));
@@ -247,7 +247,7 @@ TEST_F(ReportConventionsTest, PerSceneTable) {
   EXPECT_EQ(t["id"], "scenes");
   ASSERT_EQ(t["rows"].size(), 4u);  // scenes 48, 49, 50 and ALL
   EXPECT_EQ(t["rows"][0]["name"], "0048");
-  const ResultsFile f = report_testing::FixedResults();
+  const ResultsFile f = testing_support::FixedResults();
   SummaryOptions options = f.options;
   options.by_scene = true;
   const Summary s = Summarize(f.methods[1].instances, options);
@@ -288,12 +288,12 @@ TEST_F(ReportConventionsTest, WideLatexTablesShrinkToTheLineAndCompile) {
   EXPECT_NE(tex.find("\\resizebox{\\ifdim\\width>\\linewidth\\linewidth\\else\\width\\fi}{!}{%"),
             std::string::npos);
   EXPECT_NE(tex.find("\\usepackage{graphicx}"), std::string::npos);
-  if (report_testing::RunShell("command -v pdflatex").exit_code != 0) {
+  if (testing_support::RunShell("command -v pdflatex").exit_code != 0) {
     GTEST_SKIP() << "pdflatex is not installed (scripts/install-deps --with-latex)";
   }
-  const auto r = report_testing::RunShell("cd " + report_testing::ShellQuote(dir_) +
-                                          " && pdflatex -interaction=nonstopmode -halt-on-error "
-                                          "wide.tex");
+  const auto r = testing_support::RunShell("cd " + testing_support::ShellQuote(dir_) +
+                                           " && pdflatex -interaction=nonstopmode -halt-on-error "
+                                           "wide.tex");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   // Scaled to the line: no overfull box wider than the page.
   const std::string log = ReadFile(dir_ + "/wide.log");

@@ -10,13 +10,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "tests/report_fixture.h"
+#include "tests/support/report_testing.h"
 
 namespace posebench {
 namespace {
 
-using report_testing::ReadFile;
-using report_testing::RunPosebench;
+using testing_support::ReadFile;
+using testing_support::RunPosebench;
 
 // A small well-formedness check: tags nest and close, attributes are quoted, one root element.
 std::string CheckXml(const std::string& text) {
@@ -63,9 +63,9 @@ std::string ColorOf(const std::string& svg, const std::string& method) {
 }
 
 TEST(ReportPlotTest, WritesValidSvgAndPngForAllAndEveryObject) {
-  const std::string dir = report_testing::FreshDir("plot");
+  const std::string dir = testing_support::FreshDir("plot");
   const std::string results = dir + "/fixed.json";
-  report_testing::WriteResults(report_testing::FixedResults(), results);
+  testing_support::WriteResults(testing_support::FixedResults(), results);
   const auto r =
       RunPosebench({"plot", "--results", results, "--out", dir + "/plots", "--format", "svg,png"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -130,9 +130,9 @@ TEST(ReportPlotTest, WritesValidSvgAndPngForAllAndEveryObject) {
 }
 
 TEST(ReportPlotTest, OptionsAndErrors) {
-  const std::string dir = report_testing::FreshDir("plot-options");
+  const std::string dir = testing_support::FreshDir("plot-options");
   const std::string results = dir + "/fixed.json";
-  report_testing::WriteResults(report_testing::FixedResults(), results);
+  testing_support::WriteResults(testing_support::FixedResults(), results);
   auto r = RunPosebench({"plot", "--results", results, "--out", dir + "/p", "--metrics", "proj",
                          "--objects", "ALL", "--proj-max", "20"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

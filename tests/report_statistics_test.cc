@@ -5,17 +5,17 @@
 #include <gtest/gtest.h>
 
 #include "eval/results.h"
-#include "tests/report_fixture.h"
+#include "tests/support/report_testing.h"
 
 namespace posebench {
 namespace {
 
-using report_testing::FixedResults;
-using report_testing::ReadFile;
-using report_testing::RunPosebench;
-using report_testing::WriteResults;
+using testing_support::FixedResults;
+using testing_support::ReadFile;
+using testing_support::RunPosebench;
+using testing_support::WriteResults;
 
-class ReportStatisticsTest : public report_testing::FixedResultsTest {
+class ReportStatisticsTest : public testing_support::FixedResultsTest {
  protected:
   ReportStatisticsTest() : FixedResultsTest("report_statistics") {}
 };

@@ -8,22 +8,22 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/test_data.h"
 #include "reports/published.h"
 #include "reports/table.h"
 #include "reports/table_writers.h"
-#include "tests/report_fixture.h"
+#include "tests/support/report_testing.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
 
-using report_testing::CompareWithGolden;
-using report_testing::FreshDir;
-using report_testing::RunPosebench;
+using testing_support::CompareWithGolden;
+using testing_support::FreshDir;
+using testing_support::RunPosebench;
 
 constexpr const char* kDash = "\xE2\x80\x93";
 
-class ReportTableTest : public report_testing::FixedResultsTest {
+class ReportTableTest : public testing_support::FixedResultsTest {
  protected:
   ReportTableTest() : FixedResultsTest("table") {}
   static std::string LineStartingWith(const std::string& text, const std::string& prefix) {
@@ -58,15 +58,15 @@ TEST_F(ReportTableTest, GoldenGroupedAdsWithPublished) {
 }
 
 TEST_F(ReportTableTest, LatexCompilesWhenPdflatexIsInstalled) {
-  if (report_testing::RunShell("command -v pdflatex").exit_code != 0) {
+  if (testing_support::RunShell("command -v pdflatex").exit_code != 0) {
     GTEST_SKIP() << "pdflatex is not installed; the LaTeX is checked against its golden file only";
   }
   const std::string tex_path = dir_ + "/objects.tex";
   Run({"table", "--results", results_, "--format", "latex", "--reference", "published", "--out",
        tex_path});
-  const auto r = report_testing::RunShell("cd " + report_testing::ShellQuote(dir_) +
-                                          " && pdflatex -interaction=nonstopmode -halt-on-error "
-                                          "objects.tex");
+  const auto r = testing_support::RunShell("cd " + testing_support::ShellQuote(dir_) +
+                                           " && pdflatex -interaction=nonstopmode -halt-on-error "
+                                           "objects.tex");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/objects.pdf"));
 }
@@ -160,7 +160,7 @@ TEST_F(ReportTableTest, MissingObjectsAreDashesNotZero) {
 TEST_F(ReportTableTest, OutFileAndErrors) {
   const std::string out = dir_ + "/sub/table.md";
   Run({"table", "--results", results_, "--out", out});
-  EXPECT_EQ(report_testing::ReadFile(out), Run({"table", "--results", results_}));
+  EXPECT_EQ(testing_support::ReadFile(out), Run({"table", "--results", results_}));
 
   auto r = RunPosebench({"table", "--results", dir_ + "/absent.json"});
   EXPECT_EQ(r.exit_code, 2);
@@ -219,14 +219,14 @@ TEST(ReportPublishedTest, ShippedFileRoundTrips) {
 }
 
 TEST(ReportPublishedTest, ShippedFileEqualsSharedTsv) {
-  const std::string shared = SharedDataDir() + "/published/videopose_2022.tsv";
+  const std::string shared = testing_support::SharedDataDir() + "/published/videopose_2022.tsv";
   if (!std::filesystem::exists(shared)) {
     GTEST_SKIP() << "shared published TSV absent (" << shared << "); set POSEBENCH_DATA";
   }
   std::ifstream in(shared);
   const PublishedData expected = ReadPublishedTsv(in, shared);
   EXPECT_EQ(Published().rows, expected.rows);
-  EXPECT_NE(EmbeddedPublishedTsv(), report_testing::ReadFile(shared))
+  EXPECT_NE(EmbeddedPublishedTsv(), testing_support::ReadFile(shared))
       << "the shipped file must carry its own header, not be a byte copy";
 }
 

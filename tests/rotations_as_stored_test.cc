@@ -19,12 +19,12 @@
 #include <Eigen/Geometry>
 
 #include "core/object_classes.h"
-#include "core/test_data.h"
 #include "core/text.h"
 #include "eval/evaluate.h"
 #include "eval/method_spec.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/open_dataset.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -89,7 +89,7 @@ double PlainAuc(std::vector<double> d, double max) {
 class RotationsAsStored : public testing::Test {
  protected:
   void SetUp() override {
-    const auto real = RealYcbvDir();
+    const auto real = testing_support::RealYcbvDir();
     if (!real) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
     real_ = *real;
     root_ = fs::path(posebench::TestTempDir()) / "rotations_as_stored_test";

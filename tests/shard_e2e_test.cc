@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/text.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

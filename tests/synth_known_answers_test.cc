@@ -10,7 +10,7 @@
 #include "loaders/open_dataset.h"
 #include "metrics/auc.h"
 #include "synth/synth.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

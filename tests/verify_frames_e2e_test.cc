@@ -9,7 +9,7 @@
 
 #include "core/camera.h"
 #include "loaders/mat/mat_file.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

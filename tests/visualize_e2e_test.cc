@@ -19,7 +19,7 @@
 #include "reports/method_set.h"
 #include "reports/visualize.h"
 #include "synth/synth.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

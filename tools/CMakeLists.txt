@@ -12,7 +12,7 @@ target_compile_options(posebench PRIVATE ${POSEBENCH_WARNINGS})
 target_link_libraries(posebench PRIVATE posebench_eval posebench_loaders
   posebench_metrics posebench_core posebench_cli_flags CLI11::CLI11 fmt::fmt)
 target_link_libraries(posebench PRIVATE posebench_gate)
-target_link_libraries(posebench PRIVATE posebench_synth)
+target_link_libraries(posebench PRIVATE posebench_synth posebench_synth_heads)
 target_link_libraries(posebench PRIVATE posebench_reports)
 target_link_libraries(posebench PRIVATE posebench_baselines)
 target_link_libraries(posebench PRIVATE posebench_features)

@@ -6,11 +6,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "baselines/synthetic_features.h"
 #include "core/atomic_file.h"
 #include "core/json_output.h"
 #include "loaders/open_dataset.h"
-#include "nets/synthetic_weights.h"
+#include "synth/heads/synthetic_features.h"
+#include "synth/heads/synthetic_weights.h"
 
 namespace posebench::cli {
 namespace {
@@ -46,8 +46,8 @@ std::string RunDemoHeads(const std::string& dataset_root, const std::string& out
     std::vector<int64_t> feature_shape;
     int first_frame;
   };
-  const nets::TransformerSizes transformer;  // the paper's: D 768, 4 layers, 4 heads
-  const nets::ConvGruSizes convgru;
+  const synth::TransformerSizes transformer;  // the paper's: D 768, 4 layers, 4 heads
+  const synth::ConvGruSizes convgru;
   const std::vector<Head> heads = {
       {"videopose_transformer", "D 768, 4 layers, 4 heads", {transformer.d_in}, 1},
       {"convgru",
@@ -59,9 +59,9 @@ std::string RunDemoHeads(const std::string& dataset_root, const std::string& out
   for (const Head& head : heads) {
     const std::string weights = (dir / (head.predictor + ".safetensors")).string();
     if (head.predictor == "videopose_transformer") {
-      nets::RandomTransformerWeights(transformer, 1).Write(weights);
+      synth::RandomTransformerWeights(transformer, 1).Write(weights);
     } else {
-      nets::RandomConvGruWeights(convgru, 1).Write(weights);
+      synth::RandomConvGruWeights(convgru, 1).Write(weights);
     }
     SyntheticFeatureOptions options;
     options.encode_pose = false;

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/test_data.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -92,7 +92,7 @@ TEST(BopCsv, MissingFileNamesPath) {
 // bop_toolkit's sample result file for ycbv: 4913 estimates over 900 images (README of the
 // shared data), every one a rotation.
 TEST(BopCsv, RealCnosMegaposeResultsParse) {
-  const auto ycbv = RealYcbvDir();
+  const auto ycbv = testing_support::RealYcbvDir();
   if (!ycbv) GTEST_SKIP() << "no real YCB-Video data ($POSEBENCH_DATA/ycbv absent)";
   std::string path;
   for (const auto& entry : std::filesystem::directory_iterator(*ycbv + "/bop")) {

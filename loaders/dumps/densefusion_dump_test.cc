@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/test_data.h"
 #include "loaders/dataset/dataset.h"
 #include "loaders/dumps/result_dump.h"
 #include "loaders/mat/mat_file.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -18,7 +18,7 @@ std::string TestDir() {
 }
 
 TEST(DenseFusionDump, RealFilesAllParseAndAlignWithPoseCnnRois) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   const std::vector<FrameId> keyframes = ReadFrameList(*dir + "/image_sets/keyframe.txt");
   const std::string rois = *dir + "/results_PoseCNN_RSS2018";

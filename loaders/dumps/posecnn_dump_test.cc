@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/input_error_testing.h"
-#include "core/test_data.h"
 #include "loaders/dataset/dataset.h"
 #include "loaders/dumps/result_dump.h"
 #include "loaders/mat/mat_file.h"
+#include "tests/support/input_error_testing.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -46,7 +46,7 @@ void WriteResult(const std::string& path, const std::vector<std::array<double, 7
 const std::vector<FrameId> kKeyframes = {{48, 1}, {48, 36}, {49, 1}};
 
 TEST(PoseCnnDump, RealFilesAllParse) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   const std::vector<FrameId> keyframes = ReadFrameList(*dir + "/image_sets/keyframe.txt");
   ASSERT_EQ(keyframes.size(), 2949u);

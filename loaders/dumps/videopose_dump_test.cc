@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/input_error_testing.h"
-#include "core/test_data.h"
 #include "loaders/dumps/result_dump.h"
 #include "loaders/mat/mat_file.h"
+#include "tests/support/input_error_testing.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {

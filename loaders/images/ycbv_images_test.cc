@@ -6,8 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
-#include "core/input_error_testing.h"
-#include "core/test_data.h"
+#include "tests/support/input_error_testing.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {

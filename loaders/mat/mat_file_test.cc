@@ -14,8 +14,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/input_error_testing.h"
-#include "loaders/mat/mat_bytes_testing.h"
+#include "tests/support/input_error_testing.h"
+#include "tests/support/mat_bytes_testing.h"
 
 namespace posebench {
 namespace {
@@ -389,7 +389,7 @@ std::vector<std::string> MatioStrings(const std::string& path, const std::string
 // write them: every char encoding, char matrices, cells of 1xL and Lx1 elements, compressed or
 // not. (No MAT file under POSEBENCH_DATA has char or cell variables: data/ycbv/README.md.)
 TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
-  using namespace mat_bytes;  // NOLINT(google-build-using-namespace)
+  using namespace testing_support;  // NOLINT(google-build-using-namespace)
   const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
       {"utf8", {"0048/000001"}},
       {"u8", {"a b"}},
@@ -438,7 +438,7 @@ TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
 // What matio refused and MATLAB writes: an empty cell element (a miMATRIX of 0 bytes) and a 0x0
 // char ('') in a cell are empty strings; a 0x0 char variable is no strings, a 1x0 one "".
 TEST(MatFileStrings, EmptyElementsAreEmptyStrings) {
-  using namespace mat_bytes;  // NOLINT(google-build-using-namespace)
+  using namespace testing_support;  // NOLINT(google-build-using-namespace)
   std::string empty_element;
   Put32(empty_element, 14);
   Put32(empty_element, 0);

@@ -11,8 +11,8 @@
 
 #include "core/error.h"
 #include "core/object_classes.h"
-#include "core/test_data.h"
 #include "loaders/models/point_set.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -314,7 +314,7 @@ TEST(MeshRefusal, ObjRelativeIndicesAndMtllibAccepted) {
 // (measured: 11.0 mm for 021_bleach_cleanser, 7.8 mm for 061_foam_brick, <= 5.4 mm for the
 // others): these meshes are close to, not identical with, the dataset's own models.
 TEST(Mesh, RealYcbvTexturedObjLoad) {
-  const auto ycbv = RealYcbvDir();
+  const auto ycbv = testing_support::RealYcbvDir();
   if (!ycbv) GTEST_SKIP() << "no real YCB-Video data ($POSEBENCH_DATA/ycbv absent)";
   for (const std::string_view name : kYcbvClassNames) {
     const std::string dir = *ycbv + "/models/" + std::string(name);

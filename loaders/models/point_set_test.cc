@@ -6,13 +6,13 @@
 
 #include "core/error.h"
 #include "core/object_classes.h"
-#include "core/test_data.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
 
 TEST(PointSet, RealModelsParse) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   for (std::string_view name : kYcbvClassNames) {
     const auto points = ReadPointsXyz(*dir + "/models/" + std::string(name) + "/points.xyz");

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/test_data.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/ycbv/ycbv_meta.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -17,7 +17,7 @@ namespace {
 // real dataset (520xyxyzq/slam-super-6d, experiments/ycbv/odom: inv([Rt; 0 0 0 1]) is the
 // camera trajectory) and is what `posebench synth` writes (synth/formats.cc).
 TEST(YcbvCameraPose, RealSamplesHaveACameraPose) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   for (const char* stem : {"000001", "000002"}) {
     const std::string path = *dir + "/meta_samples/" + stem + "-meta.mat";

@@ -8,11 +8,11 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/input_error_testing.h"
-#include "core/test_data.h"
 #include "loaders/dataset/dataset.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/ycbv/box_file.h"
+#include "tests/support/input_error_testing.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -77,7 +77,7 @@ TEST(YcbvDataset, OpensAndLoads) {
 }
 
 TEST(YcbvDataset, RealKeyframesAndClasses) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   const std::vector<FrameId> frames = ReadFrameList(*dir + "/image_sets/keyframe.txt");
   ASSERT_EQ(frames.size(), 2949u);
@@ -119,7 +119,7 @@ TEST(FrameListErrors, BadLineIsNamed) {
 }
 
 TEST(BoxFile, RealSamplesParse) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   const std::vector<NamedBox> boxes = ReadBoxFile(*dir + "/meta_samples/000001-box.txt");
   ASSERT_EQ(boxes.size(), 3u);

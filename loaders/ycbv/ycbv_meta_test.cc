@@ -13,11 +13,11 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/input_error_testing.h"
 #include "core/object_classes.h"
-#include "core/test_data.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/ycbv/box_file.h"
+#include "tests/support/input_error_testing.h"
+#include "tests/support/test_data.h"
 
 namespace posebench {
 namespace {
@@ -83,7 +83,7 @@ std::string WriteMeta(const std::string& name, const MetaSpec& spec) {
 }
 
 TEST(YcbvMeta, RealSamplesParseWithoutReadingVertmap) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   // 000001 has 3 instances (poses 3x4x3), 000002 has 4.
   const std::pair<const char*, size_t> samples[] = {{"000001", 3}, {"000002", 4}};
@@ -268,7 +268,7 @@ TEST(YcbvMetaErrors, ClassAboveTheClassList) {
 
 // Issue 9 item 8: real ground truth is stored rounded; it is used exactly as stored by default.
 TEST(YcbvMeta, RealRotationsAreUsedAsStored) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   double max_off_rotation = 0.0;
   for (const char* stem : {"000001", "000002"}) {
@@ -295,7 +295,7 @@ TEST(YcbvMeta, RealRotationsAreUsedAsStored) {
 }
 
 TEST(YcbvMetaCheck, RealSamplesPassWithTheirHeader) {
-  const auto dir = RealYcbvDir();
+  const auto dir = testing_support::RealYcbvDir();
   if (!dir) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
   const YcbvMetaCheck check = CheckYcbvMetaFile(*dir + "/meta_samples/000002-meta.mat", 21);
   EXPECT_EQ(check.problem, "");

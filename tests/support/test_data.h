@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-namespace posebench {
+namespace posebench::testing_support {
 
 std::string SharedDataDir();
 std::string SharedFixturesDir();
@@ -19,4 +19,4 @@ std::optional<std::string> RealYcbvDir();
 // running the same test at once would share). Ends with no '/'.
 std::string TestTempDir();
 
-}  // namespace posebench
+}  // namespace posebench::testing_support

@@ -1,7 +1,8 @@
-#include "baselines/baselines_testing.h"
+#include "tests/support/baselines_testing.h"
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -10,8 +11,10 @@
 #include "eval/method_spec.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/open_dataset.h"
+#include "synth/heads/synthetic_features.h"
+#include "synth/heads/synthetic_weights.h"
 #include "synth/synth.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench::testing_support {
 
@@ -91,6 +94,36 @@ PredictionRun RunOn(const Dataset& dataset, const std::string& predictor,
   const PreparedRun prepared =
       PrepareRun(dataset, ScheduleFrames(frames, 1, "test"), *boxes, p->Needs(), nullptr);
   return RunPredictor(*p, prepared, run, nullptr);
+}
+
+std::map<std::string, std::string> NetPredictorTestSettings(const std::string& predictor,
+                                                            const std::string& root) {
+  if (predictor != "videopose_transformer" && predictor != "convgru") return {};
+  const std::string dir = root + "/net_predictors/" + predictor;
+  const std::string weights = dir + "/weights.safetensors";
+  if (!std::filesystem::exists(weights)) {
+    const auto dataset = OpenYcbvDataset(root);
+    std::set<int> scene_set;
+    for (const FrameId& id : dataset->DefaultFrames()) scene_set.insert(id.scene);
+    const std::vector<int> scenes(scene_set.begin(), scene_set.end());
+    SyntheticFeatureOptions features;
+    if (predictor == "videopose_transformer") {
+      features.feature_shape = {32};
+      WriteSyntheticFeatureDumps(*dataset, scenes, dir + "/features", features);
+      synth::PoseEncodingTransformerWeights(32, 2, 4, 16).Write(weights);
+    } else {
+      synth::ConvGruSizes sizes;
+      sizes.c_in = 4;
+      sizes.roi = 3;
+      sizes.hidden = {5, 3};
+      sizes.regressor_hidden = 8;
+      features.encode_pose = false;
+      features.feature_shape = {4, 3, 3};
+      WriteSyntheticFeatureDumps(*dataset, scenes, dir + "/features", features);
+      synth::RandomConvGruWeights(sizes, 7).Write(weights);
+    }
+  }
+  return {{"weights", weights}, {"features", dir + "/features"}};
 }
 
 }  // namespace posebench::testing_support

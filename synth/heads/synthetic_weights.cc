@@ -1,4 +1,4 @@
-#include "nets/synthetic_weights.h"
+#include "synth/heads/synthetic_weights.h"
 
 #include <cmath>
 #include <random>
@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 
-namespace posebench::nets {
+namespace posebench::synth {
 namespace {
 
 class Filler {
@@ -23,7 +23,7 @@ class Filler {
   std::mt19937_64 rng_;
 };
 
-void AddRegressor(SafetensorsWriter& w, Filler& f, int64_t in, int64_t hidden) {
+void AddRegressor(nets::SafetensorsWriter& w, Filler& f, int64_t in, int64_t hidden) {
   w.AddF32("regressor.fcn1.weight", {hidden, in}, f.Normal(hidden * in, 0.02f));
   w.AddF32("regressor.fcn1.bias", {hidden}, f.Normal(hidden, 0.02f));
   w.AddF32("regressor.fcn_r.weight", {3, hidden}, f.Normal(3 * hidden, 0.02f));
@@ -36,9 +36,9 @@ void AddRegressor(SafetensorsWriter& w, Filler& f, int64_t in, int64_t hidden) {
 
 }  // namespace
 
-SafetensorsWriter RandomTransformerWeights(const TransformerSizes& s, uint64_t seed) {
+nets::SafetensorsWriter RandomTransformerWeights(const TransformerSizes& s, uint64_t seed) {
   Filler f(seed);
-  SafetensorsWriter w;
+  nets::SafetensorsWriter w;
   const int64_t d = s.d_model;
   w.SetMetadata("model", "videopose_transformer");
   w.SetMetadata("n_head", std::to_string(s.heads));
@@ -74,9 +74,9 @@ SafetensorsWriter RandomTransformerWeights(const TransformerSizes& s, uint64_t s
   return w;
 }
 
-SafetensorsWriter RandomConvGruWeights(const ConvGruSizes& s, uint64_t seed) {
+nets::SafetensorsWriter RandomConvGruWeights(const ConvGruSizes& s, uint64_t seed) {
   Filler f(seed);
-  SafetensorsWriter w;
+  nets::SafetensorsWriter w;
   w.SetMetadata("model", "convgru");
   w.SetMetadata("n_layers", std::to_string(s.hidden.size()));
   w.SetMetadata("c_in", std::to_string(s.c_in));
@@ -127,12 +127,13 @@ std::vector<float> EncodePoseFeature(const std::array<double, 4>& q_wxyz,
   return x;
 }
 
-SafetensorsWriter PoseEncodingTransformerWeights(int64_t d, int64_t layers, int64_t heads,
-                                                 int64_t positions) {
-  SafetensorsWriter w;
+nets::SafetensorsWriter PoseEncodingTransformerWeights(int64_t d, int64_t layers, int64_t heads,
+                                                       int64_t positions) {
+  nets::SafetensorsWriter w;
   w.SetMetadata("model", "videopose_transformer");
   w.SetMetadata("n_head", std::to_string(heads));
-  w.SetMetadata("note", "pose-encoding weights (nets/synthetic_weights.h), not a trained model");
+  w.SetMetadata("note",
+                "pose-encoding weights (synth/heads/synthetic_weights.h), not a trained model");
   std::vector<float> eye(static_cast<size_t>(d * d), 0.0f);
   for (int64_t i = 0; i < d; ++i) eye[i * d + i] = 1.0f;
   const std::vector<float> zeros_d(static_cast<size_t>(d), 0.0f);
@@ -180,4 +181,4 @@ SafetensorsWriter PoseEncodingTransformerWeights(int64_t d, int64_t layers, int6
   return w;
 }
 
-}  // namespace posebench::nets
+}  // namespace posebench::synth

@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "eval/results.h"
-#include "tests/cli_runner.h"
+#include "tests/support/cli_runner_testing.h"
 
-namespace posebench::report_testing {
+namespace posebench::testing_support {
 
 // Three methods on the 21 YCB-Video objects, 8 instances each, errors from a formula (no
 // randomness). "alpha" and "beta" are identical on 002_master_chef_can (ties); "gamma" has no
@@ -22,7 +22,7 @@ ResultsFile FixedResults();
 // Writes FixedResults() (or `results`) to `path` as JSON.
 void WriteResults(const ResultsFile& results, const std::string& path);
 
-// The runner of every end-to-end test (tests/cli_runner.h).
+// The runner of every end-to-end test (tests/support/cli_runner_testing.h).
 using testing_support::FreshDir;
 using testing_support::ReadFile;
 using testing_support::RunPosebench;
@@ -61,4 +61,4 @@ class FixedResultsTest : public ::testing::Test {
   std::string name_;
 };
 
-}  // namespace posebench::report_testing
+}  // namespace posebench::testing_support

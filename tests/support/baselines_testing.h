@@ -25,4 +25,11 @@ PredictionRun RunOn(const Dataset& dataset, const std::string& predictor,
                     const std::map<std::string, std::string>& settings,
                     const std::vector<FrameId>& frames, int window);
 
+// `--set` settings running `predictor` (videopose_transformer or convgru) on the dataset at
+// `root` (tests): writes ROOT/net_predictors/ once — pose-encoding transformer weights and pose
+// features (exact answers), random ConvGRU weights and random ROI maps — for every scene of the
+// dataset's default frames. Empty for any other predictor.
+std::map<std::string, std::string> NetPredictorTestSettings(const std::string& predictor,
+                                                            const std::string& root);
+
 }  // namespace posebench::testing_support

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace posebench::mat_bytes {
+namespace posebench::testing_support {
 
 // MATLAB array classes and flags (Table 1-3 and 1-4), data types (Table 1-1).
 inline constexpr uint32_t kCellClass = 1, kStructClass = 2, kCharClass = 4, kSparseClass = 5;
@@ -103,4 +103,4 @@ inline std::string MatBytes(const std::vector<std::string>& elements) {
   return out;
 }
 
-}  // namespace posebench::mat_bytes
+}  // namespace posebench::testing_support

@@ -1,5 +1,5 @@
-#include "tests/cli_runner.h"
-#include "core/test_data.h"
+#include "tests/support/cli_runner_testing.h"
+#include "tests/support/test_data.h"
 
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "core/test_data.h"
+#include "tests/support/test_data.h"
 
 #include <stdlib.h>  // mkdtemp
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace posebench {
+namespace posebench::testing_support {
 namespace {
 
 std::string EnvOr(const char* name, const char* fallback) {
@@ -57,4 +57,4 @@ std::optional<std::string> RealYcbvDir() {
   return dir;
 }
 
-}  // namespace posebench
+}  // namespace posebench::testing_support

@@ -10,7 +10,7 @@
 
 #include "nets/safetensors.h"
 
-namespace posebench::nets {
+namespace posebench::synth {
 
 struct TransformerSizes {
   int64_t d_in = 768, d_model = 768, layers = 4, heads = 4, positions = 1024,
@@ -23,8 +23,8 @@ struct ConvGruSizes {
 };
 
 // N(0, 0.02²) weights (fcn_z bias 0.8) with metadata model, n_head, ...; deterministic per seed.
-SafetensorsWriter RandomTransformerWeights(const TransformerSizes& sizes, uint64_t seed);
-SafetensorsWriter RandomConvGruWeights(const ConvGruSizes& sizes, uint64_t seed);
+nets::SafetensorsWriter RandomTransformerWeights(const TransformerSizes& sizes, uint64_t seed);
+nets::SafetensorsWriter RandomConvGruWeights(const ConvGruSizes& sizes, uint64_t seed);
 
 // The feature of an object at pose (q_wxyz, t) whose box is centred on the projection of t:
 // [r (3), 0, 0, Tz, -r, 0, 0, -Tz, s, -s, 0...] of length d (>= 14), with r = xyz / (w + |xyz|)
@@ -34,7 +34,7 @@ std::vector<float> EncodePoseFeature(const std::array<double, 4>& q_wxyz,
 // Transformer weights (d_in = d_model = d) that return the keyframe's encoded pose: identity
 // encoder, zero positions and zero block outputs (the residual stream passes through), ln_f
 // undoing its own normalisation, a regressor reading the ± pairs through its ReLU.
-SafetensorsWriter PoseEncodingTransformerWeights(int64_t d, int64_t layers, int64_t heads,
-                                                 int64_t positions);
+nets::SafetensorsWriter PoseEncodingTransformerWeights(int64_t d, int64_t layers, int64_t heads,
+                                                       int64_t positions);
 
-}  // namespace posebench::nets
+}  // namespace posebench::synth

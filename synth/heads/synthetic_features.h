@@ -1,12 +1,11 @@
 // Feature dumps for a dataset with ground truth (the synthetic one): the demo's input and the
 // end-to-end tests'. One dump per scene holding every frame 1, 2, ... the dataset has; each
 // ground-truth instance becomes a slot whose box is centred on the projection of its
-// translation. Content: the pose encoded as nets::EncodePoseFeature (for the pose-encoding
+// translation. Content: the pose encoded as synth::EncodePoseFeature (for the pose-encoding
 // weights: exact answers), or random N(0, 1) features of any shape (timing only).
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -27,12 +26,5 @@ std::vector<std::string> WriteSyntheticFeatureDumps(const Dataset& dataset,
                                                     const std::vector<int>& scenes,
                                                     const std::string& folder,
                                                     const SyntheticFeatureOptions& options);
-
-// `--set` settings running `predictor` (videopose_transformer or convgru) on the dataset at
-// `root` (tests): writes ROOT/net_predictors/ once — pose-encoding transformer weights and pose
-// features (exact answers), random ConvGRU weights and random ROI maps — for every scene of the
-// dataset's default frames. Empty for any other predictor.
-std::map<std::string, std::string> NetPredictorTestSettings(const std::string& predictor,
-                                                            const std::string& root);
 
 }  // namespace posebench

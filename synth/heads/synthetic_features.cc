@@ -1,14 +1,13 @@
-#include "baselines/synthetic_features.h"
+#include "synth/heads/synthetic_features.h"
 
 #include <filesystem>
 #include <random>
 #include <set>
 
-#include "baselines/net_predictor.h"
 #include "core/error.h"
 #include "loaders/open_dataset.h"
 #include "nets/feature_dump.h"
-#include "nets/synthetic_weights.h"
+#include "synth/heads/synthetic_weights.h"
 
 namespace posebench {
 
@@ -61,7 +60,7 @@ std::vector<std::string> WriteSyntheticFeatureDumps(const Dataset& dataset,
         if (options.encode_pose) {
           const Eigen::Quaterniond q(inst.cam_from_model.rotation);
           feature =
-              nets::EncodePoseFeature({q.w(), q.x(), q.y(), q.z()}, {t.x(), t.y(), t.z()}, size);
+              synth::EncodePoseFeature({q.w(), q.x(), q.y(), q.z()}, {t.x(), t.y(), t.z()}, size);
         } else {
           for (float& v : feature) v = normal(rng);
         }
@@ -73,36 +72,6 @@ std::vector<std::string> WriteSyntheticFeatureDumps(const Dataset& dataset,
     paths.push_back(path);
   }
   return paths;
-}
-
-std::map<std::string, std::string> NetPredictorTestSettings(const std::string& predictor,
-                                                            const std::string& root) {
-  if (predictor != "videopose_transformer" && predictor != "convgru") return {};
-  const std::string dir = root + "/net_predictors/" + predictor;
-  const std::string weights = dir + "/weights.safetensors";
-  if (!std::filesystem::exists(weights)) {
-    const auto dataset = OpenYcbvDataset(root);
-    std::set<int> scene_set;
-    for (const FrameId& id : dataset->DefaultFrames()) scene_set.insert(id.scene);
-    const std::vector<int> scenes(scene_set.begin(), scene_set.end());
-    SyntheticFeatureOptions features;
-    if (predictor == "videopose_transformer") {
-      features.feature_shape = {32};
-      WriteSyntheticFeatureDumps(*dataset, scenes, dir + "/features", features);
-      nets::PoseEncodingTransformerWeights(32, 2, 4, 16).Write(weights);
-    } else {
-      nets::ConvGruSizes sizes;
-      sizes.c_in = 4;
-      sizes.roi = 3;
-      sizes.hidden = {5, 3};
-      sizes.regressor_hidden = 8;
-      features.encode_pose = false;
-      features.feature_shape = {4, 3, 3};
-      WriteSyntheticFeatureDumps(*dataset, scenes, dir + "/features", features);
-      nets::RandomConvGruWeights(sizes, 7).Write(weights);
-    }
-  }
-  return {{"weights", weights}, {"features", dir + "/features"}};
 }
 
 }  // namespace posebench

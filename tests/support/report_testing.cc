@@ -1,4 +1,4 @@
-#include "tests/report_fixture.h"
+#include "tests/support/report_testing.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,7 +13,7 @@
 #include "core/object_classes.h"
 #include "metrics/symmetry.h"
 
-namespace posebench::report_testing {
+namespace posebench::testing_support {
 namespace {
 
 InstanceRecord Record(int scene, int frame, int class_index, double base, bool missed) {
@@ -116,4 +116,4 @@ std::string CompareWithGolden(const std::string& actual, const std::string& name
   return path + " differs (line endings?)";
 }
 
-}  // namespace posebench::report_testing
+}  // namespace posebench::testing_support

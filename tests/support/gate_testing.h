@@ -5,7 +5,7 @@
 
 #include "eval/results.h"
 
-namespace posebench::gate_test {
+namespace posebench::testing_support {
 
 inline SummaryRow Row(double adds_auc, double add_auc, int64_t n = 100) {
   SummaryRow r;
@@ -38,4 +38,4 @@ inline ResultsFile Sample() {
   return f;
 }
 
-}  // namespace posebench::gate_test
+}  // namespace posebench::testing_support
