@@ -47,7 +47,7 @@ TEST(Cancel, ProgressAddThrowsOnceRequested) {
 }
 
 TEST(Cancel, AnInterruptedWriteKeepsTheOldFile) {
-  const std::string path = posebench::TestTempDir() + "/cancel_test_out.txt";
+  const std::string path = posebench::testing_support::TestTempDir() + "/cancel_test_out.txt";
   ResetCancelForTesting();
   WriteFileAtomically(path, [](std::ostream& out) { out << "old"; });
   EXPECT_THROW(WriteFileAtomically(path,

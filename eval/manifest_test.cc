@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(posebench::TestTempDir()) /
+  const fs::path dir = fs::path(posebench::testing_support::TestTempDir()) /
                        ("manifest_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);

@@ -26,7 +26,7 @@ TEST(Sha256, KnownVectors) {
 }
 
 TEST(Sha256, FileMatchesStringAndMissingFileNamesPath) {
-  const std::string path = (std::filesystem::path(posebench::TestTempDir()) /
+  const std::string path = (std::filesystem::path(posebench::testing_support::TestTempDir()) /
                             ("sha256_test_" + std::to_string(getpid()) + ".bin"))
                                .string();
   std::string bytes;

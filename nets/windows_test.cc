@@ -77,7 +77,7 @@ TEST(BuildWindows, AFrameMissingFromTheDumpIsAnError) {
 
 TEST(FeatureDump, RoundTripAndValidation) {
   const std::string path =
-      (std::filesystem::path(posebench::TestTempDir()) / "posebench_nets_dump_test.safetensors")
+      (std::filesystem::path(posebench::testing_support::TestTempDir()) / "posebench_nets_dump_test.safetensors")
           .string();
   FeatureDump d = SmallDump();
   WriteFeatureDump(d, path);

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "reports/published.h"
+#include "reports/tables/published.h"
 #include "tests/support/report_testing.h"
 
 namespace posebench {

@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "reports/published.h"
-#include "reports/table.h"
-#include "reports/table_writers.h"
+#include "reports/tables/published.h"
+#include "reports/tables/table.h"
+#include "reports/tables/table_writers.h"
 #include "tests/support/report_testing.h"
 #include "tests/support/test_data.h"
 

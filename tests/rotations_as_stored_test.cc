@@ -92,7 +92,7 @@ class RotationsAsStored : public testing::Test {
     const auto real = testing_support::RealYcbvDir();
     if (!real) GTEST_SKIP() << "real YCB-Video files not found ($POSEBENCH_DATA/ycbv)";
     real_ = *real;
-    root_ = fs::path(posebench::TestTempDir()) / "rotations_as_stored_test";
+    root_ = fs::path(posebench::testing_support::TestTempDir()) / "rotations_as_stored_test";
     fs::remove_all(root_);
     fs::create_directories(root_ / "data/0048");
     fs::create_directories(root_ / "image_sets");

@@ -16,8 +16,8 @@
 #include "eval/sha256.h"
 #include "loaders/images/ycbv_images.h"
 #include "loaders/open_dataset.h"
-#include "reports/method_set.h"
-#include "reports/visualize.h"
+#include "reports/figure/visualize.h"
+#include "reports/tables/method_set.h"
 #include "synth/synth.h"
 #include "tests/support/cli_runner_testing.h"
 

@@ -16,8 +16,8 @@
 #include "core/version.h"
 #include "eval/summary.h"
 #include "loaders/open_dataset.h"
-#include "reports/table_writers.h"
-#include "reports/tables.h"
+#include "reports/tables/table_writers.h"
+#include "reports/tables/tables.h"
 #include "tools/command.h"
 #include "tools/predict_run.h"
 

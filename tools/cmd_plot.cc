@@ -7,8 +7,8 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text.h"
-#include "reports/method_set.h"
-#include "reports/plot.h"
+#include "reports/plots/plot.h"
+#include "reports/tables/method_set.h"
 #include "tools/command.h"
 
 namespace posebench::cli {

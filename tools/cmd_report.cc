@@ -8,9 +8,9 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "loaders/open_dataset.h"
-#include "reports/html_report.h"
-#include "reports/method_set.h"
-#include "reports/tables.h"
+#include "reports/html/html_report.h"
+#include "reports/tables/method_set.h"
+#include "reports/tables/tables.h"
 #include "tools/command.h"
 
 namespace posebench::cli {

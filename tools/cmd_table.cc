@@ -8,9 +8,9 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text.h"
-#include "reports/method_set.h"
-#include "reports/table_writers.h"
-#include "reports/tables.h"
+#include "reports/tables/method_set.h"
+#include "reports/tables/table_writers.h"
+#include "reports/tables/tables.h"
 #include "tools/command.h"
 
 namespace posebench::cli {

@@ -14,8 +14,8 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "loaders/open_dataset.h"
-#include "reports/method_set.h"
-#include "reports/visualize.h"
+#include "reports/figure/visualize.h"
+#include "reports/tables/method_set.h"
 #include "tools/command.h"
 #include "tools/flags.h"
 

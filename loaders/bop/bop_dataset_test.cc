@@ -26,7 +26,7 @@ void Write(const fs::path& path, const std::string& text) {
 class BopDatasetTest : public testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::path(posebench::TestTempDir()) /
+    root_ = fs::path(posebench::testing_support::TestTempDir()) /
             ("bop_dataset_test_" +
              std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
              std::to_string(getpid()));

@@ -16,7 +16,7 @@ using testing_support::ExpectInputError;
 
 TEST(YcbvImages, ReadsColorDepthAndLabel) {
   const std::string root =
-      (std::filesystem::path(posebench::TestTempDir()) / "ycbv_images").string();
+      (std::filesystem::path(posebench::testing_support::TestTempDir()) / "ycbv_images").string();
   std::filesystem::create_directories(root + "/data/0048");
   const FrameId id{48, 1};
   const YcbvFrameImages images(root, id, 10000.0, {4, 3});

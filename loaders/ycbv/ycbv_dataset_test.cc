@@ -28,7 +28,7 @@ void WriteText(const std::string& path, const std::string& text) {
 // A two-class, two-frame dataset in the YCB-Video layout.
 std::string MakeDataset(const std::string& name, bool classes_in_root) {
   const std::string root =
-      (fs::path(posebench::TestTempDir()) / "ycbv_dataset_test" / name).string();
+      (fs::path(posebench::testing_support::TestTempDir()) / "ycbv_dataset_test" / name).string();
   fs::remove_all(root);
   WriteText(root + "/image_sets/keyframe.txt", "0048/000001\n\n0048/000005\n");
   WriteText(root + (classes_in_root ? "/classes.txt" : "/image_sets/classes.txt"),

@@ -49,7 +49,7 @@ std::string FreshDir(const std::string& name) {
   const std::string unique =
       info == nullptr ? fmt::format("{}_pid{}", name, static_cast<long>(::getpid()))
                       : fmt::format("{}_{}_{}", name, info->test_suite_name(), info->name());
-  const std::filesystem::path dir = std::filesystem::path(posebench::TestTempDir()) / unique;
+  const std::filesystem::path dir = std::filesystem::path(posebench::testing_support::TestTempDir()) / unique;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
@@ -57,7 +57,7 @@ std::string FreshDir(const std::string& name) {
 
 CliResult RunShell(const std::string& command) {
   static int counter = 0;
-  const std::string base = (std::filesystem::path(posebench::TestTempDir()) /
+  const std::string base = (std::filesystem::path(posebench::testing_support::TestTempDir()) /
                             fmt::format("cli_{}_{}", static_cast<long>(::getpid()), counter++))
                                .string();
   const std::string line =

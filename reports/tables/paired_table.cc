@@ -1,12 +1,12 @@
 // BuildPairedTable: method A minus method B per object and ALL with the paired bootstrap
-// interval and p-value (reports/tables.h, docs/statistics.md).
+// interval and p-value (reports/tables/tables.h, docs/statistics.md).
 #include <map>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "reports/reference_values.h"
-#include "reports/tables.h"
+#include "reports/tables/reference_values.h"
+#include "reports/tables/tables.h"
 
 namespace posebench {
 namespace {

@@ -1,10 +1,10 @@
-// BuildSceneTable: the per-scene (sequence) breakdown (reports/tables.h).
+// BuildSceneTable: the per-scene (sequence) breakdown (reports/tables/tables.h).
 #include <set>
 
 #include <fmt/format.h>
 
-#include "reports/reference_values.h"
-#include "reports/tables.h"
+#include "reports/tables/reference_values.h"
+#include "reports/tables/tables.h"
 
 namespace posebench {
 

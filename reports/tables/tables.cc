@@ -1,4 +1,4 @@
-#include "reports/tables.h"
+#include "reports/tables/tables.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
-#include "reports/reference_values.h"
+#include "reports/tables/reference_values.h"
 
 namespace posebench {
 

@@ -1,4 +1,4 @@
-#include "reports/table_writers.h"
+#include "reports/tables/table_writers.h"
 
 #include <cmath>
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "reports/table.h"
+#include "reports/tables/table.h"
 
 namespace posebench {
 

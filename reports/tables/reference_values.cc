@@ -1,4 +1,4 @@
-#include "reports/reference_values.h"
+#include "reports/tables/reference_values.h"
 
 #include <algorithm>
 #include <map>

@@ -1,4 +1,4 @@
-#include "reports/plot.h"
+#include "reports/plots/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "metrics/auc.h"
-#include "reports/reference_values.h"
-#include "reports/table_writers.h"
+#include "reports/tables/reference_values.h"
+#include "reports/tables/table_writers.h"
 
 namespace posebench {
 namespace {

@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
-#include "reports/method_set.h"
-#include "reports/published.h"
-#include "reports/table.h"
+#include "reports/tables/method_set.h"
+#include "reports/tables/published.h"
+#include "reports/tables/table.h"
 
 namespace posebench {
 

@@ -3,14 +3,14 @@
 // and invalid estimates never count as accurate). One curve per method, its AUC in the legend:
 // for ADD, ADD-S and ADD(-S) the results file's own number (its AUC kind and max threshold,
 // named in the legend's first row), so the legend always equals `evaluate` and `table`.
-// Writers take a std::ostream: SVG written by hand, PNG through OpenCV (reports/plot_png.cc).
+// Writers take a std::ostream: SVG written by hand, PNG through OpenCV (reports/plots/plot_png.cc).
 #pragma once
 
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include "reports/method_set.h"
+#include "reports/tables/method_set.h"
 
 namespace posebench {
 

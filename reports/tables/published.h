@@ -68,7 +68,7 @@ void WritePublishedTsv(const PublishedData& data, std::ostream& out);
 // A --reference argument: "published", "published:table2", "FILE" or "FILE:table1".
 struct ReferenceSpec {
   PublishedData data;
-  std::string table;  // empty: each metric from the table that has it (reports/tables.h)
+  std::string table;  // empty: each metric from the table that has it (reports/tables/tables.h)
   std::vector<std::string> methods;  // --reference-methods: a subset, in this order; empty: all
 };
 // Throws UsageError / InputError (naming the file) for an unknown table or an unreadable file.

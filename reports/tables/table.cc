@@ -1,4 +1,4 @@
-#include "reports/table.h"
+#include "reports/tables/table.h"
 
 #include <cmath>
 #include <map>

@@ -1,4 +1,4 @@
-#include "reports/html_report.h"
+#include "reports/html/html_report.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/version.h"
-#include "reports/table_writers.h"
+#include "reports/tables/table_writers.h"
 
 namespace posebench {
 namespace {

@@ -1,6 +1,6 @@
 // A paper-style table, independent of its output format: rows, column groups (one per method,
 // optionally under a method group such as "Video"), numeric cells with bold / underline marks.
-// Builders (reports/tables.h) fill it; writers (reports/table_writers.h) render it.
+// Builders (reports/tables/tables.h) fill it; writers (reports/tables/table_writers.h) render it.
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-#include "reports/visualize.h"
+#include "reports/figure/visualize.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 #include "core/error.h"
 #include "loaders/images/ycbv_images.h"
-#include "reports/table_writers.h"
+#include "reports/tables/table_writers.h"
 
 namespace posebench {
 namespace {

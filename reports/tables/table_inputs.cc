@@ -10,7 +10,7 @@
 
 #include "core/error.h"
 #include "eval/results.h"
-#include "reports/tables.h"
+#include "reports/tables/tables.h"
 
 namespace posebench {
 namespace {

@@ -1,4 +1,4 @@
-// BuildCompareTable: measured minus published per object, like with like (reports/tables.h).
+// BuildCompareTable: measured minus published per object, like with like (reports/tables/tables.h).
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -7,8 +7,8 @@
 
 #include "core/error.h"
 #include "core/text.h"
-#include "reports/reference_values.h"
-#include "reports/tables.h"
+#include "reports/tables/reference_values.h"
+#include "reports/tables/tables.h"
 
 namespace posebench {
 

@@ -18,7 +18,7 @@
 #include "eval/results.h"
 #include "loaders/dataset/dataset.h"
 #include "loaders/models/mesh.h"
-#include "reports/method_set.h"
+#include "reports/tables/method_set.h"
 
 namespace posebench {
 

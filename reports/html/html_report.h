@@ -7,11 +7,11 @@
 #include <ostream>
 #include <string>
 
-#include "reports/method_set.h"
-#include "reports/plot.h"
-#include "reports/published.h"
-#include "reports/tables.h"
-#include "reports/visualize.h"
+#include "reports/figure/visualize.h"
+#include "reports/plots/plot.h"
+#include "reports/tables/method_set.h"
+#include "reports/tables/published.h"
+#include "reports/tables/tables.h"
 
 namespace posebench {
 
@@ -28,7 +28,7 @@ struct ReportOptions {
   bool by_scene = false;
   std::string generated;  // timestamp shown on the page (ISO 8601 UTC)
   // With the dataset the results were evaluated on: each method's worst and best frames by mean
-  // ADD-S drawn as a small grid (reports/visualize.h), `example_frames` of each.
+  // ADD-S drawn as a small grid (reports/figure/visualize.h), `example_frames` of each.
   const Dataset* dataset = nullptr;
   int example_frames = 2;
 };

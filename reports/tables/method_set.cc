@@ -1,4 +1,4 @@
-#include "reports/method_set.h"
+#include "reports/tables/method_set.h"
 
 #include <algorithm>
 #include <memory>

@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
-#include "reports/plot.h"
+#include "reports/plots/plot.h"
 
 namespace posebench {
 namespace {

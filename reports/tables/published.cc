@@ -1,4 +1,4 @@
-#include "reports/published.h"
+#include "reports/tables/published.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -1,0 +1,7 @@
+# The paper's qualitative figure (posebench visualize): model edges projected at each method's
+# estimates over the dataset's colour images (OpenCV, meshes through loaders/models).
+posebench_library(posebench_reports_figure
+  SRCS visualize.cc
+  DEPS posebench_reports_tables posebench_eval posebench_loaders posebench_loaders_images
+    posebench_core posebench_opencv fmt::fmt)
+posebench_install_library(posebench_reports_figure reports_figure)

@@ -1,0 +1,83 @@
+// The Table model: displayed values and the paper's marks (reports/tables/table.h).
+#include "reports/tables/table.h"
+
+#include <limits>
+#include <string>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+namespace posebench {
+namespace {
+
+TableColumn Column(std::string group, std::string method, std::string metric, int decimals = 1) {
+  TableColumn c;
+  c.group = std::move(group);
+  c.method = std::move(method);
+  c.metric = std::move(metric);
+  c.decimals = decimals;
+  return c;
+}
+
+TEST(FormatValue, RoundsToTheColumnAndNeverPrintsMinusZero) {
+  const TableColumn one = Column("", "m", "ADD");
+  EXPECT_EQ(FormatValue(53.66, one), "53.7");
+  EXPECT_EQ(FormatValue(-0.04, one), "0.0");
+  TableColumn sign = one;
+  sign.show_sign = true;
+  EXPECT_EQ(FormatValue(1.26, sign), "+1.3");
+  EXPECT_EQ(FormatValue(-0.04, sign), "+0.0");
+  EXPECT_EQ(FormatValue(std::numeric_limits<double>::infinity(), one), "inf");
+}
+
+TEST(MarkBestPerRow, MarksTheDisplayedBestPerGroupAndOverallWithTies) {
+  Table t;
+  t.rows = {"002_master_chef_can"};
+  t.columns = {Column("Single", "PoseCNN", "ADD"), Column("Single", "DenseFusion", "ADD"),
+               Column("Video", "VideoPose", "ADD"), Column("Video", "ConvGRU", "ADD")};
+  t.Resize();
+  // 57.44 and 57.36 both display as 57.4: a tie a reader sees, so both are marked.
+  t.cells[0][0].value = 50.0;
+  t.cells[0][1].value = 57.44;
+  t.cells[0][2].value = 57.36;
+  t.cells[0][3].value = 40.0;
+  MarkBestPerRow(t);
+  EXPECT_FALSE(t.cells[0][0].bold);
+  EXPECT_TRUE(t.cells[0][1].bold);  // best of its group
+  EXPECT_TRUE(t.cells[0][2].bold);
+  EXPECT_FALSE(t.cells[0][3].bold);
+  EXPECT_TRUE(t.cells[0][1].underline);  // best overall, tied
+  EXPECT_TRUE(t.cells[0][2].underline);
+  EXPECT_FALSE(t.cells[0][0].underline);
+}
+
+TEST(MarkBestPerRow, LowerIsBetterAndEmptyCellsNeverWin) {
+  Table t;
+  t.rows = {"ALL"};
+  t.columns = {Column("", "a", "error"), Column("", "b", "error"), Column("", "c", "error")};
+  t.Resize();
+  t.cells[0][0].value = 3.0;
+  t.cells[0][1].value = 2.0;
+  MarkBestPerRow(t, /*higher_is_better=*/false);
+  EXPECT_TRUE(t.cells[0][1].bold);
+  EXPECT_FALSE(t.cells[0][0].bold);
+  EXPECT_FALSE(t.cells[0][2].bold);
+  EXPECT_FALSE(t.cells[0][2].underline);
+}
+
+TEST(MarkBestPerColumn, MarksEachColumnsBest) {
+  Table t;
+  t.rows = {"L=1", "L=5", "L=10"};
+  t.columns = {Column("", "VideoPose", "ADD")};
+  t.Resize();
+  t.cells[0][0].value = 50.0;
+  t.cells[1][0].value = 57.4;
+  t.cells[2][0].value = 55.0;
+  MarkBestPerColumn(t);
+  EXPECT_FALSE(t.cells[0][0].bold);
+  EXPECT_TRUE(t.cells[1][0].bold);
+  EXPECT_FALSE(t.cells[2][0].bold);
+}
+
+}  // namespace
+}  // namespace posebench
