@@ -31,14 +31,14 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PosebenchDependencies)
 include(PosebenchTargets)
 include(PosebenchInstall)
-posebench_install_interface(posebench_nanoflann nanoflann)
 posebench_install_interface(posebench_opencv opencv)
+posebench_install_interface(posebench_opencv_dnn opencv_dnn)
 
 if(POSEBENCH_BUILD_TESTS)
   enable_testing()
 endif()
 
-# Dependencies point one way: core <- loaders, metrics <- eval <- baselines <- reports <- tools.
+# Dependencies point one way (docs/architecture.md has the picture, checked by architecture_test).
 add_subdirectory(core)
 add_subdirectory(metrics)
 add_subdirectory(loaders)
@@ -64,6 +64,16 @@ if(POSEBENCH_BUILD_BENCH)
 endif()
 
 posebench_install_package()
+posebench_write_architecture_links()
+# docs/architecture.md's module table against the targets and their links (e2e: the Release tree
+# only, the one that builds every target, the Python module included).
+if(POSEBENCH_BUILD_TESTS)
+  add_test(NAME architecture_test
+    COMMAND ${CMAKE_COMMAND} -DLINKS=${PROJECT_BINARY_DIR}/architecture_links.txt
+      -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md
+      -P ${PROJECT_SOURCE_DIR}/tests/architecture/check_architecture.cmake)
+  set_tests_properties(architecture_test PROPERTIES LABELS e2e)
+endif()
 # The installed package, used by a consumer project (tests/package/): installs this build tree
 # into a temporary prefix, builds and runs tests/package/consumer.cc against it.
 if(POSEBENCH_BUILD_TESTS)

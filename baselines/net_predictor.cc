@@ -127,7 +127,7 @@ class NetPredictor : public Predictor {
     if (backbone_) {
       backbone_->BeginSequence(sequence.scene);
     } else {
-      dump_ = nets::ReadFeatureDump(FeatureDumpPath(folder_, sequence.scene));
+      dump_ = nets::ReadFeatureDump(nets::FeatureDumpPath(folder_, sequence.scene));
       nets::CheckDumpFitsHead(dump_, *head_);
     }
     head_->BeginSequence();
@@ -182,10 +182,6 @@ class NetPredictor : public Predictor {
 };
 
 }  // namespace
-
-std::string FeatureDumpPath(const std::string& folder, int scene) {
-  return fmt::format("{}/{:04d}.safetensors", folder, scene);
-}
 
 std::vector<OptionSpec> NetPredictorOptions(nets::HeadKind kind) {
   std::vector<OptionSpec> options = {

@@ -18,7 +18,5 @@ namespace posebench {
 std::vector<OptionSpec> NetPredictorOptions(nets::HeadKind kind);
 // Creates the predictor for `kind` from checked options.
 std::unique_ptr<Predictor> CreateNetPredictor(nets::HeadKind kind, const PredictorContext& c);
-// "<features>/<scene, 4 digits>.safetensors"
-std::string FeatureDumpPath(const std::string& folder, int scene);
 
 }  // namespace posebench

@@ -63,21 +63,21 @@ FeatureDump RandomDump(const std::vector<int64_t>& shape) {
 }
 
 std::unique_ptr<TemporalHead> Transformer(int64_t d, int threads) {
-  TransformerSizes sizes;
+  synth::TransformerSizes sizes;
   sizes.d_in = d;
   sizes.d_model = d;
   const SafetensorsFile file =
-      SafetensorsFile::Parse(RandomTransformerWeights(sizes, 1).Serialize(), "random");
+      SafetensorsFile::Parse(synth::RandomTransformerWeights(sizes, 1).Serialize(), "random");
   return LoadHead(file, {0, threads}, nullptr);
 }
 
 // C_in 512 and 12 x 12 ROIs as the official PoseCNN-backbone path (model.py roi_align output_size
 // (12, 12)); hidden 64, 64 and 3 x 3 kernels are assumptions (the repository never builds it).
-ConvGruSizes ConvSizes() { return ConvGruSizes{}; }
+synth::ConvGruSizes ConvSizes() { return synth::ConvGruSizes{}; }
 
 std::unique_ptr<TemporalHead> ConvGruHead(int threads) {
   const SafetensorsFile file =
-      SafetensorsFile::Parse(RandomConvGruWeights(ConvSizes(), 1).Serialize(), "random");
+      SafetensorsFile::Parse(synth::RandomConvGruWeights(ConvSizes(), 1).Serialize(), "random");
   return LoadHead(file, {0, threads}, nullptr);
 }
 
@@ -137,7 +137,7 @@ void BM_ConvGru(benchmark::State& state) {
   static std::map<int, std::unique_ptr<TemporalHead>> heads;
   auto& head = heads[threads];
   if (!head) head = ConvGruHead(threads);
-  const ConvGruSizes s = ConvSizes();
+  const synth::ConvGruSizes s = ConvSizes();
   static const FeatureDump dump = RandomDump({s.c_in, s.roi, s.roi});
   RunFrames(state, *head, dump, state.range(2));
 }

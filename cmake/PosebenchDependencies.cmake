@@ -28,6 +28,11 @@ foreach(module core imgproc imgcodecs)
 endforeach()
 
 # GoogleTest: the tests, and the testing library (tests/support/) the benchmarks link too.
+# OpenCV's dnn module (libopencv-dnn-dev): only features/ (the ONNX backbones) links it.
+find_library(OPENCV_dnn_LIBRARY opencv_dnn REQUIRED)
+add_library(posebench_opencv_dnn INTERFACE)
+target_link_libraries(posebench_opencv_dnn INTERFACE posebench_opencv ${OPENCV_dnn_LIBRARY})
+
 if(POSEBENCH_BUILD_TESTS OR POSEBENCH_BUILD_BENCH)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -55,7 +55,7 @@ function(posebench_install_package)
     string(APPEND opencv_libs " ${OPENCV_${module}_LIBRARY}")
   endforeach()
   set(POSEBENCH_PC_EXTRA "${opencv_libs} ${OpenMP_CXX_FLAGS}")
-  set(POSEBENCH_PC_CFLAGS "-I${OPENCV_INCLUDE_DIR} -I${NANOFLANN_INCLUDE_DIR} ${OpenMP_CXX_FLAGS}")
+  set(POSEBENCH_PC_CFLAGS "-I${OPENCV_INCLUDE_DIR} ${OpenMP_CXX_FLAGS}")
   # Relocatable: the prefix is found from the .pc file's own folder (cmake --install --prefix).
   file(RELATIVE_PATH POSEBENCH_PC_PREFIX_FROM_PCFILEDIR
     /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)

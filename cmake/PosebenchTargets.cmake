@@ -57,6 +57,33 @@ function(posebench_library name)
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${name} PRIVATE ${POSEBENCH_WARNINGS})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  set_property(GLOBAL APPEND PROPERTY POSEBENCH_ARCHITECTURE_TARGETS ${name})
+endfunction()
+
+# The module picture of docs/architecture.md is checked against the targets (the test
+# architecture_test, tests/architecture/check_architecture.cmake): every library target (and the
+# interface ones named here, the binary and the Python module) with its direct links, written at
+# generate time to <build>/architecture_links.txt as "target|link;link;...".
+function(posebench_architecture_target name)
+  set_property(GLOBAL APPEND PROPERTY POSEBENCH_ARCHITECTURE_TARGETS ${name})
+endfunction()
+
+function(posebench_write_architecture_links)
+  get_property(targets GLOBAL PROPERTY POSEBENCH_ARCHITECTURE_TARGETS)
+  list(SORT targets)
+  set(content "")
+  foreach(t IN LISTS targets)
+    if(NOT TARGET ${t})
+      continue()
+    endif()
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "INTERFACE_LIBRARY")
+      string(APPEND content "${t}|$<TARGET_PROPERTY:${t},INTERFACE_LINK_LIBRARIES>\n")
+    else()
+      string(APPEND content "${t}|$<TARGET_PROPERTY:${t},LINK_LIBRARIES>\n")
+    endif()
+  endforeach()
+  file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/architecture_links.txt CONTENT "${content}")
 endfunction()
 
 # `cmake --build . --target posebench_unit_tests` builds every unit-test binary and nothing else

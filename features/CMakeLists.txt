@@ -1,9 +1,8 @@
 # ROI features from an ONNX backbone through OpenCV's dnn module (docs/features.md): crops and
 # ROI align (exact to torchvision), the network, one frame's features, the feature dump.
-find_library(OPENCV_dnn_LIBRARY opencv_dnn REQUIRED)  # libopencv-dnn-dev (scripts/install-deps)
 posebench_library(posebench_features
   SRCS roi_align.cc extractor.cc feature_options.cc frame_features.cc
-  DEPS posebench_nets posebench_loaders posebench_loaders_images posebench_core posebench_opencv ${OPENCV_dnn_LIBRARY}
+  DEPS posebench_nets posebench_loaders posebench_loaders_images posebench_core posebench_opencv_dnn
     fmt::fmt)
 
 posebench_install_library(posebench_features features)

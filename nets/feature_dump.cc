@@ -1,6 +1,7 @@
 #include "nets/feature_dump.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
 #include "core/error.h"
@@ -98,6 +99,12 @@ void WriteFeatureDump(const FeatureDump& dump, const std::string& path) {
   shape.insert(shape.end(), dump.feature_shape.begin(), dump.feature_shape.end());
   w.AddF32("features", shape, dump.features);
   w.Write(path);
+}
+
+std::string FeatureDumpPath(const std::string& folder, int scene) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "/%04d.safetensors", scene);
+  return folder + name;
 }
 
 }  // namespace posebench::nets

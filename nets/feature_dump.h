@@ -45,5 +45,7 @@ FeatureDump ReadFeatureDump(const std::string& path);
 
 // Writes a dump (tests, the demo's synthetic dump) atomically.
 void WriteFeatureDump(const FeatureDump& dump, const std::string& path);
+// A dump folder holds one file per sequence: "<folder>/<scene, 4 digits>.safetensors".
+std::string FeatureDumpPath(const std::string& folder, int scene);
 
 }  // namespace posebench::nets

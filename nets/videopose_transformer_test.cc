@@ -13,8 +13,8 @@ namespace {
 
 using testing_support::ExpectInputError;
 
-TransformerSizes Small() {
-  TransformerSizes s;
+synth::TransformerSizes Small() {
+  synth::TransformerSizes s;
   s.d_in = 12;
   s.d_model = 16;
   s.layers = 2;
@@ -54,7 +54,8 @@ SafetensorsFile Rewrite(const SafetensorsFile& file,
 }
 
 TEST(VideoPoseTransformerLoad, ModulePrefixAndBuffersDoNotMatter) {
-  const auto file = SafetensorsFile::Parse(RandomTransformerWeights(Small(), 3).Serialize(), "w");
+  const auto file =
+      SafetensorsFile::Parse(synth::RandomTransformerWeights(Small(), 3).Serialize(), "w");
   const auto plain = VideoPoseTransformer::Load(file, {});
   EXPECT_EQ(plain.n_layer(), 2);
   EXPECT_EQ(plain.n_head(), 2);
@@ -72,7 +73,8 @@ TEST(VideoPoseTransformerLoad, ModulePrefixAndBuffersDoNotMatter) {
 }
 
 TEST(VideoPoseTransformerLoad, HeadsFromMetadataOrOption) {
-  const auto file = SafetensorsFile::Parse(RandomTransformerWeights(Small(), 3).Serialize(), "w");
+  const auto file =
+      SafetensorsFile::Parse(synth::RandomTransformerWeights(Small(), 3).Serialize(), "w");
   const auto no_meta = Rewrite(
       file, [](const std::string& k) { return k; }, [](SafetensorsWriter&) {}, false);
   ExpectInputError([&] { VideoPoseTransformer::Load(no_meta, {}); },
@@ -85,7 +87,8 @@ TEST(VideoPoseTransformerLoad, HeadsFromMetadataOrOption) {
 }
 
 TEST(VideoPoseTransformerLoad, BadTensorsAndLengthsAreErrors) {
-  const auto file = SafetensorsFile::Parse(RandomTransformerWeights(Small(), 3).Serialize(), "w");
+  const auto file =
+      SafetensorsFile::Parse(synth::RandomTransformerWeights(Small(), 3).Serialize(), "w");
   const auto missing = Rewrite(
       file, [](const std::string& k) { return k == "gru.gru.h.1.mlp.c_proj.bias" ? "" : k; },
       [](SafetensorsWriter&) {});

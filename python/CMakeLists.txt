@@ -35,6 +35,7 @@ pybind11_add_module(posebench_python MODULE NO_EXTRAS
 set_target_properties(posebench_python PROPERTIES OUTPUT_NAME posebench
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_options(posebench_python PRIVATE ${POSEBENCH_WARNINGS})
+posebench_architecture_target(posebench_python)
 target_link_libraries(posebench_python PRIVATE posebench_gate
   posebench_synth posebench_baselines posebench_eval posebench_loaders posebench_metrics
   posebench_core nlohmann_json::nlohmann_json fmt::fmt)

@@ -15,3 +15,4 @@ add_library(posebench_reports INTERFACE)
 target_link_libraries(posebench_reports INTERFACE posebench_reports_html posebench_reports_figure
   posebench_reports_plots posebench_reports_tables)
 posebench_install_interface(posebench_reports reports)
+posebench_architecture_target(posebench_reports)

@@ -8,10 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include "cli_runner.h"
 #include "nets/feature_dump.h"
 #include "synth/heads/synthetic_weights.h"
 #include "synth/synth.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

@@ -12,7 +12,6 @@
 
 #include "baselines/net_predictor.h"
 #include "baselines/registry.h"
-#include "cli_runner.h"
 #include "core/error.h"
 #include "loaders/open_dataset.h"
 #include "nets/feature_dump.h"
@@ -20,6 +19,7 @@
 #include "synth/heads/synthetic_features.h"
 #include "synth/heads/synthetic_weights.h"
 #include "synth/synth.h"
+#include "tests/support/cli_runner_testing.h"
 
 namespace posebench {
 namespace {

@@ -89,7 +89,7 @@ int RunFeatures(const FeaturesArgs& args) {
       }
       const nets::FeatureDump dump =
           features::AssembleDump(frames, shape, extractor.Description(), box_source);
-      nets::WriteFeatureDump(dump, FeatureDumpPath(staging, sequence.scene));
+      nets::WriteFeatureDump(dump, nets::FeatureDumpPath(staging, sequence.scene));
     }
     bar.Finish();
     nlohmann::ordered_json manifest = {{"schema", "posebench.features/1"},

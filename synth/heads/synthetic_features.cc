@@ -67,7 +67,7 @@ std::vector<std::string> WriteSyntheticFeatureDumps(const Dataset& dataset,
         dump.features.insert(dump.features.end(), feature.begin(), feature.end());
       }
     }
-    const std::string path = FeatureDumpPath(folder, scene);
+    const std::string path = nets::FeatureDumpPath(folder, scene);
     nets::WriteFeatureDump(dump, path);
     paths.push_back(path);
   }
