@@ -1,5 +1,5 @@
 # Option helpers of the commands (choices with suggestions, Check() errors under flag names).
-posebench_library(posebench_cli_flags SRCS flags.cc DEPS posebench_core CLI11::CLI11)
+posebench_library(posebench_cli_flags SRCS flags.cc DEPS posebench_core CLI11::CLI11 fmt::fmt)
 posebench_test(cli_flags_test SRCS flags_test.cc DEPS posebench_cli_flags)
 
 add_executable(posebench

@@ -19,6 +19,7 @@
 #include "reports/tables/table_writers.h"
 #include "reports/tables/tables.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 #include "tools/predict_run.h"
 
 namespace posebench::cli {
@@ -46,9 +47,6 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   spec.name = args.name;
   std::string error;
   if (!RunSettings{1, spec.step}.Check(&error)) throw UsageError("--" + error);
-  if (args.threads < 0 || args.threads > kMaxThreads) {
-    throw UsageError(fmt::format("--threads {}: must be in [0, {}]", args.threads, kMaxThreads));
-  }
   CheckDirectoryReplaceable(args.out, "ablation.json");  // before the work, not after it
   const std::optional<ShardSpec> shard = ParseShardArg(args.run.shard);
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.run.dataset, args.run.layout);
@@ -138,7 +136,7 @@ Command AblateCommand() {
             app.add_option("--symmetric", args->symmetric,
                            "objects scored with ADD-S in ADD(-S): none, densefusion (default), "
                            "bop, or a list");
-            app.add_option("--threads", args->threads, "evaluation threads (default: all cores)");
+            AddThreadsOption(app, args->threads, "evaluation threads (0: all cores)");
             app.add_option("--out", args->out,
                            "output folder: created, or replaced when it holds a previous "
                            "ablation (ablation.json)")

@@ -9,6 +9,7 @@
 #include "reports/tables/table_writers.h"
 #include "reports/tables/tables.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 namespace {
@@ -28,12 +29,9 @@ struct CompareArgs {
 
 int RunCompare(const CompareArgs& args) {
   const TableFormat format = ParseTableFormat(args.format);
-  MethodSetOptions set_options;
-  set_options.results_paths = args.results;
-  set_options.symmetric = args.symmetric;
-  const MethodSet methods = MethodSet::Load(set_options);
+  const MethodSet methods =
+      MethodSet::Load(MethodSetOptions::FromFlags(args.results, "", args.symmetric));
   const ReferenceSpec reference = ParseReferenceSpec(args.reference);
-  if (args.min_instances < 0) throw UsageError("--min-instances: expected a count >= 0");
   // The file's maps first, then the command line's.
   MethodMapping mapping;
   if (!args.method_file.empty()) mapping = ReadMethodMappingFile(args.method_file);
@@ -64,10 +62,7 @@ Command CompareCommand() {
   return {"compare", "per object, measured minus published AUCs (or --paired A,B)",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<CompareArgs>();
-            app.add_option("--results", args->results,
-                           "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
-                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
-                ->required();
+            AddResultsOption(app, args->results);
             app.add_option("--reference", args->reference,
                            "published[:TABLE] or FILE[:TABLE] (no TABLE: each metric from the "
                            "table that prints it)")
@@ -84,9 +79,8 @@ Command CompareCommand() {
                 ->capture_default_str();
             app.add_option("--symmetric", args->symmetric,
                            "re-summarise ADD(-S) with this preset or list of objects");
-            app.add_option("--min-instances", args->min_instances,
-                           "flag AUCs over fewer instances with a dagger")
-                ->capture_default_str();
+            AddMinInstancesOption(app, args->min_instances,
+                                  "flag AUCs over fewer instances with a dagger");
             app.add_option("--paired", args->paired,
                            "A,B: instead of the published numbers, method A minus method B per "
                            "object and ALL with the paired bootstrap interval and p-value "

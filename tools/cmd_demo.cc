@@ -14,6 +14,7 @@
 #include "synth/synth.h"
 #include "tools/command.h"
 #include "tools/demo_heads.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 namespace {
@@ -190,7 +191,7 @@ Command DemoCommand() {
             auto args = std::make_shared<DemoArgs>();
             app.add_option("--out", args->out, "output folder (default demo-out)");
             app.add_option("--seed", args->seed, "seed of the synthetic dataset (default 1)");
-            app.add_option("--threads", args->threads, "threads (default: all cores)");
+            AddThreadsOption(app, args->threads, "threads (0: all cores)");
             app.add_flag("--regenerate", args->regenerate,
                          "rebuild the synthetic dataset even when it is up to date");
             return [args] { return RunDemo(*args); };

@@ -84,10 +84,7 @@ Command EvaluateCommand() {
             auto quiet = std::make_shared<bool>(false);
             app.add_option("--dataset", request->dataset, "dataset root (YCB-Video or BOP layout)")
                 ->required();
-            app.add_option("--layout", request->layout,
-                           "dataset layout; auto: bop when ROOT has test/ and no data/")
-                ->check(OneOf({"auto", "ycbv", "bop"}, "layout"))
-                ->capture_default_str();
+            AddLayoutOption(app, request->layout);
             app.add_option("--frames", request->frames,
                            "frame list file (SSSS/FFFFFF lines), 'keyframes' (the dataset's "
                            "image_sets/keyframe.txt) or 'all' (every frame of their sequences)")
@@ -163,8 +160,7 @@ Command EvaluateCommand() {
             app.add_option("--shard", request->shard,
                            "i/n: evaluate the i-th of n parts of the sequences (1 <= i <= n) "
                            "and write a partial for posebench merge (docs/sweeps.md)");
-            app.add_option("--threads", request->options.threads, "threads (0: all cores)")
-                ->capture_default_str();
+            AddThreadsOption(app, request->options.threads, "threads (0: all cores)");
             app.add_flag("--quiet", *quiet,
                          "print nothing but errors: no progress on stderr, no summary table on "
                          "stdout (the results file is the same)");

@@ -18,6 +18,7 @@
 #include "features/frame_features.h"
 #include "loaders/open_dataset.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 #include "tools/predict_run.h"
 
 namespace posebench::cli {
@@ -40,9 +41,6 @@ struct FeaturesArgs {
 };
 
 int RunFeatures(const FeaturesArgs& args) {
-  if (args.threads < 0 || args.threads > kMaxThreads) {
-    throw UsageError(fmt::format("--threads {}: must be in [0, {}]", args.threads, kMaxThreads));
-  }
   features::FeatureOptions options = features::ParseFeatureOptions(ParseSettings(args.settings));
   options.threads = args.threads;
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.dataset, "ycbv");
@@ -131,7 +129,7 @@ Command FeaturesCommand() {
         app.add_option("--frames", args->frames,
                        "all (default: every frame, as the heads' windows need), keyframes, "
                        "or a list file of SSSS/FFFFFF lines");
-        app.add_option("--threads", args->threads, "OpenCV threads (0: OpenCV's default)");
+        AddThreadsOption(app, args->threads, "OpenCV threads (0: OpenCV's default)");
         app.add_option("--out", args->out, "folder of SSSS.safetensors dumps to write")->required();
         app.add_flag("--quiet", args->quiet, "no progress on stderr");
         return [args] { return RunFeatures(*args); };

@@ -10,6 +10,7 @@
 #include "reports/plots/plot.h"
 #include "reports/tables/method_set.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 namespace {
@@ -44,10 +45,8 @@ int RunPlot(const PlotArgs& args) {
     throw UsageError("--proj-max and --rot-max must be positive, --dist-max positive or 0");
   }
   const std::vector<PlotMetric> metrics = ParsePlotMetrics(args.metrics);
-  MethodSetOptions set_options;
-  set_options.results_paths = args.results;
-  set_options.methods = SplitCommaList(args.methods);
-  const MethodSet methods = MethodSet::Load(set_options);
+  const MethodSet methods =
+      MethodSet::Load(MethodSetOptions::FromFlags(args.results, args.methods));
   std::vector<std::string> objects;
   if (args.objects.empty()) {
     objects.push_back(kAllObjects);
@@ -102,8 +101,7 @@ Command PlotCommand() {
   return {"plot", "accuracy-threshold curves (SVG, PNG) from results files",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<PlotArgs>();
-            app.add_option("--results", args->results, "results files (posebench.results/2)")
-                ->required();
+            AddResultsOption(app, args->results);
             app.add_option("--out", args->out, "output folder")->required();
             app.add_option("--format", args->format, "svg, png or svg,png")->capture_default_str();
             app.add_option("--methods", args->methods, "comma-separated method names")

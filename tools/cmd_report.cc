@@ -12,6 +12,7 @@
 #include "reports/tables/method_set.h"
 #include "reports/tables/tables.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 namespace {
@@ -36,11 +37,8 @@ struct ReportArgs {
 };
 
 int RunReport(const ReportArgs& args) {
-  MethodSetOptions set_options;
-  set_options.results_paths = args.results;
-  set_options.methods = SplitCommaList(args.methods);
-  set_options.symmetric = args.symmetric;
-  const MethodSet methods = MethodSet::Load(set_options);
+  const MethodSet methods =
+      MethodSet::Load(MethodSetOptions::FromFlags(args.results, args.methods, args.symmetric));
   ReportOptions options;
   options.title = args.title;
   options.metrics = ParseTableMetrics(args.metric);
@@ -50,7 +48,6 @@ int RunReport(const ReportArgs& args) {
     if (!options.reference) throw UsageError("--reference-methods needs --reference");
     SelectReferenceMethods(*options.reference, args.reference_methods);
   }
-  if (args.min_instances < 0) throw UsageError("--min-instances: expected a count >= 0");
   options.min_instances = args.min_instances;
   options.by_scene = !args.by.empty();
   if (!(args.projection_max_px > 0)) throw UsageError("--proj-max must be positive");
@@ -74,10 +71,7 @@ Command ReportCommand() {
   return {"report", "one self-contained HTML page: tables, plots and provenance",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<ReportArgs>();
-            app.add_option("--results", args->results,
-                           "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
-                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load")
-                ->required();
+            AddResultsOption(app, args->results);
             app.add_option("--out", args->out, "output folder (writes report.html)")->required();
             app.add_option("--methods", args->methods, "comma-separated method names")
                 ->default_str("all");
@@ -94,9 +88,8 @@ Command ReportCommand() {
             app.add_option("--reference-methods", args->reference_methods,
                            "comma-separated published methods to show")
                 ->default_str("all");
-            app.add_option("--min-instances", args->min_instances,
-                           "flag AUCs over fewer instances with a dagger")
-                ->capture_default_str();
+            AddMinInstancesOption(app, args->min_instances,
+                                  "flag AUCs over fewer instances with a dagger");
             app.add_option("--by", args->by,
                            "scene: add the per-scene table (also shown when a results file was "
                            "made with evaluate --by scene)")
@@ -110,9 +103,7 @@ Command ReportCommand() {
             app.add_option("--dataset", args->dataset,
                            "the dataset evaluated: adds each method's worst and best frames "
                            "(results of schema 2)");
-            app.add_option("--layout", args->layout, "with --dataset: auto, ycbv or bop")
-                ->capture_default_str()
-                ->check(CLI::IsMember({"auto", "ycbv", "bop"}));
+            AddLayoutOption(app, args->layout);
             app.add_flag("--quiet", args->quiet, "no 'wrote report.html' line on stderr");
             return [args] { return RunReport(*args); };
           }};

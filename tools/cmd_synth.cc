@@ -39,9 +39,8 @@ Command SynthCommand() {
         app.add_option("--images", args->images,
                        "which frames get depth/label/color PNGs: none|keyframes|all")
             ->capture_default_str();
-        app.add_option("--threads", args->options.threads,
-                       "threads (0: all cores); the files do not depend on it")
-            ->capture_default_str();
+        AddThreadsOption(app, args->options.threads,
+                         "threads (0: all cores); the files do not depend on it");
         return [args] {
           const std::optional<synth::SynthImages> images = synth::ParseSynthImages(args->images);
           if (!images) {

@@ -12,6 +12,7 @@
 #include "reports/tables/table_writers.h"
 #include "reports/tables/tables.h"
 #include "tools/command.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 namespace {
@@ -56,7 +57,6 @@ int RunTable(const TableArgs& args) {
     if (!reference) throw UsageError("--reference-methods needs --reference");
     SelectReferenceMethods(*reference, args.reference_methods);
   }
-  if (args.min_instances < 0) throw UsageError("--min-instances: expected a count >= 0");
   if (!args.by.empty() && args.kind != "objects") {
     throw UsageError("--by scene: only with --kind objects");
   }
@@ -88,11 +88,8 @@ int RunTable(const TableArgs& args) {
         "--kind: " +
         UnknownChoiceMessage("kind", args.kind, {"objects", "stats", "ablation", "framerate"}));
   }
-  MethodSetOptions set_options;
-  set_options.results_paths = args.results;
-  set_options.methods = SplitCommaList(args.methods);
-  set_options.symmetric = args.symmetric;
-  const MethodSet methods = MethodSet::Load(set_options);
+  const MethodSet methods =
+      MethodSet::Load(MethodSetOptions::FromFlags(args.results, args.methods, args.symmetric));
   if (!args.significance.empty() && (args.kind != "objects" || !args.by.empty())) {
     throw UsageError("--significance: only with --kind objects and no --by");
   }
@@ -125,9 +122,7 @@ Command TableCommand() {
   return {"table", "paper-style tables (objects, stats, ablation, framerate) from results files",
           [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<TableArgs>();
-            app.add_option("--results", args->results,
-                           "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
-                           "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load");
+            AddResultsOption(app, args->results, /*required=*/false);
             app.add_option("--kind", args->kind,
                            "objects (Tables 1/2), stats, ablation (Table 4) or framerate (Table 3)")
                 ->capture_default_str();
@@ -164,9 +159,8 @@ Command TableCommand() {
             app.add_option("--reference-methods", args->reference_methods,
                            "comma-separated published methods to show")
                 ->default_str("all");
-            app.add_option("--min-instances", args->min_instances,
-                           "flag AUCs over fewer instances with a dagger")
-                ->capture_default_str();
+            AddMinInstancesOption(app, args->min_instances,
+                                  "flag AUCs over fewer instances with a dagger");
             app.add_option("--ablation", args->ablation,
                            "posebench.ablation/1 file (--kind ablation)");
             app.add_option("--framerates", args->framerates,

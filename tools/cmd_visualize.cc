@@ -138,10 +138,8 @@ int RunVisualize(const VisualizeArgs& args) {
   if (args.cell_width < 16 || args.cell_width > 4096) {
     throw UsageError(fmt::format("--cell-width {}: expected 16..4096 pixels", args.cell_width));
   }
-  MethodSetOptions set_options;
-  set_options.results_paths = args.results;
-  set_options.methods = SplitCommaList(args.methods);
-  const MethodSet methods = MethodSet::Load(set_options);
+  const MethodSet methods =
+      MethodSet::Load(MethodSetOptions::FromFlags(args.results, args.methods));
   const std::vector<VisualColumn> columns = VisualColumns(methods);
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.dataset, args.layout);
 
@@ -205,13 +203,8 @@ Command VisualizeCommand() {
       [](CLI::App& app) -> RunFunction {
         auto args = std::make_shared<VisualizeArgs>();
         app.add_option("--dataset", args->dataset, "dataset root (the one evaluated)")->required();
-        app.add_option("--layout", args->layout, "auto, ycbv or bop")
-            ->capture_default_str()
-            ->check(OneOf({"auto", "ycbv", "bop"}, "layout"));
-        app.add_option("--results", args->results,
-                       "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
-                       "PATH:OLD=NEW renames methods on load")
-            ->required();
+        AddLayoutOption(app, args->layout);
+        AddResultsOption(app, args->results);
         app.add_option("--methods", args->methods, "comma-separated method names")
             ->default_str("all");
         app.add_option("--frames", args->frames,

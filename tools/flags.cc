@@ -1,7 +1,13 @@
 #include "tools/flags.h"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/parallel.h"
 #include "core/text.h"
 
 namespace posebench::cli {
@@ -52,6 +58,54 @@ std::string FlagNames::Rename(const std::string& error) const {
   // " = VALUE: rule" reads as the flag was typed: "--flag VALUE: rule".
   if (rest.rfind(" = ", 0) == 0) rest = " " + rest.substr(3);
   return best->second + rest;
+}
+
+CLI::Option* AddResultsOption(CLI::App& app, std::vector<std::string>& results, bool required) {
+  CLI::Option* option =
+      app.add_option("--results", results,
+                     "results files (posebench.results/2), repeatable; PATH, NAME=PATH or "
+                     "PATH:OLD=NEW[,OLD2=NEW2] renames methods on load");
+  if (required) option->required();
+  return option;
+}
+
+CLI::Option* AddLayoutOption(CLI::App& app, std::string& layout) {
+  return app
+      .add_option("--layout", layout,
+                  "dataset layout: auto (bop when ROOT has test/ and no data/), ycbv or bop")
+      ->check(OneOf({"auto", "ycbv", "bop"}, "layout"))
+      ->capture_default_str();
+}
+
+namespace {
+
+// A range check at parse time, before any file is read. It throws UsageError itself (exit code
+// 2) so that the message reads "--flag VALUE: rule", as the options structs' Check() errors do
+// under their flag names, not in CLI11's "--flag: ..." form.
+CLI::Validator IntRange(const std::string& flag, int lo, int hi, const std::string& rule) {
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        const std::optional<long long> v = ParseInt(value);
+        if (v && *v >= lo && *v <= hi) return {};
+        if (!v) return fmt::format("expected an integer, got '{}'", value);
+        throw UsageError(fmt::format("{} {}: {}", flag, value, rule));
+      },
+      fmt::format("[{}, {}]", lo, hi), flag);
+}
+
+}  // namespace
+
+CLI::Option* AddThreadsOption(CLI::App& app, int& threads, const std::string& help) {
+  return app.add_option("--threads", threads, help)
+      ->check(IntRange("--threads", 0, kMaxThreads, fmt::format("must be in [0, {}]", kMaxThreads)))
+      ->capture_default_str();
+}
+
+CLI::Option* AddMinInstancesOption(CLI::App& app, int& min_instances, const std::string& help) {
+  return app.add_option("--min-instances", min_instances, help)
+      ->check(
+          IntRange("--min-instances", 0, std::numeric_limits<int>::max(), "expected a count >= 0"))
+      ->capture_default_str();
 }
 
 }  // namespace posebench::cli

@@ -37,4 +37,18 @@ void CheckOptions(const Options& options, const FlagNames& flags) {
   if (!options.Check(&error)) throw UsageError(flags.Rename(error));
 }
 
+// Flags several commands share, declared once each (COLMAP's OptionManager habit): the same
+// name, help text, default and check in every command that has them.
+
+// --results PATH (repeatable): results files (posebench.results/2), with renames on load
+// (PATH, NAME=PATH or PATH:OLD=NEW[,OLD2=NEW2]).
+CLI::Option* AddResultsOption(CLI::App& app, std::vector<std::string>& results,
+                              bool required = true);
+// --layout auto|ycbv|bop (default auto: bop when ROOT has test/ and no data/).
+CLI::Option* AddLayoutOption(CLI::App& app, std::string& layout);
+// --threads N in [0, kMaxThreads]; `help` says what the threads run and what 0 means.
+CLI::Option* AddThreadsOption(CLI::App& app, int& threads, const std::string& help);
+// --min-instances N >= 0: rows of fewer instances are flagged.
+CLI::Option* AddMinInstancesOption(CLI::App& app, int& min_instances, const std::string& help);
+
 }  // namespace posebench::cli

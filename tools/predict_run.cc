@@ -10,13 +10,13 @@
 #include "core/atomic_file.h"
 #include "core/json_output.h"
 #include "core/version.h"
+#include "tools/flags.h"
 
 namespace posebench::cli {
 
 void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args) {
   app.add_option("--dataset", args.dataset, "dataset root (YCB-Video or BOP layout)")->required();
-  app.add_option("--layout", args.layout, "ycbv, bop or auto (default)")
-      ->check(CLI::IsMember({"auto", "ycbv", "bop"}));
+  AddLayoutOption(app, args.layout);
   app.add_option("--predictor", args.predictor, "predictor name (see posebench predictors)")
       ->required();
   app.add_option("--set", args.settings,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <memory>
 #include <set>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -123,6 +124,16 @@ std::vector<std::string> MethodSet::RowObjects() const {
   rows.insert(rows.end(), extra.begin(), extra.end());
   rows.emplace_back(kAllObjects);
   return rows;
+}
+
+MethodSetOptions MethodSetOptions::FromFlags(std::vector<std::string> results,
+                                             const std::string& methods_csv,
+                                             std::string symmetric) {
+  MethodSetOptions options;
+  options.results_paths = std::move(results);
+  options.methods = SplitCommaList(methods_csv);
+  options.symmetric = std::move(symmetric);
+  return options;
 }
 
 }  // namespace posebench

@@ -23,6 +23,11 @@ struct MethodSetOptions {
   std::vector<std::string> results_paths;  // --results arguments: PATH, NAME=PATH, PATH:OLD=NEW
   std::vector<std::string> methods;        // empty: all, in file order
   std::string symmetric;                   // empty: keep each file's stored summaries
+
+  // The commands' --results, --methods (comma-separated) and --symmetric, as one set-up.
+  static MethodSetOptions FromFlags(std::vector<std::string> results,
+                                    const std::string& methods_csv = "",
+                                    std::string symmetric = "");
 };
 
 class MethodSet {
