@@ -13,7 +13,8 @@ namespace posebench {
 namespace {
 
 TEST(AtomicFile, FailedWriteLeavesNoFileAndKeepsOld) {
-  const auto dir = std::filesystem::path(posebench::testing_support::TestTempDir()) / "atomic_file_test";
+  const auto dir =
+      std::filesystem::path(posebench::testing_support::TestTempDir()) / "atomic_file_test";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "out.txt").string();
   WriteFileAtomically(path, [](std::ostream& out) { out << "old"; });
@@ -60,7 +61,8 @@ TEST(AtomicDirectory, ReplacesACompleteFolderAndKeepsTheOldOneOnFailure) {
 
 TEST(AtomicDirectory, RefusesToReplaceAFolderThatIsNotAnOutput) {
   namespace fs = std::filesystem;
-  const fs::path root = fs::path(posebench::testing_support::TestTempDir()) / "atomic_dir_refuse_test";
+  const fs::path root =
+      fs::path(posebench::testing_support::TestTempDir()) / "atomic_dir_refuse_test";
   fs::remove_all(root);
   fs::create_directories(root / "home");
   WriteFileAtomically((root / "home/notes.txt").string(), [](std::ostream& os) { os << "mine"; });

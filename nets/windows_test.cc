@@ -76,9 +76,9 @@ TEST(BuildWindows, AFrameMissingFromTheDumpIsAnError) {
 }
 
 TEST(FeatureDump, RoundTripAndValidation) {
-  const std::string path =
-      (std::filesystem::path(posebench::testing_support::TestTempDir()) / "posebench_nets_dump_test.safetensors")
-          .string();
+  const std::string path = (std::filesystem::path(posebench::testing_support::TestTempDir()) /
+                            "posebench_nets_dump_test.safetensors")
+                               .string();
   FeatureDump d = SmallDump();
   WriteFeatureDump(d, path);
   const FeatureDump r = ReadFeatureDump(path);

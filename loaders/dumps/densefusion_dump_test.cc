@@ -12,7 +12,8 @@ namespace posebench {
 namespace {
 
 std::string TestDir() {
-  const auto dir = std::filesystem::path(posebench::testing_support::TestTempDir()) / "densefusion_dump_test";
+  const auto dir =
+      std::filesystem::path(posebench::testing_support::TestTempDir()) / "densefusion_dump_test";
   std::filesystem::create_directories(dir);
   return dir.string();
 }

@@ -17,7 +17,8 @@ namespace posebench {
 namespace {
 
 std::string TestDir() {
-  const auto dir = std::filesystem::path(posebench::testing_support::TestTempDir()) / "posecnn_dump_test";
+  const auto dir =
+      std::filesystem::path(posebench::testing_support::TestTempDir()) / "posecnn_dump_test";
   std::filesystem::create_directories(dir);
   return dir.string();
 }

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 using testing_support::ExpectInputError;
 
 std::string TestDir(const std::string& name) {
-  const fs::path dir = fs::path(posebench::testing_support::TestTempDir()) / "poserbpf_dump_test" / name;
+  const fs::path dir =
+      fs::path(posebench::testing_support::TestTempDir()) / "poserbpf_dump_test" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

@@ -31,7 +31,8 @@ TEST(YcbvCameraPose, RealSamplesHaveACameraPose) {
 }
 
 TEST(YcbvCameraPose, AbsentIsNulloptAndBadShapeIsAnInputError) {
-  const auto dir = std::filesystem::path(posebench::testing_support::TestTempDir()) / "ycbv_camera_pose_test";
+  const auto dir =
+      std::filesystem::path(posebench::testing_support::TestTempDir()) / "ycbv_camera_pose_test";
   std::filesystem::create_directories(dir);
   {
     MatWriter out = MatWriter::Create((dir / "none.mat").string());

@@ -23,7 +23,8 @@ namespace posebench {
 namespace {
 
 std::string TestDir() {
-  const auto dir = std::filesystem::path(posebench::testing_support::TestTempDir()) / "ycbv_meta_test";
+  const auto dir =
+      std::filesystem::path(posebench::testing_support::TestTempDir()) / "ycbv_meta_test";
   std::filesystem::create_directories(dir);
   return dir.string();
 }

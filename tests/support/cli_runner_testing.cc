@@ -49,7 +49,8 @@ std::string FreshDir(const std::string& name) {
   const std::string unique =
       info == nullptr ? fmt::format("{}_pid{}", name, static_cast<long>(::getpid()))
                       : fmt::format("{}_{}_{}", name, info->test_suite_name(), info->name());
-  const std::filesystem::path dir = std::filesystem::path(posebench::testing_support::TestTempDir()) / unique;
+  const std::filesystem::path dir =
+      std::filesystem::path(posebench::testing_support::TestTempDir()) / unique;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
