@@ -11,6 +11,7 @@
 #include "baselines/registry.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/json_output.h"
 #include "core/text.h"
 
@@ -127,42 +128,39 @@ void MergeFrameratesJson(const std::vector<std::string>& paths, std::ostream& ou
     } catch (const nlohmann::json::exception&) {
       throw InputError(paths[k], "", "expected a posebench.framerates/1 JSON file");
     }
-    if (!j.is_object() || j.value("schema", "") != "posebench.framerates/1" ||
-        !j.contains("rates") || !j["rates"].is_array() || !j.contains("machine") ||
-        !j["machine"].is_string()) {
-      throw InputError(paths[k], "field 'schema'", "expected a posebench.framerates/1 file");
+    const JsonFieldReader reader(paths[k]);
+    if (!j.is_object()) reader.Expected("", "a posebench.framerates/1 object", j);
+    if (reader.String(j, "", "schema") != "posebench.framerates/1") {
+      reader.Expected("schema", "\"posebench.framerates/1\"", j["schema"]);
     }
-    const std::string m = j["machine"].get<std::string>();
+    const std::string m = reader.String(j, "", "machine");
     if (std::find(machines.begin(), machines.end(), m) == machines.end()) {
       machine += (machines.empty() ? "" : " + ") + m;
       machines.push_back(m);
     }
-    const nlohmann::json& rates = j["rates"];
+    const nlohmann::json& rates = reader.Array(j, "", "rates");
     if (k > 0 && rates.size() != rows.size()) {
       throw InputError(paths[k], "field 'rates'",
                        fmt::format("expected {} rates, as in {}", rows.size(), paths[0]));
     }
     for (size_t i = 0; i < rates.size(); ++i) {
+      const std::string item = JsonFieldReader::Index("rates", i);
       const nlohmann::json& r = rates[i];
-      try {
-        FramerateRow row{r.at("method").get<std::string>(), r.value("published_method", ""),
-                         r.at("frames").get<int64_t>(), r.at("seconds").get<double>(),
-                         r.at("objects").get<int64_t>()};
-        if (k == 0) {
-          rows.push_back(row);
-          continue;
-        }
-        if (row.method != rows[i].method) {
-          throw InputError(paths[k], fmt::format("field 'rates[{}].method'", i),
-                           fmt::format("expected '{}', as in {}", rows[i].method, paths[0]));
-        }
-        rows[i].frames += row.frames;
-        rows[i].seconds += row.seconds;
-        rows[i].objects += row.objects;
-      } catch (const nlohmann::json::exception&) {
-        throw InputError(paths[k], fmt::format("field 'rates[{}]'", i),
-                         "expected method, frames, seconds and objects");
+      FramerateRow row{reader.String(r, item, "method"),
+                       reader.OptionalString(r, item, "published_method").value_or(""),
+                       reader.Int(r, item, "frames"), reader.Number(r, item, "seconds"),
+                       reader.Int(r, item, "objects")};
+      if (k == 0) {
+        rows.push_back(row);
+        continue;
       }
+      if (row.method != rows[i].method) {
+        reader.Fail(item + ".method",
+                    fmt::format("expected '{}', as in {}", rows[i].method, paths[0]));
+      }
+      rows[i].frames += row.frames;
+      rows[i].seconds += row.seconds;
+      rows[i].objects += row.objects;
     }
   }
   WriteFrameratesJson(rows, machine, out);

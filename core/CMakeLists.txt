@@ -16,6 +16,7 @@ endif()
 
 posebench_test(core_test
   SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc cancel_test.cc
-  DEPS posebench_core
+    json_fields_test.cc
+  DEPS posebench_core nlohmann_json::nlohmann_json
   TSAN)
 posebench_install_library(posebench_core core)

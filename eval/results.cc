@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/json_input.h"
 #include "core/json_output.h"
 #include "core/text.h"
@@ -61,132 +62,62 @@ ordered_json RowsJson(const SummaryRows& rows) {
   return out;
 }
 
-// Reads fields with errors that name the source and the JSON path.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+using Reader = JsonFieldReader;
 
-  [[noreturn]] void Fail(const std::string& path, const std::string& expected) const {
-    throw InputError(source_, fmt::format("field '{}'", path), expected);
+// A number, or null for +inf.
+double ReadError(const Reader& r, const json& object, const std::string& path, const char* key) {
+  const json& v = r.Field(object, path, key);
+  if (v.is_null()) return std::numeric_limits<double>::infinity();
+  if (!v.is_number() || v.get<double>() < 0.0) {
+    r.Expected(Reader::Join(path, key), "a non-negative number or null (infinite)", v);
   }
-  const json& Field(const json& object, const std::string& path, const char* key) const {
-    if (!object.is_object()) Fail(path, "expected an object");
-    const auto it = object.find(key);
-    if (it == object.end()) Fail(Join(path, key), "missing");
-    return *it;
-  }
-  std::string String(const json& object, const std::string& path, const char* key) const {
-    const json& v = Field(object, path, key);
-    if (!v.is_string())
-      Fail(Join(path, key), fmt::format("expected a string, got {}", v.type_name()));
-    return v.get<std::string>();
-  }
-  // Whether an optional field is there (fields added to schema 1 after files were written).
-  bool Has(const json& object, const char* key) const {
-    return object.is_object() && object.contains(key);
-  }
-  bool Bool(const json& object, const std::string& path, const char* key) const {
-    const json& v = Field(object, path, key);
-    if (!v.is_boolean())
-      Fail(Join(path, key), fmt::format("expected true or false, got {}", v.type_name()));
-    return v.get<bool>();
-  }
-  std::vector<std::string> Strings(const json& object, const std::string& path,
-                                   const char* key) const {
-    const json& v = Field(object, path, key);
-    std::vector<std::string> out;
-    if (!v.is_array()) Fail(Join(path, key), "expected an array of strings");
-    for (const json& e : v) {
-      if (!e.is_string()) Fail(Join(path, key), "expected an array of strings");
-      out.push_back(e.get<std::string>());
-    }
-    return out;
-  }
-  int64_t Int(const json& object, const std::string& path, const char* key) const {
-    const json& v = Field(object, path, key);
-    if (!v.is_number_integer())
-      Fail(Join(path, key), fmt::format("expected an integer, got {}", v.type_name()));
-    return v.get<int64_t>();
-  }
-  double Double(const json& object, const std::string& path, const char* key) const {
-    const json& v = Field(object, path, key);
-    if (!v.is_number())
-      Fail(Join(path, key), fmt::format("expected a number, got {}", v.type_name()));
-    return v.get<double>();
-  }
-  // A number, or null for +inf.
-  double Error(const json& object, const std::string& path, const char* key) const {
-    const json& v = Field(object, path, key);
-    if (v.is_null()) return std::numeric_limits<double>::infinity();
-    if (!v.is_number() || v.get<double>() < 0.0) {
-      Fail(Join(path, key), "expected a non-negative number or null (infinite)");
-    }
-    return v.get<double>();
-  }
-  // "estimate": {"q_wxyz": [4 numbers], "t_m": [3 numbers]} or null (none).
-  // Sets the record's estimate; the quaternion is kept as read (InstanceRecord::est_q_wxyz).
-  void Estimate(const json& object, const std::string& path, InstanceRecord& rec) const {
-    const json& v = Field(object, path, "estimate");
-    const std::string epath = Join(path, "estimate");
-    if (v.is_null()) return;
-    const auto numbers = [&](const char* key, size_t n) {
-      const json& a = Field(v, epath, key);
-      std::vector<double> out;
-      if (!a.is_array() || a.size() != n)
-        Fail(Join(epath, key), fmt::format("expected {} numbers", n));
-      for (const json& e : a) {
-        if (!e.is_number()) Fail(Join(epath, key), fmt::format("expected {} numbers", n));
-        out.push_back(e.get<double>());
-      }
-      return out;
-    };
-    const std::vector<double> q = numbers("q_wxyz", 4), t = numbers("t_m", 3);
-    const PoseOrDefect pose =
-        Rigid3FromQuaternion({q[0], q[1], q[2], q[3]}, Eigen::Vector3d(t[0], t[1], t[2]));
-    if (!pose.ok()) {
-      Fail(epath, fmt::format("expected a finite pose with a non-zero quaternion ({})",
+  return v.get<double>();
+}
+
+// "estimate": {"q_wxyz": [4 numbers], "t_m": [3 numbers]} or null (none).
+// Sets the record's estimate; the quaternion is kept as read (InstanceRecord::est_q_wxyz).
+void ReadEstimate(const Reader& r, const json& object, const std::string& path,
+                  InstanceRecord& rec) {
+  const json& v = r.Field(object, path, "estimate");
+  if (v.is_null()) return;
+  const std::string epath = Reader::Join(path, "estimate");
+  const std::vector<double> q = r.Numbers(v, epath, "q_wxyz", 4);
+  const std::vector<double> t = r.Numbers(v, epath, "t_m", 3);
+  const PoseOrDefect pose =
+      Rigid3FromQuaternion({q[0], q[1], q[2], q[3]}, Eigen::Vector3d(t[0], t[1], t[2]));
+  if (!pose.ok()) {
+    r.Fail(epath, fmt::format("expected a finite pose with a non-zero quaternion ({})",
                               PoseDefectName(pose.defect)));
-    }
-    rec.cam_from_model_est = pose.pose;
-    rec.est_q_wxyz = {q[0], q[1], q[2], q[3]};
   }
-  static std::string Join(const std::string& path, const char* key) {
-    return path.empty() ? std::string(key) : path + "." + key;
-  }
-
- private:
-  std::string source_;
-};
+  rec.cam_from_model_est = pose.pose;
+  rec.est_q_wxyz = {q[0], q[1], q[2], q[3]};
+}
 
 SummaryRow ReadRow(const Reader& r, const json& j, const std::string& path) {
   SummaryRow row;
   row.n = r.Int(j, path, "n");
   row.misses = r.Int(j, path, "misses");
   row.invalid = r.Int(j, path, "invalid");
-  row.add_auc = r.Double(j, path, "add_auc");
-  row.adds_auc = r.Double(j, path, "adds_auc");
-  row.add_or_adds_auc = r.Double(j, path, "add_or_adds_auc");
-  row.add_lt_2cm = r.Double(j, path, "add_lt_2cm");
-  row.adds_lt_2cm = r.Double(j, path, "adds_lt_2cm");
+  row.add_auc = r.Number(j, path, "add_auc");
+  row.adds_auc = r.Number(j, path, "adds_auc");
+  row.add_or_adds_auc = r.Number(j, path, "add_or_adds_auc");
+  row.add_lt_2cm = r.Number(j, path, "add_lt_2cm");
+  row.adds_lt_2cm = r.Number(j, path, "adds_lt_2cm");
   // Added after the first files were written: absent or null means not known.
-  const auto lt01d = j.find("add_or_adds_lt_01d");
-  if (lt01d != j.end() && !lt01d->is_null()) {
-    row.add_or_adds_lt_01d = r.Double(j, path, "add_or_adds_lt_01d");
-  }
+  row.add_or_adds_lt_01d = r.NullableNumber(j, path, "add_or_adds_lt_01d");
   // Optional: the bootstrap intervals, [lo, hi] per metric name.
-  if (r.Has(j, "ci")) {
-    const json& ci = j["ci"];
-    const std::string ci_path = path + ".ci";
-    if (!ci.is_object()) r.Fail(ci_path, "expected an object of [lo, hi] pairs");
-    for (const auto& [name, pair] : ci.items()) {
+  if (const json* ci = r.Find(j, path, "ci")) {
+    const std::string ci_path = Reader::Join(path, "ci");
+    if (!ci->is_object()) r.Expected(ci_path, "an object of [lo, hi] pairs", *ci);
+    for (const auto& [name, pair] : ci->items()) {
       const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
       if (!metric || name != SummaryMetricName(*metric)) {
-        r.Fail(ci_path + "." + name,
+        r.Fail(Reader::Join(ci_path, name),
                fmt::format("expected a metric name ({})", SummaryMetricNames()));
       }
       if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number() ||
           !(pair[0].get<double>() <= pair[1].get<double>())) {
-        r.Fail(ci_path + "." + name, "expected [lo, hi], two numbers with lo <= hi");
+        r.Expected(Reader::Join(ci_path, name), "[lo, hi], two numbers with lo <= hi", pair);
       }
       row.ci[*metric] = {pair[0].get<double>(), pair[1].get<double>()};
     }
@@ -195,9 +126,11 @@ SummaryRow ReadRow(const Reader& r, const json& j, const std::string& path) {
 }
 
 SummaryRows ReadRows(const Reader& r, const json& j, const std::string& path) {
-  if (!j.is_object()) r.Fail(path, "expected an object");
+  r.AsObject(j, path);
   SummaryRows rows;
-  for (const auto& [object, row] : j.items()) rows[object] = ReadRow(r, row, path + "." + object);
+  for (const auto& [object, row] : j.items()) {
+    rows[object] = ReadRow(r, row, Reader::Join(path, object));
+  }
   return rows;
 }
 
@@ -323,7 +256,7 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     r.Fail("schema", fmt::format("expected '{}' (or the older '{}'), got '{}'", kResultsSchema,
                                  kResultsSchemaV1, results.schema));
   }
-  const json& p = r.Field(root, "", "provenance");
+  const json& p = r.Object(root, "", "provenance");
   ResultsProvenance& prov = results.provenance;
   prov.posebench_version = r.String(p, "provenance", "posebench_version");
   prov.created = r.String(p, "provenance", "created");
@@ -331,8 +264,8 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
   prov.layout = r.String(p, "provenance", "layout");
   prov.frames = r.String(p, "provenance", "frames");
   prov.frame_count = r.Int(p, "provenance", "frame_count");
-  if (r.Has(p, "frame_list_sha256")) {
-    prov.frame_list_sha256 = r.String(p, "provenance", "frame_list_sha256");
+  if (auto sha = r.OptionalString(p, "provenance", "frame_list_sha256")) {
+    prov.frame_list_sha256 = *sha;
   }
   prov.missing_frames = r.Int(p, "provenance", "missing_frames");
   if (r.Has(p, "missing_frame_list")) {
@@ -344,64 +277,56 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     }
   }
   prov.command_line = r.String(p, "provenance", "command_line");
-  if (r.Has(p, "shard"))
-    prov.shard = ParseShardRecord(p["shard"].dump(), source, "provenance.shard");
+  if (const json* shard = r.Find(p, "provenance", "shard")) {
+    prov.shard = ParseShardRecord(shard->dump(), source, "provenance.shard");
+  }
   if (r.Has(p, "merged_from")) {
-    const json& m = r.Field(p, "provenance", "merged_from");
+    const json& m = r.Object(p, "provenance", "merged_from");
     prov.merged_shards = static_cast<int>(r.Int(m, "provenance.merged_from", "shards"));
     prov.merged_run_fingerprint = r.String(m, "provenance.merged_from", "run_fingerprint");
   }
-  const json& o = r.Field(root, "", "options");
-  results.options.max_threshold = r.Double(o, "options", "max_threshold_m");
-  const json& sym = r.Field(o, "options", "symmetric");
+  const json& o = r.Object(root, "", "options");
+  results.options.max_threshold = r.Number(o, "options", "max_threshold_m");
+  const json& sym = r.Object(o, "options", "symmetric");
   results.options.symmetric.name = r.String(sym, "options.symmetric", "name");
-  const json& sym_objects = r.Field(sym, "options.symmetric", "objects");
-  if (!sym_objects.is_array()) r.Fail("options.symmetric.objects", "expected an array of names");
-  for (const json& name : sym_objects) {
-    if (!name.is_string()) r.Fail("options.symmetric.objects", "expected an array of names");
-    results.options.symmetric.objects.insert(name.get<std::string>());
+  for (std::string& name : r.Strings(sym, "options.symmetric", "objects")) {
+    results.options.symmetric.objects.insert(std::move(name));
   }
   // auc_kind, by_scene and diameter_m came later: absent means the earlier behaviour.
-  if (o.contains("auc_kind")) {
-    const std::string kind = r.String(o, "options", "auc_kind");
-    const std::optional<AucKind> parsed = ParseAucKind(kind);
+  if (auto kind = r.OptionalString(o, "options", "auc_kind")) {
+    const std::optional<AucKind> parsed = ParseAucKind(*kind);
     if (!parsed) {
-      r.Fail("options.auc_kind", fmt::format("expected 'toolbox' or 'exact-area', got '{}'", kind));
+      r.Fail("options.auc_kind",
+             fmt::format("expected 'toolbox' or 'exact-area', got '{}'", *kind));
     }
     results.options.auc_kind = *parsed;
   }
   // rotations came later too: absent means "as-stored".
-  if (o.contains("rotations")) {
-    const std::string mode = r.String(o, "options", "rotations");
-    if (mode == RotationModeName(RotationMode::kAsStored)) {
+  if (auto mode = r.OptionalString(o, "options", "rotations")) {
+    if (*mode == RotationModeName(RotationMode::kAsStored)) {
       results.rotations = RotationMode::kAsStored;
-    } else if (mode == RotationModeName(RotationMode::kNearestRotation)) {
+    } else if (*mode == RotationModeName(RotationMode::kNearestRotation)) {
       results.rotations = RotationMode::kNearestRotation;
     } else {
       r.Fail("options.rotations",
-             fmt::format("expected 'as-stored' or 'nearest-rotation', got '{}'", mode));
+             fmt::format("expected 'as-stored' or 'nearest-rotation', got '{}'", *mode));
     }
   }
-  if (o.contains("by_scene")) {
-    const json& by = o["by_scene"];
-    if (!by.is_boolean()) r.Fail("options.by_scene", "expected true or false");
-    results.options.by_scene = by.get<bool>();
-  }
-  if (o.contains("diameter_m")) {
-    const json& diameters = o["diameter_m"];
-    if (!diameters.is_object()) r.Fail("options.diameter_m", "expected an object");
+  if (auto by = r.OptionalBool(o, "options", "by_scene")) results.options.by_scene = *by;
+  if (r.Has(o, "diameter_m")) {
+    const json& diameters = r.Object(o, "options", "diameter_m");
     for (const auto& [object, value] : diameters.items()) {
       if (!value.is_number() || !(value.get<double>() > 0.0)) {
-        r.Fail("options.diameter_m." + object, "expected a positive number (metres)");
+        r.Expected("options.diameter_m." + object, "a positive number (metres)", value);
       }
       results.options.diameter_m[object] = value.get<double>();
     }
   }
-  if (r.Has(o, "allow_missing")) results.allow_missing = r.Bool(o, "options", "allow_missing");
+  if (auto allow = r.OptionalBool(o, "options", "allow_missing")) results.allow_missing = *allow;
   // Optional: absent means no intervals were computed (resamples 0).
   results.options.bootstrap.resamples = 0;
   if (r.Has(o, "bootstrap")) {
-    const json& b = o["bootstrap"];
+    const json& b = r.Object(o, "options", "bootstrap");
     const std::string bpath = "options.bootstrap";
     BootstrapOptions& boot = results.options.bootstrap;
     boot.resamples = static_cast<int>(r.Int(b, bpath, "resamples"));
@@ -413,70 +338,66 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     }
     boot.unit = *parsed;
     boot.block_frames = static_cast<int>(r.Int(b, bpath, "block_frames"));
+    // A uint64_t: past the int64_t range of Int.
     const json& seed = r.Field(b, bpath, "seed");
     if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<int64_t>() >= 0)) {
-      r.Fail(bpath + ".seed", "expected an integer >= 0");
+      r.Expected(bpath + ".seed", "an integer >= 0", seed);
     }
     boot.seed = seed.get<uint64_t>();
-    boot.confidence = r.Double(b, bpath, "confidence");
+    boot.confidence = r.Number(b, bpath, "confidence");
     std::string error;
     if (!boot.Check(&error)) r.Fail(bpath, error);
   }
-  const json& methods = r.Field(root, "", "methods");
-  if (!methods.is_array()) r.Fail("methods", "expected an array");
+  const json& methods = r.Array(root, "", "methods");
   for (size_t i = 0; i < methods.size(); ++i) {
     const json& jm = methods[i];
-    const std::string path = fmt::format("methods[{}]", i);
+    const std::string path = Reader::Index("methods", i);
     MethodResult m;
     m.name = r.String(jm, path, "name");
     m.spec = r.String(jm, path, "spec");
     m.duplicate_policy = r.String(jm, path, "duplicate_policy");
-    const json& ev = r.Field(jm, path, "events");
+    const json& ev = r.Object(jm, path, "events");
     const std::string ev_path = path + ".events";
     m.events.estimates = r.Int(ev, ev_path, "estimates");
     m.events.duplicates = r.Int(ev, ev_path, "duplicates");
     m.events.ignored_estimates = r.Int(ev, ev_path, "ignored_estimates");
     m.events.invalid_estimates = r.Int(ev, ev_path, "invalid_estimates");
     m.events.missing_frames = r.Int(ev, ev_path, "missing_frames");
-    m.summary.rows = ReadRows(r, r.Field(jm, path, "summary"), path + ".summary");
-    if (jm.contains("summary_by_scene")) {
-      const json& scenes = jm["summary_by_scene"];
+    m.summary.rows = ReadRows(r, r.Object(jm, path, "summary"), path + ".summary");
+    if (r.Has(jm, "summary_by_scene")) {
+      const json& scenes = r.Object(jm, path, "summary_by_scene");
       const std::string scenes_path = path + ".summary_by_scene";
-      if (!scenes.is_object()) r.Fail(scenes_path, "expected an object");
       for (const auto& [key, rows] : scenes.items()) {
         const std::optional<long long> scene = ParseInt(key);
         if (!scene || *scene < 0) r.Fail(scenes_path + "." + key, "expected a scene number key");
         m.summary.by_scene[static_cast<int>(*scene)] = ReadRows(r, rows, scenes_path + "." + key);
       }
     }
-    const json& mean = r.Field(jm, path, "mean_of_objects");
+    const json& mean = r.Object(jm, path, "mean_of_objects");
     const std::string mean_path = path + ".mean_of_objects";
     m.summary.mean_of_objects.objects = static_cast<int>(r.Int(mean, mean_path, "objects"));
-    m.summary.mean_of_objects.add_auc = r.Double(mean, mean_path, "add_auc");
-    m.summary.mean_of_objects.adds_auc = r.Double(mean, mean_path, "adds_auc");
-    m.summary.mean_of_objects.add_or_adds_auc = r.Double(mean, mean_path, "add_or_adds_auc");
-    const json& instances = r.Field(jm, path, "instances");
-    if (!instances.is_array()) r.Fail(path + ".instances", "expected an array");
+    m.summary.mean_of_objects.add_auc = r.Number(mean, mean_path, "add_auc");
+    m.summary.mean_of_objects.adds_auc = r.Number(mean, mean_path, "adds_auc");
+    m.summary.mean_of_objects.add_or_adds_auc = r.Number(mean, mean_path, "add_or_adds_auc");
+    const json& instances = r.Array(jm, path, "instances");
     m.instances.reserve(instances.size());
     for (size_t k = 0; k < instances.size(); ++k) {
       const json& ji = instances[k];
-      const std::string ipath = fmt::format("{}.instances[{}]", path, k);
+      const std::string ipath = Reader::Index(path + ".instances", k);
       InstanceRecord rec;
       rec.frame.scene = static_cast<int>(r.Int(ji, ipath, "scene"));
       rec.frame.frame = static_cast<int>(r.Int(ji, ipath, "frame"));
       rec.object = r.String(ji, ipath, "object");
       rec.class_index = static_cast<int>(r.Int(ji, ipath, "class"));
       rec.status = ParseStatus(r, r.String(ji, ipath, "status"), ipath + ".status");
-      rec.errors.add = r.Error(ji, ipath, "add");
-      rec.errors.adds = r.Error(ji, ipath, "adds");
-      rec.errors.rot_err_deg = r.Error(ji, ipath, "rot_err_deg");
-      rec.errors.trans_err_m = r.Error(ji, ipath, "trans_err_m");
-      rec.errors.proj_err_px = r.Error(ji, ipath, "proj_err_px");
-      rec.score = r.Double(ji, ipath, "score");
-      rec.visible_fraction = r.Double(ji, ipath, "visible_fraction");
-      if (results.HasEstimates() && r.Has(ji, "estimate")) {
-        r.Estimate(ji, ipath, rec);
-      }
+      rec.errors.add = ReadError(r, ji, ipath, "add");
+      rec.errors.adds = ReadError(r, ji, ipath, "adds");
+      rec.errors.rot_err_deg = ReadError(r, ji, ipath, "rot_err_deg");
+      rec.errors.trans_err_m = ReadError(r, ji, ipath, "trans_err_m");
+      rec.errors.proj_err_px = ReadError(r, ji, ipath, "proj_err_px");
+      rec.score = r.Number(ji, ipath, "score");
+      rec.visible_fraction = r.Number(ji, ipath, "visible_fraction");
+      if (results.HasEstimates() && r.Has(ji, "estimate")) ReadEstimate(r, ji, ipath, rec);
       m.instances.push_back(std::move(rec));
     }
     results.methods.push_back(std::move(m));

@@ -1,6 +1,7 @@
 #include "eval/shard.h"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/json_output.h"
 #include "core/text.h"
 #include "eval/results.h"
@@ -149,59 +151,52 @@ std::string ShardRecordToJson(const ShardRecord& record) {
 
 ShardRecord ParseShardRecord(const std::string& json_text, const std::string& source,
                              const std::string& field) {
-  auto fail = [&](const std::string& key, const std::string& expected) {
-    throw InputError(source, fmt::format("field '{}.{}'", field, key), expected);
-  };
-  json j;
+  const JsonFieldReader reader(source);
+  json parsed;
   try {
-    j = json::parse(json_text);
+    parsed = json::parse(json_text);
   } catch (const json::parse_error&) {
-    throw InputError(source, fmt::format("field '{}'", field), "expected a JSON object");
+    reader.Fail(field, "expected a JSON object");
   }
-  if (!j.is_object()) throw InputError(source, fmt::format("field '{}'", field), "an object");
-  auto get = [&](const char* key) -> const json& {
-    if (!j.contains(key)) fail(key, "missing");
-    return j[key];
-  };
+  const json& j = reader.AsObject(parsed, field);
+  const auto path = [&](const char* key) { return JsonFieldReader::Join(field, key); };
   ShardRecord r;
-  if (!get("index").is_number_integer() || !get("count").is_number_integer()) {
-    fail("index", "expected integers index and count");
+  const int64_t index = reader.Int(j, field, "index");
+  const int64_t count = reader.Int(j, field, "count");
+  if (count < 1 || count > std::numeric_limits<int>::max() || index < 1 || index > count) {
+    reader.Fail(path("index"),
+                fmt::format("expected 1 <= index <= count, got {}/{}", index, count));
   }
-  r.index = get("index").get<int>();
-  r.count = get("count").get<int>();
-  if (r.count < 1 || r.index < 1 || r.index > r.count) {
-    fail("index", fmt::format("expected 1 <= index <= count, got {}/{}", r.index, r.count));
-  }
-  if (!get("command").is_string()) fail("command", "expected a string");
-  r.command = get("command").get<std::string>();
-  if (!get("run_fingerprint").is_string()) fail("run_fingerprint", "expected a string");
-  r.run_fingerprint = get("run_fingerprint").get<std::string>();
-  if (!get("run").is_object()) fail("run", "expected an object");
-  r.run = get("run").dump();
+  r.index = static_cast<int>(index);
+  r.count = static_cast<int>(count);
+  r.command = reader.String(j, field, "command");
+  r.run_fingerprint = reader.String(j, field, "run_fingerprint");
+  r.run = reader.Object(j, field, "run").dump();
   if (Sha256HexOfString(r.run) != r.run_fingerprint) {
-    fail("run_fingerprint", "expected the SHA-256 of the run record (the file was edited)");
+    reader.Fail(path("run_fingerprint"),
+                "expected the SHA-256 of the run record (the file was edited)");
   }
-  const json& sequences = get("sequences");
-  if (!sequences.is_array()) fail("sequences", "expected an array of scene numbers");
-  for (const json& s : sequences) {
-    if (!s.is_number_integer()) fail("sequences", "expected an array of scene numbers");
-    r.sequences.push_back(s.get<int>());
+  const json& sequences = reader.Array(j, field, "sequences");
+  for (size_t i = 0; i < sequences.size(); ++i) {
+    r.sequences.push_back(static_cast<int>(
+        reader.AsInt(sequences[i], JsonFieldReader::Index(path("sequences"), i),
+                     std::numeric_limits<int>::min(), std::numeric_limits<int>::max())));
   }
-  const json& frames = get("frames");
-  if (!frames.is_array()) fail("frames", "expected an array of 'SSSS/FFFFFF'");
-  for (const json& f : frames) {
-    const std::optional<FrameId> id =
-        f.is_string() ? FrameId::Parse(f.get<std::string>()) : std::nullopt;
-    if (!id) fail("frames", "expected an array of 'SSSS/FFFFFF'");
+  const json& frames = reader.Array(j, field, "frames");
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const std::string item = JsonFieldReader::Index(path("frames"), i);
+    const std::optional<FrameId> id = FrameId::Parse(reader.AsString(frames[i], item));
+    if (!id) reader.Expected(item, "a frame id 'SSSS/FFFFFF'", frames[i]);
     r.frames.push_back(*id);
   }
-  const json& runs = get("positions");
-  if (!runs.is_array()) fail("positions", "expected an array of [start, length]");
-  for (const json& run : runs) {
+  const json& runs = reader.Array(j, field, "positions");
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const json& run = runs[i];
     if (!run.is_array() || run.size() != 2 || !run[0].is_number_integer() ||
         !run[1].is_number_integer() || run[0].get<int64_t>() < 0 || run[1].get<int64_t>() < 1 ||
         run[1].get<int64_t>() > static_cast<int64_t>(r.frames.size())) {
-      fail("positions", "expected an array of [start >= 0, length >= 1]");
+      reader.Expected(JsonFieldReader::Index(path("positions"), i),
+                      "[start >= 0, length >= 1], a run of positions", run);
     }
     for (int64_t k = 0; k < run[1].get<int64_t>(); ++k) {
       r.positions.push_back(run[0].get<int64_t>() + k);
@@ -209,8 +204,8 @@ ShardRecord ParseShardRecord(const std::string& json_text, const std::string& so
     if (r.positions.size() > r.frames.size()) break;
   }
   if (r.positions.size() != r.frames.size()) {
-    fail("positions", fmt::format("expected {} positions (one per frame), got {}", r.frames.size(),
-                                  r.positions.size()));
+    reader.Fail(path("positions"), fmt::format("expected {} positions (one per frame), got {}",
+                                               r.frames.size(), r.positions.size()));
   }
   return r;
 }
@@ -230,11 +225,13 @@ ShardRecord ReadShardSidecar(const std::string& path) {
   } catch (const json::parse_error& e) {
     throw InputError(path, fmt::format("byte {}", e.byte), "expected valid JSON");
   }
-  if (!j.is_object() || !j.contains("schema") || j["schema"] != kShardSidecarSchema) {
-    throw InputError(path, "field 'schema'", fmt::format("expected '{}'", kShardSidecarSchema));
+  const JsonFieldReader r(path);
+  if (!j.is_object()) r.Expected("", fmt::format("a {} object", kShardSidecarSchema), j);
+  const std::string schema = r.String(j, "", "schema");
+  if (schema != kShardSidecarSchema) {
+    r.Fail("schema", fmt::format("expected '{}', got '{}'", kShardSidecarSchema, schema));
   }
-  if (!j.contains("shard")) throw InputError(path, "field 'shard'", "missing");
-  return ParseShardRecord(j["shard"].dump(), path, "shard");
+  return ParseShardRecord(r.Object(j, "", "shard").dump(), path, "shard");
 }
 
 std::string RunDifference(const std::string& run, const std::string& other_run,

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/json_input.h"
 #include "core/text.h"
 
@@ -22,70 +23,21 @@ constexpr const char* kConfigSchema = "posebench.gate-config/1";
 
 bool IsNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
-// Reads config fields with errors that name the source and the key path.
-class ConfigReader {
- public:
-  explicit ConfigReader(std::string source) : source_(std::move(source)) {}
+// The gate's own field types over the one JSON field reader (core/json_fields.h).
+double NonNegative(const JsonFieldReader& r, const json& v, const std::string& path) {
+  if (!v.is_number() || !IsNonNegative(v.get<double>())) r.Expected(path, "a number >= 0", v);
+  return v.get<double>();
+}
 
-  [[noreturn]] void Fail(const std::string& path, const std::string& expected) const {
-    throw InputError(source_, fmt::format("key '{}'", path), expected);
-  }
-  void OnlyKeys(const json& object, const std::string& path,
-                const std::set<std::string>& allowed) const {
-    if (!object.is_object())
-      Fail(path, fmt::format("expected an object, got {}", object.type_name()));
-    for (const auto& [key, value] : object.items()) {
-      if (allowed.count(key) == 0) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(
-            Join(path, key),
-            fmt::format("unknown key (expected one of: {}{})", list,
-                        DidYouMean(key, std::vector<std::string>(allowed.begin(), allowed.end()))));
-      }
-    }
-  }
-  double NonNegative(const json& v, const std::string& path) const {
-    if (!v.is_number() || !IsNonNegative(v.get<double>())) {
-      Fail(path, fmt::format("expected a number >= 0, got {}", v.dump()));
-    }
-    return v.get<double>();
-  }
-  double Number(const json& v, const std::string& path) const {
-    if (!v.is_number()) Fail(path, fmt::format("expected a number, got {}", v.dump()));
-    return v.get<double>();
-  }
-  bool Bool(const json& v, const std::string& path) const {
-    if (!v.is_boolean()) Fail(path, fmt::format("expected true or false, got {}", v.dump()));
-    return v.get<bool>();
-  }
-  std::string String(const json& v, const std::string& path) const {
-    if (!v.is_string()) Fail(path, fmt::format("expected a string, got {}", v.dump()));
-    return v.get<std::string>();
-  }
-  std::vector<std::string> Strings(const json& v, const std::string& path) const {
-    if (!v.is_array()) Fail(path, fmt::format("expected an array of strings, got {}", v.dump()));
-    std::vector<std::string> out;
-    for (size_t i = 0; i < v.size(); ++i)
-      out.push_back(String(v[i], fmt::format("{}[{}]", path, i)));
-    return out;
-  }
-  GateMetric Metric(const std::string& name, const std::string& path) const {
-    const std::optional<GateMetric> m = ParseGateMetric(name);
-    if (!m) {
-      Fail(path, fmt::format("unknown metric '{}' (expected add_auc, adds_auc, add_or_adds_auc, "
+GateMetric Metric(const JsonFieldReader& r, const std::string& name, const std::string& path) {
+  const std::optional<GateMetric> m = ParseGateMetric(name);
+  if (!m) {
+    r.Fail(path, fmt::format("unknown metric '{}' (expected add_auc, adds_auc, add_or_adds_auc, "
                              "add_lt_2cm or adds_lt_2cm)",
                              name));
-    }
-    return *m;
   }
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
- private:
-  std::string source_;
-};
+  return *m;
+}
 
 std::string FormatLimit(const char* field, double v) {
   return fmt::format("{} = {}: must be a finite number >= 0", field, v);
@@ -229,111 +181,101 @@ double GateOptions::DropLimit(const std::string& object, GateMetric metric) cons
 
 GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOptions options) {
   const json root = ReadJsonStrict(in, source);
-  const ConfigReader r(source);
+  const JsonFieldReader r(source);
   if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
-  r.OnlyKeys(
+  r.OnlyFields(
       root, "",
       {"schema", "comment", "metrics", "methods", "objects", "max_drop", "per_object_max_drop",
        "metric_limits", "object_limits", "floors", "warn_improvement", "warn_near_limit", "exact",
        "allow_count_change", "allow_symmetric_change", "require_significance", "min_detectable"});
-  if (root.contains("schema")) {
-    const std::string schema = r.String(root["schema"], "schema");
-    if (schema != kConfigSchema) {
-      r.Fail("schema", fmt::format("expected '{}', got '{}'", kConfigSchema, schema));
+  if (const auto schema = r.OptionalString(root, "", "schema")) {
+    if (*schema != kConfigSchema) {
+      r.Fail("schema", fmt::format("expected '{}', got '{}'", kConfigSchema, *schema));
     }
   }
-  if (root.contains("comment")) r.String(root["comment"], "comment");
-  if (root.contains("metrics")) {
-    const std::vector<std::string> names = r.Strings(root["metrics"], "metrics");
+  r.OptionalString(root, "", "comment");
+  if (r.Has(root, "metrics")) {
+    const std::vector<std::string> names = r.Strings(root, "", "metrics");
     options.metrics.clear();
     for (size_t i = 0; i < names.size(); ++i) {
-      options.metrics.push_back(r.Metric(names[i], fmt::format("metrics[{}]", i)));
+      options.metrics.push_back(Metric(r, names[i], JsonFieldReader::Index("metrics", i)));
     }
     if (options.metrics.empty()) r.Fail("metrics", "expected at least one metric");
   }
-  if (root.contains("methods")) options.methods = r.Strings(root["methods"], "methods");
-  if (root.contains("objects")) options.objects = r.Strings(root["objects"], "objects");
-  if (root.contains("max_drop")) options.max_drop = r.NonNegative(root["max_drop"], "max_drop");
-  if (root.contains("per_object_max_drop")) {
-    options.per_object_max_drop = r.NonNegative(root["per_object_max_drop"], "per_object_max_drop");
+  if (r.Has(root, "methods")) options.methods = r.Strings(root, "", "methods");
+  if (r.Has(root, "objects")) options.objects = r.Strings(root, "", "objects");
+  if (const json* v = r.Find(root, "", "max_drop"))
+    options.max_drop = NonNegative(r, *v, "max_drop");
+  if (const json* v = r.Find(root, "", "per_object_max_drop")) {
+    options.per_object_max_drop = NonNegative(r, *v, "per_object_max_drop");
   }
-  if (root.contains("metric_limits")) {
-    const json& ml = root["metric_limits"];
-    if (!ml.is_object()) r.Fail("metric_limits", "expected an object keyed by metric name");
-    for (const auto& [name, value] : ml.items()) {
+  if (const json* ml = r.Find(root, "", "metric_limits")) {
+    if (!ml->is_object()) r.Expected("metric_limits", "an object keyed by metric name", *ml);
+    for (const auto& [name, value] : ml->items()) {
       const std::string path = "metric_limits." + name;
-      const GateMetric metric = r.Metric(name, path);
-      r.OnlyKeys(value, path, {"max_drop", "per_object_max_drop"});
+      const GateMetric metric = Metric(r, name, path);
+      r.OnlyFields(value, path, {"max_drop", "per_object_max_drop"});
       MetricLimits& limits = options.metric_limits[metric];
-      if (value.contains("max_drop")) {
-        limits.max_drop = r.NonNegative(value["max_drop"], path + ".max_drop");
+      if (const json* v = r.Find(value, path, "max_drop")) {
+        limits.max_drop = NonNegative(r, *v, path + ".max_drop");
       }
-      if (value.contains("per_object_max_drop")) {
-        limits.per_object_max_drop =
-            r.NonNegative(value["per_object_max_drop"], path + ".per_object_max_drop");
+      if (const json* v = r.Find(value, path, "per_object_max_drop")) {
+        limits.per_object_max_drop = NonNegative(r, *v, path + ".per_object_max_drop");
       }
     }
   }
-  if (root.contains("object_limits")) {
-    const json& ol = root["object_limits"];
-    if (!ol.is_object()) r.Fail("object_limits", "expected an object keyed by object name");
-    for (const auto& [object, value] : ol.items()) {
+  if (const json* ol = r.Find(root, "", "object_limits")) {
+    if (!ol->is_object()) r.Expected("object_limits", "an object keyed by object name", *ol);
+    for (const auto& [object, value] : ol->items()) {
       const std::string path = "object_limits." + object;
-      r.OnlyKeys(value, path, {"max_drop", "metric_max_drop"});
+      r.OnlyFields(value, path, {"max_drop", "metric_max_drop"});
       ObjectLimits& limits = options.object_limits[object];
-      if (value.contains("max_drop")) {
-        limits.max_drop = r.NonNegative(value["max_drop"], path + ".max_drop");
+      if (const json* v = r.Find(value, path, "max_drop")) {
+        limits.max_drop = NonNegative(r, *v, path + ".max_drop");
       }
-      if (value.contains("metric_max_drop")) {
-        const json& mm = value["metric_max_drop"];
+      if (const json* mm = r.Find(value, path, "metric_max_drop")) {
         const std::string mpath = path + ".metric_max_drop";
-        if (!mm.is_object()) r.Fail(mpath, "expected an object keyed by metric name");
-        for (const auto& [name, limit] : mm.items()) {
+        if (!mm->is_object()) r.Expected(mpath, "an object keyed by metric name", *mm);
+        for (const auto& [name, limit] : mm->items()) {
           const std::string key = fmt::format("{}.{}", mpath, name);
-          limits.metric_max_drop[r.Metric(name, key)] = r.NonNegative(limit, key);
+          limits.metric_max_drop[Metric(r, name, key)] = NonNegative(r, limit, key);
         }
       }
     }
   }
-  if (root.contains("floors")) {
-    const json& floors = root["floors"];
-    if (!floors.is_array()) r.Fail("floors", "expected an array of {metric, min, object, method}");
+  if (const json* floors = r.Find(root, "", "floors")) {
+    if (!floors->is_array()) {
+      r.Expected("floors", "an array of {metric, min, object, method}", *floors);
+    }
     options.floors.clear();
-    for (size_t i = 0; i < floors.size(); ++i) {
-      const std::string path = fmt::format("floors[{}]", i);
-      const json& f = floors[i];
-      r.OnlyKeys(f, path, {"method", "object", "metric", "min"});
-      if (!f.contains("metric")) r.Fail(path + ".metric", "missing");
-      if (!f.contains("min")) r.Fail(path + ".min", "missing");
+    for (size_t i = 0; i < floors->size(); ++i) {
+      const std::string path = JsonFieldReader::Index("floors", i);
+      const json& f = (*floors)[i];
+      r.OnlyFields(f, path, {"method", "object", "metric", "min"});
       GateFloor floor;
-      floor.metric = r.Metric(r.String(f["metric"], path + ".metric"), path + ".metric");
-      floor.min = r.Number(f["min"], path + ".min");
-      if (f.contains("object")) floor.object = r.String(f["object"], path + ".object");
-      if (f.contains("method")) floor.method = r.String(f["method"], path + ".method");
+      floor.metric = Metric(r, r.String(f, path, "metric"), path + ".metric");
+      floor.min = r.Number(f, path, "min");
+      if (auto object = r.OptionalString(f, path, "object")) floor.object = *object;
+      if (auto method = r.OptionalString(f, path, "method")) floor.method = *method;
       if (floor.object.empty()) r.Fail(path + ".object", "expected a non-empty object name");
       options.floors.push_back(floor);
     }
   }
-  if (root.contains("warn_improvement")) {
-    options.warn_improvement = r.NonNegative(root["warn_improvement"], "warn_improvement");
+  if (const json* v = r.Find(root, "", "warn_improvement")) {
+    options.warn_improvement = NonNegative(r, *v, "warn_improvement");
   }
-  if (root.contains("warn_near_limit")) {
-    options.warn_near_limit = r.NonNegative(root["warn_near_limit"], "warn_near_limit");
-    if (options.warn_near_limit > 1.0) r.Fail("warn_near_limit", "expected a number in [0, 1]");
+  if (const json* v = r.Find(root, "", "warn_near_limit")) {
+    options.warn_near_limit = NonNegative(r, *v, "warn_near_limit");
+    if (options.warn_near_limit > 1.0) r.Expected("warn_near_limit", "a number in [0, 1]", *v);
   }
-  if (root.contains("exact")) options.exact = r.Bool(root["exact"], "exact");
-  if (root.contains("allow_count_change")) {
-    options.allow_count_change = r.Bool(root["allow_count_change"], "allow_count_change");
+  if (auto v = r.OptionalBool(root, "", "exact")) options.exact = *v;
+  if (auto v = r.OptionalBool(root, "", "allow_count_change")) options.allow_count_change = *v;
+  if (auto v = r.OptionalBool(root, "", "require_significance")) {
+    options.require_significance = *v;
   }
-  if (root.contains("require_significance")) {
-    options.require_significance = r.Bool(root["require_significance"], "require_significance");
-  }
-  if (root.contains("min_detectable")) {
-    options.min_detectable = r.Bool(root["min_detectable"], "min_detectable");
-  }
-  if (root.contains("allow_symmetric_change")) {
-    options.allow_symmetric_change =
-        r.Bool(root["allow_symmetric_change"], "allow_symmetric_change");
+  if (auto v = r.OptionalBool(root, "", "min_detectable")) options.min_detectable = *v;
+  if (auto v = r.OptionalBool(root, "", "allow_symmetric_change")) {
+    options.allow_symmetric_change = *v;
   }
   std::string error;
   if (!options.Check(&error)) throw InputError(source, "", error);

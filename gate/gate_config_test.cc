@@ -87,34 +87,35 @@ TEST(GateConfig, KeysAbsentFromTheFileKeepTheGivenOptions) {
   EXPECT_EQ(o.per_object_max_drop, 3.0);
 }
 
-TEST(GateConfig, UnknownKeyIsNamed) {
+TEST(GateConfig, UnknownFieldIsNamed) {
   std::string e = ErrorOf(R"({"max_drops": 1})");
-  EXPECT_NE(e.find("gate.json: key 'max_drops': unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("gate.json: field 'max_drops': unknown field"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean `max_drop`?"), std::string::npos) << e;
   e = ErrorOf(R"({"object_limits": {"024_bowl": {"maxdrop": 1}}})");
-  EXPECT_NE(e.find("key 'object_limits.024_bowl.maxdrop'"), std::string::npos) << e;
+  EXPECT_NE(e.find("field 'object_limits.024_bowl.maxdrop'"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean `max_drop`?"), std::string::npos) << e;
   e = ErrorOf(R"({"floors": [{"metric": "adds_auc", "min": 1, "obj": "ALL"}]})");
-  EXPECT_NE(e.find("key 'floors[0].obj'"), std::string::npos) << e;
+  EXPECT_NE(e.find("field 'floors[0].obj'"), std::string::npos) << e;
   e = ErrorOf(R"({"metric_limits": {"adds_auc": {"limit": 1}}})");
-  EXPECT_NE(e.find("key 'metric_limits.adds_auc.limit'"), std::string::npos) << e;
+  EXPECT_NE(e.find("field 'metric_limits.adds_auc.limit'"), std::string::npos) << e;
 }
 
 TEST(GateConfig, BadValuesAreNamed) {
-  EXPECT_NE(ErrorOf(R"({"max_drop": -1})").find("key 'max_drop': expected a number >= 0"),
+  EXPECT_NE(ErrorOf(R"({"max_drop": -1})").find("field 'max_drop': expected a number >= 0"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"max_drop": "1"})").find("key 'max_drop'"), std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"metrics": ["addz"]})").find("key 'metrics[0]': unknown metric 'addz'"),
+  EXPECT_NE(ErrorOf(R"({"max_drop": "1"})").find("field 'max_drop'"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"metrics": ["addz"]})").find("field 'metrics[0]': unknown metric 'addz'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"metrics": []})").find("key 'metrics'"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"metrics": []})").find("field 'metrics'"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"metric_limits": {"ADDX": {}}})").find("metric_limits.ADDX"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"floors": [{"metric": "adds_auc"}]})").find("key 'floors[0].min': missing"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(R"({"floors": [{"metric": "adds_auc"}]})").find("field 'floors[0].min': missing"),
+      std::string::npos);
   EXPECT_NE(ErrorOf(R"({"warn_near_limit": 2})").find("warn_near_limit"), std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"exact": 1})").find("key 'exact': expected true or false"),
+  EXPECT_NE(ErrorOf(R"({"exact": 1})").find("field 'exact': expected true or false"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"schema": "posebench.gate-config/2"})").find("key 'schema'"),
+  EXPECT_NE(ErrorOf(R"({"schema": "posebench.gate-config/2"})").find("field 'schema'"),
             std::string::npos);
   EXPECT_NE(ErrorOf("[1, 2]").find("top level"), std::string::npos);
   EXPECT_NE(ErrorOf("{").find("gate.json: byte"), std::string::npos);

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "eval/results.h"
 #include "reports/tables.h"
 
@@ -26,29 +28,12 @@ json ParseJsonFile(const std::string& path, const char* schema) {
   } catch (const json::parse_error& e) {
     throw InputError(path, fmt::format("byte {}", e.byte), "expected valid JSON");
   }
-  if (!root.is_object() || !root.contains("schema") || root["schema"] != schema) {
-    throw InputError(path, "field 'schema'", fmt::format("expected \"{}\"", schema));
+  const JsonFieldReader r(path);
+  if (!root.is_object()) r.Expected("", fmt::format("a {} object", schema), root);
+  if (r.String(root, "", "schema") != schema) {
+    r.Expected("schema", fmt::format("\"{}\"", schema), root["schema"]);
   }
   return root;
-}
-
-std::optional<double> OptionalNumber(const json& j, const char* key, const std::string& path,
-                                     const std::string& field) {
-  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
-  if (!j[key].is_number()) {
-    throw InputError(path, fmt::format("field '{}.{}'", field, key), "expected a number");
-  }
-  return j[key].get<double>();
-}
-
-std::string OptionalString(const json& j, const char* key, const std::string& path,
-                           const std::string& field) {
-  if (!j.contains(key)) return "";
-  if (!j[key].is_string()) {
-    throw InputError(path, fmt::format("field '{}{}{}'", field, field.empty() ? "" : ".", key),
-                     "expected a string");
-  }
-  return j[key].get<std::string>();
 }
 
 std::string PublishedSource(const ReferenceSpec& reference) {
@@ -60,36 +45,36 @@ std::string PublishedSource(const ReferenceSpec& reference) {
 
 AblationInput ReadAblationJson(const std::string& path) {
   const json root = ParseJsonFile(path, "posebench.ablation/1");
+  const JsonFieldReader r(path);
   AblationInput input;
   input.source = path;
-  input.method = OptionalString(root, "method", path, "");
-  if (input.method.empty()) throw InputError(path, "field 'method'", "expected a method label");
-  input.published_method = OptionalString(root, "published_method", path, "");
-  if (!root.contains("entries") || !root["entries"].is_array() || root["entries"].empty()) {
-    throw InputError(path, "field 'entries'", "expected a non-empty array");
-  }
+  input.method = r.OptionalString(root, "", "method").value_or("");
+  if (input.method.empty()) r.Fail("method", "expected a method label");
+  input.published_method = r.OptionalString(root, "", "published_method").value_or("");
+  const json& entries = r.Array(root, "", "entries");
+  if (entries.empty()) r.Expected("entries", "a non-empty array", entries);
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   std::set<int> lengths;
-  for (size_t i = 0; i < root["entries"].size(); ++i) {
-    const json& j = root["entries"][i];
-    const std::string field = fmt::format("entries[{}]", i);
-    if (!j.is_object() || !j.contains("video_length") || !j["video_length"].is_number_integer() ||
-        j["video_length"].get<int>() < 1) {
-      throw InputError(path, "field '" + field + ".video_length'", "expected a positive integer");
-    }
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const json& j = r.AsObject(entries[i], JsonFieldReader::Index("entries", i));
+    const std::string field = JsonFieldReader::Index("entries", i);
     AblationEntry e;
-    e.video_length = j["video_length"].get<int>();
-    if (!lengths.insert(e.video_length).second) {
-      throw InputError(path, "field '" + field + ".video_length'",
-                       fmt::format("a video length used once, {} repeats", e.video_length));
+    const int64_t length = r.Int(j, field, "video_length", 1);
+    if (length > std::numeric_limits<int>::max()) {
+      r.Expected(field + ".video_length", "a video length that fits an int", j["video_length"]);
     }
-    e.results = OptionalString(j, "results", path, field);
+    e.video_length = static_cast<int>(length);
+    if (!lengths.insert(e.video_length).second) {
+      r.Fail(field + ".video_length",
+             fmt::format("a video length used once, {} repeats", e.video_length));
+    }
+    e.results = r.OptionalString(j, field, "results").value_or("");
     if (!e.results.empty()) {
       // Results paths are relative to the ablation file's folder.
       std::filesystem::path results_path(e.results);
       if (results_path.is_relative()) results_path = base / results_path;
       const ResultsFile results = ReadResultsJson(results_path.string());
-      const std::string method_name = OptionalString(j, "results_method", path, field);
+      const std::string method_name = r.OptionalString(j, field, "results_method").value_or("");
       const MethodResult* m = nullptr;
       if (!method_name.empty()) {
         m = results.FindMethod(method_name);
@@ -97,9 +82,9 @@ AblationInput ReadAblationJson(const std::string& path) {
         m = &results.methods.front();
       }
       if (m == nullptr) {
-        throw InputError(path, "field '" + field + ".results_method'",
-                         fmt::format("the name of one method in {} (it has {})",
-                                     results_path.string(), results.methods.size()));
+        r.Fail(field + ".results_method",
+               fmt::format("the name of one method in {} (it has {})", results_path.string(),
+                           results.methods.size()));
       }
       const auto all = m->summary.rows.find(kAllObjects);
       if (all == m->summary.rows.end()) {
@@ -109,13 +94,11 @@ AblationInput ReadAblationJson(const std::string& path) {
       e.adds_auc = all->second.adds_auc;
       e.add_or_adds_auc = all->second.add_or_adds_auc;
     } else {
-      e.add_auc = OptionalNumber(j, "add_auc", path, field);
-      e.adds_auc = OptionalNumber(j, "adds_auc", path, field);
-      e.add_or_adds_auc = OptionalNumber(j, "add_or_adds_auc", path, field);
+      e.add_auc = r.NullableNumber(j, field, "add_auc");
+      e.adds_auc = r.NullableNumber(j, field, "adds_auc");
+      e.add_or_adds_auc = r.NullableNumber(j, field, "add_or_adds_auc");
       if (!e.add_auc && !e.adds_auc && !e.add_or_adds_auc) {
-        throw InputError(path, "field '" + field + "'",
-                         "expected 'results' or at least one of add_auc, adds_auc, "
-                         "add_or_adds_auc");
+        r.Fail(field, "expected 'results' or at least one of add_auc, adds_auc, add_or_adds_auc");
       }
     }
     input.entries.push_back(std::move(e));
@@ -204,37 +187,32 @@ Table BuildAblationTable(const AblationInput& input, const std::vector<SummaryMe
 
 FramerateInput ReadFrameratesJson(const std::string& path) {
   const json root = ParseJsonFile(path, "posebench.framerates/1");
+  const JsonFieldReader r(path);
   FramerateInput input;
   input.source = path;
-  input.machine = OptionalString(root, "machine", path, "");
-  if (input.machine.empty()) {
-    throw InputError(path, "field 'machine'", "expected a description of the machine measured");
-  }
-  if (!root.contains("rates") || !root["rates"].is_array()) {
-    throw InputError(path, "field 'rates'", "expected an array");
-  }
-  for (size_t i = 0; i < root["rates"].size(); ++i) {
-    const json& j = root["rates"][i];
-    const std::string field = fmt::format("rates[{}]", i);
-    if (!j.is_object()) throw InputError(path, "field '" + field + "'", "expected an object");
+  input.machine = r.OptionalString(root, "", "machine").value_or("");
+  if (input.machine.empty()) r.Fail("machine", "expected a description of the machine measured");
+  const json& rates = r.Array(root, "", "rates");
+  for (size_t i = 0; i < rates.size(); ++i) {
+    const std::string field = JsonFieldReader::Index("rates", i);
+    const json& j = r.AsObject(rates[i], field);
     FramerateEntry e;
-    e.method = OptionalString(j, "method", path, field);
-    if (e.method.empty()) throw InputError(path, "field '" + field + ".method'", "expected a name");
-    e.published_method = OptionalString(j, "published_method", path, field);
-    const std::optional<double> fps = OptionalNumber(j, "fps", path, field);
-    const std::optional<double> frames = OptionalNumber(j, "frames", path, field);
-    e.seconds = OptionalNumber(j, "seconds", path, field);
+    e.method = r.OptionalString(j, field, "method").value_or("");
+    if (e.method.empty()) r.Fail(field + ".method", "expected a name");
+    e.published_method = r.OptionalString(j, field, "published_method").value_or("");
+    const std::optional<double> fps = r.NullableNumber(j, field, "fps");
+    const std::optional<double> frames = r.NullableNumber(j, field, "frames");
+    e.seconds = r.NullableNumber(j, field, "seconds");
     if (frames) e.frames = static_cast<int64_t>(*frames);
     if (fps) {
       e.fps = *fps;
     } else if (frames && e.seconds && *e.seconds > 0.0 && *frames > 0.0) {
       e.fps = *frames / *e.seconds;
     } else {
-      throw InputError(path, "field '" + field + "'",
-                       "expected 'fps', or 'frames' and 'seconds' (both positive)");
+      r.Fail(field, "expected 'fps', or 'frames' and 'seconds' (both positive)");
     }
     if (!(e.fps > 0.0) || !std::isfinite(e.fps)) {
-      throw InputError(path, "field '" + field + ".fps'", "expected a positive number");
+      r.Fail(field + ".fps", fmt::format("expected a positive number, got {}", e.fps));
     }
     input.rates.push_back(std::move(e));
   }

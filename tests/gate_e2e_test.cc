@@ -161,7 +161,7 @@ TEST_F(GateE2e, UnusableInputExitsTwo) {
 
   r = Gate(base_, {"--config", WriteText("bad.json", R"({"max_dropp": 1})")});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("key 'max_dropp': unknown key"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("field 'max_dropp': unknown field"), std::string::npos) << r.err;
 
   r = Gate(base_, {"--metric", "adds_aux"});
   EXPECT_EQ(r.exit_code, 2);

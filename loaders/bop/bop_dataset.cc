@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/json_input.h"
 #include "core/text.h"
 #include "loaders/bop/bop_json.h"
@@ -23,36 +24,15 @@ using nlohmann::json;
 
 constexpr double kMetresPerMm = 0.001;
 
+using Reader = JsonFieldReader;
+
 // A top-level key that is an id ("48", "1"): a non-negative integer.
-int IdKey(const std::string& key, const std::string& path, const char* what) {
+int IdKey(const Reader& r, const std::string& key, const char* what) {
   const auto value = ParseInt(key);
   if (!value || *value < 0 || *value > 1'000'000'000 || Trim(key).size() != key.size()) {
-    throw InputError(path, Field(key),
-                     fmt::format("expected a key that is an {} (integer >= 0)", what));
+    r.Fail(key, fmt::format("expected a key that is an {} (integer >= 0)", what));
   }
   return static_cast<int>(*value);
-}
-
-std::vector<double> Numbers(const json& value, size_t count, const std::string& path,
-                            const std::string& field) {
-  bool ok = value.is_array() && value.size() == count;
-  for (size_t i = 0; ok && i < count; ++i) ok = value[i].is_number();
-  if (!ok) {
-    throw InputError(path, Field(field),
-                     fmt::format("expected {} numbers, got {}", count,
-                                 value.is_array() ? fmt::format("an array of {}", value.size())
-                                                  : std::string(TypeName(value))));
-  }
-  std::vector<double> numbers(count);
-  for (size_t i = 0; i < count; ++i) numbers[i] = value[i].get<double>();
-  return numbers;
-}
-
-double Number(const json& value, const std::string& path, const std::string& field) {
-  if (!value.is_number()) {
-    throw InputError(path, Field(field), fmt::format("expected a number, got {}", TypeName(value)));
-  }
-  return value.get<double>();
 }
 
 Eigen::Matrix3d RowMajor3(const std::vector<double>& v) {
@@ -61,80 +41,63 @@ Eigen::Matrix3d RowMajor3(const std::vector<double>& v) {
   return m;
 }
 
-void CheckObjectOfIds(const json& root, const std::string& path) {
-  if (!root.is_object()) {
-    throw InputError(path, "",
-                     fmt::format("expected a JSON object keyed by id, got {}", TypeName(root)));
-  }
+void CheckObjectOfIds(const Reader& r, const json& root) {
+  if (!root.is_object()) r.Expected("", "a JSON object keyed by id", root);
 }
 
-BopModelInfo ParseModelInfo(int obj_id, const json& value, const std::string& path,
-                            const std::string& key, RotationMode rotations) {
-  if (!value.is_object()) {
-    throw InputError(path, Field(key), fmt::format("expected an object, got {}", TypeName(value)));
-  }
+BopModelInfo ParseModelInfo(const Reader& r, int obj_id, const json& value, const std::string& key,
+                            RotationMode rotations) {
+  r.AsObject(value, key);
   BopModelInfo info;
   info.obj_id = obj_id;
-  const double diameter_mm = Number(Member(value, "diameter", path, key), path, key + ".diameter");
+  const double diameter_mm = r.Number(value, key, "diameter");
   if (!(diameter_mm > 0.0)) {
-    throw InputError(path, Field(key + ".diameter"),
-                     fmt::format("expected a diameter > 0 (mm), got {}", diameter_mm));
+    r.Fail(key + ".diameter", fmt::format("expected a diameter > 0 (mm), got {}", diameter_mm));
   }
   info.diameter = diameter_mm * kMetresPerMm;
-  if (value.contains("min_x")) {
+  if (Reader::Has(value, "min_x")) {
     Eigen::Vector3d box_min;
     Eigen::Vector3d box_size;
     const char* kMin[3] = {"min_x", "min_y", "min_z"};
     const char* kSize[3] = {"size_x", "size_y", "size_z"};
     for (int i = 0; i < 3; ++i) {
-      box_min[i] = Number(Member(value, kMin[i], path, key), path, key + "." + kMin[i]);
-      box_size[i] = Number(Member(value, kSize[i], path, key), path, key + "." + kSize[i]);
+      box_min[i] = r.Number(value, key, kMin[i]);
+      box_size[i] = r.Number(value, key, kSize[i]);
     }
     info.box_min = box_min * kMetresPerMm;
     info.box_size = box_size * kMetresPerMm;
   }
-  if (const auto it = value.find("symmetries_discrete"); it != value.end()) {
+  if (Reader::Has(value, "symmetries_discrete")) {
     const std::string field = key + ".symmetries_discrete";
-    if (!it->is_array()) {
-      throw InputError(path, Field(field), fmt::format("expected an array, got {}", TypeName(*it)));
-    }
-    for (size_t s = 0; s < it->size(); ++s) {
-      const std::string item = fmt::format("{}[{}]", field, s);
-      const std::vector<double> m = Numbers((*it)[s], 16, path, item);
-      Eigen::Matrix3d r;
-      r << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
+    const json& list = r.Array(value, key, "symmetries_discrete");
+    for (size_t s = 0; s < list.size(); ++s) {
+      const std::string item = Reader::Index(field, s);
+      const std::vector<double> m = r.AsNumbers(list[s], item, 16);
+      Eigen::Matrix3d rotation;
+      rotation << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
       const Eigen::Vector3d t(m[3], m[7], m[11]);
       const PoseOrDefect pose =
-          Rigid3FromMatrix(r, t * kMetresPerMm, kRotationTolerance, rotations);
+          Rigid3FromMatrix(rotation, t * kMetresPerMm, kRotationTolerance, rotations);
       if (!pose.ok() || m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0) {
-        throw InputError(path, Field(item),
-                         "expected a rigid 4x4 transform, row-major (rotation, translation in "
-                         "mm, last row 0 0 0 1)");
+        r.Fail(item,
+               "expected a rigid 4x4 transform, row-major (rotation, translation in mm, last row "
+               "0 0 0 1)");
       }
       info.symmetries_discrete.push_back(pose.pose);
     }
   }
-  if (const auto it = value.find("symmetries_continuous"); it != value.end()) {
+  if (Reader::Has(value, "symmetries_continuous")) {
     const std::string field = key + ".symmetries_continuous";
-    if (!it->is_array()) {
-      throw InputError(path, Field(field), fmt::format("expected an array, got {}", TypeName(*it)));
-    }
-    for (size_t s = 0; s < it->size(); ++s) {
-      const std::string item = fmt::format("{}[{}]", field, s);
-      const json& sym = (*it)[s];
-      if (!sym.is_object()) {
-        throw InputError(path, Field(item),
-                         fmt::format("expected an object {{axis, offset}}, got {}", TypeName(sym)));
-      }
-      const std::vector<double> axis =
-          Numbers(Member(sym, "axis", path, item), 3, path, item + ".axis");
-      const std::vector<double> offset =
-          Numbers(Member(sym, "offset", path, item), 3, path, item + ".offset");
+    const json& list = r.Array(value, key, "symmetries_continuous");
+    for (size_t s = 0; s < list.size(); ++s) {
+      const std::string item = Reader::Index(field, s);
+      const json& sym = list[s];
+      if (!sym.is_object()) r.Expected(item, "an object {axis, offset}", sym);
+      const std::vector<double> axis = r.Numbers(sym, item, "axis", 3);
+      const std::vector<double> offset = r.Numbers(sym, item, "offset", 3);
       BopContinuousSymmetry c;
       c.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
-      if (!(c.axis.norm() > 1e-12)) {
-        throw InputError(path, Field(item + ".axis"), "expected a non-zero axis");
-      }
+      if (!(c.axis.norm() > 1e-12)) r.Fail(item + ".axis", "expected a non-zero axis");
       c.axis.normalize();
       c.offset = Eigen::Vector3d(offset[0], offset[1], offset[2]) * kMetresPerMm;
       info.symmetries_continuous.push_back(c);
@@ -148,11 +111,12 @@ BopModelInfo ParseModelInfo(int obj_id, const json& value, const std::string& pa
 std::map<int, BopModelInfo> ReadBopModelsInfo(std::istream& in, const std::string& source,
                                               RotationMode rotations) {
   const json infos = ReadJsonStrict(in, source);
-  CheckObjectOfIds(infos, source);
+  const Reader r(source);
+  CheckObjectOfIds(r, infos);
   std::map<int, BopModelInfo> out;
   for (const auto& [key, value] : infos.items()) {
-    const int obj_id = IdKey(key, source, "obj_id");
-    out[obj_id] = ParseModelInfo(obj_id, value, source, key, rotations);
+    const int obj_id = IdKey(r, key, "obj_id");
+    out[obj_id] = ParseModelInfo(r, obj_id, value, key, rotations);
   }
   return out;
 }
@@ -160,44 +124,34 @@ std::map<int, BopModelInfo> ReadBopModelsInfo(std::istream& in, const std::strin
 std::map<int, std::vector<GtInstance>> ReadBopSceneGt(std::istream& in, const std::string& source,
                                                       const ObjectClasses& classes,
                                                       RotationMode rotations) {
-  const std::string& gt_path = source;
-  const json gt = ReadJsonStrict(in, gt_path);
-  CheckObjectOfIds(gt, gt_path);
+  const json gt = ReadJsonStrict(in, source);
+  const Reader r(source);
+  CheckObjectOfIds(r, gt);
   std::map<int, std::vector<GtInstance>> out;
   for (const auto& [key, list] : gt.items()) {
-    const int im_id = IdKey(key, gt_path, "im_id");
-    if (!list.is_array()) {
-      throw InputError(gt_path, Field(key),
-                       fmt::format("expected an array of instances, got {}", TypeName(list)));
-    }
+    const int im_id = IdKey(r, key, "im_id");
+    if (!list.is_array()) r.Expected(key, "an array of instances", list);
     std::vector<GtInstance>& instances = out[im_id];
     for (size_t k = 0; k < list.size(); ++k) {
-      const std::string item = fmt::format("{}[{}]", key, k);
+      const std::string item = Reader::Index(key, k);
       const json& entry = list[k];
-      if (!entry.is_object()) {
-        throw InputError(gt_path, Field(item),
-                         fmt::format("expected an object {{cam_R_m2c, cam_t_m2c, obj_id}}, got {}",
-                                     TypeName(entry)));
-      }
-      const json& obj_id = Member(entry, "obj_id", gt_path, item);
+      if (!entry.is_object()) r.Expected(item, "an object {cam_R_m2c, cam_t_m2c, obj_id}", entry);
+      const json& obj_id = r.Field(entry, item, "obj_id");
       if (!obj_id.is_number_integer() || obj_id.get<long long>() < 0 ||
           obj_id.get<long long>() > 1'000'000'000 || !classes.IsValidIndex(obj_id.get<int>())) {
-        throw InputError(gt_path, Field(item + ".obj_id"),
-                         fmt::format("expected an obj_id in 1..{} (YCB-Video), got {}",
-                                     classes.size(), obj_id.dump()));
+        r.Expected(item + ".obj_id", fmt::format("an obj_id in 1..{} (YCB-Video)", classes.size()),
+                   obj_id);
       }
-      const std::vector<double> r =
-          Numbers(Member(entry, "cam_R_m2c", gt_path, item), 9, gt_path, item + ".cam_R_m2c");
-      const std::vector<double> t =
-          Numbers(Member(entry, "cam_t_m2c", gt_path, item), 3, gt_path, item + ".cam_t_m2c");
+      const std::vector<double> rotation = r.Numbers(entry, item, "cam_R_m2c", 9);
+      const std::vector<double> t = r.Numbers(entry, item, "cam_t_m2c", 3);
       const PoseOrDefect pose =
-          Rigid3FromMatrix(RowMajor3(r), Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm,
+          Rigid3FromMatrix(RowMajor3(rotation), Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm,
                            kRotationTolerance, rotations);
       if (!pose.ok()) {
-        throw InputError(gt_path, Field(item + ".cam_R_m2c"),
-                         fmt::format("expected a rotation matrix (row-major, orthonormal within "
-                                     "1e-3, det +1), got {}",
-                                     PoseDefectName(pose.defect)));
+        r.Fail(item + ".cam_R_m2c",
+               fmt::format("expected a rotation matrix (row-major, orthonormal within 1e-3, det "
+                           "+1), got {}",
+                           PoseDefectName(pose.defect)));
       }
       GtInstance instance;
       instance.class_index = obj_id.get<int>();
@@ -209,30 +163,24 @@ std::map<int, std::vector<GtInstance>> ReadBopSceneGt(std::istream& in, const st
 }
 
 std::map<int, BopCamera> ReadBopSceneCamera(std::istream& in, const std::string& source) {
-  const std::string& camera_path = source;
-  const json cameras = ReadJsonStrict(in, camera_path);
-  CheckObjectOfIds(cameras, camera_path);
+  const json cameras = ReadJsonStrict(in, source);
+  const Reader r(source);
+  CheckObjectOfIds(r, cameras);
   std::map<int, BopCamera> out;
   for (const auto& [key, value] : cameras.items()) {
-    const int im_id = IdKey(key, camera_path, "im_id");
-    if (!value.is_object()) {
-      throw InputError(
-          camera_path, Field(key),
-          fmt::format("expected an object {{cam_K, depth_scale}}, got {}", TypeName(value)));
-    }
+    const int im_id = IdKey(r, key, "im_id");
+    if (!value.is_object()) r.Expected(key, "an object {cam_K, depth_scale}", value);
     BopCamera camera;
-    camera.intrinsics = Intrinsics::FromMatrix(RowMajor3(
-        Numbers(Member(value, "cam_K", camera_path, key), 9, camera_path, key + ".cam_K")));
+    camera.intrinsics = Intrinsics::FromMatrix(RowMajor3(r.Numbers(value, key, "cam_K", 9)));
     if (!camera.intrinsics.IsValid()) {
-      throw InputError(camera_path, Field(key + ".cam_K"),
-                       "expected a pinhole matrix [fx 0 cx 0 fy cy 0 0 1] with fx, fy > 0");
+      r.Fail(key + ".cam_K", "expected a pinhole matrix [fx 0 cx 0 fy cy 0 0 1] with fx, fy > 0");
     }
-    if (const auto it = value.find("depth_scale"); it != value.end()) {
-      camera.depth_scale = Number(*it, camera_path, key + ".depth_scale");
+    if (Reader::Has(value, "depth_scale")) {
+      camera.depth_scale = r.Number(value, key, "depth_scale");
       if (!(camera.depth_scale > 0.0)) {
-        throw InputError(camera_path, Field(key + ".depth_scale"),
-                         fmt::format("expected a depth_scale > 0 (mm per depth unit), got {}",
-                                     camera.depth_scale));
+        r.Fail(key + ".depth_scale",
+               fmt::format("expected a depth_scale > 0 (mm per depth unit), got {}",
+                           camera.depth_scale));
       }
     }
     out[im_id] = camera;
@@ -337,24 +285,23 @@ std::shared_ptr<const BopDataset::Scene> BopDataset::GetScene(int scene_id) cons
   std::error_code ec;
   if (fs::is_regular_file(info_path, ec)) {
     const json infos = ReadJsonFile(info_path);
-    CheckObjectOfIds(infos, info_path);
+    const Reader r(info_path);
+    CheckObjectOfIds(r, infos);
     for (const auto& [key, list] : infos.items()) {
-      const int im_id = IdKey(key, info_path, "im_id");
+      const int im_id = IdKey(r, key, "im_id");
       const auto it = scene->gt.find(im_id);
       if (it == scene->gt.end()) continue;  // info without ground truth: nothing to annotate
       if (!list.is_array() || list.size() != it->second.size()) {
-        throw InputError(info_path, Field(key),
-                         fmt::format("expected an array of {} entries (one per instance of "
-                                     "scene_gt.json)",
-                                     it->second.size()));
+        r.Expected(key,
+                   fmt::format("an array of {} entries (one per instance of scene_gt.json)",
+                               it->second.size()),
+                   list);
       }
       for (size_t k = 0; k < list.size(); ++k) {
-        const std::string item = fmt::format("{}[{}]", key, k);
-        if (!list[k].is_object()) {
-          throw InputError(info_path, Field(item), "expected an object {visib_fract, ...}");
-        }
-        if (const auto v = list[k].find("visib_fract"); v != list[k].end()) {
-          it->second[k].visible_fraction = Number(*v, info_path, item + ".visib_fract");
+        const std::string item = Reader::Index(key, k);
+        if (!list[k].is_object()) r.Expected(item, "an object {visib_fract, ...}", list[k]);
+        if (Reader::Has(list[k], "visib_fract")) {
+          it->second[k].visible_fraction = r.Number(list[k], item, "visib_fract");
         }
       }
     }
@@ -395,13 +342,15 @@ FrameGt BopDataset::LoadFrameGt(const FrameId& id) const {
   }
   const auto gt = scene->gt.find(id.frame);
   if (gt == scene->gt.end()) {
-    throw InputError(scene->gt_path, Field(std::to_string(id.frame)),
-                     fmt::format("expected the ground truth of im_id {}", id.frame));
+    Reader(scene->gt_path)
+        .Fail(std::to_string(id.frame),
+              fmt::format("expected the ground truth of im_id {}", id.frame));
   }
   const auto camera = scene->cameras.find(id.frame);
   if (camera == scene->cameras.end()) {
-    throw InputError(scene->camera_path, Field(std::to_string(id.frame)),
-                     fmt::format("expected the camera (cam_K) of im_id {}", id.frame));
+    Reader(scene->camera_path)
+        .Fail(std::to_string(id.frame),
+              fmt::format("expected the camera (cam_K) of im_id {}", id.frame));
   }
   FrameGt frame;
   frame.id = id;
@@ -450,8 +399,8 @@ double BopDataset::DepthScale(const FrameId& id) const {
   }
   const auto camera = scene->cameras.find(id.frame);
   if (camera == scene->cameras.end()) {
-    throw InputError(scene->camera_path, Field(std::to_string(id.frame)),
-                     fmt::format("expected the camera of im_id {}", id.frame));
+    Reader(scene->camera_path)
+        .Fail(std::to_string(id.frame), fmt::format("expected the camera of im_id {}", id.frame));
   }
   return camera->second.depth_scale;
 }

@@ -161,7 +161,7 @@ TEST_F(BopDatasetTest, ErrorsNameFileAndFieldPath) {
   Write(root_ / gt, R"({"1": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 1],
                               "obj_id": 2}, {"cam_t_m2c": [0, 0, 1], "obj_id": 2}]})");
   EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 1}),
-              HasSubstr(gt + ": field '1[1]': expected a member 'cam_R_m2c'"));
+              HasSubstr(gt + ": field '1[1].cam_R_m2c': missing (expected 9 numbers)"));
   Write(root_ / gt, R"({"1": [{"cam_R_m2c": [2, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 1],
                               "obj_id": 2}]})");
   EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 1}),
@@ -185,7 +185,7 @@ TEST_F(BopDatasetTest, ErrorsNameFileAndFieldPath) {
               HasSubstr("scene_camera.json: field '2.cam_K': expected 9 numbers"));
   Write(root_ / "models_eval/models_info.json", R"({"2": {"diameter": "big"}})");
   EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 2}),
-              HasSubstr("models_info.json: field '2.diameter': expected a number, got string"));
+              HasSubstr("models_info.json: field '2.diameter': expected a number, got \"big\""));
   fs::remove_all(root_ / "test");
   EXPECT_THAT(ErrorOpeningFrame(FrameId{48, 2}), HasSubstr("expected the split folder 'test'"));
 }
@@ -236,10 +236,11 @@ TEST_F(BopDatasetTest, TargetErrorsNameTheEntry) {
   };
   EXPECT_THAT(error("{}"), HasSubstr("test_targets_bop19.json: expected a non-empty JSON array"));
   EXPECT_THAT(error("[]"), HasSubstr("got an empty array"));
-  EXPECT_THAT(error(R"([{"im_id": 1, "obj_id": 2, "scene_id": 48}])"),
-              HasSubstr("field '[0]': expected a member 'inst_count'"));
+  EXPECT_THAT(
+      error(R"([{"im_id": 1, "obj_id": 2, "scene_id": 48}])"),
+      HasSubstr("field '[0].inst_count': missing (expected an integer in [1, 1000000000])"));
   EXPECT_THAT(error(R"([{"im_id": 1, "inst_count": 0, "obj_id": 2, "scene_id": 48}])"),
-              HasSubstr("field '[0].inst_count': expected an integer >= 1, got 0"));
+              HasSubstr("field '[0].inst_count': expected an integer in [1, 1000000000], got 0"));
   EXPECT_THAT(error(R"([{"im_id": 1, "inst_count": 1, "obj_id": 22, "scene_id": 48}])"),
               HasSubstr("field '[0].obj_id': expected an obj_id in 1..21"));
   EXPECT_THAT(error(R"([{"im_id": 1, "inst_count": 1, "obj_id": 2, "scene_id": 49}])"),

@@ -5,9 +5,9 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/json_input.h"
 #include "loaders/bop/bop_dataset.h"
-#include "loaders/bop/bop_json.h"
 
 namespace posebench {
 
@@ -27,48 +27,33 @@ std::map<FrameId, std::map<int, int>> ReadBopTargets(std::istream& in, const std
                                                      const std::vector<int>& scene_ids,
                                                      const ObjectClasses& classes) {
   const json root = ReadJsonStrict(in, path);
+  const JsonFieldReader r(path);
   if (!root.is_array() || root.empty()) {
-    throw InputError(path, "",
-                     fmt::format("expected a non-empty JSON array of {{scene_id, im_id, obj_id, "
-                                 "inst_count}}, got {}",
-                                 root.is_array() ? "an empty array" : TypeName(root)));
+    r.Expected("", "a non-empty JSON array of {scene_id, im_id, obj_id, inst_count}", root);
   }
   std::map<FrameId, std::map<int, int>> targets;
   for (size_t i = 0; i < root.size(); ++i) {
-    const std::string item = fmt::format("[{}]", i);
+    const std::string item = JsonFieldReader::Index("", i);
     const json& t = root[i];
-    if (!t.is_object()) {
-      throw InputError(path, Field(item),
-                       fmt::format("expected an object {{scene_id, im_id, obj_id, inst_count}}, "
-                                   "got {}",
-                                   TypeName(t)));
-    }
+    if (!t.is_object()) r.Expected(item, "an object {scene_id, im_id, obj_id, inst_count}", t);
     auto integer = [&](const char* name, int min) {
-      const json& v = Member(t, name, path, item);
-      if (!v.is_number_integer() || v.get<long long>() < min ||
-          v.get<long long>() > 1'000'000'000) {
-        throw InputError(path, Field(fmt::format("{}.{}", item, name)),
-                         fmt::format("expected an integer >= {}, got {}", min, v.dump()));
-      }
-      return v.get<int>();
+      return static_cast<int>(r.Int(t, item, name, min, 1'000'000'000));
     };
     const FrameId id{integer("scene_id", 0), integer("im_id", 0)};
     const int obj_id = integer("obj_id", 1);
     const int count = integer("inst_count", 1);
     if (!classes.IsValidIndex(obj_id)) {
-      throw InputError(
-          path, Field(item + ".obj_id"),
-          fmt::format("expected an obj_id in 1..{} (YCB-Video), got {}", classes.size(), obj_id));
+      r.Fail(item + ".obj_id", fmt::format("expected an obj_id in 1..{} (YCB-Video), got {}",
+                                           classes.size(), obj_id));
     }
     if (!std::binary_search(scene_ids.begin(), scene_ids.end(), id.scene)) {
-      throw InputError(path, Field(item + ".scene_id"),
-                       fmt::format("expected a scene of the split, got {} (no folder {:06d}/)",
-                                   id.scene, id.scene));
+      r.Fail(item + ".scene_id", fmt::format("expected a scene of the split, got {} (no folder "
+                                             "{:06d}/)",
+                                             id.scene, id.scene));
     }
     if (!targets[id].emplace(obj_id, count).second) {
-      throw InputError(path, Field(item),
-                       fmt::format("scene_id {} im_id {} obj_id {} is listed twice", id.scene,
-                                   id.frame, obj_id));
+      r.Fail(item, fmt::format("scene_id {} im_id {} obj_id {} is listed twice", id.scene, id.frame,
+                               obj_id));
     }
   }
   return targets;
