@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_fields.h"
+#include "core/json_input.h"
 #include "core/json_output.h"
 #include "core/text.h"
 
@@ -122,12 +123,7 @@ void MergeFrameratesJson(const std::vector<std::string>& paths, std::ostream& ou
   std::vector<std::string> machines;
   std::string machine;
   for (size_t k = 0; k < paths.size(); ++k) {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(ReadFileToString(paths[k]));
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(paths[k], "", "expected a posebench.framerates/1 JSON file");
-    }
+    const nlohmann::json j = ParseJsonStrict(ReadFileToString(paths[k]), paths[k]);
     const JsonFieldReader reader(paths[k]);
     if (!j.is_object()) reader.Expected("", "a posebench.framerates/1 object", j);
     if (reader.String(j, "", "schema") != "posebench.framerates/1") {

@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_fields.h"
+#include "core/json_input.h"
 #include "core/json_output.h"
 #include "core/text.h"
 #include "eval/results.h"
@@ -219,12 +220,7 @@ std::string ShardSidecarJson(const ShardRecord& record, const std::string& outpu
 }
 
 ShardRecord ReadShardSidecar(const std::string& path) {
-  json j;
-  try {
-    j = json::parse(ReadFileToString(path));
-  } catch (const json::parse_error& e) {
-    throw InputError(path, fmt::format("byte {}", e.byte), "expected valid JSON");
-  }
+  const json j = ParseJsonStrict(ReadFileToString(path), path);
   const JsonFieldReader r(path);
   if (!j.is_object()) r.Expected("", fmt::format("a {} object", kShardSidecarSchema), j);
   const std::string schema = r.String(j, "", "schema");

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/json_fields.h"
+#include "core/json_input.h"
 #include "eval/results.h"
 #include "reports/tables.h"
 
@@ -22,12 +23,7 @@ using nlohmann::json;
 json ParseJsonFile(const std::string& path, const char* schema) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open file");
-  json root;
-  try {
-    root = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, fmt::format("byte {}", e.byte), "expected valid JSON");
-  }
+  const json root = ReadJsonStrict(in, path);
   const JsonFieldReader r(path);
   if (!root.is_object()) r.Expected("", fmt::format("a {} object", schema), root);
   if (r.String(root, "", "schema") != schema) {
