@@ -97,10 +97,11 @@ class GateRunner {
   }
 
   double Finite(double v, const std::string& source, const std::string& method,
-                const std::string& object, GateMetric metric) const {
+                const std::string& object, SummaryMetric metric) const {
     if (!std::isfinite(v)) {
       throw InputError(
-          source, fmt::format("method '{}': summary.{}.{}", method, object, GateMetricName(metric)),
+          source,
+          fmt::format("method '{}': summary.{}.{}", method, object, SummaryMetricName(metric)),
           fmt::format("expected a finite number, got {}", v));
     }
     return v;
@@ -123,7 +124,7 @@ class GateRunner {
       }
       if (b.n != c.n) CountChanged(name, object, b.n, c.n);
       const PairedRowComparison* paired = options_.Paired() ? Paired(base, cur, object) : nullptr;
-      for (GateMetric metric : options_.metrics) CheckDrop(name, object, b, c, metric, paired);
+      for (SummaryMetric metric : options_.metrics) CheckDrop(name, object, b, c, metric, paired);
     }
     if (options_.exact) {
       if (options_.objects.empty()) ExtraRowsFail(base, cur);
@@ -175,9 +176,9 @@ class GateRunner {
   }
 
   // Under GateOptions::Paired(): the interval of the change, and the verdict it implies.
-  void ApplyPaired(const PairedRowComparison& paired, GateMetric metric, double scale,
+  void ApplyPaired(const PairedRowComparison& paired, SummaryMetric metric, double scale,
                    GateCheck& check) {
-    const auto it = paired.metrics.find(*ParseSummaryMetric(GateMetricName(metric)));
+    const auto it = paired.metrics.find(metric);
     if (it == paired.metrics.end()) return;
     const PairedResult& r = it->second;
     check.ci_lo = r.ci.lo * scale;
@@ -211,7 +212,7 @@ class GateRunner {
   }
 
   void CheckDrop(const std::string& method, const std::string& object, const SummaryRow& b,
-                 const SummaryRow& c, GateMetric metric, const PairedRowComparison* paired) {
+                 const SummaryRow& c, SummaryMetric metric, const PairedRowComparison* paired) {
     const double scale = GateUnitsScale(metric);
     const double b_stored =
         Finite(StoredMetricValue(b, metric), result_.baseline_source, method, object, metric);
@@ -220,7 +221,7 @@ class GateRunner {
     GateCheck check;
     check.method = method;
     check.object = object;
-    check.quantity = GateMetricName(metric);
+    check.quantity = SummaryMetricName(metric);
     check.unit = scale == 1.0 ? "points" : "percent";
     check.kind = GateCheckKind::kDrop;
     check.baseline = b_stored * scale;
@@ -276,9 +277,9 @@ class GateRunner {
     AddExact(method, object, "n", "count", d(b.n), d(c.n));
     AddExact(method, object, "misses", "count", d(b.misses), d(c.misses));
     AddExact(method, object, "invalid", "count", d(b.invalid), d(c.invalid));
-    for (GateMetric metric : AllGateMetrics()) {
+    for (SummaryMetric metric : GateMetrics()) {
       const double scale = GateUnitsScale(metric);
-      AddExact(method, object, GateMetricName(metric), scale == 1.0 ? "points" : "percent",
+      AddExact(method, object, SummaryMetricName(metric), scale == 1.0 ? "points" : "percent",
                StoredMetricValue(b, metric), StoredMetricValue(c, metric), scale);
     }
   }
@@ -358,7 +359,7 @@ class GateRunner {
       GateCheck check;
       check.method = name;
       check.object = floor.object;
-      check.quantity = GateMetricName(floor.metric);
+      check.quantity = SummaryMetricName(floor.metric);
       check.unit = scale == 1.0 ? "points" : "percent";
       check.kind = GateCheckKind::kFloor;
       check.current = Finite(StoredMetricValue(c, floor.metric), result_.current_source, name,

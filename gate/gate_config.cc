@@ -29,13 +29,28 @@ double NonNegative(const JsonFieldReader& r, const json& v, const std::string& p
   return v.get<double>();
 }
 
-GateMetric Metric(const JsonFieldReader& r, const std::string& name, const std::string& path) {
-  const std::optional<GateMetric> m = ParseGateMetric(name);
-  if (!m) {
-    r.Fail(path, fmt::format("unknown metric '{}' (expected add_auc, adds_auc, add_or_adds_auc, "
-                             "add_lt_2cm or adds_lt_2cm)",
-                             name));
+// The one parse of metric names (eval/summary.h: canonical names and the older spellings add,
+// adds, ad-s, ...), then the gate's subset.
+std::optional<SummaryMetric> ParseGateMetric(std::string_view name) {
+  const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
+  if (!metric || !IsGateMetric(*metric)) return std::nullopt;
+  return metric;
+}
+
+// "add_auc, adds_auc, add_or_adds_auc, add_lt_2cm or adds_lt_2cm".
+std::string GateMetricNames() {
+  std::string names;
+  const std::vector<SummaryMetric>& gated = GateMetrics();
+  for (size_t i = 0; i < gated.size(); ++i) {
+    names += (i == 0 ? "" : i + 1 == gated.size() ? " or " : ", ");
+    names += SummaryMetricName(gated[i]);
   }
+  return names;
+}
+
+SummaryMetric Metric(const JsonFieldReader& r, const std::string& name, const std::string& path) {
+  const std::optional<SummaryMetric> m = ParseGateMetric(name);
+  if (!m) r.Fail(path, fmt::format("unknown metric '{}' (expected {})", name, GateMetricNames()));
   return *m;
 }
 
@@ -45,61 +60,41 @@ std::string FormatLimit(const char* field, double v) {
 
 }  // namespace
 
-const std::vector<GateMetric>& AllGateMetrics() {
-  static const std::vector<GateMetric> all = {GateMetric::kAddAuc, GateMetric::kAddsAuc,
-                                              GateMetric::kAddOrAddsAuc, GateMetric::kAddLt2cm,
-                                              GateMetric::kAddsLt2cm};
-  return all;
+const std::vector<SummaryMetric>& GateMetrics() {
+  static const std::vector<SummaryMetric> gated = [] {
+    std::vector<SummaryMetric> out;
+    for (SummaryMetric m : AllSummaryMetrics()) {
+      if (IsGateMetric(m)) out.push_back(m);
+    }
+    return out;
+  }();
+  return gated;
 }
 
-const char* GateMetricName(GateMetric metric) {
+bool IsGateMetric(SummaryMetric metric) {
   switch (metric) {
-    case GateMetric::kAddAuc:
-      return "add_auc";
-    case GateMetric::kAddsAuc:
-      return "adds_auc";
-    case GateMetric::kAddOrAddsAuc:
-      return "add_or_adds_auc";
-    case GateMetric::kAddLt2cm:
-      return "add_lt_2cm";
-    case GateMetric::kAddsLt2cm:
-      return "adds_lt_2cm";
+    case SummaryMetric::kAddAuc:
+    case SummaryMetric::kAddsAuc:
+    case SummaryMetric::kAddOrAddsAuc:
+    case SummaryMetric::kAddLt2cm:
+    case SummaryMetric::kAddsLt2cm:
+      return true;
+    case SummaryMetric::kAddOrAddsLt01d:  // unknown without the objects' diameters
+      return false;
   }
-  return "?";
+  return false;
 }
 
-std::optional<GateMetric> ParseGateMetric(const std::string& name) {
-  // The one parser of metric names on every command (eval/summary.h: canonical names and the
-  // older spellings add, adds, ad-s, ...).
-  const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
-  if (!metric) return std::nullopt;
-  for (GateMetric m : AllGateMetrics()) {
-    if (std::string_view(SummaryMetricName(*metric)) == GateMetricName(m)) return m;
-  }
-  return std::nullopt;
+double StoredMetricValue(const SummaryRow& row, SummaryMetric metric) {
+  POSEBENCH_CHECK_MSG(IsGateMetric(metric), SummaryMetricName(metric));
+  return *SummaryMetricValue(row, metric);
 }
 
-double StoredMetricValue(const SummaryRow& row, GateMetric metric) {
-  switch (metric) {
-    case GateMetric::kAddAuc:
-      return row.add_auc;
-    case GateMetric::kAddsAuc:
-      return row.adds_auc;
-    case GateMetric::kAddOrAddsAuc:
-      return row.add_or_adds_auc;
-    case GateMetric::kAddLt2cm:
-      return row.add_lt_2cm;
-    case GateMetric::kAddsLt2cm:
-      return row.adds_lt_2cm;
-  }
-  return 0.0;
+bool DependsOnSymmetricSet(SummaryMetric metric) {
+  return metric == SummaryMetric::kAddOrAddsAuc || metric == SummaryMetric::kAddOrAddsLt01d;
 }
 
-bool DependsOnSymmetricSet(GateMetric metric) { return metric == GateMetric::kAddOrAddsAuc; }
-
-double GateUnitsScale(GateMetric metric) {
-  return metric == GateMetric::kAddLt2cm || metric == GateMetric::kAddsLt2cm ? 100.0 : 1.0;
-}
+double GateUnitsScale(SummaryMetric metric) { return IsAucMetric(metric) ? 1.0 : 100.0; }
 
 bool GateOptions::Check(std::string* error) const {
   auto fail = [error](const std::string& message) {
@@ -107,6 +102,29 @@ bool GateOptions::Check(std::string* error) const {
     return false;
   };
   if (!exact && metrics.empty()) return fail("metrics is empty: name at least one metric");
+  // The summary metrics a results file may lack (add_or_adds_lt_01d) are not gated.
+  const auto not_gated = [&fail](const std::string& field, SummaryMetric metric) {
+    return fail(fmt::format("{} = {}: not a gate metric (gate {})", field,
+                            SummaryMetricName(metric), GateMetricNames()));
+  };
+  for (SummaryMetric m : metrics) {
+    if (!IsGateMetric(m)) return not_gated("metrics", m);
+  }
+  for (const auto& [metric, limits] : metric_limits) {
+    if (!IsGateMetric(metric)) return not_gated("metric_limits", metric);
+  }
+  for (const auto& [object, limits] : object_limits) {
+    for (const auto& [metric, v] : limits.metric_max_drop) {
+      if (!IsGateMetric(metric)) {
+        return not_gated("object_limits." + object + ".metric_max_drop", metric);
+      }
+    }
+  }
+  for (size_t i = 0; i < floors.size(); ++i) {
+    if (!IsGateMetric(floors[i].metric)) {
+      return not_gated(fmt::format("floors[{}].metric", i), floors[i].metric);
+    }
+  }
   if (exact && Paired()) {
     return fail(fmt::format("{} = true: not with exact (zero tolerance has no noise to test)",
                             require_significance ? "require_significance" : "min_detectable"));
@@ -116,7 +134,7 @@ bool GateOptions::Check(std::string* error) const {
     return fail(FormatLimit("per_object_max_drop", per_object_max_drop));
   }
   for (const auto& [metric, limits] : metric_limits) {
-    const std::string name = GateMetricName(metric);
+    const std::string name = SummaryMetricName(metric);
     if (limits.max_drop && !IsNonNegative(*limits.max_drop)) {
       return fail(FormatLimit(("metric_limits." + name + ".max_drop").c_str(), *limits.max_drop));
     }
@@ -132,7 +150,8 @@ bool GateOptions::Check(std::string* error) const {
     for (const auto& [metric, v] : limits.metric_max_drop) {
       if (!IsNonNegative(v)) {
         return fail(FormatLimit(
-            ("object_limits." + object + ".metric_max_drop." + GateMetricName(metric)).c_str(), v));
+            ("object_limits." + object + ".metric_max_drop." + SummaryMetricName(metric)).c_str(),
+            v));
       }
     }
   }
@@ -163,7 +182,7 @@ bool GateOptions::Check(std::string* error) const {
   return true;
 }
 
-double GateOptions::DropLimit(const std::string& object, GateMetric metric) const {
+double GateOptions::DropLimit(const std::string& object, SummaryMetric metric) const {
   const auto o = object_limits.find(object);
   if (o != object_limits.end()) {
     const auto m = o->second.metric_max_drop.find(metric);
@@ -213,7 +232,7 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
     if (!ml->is_object()) r.Expected("metric_limits", "an object keyed by metric name", *ml);
     for (const auto& [name, value] : ml->items()) {
       const std::string path = "metric_limits." + name;
-      const GateMetric metric = Metric(r, name, path);
+      const SummaryMetric metric = Metric(r, name, path);
       r.OnlyFields(value, path, {"max_drop", "per_object_max_drop"});
       MetricLimits& limits = options.metric_limits[metric];
       if (const json* v = r.Find(value, path, "max_drop")) {
@@ -315,7 +334,7 @@ GateFloor ParseFloorSpec(const std::string& spec) {
     lhs = lhs.substr(colon + 1);
     if (floor.object.empty()) throw UsageError(syntax);
   }
-  const std::optional<GateMetric> metric = ParseGateMetric(lhs);
+  const std::optional<SummaryMetric> metric = ParseGateMetric(lhs);
   if (!metric) throw UsageError(syntax + fmt::format(" (unknown metric '{}')", lhs));
   floor.metric = *metric;
   size_t used = 0;
@@ -328,18 +347,18 @@ GateFloor ParseFloorSpec(const std::string& spec) {
   return floor;
 }
 
-std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
-                                            const std::string& what) {
-  std::vector<GateMetric> out;
+std::vector<SummaryMetric> ParseGateMetricList(const std::vector<std::string>& names,
+                                               const std::string& what) {
+  std::vector<SummaryMetric> out;
   for (const std::string& name : names) {
     if (name == "all") {
-      out.insert(out.end(), AllGateMetrics().begin(), AllGateMetrics().end());
+      out.insert(out.end(), GateMetrics().begin(), GateMetrics().end());
       continue;
     }
-    const std::optional<GateMetric> m = ParseGateMetric(name);
+    const std::optional<SummaryMetric> m = ParseGateMetric(name);
     if (!m) {
       std::vector<std::string> choices;
-      for (GateMetric g : AllGateMetrics()) choices.emplace_back(GateMetricName(g));
+      for (SummaryMetric g : GateMetrics()) choices.emplace_back(SummaryMetricName(g));
       choices.emplace_back("all");
       throw UsageError(what + ": " + UnknownChoiceMessage("metric", name, choices) +
                        " (older spellings add, adds, ad-s work; docs/metrics.md)");

@@ -14,21 +14,19 @@
 
 namespace posebench {
 
-enum class GateMetric { kAddAuc, kAddsAuc, kAddOrAddsAuc, kAddLt2cm, kAddsLt2cm };
-
-// Every metric in a fixed order (the order of the exact mode and of `--metric all`).
-const std::vector<GateMetric>& AllGateMetrics();
-// "add_auc", "adds_auc", "add_or_adds_auc", "add_lt_2cm", "adds_lt_2cm": the field names of the
-// results file.
-const char* GateMetricName(GateMetric metric);
-std::optional<GateMetric> ParseGateMetric(const std::string& name);
-// The value as stored in the results file (AUC x100, share as a fraction).
-double StoredMetricValue(const SummaryRow& row, GateMetric metric);
+// The metrics a gate checks are the summary metrics (SummaryMetric, eval/summary.h: one enum,
+// one name table, one parse) that every results file stores: add_auc, adds_auc, add_or_adds_auc,
+// add_lt_2cm, adds_lt_2cm; not add_or_adds_lt_01d, unknown without the objects' diameters.
+// In a fixed order (the order of the exact mode and of `--metric all`).
+const std::vector<SummaryMetric>& GateMetrics();
+bool IsGateMetric(SummaryMetric metric);
+// The value of a gate metric as stored in the results file (AUC x100, share as a fraction).
+double StoredMetricValue(const SummaryRow& row, SummaryMetric metric);
 // Whether the metric depends on the symmetric set (the ADD(-S) metrics): such metrics cannot be
 // gated under allow_symmetric_change.
-bool DependsOnSymmetricSet(GateMetric metric);
+bool DependsOnSymmetricSet(SummaryMetric metric);
 // Factor from stored units to gate units: 1 for AUCs, 100 for shares.
-double GateUnitsScale(GateMetric metric);
+double GateUnitsScale(SummaryMetric metric);
 
 // Overrides of the drop limits for one metric.
 struct MetricLimits {
@@ -38,26 +36,26 @@ struct MetricLimits {
 
 // Overrides of the drop limit for one object row (any object name, "ALL" included).
 struct ObjectLimits {
-  std::optional<double> max_drop;                // every metric of this object
-  std::map<GateMetric, double> metric_max_drop;  // one metric of this object (wins)
+  std::optional<double> max_drop;                   // every metric of this object
+  std::map<SummaryMetric, double> metric_max_drop;  // one metric of this object (wins)
 };
 
 // An absolute floor: current value >= min, whatever the baseline says.
 struct GateFloor {
   std::string method;  // empty: every checked method
   std::string object = kAllObjects;
-  GateMetric metric = GateMetric::kAddsAuc;
+  SummaryMetric metric = SummaryMetric::kAddsAuc;
   double min = 0.0;  // gate units
 };
 
 struct GateOptions {
-  std::vector<GateMetric> metrics = {GateMetric::kAddsAuc, GateMetric::kAddAuc,
-                                     GateMetric::kAddOrAddsAuc};
+  std::vector<SummaryMetric> metrics = {SummaryMetric::kAddsAuc, SummaryMetric::kAddAuc,
+                                        SummaryMetric::kAddOrAddsAuc};
   std::vector<std::string> methods;  // empty: every method of the baseline
   std::vector<std::string> objects;  // empty: every object row of the baseline (ALL included)
   double max_drop = 0.5;             // allowed drop of the ALL row
   double per_object_max_drop = 2.0;  // allowed drop of each other object row
-  std::map<GateMetric, MetricLimits> metric_limits;
+  std::map<SummaryMetric, MetricLimits> metric_limits;
   std::map<std::string, ObjectLimits> object_limits;
   std::vector<GateFloor> floors;
   // Warnings (never a failure): an improvement above this many points suggests the baseline is
@@ -94,7 +92,7 @@ struct GateOptions {
   // object_limits[object].metric_max_drop[metric], object_limits[object].max_drop,
   // metric_limits[metric].(max_drop for ALL | per_object_max_drop otherwise),
   // max_drop (ALL) / per_object_max_drop (other objects).
-  double DropLimit(const std::string& object, GateMetric metric) const;
+  double DropLimit(const std::string& object, SummaryMetric metric) const;
 };
 
 // Reads a gate config (JSON, docs/ci-gates.md) on top of `options`: keys present in the file
@@ -110,14 +108,14 @@ GateFloor ParseFloorSpec(const std::string& spec);
 // Metric names as `--metric` and posebench.gate's `metrics` take them ("all" for every metric;
 // the older spellings add, adds, ad-s too). UsageError beginning with `what` ("--metric") for an
 // unknown name or an empty list.
-std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
-                                            const std::string& what);
+std::vector<SummaryMetric> ParseGateMetricList(const std::vector<std::string>& names,
+                                               const std::string& what);
 
 // Settings given one at a time, over those of a config file (or the defaults): posebench gate's
 // flags and posebench.gate's keyword arguments. What is set replaces the config's value; floors
 // are added to the config's; a flag that is true switches its option on.
 struct GateOverrides {
-  std::optional<std::vector<GateMetric>> metrics;
+  std::optional<std::vector<SummaryMetric>> metrics;
   std::optional<std::vector<std::string>> methods;
   std::optional<std::vector<std::string>> objects;
   std::optional<double> max_drop;

@@ -26,20 +26,36 @@ std::string ErrorOf(const std::string& text) {
 TEST(GateConfig, DefaultsAreValid) {
   std::string error;
   EXPECT_TRUE(GateOptions{}.Check(&error)) << error;
-  EXPECT_EQ(GateOptions{}.DropLimit(kAllObjects, GateMetric::kAddsAuc), 0.5);
-  EXPECT_EQ(GateOptions{}.DropLimit("024_bowl", GateMetric::kAddsAuc), 2.0);
+  EXPECT_EQ(GateOptions{}.DropLimit(kAllObjects, SummaryMetric::kAddsAuc), 0.5);
+  EXPECT_EQ(GateOptions{}.DropLimit("024_bowl", SummaryMetric::kAddsAuc), 2.0);
 }
 
 TEST(GateConfig, MetricNamesRoundTrip) {
-  for (GateMetric m : AllGateMetrics()) EXPECT_EQ(ParseGateMetric(GateMetricName(m)), m);
+  // The gate's metrics are summary metrics (one enum, one name table, one parse: eval/summary.h).
+  EXPECT_EQ(GateMetrics(),
+            (std::vector<SummaryMetric>{SummaryMetric::kAddAuc, SummaryMetric::kAddsAuc,
+                                        SummaryMetric::kAddOrAddsAuc, SummaryMetric::kAddLt2cm,
+                                        SummaryMetric::kAddsLt2cm}));
+  for (SummaryMetric m : GateMetrics()) {
+    EXPECT_EQ(ParseGateMetricList({SummaryMetricName(m)}, "--metric"),
+              std::vector<SummaryMetric>{m});
+  }
   // One parser for every command (eval/summary.h): the older spellings are accepted.
-  EXPECT_EQ(ParseGateMetric("ADD-S"), GateMetric::kAddsAuc);
-  EXPECT_EQ(ParseGateMetric("ad-s"), GateMetric::kAddOrAddsAuc);
-  EXPECT_EQ(ParseGateMetric("adds"), GateMetric::kAddsAuc);
-  EXPECT_FALSE(ParseGateMetric("addz").has_value());
-  EXPECT_FALSE(ParseGateMetric("add_or_adds_lt_01d").has_value());  // not gated
-  EXPECT_EQ(GateUnitsScale(GateMetric::kAddsAuc), 1.0);
-  EXPECT_EQ(GateUnitsScale(GateMetric::kAddsLt2cm), 100.0);
+  EXPECT_EQ(ParseGateMetricList({"ADD-S", "ad-s", "adds"}, "--metric"),
+            (std::vector<SummaryMetric>{SummaryMetric::kAddsAuc, SummaryMetric::kAddOrAddsAuc,
+                                        SummaryMetric::kAddsAuc}));
+  EXPECT_THROW(ParseGateMetricList({"addz"}, "--metric"), UsageError);
+  EXPECT_FALSE(IsGateMetric(SummaryMetric::kAddOrAddsLt01d));  // not gated
+  EXPECT_THROW(ParseGateMetricList({"add_or_adds_lt_01d"}, "--metric"), UsageError);
+  GateOptions o;
+  o.floors.push_back({"", kAllObjects, SummaryMetric::kAddOrAddsLt01d, 1.0});
+  std::string error;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("floors[0].metric = add_or_adds_lt_01d: not a gate metric"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(GateUnitsScale(SummaryMetric::kAddsAuc), 1.0);
+  EXPECT_EQ(GateUnitsScale(SummaryMetric::kAddsLt2cm), 100.0);
 }
 
 TEST(GateConfig, ReadsEveryKey) {
@@ -60,19 +76,20 @@ TEST(GateConfig, ReadsEveryKey) {
     "exact": false,
     "allow_count_change": true
   })");
-  EXPECT_EQ(o.metrics, (std::vector<GateMetric>{GateMetric::kAddsAuc, GateMetric::kAddsLt2cm}));
+  EXPECT_EQ(o.metrics,
+            (std::vector<SummaryMetric>{SummaryMetric::kAddsAuc, SummaryMetric::kAddsLt2cm}));
   EXPECT_EQ(o.methods, std::vector<std::string>{"PoseCNN"});
   EXPECT_EQ(o.objects.size(), 2u);
-  EXPECT_EQ(o.DropLimit(kAllObjects, GateMetric::kAddsAuc), 0.25);
-  EXPECT_EQ(o.DropLimit("002_master_chef_can", GateMetric::kAddsAuc), 1.5);
-  EXPECT_EQ(o.DropLimit(kAllObjects, GateMetric::kAddsLt2cm), 1.0);
-  EXPECT_EQ(o.DropLimit("002_master_chef_can", GateMetric::kAddsLt2cm), 3.0);
-  EXPECT_EQ(o.DropLimit("024_bowl", GateMetric::kAddsLt2cm), 4.0);
-  EXPECT_EQ(o.DropLimit("024_bowl", GateMetric::kAddsAuc), 6.0);
+  EXPECT_EQ(o.DropLimit(kAllObjects, SummaryMetric::kAddsAuc), 0.25);
+  EXPECT_EQ(o.DropLimit("002_master_chef_can", SummaryMetric::kAddsAuc), 1.5);
+  EXPECT_EQ(o.DropLimit(kAllObjects, SummaryMetric::kAddsLt2cm), 1.0);
+  EXPECT_EQ(o.DropLimit("002_master_chef_can", SummaryMetric::kAddsLt2cm), 3.0);
+  EXPECT_EQ(o.DropLimit("024_bowl", SummaryMetric::kAddsLt2cm), 4.0);
+  EXPECT_EQ(o.DropLimit("024_bowl", SummaryMetric::kAddsAuc), 6.0);
   ASSERT_EQ(o.floors.size(), 2u);
   EXPECT_EQ(o.floors[0].object, kAllObjects);
   EXPECT_TRUE(o.floors[0].method.empty());
-  EXPECT_EQ(o.floors[1].metric, GateMetric::kAddAuc);
+  EXPECT_EQ(o.floors[1].metric, SummaryMetric::kAddAuc);
   EXPECT_EQ(o.floors[1].min, 50.0);
   EXPECT_EQ(o.warn_improvement, 2.0);
   EXPECT_EQ(o.warn_near_limit, 0.5);
@@ -123,7 +140,7 @@ TEST(GateConfig, BadValuesAreNamed) {
 
 TEST(GateConfig, CheckNamesFieldAndRule) {
   GateOptions o;
-  o.metric_limits[GateMetric::kAddAuc].per_object_max_drop = -2.0;
+  o.metric_limits[SummaryMetric::kAddAuc].per_object_max_drop = -2.0;
   std::string error;
   EXPECT_FALSE(o.Check(&error));
   EXPECT_EQ(error, "metric_limits.add_auc.per_object_max_drop = -2: must be a finite number >= 0");
@@ -131,14 +148,14 @@ TEST(GateConfig, CheckNamesFieldAndRule) {
 
 TEST(GateConfig, ParsesFloorSpecs) {
   GateFloor f = ParseFloorSpec("adds_auc=85");
-  EXPECT_EQ(f.metric, GateMetric::kAddsAuc);
+  EXPECT_EQ(f.metric, SummaryMetric::kAddsAuc);
   EXPECT_EQ(f.object, kAllObjects);
   EXPECT_TRUE(f.method.empty());
   EXPECT_EQ(f.min, 85.0);
   f = ParseFloorSpec("PoseCNN/024_bowl:add_lt_2cm>=60.5");
   EXPECT_EQ(f.method, "PoseCNN");
   EXPECT_EQ(f.object, "024_bowl");
-  EXPECT_EQ(f.metric, GateMetric::kAddLt2cm);
+  EXPECT_EQ(f.metric, SummaryMetric::kAddLt2cm);
   EXPECT_EQ(f.min, 60.5);
   EXPECT_THROW(ParseFloorSpec("adds_auc"), UsageError);
   EXPECT_THROW(ParseFloorSpec("addz=85"), UsageError);

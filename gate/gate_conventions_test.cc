@@ -99,7 +99,7 @@ TEST(GateConventions, SymmetricSetDiffersUnlessAllowedForAddAndAddsOnly) {
   EXPECT_FALSE(allow.Check(&error));
   EXPECT_TRUE(Has(error, "allow_symmetric_change: only for gates on ADD and ADD-S")) << error;
   EXPECT_THROW(RunGate(WithConventions(), cur, allow), UsageError);
-  allow.metrics = {GateMetric::kAddAuc, GateMetric::kAddsAuc};
+  allow.metrics = {SummaryMetric::kAddAuc, SummaryMetric::kAddsAuc};
   const GateResult r = RunGate(WithConventions(), cur, allow);
   EXPECT_TRUE(r.Passed());
   ASSERT_EQ(r.notes.size(), 1u);
@@ -108,7 +108,7 @@ TEST(GateConventions, SymmetricSetDiffersUnlessAllowedForAddAndAddsOnly) {
   exact.exact = true;
   EXPECT_FALSE(exact.Check(&error));
   GateOptions floor = allow;
-  floor.floors.push_back({"", kAllObjects, GateMetric::kAddOrAddsAuc, 10.0});
+  floor.floors.push_back({"", kAllObjects, SummaryMetric::kAddOrAddsAuc, 10.0});
   EXPECT_FALSE(floor.Check(&error));
 }
 

@@ -170,7 +170,7 @@ void WriteGateJson(const GateResult& result, std::ostream& out) {
   root["baseline"] = result.baseline_source;
   root["current"] = result.current_source;
   ordered_json metrics = ordered_json::array();
-  for (GateMetric m : o.metrics) metrics.push_back(GateMetricName(m));
+  for (SummaryMetric m : o.metrics) metrics.push_back(SummaryMetricName(m));
   root["settings"] = ordered_json{{"exact", o.exact},
                                   {"metrics", metrics},
                                   {"max_drop", o.max_drop},

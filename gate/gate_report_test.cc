@@ -131,7 +131,7 @@ TEST(GateReport, JsonVerdict) {
 
 TEST(GateReport, JsonWritesAbsentValuesAsNull) {
   GateOptions options;
-  options.floors.push_back({"", "024_bowl", GateMetric::kAddsAuc, 1.0});
+  options.floors.push_back({"", "024_bowl", SummaryMetric::kAddsAuc, 1.0});
   ResultsFile base = Sample();
   base.methods[0].summary.rows.erase("024_bowl");
   options.objects = {kAllObjects};

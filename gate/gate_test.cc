@@ -82,12 +82,12 @@ TEST(Gate, DropExactlyAtTheLimitPassesAndZeroLimitFailsAnyDrop) {
   ResultsFile cur = Sample();
   RowOf(cur, kAllObjects).adds_lt_2cm -= 0.005;  // 0.5 percent: exactly the limit
   GateOptions options;
-  options.metrics = {GateMetric::kAddsLt2cm};
+  options.metrics = {SummaryMetric::kAddsLt2cm};
   EXPECT_TRUE(RunGate(Sample(), cur, options).Passed());
 
   ResultsFile tiny = Sample();
   RowOf(tiny, kAllObjects).adds_auc = std::nextafter(90.0, 0.0);
-  options.metrics = {GateMetric::kAddsAuc};
+  options.metrics = {SummaryMetric::kAddsAuc};
   options.max_drop = 0.0;
   options.per_object_max_drop = 0.0;
   EXPECT_FALSE(RunGate(Sample(), tiny, options).Passed());
@@ -98,7 +98,7 @@ TEST(Gate, SharesAreGatedInPercent) {
   ResultsFile cur = Sample();
   RowOf(cur, "024_bowl").adds_lt_2cm -= 0.03;  // 3 percent > 2.0
   GateOptions options;
-  options.metrics = {GateMetric::kAddsLt2cm};
+  options.metrics = {SummaryMetric::kAddsLt2cm};
   const GateResult r = RunGate(Sample(), cur, options);
   const GateCheck* c = Find(r, "024_bowl", "adds_lt_2cm");
   ASSERT_NE(c, nullptr);
@@ -115,16 +115,16 @@ TEST(Gate, PerObjectAndPerMetricLimitsApply) {
   EXPECT_FALSE(RunGate(Sample(), cur, options).Passed());
   options.object_limits["024_bowl"].max_drop = 5.0;
   EXPECT_TRUE(RunGate(Sample(), cur, options).Passed());
-  options.object_limits["024_bowl"].metric_max_drop[GateMetric::kAddAuc] = 3.0;  // wins
+  options.object_limits["024_bowl"].metric_max_drop[SummaryMetric::kAddAuc] = 3.0;  // wins
   EXPECT_FALSE(RunGate(Sample(), cur, options).Passed());
   options.object_limits.clear();
-  options.metric_limits[GateMetric::kAddAuc].per_object_max_drop = 4.5;
+  options.metric_limits[SummaryMetric::kAddAuc].per_object_max_drop = 4.5;
   EXPECT_TRUE(RunGate(Sample(), cur, options).Passed());
 }
 
 TEST(Gate, FloorsFailBelowTheMinimumWhateverTheBaseline) {
   GateOptions options;
-  options.floors.push_back({"", kAllObjects, GateMetric::kAddsAuc, 85.0});
+  options.floors.push_back({"", kAllObjects, SummaryMetric::kAddsAuc, 85.0});
   const GateResult ok = RunGate(Sample(), Sample(), options);
   EXPECT_TRUE(ok.Passed());
   const GateCheck* f = Find(ok, kAllObjects, "adds_auc", GateCheckKind::kFloor);
@@ -137,7 +137,7 @@ TEST(Gate, FloorsFailBelowTheMinimumWhateverTheBaseline) {
   EXPECT_EQ(Find(bad, kAllObjects, "adds_auc", GateCheckKind::kFloor)->verdict, GateVerdict::kFail);
   EXPECT_EQ(Find(bad, kAllObjects, "adds_auc")->verdict, GateVerdict::kOk);
 
-  options.floors[0] = {"PoseCNN", "024_bowl", GateMetric::kAddLt2cm, 61.0};  // 60 percent
+  options.floors[0] = {"PoseCNN", "024_bowl", SummaryMetric::kAddLt2cm, 61.0};  // 60 percent
   EXPECT_FALSE(RunGate(Sample(), Sample(), options).Passed());
   options.floors[0].object = "035_power_drill";
   EXPECT_NE(InputErrorOf(Sample(), Sample(), options).find("035_power_drill"), std::string::npos);
@@ -218,7 +218,7 @@ TEST(Gate, IdenticalFilesPassInEveryMode) {
   options.exact = false;
   options.max_drop = 0.0;
   options.per_object_max_drop = 0.0;
-  options.metrics = AllGateMetrics();
+  options.metrics = GateMetrics();
   EXPECT_TRUE(RunGate(Sample(), Sample(), options).Passed());
 }
 
@@ -296,7 +296,7 @@ TEST(Gate, SelectedMethodsObjectsAndMetrics) {
   RowOf(cur, "024_bowl").add_auc -= 10.0;
   GateOptions options;
   options.objects = {kAllObjects, "002_master_chef_can"};
-  options.metrics = {GateMetric::kAddsAuc};
+  options.metrics = {SummaryMetric::kAddsAuc};
   const GateResult r = RunGate(Sample(), cur, options);
   EXPECT_TRUE(r.Passed());
   EXPECT_EQ(r.checks.size(), 2u);
@@ -336,7 +336,7 @@ TEST(Gate, RequireSignificanceTurnsANoiseLevelDropIntoAWarning) {
   // resample misses entirely about e^-2 = 14 % of the time: not significant at 95 %.
   const ResultsFile cur = WithInstances([](int f) { return f == 10 || f == 20 ? 1.0 : Spread(f); });
   GateOptions options;
-  options.metrics = {GateMetric::kAddAuc};
+  options.metrics = {SummaryMetric::kAddAuc};
   options.objects = {kAllObjects};
   options.max_drop = 0.1;
   EXPECT_EQ(Find(RunGate(base, cur, options), kAllObjects, "add_auc")->verdict, GateVerdict::kFail);
@@ -359,7 +359,7 @@ TEST(Gate, RequireSignificanceTurnsANoiseLevelDropIntoAWarning) {
 TEST(Gate, MinDetectableWarnsWhenTheLimitIsWithinTheNoise) {
   const ResultsFile base = WithInstances(Spread);
   GateOptions options;
-  options.metrics = {GateMetric::kAddAuc};
+  options.metrics = {SummaryMetric::kAddAuc};
   options.objects = {kAllObjects};
   options.min_detectable = true;
   options.max_drop = 0.5;  // the interval of 400 spread-out instances is about +-1.4 points

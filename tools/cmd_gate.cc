@@ -117,9 +117,9 @@ Command GateCommand() {
             f->warn_improvement = defaults.warn_improvement;
             f->warn_near_limit = defaults.warn_near_limit;
             std::string default_metrics;
-            for (GateMetric m : defaults.metrics) {
+            for (SummaryMetric m : defaults.metrics) {
               default_metrics +=
-                  (default_metrics.empty() ? "" : ",") + std::string(GateMetricName(m));
+                  (default_metrics.empty() ? "" : ",") + std::string(SummaryMetricName(m));
             }
             app.description(
                 "Compare the summaries of two results files (posebench evaluate --out). Exit 0 "
