@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -32,8 +33,8 @@ class BackboneFeatures {
 
   static features::FeatureOptions BackboneOptions(const PredictorOptions& options) {
     std::map<std::string, std::string> settings;
-    for (const features::FeatureOptionInfo& info : features::FeatureOptionTable()) {
-      if (options.values().count(info.name)) settings[info.name] = options.GetString(info.name);
+    for (const OptionSpec& spec : features::FeatureOptionTable()) {
+      if (options.values().count(spec.name)) settings[spec.name] = options.GetString(spec.name);
     }
     features::FeatureOptions out = features::ParseFeatureOptions(settings);
     out.threads = options.GetInt("threads");
@@ -247,14 +248,10 @@ std::vector<OptionSpec> NetPredictorOptions(nets::HeadKind kind) {
                        false,
                        {}});
   }
-  for (const features::FeatureOptionInfo& info : features::FeatureOptionTable()) {
-    const OptionType type = info.kind == 'i'   ? OptionType::kInt
-                            : info.kind == 'd' ? OptionType::kDouble
-                            : info.kind == 'b' ? OptionType::kBool
-                            : info.kind == 'c' ? OptionType::kChoice
-                                               : OptionType::kString;
-    options.push_back(
-        {info.name, type, info.default_value, "backbone=: " + info.meaning, false, info.choices});
+  // The feature extractor's options as it declares them (one schema: core/options_schema.h).
+  for (OptionSpec spec : features::FeatureOptionTable()) {
+    spec.meaning = "backbone=: " + spec.meaning;
+    options.push_back(std::move(spec));
   }
   return options;
 }

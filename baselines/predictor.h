@@ -17,9 +17,10 @@
 //                 {{"features", OptionType::kPath, "", "folder of dumped features", true}},
 //                 [](const PredictorContext& c) { return std::make_unique<My>(c); }};
 //       }
-//     Options are declared with name, type, default and meaning; the runner checks every
-//     `--set key=value` against them before Create is called (unknown key or bad value: a
-//     UsageError naming the key), so Create reads them with c.options.GetDouble("name") etc.
+//     Options are declared with name, type, default and meaning (OptionSpec, the one option
+//     schema: core/options_schema.h); the runner checks every `--set key=value` against them
+//     before Create is called (unknown key or bad value: a UsageError naming the key), so Create
+//     reads them with c.options.GetDouble("name") etc.
 //  2. One line in baselines/registry.cc's table: MyPredictorInfo(), plus its declaration in
 //     registry.h and the file in baselines/CMakeLists.txt.
 //  3. Its tests: the causality and bounded-state tests (baselines/predictor_contract_test.cc) run
@@ -41,6 +42,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/frame.h"
+#include "core/options_schema.h"
 
 namespace posebench {
 
@@ -148,39 +150,9 @@ class Predictor {
 
 // ---- options ---------------------------------------------------------------------------------
 
-enum class OptionType { kString, kPath, kInt, kDouble, kBool, kChoice, kPredictor };
-const char* OptionTypeName(OptionType type);  // "string", "path", "int", ...
-
-struct OptionSpec {
-  std::string name;
-  OptionType type = OptionType::kString;
-  std::string default_value;  // as text; empty with required = true when there is none
-  std::string meaning;
-  bool required = false;
-  std::vector<std::string> choices;  // kChoice only
-};
-
-// Checked option values of one predictor (defaults filled in), plus the `base.`-prefixed ones
-// kept for a wrapped predictor.
-class PredictorOptions {
- public:
-  PredictorOptions() = default;
-  PredictorOptions(std::map<std::string, std::string> values,
-                   std::map<std::string, std::string> nested);
-
-  bool Has(const std::string& name) const;  // given or defaulted (non-empty)
-  const std::string& GetString(const std::string& name) const;
-  int GetInt(const std::string& name) const;
-  double GetDouble(const std::string& name) const;
-  bool GetBool(const std::string& name) const;
-  // The options given as PREFIX.KEY=VALUE, with the prefix removed (not yet checked).
-  std::map<std::string, std::string> Sub(const std::string& prefix) const;
-  const std::map<std::string, std::string>& values() const { return values_; }
-
- private:
-  std::map<std::string, std::string> values_;
-  std::map<std::string, std::string> nested_;  // "base.path" -> value
-};
+// A predictor declares its options in the one option schema (core/options_schema.h: OptionSpec,
+// OptionType); the registry checks the `--set` values against it and hands them over checked.
+using PredictorOptions = OptionValues;
 
 // ---- the registry's entry --------------------------------------------------------------------
 

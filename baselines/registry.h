@@ -23,14 +23,13 @@ const std::vector<PredictorInfo>& Predictors();
 // UsageError naming the predictor and listing the registered ones.
 const PredictorInfo& FindPredictor(const std::string& name);
 
-// "key=value" strings (repeated --set) to a map; UsageError for a missing '=' or an empty or
-// repeated key.
-std::map<std::string, std::string> ParseSettings(const std::vector<std::string>& settings);
+// The "key=value" strings of --set become a map with ParseSettings (core/options_schema.h).
 
-// Checks `settings` against `info.options`: an unknown key or a value that is not of the declared
-// type (or not one of the choices, or a kPredictor value that is not registered) is a UsageError
-// naming `prefix + key` ("--set base.variable: ..."); a required option without a value too.
-// Keys "P.KEY" where P is an option of type kPredictor are kept for that predictor.
+// Checks `settings` against `info.options` (ParseOptions, core/options_schema.h): an unknown key
+// or a value that is not of the declared type (or not one of the choices, or a kPredictor value
+// that is not registered) is a UsageError naming `prefix + key` ("--set base.variable: ..."); a
+// required option without a value too. Keys "P.KEY" where P is an option of type kPredictor are
+// kept for that predictor.
 PredictorOptions CheckOptions(const PredictorInfo& info,
                               const std::map<std::string, std::string>& settings,
                               const std::string& prefix = "");

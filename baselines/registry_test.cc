@@ -80,14 +80,6 @@ TEST(RegistryTest, BadOptionsAreUsageErrorsNamingTheKey) {
   ExpectUsageError({{"base", "posecnn"}, {"other.key", "1"}}, "other.key");
 }
 
-TEST(RegistryTest, ParseSettingsRejectsMalformedAndRepeatedKeys) {
-  EXPECT_EQ(ParseSettings({"a=1", "b.c=x=y"}),
-            (std::map<std::string, std::string>{{"a", "1"}, {"b.c", "x=y"}}));
-  EXPECT_THROW(ParseSettings({"a"}), UsageError);
-  EXPECT_THROW(ParseSettings({"=1"}), UsageError);
-  EXPECT_THROW(ParseSettings({"a=1", "a=2"}), UsageError);
-}
-
 TEST(RegistryTest, LabelListsTheOptionsGiven) {
   EXPECT_EQ(PredictorLabel("posecnn", {}), "posecnn");
   EXPECT_EQ(PredictorLabel("posecnn", {{"variable", "poses_icp"}, {"path", "r"}}),

@@ -1,5 +1,5 @@
 posebench_library(posebench_core
-  SRCS atomic_file.cc camera.cc cancel.cc error.cc frame.cc object_classes.cc parallel.cc progress.cc rigid3.cc test_data.cc text.cc
+  SRCS atomic_file.cc camera.cc cancel.cc error.cc frame.cc object_classes.cc options_schema.cc parallel.cc progress.cc rigid3.cc test_data.cc text.cc
   DEPS Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
 
 # Defaults for tests and benchmarks run from any folder ($POSEBENCH_DATA / $POSEBENCH_FIXTURES
@@ -16,7 +16,7 @@ endif()
 
 posebench_test(core_test
   SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc cancel_test.cc
-    json_fields_test.cc
+    json_fields_test.cc options_schema_test.cc
   DEPS posebench_core nlohmann_json::nlohmann_json
   TSAN)
 posebench_install_library(posebench_core core)

@@ -19,6 +19,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options_schema.h"
 #include "features/roi_align.h"
 
 namespace posebench::features {
@@ -44,19 +45,13 @@ struct FeatureOptions {
   bool Check(std::string* error) const;
 };
 
-// One `--set KEY=VALUE` key: its default (as text), its kind and what it means (the command's
-// help, the predictors' option table).
-struct FeatureOptionInfo {
-  std::string name;
-  std::string default_value;
-  char kind;  // 'i' int, 'd' double, 'b' bool, 's' string, 'c' choice
-  std::vector<std::string> choices;
-  std::string meaning;
-};
-const std::vector<FeatureOptionInfo>& FeatureOptionTable();
+// The `--set KEY=VALUE` keys, in the one option schema (core/options_schema.h): name, type,
+// default (as text) and meaning; the network predictors' backbone= mode declares them as they are.
+const std::vector<OptionSpec>& FeatureOptionTable();
 
-// Options from `--set` values (keys of FeatureOptionTable; defaults for the others). Unknown
-// key or bad value: UsageError naming the key (did-you-mean for keys).
+// Options from `--set` values (keys of FeatureOptionTable; defaults for the others), checked by
+// ParseOptions (core/options_schema.h). Unknown key or bad value: UsageError naming the key
+// (did-you-mean for keys and choices).
 FeatureOptions ParseFeatureOptions(const std::map<std::string, std::string>& settings);
 
 // "[1, 16]"

@@ -26,105 +26,133 @@ std::array<float, 3> ParseTriple(const std::string& key, const std::string& valu
   return out;
 }
 
-int ParseIntValue(const std::string& key, const std::string& value) {
-  const std::optional<long long> v = ParseInt(value);
-  if (!v || *v < -1000000 || *v > 1000000) {
-    throw UsageError(fmt::format("--set {}={}: expected an integer", key, value));
-  }
-  return static_cast<int>(*v);
-}
-
-double ParseDoubleValue(const std::string& key, const std::string& value) {
-  const std::optional<double> v = ParseDouble(value);
-  if (!v || !std::isfinite(*v)) {
-    throw UsageError(fmt::format("--set {}={}: expected a finite number", key, value));
-  }
-  return *v;
-}
-
-std::string ChoiceValue(const FeatureOptionInfo& info, const std::string& value) {
-  for (const std::string& c : info.choices) {
-    if (c == value) return value;
-  }
-  throw UsageError("--set " + info.name + ": " +
-                   UnknownChoiceMessage("value", value, info.choices));
-}
-
 }  // namespace
 
-const std::vector<FeatureOptionInfo>& FeatureOptionTable() {
-  static const std::vector<FeatureOptionInfo> table = {
+const std::vector<OptionSpec>& FeatureOptionTable() {
+  static const std::vector<OptionSpec> table = {
       {"roi",
+       OptionType::kChoice,
        "crop",
-       'c',
-       {"crop", "feature_map"},
        "crop: each box resized by ROI align, then the network (Swin/BEiT path); feature_map: the "
-       "network on the whole image, then ROI align on its output (PoseCNN path)"},
-      {"input_size", "224", 'i', {}, "roi=crop: side of the crops fed to the network, px"},
-      {"roi_size", "12", 'i', {}, "roi=feature_map: side of the pooled ROI features"},
+       "network on the whole image, then ROI align on its output (PoseCNN path)",
+       false,
+       {"crop", "feature_map"}},
+      {"input_size",
+       OptionType::kInt,
+       "224",
+       "roi=crop: side of the crops fed to the network, px",
+       false,
+       {}},
+      {"roi_size",
+       OptionType::kInt,
+       "12",
+       "roi=feature_map: side of the pooled ROI features",
+       false,
+       {}},
       {"spatial_scale",
+       OptionType::kDouble,
        "0",
-       'd',
-       {},
-       "roi=feature_map: box px -> map; 0: map height / image height"},
-      {"sampling_ratio", "-1", 'i', {}, "ROI align samples per bin side; <= 0: adaptive"},
-      {"aligned", "false", 'b', {}, "ROI align with the half-pixel shift (aligned=True)"},
-      {"box_padding", "0", 'd', {}, "fraction of the box's width/height added on each side"},
-      {"mean", "0.485,0.456,0.406", 's', {}, "per-channel mean, network channel order"},
-      {"std", "0.229,0.224,0.225", 's', {}, "per-channel std, network channel order"},
-      {"pixel_scale", "0.00392156862745098", 'd', {}, "8-bit value x pixel_scale (1/255)"},
-      {"channel_order", "rgb", 'c', {"rgb", "bgr"}, "channel order of the network input"},
+       "roi=feature_map: box px -> map; 0: map height / image height",
+       false,
+       {}},
+      {"sampling_ratio",
+       OptionType::kInt,
+       "-1",
+       "ROI align samples per bin side; <= 0: adaptive",
+       false,
+       {}},
+      {"aligned",
+       OptionType::kBool,
+       "false",
+       "ROI align with the half-pixel shift (aligned=True)",
+       false,
+       {}},
+      {"box_padding",
+       OptionType::kDouble,
+       "0",
+       "fraction of the box's width/height added on each side",
+       false,
+       {}},
+      {"mean",
+       OptionType::kString,
+       "0.485,0.456,0.406",
+       "per-channel mean, network channel order",
+       false,
+       {}},
+      {"std",
+       OptionType::kString,
+       "0.229,0.224,0.225",
+       "per-channel std, network channel order",
+       false,
+       {}},
+      {"pixel_scale",
+       OptionType::kDouble,
+       "0.00392156862745098",
+       "8-bit value x pixel_scale (1/255)",
+       false,
+       {}},
+      {"channel_order",
+       OptionType::kChoice,
+       "rgb",
+       "channel order of the network input",
+       false,
+       {"rgb", "bgr"}},
       {"depth",
+       OptionType::kChoice,
        "none",
-       'c',
-       {"none", "concat"},
        "concat: depth crops (metres x depth_scale, 3 channels) through the same network, "
-       "features concatenated (VideoPose --use_depth)"},
-      {"depth_scale", "1", 'd', {}, "depth in metres (png / factor_depth) x depth_scale"},
-      {"output", "", 's', {}, "ONNX output to read (empty: the network's output)"},
+       "features concatenated (VideoPose --use_depth)",
+       false,
+       {"none", "concat"}},
+      {"depth_scale",
+       OptionType::kDouble,
+       "1",
+       "depth in metres (png / factor_depth) x depth_scale",
+       false,
+       {}},
+      {"output",
+       OptionType::kString,
+       "",
+       "ONNX output to read (empty: the network's output)",
+       false,
+       {}},
   };
   return table;
 }
 
 FeatureOptions ParseFeatureOptions(const std::map<std::string, std::string>& settings) {
-  std::vector<std::string> keys;
-  for (const FeatureOptionInfo& info : FeatureOptionTable()) keys.push_back(info.name);
+  OptionsContext context;
+  context.owner = "the feature extractor";
+  const OptionValues v = ParseOptions(FeatureOptionTable(), settings, context);
+  // Only the keys given replace the struct's defaults (the table's are the same, as text).
   FeatureOptions o;
   for (const auto& [key, value] : settings) {
-    const FeatureOptionInfo* info = nullptr;
-    for (const FeatureOptionInfo& i : FeatureOptionTable()) {
-      if (i.name == key) info = &i;
-    }
-    if (info == nullptr) throw UsageError("--set: " + UnknownChoiceMessage("key", key, keys));
     if (key == "roi") {
-      o.roi = ChoiceValue(*info, value) == "crop" ? RoiMode::kCrop : RoiMode::kFeatureMap;
+      o.roi = value == "crop" ? RoiMode::kCrop : RoiMode::kFeatureMap;
     } else if (key == "input_size") {
-      o.input_size = ParseIntValue(key, value);
+      o.input_size = v.GetInt(key);
     } else if (key == "roi_size") {
-      o.roi_size = ParseIntValue(key, value);
+      o.roi_size = v.GetInt(key);
     } else if (key == "spatial_scale") {
-      o.spatial_scale = static_cast<float>(ParseDoubleValue(key, value));
+      o.spatial_scale = static_cast<float>(v.GetDouble(key));
     } else if (key == "sampling_ratio") {
-      o.sampling_ratio = ParseIntValue(key, value);
+      o.sampling_ratio = v.GetInt(key);
     } else if (key == "aligned") {
-      if (value != "true" && value != "false" && value != "1" && value != "0") {
-        throw UsageError(fmt::format("--set aligned={}: expected true or false", value));
-      }
-      o.aligned = value == "true" || value == "1";
+      o.aligned = v.GetBool(key);
     } else if (key == "box_padding") {
-      o.box_padding = ParseDoubleValue(key, value);
+      o.box_padding = v.GetDouble(key);
     } else if (key == "mean") {
       o.mean = ParseTriple(key, value);
     } else if (key == "std") {
       o.std = ParseTriple(key, value);
     } else if (key == "pixel_scale") {
-      o.pixel_scale = ParseDoubleValue(key, value);
+      o.pixel_scale = v.GetDouble(key);
     } else if (key == "channel_order") {
-      o.bgr = ChoiceValue(*info, value) == "bgr";
+      o.bgr = value == "bgr";
     } else if (key == "depth") {
-      o.depth = ChoiceValue(*info, value) == "concat";
+      o.depth = value == "concat";
     } else if (key == "depth_scale") {
-      o.depth_scale = ParseDoubleValue(key, value);
+      o.depth_scale = v.GetDouble(key);
     } else if (key == "output") {
       o.output = value;
     }

@@ -201,5 +201,26 @@ TEST(FeatureOptions, UnknownKeysSuggestAndValuesAreChecked) {
   EXPECT_FALSE(bad.Check(&error));
 }
 
+TEST(FeatureOptions, TheTableDefaultsAreTheStructDefaults) {
+  std::map<std::string, std::string> defaults;
+  for (const OptionSpec& spec : FeatureOptionTable()) defaults[spec.name] = spec.default_value;
+  const FeatureOptions given = ParseFeatureOptions(defaults);
+  const FeatureOptions o;
+  EXPECT_EQ(given.roi, o.roi);
+  EXPECT_EQ(given.input_size, o.input_size);
+  EXPECT_EQ(given.roi_size, o.roi_size);
+  EXPECT_EQ(given.spatial_scale, o.spatial_scale);
+  EXPECT_EQ(given.sampling_ratio, o.sampling_ratio);
+  EXPECT_EQ(given.aligned, o.aligned);
+  EXPECT_EQ(given.box_padding, o.box_padding);
+  EXPECT_EQ(given.mean, o.mean);
+  EXPECT_EQ(given.std, o.std);
+  EXPECT_EQ(given.pixel_scale, o.pixel_scale);
+  EXPECT_EQ(given.bgr, o.bgr);
+  EXPECT_EQ(given.depth, o.depth);
+  EXPECT_EQ(given.depth_scale, o.depth_scale);
+  EXPECT_EQ(given.output, o.output);
+}
+
 }  // namespace
 }  // namespace posebench::features

@@ -1,0 +1,85 @@
+#include "core/options_schema.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace posebench {
+namespace {
+
+const std::vector<OptionSpec>& Schema() {
+  static const std::vector<OptionSpec> schema = {
+      {"n", OptionType::kInt, "3", "a count", false, {}},
+      {"x", OptionType::kDouble, "0.5", "a number", false, {}},
+      {"flag", OptionType::kBool, "false", "a flag", false, {}},
+      {"mode", OptionType::kChoice, "crop", "a mode", false, {"crop", "feature_map"}},
+      {"path", OptionType::kPath, "", "a file", true, {}},
+      {"base", OptionType::kPredictor, "", "a wrapped predictor", false, {}}};
+  return schema;
+}
+
+OptionsContext Context() {
+  return {"predictor 'test'", "", [](const std::string& value) {
+            return value == "known" ? std::string() : std::string("expected a registered one");
+          }};
+}
+
+std::string UsageMessage(const std::map<std::string, std::string>& settings) {
+  try {
+    ParseOptions(Schema(), settings, Context());
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(OptionsSchema, FillsDefaultsAndKeepsNestedSettings) {
+  const OptionValues v = ParseOptions(
+      Schema(), {{"path", "p"}, {"n", "7"}, {"base", "known"}, {"base.k", "1"}}, Context());
+  EXPECT_EQ(v.GetInt("n"), 7);
+  EXPECT_DOUBLE_EQ(v.GetDouble("x"), 0.5);
+  EXPECT_FALSE(v.GetBool("flag"));
+  EXPECT_EQ(v.GetString("mode"), "crop");
+  EXPECT_TRUE(v.Has("path"));
+  EXPECT_EQ(v.Sub("base"), (std::map<std::string, std::string>{{"k", "1"}}));
+}
+
+TEST(OptionsSchema, ErrorsNameTheKeyTheTypeAndTheOwner) {
+  EXPECT_EQ(UsageMessage({{"path", "p"}, {"nn", "1"}}),
+            "--set nn: predictor 'test' has no option 'nn' (options: n, x, flag, mode, path, "
+            "base; did you mean `n`?)");
+  EXPECT_EQ(UsageMessage({{"path", "p"}, {"n", "2.5"}}),
+            "--set n=2.5: expected an integer (int option of predictor 'test')");
+  EXPECT_EQ(UsageMessage({{"path", "p"}, {"x", "inf"}}),
+            "--set x=inf: expected a finite number (double option of predictor 'test')");
+  EXPECT_EQ(UsageMessage({{"path", "p"}, {"flag", "1"}}),
+            "--set flag=1: expected true or false (bool option of predictor 'test')");
+  EXPECT_EQ(UsageMessage({{"path", "p"}, {"mode", "crops"}}),
+            "--set mode=crops: expected one of crop, feature_map; did you mean `crop`? (choice "
+            "option of predictor 'test')");
+  EXPECT_EQ(UsageMessage({{"path", "p"}, {"base", "other"}}),
+            "--set base=other: expected a registered one (predictor option of predictor 'test')");
+  EXPECT_EQ(UsageMessage({{"path", ""}}), "--set path: expected a value");
+  EXPECT_EQ(UsageMessage({}), "predictor 'test' needs --set path=... (a file)");
+  EXPECT_NE(UsageMessage({{"path", "p"}, {"other.key", "1"}}).find("--set other.key:"),
+            std::string::npos);
+}
+
+TEST(OptionsSchema, TheDefaultsPassTheirOwnCheck) {
+  for (const OptionSpec& o : Schema()) {
+    if (o.type != OptionType::kPredictor && !o.required) {
+      EXPECT_EQ(CheckOptionValue(o, o.default_value), "") << o.name;
+    }
+  }
+}
+
+TEST(OptionsSchema, ParseSettingsRejectsMalformedAndRepeatedKeys) {
+  EXPECT_EQ(ParseSettings({"a=1", "b.c=x=y"}),
+            (std::map<std::string, std::string>{{"a", "1"}, {"b.c", "x=y"}}));
+  EXPECT_THROW(ParseSettings({"a"}), UsageError);
+  EXPECT_THROW(ParseSettings({"=1"}), UsageError);
+  EXPECT_THROW(ParseSettings({"a=1", "a=2"}), UsageError);
+}
+
+}  // namespace
+}  // namespace posebench
