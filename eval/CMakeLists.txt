@@ -20,7 +20,8 @@ std::string_view EmbeddedDataManifest() {
 ]==] @ONLY)
 
 posebench_library(posebench_eval
-  SRCS bootstrap.cc evaluate.cc merge.cc method_spec.cc results.cc shard.cc summary.cc
+  SRCS bootstrap.cc evaluate.cc merge.cc method_spec.cc results.cc results_reader.cc
+    results_writer.cc shard.cc summary.cc
     sha256.cc manifest.cc ${CMAKE_CURRENT_BINARY_DIR}/embedded_manifest.cc
   DEPS posebench_core posebench_metrics posebench_loaders nlohmann_json::nlohmann_json
     OpenSSL::Crypto fmt::fmt)
