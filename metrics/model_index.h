@@ -1,6 +1,7 @@
 // A model's points with an exact nearest-neighbour index (a KD-tree), built once in the model
-// frame (never per pose). The tree is private to model_index.cc, like Open3D's KDTreeFlann hides
-// its library; docs/performance.md ("ADD-S engine") explains its design and measured speed.
+// frame (never per pose). The tree is private to metrics/ (model_index_tree.h; built in
+// model_index.cc, queried in model_index_queries.cc), like Open3D's KDTreeFlann hides its
+// library; docs/performance.md ("ADD-S engine") explains its design and measured speed.
 //
 // Thread safety: construction is not thread-safe; all const queries are (they only read the
 // tree), so one ModelIndex serves every thread of an evaluation. Results do not depend on the

@@ -1,4 +1,4 @@
-// Internal to metrics/model_index.cc: the inner loops of MeanNearestDistance and
+// Internal to metrics/model_index*.cc: the inner loops of MeanNearestDistance and
 // SumPointErrors, in a portable version (SSE2, the x86-64 baseline; scalar elsewhere), an AVX2
 // version and an AVX-512 version, chosen at run time.
 //
