@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/json_input.h"
 #include "core/text.h"
 
@@ -22,70 +23,36 @@ constexpr const char* kConfigSchema = "posebench.gate-config/1";
 
 bool IsNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
-// Reads config fields with errors that name the source and the key path.
-class ConfigReader {
- public:
-  explicit ConfigReader(std::string source) : source_(std::move(source)) {}
+// The gate's own field types over the one JSON field reader (core/json_fields.h).
+double NonNegative(const JsonFieldReader& r, const json& v, const std::string& path) {
+  if (!v.is_number() || !IsNonNegative(v.get<double>())) r.Expected(path, "a number >= 0", v);
+  return v.get<double>();
+}
 
-  [[noreturn]] void Fail(const std::string& path, const std::string& expected) const {
-    throw InputError(source_, fmt::format("key '{}'", path), expected);
-  }
-  void OnlyKeys(const json& object, const std::string& path,
-                const std::set<std::string>& allowed) const {
-    if (!object.is_object())
-      Fail(path, fmt::format("expected an object, got {}", object.type_name()));
-    for (const auto& [key, value] : object.items()) {
-      if (allowed.count(key) == 0) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(
-            Join(path, key),
-            fmt::format("unknown key (expected one of: {}{})", list,
-                        DidYouMean(key, std::vector<std::string>(allowed.begin(), allowed.end()))));
-      }
-    }
-  }
-  double NonNegative(const json& v, const std::string& path) const {
-    if (!v.is_number() || !IsNonNegative(v.get<double>())) {
-      Fail(path, fmt::format("expected a number >= 0, got {}", v.dump()));
-    }
-    return v.get<double>();
-  }
-  double Number(const json& v, const std::string& path) const {
-    if (!v.is_number()) Fail(path, fmt::format("expected a number, got {}", v.dump()));
-    return v.get<double>();
-  }
-  bool Bool(const json& v, const std::string& path) const {
-    if (!v.is_boolean()) Fail(path, fmt::format("expected true or false, got {}", v.dump()));
-    return v.get<bool>();
-  }
-  std::string String(const json& v, const std::string& path) const {
-    if (!v.is_string()) Fail(path, fmt::format("expected a string, got {}", v.dump()));
-    return v.get<std::string>();
-  }
-  std::vector<std::string> Strings(const json& v, const std::string& path) const {
-    if (!v.is_array()) Fail(path, fmt::format("expected an array of strings, got {}", v.dump()));
-    std::vector<std::string> out;
-    for (size_t i = 0; i < v.size(); ++i)
-      out.push_back(String(v[i], fmt::format("{}[{}]", path, i)));
-    return out;
-  }
-  GateMetric Metric(const std::string& name, const std::string& path) const {
-    const std::optional<GateMetric> m = ParseGateMetric(name);
-    if (!m) {
-      Fail(path, fmt::format("unknown metric '{}' (expected add_auc, adds_auc, add_or_adds_auc, "
-                             "add_lt_2cm or adds_lt_2cm)",
-                             name));
-    }
-    return *m;
-  }
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
+// The one parse of metric names (eval/summary.h: canonical names and the older spellings add,
+// adds, ad-s, ...), then the gate's subset.
+std::optional<SummaryMetric> ParseGateMetric(std::string_view name) {
+  const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
+  if (!metric || !IsGateMetric(*metric)) return std::nullopt;
+  return metric;
+}
 
- private:
-  std::string source_;
-};
+// "add_auc, adds_auc, add_or_adds_auc, add_lt_2cm or adds_lt_2cm".
+std::string GateMetricNames() {
+  std::string names;
+  const std::vector<SummaryMetric>& gated = GateMetrics();
+  for (size_t i = 0; i < gated.size(); ++i) {
+    names += (i == 0 ? "" : i + 1 == gated.size() ? " or " : ", ");
+    names += SummaryMetricName(gated[i]);
+  }
+  return names;
+}
+
+SummaryMetric Metric(const JsonFieldReader& r, const std::string& name, const std::string& path) {
+  const std::optional<SummaryMetric> m = ParseGateMetric(name);
+  if (!m) r.Fail(path, fmt::format("unknown metric '{}' (expected {})", name, GateMetricNames()));
+  return *m;
+}
 
 std::string FormatLimit(const char* field, double v) {
   return fmt::format("{} = {}: must be a finite number >= 0", field, v);
@@ -93,61 +60,41 @@ std::string FormatLimit(const char* field, double v) {
 
 }  // namespace
 
-const std::vector<GateMetric>& AllGateMetrics() {
-  static const std::vector<GateMetric> all = {GateMetric::kAddAuc, GateMetric::kAddsAuc,
-                                              GateMetric::kAddOrAddsAuc, GateMetric::kAddLt2cm,
-                                              GateMetric::kAddsLt2cm};
-  return all;
+const std::vector<SummaryMetric>& GateMetrics() {
+  static const std::vector<SummaryMetric> gated = [] {
+    std::vector<SummaryMetric> out;
+    for (SummaryMetric m : AllSummaryMetrics()) {
+      if (IsGateMetric(m)) out.push_back(m);
+    }
+    return out;
+  }();
+  return gated;
 }
 
-const char* GateMetricName(GateMetric metric) {
+bool IsGateMetric(SummaryMetric metric) {
   switch (metric) {
-    case GateMetric::kAddAuc:
-      return "add_auc";
-    case GateMetric::kAddsAuc:
-      return "adds_auc";
-    case GateMetric::kAddOrAddsAuc:
-      return "add_or_adds_auc";
-    case GateMetric::kAddLt2cm:
-      return "add_lt_2cm";
-    case GateMetric::kAddsLt2cm:
-      return "adds_lt_2cm";
+    case SummaryMetric::kAddAuc:
+    case SummaryMetric::kAddsAuc:
+    case SummaryMetric::kAddOrAddsAuc:
+    case SummaryMetric::kAddLt2cm:
+    case SummaryMetric::kAddsLt2cm:
+      return true;
+    case SummaryMetric::kAddOrAddsLt01d:  // unknown without the objects' diameters
+      return false;
   }
-  return "?";
+  return false;
 }
 
-std::optional<GateMetric> ParseGateMetric(const std::string& name) {
-  // The one parser of metric names on every command (eval/summary.h: canonical names and the
-  // older spellings add, adds, ad-s, ...).
-  const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
-  if (!metric) return std::nullopt;
-  for (GateMetric m : AllGateMetrics()) {
-    if (std::string_view(SummaryMetricName(*metric)) == GateMetricName(m)) return m;
-  }
-  return std::nullopt;
+double StoredMetricValue(const SummaryRow& row, SummaryMetric metric) {
+  POSEBENCH_CHECK_MSG(IsGateMetric(metric), SummaryMetricName(metric));
+  return *SummaryMetricValue(row, metric);
 }
 
-double StoredMetricValue(const SummaryRow& row, GateMetric metric) {
-  switch (metric) {
-    case GateMetric::kAddAuc:
-      return row.add_auc;
-    case GateMetric::kAddsAuc:
-      return row.adds_auc;
-    case GateMetric::kAddOrAddsAuc:
-      return row.add_or_adds_auc;
-    case GateMetric::kAddLt2cm:
-      return row.add_lt_2cm;
-    case GateMetric::kAddsLt2cm:
-      return row.adds_lt_2cm;
-  }
-  return 0.0;
+bool DependsOnSymmetricSet(SummaryMetric metric) {
+  return metric == SummaryMetric::kAddOrAddsAuc || metric == SummaryMetric::kAddOrAddsLt01d;
 }
 
-bool DependsOnSymmetricSet(GateMetric metric) { return metric == GateMetric::kAddOrAddsAuc; }
-
-double GateUnitsScale(GateMetric metric) {
-  return metric == GateMetric::kAddLt2cm || metric == GateMetric::kAddsLt2cm ? 100.0 : 1.0;
-}
+double GateUnitsScale(SummaryMetric metric) { return IsAucMetric(metric) ? 1.0 : 100.0; }
 
 bool GateOptions::Check(std::string* error) const {
   auto fail = [error](const std::string& message) {
@@ -155,6 +102,29 @@ bool GateOptions::Check(std::string* error) const {
     return false;
   };
   if (!exact && metrics.empty()) return fail("metrics is empty: name at least one metric");
+  // The summary metrics a results file may lack (add_or_adds_lt_01d) are not gated.
+  const auto not_gated = [&fail](const std::string& field, SummaryMetric metric) {
+    return fail(fmt::format("{} = {}: not a gate metric (gate {})", field,
+                            SummaryMetricName(metric), GateMetricNames()));
+  };
+  for (SummaryMetric m : metrics) {
+    if (!IsGateMetric(m)) return not_gated("metrics", m);
+  }
+  for (const auto& [metric, limits] : metric_limits) {
+    if (!IsGateMetric(metric)) return not_gated("metric_limits", metric);
+  }
+  for (const auto& [object, limits] : object_limits) {
+    for (const auto& [metric, v] : limits.metric_max_drop) {
+      if (!IsGateMetric(metric)) {
+        return not_gated("object_limits." + object + ".metric_max_drop", metric);
+      }
+    }
+  }
+  for (size_t i = 0; i < floors.size(); ++i) {
+    if (!IsGateMetric(floors[i].metric)) {
+      return not_gated(fmt::format("floors[{}].metric", i), floors[i].metric);
+    }
+  }
   if (exact && Paired()) {
     return fail(fmt::format("{} = true: not with exact (zero tolerance has no noise to test)",
                             require_significance ? "require_significance" : "min_detectable"));
@@ -164,7 +134,7 @@ bool GateOptions::Check(std::string* error) const {
     return fail(FormatLimit("per_object_max_drop", per_object_max_drop));
   }
   for (const auto& [metric, limits] : metric_limits) {
-    const std::string name = GateMetricName(metric);
+    const std::string name = SummaryMetricName(metric);
     if (limits.max_drop && !IsNonNegative(*limits.max_drop)) {
       return fail(FormatLimit(("metric_limits." + name + ".max_drop").c_str(), *limits.max_drop));
     }
@@ -180,7 +150,8 @@ bool GateOptions::Check(std::string* error) const {
     for (const auto& [metric, v] : limits.metric_max_drop) {
       if (!IsNonNegative(v)) {
         return fail(FormatLimit(
-            ("object_limits." + object + ".metric_max_drop." + GateMetricName(metric)).c_str(), v));
+            ("object_limits." + object + ".metric_max_drop." + SummaryMetricName(metric)).c_str(),
+            v));
       }
     }
   }
@@ -211,7 +182,7 @@ bool GateOptions::Check(std::string* error) const {
   return true;
 }
 
-double GateOptions::DropLimit(const std::string& object, GateMetric metric) const {
+double GateOptions::DropLimit(const std::string& object, SummaryMetric metric) const {
   const auto o = object_limits.find(object);
   if (o != object_limits.end()) {
     const auto m = o->second.metric_max_drop.find(metric);
@@ -229,111 +200,101 @@ double GateOptions::DropLimit(const std::string& object, GateMetric metric) cons
 
 GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOptions options) {
   const json root = ReadJsonStrict(in, source);
-  const ConfigReader r(source);
+  const JsonFieldReader r(source);
   if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
-  r.OnlyKeys(
+  r.OnlyFields(
       root, "",
       {"schema", "comment", "metrics", "methods", "objects", "max_drop", "per_object_max_drop",
        "metric_limits", "object_limits", "floors", "warn_improvement", "warn_near_limit", "exact",
        "allow_count_change", "allow_symmetric_change", "require_significance", "min_detectable"});
-  if (root.contains("schema")) {
-    const std::string schema = r.String(root["schema"], "schema");
-    if (schema != kConfigSchema) {
-      r.Fail("schema", fmt::format("expected '{}', got '{}'", kConfigSchema, schema));
+  if (const auto schema = r.OptionalString(root, "", "schema")) {
+    if (*schema != kConfigSchema) {
+      r.Fail("schema", fmt::format("expected '{}', got '{}'", kConfigSchema, *schema));
     }
   }
-  if (root.contains("comment")) r.String(root["comment"], "comment");
-  if (root.contains("metrics")) {
-    const std::vector<std::string> names = r.Strings(root["metrics"], "metrics");
+  r.OptionalString(root, "", "comment");
+  if (r.Has(root, "metrics")) {
+    const std::vector<std::string> names = r.Strings(root, "", "metrics");
     options.metrics.clear();
     for (size_t i = 0; i < names.size(); ++i) {
-      options.metrics.push_back(r.Metric(names[i], fmt::format("metrics[{}]", i)));
+      options.metrics.push_back(Metric(r, names[i], JsonFieldReader::Index("metrics", i)));
     }
     if (options.metrics.empty()) r.Fail("metrics", "expected at least one metric");
   }
-  if (root.contains("methods")) options.methods = r.Strings(root["methods"], "methods");
-  if (root.contains("objects")) options.objects = r.Strings(root["objects"], "objects");
-  if (root.contains("max_drop")) options.max_drop = r.NonNegative(root["max_drop"], "max_drop");
-  if (root.contains("per_object_max_drop")) {
-    options.per_object_max_drop = r.NonNegative(root["per_object_max_drop"], "per_object_max_drop");
+  if (r.Has(root, "methods")) options.methods = r.Strings(root, "", "methods");
+  if (r.Has(root, "objects")) options.objects = r.Strings(root, "", "objects");
+  if (const json* v = r.Find(root, "", "max_drop"))
+    options.max_drop = NonNegative(r, *v, "max_drop");
+  if (const json* v = r.Find(root, "", "per_object_max_drop")) {
+    options.per_object_max_drop = NonNegative(r, *v, "per_object_max_drop");
   }
-  if (root.contains("metric_limits")) {
-    const json& ml = root["metric_limits"];
-    if (!ml.is_object()) r.Fail("metric_limits", "expected an object keyed by metric name");
-    for (const auto& [name, value] : ml.items()) {
+  if (const json* ml = r.Find(root, "", "metric_limits")) {
+    if (!ml->is_object()) r.Expected("metric_limits", "an object keyed by metric name", *ml);
+    for (const auto& [name, value] : ml->items()) {
       const std::string path = "metric_limits." + name;
-      const GateMetric metric = r.Metric(name, path);
-      r.OnlyKeys(value, path, {"max_drop", "per_object_max_drop"});
+      const SummaryMetric metric = Metric(r, name, path);
+      r.OnlyFields(value, path, {"max_drop", "per_object_max_drop"});
       MetricLimits& limits = options.metric_limits[metric];
-      if (value.contains("max_drop")) {
-        limits.max_drop = r.NonNegative(value["max_drop"], path + ".max_drop");
+      if (const json* v = r.Find(value, path, "max_drop")) {
+        limits.max_drop = NonNegative(r, *v, path + ".max_drop");
       }
-      if (value.contains("per_object_max_drop")) {
-        limits.per_object_max_drop =
-            r.NonNegative(value["per_object_max_drop"], path + ".per_object_max_drop");
+      if (const json* v = r.Find(value, path, "per_object_max_drop")) {
+        limits.per_object_max_drop = NonNegative(r, *v, path + ".per_object_max_drop");
       }
     }
   }
-  if (root.contains("object_limits")) {
-    const json& ol = root["object_limits"];
-    if (!ol.is_object()) r.Fail("object_limits", "expected an object keyed by object name");
-    for (const auto& [object, value] : ol.items()) {
+  if (const json* ol = r.Find(root, "", "object_limits")) {
+    if (!ol->is_object()) r.Expected("object_limits", "an object keyed by object name", *ol);
+    for (const auto& [object, value] : ol->items()) {
       const std::string path = "object_limits." + object;
-      r.OnlyKeys(value, path, {"max_drop", "metric_max_drop"});
+      r.OnlyFields(value, path, {"max_drop", "metric_max_drop"});
       ObjectLimits& limits = options.object_limits[object];
-      if (value.contains("max_drop")) {
-        limits.max_drop = r.NonNegative(value["max_drop"], path + ".max_drop");
+      if (const json* v = r.Find(value, path, "max_drop")) {
+        limits.max_drop = NonNegative(r, *v, path + ".max_drop");
       }
-      if (value.contains("metric_max_drop")) {
-        const json& mm = value["metric_max_drop"];
+      if (const json* mm = r.Find(value, path, "metric_max_drop")) {
         const std::string mpath = path + ".metric_max_drop";
-        if (!mm.is_object()) r.Fail(mpath, "expected an object keyed by metric name");
-        for (const auto& [name, limit] : mm.items()) {
+        if (!mm->is_object()) r.Expected(mpath, "an object keyed by metric name", *mm);
+        for (const auto& [name, limit] : mm->items()) {
           const std::string key = fmt::format("{}.{}", mpath, name);
-          limits.metric_max_drop[r.Metric(name, key)] = r.NonNegative(limit, key);
+          limits.metric_max_drop[Metric(r, name, key)] = NonNegative(r, limit, key);
         }
       }
     }
   }
-  if (root.contains("floors")) {
-    const json& floors = root["floors"];
-    if (!floors.is_array()) r.Fail("floors", "expected an array of {metric, min, object, method}");
+  if (const json* floors = r.Find(root, "", "floors")) {
+    if (!floors->is_array()) {
+      r.Expected("floors", "an array of {metric, min, object, method}", *floors);
+    }
     options.floors.clear();
-    for (size_t i = 0; i < floors.size(); ++i) {
-      const std::string path = fmt::format("floors[{}]", i);
-      const json& f = floors[i];
-      r.OnlyKeys(f, path, {"method", "object", "metric", "min"});
-      if (!f.contains("metric")) r.Fail(path + ".metric", "missing");
-      if (!f.contains("min")) r.Fail(path + ".min", "missing");
+    for (size_t i = 0; i < floors->size(); ++i) {
+      const std::string path = JsonFieldReader::Index("floors", i);
+      const json& f = (*floors)[i];
+      r.OnlyFields(f, path, {"method", "object", "metric", "min"});
       GateFloor floor;
-      floor.metric = r.Metric(r.String(f["metric"], path + ".metric"), path + ".metric");
-      floor.min = r.Number(f["min"], path + ".min");
-      if (f.contains("object")) floor.object = r.String(f["object"], path + ".object");
-      if (f.contains("method")) floor.method = r.String(f["method"], path + ".method");
+      floor.metric = Metric(r, r.String(f, path, "metric"), path + ".metric");
+      floor.min = r.Number(f, path, "min");
+      if (auto object = r.OptionalString(f, path, "object")) floor.object = *object;
+      if (auto method = r.OptionalString(f, path, "method")) floor.method = *method;
       if (floor.object.empty()) r.Fail(path + ".object", "expected a non-empty object name");
       options.floors.push_back(floor);
     }
   }
-  if (root.contains("warn_improvement")) {
-    options.warn_improvement = r.NonNegative(root["warn_improvement"], "warn_improvement");
+  if (const json* v = r.Find(root, "", "warn_improvement")) {
+    options.warn_improvement = NonNegative(r, *v, "warn_improvement");
   }
-  if (root.contains("warn_near_limit")) {
-    options.warn_near_limit = r.NonNegative(root["warn_near_limit"], "warn_near_limit");
-    if (options.warn_near_limit > 1.0) r.Fail("warn_near_limit", "expected a number in [0, 1]");
+  if (const json* v = r.Find(root, "", "warn_near_limit")) {
+    options.warn_near_limit = NonNegative(r, *v, "warn_near_limit");
+    if (options.warn_near_limit > 1.0) r.Expected("warn_near_limit", "a number in [0, 1]", *v);
   }
-  if (root.contains("exact")) options.exact = r.Bool(root["exact"], "exact");
-  if (root.contains("allow_count_change")) {
-    options.allow_count_change = r.Bool(root["allow_count_change"], "allow_count_change");
+  if (auto v = r.OptionalBool(root, "", "exact")) options.exact = *v;
+  if (auto v = r.OptionalBool(root, "", "allow_count_change")) options.allow_count_change = *v;
+  if (auto v = r.OptionalBool(root, "", "require_significance")) {
+    options.require_significance = *v;
   }
-  if (root.contains("require_significance")) {
-    options.require_significance = r.Bool(root["require_significance"], "require_significance");
-  }
-  if (root.contains("min_detectable")) {
-    options.min_detectable = r.Bool(root["min_detectable"], "min_detectable");
-  }
-  if (root.contains("allow_symmetric_change")) {
-    options.allow_symmetric_change =
-        r.Bool(root["allow_symmetric_change"], "allow_symmetric_change");
+  if (auto v = r.OptionalBool(root, "", "min_detectable")) options.min_detectable = *v;
+  if (auto v = r.OptionalBool(root, "", "allow_symmetric_change")) {
+    options.allow_symmetric_change = *v;
   }
   std::string error;
   if (!options.Check(&error)) throw InputError(source, "", error);
@@ -373,7 +334,7 @@ GateFloor ParseFloorSpec(const std::string& spec) {
     lhs = lhs.substr(colon + 1);
     if (floor.object.empty()) throw UsageError(syntax);
   }
-  const std::optional<GateMetric> metric = ParseGateMetric(lhs);
+  const std::optional<SummaryMetric> metric = ParseGateMetric(lhs);
   if (!metric) throw UsageError(syntax + fmt::format(" (unknown metric '{}')", lhs));
   floor.metric = *metric;
   size_t used = 0;
@@ -386,18 +347,18 @@ GateFloor ParseFloorSpec(const std::string& spec) {
   return floor;
 }
 
-std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
-                                            const std::string& what) {
-  std::vector<GateMetric> out;
+std::vector<SummaryMetric> ParseGateMetricList(const std::vector<std::string>& names,
+                                               const std::string& what) {
+  std::vector<SummaryMetric> out;
   for (const std::string& name : names) {
     if (name == "all") {
-      out.insert(out.end(), AllGateMetrics().begin(), AllGateMetrics().end());
+      out.insert(out.end(), GateMetrics().begin(), GateMetrics().end());
       continue;
     }
-    const std::optional<GateMetric> m = ParseGateMetric(name);
+    const std::optional<SummaryMetric> m = ParseGateMetric(name);
     if (!m) {
       std::vector<std::string> choices;
-      for (GateMetric g : AllGateMetrics()) choices.emplace_back(GateMetricName(g));
+      for (SummaryMetric g : GateMetrics()) choices.emplace_back(SummaryMetricName(g));
       choices.emplace_back("all");
       throw UsageError(what + ": " + UnknownChoiceMessage("metric", name, choices) +
                        " (older spellings add, adds, ad-s work; docs/metrics.md)");
