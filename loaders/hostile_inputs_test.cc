@@ -133,17 +133,15 @@ TEST(HostileMat, CharAndCellSizesAreCheckedAgainstTheirBytes) {
       {"v.mat", "variable 'filenames'", "declares 4294967280 bytes inflated"});
 }
 
-// Not a MAT v5 file, so matio reads it as MAT v4: a big-endian type word (1 = text, little-endian
-// order by its digit M = 0) made matio read the name length 0x72 as 0x72000000 and allocate
-// 1.9 GB (fuzz finding, mat_poserbpf). The header is checked in matio's byte order first.
-TEST(HostileMat, Mat4HeaderInTheByteOrderMatioReadsIt) {
+// Not a MAT v5 file: refused before any of it is parsed. (When matio read such files as MAT v4,
+// a big-endian type word (1 = text, little-endian order by its digit M = 0) made it read the
+// name length 0x72 as 0x72000000 and allocate 1.9 GB: fuzz finding, mat_poserbpf.)
+TEST(HostileMat, Mat4LikeHeaderIsRefusedUnparsed) {
   std::string bytes(147, '\0');
   bytes[3] = 1;      // type, read as 0x01000000 and swapped to 1
   bytes[19] = 0x72;  // name length: 0x72000000 little-endian
   ExpectInputError([&] { MatFile::OpenBytes(bytes, "x.mat"); },
-                   {"x.mat", "variable 1",
-                    "as MAT v4 its header (type 1, 0x0, name length "
-                    "1912602624) does not fit in the file's 147 bytes"});
+                   {"x.mat", "expected a MAT v5 file", "not a MAT file"});
 }
 
 TEST(HostileMat, WrongClasses) {

@@ -1,8 +1,9 @@
-// MATLAB MAT files: v5, compressed or not, through posebench's own reader
-// (loaders/mat/mat_v5_reader.h); v4 and v7.3 (where matio reads them) through matio, hidden from
-// every other header. Readers read ONE named variable at a time (matio's Mat_VarRead), so a
-// large variable nobody asks for (YCB-Video's `vertmap`, 480x640x3 float in every -meta.mat) is
-// never decompressed. MatWriter writes MAT v5 files in the formats the loaders read.
+// MATLAB MAT files: MAT v5 (MATLAB's `save -v7` and `-v6`, scipy's savemat), compressed or not,
+// through posebench's own reader (loaders/mat/mat_v5_reader.h); MAT v7.3 (HDF5) and v4 files are
+// refused with a message saying how to re-save them (no YCB-Video or toolbox file is either).
+// Readers read ONE named variable at a time, so a large variable nobody asks for (YCB-Video's
+// `vertmap`, 480x640x3 float in every -meta.mat) is never decompressed. MatWriter writes MAT v5
+// files in the formats the loaders read.
 //
 // Array order is MATLAB's, column-major: element (i, j, k) of a d0 x d1 x d2 array is
 // values[i + d0 * (j + d1 * k)]. Every function that takes or returns a flat array says so.
@@ -79,11 +80,13 @@ std::string JoinDims(const std::vector<size_t>& dims);
 // An open MAT file, read only. Errors are InputError naming the path and the variable.
 class MatFile {
  public:
-  // Throws InputError naming `path` when it does not exist or is not a readable MAT file
-  // (including a truncated header). A MAT v5 file is also checked to be complete: every
-  // top-level element's declared size must fit in the file (only the 8-byte tags are read, nothing
-  // is decompressed), so a file cut anywhere, even inside a variable nobody reads (`vertmap`), is
-  // an InputError naming the variable that is cut, its declared size and the file's size.
+  // Throws InputError naming `path` when it does not exist or is not a readable MAT v5 file
+  // (a truncated header, MAT v7.3/HDF5, MAT v4, not a MAT file: "expected a MAT v5 file (...),
+  // got MAT v7.3 (HDF5, ...): re-save it in MATLAB with save(..., '-v7')"). The file is also
+  // checked to be complete: every top-level element's declared size must fit in the file (only
+  // the 8-byte tags are read, nothing is decompressed), so a file cut anywhere, even inside a
+  // variable nobody reads (`vertmap`), is an InputError naming the variable that is cut, its
+  // declared size and the file's size.
   static MatFile Open(const std::string& path);
   // The same, but nullopt when `path` does not exist or is not a regular file (any other
   // failure still throws): one open instead of a stat and an open, for readers that treat an

@@ -189,7 +189,7 @@ TEST(MatFile, OpenIfPresentTellsAbsentFromBroken) {
   WriteFileAtomically(text, [](std::ostream& o) {
     for (int i = 0; i < 50; ++i) o << "not a MAT file\n";
   });
-  ExpectInputError([&] { MatFile::OpenIfPresent(text); }, {text, "expected a MAT file"});
+  ExpectInputError([&] { MatFile::OpenIfPresent(text); }, {text, "expected a MAT v5 file"});
 }
 
 TEST(MatFileErrors, NotAMatFile) {
@@ -197,13 +197,82 @@ TEST(MatFileErrors, NotAMatFile) {
   WriteFileAtomically(path, [](std::ostream& out) {
     for (int i = 0; i < 50; ++i) out << "this is a text file, not a MAT file\n";
   });
-  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT v5 file"});
 }
 
 TEST(MatFileErrors, EmptyFile) {
   const std::string path = TestDir() + "/empty.mat";
   WriteFileAtomically(path, [](std::ostream&) {});
-  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+  ExpectInputError([&] { MatFile::Open(path); },
+                   {path, "expected a MAT v5 file", "got an empty file"});
+}
+
+// The first bytes of a MAT v7.3 file as MATLAB's `save -v7.3` (and matio) write it: a 128-byte
+// text header (version 0x0200 at bytes 124-125, 'IM'), a 512-byte user block, then the HDF5
+// file's signature and superblock. posebench reads MAT v5 only and says how to re-save.
+std::string Mat73Bytes() {
+  std::string bytes =
+      "MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Wed Dec 23 23:34:59 2026 HDF5 "
+      "schema 1.00 .";
+  bytes.resize(116, ' ');
+  bytes += std::string(8, '\0');          // no subsystem data
+  bytes += std::string("\x00\x02IM", 4);  // version 0x0200, little-endian
+  bytes.resize(512, '\0');
+  bytes += std::string("\x89HDF\r\n\x1a\n\x00\x00\x00\x00\x00\x08\x08\x00", 16);
+  bytes.resize(3584, '\0');
+  return bytes;
+}
+
+TEST(MatFileErrors, Mat73IsRefusedWithHowToResave) {
+  const std::string path = TestDir() + "/v73.mat";
+  const std::string bytes = Mat73Bytes();
+  WriteFileAtomically(path, [&](std::ostream& out) { out << bytes; });
+  const std::initializer_list<std::string> parts = {
+      "expected a MAT v5 file (MATLAB save -v7 or -v6, scipy.io.savemat), got MAT v7.3 (HDF5",
+      "re-save it in MATLAB with save(..., '-v7')"};
+  ExpectInputError([&] { MatFile::Open(path); }, {path + ": expected a MAT v5 file"});
+  ExpectInputError([&] { MatFile::Open(path); }, parts);
+  ExpectInputError([&] { MatFile::OpenIfPresent(path); }, parts);
+  ExpectInputError([&] { MatFile::OpenBytes(bytes, "v73.mat"); }, parts);
+  // The HDF5 signature alone (a header whose version field says otherwise) is v7.3 too.
+  std::string other = bytes;
+  other[125] = 0x07;
+  ExpectInputError([&] { MatFile::OpenBytes(other, "v73.mat"); }, parts);
+  // Cut after its header, the file is still named for what it is.
+  ExpectInputError([&] { MatFile::OpenBytes(bytes.substr(0, 128), "v73.mat"); }, parts);
+}
+
+// Other files that are not MAT v5 say what they are: MAT v4 (a 20-byte header per variable,
+// MATLAB's `save -v4`), an unknown version, a bare HDF5 file, a MAT header cut short.
+TEST(MatFileErrors, OtherVersionsSayWhatTheyAre) {
+  using mat_bytes::Put32;
+  std::string v4;
+  for (uint32_t word : {0u, 2u, 7u, 0u, 5u}) Put32(v4, word);  // double, 2x7, real, "rois\0"
+  v4 += std::string("rois\0", 5) + std::string(14 * 8, '\0');
+  ExpectInputError([&] { MatFile::OpenBytes(v4, "v4.mat"); },
+                   {"v4.mat",
+                    "got MAT v4 (MATLAB save -v4): re-save it in MATLAB with "
+                    "save(..., '-v7')"});
+  std::string big_endian_v4;  // type 1000: double, big-endian
+  for (uint32_t word : {1000u, 1u, 1u, 0u, 2u}) Put32(big_endian_v4, __builtin_bswap32(word));
+  big_endian_v4 += std::string("x\0", 2) + std::string(8, '\0');
+  ExpectInputError([&] { MatFile::OpenBytes(big_endian_v4, "v4be.mat"); }, {"got MAT v4"});
+
+  std::string version3 = mat_bytes::MatBytes({});
+  version3[125] = 0x03;
+  ExpectInputError([&] { MatFile::OpenBytes(version3, "v.mat"); },
+                   {"v.mat", "got MAT-file version 0x0300 (MAT v5 is 0x0100)"});
+  ExpectInputError(
+      [&] {
+        MatFile::OpenBytes(std::string("\x89HDF\r\n\x1a\n", 8) + std::string(600, '\0'), "h.mat");
+      },
+      {"h.mat", "got an HDF5 file without a MAT header, not a MAT file"});
+  ExpectInputError([&] { MatFile::OpenBytes(mat_bytes::MatBytes({}).substr(0, 100), "c.mat"); },
+                   {"c.mat", "got 100 bytes: the file is cut inside its 128-byte header"});
+  ExpectInputError([&] { MatFile::OpenBytes("hello", "t.mat"); },
+                   {"t.mat", "got 5 bytes, not a MAT file"});
+  // A MAT v5 file without variables is a MAT file (its variables are then absent, by name).
+  EXPECT_TRUE(MatFile::OpenBytes(mat_bytes::MatBytes({}), "none.mat").VariableNames().empty());
 }
 
 // Truncating a compressed file inside a variable's data: the header still opens, reading the
@@ -231,7 +300,7 @@ TEST(MatFileErrors, TruncatedFile) {
         {path, "variable 'poses'"});
     // A file cut inside its 128-byte header is not a MAT file.
     WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, 60); });
-    ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+    ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT v5 file"});
   }
 }
 

@@ -245,6 +245,75 @@ void Convert(const uint8_t* p, size_t n, bool swap, double* out) {
 
 std::string VariableLocation(const std::string& name) { return fmt::format("variable '{}'", name); }
 
+// The byte-order mark and version of a MAT v5 or v7.3 header (its first 128 bytes): bytes
+// 126-127 'IM' (a little-endian file) or 'MI' (big-endian: swap), version at bytes 124-125
+// (0x0100: MAT v5, 0x0200: MAT v7.3). nullopt without a mark.
+struct HeaderMark {
+  bool swap = false;
+  uint16_t version = 0;
+};
+std::optional<HeaderMark> ReadHeaderMark(const std::vector<uint8_t>& header) {
+  if (header.size() < 128) return std::nullopt;
+  HeaderMark mark;
+  mark.swap = header[126] == 'M' && header[127] == 'I';
+  if (!mark.swap && !(header[126] == 'I' && header[127] == 'M')) return std::nullopt;
+  mark.version = static_cast<uint16_t>(mark.swap ? header[124] << 8 | header[125]
+                                                 : header[125] << 8 | header[124]);
+  return mark;
+}
+
+// Whether `head` starts like a MAT v4 file (MATLAB `save -v4`; "MAT-File Format", MAT-File
+// Version 4): a 20-byte header of type, mrows, ncols, imagf, namlen, the type's decimal digits
+// M O P T saying M = 0 (little-endian) or 1 (big-endian), O = 0, P = 0..5, T = 0..2, then a
+// NUL-terminated name. A guess for the message only: such a file is refused either way.
+bool LooksLikeMat4(const std::vector<uint8_t>& head, uint64_t size) {
+  if (head.size() < 20) return false;
+  for (const bool big : {false, true}) {
+    const auto word = [&](size_t at) {
+      uint32_t v = Get32(head.data() + at, false);
+      return big ? __builtin_bswap32(v) : v;
+    };
+    const uint32_t type = word(0);
+    if (type > 1052 || type / 1000 != (big ? 1u : 0u) || type / 100 % 10 != 0 ||
+        type / 10 % 10 > 5 || type % 10 > 2 || word(12) > 1) {
+      continue;
+    }
+    const uint32_t name_length = word(16);
+    if (name_length == 0 || name_length > 64 || 20 + uint64_t{name_length} > size) continue;
+    if (20 + name_length <= head.size() && head[19 + name_length] != 0) continue;
+    return true;
+  }
+  return false;
+}
+
+// What a file that is not MAT v5 is instead (its first 128 bytes, its 8 bytes at offset 512,
+// its size), for the refusal: "MAT v7.3 (HDF5): re-save it ...".
+std::string NotMatV5(const std::vector<uint8_t>& header, const std::vector<uint8_t>& at_512,
+                     uint64_t size) {
+  static constexpr char kResave[] = "re-save it in MATLAB with save(..., '-v7')";
+  static constexpr uint8_t kHdf5[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1A, '\n'};
+  const auto starts = [](const std::vector<uint8_t>& bytes, const void* what, size_t n) {
+    return bytes.size() >= n && std::memcmp(bytes.data(), what, n) == 0;
+  };
+  if (size == 0) return "an empty file";
+  if (starts(header, kHdf5, 8)) return "an HDF5 file without a MAT header, not a MAT file";
+  if (const std::optional<HeaderMark> mark = ReadHeaderMark(header)) {
+    if (mark->version == 0x0200 || starts(at_512, kHdf5, 8)) {
+      return fmt::format("MAT v7.3 (HDF5, MATLAB save -v7.3): {}", kResave);
+    }
+    return fmt::format("MAT-file version 0x{:04X} (MAT v5 is 0x0100)", mark->version);
+  }
+  if (starts(header, "MATLAB", 6) && header.size() < 128) {
+    return fmt::format("{} bytes: the file is cut inside its 128-byte header", size);
+  }
+  if (LooksLikeMat4(header, size)) return fmt::format("MAT v4 (MATLAB save -v4): {}", kResave);
+  if (header.size() < 128) {
+    return fmt::format("{} bytes, not a MAT file (a MAT v5 file starts with a 128-byte header)",
+                       size);
+  }
+  return "a file that is not a MAT file (bytes 126-127 of its header are not 'IM' or 'MI')";
+}
+
 }  // namespace
 
 File::~File() {
@@ -263,6 +332,12 @@ std::vector<uint8_t> File::ReadBytes(uint64_t offset, size_t n) const {
     const auto first = bytes.begin() + static_cast<std::ptrdiff_t>(offset - at);
     return std::vector<uint8_t>(first, first + static_cast<std::ptrdiff_t>(n));
   };
+  if (fd_ < 0) {  // OpenBytes: the bytes are all here
+    const size_t at = static_cast<size_t>(std::min<uint64_t>(offset, memory_.size()));
+    const auto first = memory_.begin() + static_cast<std::ptrdiff_t>(at);
+    return std::vector<uint8_t>(
+        first, first + static_cast<std::ptrdiff_t>(std::min(n, memory_.size() - at)));
+  }
   if (auto bytes = from(head_, 0)) return std::move(*bytes);
   if (auto bytes = from(window_, window_offset_)) return std::move(*bytes);
   const size_t want =
@@ -293,8 +368,7 @@ std::vector<uint8_t> File::ReadBytes(uint64_t offset, size_t n) const {
                               kept.begin() + static_cast<std::ptrdiff_t>(std::min(done, n)));
 }
 
-std::unique_ptr<File> File::Open(const std::string& open_path, const std::string& path,
-                                 bool* absent) {
+std::unique_ptr<File> File::Open(const std::string& path, bool* absent) {
   const auto not_there = [&]() -> std::unique_ptr<File> {
     if (absent == nullptr) {
       throw InputError(path, "", "cannot open file (it does not exist or is not a regular file)");
@@ -307,7 +381,7 @@ std::unique_ptr<File> File::Open(const std::string& open_path, const std::string
   file->path_ = path;
   // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below); reads of a
   // regular file ignore the flag.
-  file->fd_ = ::open(open_path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  file->fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (file->fd_ < 0) {
     const int error = errno;
     if (error == ENOENT || error == ENOTDIR || error == ELOOP) return not_there();
@@ -319,28 +393,37 @@ std::unique_ptr<File> File::Open(const std::string& open_path, const std::string
   }
   if (!S_ISREG(st.st_mode)) return not_there();
   file->size_ = static_cast<uint64_t>(st.st_size);
-  if (file->size_ < 128) return nullptr;
-  const std::vector<uint8_t> header = file->ReadBytes(0, 128);
-  if (header.size() < 128) return nullptr;
-  if (header[126] == 'I' && header[127] == 'M') {
-    file->swap_ = false;
-  } else if (header[126] == 'M' && header[127] == 'I') {
-    file->swap_ = true;
-  } else {
-    return nullptr;  // MAT v4, or not a MAT file: matio decides
-  }
-  const uint16_t version = file->swap_ ? static_cast<uint16_t>(header[124] << 8 | header[125])
-                                       : static_cast<uint16_t>(header[125] << 8 | header[124]);
-  if (version != 0x0100) return nullptr;  // 0x0200: MAT v7.3 (HDF5), read by matio
+  file->ReadElementTable();
+  return file;
+}
 
-  const bool swap = file->swap_;
-  const uint64_t size = file->size_;
+std::unique_ptr<File> File::OpenBytes(std::string_view bytes, const std::string& source) {
+  std::unique_ptr<File> file(new File());
+  file->path_ = source;
+  file->memory_.assign(bytes);
+  file->size_ = file->memory_.size();
+  file->ReadElementTable();
+  return file;
+}
+
+void File::ReadElementTable() {
+  const std::vector<uint8_t> header = ReadBytes(0, 128);
+  const std::optional<HeaderMark> mark = ReadHeaderMark(header);
+  if (!mark || mark->version != 0x0100) {
+    throw InputError(path_, "",
+                     "expected a MAT v5 file (MATLAB save -v7 or -v6, scipy.io.savemat), got " +
+                         NotMatV5(header, ReadBytes(512, 8), size_));
+  }
+  swap_ = mark->swap;
+  const std::string& path = path_;
+  const bool swap = swap_;
+  const uint64_t size = size_;
   uint64_t offset = 128;
   for (size_t element = 1; offset < size; ++element) {
     // One pread for the tag and the start of the element, enough for its array header.
     size_t probe = kHeaderProbe;
     std::vector<uint8_t> chunk =
-        file->ReadBytes(offset, static_cast<size_t>(std::min<uint64_t>(size - offset, 8 + probe)));
+        ReadBytes(offset, static_cast<size_t>(std::min<uint64_t>(size - offset, 8 + probe)));
     const std::string unknown =
         fmt::format("element {} (cut inside its header, so its name is unknown)", element);
     if (chunk.size() < 8) {
@@ -376,8 +459,7 @@ std::unique_ptr<File> File::Open(const std::string& open_path, const std::string
         }
         if (parse != Parse::kNeedMore || chunk.size() - 8 >= present) break;
         probe *= 8;
-        chunk =
-            file->ReadBytes(offset, static_cast<size_t>(std::min<uint64_t>(present, probe) + 8));
+        chunk = ReadBytes(offset, static_cast<size_t>(std::min<uint64_t>(present, probe) + 8));
       }
     }
     const std::string where = parse == Parse::kOk ? VariableLocation(v.name) : unknown;
@@ -395,11 +477,10 @@ std::unique_ptr<File> File::Open(const std::string& open_path, const std::string
                                      "but it is corrupt{}",
                                      zlib_message.empty() ? "" : " (" + zlib_message + ")"));
       }
-      file->variables_.push_back(std::move(v));
+      variables_.push_back(std::move(v));
     }
     offset = end;
   }
-  return file;
 }
 
 const Variable* File::Find(const std::string& name) const {
