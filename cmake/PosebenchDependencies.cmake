@@ -7,9 +7,8 @@ find_package(assimp REQUIRED)
 # SHA-256 for data_manifest.txt (posebench verify): libcrypto's EVP digest API (libssl-dev).
 find_package(OpenSSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-# zlib (zlib1g-dev, also a dependency of libmatio-dev): the direct MAT v5 reader inflates with it.
+# zlib (zlib1g-dev): the MAT v5 reader inflates and MatWriter deflates with it (loaders/mat/; no
+# MAT library: docs/performance.md, "MAT reading: one reader").
 find_package(ZLIB REQUIRED)
 
 # nanoflann is header-only; Debian ships no CMake config for it.

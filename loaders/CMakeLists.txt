@@ -20,7 +20,7 @@ posebench_install_library(posebench_loaders loaders)
 # One test binary for the whole module: the tests sit beside the code in the sub-folders;
 # hostile_inputs_test.cc, across them, here.
 posebench_test(loaders_test
-  SRCS mat/mat_file_test.cc
+  SRCS mat/mat_file_test.cc mat/mat_writer_test.cc
     models/point_set_test.cc models/mesh_test.cc
     ycbv/ycbv_dataset_test.cc ycbv/ycbv_meta_test.cc ycbv/ycbv_camera_pose_test.cc
     images/ycbv_images_test.cc

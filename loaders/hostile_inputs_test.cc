@@ -60,7 +60,7 @@ TEST(HostileMat, VariableClaimingTwoToTheFortyElements) {
       MatBytes({Compressed(Variable("poses", kUint8Class, {8192, 4097},
                                     SubElement(kMiUint8, std::string(8192 * 4097, '\0'))))}),
       "poses", "expected at most 33554432 values");
-  // The same claim on a char array, which matio would read.
+  // The same claim on a char array.
   std::string chars;
   chars += SubElement(kMiUint16, std::string(2, 'a'));
   ExpectInputError(

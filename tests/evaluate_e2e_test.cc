@@ -1,5 +1,5 @@
 // End to end: a small YCB-Video-layout dataset and PoseCNN-format results written by the test
-// (matio writes the MAT files), evaluated by the posebench binary; known poses give known ADD,
+// (MatWriter writes the MAT files), evaluated by the posebench binary; known poses give known ADD,
 // ADD-S and AUC. Then one test per kind of bad input: exit code 2, a message naming the file and
 // the variable or line, and no output file.
 #include <cmath>

@@ -1,6 +1,6 @@
 // Test helper (include only from *_test.cc): MAT v5 files built byte by byte ("MAT-File Format",
-// The MathWorks), for what MatWriter (matio) never writes: MATLAB's and scipy's char encodings,
-// hostile headers. Little-endian; every function returns the encoded bytes.
+// The MathWorks), for what MatWriter never writes: MATLAB's and scipy's char encodings, hostile
+// headers. Little-endian; every function returns the encoded bytes.
 #pragma once
 
 #include <zlib.h>

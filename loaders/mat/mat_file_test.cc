@@ -10,12 +10,12 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <matio.h>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/input_error_testing.h"
 #include "loaders/mat/mat_bytes_testing.h"
+#include "loaders/mat/mat_scipy_testing.h"
 
 namespace posebench {
 namespace {
@@ -27,116 +27,6 @@ std::string TestDir() {
 }
 
 using testing_support::ExpectInputError;
-
-class MatWriterRoundTrip : public testing::TestWithParam<MatCompression> {};
-
-TEST_P(MatWriterRoundTrip, EveryTypeReadsBack) {
-  const std::string path = TestDir() + "/round_trip.mat";
-  {
-    MatWriter out = MatWriter::Create(path, GetParam());
-    // [1 2 3; 4 5 6] column-major.
-    out.WriteDouble("d", std::vector<double>{1, 4, 2, 5, 3, 6}, {2, 3});
-    out.WriteSingle("s", std::vector<float>{0.5f, -1.25f}, {2});
-    out.WriteInt32("i", std::vector<int32_t>{-1, 7, 2147483647}, {3, 1});
-    out.WriteUint8("u8", std::vector<uint8_t>{0, 255}, {1, 2});
-    out.WriteUint16("u16", std::vector<uint16_t>{10000}, {1, 1});
-    std::vector<double> cube(3 * 4 * 2);
-    for (size_t n = 0; n < cube.size(); ++n) cube[n] = static_cast<double>(n);
-    out.WriteDouble("cube", cube, {3, 4, 2});
-    out.WriteNumeric("as_u8", MatClass::kUint8, std::vector<double>{1.0, 21.0}, {2, 1});
-    out.WriteDouble("empty", std::vector<double>{}, {0, 7});
-    out.WriteString("text", "0048/000001");
-    out.WriteStringCell("names", {"a", "bc", ""});
-    out.Close();
-  }
-  MatFile file = MatFile::Open(path);
-  EXPECT_EQ(file.VariableNames(), (std::vector<std::string>{"d", "s", "i", "u8", "u16", "cube",
-                                                            "as_u8", "empty", "text", "names"}));
-  const MatArray d = file.ReadNumeric("d");
-  EXPECT_EQ(d.mat_class, MatClass::kDouble);
-  EXPECT_EQ(d.DimsString(), "2x3");
-  EXPECT_EQ(d.At(0, 2), 3.0);
-  EXPECT_EQ(d.At(1, 0), 4.0);
-  const MatArray s = file.ReadNumeric("s");
-  EXPECT_EQ(s.mat_class, MatClass::kSingle);
-  EXPECT_EQ(s.DimsString(), "1x2");
-  EXPECT_EQ(s.values, (std::vector<double>{0.5, -1.25}));
-  const MatArray i = file.ReadNumeric("i", {3, 1}, {MatClass::kInt32});
-  EXPECT_EQ(i.values, (std::vector<double>{-1, 7, 2147483647}));
-  EXPECT_EQ(file.ReadNumeric("u8").mat_class, MatClass::kUint8);
-  EXPECT_EQ(file.ReadNumeric("u8").values, (std::vector<double>{0, 255}));
-  EXPECT_EQ(file.ReadNumeric("u16", {1, 1}, {MatClass::kUint16}).values[0], 10000.0);
-  const MatArray cube = file.ReadNumeric("cube", {3, 4, kAnyDim});
-  EXPECT_EQ(cube.DimsString(), "3x4x2");
-  EXPECT_EQ(cube.At(2, 3, 1), 2 + 3 * (3 + 4 * 1));
-  EXPECT_EQ(file.ReadNumeric("as_u8").values, (std::vector<double>{1, 21}));
-  EXPECT_EQ(file.ReadNumeric("as_u8").mat_class, MatClass::kUint8);
-  const MatArray empty = file.ReadNumeric("empty");
-  EXPECT_EQ(empty.DimsString(), "0x7");
-  EXPECT_EQ(empty.numel(), 0u);
-  EXPECT_EQ(file.ReadString("text"), "0048/000001");
-  EXPECT_EQ(file.ClassOf("text"), MatClass::kChar);
-  EXPECT_EQ(file.ReadStrings("names"), (std::vector<std::string>{"a", "bc", ""}));
-  EXPECT_TRUE(file.Has("cube"));
-  EXPECT_FALSE(file.Has("nope"));
-}
-
-// Variables before, across and after the reader's 16 KiB read-ahead window, and one larger than
-// it (read past the window, as a -meta.mat's poses after its vertmap), in any order of reads.
-TEST_P(MatWriterRoundTrip, VariablesAroundTheReadAheadWindowReadBack) {
-  const std::string path = TestDir() + "/window.mat";
-  auto values = [](size_t n, double scale) {
-    std::vector<double> v(n);
-    for (size_t i = 0; i < n; ++i) v[i] = scale * std::sin(static_cast<double>(i) + scale);
-    return v;
-  };
-  MatWriter out = MatWriter::Create(path, GetParam());
-  out.WriteDouble("small", values(3, 1.0), {3, 1});
-  out.WriteDouble("pad", values(1000, 2.0), {1000, 1});     // 8 KB
-  out.WriteDouble("across", values(1200, 3.0), {1200, 1});  // 9.6 KB: from ~8 KB to ~18 KB
-  out.WriteDouble("large", values(6000, 4.0), {6000, 1});   // 48 KB: larger than the window
-  out.WriteDouble("after", values(12, 5.0), {3, 4});
-  out.Close();
-  for (const bool forward : {true, false}) {
-    MatFile file = MatFile::Open(path);
-    const std::vector<std::string> names = {"small", "pad", "across", "large", "after"};
-    for (size_t k = 0; k < names.size(); ++k) {
-      const size_t i = forward ? k : names.size() - 1 - k;
-      const MatArray a = file.ReadNumeric(names[i]);
-      const std::vector<size_t> sizes = {3, 1000, 1200, 6000, 12};
-      EXPECT_EQ(a.values, values(sizes[i], static_cast<double>(i + 1))) << names[i];
-    }
-  }
-}
-
-INSTANTIATE_TEST_SUITE_P(Compression, MatWriterRoundTrip,
-                         testing::Values(MatCompression::kNone, MatCompression::kZlib));
-
-TEST(MatWriter, SameContentGivesIdenticalBytes) {
-  auto write = [](const std::string& path) {
-    MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
-    out.WriteDouble("x", std::vector<double>{1, 2, 3}, {3, 1});
-    out.WriteString("t", "abc");
-    out.Close();
-  };
-  write(TestDir() + "/same_a.mat");
-  write(TestDir() + "/same_b.mat");
-  EXPECT_EQ(ReadFileToString(TestDir() + "/same_a.mat"),
-            ReadFileToString(TestDir() + "/same_b.mat"));
-}
-
-TEST(MatWriter, AbandonedWriterLeavesNoFile) {
-  const std::string path = TestDir() + "/abandoned.mat";
-  std::filesystem::remove(path);
-  {
-    MatWriter out = MatWriter::Create(path);
-    out.WriteDouble("x", std::vector<double>{1}, {1, 1});
-  }
-  EXPECT_FALSE(std::filesystem::exists(path));
-  for (const auto& entry : std::filesystem::directory_iterator(TestDir())) {
-    EXPECT_EQ(entry.path().string().find("abandoned.mat.tmp"), std::string::npos);
-  }
-}
 
 TEST(MatArray, MatchesTreatsTrailingDimsAsOne) {
   MatArray a;
@@ -419,45 +309,11 @@ TEST(MatFile, CellOfStringsIsSeveralStrings) {
   ExpectInputError([&] { file.ReadString("c"); }, {"variable 'c'", "expected one string"});
 }
 
-// The strings of char or cell variable `name` as matio reads them (the reader MatFile used for
-// MAT v5 char and cell arrays before loaders/mat/mat_v5_strings.cc): rows of a char matrix with
-// trailing spaces removed, a 1xL or Lx1 char one string, a cell its elements' strings.
-std::vector<std::string> MatioStrings(const std::string& path, const std::string& name) {
-  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  if (mat == nullptr) return {"<matio cannot open the file>"};
-  matvar_t* var = Mat_VarRead(mat, name.c_str());
-  const auto rows = [](const matvar_t& v) {
-    const size_t m = v.dims[0], n = v.dims[1];
-    std::string chars(m * n, ' ');
-    for (size_t i = 0; i < m * n; ++i) {
-      chars[i] = v.data_size == 2 ? static_cast<char>(static_cast<const uint16_t*>(v.data)[i])
-                                  : static_cast<const char*>(v.data)[i];
-    }
-    if (m == 1 || n == 1) return std::vector<std::string>{chars};
-    std::vector<std::string> out(m);
-    for (size_t r = 0; r < m; ++r) {
-      for (size_t c = 0; c < n; ++c) out[r] += chars[r + m * c];
-      out[r].erase(out[r].find_last_not_of(' ') + 1);
-    }
-    return out;
-  };
-  std::vector<std::string> out;
-  if (var != nullptr && var->class_type == MAT_C_CHAR) out = rows(*var);
-  if (var != nullptr && var->class_type == MAT_C_CELL) {
-    for (size_t i = 0; i < var->dims[0] * var->dims[1]; ++i) {
-      const matvar_t* cell = Mat_VarGetCell(var, static_cast<int>(i));
-      out.push_back(cell != nullptr && cell->class_type == MAT_C_CHAR ? rows(*cell).at(0) : "?");
-    }
-  }
-  Mat_VarFree(var);
-  Mat_Close(mat);
-  return out;
-}
-
-// Our reader against matio on char and cell variables as matio (MatWriter), MATLAB and scipy
+// Our reader against the expected strings and against scipy.io.loadmat (a reader posebench did
+// not write; until issue 26, matio) on char and cell variables as MatWriter, MATLAB and scipy
 // write them: every char encoding, char matrices, cells of 1xL and Lx1 elements, compressed or
 // not. (No MAT file under POSEBENCH_DATA has char or cell variables: data/ycbv/README.md.)
-TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
+TEST(MatFileStrings, SameAsScipyOnWrittenFiles) {
   using namespace mat_bytes;  // NOLINT(google-build-using-namespace)
   const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
       {"utf8", {"0048/000001"}},
@@ -499,9 +355,12 @@ TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
     for (const auto& [name, strings] : expected) {
       SCOPED_TRACE(name + (zlib ? " (compressed)" : ""));
       EXPECT_EQ(file.ReadStrings(name), strings);
-      EXPECT_EQ(MatioStrings(path, name), strings);
+    }
+    if (mat_scipy::ScipyPython()) {
+      EXPECT_EQ(mat_scipy::DescribeWithScipy(path), mat_scipy::DescribeWithMatFile(path));
     }
   }
+  if (!mat_scipy::ScipyPython()) GTEST_SKIP() << mat_scipy::kSkipMessage;
 }
 
 // What matio refused and MATLAB writes: an empty cell element (a miMATRIX of 0 bytes) and a 0x0

@@ -172,10 +172,10 @@ std::optional<size_t> Inflate(const uint8_t* in, size_t in_size, uint8_t* out, s
 
 // Inflates `in` into `out`, at most `want` bytes: false (and the zlib message, if any) when the
 // data is corrupt, or when the stream is cut before either `want` bytes or its end. A complete
-// stream may hold less than `want` (matio writes compressed char arrays whose inner tag counts 8
-// bytes more than follow it; the header and data checks after this see the real length). `out`
-// grows as the inflated data arrives (from 4x the stored size), so a corrupt declared size costs
-// at most what the stream really holds.
+// stream may hold less than `want` (matio, posebench's MatWriter until issue 26, wrote compressed
+// char arrays whose inner tag counts 8 bytes more than follow it; the header and data checks
+// after this see the real length). `out` grows as the inflated data arrives (from 4x the stored
+// size), so a corrupt declared size costs at most what the stream really holds.
 bool InflateUpTo(const uint8_t* in, size_t in_size, size_t want, std::vector<uint8_t>& out,
                  std::string* message) {
   z_stream* stream = ThreadInflater(message);

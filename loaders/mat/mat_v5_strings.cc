@@ -1,5 +1,5 @@
 // mat_v5::File::ReadStrings (loaders/mat/mat_v5_reader.h): char arrays and cell arrays of strings
-// of a MAT v5 file, without matio.
+// of a MAT v5 file.
 //
 // Format ("MAT-File Format", The MathWorks; matio's src/mat5.c, ReadNextCell and Mat_VarRead5):
 // a char array's real part is one sub-element of miUTF8/miUINT8/miINT8 (one byte per character)
@@ -45,7 +45,7 @@ struct Refusal {
 
 // The rows of the char array whose miMATRIX tag is at m[0] (`len` bytes, header parsed into
 // `header`, data sub-element at m[data_pos]): trailing spaces of an M x L matrix's rows removed,
-// a 1xL or Lx1 array one string (MatFile::ReadStrings' rules, also those of the matio path).
+// a 1xL or Lx1 array one string (MatFile::ReadStrings' rules).
 std::vector<std::string> CharRows(const uint8_t* m, size_t len, bool swap, const Variable& header,
                                   size_t data_pos, Refusal& refusal) {
   const std::vector<size_t>& dims = header.dims;

@@ -1,5 +1,5 @@
 // YCB-Video per-frame annotation `data/SSSS/FFFFFF-meta.mat` (MAT v5). Only the variables below
-// are read, each through its own Mat_VarRead; `vertmap` (480x640x3 single), `center`,
+// are read, each through its own MatFile::ReadNumeric; `vertmap` (480x640x3 single), `center`,
 // `rotation_translation_matrix` are never touched by ReadYcbvMeta (ReadYcbvCamFromWorld reads
 // the camera pose on its own; CheckYcbvMetaFile, for `posebench verify`, also reads it).
 // Format: docs/formats-ycbv.md.

@@ -92,7 +92,7 @@ TEST(YcbvMeta, RealSamplesParseWithoutReadingVertmap) {
     MatFile file = MatFile::Open(path);
     ASSERT_TRUE(file.Has("vertmap")) << path;  // the variable is there ...
     const YcbvMeta meta = ReadYcbvMeta(file);
-    // ... and was never read: the reader asked matio for exactly these variables.
+    // ... and was never read: the reader asked MatFile for exactly these variables.
     EXPECT_EQ(file.variables_read(), (std::vector<std::string>(std::begin(kYcbvMetaVariables),
                                                                std::end(kYcbvMetaVariables))));
     ASSERT_EQ(meta.cam_from_model.size(), count) << path;

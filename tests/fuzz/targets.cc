@@ -38,7 +38,7 @@ const ObjectClasses& Classes() {
 }
 
 // Every variable through the generic MatFile API (numeric ones converted, char and cell ones as
-// strings): the MAT v5 reader and matio on whatever classes the bytes claim.
+// strings): the MAT v5 reader on whatever classes the bytes claim.
 void MatAny(std::string_view bytes) {
   MatFile file = MatFile::OpenBytes(bytes, "fuzz.mat");
   for (const std::string& name : file.VariableNames()) {
@@ -178,7 +178,7 @@ void Safetensors(std::string_view bytes) {
 }
 
 constexpr Target kTargets[] = {
-    {"mat_any", "MatFile (MAT v5 reader, matio): every variable", MatAny},
+    {"mat_any", "MatFile (the MAT v5 reader): every variable", MatAny},
     {"mat_meta", "ReadYcbvMeta, FrameGtFromYcbvMeta, ReadYcbvCamFromWorld", MatMeta},
     {"mat_posecnn", "ReadPoseCnnRois, ReadQuaternionPoseRows (PoseCNN)", MatPoseCnn},
     {"mat_densefusion", "ReadQuaternionPoseRows (DenseFusion poses)", MatDenseFusion},
