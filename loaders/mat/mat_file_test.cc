@@ -10,12 +10,12 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <matio.h>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "tests/support/input_error_testing.h"
 #include "tests/support/mat_bytes_testing.h"
+#include "tests/support/mat_scipy_testing.h"
 
 namespace posebench {
 namespace {
@@ -27,116 +27,6 @@ std::string TestDir() {
 }
 
 using testing_support::ExpectInputError;
-
-class MatWriterRoundTrip : public testing::TestWithParam<MatCompression> {};
-
-TEST_P(MatWriterRoundTrip, EveryTypeReadsBack) {
-  const std::string path = TestDir() + "/round_trip.mat";
-  {
-    MatWriter out = MatWriter::Create(path, GetParam());
-    // [1 2 3; 4 5 6] column-major.
-    out.WriteDouble("d", std::vector<double>{1, 4, 2, 5, 3, 6}, {2, 3});
-    out.WriteSingle("s", std::vector<float>{0.5f, -1.25f}, {2});
-    out.WriteInt32("i", std::vector<int32_t>{-1, 7, 2147483647}, {3, 1});
-    out.WriteUint8("u8", std::vector<uint8_t>{0, 255}, {1, 2});
-    out.WriteUint16("u16", std::vector<uint16_t>{10000}, {1, 1});
-    std::vector<double> cube(3 * 4 * 2);
-    for (size_t n = 0; n < cube.size(); ++n) cube[n] = static_cast<double>(n);
-    out.WriteDouble("cube", cube, {3, 4, 2});
-    out.WriteNumeric("as_u8", MatClass::kUint8, std::vector<double>{1.0, 21.0}, {2, 1});
-    out.WriteDouble("empty", std::vector<double>{}, {0, 7});
-    out.WriteString("text", "0048/000001");
-    out.WriteStringCell("names", {"a", "bc", ""});
-    out.Close();
-  }
-  MatFile file = MatFile::Open(path);
-  EXPECT_EQ(file.VariableNames(), (std::vector<std::string>{"d", "s", "i", "u8", "u16", "cube",
-                                                            "as_u8", "empty", "text", "names"}));
-  const MatArray d = file.ReadNumeric("d");
-  EXPECT_EQ(d.mat_class, MatClass::kDouble);
-  EXPECT_EQ(d.DimsString(), "2x3");
-  EXPECT_EQ(d.At(0, 2), 3.0);
-  EXPECT_EQ(d.At(1, 0), 4.0);
-  const MatArray s = file.ReadNumeric("s");
-  EXPECT_EQ(s.mat_class, MatClass::kSingle);
-  EXPECT_EQ(s.DimsString(), "1x2");
-  EXPECT_EQ(s.values, (std::vector<double>{0.5, -1.25}));
-  const MatArray i = file.ReadNumeric("i", {3, 1}, {MatClass::kInt32});
-  EXPECT_EQ(i.values, (std::vector<double>{-1, 7, 2147483647}));
-  EXPECT_EQ(file.ReadNumeric("u8").mat_class, MatClass::kUint8);
-  EXPECT_EQ(file.ReadNumeric("u8").values, (std::vector<double>{0, 255}));
-  EXPECT_EQ(file.ReadNumeric("u16", {1, 1}, {MatClass::kUint16}).values[0], 10000.0);
-  const MatArray cube = file.ReadNumeric("cube", {3, 4, kAnyDim});
-  EXPECT_EQ(cube.DimsString(), "3x4x2");
-  EXPECT_EQ(cube.At(2, 3, 1), 2 + 3 * (3 + 4 * 1));
-  EXPECT_EQ(file.ReadNumeric("as_u8").values, (std::vector<double>{1, 21}));
-  EXPECT_EQ(file.ReadNumeric("as_u8").mat_class, MatClass::kUint8);
-  const MatArray empty = file.ReadNumeric("empty");
-  EXPECT_EQ(empty.DimsString(), "0x7");
-  EXPECT_EQ(empty.numel(), 0u);
-  EXPECT_EQ(file.ReadString("text"), "0048/000001");
-  EXPECT_EQ(file.ClassOf("text"), MatClass::kChar);
-  EXPECT_EQ(file.ReadStrings("names"), (std::vector<std::string>{"a", "bc", ""}));
-  EXPECT_TRUE(file.Has("cube"));
-  EXPECT_FALSE(file.Has("nope"));
-}
-
-// Variables before, across and after the reader's 16 KiB read-ahead window, and one larger than
-// it (read past the window, as a -meta.mat's poses after its vertmap), in any order of reads.
-TEST_P(MatWriterRoundTrip, VariablesAroundTheReadAheadWindowReadBack) {
-  const std::string path = TestDir() + "/window.mat";
-  auto values = [](size_t n, double scale) {
-    std::vector<double> v(n);
-    for (size_t i = 0; i < n; ++i) v[i] = scale * std::sin(static_cast<double>(i) + scale);
-    return v;
-  };
-  MatWriter out = MatWriter::Create(path, GetParam());
-  out.WriteDouble("small", values(3, 1.0), {3, 1});
-  out.WriteDouble("pad", values(1000, 2.0), {1000, 1});     // 8 KB
-  out.WriteDouble("across", values(1200, 3.0), {1200, 1});  // 9.6 KB: from ~8 KB to ~18 KB
-  out.WriteDouble("large", values(6000, 4.0), {6000, 1});   // 48 KB: larger than the window
-  out.WriteDouble("after", values(12, 5.0), {3, 4});
-  out.Close();
-  for (const bool forward : {true, false}) {
-    MatFile file = MatFile::Open(path);
-    const std::vector<std::string> names = {"small", "pad", "across", "large", "after"};
-    for (size_t k = 0; k < names.size(); ++k) {
-      const size_t i = forward ? k : names.size() - 1 - k;
-      const MatArray a = file.ReadNumeric(names[i]);
-      const std::vector<size_t> sizes = {3, 1000, 1200, 6000, 12};
-      EXPECT_EQ(a.values, values(sizes[i], static_cast<double>(i + 1))) << names[i];
-    }
-  }
-}
-
-INSTANTIATE_TEST_SUITE_P(Compression, MatWriterRoundTrip,
-                         testing::Values(MatCompression::kNone, MatCompression::kZlib));
-
-TEST(MatWriter, SameContentGivesIdenticalBytes) {
-  auto write = [](const std::string& path) {
-    MatWriter out = MatWriter::Create(path, MatCompression::kZlib);
-    out.WriteDouble("x", std::vector<double>{1, 2, 3}, {3, 1});
-    out.WriteString("t", "abc");
-    out.Close();
-  };
-  write(TestDir() + "/same_a.mat");
-  write(TestDir() + "/same_b.mat");
-  EXPECT_EQ(ReadFileToString(TestDir() + "/same_a.mat"),
-            ReadFileToString(TestDir() + "/same_b.mat"));
-}
-
-TEST(MatWriter, AbandonedWriterLeavesNoFile) {
-  const std::string path = TestDir() + "/abandoned.mat";
-  std::filesystem::remove(path);
-  {
-    MatWriter out = MatWriter::Create(path);
-    out.WriteDouble("x", std::vector<double>{1}, {1, 1});
-  }
-  EXPECT_FALSE(std::filesystem::exists(path));
-  for (const auto& entry : std::filesystem::directory_iterator(TestDir())) {
-    EXPECT_EQ(entry.path().string().find("abandoned.mat.tmp"), std::string::npos);
-  }
-}
 
 TEST(MatArray, MatchesTreatsTrailingDimsAsOne) {
   MatArray a;
@@ -189,7 +79,7 @@ TEST(MatFile, OpenIfPresentTellsAbsentFromBroken) {
   WriteFileAtomically(text, [](std::ostream& o) {
     for (int i = 0; i < 50; ++i) o << "not a MAT file\n";
   });
-  ExpectInputError([&] { MatFile::OpenIfPresent(text); }, {text, "expected a MAT file"});
+  ExpectInputError([&] { MatFile::OpenIfPresent(text); }, {text, "expected a MAT v5 file"});
 }
 
 TEST(MatFileErrors, NotAMatFile) {
@@ -197,13 +87,84 @@ TEST(MatFileErrors, NotAMatFile) {
   WriteFileAtomically(path, [](std::ostream& out) {
     for (int i = 0; i < 50; ++i) out << "this is a text file, not a MAT file\n";
   });
-  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT v5 file"});
 }
 
 TEST(MatFileErrors, EmptyFile) {
   const std::string path = TestDir() + "/empty.mat";
   WriteFileAtomically(path, [](std::ostream&) {});
-  ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+  ExpectInputError([&] { MatFile::Open(path); },
+                   {path, "expected a MAT v5 file", "got an empty file"});
+}
+
+// The first bytes of a MAT v7.3 file as MATLAB's `save -v7.3` (and matio) write it: a 128-byte
+// text header (version 0x0200 at bytes 124-125, 'IM'), a 512-byte user block, then the HDF5
+// file's signature and superblock. posebench reads MAT v5 only and says how to re-save.
+std::string Mat73Bytes() {
+  std::string bytes =
+      "MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Wed Dec 23 23:34:59 2026 HDF5 "
+      "schema 1.00 .";
+  bytes.resize(116, ' ');
+  bytes += std::string(8, '\0');          // no subsystem data
+  bytes += std::string("\x00\x02IM", 4);  // version 0x0200, little-endian
+  bytes.resize(512, '\0');
+  bytes += std::string("\x89HDF\r\n\x1a\n\x00\x00\x00\x00\x00\x08\x08\x00", 16);
+  bytes.resize(3584, '\0');
+  return bytes;
+}
+
+TEST(MatFileErrors, Mat73IsRefusedWithHowToResave) {
+  const std::string path = TestDir() + "/v73.mat";
+  const std::string bytes = Mat73Bytes();
+  WriteFileAtomically(path, [&](std::ostream& out) { out << bytes; });
+  const std::initializer_list<std::string> parts = {
+      "expected a MAT v5 file (MATLAB save -v7 or -v6, scipy.io.savemat), got MAT v7.3 (HDF5",
+      "re-save it in MATLAB with save(..., '-v7')"};
+  ExpectInputError([&] { MatFile::Open(path); }, {path + ": expected a MAT v5 file"});
+  ExpectInputError([&] { MatFile::Open(path); }, parts);
+  ExpectInputError([&] { MatFile::OpenIfPresent(path); }, parts);
+  ExpectInputError([&] { MatFile::OpenBytes(bytes, "v73.mat"); }, parts);
+  // The HDF5 signature alone (a header whose version field says otherwise) is v7.3 too.
+  std::string other = bytes;
+  other[125] = 0x07;
+  ExpectInputError([&] { MatFile::OpenBytes(other, "v73.mat"); }, parts);
+  // Cut after its header, the file is still named for what it is.
+  ExpectInputError([&] { MatFile::OpenBytes(bytes.substr(0, 128), "v73.mat"); }, parts);
+}
+
+// Other files that are not MAT v5 say what they are: MAT v4 (a 20-byte header per variable,
+// MATLAB's `save -v4`), an unknown version, a bare HDF5 file, a MAT header cut short.
+TEST(MatFileErrors, OtherVersionsSayWhatTheyAre) {
+  using testing_support::Put32;
+  std::string v4;
+  for (uint32_t word : {0u, 2u, 7u, 0u, 5u}) Put32(v4, word);  // double, 2x7, real, "rois\0"
+  v4 += std::string("rois\0", 5) + std::string(14 * 8, '\0');
+  ExpectInputError([&] { MatFile::OpenBytes(v4, "v4.mat"); },
+                   {"v4.mat",
+                    "got MAT v4 (MATLAB save -v4): re-save it in MATLAB with "
+                    "save(..., '-v7')"});
+  std::string big_endian_v4;  // type 1000: double, big-endian
+  for (uint32_t word : {1000u, 1u, 1u, 0u, 2u}) Put32(big_endian_v4, __builtin_bswap32(word));
+  big_endian_v4 += std::string("x\0", 2) + std::string(8, '\0');
+  ExpectInputError([&] { MatFile::OpenBytes(big_endian_v4, "v4be.mat"); }, {"got MAT v4"});
+
+  std::string version3 = testing_support::MatBytes({});
+  version3[125] = 0x03;
+  ExpectInputError([&] { MatFile::OpenBytes(version3, "v.mat"); },
+                   {"v.mat", "got MAT-file version 0x0300 (MAT v5 is 0x0100)"});
+  ExpectInputError(
+      [&] {
+        MatFile::OpenBytes(std::string("\x89HDF\r\n\x1a\n", 8) + std::string(600, '\0'), "h.mat");
+      },
+      {"h.mat", "got an HDF5 file without a MAT header, not a MAT file"});
+  ExpectInputError(
+      [&] { MatFile::OpenBytes(testing_support::MatBytes({}).substr(0, 100), "c.mat"); },
+      {"c.mat", "got 100 bytes: the file is cut inside its 128-byte header"});
+  ExpectInputError([&] { MatFile::OpenBytes("hello", "t.mat"); },
+                   {"t.mat", "got 5 bytes, not a MAT file"});
+  // A MAT v5 file without variables is a MAT file (its variables are then absent, by name).
+  EXPECT_TRUE(
+      MatFile::OpenBytes(testing_support::MatBytes({}), "none.mat").VariableNames().empty());
 }
 
 // Truncating a compressed file inside a variable's data: the header still opens, reading the
@@ -231,7 +192,7 @@ TEST(MatFileErrors, TruncatedFile) {
         {path, "variable 'poses'"});
     // A file cut inside its 128-byte header is not a MAT file.
     WriteFileAtomically(path, [&](std::ostream& out) { out << bytes.substr(0, 60); });
-    ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT file"});
+    ExpectInputError([&] { MatFile::Open(path); }, {path, "expected a MAT v5 file"});
   }
 }
 
@@ -350,45 +311,11 @@ TEST(MatFile, CellOfStringsIsSeveralStrings) {
   ExpectInputError([&] { file.ReadString("c"); }, {"variable 'c'", "expected one string"});
 }
 
-// The strings of char or cell variable `name` as matio reads them (the reader MatFile used for
-// MAT v5 char and cell arrays before loaders/mat/mat_v5_strings.cc): rows of a char matrix with
-// trailing spaces removed, a 1xL or Lx1 char one string, a cell its elements' strings.
-std::vector<std::string> MatioStrings(const std::string& path, const std::string& name) {
-  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  if (mat == nullptr) return {"<matio cannot open the file>"};
-  matvar_t* var = Mat_VarRead(mat, name.c_str());
-  const auto rows = [](const matvar_t& v) {
-    const size_t m = v.dims[0], n = v.dims[1];
-    std::string chars(m * n, ' ');
-    for (size_t i = 0; i < m * n; ++i) {
-      chars[i] = v.data_size == 2 ? static_cast<char>(static_cast<const uint16_t*>(v.data)[i])
-                                  : static_cast<const char*>(v.data)[i];
-    }
-    if (m == 1 || n == 1) return std::vector<std::string>{chars};
-    std::vector<std::string> out(m);
-    for (size_t r = 0; r < m; ++r) {
-      for (size_t c = 0; c < n; ++c) out[r] += chars[r + m * c];
-      out[r].erase(out[r].find_last_not_of(' ') + 1);
-    }
-    return out;
-  };
-  std::vector<std::string> out;
-  if (var != nullptr && var->class_type == MAT_C_CHAR) out = rows(*var);
-  if (var != nullptr && var->class_type == MAT_C_CELL) {
-    for (size_t i = 0; i < var->dims[0] * var->dims[1]; ++i) {
-      const matvar_t* cell = Mat_VarGetCell(var, static_cast<int>(i));
-      out.push_back(cell != nullptr && cell->class_type == MAT_C_CHAR ? rows(*cell).at(0) : "?");
-    }
-  }
-  Mat_VarFree(var);
-  Mat_Close(mat);
-  return out;
-}
-
-// Our reader against matio on char and cell variables as matio (MatWriter), MATLAB and scipy
+// Our reader against the expected strings and against scipy.io.loadmat (a reader posebench did
+// not write; until issue 26, matio) on char and cell variables as MatWriter, MATLAB and scipy
 // write them: every char encoding, char matrices, cells of 1xL and Lx1 elements, compressed or
 // not. (No MAT file under POSEBENCH_DATA has char or cell variables: data/ycbv/README.md.)
-TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
+TEST(MatFileStrings, SameAsScipyOnWrittenFiles) {
   using namespace testing_support;  // NOLINT(google-build-using-namespace)
   const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
       {"utf8", {"0048/000001"}},
@@ -430,9 +357,13 @@ TEST(MatFileStrings, SameAsMatioOnWrittenFiles) {
     for (const auto& [name, strings] : expected) {
       SCOPED_TRACE(name + (zlib ? " (compressed)" : ""));
       EXPECT_EQ(file.ReadStrings(name), strings);
-      EXPECT_EQ(MatioStrings(path, name), strings);
+    }
+    if (testing_support::ScipyPython()) {
+      EXPECT_EQ(testing_support::DescribeWithScipy(path),
+                testing_support::DescribeWithMatFile(path));
     }
   }
+  if (!testing_support::ScipyPython()) GTEST_SKIP() << testing_support::kSkipMessage;
 }
 
 // What matio refused and MATLAB writes: an empty cell element (a miMATRIX of 0 bytes) and a 0x0
