@@ -8,7 +8,7 @@
 #include "baselines/registry.h"
 #include "core/object_classes.h"
 #include "eval/method_spec.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/open_dataset.h"
 #include "synth/synth.h"
 #include "tests/cli_runner.h"

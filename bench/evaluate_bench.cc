@@ -22,7 +22,7 @@
 #include "core/test_data.h"
 #include "eval/evaluate.h"
 #include "loaders/dumps/result_dump.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/open_dataset.h"
 #include "metrics/model_index.h"
 

@@ -12,7 +12,7 @@
 
 #include "core/object_classes.h"
 #include "eval/results.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "tests/cli_runner.h"
 
 namespace posebench {

@@ -13,6 +13,7 @@
 #include "core/object_classes.h"
 #include "eval/results.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/open_dataset.h"
 #include "metrics/auc.h"
 #include "metrics/diameter.h"

@@ -11,7 +11,7 @@
 
 #include "eval/results.h"
 #include "loaders/dumps/bop_csv_dump.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/ycbv/ycbv_meta.h"
 #include "tests/cli_runner.h"
 

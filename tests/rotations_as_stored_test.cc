@@ -24,6 +24,7 @@
 #include "eval/evaluate.h"
 #include "eval/method_spec.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/open_dataset.h"
 
 namespace posebench {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/camera.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "tests/cli_runner.h"
 
 namespace posebench {

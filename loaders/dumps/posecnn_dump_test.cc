@@ -11,7 +11,7 @@
 #include "core/test_data.h"
 #include "loaders/dataset/dataset.h"
 #include "loaders/dumps/result_dump.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 
 namespace posebench {
 namespace {

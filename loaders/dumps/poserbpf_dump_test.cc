@@ -9,7 +9,7 @@
 #include "core/object_classes.h"
 #include "core/test_data.h"
 #include "loaders/dumps/result_dump.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 
 namespace posebench {
 namespace {

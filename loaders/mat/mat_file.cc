@@ -13,7 +13,7 @@
 namespace posebench {
 namespace {
 
-std::string VariableLocation(const std::string& name) { return fmt::format("variable '{}'", name); }
+using mat_v5::VariableLocation;
 
 bool IsNumeric(MatClass c) {
   return c != MatClass::kChar && c != MatClass::kCell && c != MatClass::kStruct &&

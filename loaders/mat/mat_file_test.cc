@@ -1,4 +1,5 @@
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 
 #include <cmath>
 #include <filesystem>

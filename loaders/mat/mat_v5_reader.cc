@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <optional>
 
 #include <fmt/format.h>
@@ -15,18 +16,6 @@
 #include "core/error.h"
 
 namespace posebench::mat_v5 {
-namespace detail {
-
-uint32_t Get32(const uint8_t* b, bool swap) {
-  uint32_t v;
-  std::memcpy(&v, b, 4);
-  return swap ? __builtin_bswap32(v) : v;
-}
-
-}  // namespace detail
-
-using namespace detail;  // NOLINT(google-build-using-namespace): this file defines it
-
 namespace {
 
 // Bytes of a compressed element inflated to read its array header (flags, dims, name: a few
@@ -35,96 +24,6 @@ constexpr size_t kHeaderProbe = 512;
 // Bytes read at once for headers and small variables: the small elements before and after a
 // -meta.mat's vertmap, or a whole result file, come with one pread.
 constexpr size_t kReadAhead = 16384;
-
-MatClass ClassFromCode(uint32_t code) {
-  switch (code) {
-    case 1:
-      return MatClass::kCell;
-    case 2:
-      return MatClass::kStruct;
-    case 4:
-      return MatClass::kChar;
-    case 6:
-      return MatClass::kDouble;
-    case 7:
-      return MatClass::kSingle;
-    case 8:
-      return MatClass::kInt8;
-    case 9:
-      return MatClass::kUint8;
-    case 10:
-      return MatClass::kInt16;
-    case 11:
-      return MatClass::kUint16;
-    case 12:
-      return MatClass::kInt32;
-    case 13:
-      return MatClass::kUint32;
-    case 14:
-      return MatClass::kInt64;
-    case 15:
-      return MatClass::kUint64;
-    default:
-      return MatClass::kOther;  // object, sparse, function, opaque
-  }
-}
-
-}  // namespace
-
-namespace detail {
-
-std::optional<SubElement> ReadSubElement(const uint8_t* m, size_t len, size_t pos, bool swap) {
-  if (pos + 8 > len) return std::nullopt;
-  SubElement e;
-  const uint32_t word = Get32(m + pos, swap);
-  if ((word >> 16) != 0) {  // small data element: type and size in one word, data in the next
-    e.type = word & 0xFFFF;
-    e.nbytes = word >> 16;
-    if (e.nbytes > 4) return std::nullopt;
-    e.data = pos + 4;
-    e.next = pos + 8;
-    return e;
-  }
-  e.type = word;
-  e.nbytes = Get32(m + pos + 4, swap);
-  e.data = pos + 8;
-  const uint64_t end = uint64_t{e.data} + e.nbytes;
-  if (end > len) return std::nullopt;
-  e.next = static_cast<size_t>(end + (8 - end % 8) % 8);
-  return e;
-}
-
-Parse ParseHeader(const uint8_t* m, size_t len, bool swap, Variable& v, size_t& real_part) {
-  if (len < 8) return Parse::kNeedMore;
-  if (Get32(m, swap) != kMiMatrix) return Parse::kCorrupt;
-  const auto flags = ReadSubElement(m, len, 8, swap);
-  if (!flags) return Parse::kNeedMore;
-  if (flags->type != kMiUint32 || flags->nbytes != 8) return Parse::kCorrupt;
-  const uint32_t flag_word = Get32(m + flags->data, swap);
-  v.mat_class = ClassFromCode(flag_word & 0xFF);
-  v.is_complex = ((flag_word >> 8) & 0x08) != 0;
-  const auto dims = ReadSubElement(m, len, flags->next, swap);
-  if (!dims) return Parse::kNeedMore;
-  if (dims->type != kMiInt32 || dims->nbytes < 8 || dims->nbytes % 4 != 0) return Parse::kCorrupt;
-  v.dims.clear();
-  for (uint32_t d = 0; d < dims->nbytes / 4; ++d) {
-    const auto value = static_cast<int32_t>(Get32(m + dims->data + 4 * d, swap));
-    if (value < 0) return Parse::kCorrupt;
-    v.dims.push_back(static_cast<size_t>(value));
-  }
-  const auto name = ReadSubElement(m, len, dims->next, swap);
-  if (!name) return Parse::kNeedMore;
-  if (name->type != kMiInt8 && name->type != kMiUint8 && name->type != kMiUtf8) {
-    return Parse::kCorrupt;
-  }
-  v.name.assign(reinterpret_cast<const char*>(m + name->data), name->nbytes);
-  real_part = name->next;
-  return Parse::kOk;
-}
-
-}  // namespace detail
-
-namespace {
 
 // This thread's zlib stream, reset for a new stream; nullptr (and the message) when zlib could
 // not set one up. One per thread instead of inflateInit and inflateEnd per call: each call would
@@ -207,27 +106,6 @@ bool InflateUpTo(const uint8_t* in, size_t in_size, size_t want, std::vector<uin
   return ok && (done == want || ended);
 }
 
-size_t DataTypeSize(uint32_t type) {
-  switch (type) {
-    case kMiInt8:
-    case kMiUint8:
-      return 1;
-    case kMiInt16:
-    case kMiUint16:
-      return 2;
-    case kMiInt32:
-    case kMiUint32:
-    case kMiSingle:
-      return 4;
-    case kMiDouble:
-    case kMiInt64:
-    case kMiUint64:
-      return 8;
-    default:
-      return 0;
-  }
-}
-
 template <typename T>
 void Convert(const uint8_t* p, size_t n, bool swap, double* out) {
   for (size_t i = 0; i < n; ++i) {
@@ -241,77 +119,6 @@ void Convert(const uint8_t* p, size_t n, bool swap, double* out) {
     }
     out[i] = static_cast<double>(v);
   }
-}
-
-std::string VariableLocation(const std::string& name) { return fmt::format("variable '{}'", name); }
-
-// The byte-order mark and version of a MAT v5 or v7.3 header (its first 128 bytes): bytes
-// 126-127 'IM' (a little-endian file) or 'MI' (big-endian: swap), version at bytes 124-125
-// (0x0100: MAT v5, 0x0200: MAT v7.3). nullopt without a mark.
-struct HeaderMark {
-  bool swap = false;
-  uint16_t version = 0;
-};
-std::optional<HeaderMark> ReadHeaderMark(const std::vector<uint8_t>& header) {
-  if (header.size() < 128) return std::nullopt;
-  HeaderMark mark;
-  mark.swap = header[126] == 'M' && header[127] == 'I';
-  if (!mark.swap && !(header[126] == 'I' && header[127] == 'M')) return std::nullopt;
-  mark.version = static_cast<uint16_t>(mark.swap ? header[124] << 8 | header[125]
-                                                 : header[125] << 8 | header[124]);
-  return mark;
-}
-
-// Whether `head` starts like a MAT v4 file (MATLAB `save -v4`; "MAT-File Format", MAT-File
-// Version 4): a 20-byte header of type, mrows, ncols, imagf, namlen, the type's decimal digits
-// M O P T saying M = 0 (little-endian) or 1 (big-endian), O = 0, P = 0..5, T = 0..2, then a
-// NUL-terminated name. A guess for the message only: such a file is refused either way.
-bool LooksLikeMat4(const std::vector<uint8_t>& head, uint64_t size) {
-  if (head.size() < 20) return false;
-  for (const bool big : {false, true}) {
-    const auto word = [&](size_t at) {
-      uint32_t v = Get32(head.data() + at, false);
-      return big ? __builtin_bswap32(v) : v;
-    };
-    const uint32_t type = word(0);
-    if (type > 1052 || type / 1000 != (big ? 1u : 0u) || type / 100 % 10 != 0 ||
-        type / 10 % 10 > 5 || type % 10 > 2 || word(12) > 1) {
-      continue;
-    }
-    const uint32_t name_length = word(16);
-    if (name_length == 0 || name_length > 64 || 20 + uint64_t{name_length} > size) continue;
-    if (20 + name_length <= head.size() && head[19 + name_length] != 0) continue;
-    return true;
-  }
-  return false;
-}
-
-// What a file that is not MAT v5 is instead (its first 128 bytes, its 8 bytes at offset 512,
-// its size), for the refusal: "MAT v7.3 (HDF5): re-save it ...".
-std::string NotMatV5(const std::vector<uint8_t>& header, const std::vector<uint8_t>& at_512,
-                     uint64_t size) {
-  static constexpr char kResave[] = "re-save it in MATLAB with save(..., '-v7')";
-  static constexpr uint8_t kHdf5[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1A, '\n'};
-  const auto starts = [](const std::vector<uint8_t>& bytes, const void* what, size_t n) {
-    return bytes.size() >= n && std::memcmp(bytes.data(), what, n) == 0;
-  };
-  if (size == 0) return "an empty file";
-  if (starts(header, kHdf5, 8)) return "an HDF5 file without a MAT header, not a MAT file";
-  if (const std::optional<HeaderMark> mark = ReadHeaderMark(header)) {
-    if (mark->version == 0x0200 || starts(at_512, kHdf5, 8)) {
-      return fmt::format("MAT v7.3 (HDF5, MATLAB save -v7.3): {}", kResave);
-    }
-    return fmt::format("MAT-file version 0x{:04X} (MAT v5 is 0x0100)", mark->version);
-  }
-  if (starts(header, "MATLAB", 6) && header.size() < 128) {
-    return fmt::format("{} bytes: the file is cut inside its 128-byte header", size);
-  }
-  if (LooksLikeMat4(header, size)) return fmt::format("MAT v4 (MATLAB save -v4): {}", kResave);
-  if (header.size() < 128) {
-    return fmt::format("{} bytes, not a MAT file (a MAT v5 file starts with a 128-byte header)",
-                       size);
-  }
-  return "a file that is not a MAT file (bytes 126-127 of its header are not 'IM' or 'MI')";
 }
 
 }  // namespace
@@ -409,53 +216,50 @@ std::unique_ptr<File> File::OpenBytes(std::string_view bytes, const std::string&
 void File::ReadElementTable() {
   const std::vector<uint8_t> header = ReadBytes(0, 128);
   const std::optional<HeaderMark> mark = ReadHeaderMark(header);
-  if (!mark || mark->version != 0x0100) {
+  if (!mark || mark->version != kVersion5) {
     throw InputError(path_, "",
                      "expected a MAT v5 file (MATLAB save -v7 or -v6, scipy.io.savemat), got " +
-                         NotMatV5(header, ReadBytes(512, 8), size_));
+                         DescribeNotMatV5(header, ReadBytes(512, 8), size_));
   }
   swap_ = mark->swap;
-  const std::string& path = path_;
-  const bool swap = swap_;
-  const uint64_t size = size_;
   uint64_t offset = 128;
-  for (size_t element = 1; offset < size; ++element) {
+  for (size_t element = 1; offset < size_; ++element) {
     // One pread for the tag and the start of the element, enough for its array header.
     size_t probe = kHeaderProbe;
     std::vector<uint8_t> chunk =
-        ReadBytes(offset, static_cast<size_t>(std::min<uint64_t>(size - offset, 8 + probe)));
+        ReadBytes(offset, static_cast<size_t>(std::min<uint64_t>(size_ - offset, 8 + probe)));
     const std::string unknown =
         fmt::format("element {} (cut inside its header, so its name is unknown)", element);
     if (chunk.size() < 8) {
-      throw InputError(path, unknown,
+      throw InputError(path_, unknown,
                        fmt::format("expected a complete MAT file, but it is truncated: the "
                                    "element starts at byte {} and needs at least its 8-byte tag, "
                                    "the file has {} bytes",
-                                   offset, size));
+                                   offset, size_));
     }
     Variable v;
     v.offset = offset;
-    v.type = Get32(chunk.data(), swap);
-    v.nbytes = Get32(chunk.data() + 4, swap);
+    v.type = Get32(chunk.data(), swap_);
+    v.nbytes = Get32(chunk.data() + 4, swap_);
     uint64_t end = offset + 8 + v.nbytes;
     // Padding to 8 bytes counts from the element's own start (one that follows an unpadded
     // miCOMPRESSED element need not start at a multiple of 8).
     if (v.type != kMiCompressed) end += (8 - v.nbytes % 8) % 8;
     // The last uncompressed element may lack its padding.
-    const bool fits = end <= size + (v.type != kMiCompressed ? 7 : 0);
-    const uint64_t present = std::min<uint64_t>(v.nbytes, size - offset - 8);
+    const bool fits = end <= size_ + (v.type != kMiCompressed ? 7 : 0);
+    const uint64_t present = std::min<uint64_t>(v.nbytes, size_ - offset - 8);
     Parse parse = Parse::kCorrupt;
     std::string zlib_message;
     if (v.type == kMiMatrix || v.type == kMiCompressed) {
       while (true) {
         size_t real_part = 0;
         if (v.type == kMiMatrix) {
-          parse = ParseHeader(chunk.data(), chunk.size(), swap, v, real_part);
+          parse = ParseHeader(chunk.data(), chunk.size(), swap_, v, real_part);
         } else {
           std::vector<uint8_t> out(probe);
           const auto n =
               Inflate(chunk.data() + 8, chunk.size() - 8, out.data(), out.size(), &zlib_message);
-          parse = n ? ParseHeader(out.data(), *n, swap, v, real_part) : Parse::kCorrupt;
+          parse = n ? ParseHeader(out.data(), *n, swap_, v, real_part) : Parse::kCorrupt;
         }
         if (parse != Parse::kNeedMore || chunk.size() - 8 >= present) break;
         probe *= 8;
@@ -465,14 +269,14 @@ void File::ReadElementTable() {
     const std::string where = parse == Parse::kOk ? VariableLocation(v.name) : unknown;
     if (!fits) {
       throw InputError(
-          path, where,
+          path_, where,
           fmt::format("expected a complete MAT file, but it is truncated: the element starts at "
                       "byte {} and declares {} bytes (ending at byte {}), the file has {} bytes",
-                      offset, v.nbytes, end, size));
+                      offset, v.nbytes, end, size_));
     }
     if (v.type == kMiMatrix || v.type == kMiCompressed) {
       if (parse != Parse::kOk) {
-        throw InputError(path, fmt::format("element {}", element),
+        throw InputError(path_, fmt::format("element {}", element),
                          fmt::format("expected a MATLAB array header (flags, dimensions, name), "
                                      "but it is corrupt{}",
                                      zlib_message.empty() ? "" : " (" + zlib_message + ")"));
@@ -528,10 +332,8 @@ std::vector<double> File::ReadReal(const Variable& variable) const {
     throw InputError(path_, VariableLocation(variable.name),
                      "cannot read its data (corrupt file): bad array header");
   }
-  size_t numel = 1;
-  bool overflow = false;
-  for (size_t d : header.dims) overflow = overflow || __builtin_mul_overflow(numel, d, &numel);
-  if (overflow) {
+  const size_t numel = Product(header.dims);
+  if (numel == std::numeric_limits<size_t>::max()) {
     throw InputError(path_, VariableLocation(variable.name),
                      "cannot read its data (corrupt file): its dimensions overflow");
   }

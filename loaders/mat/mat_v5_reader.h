@@ -15,33 +15,18 @@
 // headers it had not checked against their bytes (docs/reliability.md, the fuzz findings), and
 // linking it loads HDF5 and 30 more shared libraries into every process.
 //
-// Format: "MAT-File Format", The MathWorks (matfile_format.pdf): a 128-byte header (bytes
-// 126-127 'IM' for little-endian files), then elements of an 8-byte tag (type, byte count) and
-// data padded to 8 bytes; miCOMPRESSED (15) elements hold one zlib-compressed miMATRIX (14)
-// and are not padded. A miMATRIX holds sub-elements: array flags, dimensions, name, real part,
-// (imaginary part). A sub-element of at most 4 bytes may use the "small data element" format.
+// The format: loaders/mat/mat_v5_format.h.
 #pragma once
 
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_v5_format.h"
 
 namespace posebench::mat_v5 {
-
-struct Variable {
-  std::string name;
-  MatClass mat_class = MatClass::kOther;
-  bool is_complex = false;
-  std::vector<size_t> dims;  // rank >= 2
-  uint64_t offset = 0;       // of the element's tag in the file
-  uint32_t type = 0;         // 14 (miMATRIX) or 15 (miCOMPRESSED)
-  uint32_t nbytes = 0;       // the tag's byte count
-};
 
 class File {
  public:
@@ -105,31 +90,4 @@ class File {
   std::vector<Variable> variables_;
 };
 
-// The element-level format, shared by mat_v5_reader.cc and mat_v5_strings.cc.
-namespace detail {
-
-inline constexpr uint32_t kMiInt8 = 1, kMiUint8 = 2, kMiInt16 = 3, kMiUint16 = 4, kMiInt32 = 5;
-inline constexpr uint32_t kMiUint32 = 6, kMiSingle = 7, kMiDouble = 9, kMiInt64 = 12;
-inline constexpr uint32_t kMiUint64 = 13, kMiMatrix = 14, kMiCompressed = 15, kMiUtf8 = 16;
-inline constexpr uint32_t kMiUtf16 = 17;
-
-uint32_t Get32(const uint8_t* b, bool swap);
-
-// A sub-element of a miMATRIX at m[pos]: its data type, byte count, where its data starts and
-// where the next sub-element starts (8-byte aligned from the start of the miMATRIX's tag).
-struct SubElement {
-  uint32_t type = 0;
-  uint32_t nbytes = 0;
-  size_t data = 0;
-  size_t next = 0;
-};
-// nullopt when the sub-element's tag or data runs past `len`.
-std::optional<SubElement> ReadSubElement(const uint8_t* m, size_t len, size_t pos, bool swap);
-
-enum class Parse { kOk, kNeedMore, kCorrupt };
-// The array header of the miMATRIX whose tag is at m[0] and whose bytes end at m[len]: class,
-// dims, name; `real_part` = where the sub-element after the name starts.
-Parse ParseHeader(const uint8_t* m, size_t len, bool swap, Variable& v, size_t& real_part);
-
-}  // namespace detail
 }  // namespace posebench::mat_v5

@@ -22,20 +22,6 @@
 namespace posebench::mat_v5 {
 namespace {
 
-using detail::Get32;
-using detail::Parse;
-using detail::ParseHeader;
-using detail::ReadSubElement;
-
-// Saturates at SIZE_MAX instead of wrapping (a hostile header's dimensions).
-size_t Product(const std::vector<size_t>& dims) {
-  size_t n = 1;
-  for (size_t d : dims) {
-    if (__builtin_mul_overflow(n, d, &n)) return SIZE_MAX;
-  }
-  return n;
-}
-
 // Why an array is not read as strings: not text (the caller's "expected ..." message), or a
 // corrupt element (its own message).
 struct Refusal {
@@ -71,14 +57,14 @@ std::vector<std::string> CharRows(const uint8_t* m, size_t len, bool swap, const
     }
     size_t unit = 0;
     switch (data->type) {
-      case detail::kMiUtf8:
-      case detail::kMiUint8:
-      case detail::kMiInt8:
+      case kMiUtf8:
+      case kMiUint8:
+      case kMiInt8:
         unit = 1;
         break;
-      case detail::kMiUint16:
-      case detail::kMiInt16:
-      case detail::kMiUtf16:
+      case kMiUint16:
+      case kMiInt16:
+      case kMiUtf16:
         unit = 2;
         break;
       default:
@@ -123,7 +109,7 @@ std::vector<std::string> CharRows(const uint8_t* m, size_t len, bool swap, const
 }  // namespace
 
 std::vector<std::string> File::ReadStrings(const Variable& variable) const {
-  const std::string where = fmt::format("variable '{}'", variable.name);
+  const std::string where = VariableLocation(variable.name);
   const auto corrupt = [&](const std::string& what) {
     return InputError(path_, where, "cannot read its data (corrupt file): " + what);
   };
@@ -168,7 +154,7 @@ std::vector<std::string> File::ReadStrings(const Variable& variable) const {
     if (len - pos < 8) throw corrupt(cell + " is cut off by the end of the cell");
     const uint32_t type = Get32(m + pos, swap_);
     const uint32_t nbytes = Get32(m + pos + 4, swap_);
-    if (type != detail::kMiMatrix) {
+    if (type != kMiMatrix) {
       throw corrupt(
           fmt::format("{} is not a MATLAB array (data type {}, expected 14)", cell, type));
     }

@@ -1,4 +1,4 @@
-// MatWriter (loaders/mat/mat_file.h): MAT v5 files, written by posebench itself.
+// MatWriter (loaders/mat/mat_writer.h): MAT v5 files, written by posebench itself.
 //
 // Format ("MAT-File Format", The MathWorks, matfile_format.pdf, "Level 5 MAT-File Format"): a
 // 128-byte header (116 bytes of text, an 8-byte subsystem data offset, all zeros: none; version
@@ -15,6 +15,8 @@
 // counted 8 bytes too long). Char data is miUTF8, one byte per (ASCII) character.
 //
 // The file is "<path>.tmp-<pid>" until Close() renames it onto `path` (STYLE.md, Errors).
+#include "loaders/mat/mat_writer.h"
+
 #include <unistd.h>
 #include <zlib.h>
 
@@ -36,25 +38,15 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "loaders/mat/mat_file.h"
-#include "loaders/mat/mat_v5_reader.h"
+#include "loaders/mat/mat_v5_format.h"
 
 namespace posebench {
+namespace mat_v5 {
 namespace {
 
 // Values are written as they are in memory, and the header says little-endian.
 static_assert(std::endian::native == std::endian::little,
               "MatWriter writes the host's bytes into a little-endian ('IM') MAT file");
-
-using mat_v5::detail::kMiCompressed;
-using mat_v5::detail::kMiInt32;
-using mat_v5::detail::kMiInt8;
-using mat_v5::detail::kMiMatrix;
-using mat_v5::detail::kMiUint32;
-
-// MATLAB array classes (Table 1-3): the low byte of the array flags.
-constexpr uint32_t kCellClass = 1, kCharClass = 4, kDoubleClass = 6, kSingleClass = 7;
-constexpr uint32_t kUint8Class = 9, kUint16Class = 11, kInt32Class = 12;
 
 void Append32(std::string& out, uint32_t value) {
   char bytes[4];
@@ -125,8 +117,8 @@ std::string CharMatrix(const std::string& name, std::string_view text) {
                                   [](char c) { return static_cast<unsigned char>(c) < 128; }),
                       fmt::format("MAT variable '{}': the text is not ASCII", name));
   std::string chars;
-  AppendElement(chars, mat_v5::detail::kMiUtf8, text.data(), text.size());
-  return Matrix(kCharClass, {1, text.size()}, name, chars);
+  AppendElement(chars, kMiUtf8, text.data(), text.size());
+  return Matrix(kMxChar, {1, text.size()}, name, chars);
 }
 
 bool ValidMatlabName(const std::string& name) {
@@ -135,14 +127,6 @@ bool ValidMatlabName(const std::string& name) {
   return std::all_of(name.begin(), name.end(), [](char ch) {
     return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
   });
-}
-
-size_t Product(const std::vector<size_t>& dims) {
-  size_t n = 1;
-  for (size_t d : dims) {
-    POSEBENCH_CHECK(!__builtin_mul_overflow(n, d, &n));
-  }
-  return n;
 }
 
 template <typename T>
@@ -159,6 +143,7 @@ std::vector<T> RoundTo(std::span<const double> values, const std::string& name) 
 }
 
 }  // namespace
+}  // namespace mat_v5
 
 struct MatWriter::Impl {
   std::string path;
@@ -179,12 +164,13 @@ struct MatWriter::Impl {
   // rank 1 {n} becomes 1 x n.
   std::vector<size_t> Begin(const std::string& name, std::vector<size_t> dims, size_t count) {
     POSEBENCH_CHECK_MSG(open, "MatWriter used after Close(): " + path);
-    POSEBENCH_CHECK_MSG(ValidMatlabName(name), "not a MATLAB variable name: '" + name + "'");
+    POSEBENCH_CHECK_MSG(mat_v5::ValidMatlabName(name),
+                        "not a MATLAB variable name: '" + name + "'");
     POSEBENCH_CHECK_MSG(names.insert(name).second, "duplicate MAT variable '" + name + "'");
     if (dims.size() == 1) dims.insert(dims.begin(), 1);
     POSEBENCH_CHECK_MSG(dims.size() >= 2, "MAT variable '" + name + "' needs dims");
     POSEBENCH_CHECK_MSG(
-        Product(dims) == count,
+        mat_v5::Product(dims) == count,
         fmt::format("MAT variable '{}': {} values for dims {}", name, count, JoinDims(dims)));
     return dims;
   }
@@ -194,12 +180,12 @@ struct MatWriter::Impl {
                   std::span<const T> column_major, std::vector<size_t> dims) {
     dims = Begin(name, std::move(dims), column_major.size());
     std::string real_part;
-    AppendElement(real_part, data_type, column_major.data(), column_major.size_bytes());
-    Write(Matrix(mat_class, dims, name, real_part));
+    mat_v5::AppendElement(real_part, data_type, column_major.data(), column_major.size_bytes());
+    Write(mat_v5::Matrix(mat_class, dims, name, real_part));
   }
 
   void Write(const std::string& element) {
-    const std::string bytes = compress ? Compressed(element) : element;
+    const std::string bytes = compress ? mat_v5::Compressed(element) : element;
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (!out) {
       throw InputError(path, "", "cannot write the MAT file (disk full?)");
@@ -236,23 +222,23 @@ MatWriter MatWriter::Create(const std::string& path, MatCompression compression)
 
 void MatWriter::WriteDouble(const std::string& name, std::span<const double> column_major,
                             std::vector<size_t> dims) {
-  impl_->AddNumeric(name, kDoubleClass, mat_v5::detail::kMiDouble, column_major, std::move(dims));
+  impl_->AddNumeric(name, mat_v5::kMxDouble, mat_v5::kMiDouble, column_major, std::move(dims));
 }
 void MatWriter::WriteSingle(const std::string& name, std::span<const float> column_major,
                             std::vector<size_t> dims) {
-  impl_->AddNumeric(name, kSingleClass, mat_v5::detail::kMiSingle, column_major, std::move(dims));
+  impl_->AddNumeric(name, mat_v5::kMxSingle, mat_v5::kMiSingle, column_major, std::move(dims));
 }
 void MatWriter::WriteInt32(const std::string& name, std::span<const int32_t> column_major,
                            std::vector<size_t> dims) {
-  impl_->AddNumeric(name, kInt32Class, kMiInt32, column_major, std::move(dims));
+  impl_->AddNumeric(name, mat_v5::kMxInt32, mat_v5::kMiInt32, column_major, std::move(dims));
 }
 void MatWriter::WriteUint8(const std::string& name, std::span<const uint8_t> column_major,
                            std::vector<size_t> dims) {
-  impl_->AddNumeric(name, kUint8Class, mat_v5::detail::kMiUint8, column_major, std::move(dims));
+  impl_->AddNumeric(name, mat_v5::kMxUint8, mat_v5::kMiUint8, column_major, std::move(dims));
 }
 void MatWriter::WriteUint16(const std::string& name, std::span<const uint16_t> column_major,
                             std::vector<size_t> dims) {
-  impl_->AddNumeric(name, kUint16Class, mat_v5::detail::kMiUint16, column_major, std::move(dims));
+  impl_->AddNumeric(name, mat_v5::kMxUint16, mat_v5::kMiUint16, column_major, std::move(dims));
 }
 
 void MatWriter::WriteNumeric(const std::string& name, MatClass mat_class,
@@ -268,13 +254,13 @@ void MatWriter::WriteNumeric(const std::string& name, MatClass mat_class,
       return;
     }
     case MatClass::kInt32:
-      WriteInt32(name, RoundTo<int32_t>(column_major, name), std::move(dims));
+      WriteInt32(name, mat_v5::RoundTo<int32_t>(column_major, name), std::move(dims));
       return;
     case MatClass::kUint8:
-      WriteUint8(name, RoundTo<uint8_t>(column_major, name), std::move(dims));
+      WriteUint8(name, mat_v5::RoundTo<uint8_t>(column_major, name), std::move(dims));
       return;
     case MatClass::kUint16:
-      WriteUint16(name, RoundTo<uint16_t>(column_major, name), std::move(dims));
+      WriteUint16(name, mat_v5::RoundTo<uint16_t>(column_major, name), std::move(dims));
       return;
     default:
       POSEBENCH_CHECK_MSG(false, std::string("MatWriter::WriteNumeric: unsupported class ") +
@@ -284,7 +270,7 @@ void MatWriter::WriteNumeric(const std::string& name, MatClass mat_class,
 
 void MatWriter::WriteString(const std::string& name, std::string_view text) {
   impl_->Begin(name, {1, text.size()}, text.size());
-  impl_->Write(CharMatrix(name, text));
+  impl_->Write(mat_v5::CharMatrix(name, text));
 }
 
 void MatWriter::WriteStringCell(const std::string& name, const std::vector<std::string>& texts,
@@ -292,8 +278,8 @@ void MatWriter::WriteStringCell(const std::string& name, const std::vector<std::
   if (dims.empty()) dims = {1, texts.size()};
   dims = impl_->Begin(name, std::move(dims), texts.size());
   std::string elements;
-  for (const std::string& text : texts) elements += CharMatrix("", text);
-  impl_->Write(Matrix(kCellClass, dims, name, elements));
+  for (const std::string& text : texts) elements += mat_v5::CharMatrix("", text);
+  impl_->Write(mat_v5::Matrix(mat_v5::kMxCell, dims, name, elements));
 }
 
 void MatWriter::Close() {

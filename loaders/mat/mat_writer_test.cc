@@ -15,6 +15,7 @@
 #include "core/test_data.h"
 #include "loaders/mat/mat_file.h"
 #include "loaders/mat/mat_scipy_testing.h"
+#include "loaders/mat/mat_writer.h"
 
 namespace posebench {
 namespace {

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/test_data.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/ycbv/ycbv_meta.h"
 
 namespace posebench {

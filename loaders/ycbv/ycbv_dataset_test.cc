@@ -11,7 +11,7 @@
 #include "core/input_error_testing.h"
 #include "core/test_data.h"
 #include "loaders/dataset/dataset.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/ycbv/box_file.h"
 
 namespace posebench {

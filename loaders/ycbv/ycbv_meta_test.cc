@@ -17,6 +17,7 @@
 #include "core/object_classes.h"
 #include "core/test_data.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/ycbv/box_file.h"
 
 namespace posebench {
