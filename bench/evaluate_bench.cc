@@ -21,7 +21,7 @@
 #include "core/parallel.h"
 #include "eval/evaluate.h"
 #include "loaders/dumps/result_dump.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/open_dataset.h"
 #include "metrics/model_index.h"
 #include "tests/support/test_data.h"

@@ -9,6 +9,7 @@
 
 #include "core/camera.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "tests/support/cli_runner_testing.h"
 
 namespace posebench {

@@ -6,6 +6,7 @@
 #include "loaders/dataset/dataset.h"
 #include "loaders/dumps/result_dump.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "tests/support/test_data.h"
 
 namespace posebench {

@@ -10,6 +10,7 @@
 #include "loaders/dataset/dataset.h"
 #include "loaders/dumps/result_dump.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "tests/support/input_error_testing.h"
 #include "tests/support/test_data.h"
 

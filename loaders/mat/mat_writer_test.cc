@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "tests/support/input_error_testing.h"
 #include "tests/support/mat_scipy_testing.h"
 #include "tests/support/test_data.h"

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/ycbv/ycbv_meta.h"
 #include "tests/support/test_data.h"
 

@@ -9,7 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "loaders/dataset/dataset.h"
-#include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/ycbv/box_file.h"
 #include "tests/support/input_error_testing.h"
 #include "tests/support/test_data.h"

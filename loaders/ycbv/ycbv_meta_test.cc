@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/object_classes.h"
 #include "loaders/mat/mat_file.h"
+#include "loaders/mat/mat_writer.h"
 #include "loaders/ycbv/box_file.h"
 #include "tests/support/input_error_testing.h"
 #include "tests/support/test_data.h"
