@@ -73,6 +73,15 @@ if(POSEBENCH_BUILD_TESTS)
       -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md
       -P ${PROJECT_SOURCE_DIR}/tests/architecture/check_architecture.cmake)
   set_tests_properties(architecture_test PROPERTIES LABELS e2e)
+  # posebench (and the Python module's light part) load no OpenCV, image codec or HDF5 library.
+  set(posebench_start_files $<TARGET_FILE:posebench>)
+  if(TARGET posebench_python)
+    list(APPEND posebench_start_files $<TARGET_FILE:posebench_python>)
+  endif()
+  add_test(NAME start_libraries_test
+    COMMAND ${CMAKE_COMMAND} "-DFILES=${posebench_start_files}"
+      -P ${PROJECT_SOURCE_DIR}/tests/architecture/check_start_libraries.cmake)
+  set_tests_properties(start_libraries_test PROPERTIES LABELS e2e)
 endif()
 # The installed package, used by a consumer project (tests/package/): installs this build tree
 # into a temporary prefix, builds and runs tests/package/consumer.cc against it.

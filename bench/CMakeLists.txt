@@ -44,3 +44,11 @@ add_custom_target(features_bench_vgg16 DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/vgg16
 posebench_bench(bootstrap_bench
   SRCS bootstrap_bench.cc
   DEPS posebench_eval posebench_loaders posebench_core)
+
+# Process start-up of the two binaries against /bin/true (docs/performance.md, "Start-up").
+posebench_bench(startup_bench
+  SRCS startup_bench.cc
+  DEPS posebench_core)
+target_compile_definitions(startup_bench PRIVATE POSEBENCH_BIN="$<TARGET_FILE:posebench>"
+  POSEBENCH_VISION_BIN="$<TARGET_FILE:posebench_vision>")
+add_dependencies(startup_bench posebench)

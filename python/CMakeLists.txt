@@ -30,15 +30,28 @@ message(STATUS "Python module posebench: built for ${Python3_EXECUTABLE} "
 
 # NO_EXTRAS: no link-time optimisation (a longer link; the time is spent in the libraries,
 # which are not LTO-built).
+# Two extension modules: posebench (metrics, results, evaluate, gate, Dataset; no OpenCV, so
+# `import posebench` is fast) and _posebench_vision (synth, predictors, predict), which posebench
+# imports on the first use of one of those names (module.cc).
 pybind11_add_module(posebench_python MODULE NO_EXTRAS
-  module.cc arrays.cc models.cc metrics_bindings.cc results_bindings.cc data_bindings.cc)
+  module.cc json_bridge.cc arrays.cc models.cc estimate_arrays.cc metrics_bindings.cc
+  results_bindings.cc data_bindings.cc)
 set_target_properties(posebench_python PROPERTIES OUTPUT_NAME posebench
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_options(posebench_python PRIVATE ${POSEBENCH_WARNINGS})
 posebench_architecture_target(posebench_python)
-target_link_libraries(posebench_python PRIVATE posebench_gate
-  posebench_synth posebench_baselines posebench_eval posebench_loaders posebench_metrics
-  posebench_core nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(posebench_python PRIVATE posebench_gate posebench_eval posebench_loaders
+  posebench_metrics posebench_core nlohmann_json::nlohmann_json fmt::fmt)
+
+pybind11_add_module(posebench_python_vision MODULE NO_EXTRAS
+  vision_module.cc vision_bindings.cc estimate_arrays.cc)
+set_target_properties(posebench_python_vision PROPERTIES OUTPUT_NAME _posebench_vision
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_options(posebench_python_vision PRIVATE ${POSEBENCH_WARNINGS})
+posebench_architecture_target(posebench_python_vision)
+target_link_libraries(posebench_python_vision PRIVATE posebench_synth posebench_baselines
+  posebench_loaders posebench_core fmt::fmt)
+add_dependencies(posebench_python posebench_python_vision)
 
 # Debian's interpreter reads <prefix>/lib/python3.X/dist-packages for the prefix /usr/local;
 # other builds read lib/python3.X/site-packages.
@@ -48,7 +61,7 @@ if(Python3_SITEARCH MATCHES "dist-packages")
 endif()
 set(POSEBENCH_PYTHON_INSTALL_DIR "${posebench_python_dir}" CACHE STRING
   "where cmake --install puts the Python module, relative to the prefix")
-install(TARGETS posebench_python LIBRARY DESTINATION ${POSEBENCH_PYTHON_INSTALL_DIR})
+install(TARGETS posebench_python posebench_python_vision LIBRARY DESTINATION ${POSEBENCH_PYTHON_INSTALL_DIR})
 
 if(NOT POSEBENCH_BUILD_TESTS)
   return()

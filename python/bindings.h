@@ -11,7 +11,9 @@ namespace posebench::python {
 
 void BindMetrics(pybind11::module_& m);  // metrics_bindings.cc: Models, errors, AUC
 void BindResults(pybind11::module_& m);  // results_bindings.cc: evaluate, load_results, gate
-void BindData(pybind11::module_& m);     // data_bindings.cc: Dataset, synth, predictors
+void BindData(pybind11::module_& m);     // data_bindings.cc: Dataset
+// vision_bindings.cc: synth, predictors, predict (the extension _posebench_vision)
+void BindVision(pybind11::module_& m);
 
 // JSON text to Python objects and back, through Python's json module: generic, so every field
 // of a results file (new ones included) flows through unchanged. PythonToJson raises

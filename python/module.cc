@@ -1,6 +1,7 @@
 // The Python module `posebench` (docs/python.md). posebench::InputError and UsageError (the
 // CLI's exit code 2) become posebench.InputError, a ValueError, with the CLI's message.
 #include <exception>
+#include <string>
 
 #include <pybind11/pybind11.h>
 
@@ -12,19 +13,24 @@ namespace py = pybind11;
 
 namespace posebench::python {
 
-py::object JsonToPython(const std::string& text) {
-  return py::module_::import("json").attr("loads")(text);
+namespace {
+
+// The names the extension _posebench_vision (vision_bindings.cc) holds: it links OpenCV, the
+// synthetic dataset and the predictors, ~100 ms of shared libraries to load, so `import
+// posebench` leaves it until one of them is first used (PEP 562 module __getattr__).
+constexpr const char* kVisionNames[] = {"synth", "predictors", "predict"};
+
+py::object VisionAttribute(py::module_ self, const std::string& name) {
+  for (const char* vision : kVisionNames) {
+    if (name != vision) continue;
+    py::object value = py::module_::import("_posebench_vision").attr(vision);
+    self.attr(vision) = value;  // later uses find it without __getattr__
+    return value;
+  }
+  throw py::attribute_error("module 'posebench' has no attribute '" + name + "'");
 }
 
-std::string PythonToJson(const py::handle& value, const std::string& what) {
-  try {
-    return py::module_::import("json")
-        .attr("dumps")(value, py::arg("allow_nan") = false)
-        .cast<std::string>();
-  } catch (const py::error_already_set& e) {
-    throw InputError(what + ": not representable as JSON (" + e.what() + ")");
-  }
-}
+}  // namespace
 
 }  // namespace posebench::python
 
@@ -49,4 +55,15 @@ PYBIND11_MODULE(posebench, m) {
   posebench::python::BindMetrics(m);
   posebench::python::BindResults(m);
   posebench::python::BindData(m);
+  m.def(
+      "__getattr__",
+      [m](const std::string& name) { return posebench::python::VisionAttribute(m, name); },
+      py::arg("name"));
+  m.def("__dir__", [m]() {
+    py::list names = py::module_::import("builtins").attr("list")(m.attr("__dict__"));
+    for (const char* vision : posebench::python::kVisionNames) {
+      if (!m.attr("__dict__").contains(vision)) names.append(vision);
+    }
+    return names;
+  });
 }

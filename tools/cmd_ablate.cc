@@ -121,8 +121,7 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
 }
 
 Command AblateCommand() {
-  return {"ablate", "video-length ablation of a predictor (Table 4) with frame rates (Table 3)",
-          [](CLI::App& app) -> RunFunction {
+  return {"ablate", CommandSummary("ablate"), [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<AblateArgs>();
             AddPredictorRunOptions(app, args->run);
             app.add_option("--lengths", args->lengths,

@@ -59,8 +59,7 @@ int RunCompare(const CompareArgs& args) {
 }  // namespace
 
 Command CompareCommand() {
-  return {"compare", "per object, measured minus published AUCs (or --paired A,B)",
-          [](CLI::App& app) -> RunFunction {
+  return {"compare", CommandSummary("compare"), [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<CompareArgs>();
             AddResultsOption(app, args->results);
             app.add_option("--reference", args->reference,

@@ -186,8 +186,7 @@ int RunDemo(const DemoArgs& args) {
 }  // namespace
 
 Command DemoCommand() {
-  return {"demo", "run the whole suite on the built-in synthetic dataset",
-          [](CLI::App& app) -> RunFunction {
+  return {"demo", CommandSummary("demo"), [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<DemoArgs>();
             app.add_option("--out", args->out, "output folder (default demo-out)");
             app.add_option("--seed", args->seed, "seed of the synthetic dataset (default 1)");

@@ -77,8 +77,7 @@ void PrintSummary(const ResultsFile& results, std::ostream& out) {
 }  // namespace
 
 Command EvaluateCommand() {
-  return {"evaluate", "evaluate one or more methods' results against a dataset",
-          [](CLI::App& app) -> RunFunction {
+  return {"evaluate", CommandSummary("evaluate"), [](CLI::App& app) -> RunFunction {
             auto request = std::make_shared<EvaluateRequest>();
             auto out = std::make_shared<std::string>();
             auto quiet = std::make_shared<bool>(false);

@@ -115,9 +115,7 @@ int RunFeatures(const FeaturesArgs& args) {
 
 Command FeaturesCommand() {
   return {
-      "features",
-      "ROI features of each object from an ONNX backbone (OpenCV dnn), as feature dumps",
-      [](CLI::App& app) -> RunFunction {
+      "features", CommandSummary("features"), [](CLI::App& app) -> RunFunction {
         auto args = std::make_shared<FeaturesArgs>();
         app.add_option("--dataset", args->dataset, "YCB-Video dataset root")->required();
         app.add_option("--backbone", args->backbone, "the backbone, MODEL.onnx")->required();

@@ -108,8 +108,7 @@ int RunGateCommand(const GateFlags& f) {
 }  // namespace
 
 Command GateCommand() {
-  return {"gate", "fail CI when accuracy regresses against a baseline results file",
-          [](CLI::App& app) -> RunFunction {
+  return {"gate", CommandSummary("gate"), [](CLI::App& app) -> RunFunction {
             auto f = std::make_shared<GateFlags>();
             const GateOptions defaults;
             f->max_drop = defaults.max_drop;

@@ -167,8 +167,7 @@ int RunMerge(const std::vector<std::string>& parts, const std::string& out, bool
 }  // namespace
 
 Command MergeCommand() {
-  return {"merge", "join the partial outputs of --shard i/n runs into the whole run's output",
-          [](CLI::App& app) -> RunFunction {
+  return {"merge", CommandSummary("merge"), [](CLI::App& app) -> RunFunction {
             auto parts = std::make_shared<std::vector<std::string>>();
             auto out = std::make_shared<std::string>();
             auto quiet = std::make_shared<bool>(false);

@@ -98,8 +98,7 @@ int RunPlot(const PlotArgs& args) {
 }  // namespace
 
 Command PlotCommand() {
-  return {"plot", "accuracy-threshold curves (SVG, PNG) from results files",
-          [](CLI::App& app) -> RunFunction {
+  return {"plot", CommandSummary("plot"), [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<PlotArgs>();
             AddResultsOption(app, args->results);
             app.add_option("--out", args->out, "output folder")->required();

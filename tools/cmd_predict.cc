@@ -70,8 +70,7 @@ int RunPredict(const PredictArgs& args) {
 }  // namespace
 
 Command PredictCommand() {
-  return {"predict", "run a predictor causally over the frames and write a BOP19 results CSV",
-          [](CLI::App& app) -> RunFunction {
+  return {"predict", CommandSummary("predict"), [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<PredictArgs>();
             AddPredictorRunOptions(app, args->run);
             app.add_option("--window", args->window,

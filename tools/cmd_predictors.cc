@@ -10,7 +10,7 @@
 namespace posebench::cli {
 
 Command PredictorsCommand() {
-  return {"predictors", "list the predictors with their options", [](CLI::App&) -> RunFunction {
+  return {"predictors", CommandSummary("predictors"), [](CLI::App&) -> RunFunction {
             return [] {
               for (const PredictorInfo& p : Predictors()) {
                 std::cout << fmt::format("{:<18} {}\n", p.name, p.description);

@@ -68,8 +68,7 @@ int RunReport(const ReportArgs& args) {
 }  // namespace
 
 Command ReportCommand() {
-  return {"report", "one self-contained HTML page: tables, plots and provenance",
-          [](CLI::App& app) -> RunFunction {
+  return {"report", CommandSummary("report"), [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<ReportArgs>();
             AddResultsOption(app, args->results);
             app.add_option("--out", args->out, "output folder (writes report.html)")->required();

@@ -15,8 +15,7 @@ namespace posebench::cli {
 
 Command SynthCommand() {
   return {
-      "synth", "write the built-in synthetic YCB-Video dataset and simulated methods",
-      [](CLI::App& app) -> RunFunction {
+      "synth", CommandSummary("synth"), [](CLI::App& app) -> RunFunction {
         struct Args {
           std::string out;
           std::string images = "none";

@@ -119,8 +119,7 @@ int RunTable(const TableArgs& args) {
 }  // namespace
 
 Command TableCommand() {
-  return {"table", "paper-style tables (objects, stats, ablation, framerate) from results files",
-          [](CLI::App& app) -> RunFunction {
+  return {"table", CommandSummary("table"), [](CLI::App& app) -> RunFunction {
             auto args = std::make_shared<TableArgs>();
             AddResultsOption(app, args->results, /*required=*/false);
             app.add_option("--kind", args->kind,

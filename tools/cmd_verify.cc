@@ -138,8 +138,7 @@ int RunVerify(const VerifyRequest& request) {
 }  // namespace
 
 Command VerifyCommand() {
-  return {"verify", "check a local YCB-Video copy against data_manifest.txt",
-          [](CLI::App& app) -> RunFunction {
+  return {"verify", CommandSummary("verify"), [](CLI::App& app) -> RunFunction {
             auto request = std::make_shared<VerifyRequest>();
             app.add_option("--dataset", request->dataset, "YCB-Video root (data/, models/, ...)")
                 ->required();

@@ -199,8 +199,7 @@ int RunVisualize(const VisualizeArgs& args) {
 
 Command VisualizeCommand() {
   return {
-      "visualize", "draw estimated and ground-truth poses on the frames (PNG and a grid)",
-      [](CLI::App& app) -> RunFunction {
+      "visualize", CommandSummary("visualize"), [](CLI::App& app) -> RunFunction {
         auto args = std::make_shared<VisualizeArgs>();
         app.add_option("--dataset", args->dataset, "dataset root (the one evaluated)")->required();
         AddLayoutOption(app, args->layout);

@@ -1,4 +1,5 @@
-// The posebench CLI: one binary, an explicit command table (tools/main.cc), one file per command.
+// The posebench CLI: an explicit command table (tools/main.cc, tools/command_list.h), one file
+// per command.
 // A command's Setup adds its options to its CLI11 subcommand and returns the function that runs
 // it; that function returns the exit code (0 ok, 1 gate regression / incomplete verify) and
 // throws InputError / UsageError for exit code 2.
@@ -8,6 +9,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "tools/command_list.h"
 
 namespace posebench::cli {
 

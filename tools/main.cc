@@ -2,9 +2,16 @@
 // Exit codes: 0 ok, 1 gate regression (or incomplete data for verify), 2 input or usage error,
 // 3 internal error, 130 interrupted (SIGINT or SIGTERM: nothing half-written is left,
 // docs/reliability.md).
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <system_error>
 #include <vector>
 
 #include <fmt/format.h>
@@ -23,20 +30,49 @@ std::string& MutableCommandLine() {
   return line;
 }
 
-// The command table: the order here is the order of `posebench help`.
+// The commands this binary runs (tools/command_list.h says which binary runs which; `posebench
+// help` lists all of them in its order). posebench-vision (POSEBENCH_CLI_VISION) runs every
+// command; posebench those that read no image and run no network, and hands the others to
+// posebench-vision.
 std::vector<Command> Commands() {
+#ifdef POSEBENCH_CLI_VISION
   return {EvaluateCommand(), MergeCommand(),      VerifyCommand(),  SynthCommand(),
           DemoCommand(),     TableCommand(),      CompareCommand(), PlotCommand(),
           ReportCommand(),   VisualizeCommand(),  GateCommand(),    PredictCommand(),
           AblateCommand(),   PredictorsCommand(), FeaturesCommand()};
+#else
+  return {EvaluateCommand(), VerifyCommand(), TableCommand(), CompareCommand(), GateCommand()};
+#endif
 }
 
-void PrintHelp(const std::vector<Command>& commands, std::ostream& out) {
+#ifndef POSEBENCH_CLI_VISION
+// Runs `posebench-vision` from this binary's folder in this process's place (execv keeps the
+// process id, so signals, exit codes and the parent's wait are the same), with the same
+// arguments: argv[0] stays what the user typed, for provenance.
+[[noreturn]] void RunInVisionBinary(char** argv, const char* command) {
+  std::error_code ec;
+  std::filesystem::path vision = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) vision = argv[0];
+  vision.replace_filename("posebench-vision");
+  std::cout.flush();
+  ::execv(vision.c_str(), argv);
+  const int error = errno;
+  std::cerr << fmt::format(
+      "posebench: internal error: cannot run {} (the command '{}' is in that binary, which is "
+      "installed beside posebench): {}\n",
+      vision.string(), command, std::strerror(error));
+  std::exit(3);
+}
+#endif
+
+void PrintHelp(std::ostream& out) {
   out << "posebench " << kVersion
       << " - exact, fast evaluation of 6D object pose estimation on YCB-Video\n\n"
          "usage: posebench COMMAND [options]   (posebench COMMAND --help for its options)\n\n"
          "commands:\n";
-  for (const Command& c : commands) out << fmt::format("  {:<10} {}\n", c.name, c.summary);
+  for (const CommandListing& c : CommandListings()) {
+    out << fmt::format("  {:<10} {}\n", c.name, c.summary);
+  }
   out << fmt::format("  {:<10} {}\n", "help", "show this list");
   out << fmt::format("  {:<10} {}\n", "version", "print the version");
   out << "\nexit codes: 0 ok, 1 regression (gate) or incomplete data (verify), 2 input or usage "
@@ -50,23 +86,31 @@ int Main(int argc, char** argv) {
       std::string(argv[1]) == "-h") {
     if (argc >= 3 && std::string(argv[1]) == "help") {
       // `posebench help COMMAND` is `posebench COMMAND --help`.
-      std::vector<char*> args = {argv[0], argv[2], const_cast<char*>("--help")};
+      // NULL-terminated, as execv needs when posebench-vision runs the command.
+      std::vector<char*> args = {argv[0], argv[2], const_cast<char*>("--help"), nullptr};
       return Main(3, args.data());
     }
-    PrintHelp(commands, std::cout);
+    PrintHelp(std::cout);
     return argc < 2 ? 2 : 0;
   }
   if (std::string(argv[1]) == "version" || std::string(argv[1]) == "--version") {
     std::cout << "posebench " << kVersion << "\n";
     return 0;
   }
-  std::vector<std::string> names = {"help", "version"};
-  for (const Command& c : commands) names.insert(names.end() - 2, c.name);
+  std::vector<std::string> names;
+  for (const CommandListing& c : CommandListings()) names.push_back(c.name);
+  names.insert(names.end(), {"help", "version"});
   if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
     std::cerr << "posebench: " << UnknownChoiceMessage("command", argv[1], names)
               << "\n(see posebench help)\n";
     return 2;
   }
+  const bool here = std::any_of(commands.begin(), commands.end(),
+                                [&](const Command& c) { return std::string(c.name) == argv[1]; });
+#ifndef POSEBENCH_CLI_VISION
+  if (!here) RunInVisionBinary(argv, argv[1]);
+#endif
+  POSEBENCH_CHECK(here);
   CLI::App app{"posebench", "posebench"};
   app.require_subcommand(1);
   std::vector<std::pair<CLI::App*, RunFunction>> runs;

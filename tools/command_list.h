@@ -1,0 +1,27 @@
+// Every command of the CLI, in the order of `posebench help`, with its one-line summary and the
+// binary that runs it. The commands that read no image and run no network (`vision` false) are
+// in `posebench` itself; the others are in `posebench-vision`, which links OpenCV, assimp's
+// renderer users and the predictors, and which `posebench` runs in its own place (execv: the
+// same process id, arguments and environment) when one of them is asked for. So `posebench
+// --version`, `evaluate`, `table`, `compare`, `gate` and `verify` start without loading OpenCV
+// (docs/performance.md, "Start-up"); docs/architecture.md has the picture.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+namespace posebench::cli {
+
+struct CommandListing {
+  const char* name;
+  const char* summary;
+  bool vision;  // run by posebench-vision
+};
+
+const std::vector<CommandListing>& CommandListings();
+// nullptr for a name that is no command.
+const CommandListing* FindCommandListing(std::string_view name);
+// The summary of a listed command (a broken invariant when `name` is not listed).
+const char* CommandSummary(std::string_view name);
+
+}  // namespace posebench::cli
