@@ -44,7 +44,7 @@ target_link_libraries(posebench_python PRIVATE posebench_gate posebench_eval pos
   posebench_metrics posebench_core nlohmann_json::nlohmann_json fmt::fmt)
 
 pybind11_add_module(posebench_python_vision MODULE NO_EXTRAS
-  vision_module.cc vision_bindings.cc estimate_arrays.cc)
+  vision_module.cc vision_bindings.cc json_bridge.cc estimate_arrays.cc)
 set_target_properties(posebench_python_vision PROPERTIES OUTPUT_NAME _posebench_vision
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_options(posebench_python_vision PRIVATE ${POSEBENCH_WARNINGS})

@@ -15,6 +15,10 @@ void BindData(pybind11::module_& m);     // data_bindings.cc: Dataset
 // vision_bindings.cc: synth, predictors, predict (the extension _posebench_vision)
 void BindVision(pybind11::module_& m);
 
+// posebench::InputError and UsageError (the CLI's exit code 2) raised from this extension module
+// become `exception_type` (posebench.InputError) with the CLI's message. Once per module.
+void TranslateErrorsTo(pybind11::object exception_type);
+
 // JSON text to Python objects and back, through Python's json module: generic, so every field
 // of a results file (new ones included) flows through unchanged. PythonToJson raises
 // posebench.InputError naming `what` for a value JSON cannot hold (NaN, inf, a non-string key).

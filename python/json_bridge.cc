@@ -1,5 +1,8 @@
-// JSON text to Python objects and back (python/bindings.h), for both extension modules.
+// JSON text to Python objects and back, and the translation of posebench's errors
+// (python/bindings.h), for both extension modules.
+#include <exception>
 #include <string>
+#include <utility>
 
 #include <pybind11/pybind11.h>
 
@@ -22,6 +25,22 @@ std::string PythonToJson(const py::handle& value, const std::string& what) {
   } catch (const py::error_already_set& e) {
     throw InputError(what + ": not representable as JSON (" + e.what() + ")");
   }
+}
+
+void TranslateErrorsTo(py::object exception_type) {
+  // A static of this module's copy of the file (the translator is a plain function pointer),
+  // never destroyed: a py::object must not be released after the interpreter has finalized.
+  static py::object* type = nullptr;
+  type = new py::object(std::move(exception_type));
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(type->ptr(), e.what());
+    } catch (const UsageError& e) {
+      PyErr_SetString(type->ptr(), e.what());
+    }
+  });
 }
 
 }  // namespace posebench::python

@@ -161,3 +161,44 @@ def test_real_models_from_dir_match_the_brute_force_reference():
     adds = models.adds(name, r, t + 0.005, r[::-1].copy(), t)
     _, expected, _, _, _ = reference_errors(points, r, t + 0.005, r[::-1], t, K)
     np.testing.assert_allclose(adds, expected, rtol=1e-12)
+
+
+def test_import_leaves_the_vision_module_until_first_use():
+    # `import posebench` loads no OpenCV: synth, predictors and predict are the extension
+    # _posebench_vision, imported on their first use (docs/python.md). A fresh interpreter, so
+    # that another test's use does not hide it.
+    import subprocess
+    import sys
+    code = (
+        "import sys, posebench\n"
+        "assert '_posebench_vision' not in sys.modules\n"
+        "assert 'predict' in dir(posebench)\n"
+        "names = [p['name'] for p in posebench.predictors()]\n"
+        "assert '_posebench_vision' in sys.modules and 'posecnn' in names\n"
+        "assert posebench.predictors is sys.modules['_posebench_vision'].predictors\n"
+        "try:\n"
+        "    posebench.synth('/nonexistent/x', scenes=0)\n"
+        "except posebench.InputError as e:\n"
+        "    assert 'num_scenes' in str(e)\n"
+        "else:\n"
+        "    raise SystemExit('no InputError')\n"
+        "try:\n"
+        "    posebench.no_such_name\n"
+        "except AttributeError as e:\n"
+        "    assert 'no_such_name' in str(e)\n"
+        "print('ok')\n")
+    env = dict(os.environ)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "ok"
+
+
+def test_import_maps_no_opencv_library():
+    import subprocess
+    import sys
+    code = ("import posebench\n"
+            "maps = open('/proc/self/maps').read()\n"
+            "print('opencv' in maps or 'hdf5' in maps)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"

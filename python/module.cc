@@ -43,15 +43,7 @@ PYBIND11_MODULE(posebench, m) {
   input_error.doc() =
       "Bad input (a file, a field, an array's shape or dtype): the CLI's message, which names "
       "the file and the line or field and what was expected. Subclasses ValueError.";
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const posebench::InputError& e) {
-      PyErr_SetString(input_error.ptr(), e.what());
-    } catch (const posebench::UsageError& e) {
-      PyErr_SetString(input_error.ptr(), e.what());
-    }
-  });
+  posebench::python::TranslateErrorsTo(input_error);
   posebench::python::BindMetrics(m);
   posebench::python::BindResults(m);
   posebench::python::BindData(m);
