@@ -146,4 +146,15 @@ ResultsFile LoadResults(const ResultsArg& arg) {
   return file;
 }
 
+void RequireInstances(const MethodResult& method, const std::string& source,
+                      const std::string& needed_by) {
+  const auto all = method.summary.rows.find(kAllObjects);
+  const bool has_instances = all != method.summary.rows.end() && all->second.n > 0;
+  if (method.instances.empty() && has_instances) {
+    throw InputError(source, "method '" + method.name + "': instances",
+                     "missing (expected the per-instance records, which " + needed_by +
+                         "; a trimmed file has none)");
+  }
+}
+
 }  // namespace posebench

@@ -124,4 +124,10 @@ BootstrapOptions PairedBootstrapSettings(const ResultsFile& baseline, const Resu
 // ParseResultsArg, ReadResultsJson(path), ApplyRenames.
 ResultsFile LoadResults(const ResultsArg& arg);
 
+// InputError naming `source` and the method when `method` has no per-instance records (a trimmed
+// file: docs/results-format.md) but has instances in its summary; `needed_by` says what needs them
+// ("the paired bootstrap resamples", "plot draws").
+void RequireInstances(const MethodResult& method, const std::string& source,
+                      const std::string& needed_by);
+
 }  // namespace posebench

@@ -232,7 +232,12 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     m.summary.mean_of_objects.add_auc = r.Number(mean, mean_path, "add_auc");
     m.summary.mean_of_objects.adds_auc = r.Number(mean, mean_path, "adds_auc");
     m.summary.mean_of_objects.add_or_adds_auc = r.Number(mean, mean_path, "add_or_adds_auc");
-    const json& instances = r.Array(jm, path, "instances");
+    // "instances" may be left out of a trimmed file (docs/results-format.md): no per-instance
+    // errors, as with "instances": [] (the summaries stay; what needs the errors says so).
+    static const json kNoInstances = json::array();
+    const json* listed = r.Find(jm, path, "instances");
+    const json& instances =
+        listed ? r.AsArray(*listed, path + ".instances") : kNoInstances;
     m.instances.reserve(instances.size());
     for (size_t k = 0; k < instances.size(); ++k) {
       const json& ji = instances[k];

@@ -129,6 +129,29 @@ TEST(Results, MissingFieldAndBadJson) {
   EXPECT_THROW(ReadResultsJson(bad, "x.json"), InputError);
 }
 
+// A trimmed file (only the summaries; issue 28 item 19): "instances" left out reads as [] does.
+TEST(Results, InstancesMayBeLeftOutOfATrimmedFile) {
+  std::ostringstream out;
+  WriteResultsJson(Sample(), out);
+  nlohmann::json j = nlohmann::json::parse(out.str());
+  j["methods"][0].erase("instances");
+  std::istringstream trimmed(j.dump());
+  const ResultsFile read = ReadResultsJson(trimmed, "trimmed.json");
+  ASSERT_EQ(read.methods.size(), 1u);
+  EXPECT_TRUE(read.methods[0].instances.empty());
+  EXPECT_EQ(read.methods[0].summary.rows.at(kAllObjects).n,
+            Sample().methods[0].summary.rows.at(kAllObjects).n);
+  // Present but not an array is still an error naming the field.
+  j["methods"][0]["instances"] = 3;
+  std::istringstream wrong(j.dump());
+  try {
+    ReadResultsJson(wrong, "wrong.json");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("instances"), std::string::npos) << e.what();
+  }
+}
+
 // nlohmann would keep the last of two "schema" keys silently (docs/reliability.md).
 TEST(Results, DuplicatedKeyIsAnError) {
   std::istringstream in(R"({"schema": "posebench.results/1", "schema": "x", "methods": []})");

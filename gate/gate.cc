@@ -155,11 +155,7 @@ class GateRunner {
     if (paired_method_ != base.name) {
       for (const auto& [m, source] :
            {std::pair{&base, &result_.baseline_source}, std::pair{&cur, &result_.current_source}}) {
-        if (m->instances.empty()) {
-          throw InputError(*source, fmt::format("method '{}': instances", m->name),
-                           "per-instance records, which --require-significance and "
-                           "--min-detectable resample (this file has none: trimmed?)");
-        }
+        RequireInstances(*m, *source, "--require-significance and --min-detectable resample");
       }
       SummaryOptions summary = baseline_.options;
       summary.bootstrap = PairedBootstrapSettings(baseline_, current_, result_.baseline_source,

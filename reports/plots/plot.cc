@@ -117,6 +117,9 @@ std::vector<PlotMetric> ParsePlotMetrics(const std::string& text) {
 
 Plot BuildPlot(const MethodSet& methods, PlotMetric metric, const std::string& object,
                const PlotOptions& options) {
+  for (const ReportMethod& m : methods.methods()) {
+    RequireInstances(m.result, m.results_path, "plot draws its curves from");
+  }
   Plot plot;
   plot.id = std::string(PlotMetricName(metric)) + "_" + object;
   const std::string scope = object == kAllObjects ? "ALL objects" : object;

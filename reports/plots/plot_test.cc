@@ -99,5 +99,23 @@ TEST(WritePng, APngOfTheScaledSize) {
   EXPECT_EQ(be32(20), 420u);
 }
 
+// A trimmed results file (summaries, no per-instance records) has nothing to draw curves from:
+// BuildPlot says so, naming the file and the method, instead of drawing empty curves.
+TEST(BuildPlot, RefusesATrimmedFileNamingTheMethod) {
+  ResultsFile file;
+  MethodResult m;
+  m.name = "PoseCNN";
+  m.summary.rows[kAllObjects].n = 3;
+  file.methods.push_back(m);
+  const MethodSet methods = MethodSet::FromResults({file}, {"trimmed.json"}, MethodSetOptions{});
+  try {
+    BuildPlot(methods, PlotMetric::kAdds, kAllObjects, PlotOptions{});
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("trimmed.json"));
+    EXPECT_THAT(e.what(), HasSubstr("method 'PoseCNN': instances: missing"));
+  }
+}
+
 }  // namespace
 }  // namespace posebench

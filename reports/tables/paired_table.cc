@@ -20,11 +20,7 @@ const ReportMethod& FindPairable(const MethodSet& methods, const std::string& na
     throw UsageError(fmt::format("{}: no method '{}' in the results files (methods: {})", flag,
                                  name, reports_internal::JoinNames(names)));
   }
-  if (m->result.instances.empty()) {
-    throw InputError(m->results_path, fmt::format("method '{}': instances", m->name),
-                     "per-instance records, which the paired bootstrap resamples (this file "
-                     "has none: trimmed?)");
-  }
+  RequireInstances(m->result, m->results_path, "the paired bootstrap resamples");
   return *m;
 }
 
