@@ -20,17 +20,21 @@ target_include_directories(posebench_nanoflann SYSTEM INTERFACE ${NANOFLANN_INCL
 # no CMake config of their own, the full libopencv-dev pulls in ~1 GB).
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 add_library(posebench_opencv INTERFACE)
-target_include_directories(posebench_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+# Their paths are this machine's: BUILD_INTERFACE only, so the installed package carries none of
+# them; its config finds the same libraries on the consumer's machine (posebenchConfig.cmake.in).
+target_include_directories(posebench_opencv SYSTEM INTERFACE
+  $<BUILD_INTERFACE:${OPENCV_INCLUDE_DIR}>)
 foreach(module core imgproc imgcodecs)
   find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
-  target_link_libraries(posebench_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
+  target_link_libraries(posebench_opencv INTERFACE $<BUILD_INTERFACE:${OPENCV_${module}_LIBRARY}>)
 endforeach()
 
 # GoogleTest: the tests, and the testing library (tests/support/) the benchmarks link too.
 # OpenCV's dnn module (libopencv-dnn-dev): only features/ (the ONNX backbones) links it.
 find_library(OPENCV_dnn_LIBRARY opencv_dnn REQUIRED)
 add_library(posebench_opencv_dnn INTERFACE)
-target_link_libraries(posebench_opencv_dnn INTERFACE posebench_opencv ${OPENCV_dnn_LIBRARY})
+target_link_libraries(posebench_opencv_dnn INTERFACE posebench_opencv
+  $<BUILD_INTERFACE:${OPENCV_dnn_LIBRARY}>)
 
 if(POSEBENCH_BUILD_TESTS OR POSEBENCH_BUILD_BENCH)
   find_package(GTest REQUIRED)
