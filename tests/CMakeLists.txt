@@ -71,6 +71,13 @@ posebench_test(net_predictor_e2e_test
 add_dependencies(net_predictor_e2e_test posebench)
 add_subdirectory(fuzz)
 
+# posebench weights (docs/feature-dump.md): the heads tried from the CLI alone.
+posebench_test(weights_e2e_test
+  SRCS weights_e2e_test.cc
+  DEPS posebench_testing posebench_synth posebench_eval
+  LABELS e2e)
+add_dependencies(weights_e2e_test posebench)
+
 # Issue 13: hostile inputs end to end (docs/reliability.md).
 posebench_test(hostile_inputs_e2e_test
   SRCS hostile_inputs_e2e_test.cc

@@ -6,11 +6,11 @@ posebench_test(cli_flags_test SRCS flags_test.cc DEPS posebench_cli_flags)
 # network, and starts in milliseconds because it links no OpenCV (docs/performance.md,
 # "Start-up"); posebench-vision runs every command, and posebench hands it the others (execv).
 set(POSEBENCH_LIGHT_COMMANDS cmd_evaluate.cc cmd_verify.cc cmd_table.cc cmd_compare.cc
-  cmd_gate.cc)
+  cmd_gate.cc cmd_weights.cc)
 add_executable(posebench main.cc command_list.cc ${POSEBENCH_LIGHT_COMMANDS})
 target_compile_options(posebench PRIVATE ${POSEBENCH_WARNINGS})
 target_link_libraries(posebench PRIVATE posebench_eval posebench_gate posebench_reports_tables
-  posebench_loaders posebench_metrics posebench_core posebench_cli_flags CLI11::CLI11 fmt::fmt)
+  posebench_synth_heads posebench_nets nlohmann_json::nlohmann_json posebench_loaders posebench_metrics posebench_core posebench_cli_flags CLI11::CLI11 fmt::fmt)
 
 add_executable(posebench_vision main.cc command_list.cc ${POSEBENCH_LIGHT_COMMANDS}
   cmd_merge.cc cmd_synth.cc cmd_demo.cc demo_heads.cc cmd_plot.cc cmd_report.cc

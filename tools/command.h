@@ -40,5 +40,6 @@ Command PredictCommand();
 Command AblateCommand();
 Command PredictorsCommand();
 Command FeaturesCommand();
+Command WeightsCommand();
 
 }  // namespace posebench::cli

@@ -23,6 +23,10 @@ const std::vector<CommandListing>& CommandListings() {
       {"predict", "run a predictor causally over the frames and write a BOP19 results CSV", true},
       {"ablate", "video-length ablation of a predictor (Table 4) with frame rates (Table 3)", true},
       {"predictors", "list the predictors with their options", true},
+      {"weights",
+       "write weights for the network heads (random, or the pose-encoding set) and matching "
+       "feature dumps",
+       false},
       {"features",
        "ROI features of each object from an ONNX backbone (OpenCV dnn), as feature dumps", true},
   };

@@ -39,9 +39,10 @@ std::vector<Command> Commands() {
   return {EvaluateCommand(), MergeCommand(),      VerifyCommand(),  SynthCommand(),
           DemoCommand(),     TableCommand(),      CompareCommand(), PlotCommand(),
           ReportCommand(),   VisualizeCommand(),  GateCommand(),    PredictCommand(),
-          AblateCommand(),   PredictorsCommand(), FeaturesCommand()};
+          AblateCommand(),   PredictorsCommand(), WeightsCommand(), FeaturesCommand()};
 #else
-  return {EvaluateCommand(), VerifyCommand(), TableCommand(), CompareCommand(), GateCommand()};
+  return {EvaluateCommand(), VerifyCommand(), TableCommand(),
+          CompareCommand(),  GateCommand(),   WeightsCommand()};
 #endif
 }
 
