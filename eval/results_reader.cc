@@ -236,8 +236,7 @@ ResultsFile ReadResultsJson(std::istream& in, const std::string& source) {
     // errors, as with "instances": [] (the summaries stay; what needs the errors says so).
     static const json kNoInstances = json::array();
     const json* listed = r.Find(jm, path, "instances");
-    const json& instances =
-        listed ? r.AsArray(*listed, path + ".instances") : kNoInstances;
+    const json& instances = listed ? r.AsArray(*listed, path + ".instances") : kNoInstances;
     m.instances.reserve(instances.size());
     for (size_t k = 0; k < instances.size(); ++k) {
       const json& ji = instances[k];

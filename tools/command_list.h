@@ -1,10 +1,10 @@
 // Every command of the CLI, in the order of `posebench help`, with its one-line summary and the
-// binary that runs it. The commands that read no image and run no network (`vision` false) are
-// in `posebench` itself; the others are in `posebench-vision`, which links OpenCV, assimp's
-// renderer users and the predictors, and which `posebench` runs in its own place (execv: the
-// same process id, arguments and environment) when one of them is asked for. So `posebench
-// --version`, `evaluate`, `table`, `compare`, `gate` and `verify` start without loading OpenCV
-// (docs/performance.md, "Start-up"); docs/architecture.md has the picture.
+// binary that runs it. The commands that link no OpenCV (`vision` false) are in `posebench`
+// itself; the others are in `posebench-vision`, which links OpenCV (images, the ONNX backbones,
+// PNG plots, the figure) and the predictors, and which `posebench` runs in its own place (execv:
+// the same process id, arguments and environment) when one of them is asked for. So `posebench
+// --version`, `evaluate`, `table`, `compare`, `gate`, `verify` and `weights` start without
+// loading OpenCV (docs/performance.md, "Start-up"); docs/architecture.md has the picture.
 #pragma once
 
 #include <string_view>
