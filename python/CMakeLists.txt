@@ -34,7 +34,7 @@ message(STATUS "Python module posebench: built for ${Python3_EXECUTABLE} "
 # `import posebench` is fast) and _posebench_vision (synth, predictors, predict), which posebench
 # imports on the first use of one of those names (module.cc).
 pybind11_add_module(posebench_python MODULE NO_EXTRAS
-  module.cc json_bridge.cc arrays.cc models.cc estimate_arrays.cc metrics_bindings.cc
+  module.cc json_bridge.cc inputs.cc arrays.cc models.cc estimate_arrays.cc metrics_bindings.cc
   results_bindings.cc data_bindings.cc)
 set_target_properties(posebench_python PROPERTIES OUTPUT_NAME posebench
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -44,7 +44,7 @@ target_link_libraries(posebench_python PRIVATE posebench_gate posebench_eval pos
   posebench_metrics posebench_core nlohmann_json::nlohmann_json fmt::fmt)
 
 pybind11_add_module(posebench_python_vision MODULE NO_EXTRAS
-  vision_module.cc vision_bindings.cc json_bridge.cc estimate_arrays.cc)
+  vision_module.cc vision_bindings.cc json_bridge.cc inputs.cc estimate_arrays.cc)
 set_target_properties(posebench_python_vision PROPERTIES OUTPUT_NAME _posebench_vision
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_options(posebench_python_vision PRIVATE ${POSEBENCH_WARNINGS})
@@ -74,7 +74,7 @@ if(posebench_no_pytest)
   return()
 endif()
 # One CTest test per pytest file, so that ctest -j runs them side by side.
-foreach(test_file metrics_test results_test evaluate_test docs_test)
+foreach(test_file metrics_test results_test evaluate_test bootstrap_test inputs_test docs_test)
   add_test(NAME python_${test_file}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
       ${CMAKE_CURRENT_SOURCE_DIR}/${test_file}.py)

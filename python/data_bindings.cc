@@ -105,6 +105,12 @@ void BindData(py::module_& m) {
   py::class_<PyDataset>(m, "Dataset", "A dataset: YCB-Video or BOP layout (as evaluate reads it).")
       .def(py::init<const std::string&, const std::string&, bool>(), py::arg("root"), py::kw_only(),
            py::arg("layout") = "auto", py::arg("nearest_rotation") = false)
+      .def("__repr__",
+           [](const PyDataset& d) {
+             return fmt::format("<posebench.Dataset '{}' ({} layout, {} classes)>",
+                                d.dataset().root(), d.dataset().layout(),
+                                d.dataset().classes().size());
+           })
       .def_property_readonly("root", [](const PyDataset& d) { return d.dataset().root(); })
       .def_property_readonly("layout", [](const PyDataset& d) { return d.dataset().layout(); })
       .def_property_readonly("classes",

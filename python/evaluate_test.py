@@ -90,9 +90,9 @@ def test_predict_replays_a_dump_as_evaluate_reads_it(synth_dataset):
 
 def test_errors_carry_the_cli_messages(synth_dataset, tmp_path):
     root, specs = synth_dataset
-    with pytest.raises(posebench.InputError, match="--dataset: expected a folder"):
+    with pytest.raises(posebench.InputError, match="dataset: expected a folder"):
         posebench.evaluate(str(tmp_path / "absent"), specs)
-    with pytest.raises(posebench.InputError, match="--method"):
+    with pytest.raises(posebench.InputError, match="methods"):
         posebench.evaluate(root, ["no-equals-sign"])
     with pytest.raises(posebench.InputError, match="duplicate"):
         posebench.evaluate(root, specs, duplicates="best")

@@ -23,6 +23,7 @@
 #include "metrics/pose_errors.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
+#include "python/inputs.h"
 #include "python/models.h"
 
 namespace py = pybind11;
@@ -33,11 +34,11 @@ namespace {
 // The model of each batch entry: one name for the whole batch, or one per entry.
 std::vector<const ModelIndex*> ModelsFor(const Models& models, const py::object& obj,
                                          py::ssize_t size) {
-  if (py::isinstance<py::str>(obj)) {
-    return std::vector<const ModelIndex*>(size, &models.Find(obj.cast<std::string>()));
-  }
+  const bool one = py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj);
+  const std::vector<std::string> names = StringListArg(obj, "obj");
+  if (one) return std::vector<const ModelIndex*>(size, &models.Find(names.front()));
   std::vector<const ModelIndex*> out;
-  for (const py::handle item : obj) out.push_back(&models.Find(py::str(item).cast<std::string>()));
+  for (const std::string& name : names) out.push_back(&models.Find(name));
   if (static_cast<py::ssize_t>(out.size()) != size) {
     throw InputError(
         fmt::format("obj: expected one object name or B = {} names, got {}", size, out.size()));
@@ -69,9 +70,15 @@ py::array_t<double> ForEach(py::ssize_t size, int threads, F error) {
 enum class PointMetric { kAdd, kAdds, kProj };
 
 py::array_t<double> PointErrors(const Models& models, PointMetric metric, const py::object& obj,
-                                const py::array& r_est, const py::array& t_est,
-                                const py::array& r_gt, const py::array& t_gt,
+                                const py::object& r_est_arg, const py::object& t_est_arg,
+                                const py::object& r_gt_arg, const py::object& t_gt_arg,
                                 const Intrinsics& intrinsics, int threads) {
+  ThreadsArg(threads);
+  // Converted arrays live to the end of the call: the batches read them in place.
+  const py::array r_est = FloatArrayArg(r_est_arg, "R_est");
+  const py::array t_est = FloatArrayArg(t_est_arg, "t_est");
+  const py::array r_gt = FloatArrayArg(r_gt_arg, "R_gt");
+  const py::array t_gt = FloatArrayArg(t_gt_arg, "t_gt");
   const PoseBatch est(r_est, t_est, "R_est", "t_est");
   const PoseBatch gt(r_gt, t_gt, "R_gt", "t_gt", est.size());
   const std::vector<const ModelIndex*> index = ModelsFor(models, obj, est.size());
@@ -92,7 +99,8 @@ py::array_t<double> PointErrors(const Models& models, PointMetric metric, const 
   });
 }
 
-Intrinsics IntrinsicsFrom(const py::array& k) {
+Intrinsics IntrinsicsFrom(const py::object& k_arg) {
+  const py::array k = FloatArrayArg(k_arg, "K");
   const ArrayView view = ViewFloatArray(k, "K", "(3,3)");
   if (k.ndim() != 2 || k.shape(0) != 3 || k.shape(1) != 3) {
     throw InputError("K: expected an array of shape (3,3) (fx 0 cx; 0 fy cy; 0 0 1)");
@@ -106,26 +114,39 @@ Intrinsics IntrinsicsFrom(const py::array& k) {
   return intrinsics;
 }
 
-// A 1-D float array as a span: in place for contiguous float64, else converted once.
+// A 1-D float array as a span: in place for contiguous float64, else converted once. With
+// `distances`, InputError naming the first negative or NaN entry (+inf is a failure, as evaluate
+// counts it): no metric gives one, and the AUC's [0, 1] holds only for distances.
 class Distances {
  public:
-  Distances(const py::array& array, const std::string& name) {
-    const ArrayView view = ViewFloatArray(array, name, "(N,)");
-    if (array.ndim() != 1) {
+  Distances(const py::object& value, const std::string& name, bool distances) {
+    array_ = FloatArrayArg(value, name);
+    const ArrayView view = ViewFloatArray(array_, name, "(N,)");
+    if (array_.ndim() != 1) {
       throw InputError(fmt::format("{}: expected an array of shape (N,), got {} dimensions", name,
-                                   array.ndim()));
+                                   array_.ndim()));
     }
     if (!view.is_float32 && view.strides[0] == static_cast<py::ssize_t>(sizeof(double))) {
       span_ = {reinterpret_cast<const double*>(view.data), static_cast<size_t>(view.shape[0])};
-      return;
+    } else {
+      copy_.resize(view.shape[0]);
+      for (py::ssize_t i = 0; i < view.shape[0]; ++i) copy_[i] = view.At(i);
+      span_ = copy_;
     }
-    copy_.resize(view.shape[0]);
-    for (py::ssize_t i = 0; i < view.shape[0]; ++i) copy_[i] = view.At(i);
-    span_ = copy_;
+    if (!distances) return;
+    for (size_t i = 0; i < span_.size(); ++i) {
+      if (!(span_[i] >= 0.0)) {
+        throw InputError(fmt::format(
+            "{}[{}] = {}: expected a distance >= 0 (+inf for a failure; a negative or NaN "
+            "value is not a distance)",
+            name, i, span_[i]));
+      }
+    }
   }
   std::span<const double> span() const { return span_; }
 
  private:
+  py::array array_;
   std::vector<double> copy_;
   std::span<const double> span_;
 };
@@ -160,14 +181,25 @@ void BindMetrics(py::module_& m) {
       .def_static("from_points", &Models::FromPoints, py::arg("points"),
                   "{name: (N,3) float array in metres}.")
       .def("names", &Models::Names)
+      .def("__repr__",
+           [](const Models& self) {
+             const std::vector<std::string> names = self.Names();
+             std::string shown;
+             for (size_t i = 0; i < names.size() && i < 3; ++i) {
+               shown += (i ? ", " : "") + names[i];
+             }
+             if (names.size() > 3) shown += ", ...";
+             return fmt::format("<posebench.Models: {} model{} ({})>", names.size(),
+                                names.size() == 1 ? "" : "s", shown);
+           })
       .def("__len__", [](const Models& self) { return self.Names().size(); })
       .def("__contains__",
            [](const Models& self, const std::string& name) { return self.Has(name); })
       .def("points", &Models::Points, py::arg("obj"), "The (N,3) model points of OBJ (a copy).")
       .def(
           "add",
-          [](const Models& self, const py::object& obj, const py::array& r_est,
-             const py::array& t_est, const py::array& r_gt, const py::array& t_gt, int threads) {
+          [](const Models& self, const py::object& obj, const py::object& r_est,
+             const py::object& t_est, const py::object& r_gt, const py::object& t_gt, int threads) {
             return PointErrors(self, PointMetric::kAdd, obj, r_est, t_est, r_gt, t_gt, {}, threads);
           },
           py::arg("obj"), py::arg("R_est"), py::arg("t_est"), py::arg("R_gt"), py::arg("t_gt"),
@@ -176,8 +208,8 @@ void BindMetrics(py::module_& m) {
               .c_str())
       .def(
           "adds",
-          [](const Models& self, const py::object& obj, const py::array& r_est,
-             const py::array& t_est, const py::array& r_gt, const py::array& t_gt, int threads) {
+          [](const Models& self, const py::object& obj, const py::object& r_est,
+             const py::object& t_est, const py::object& r_gt, const py::object& t_gt, int threads) {
             return PointErrors(self, PointMetric::kAdds, obj, r_est, t_est, r_gt, t_gt, {},
                                threads);
           },
@@ -189,8 +221,9 @@ void BindMetrics(py::module_& m) {
               .c_str())
       .def(
           "proj_err",
-          [](const Models& self, const py::object& obj, const py::array& k, const py::array& r_est,
-             const py::array& t_est, const py::array& r_gt, const py::array& t_gt, int threads) {
+          [](const Models& self, const py::object& obj, const py::object& k,
+             const py::object& r_est, const py::object& t_est, const py::object& r_gt,
+             const py::object& t_gt, int threads) {
             return PointErrors(self, PointMetric::kProj, obj, r_est, t_est, r_gt, t_gt,
                                IntrinsicsFrom(k), threads);
           },
@@ -202,9 +235,11 @@ void BindMetrics(py::module_& m) {
 
   m.def(
       "rot_err_deg",
-      [](const py::array& r_est, const py::array& r_gt) {
-        const PoseBatch est(r_est, "R_est");
-        const PoseBatch gt(r_gt, "R_gt", est.size());
+      [](const py::object& r_est, const py::object& r_gt) {
+        const py::array r_est_array = FloatArrayArg(r_est, "R_est");
+        const py::array r_gt_array = FloatArrayArg(r_gt, "R_gt");
+        const PoseBatch est(r_est_array, "R_est");
+        const PoseBatch gt(r_gt_array, "R_gt", est.size());
         return ForEach(est.size(), 1, [&](int64_t i) {
           const PoseOrDefect g = gt.Pose(i);
           CheckGt(g, i);
@@ -217,7 +252,9 @@ void BindMetrics(py::module_& m) {
       "(B,3,3) or (B,4) w-first quaternions.");
   m.def(
       "trans_err",
-      [](const py::array& t_est, const py::array& t_gt) {
+      [](const py::object& t_est_arg, const py::object& t_gt_arg) {
+        const py::array t_est = FloatArrayArg(t_est_arg, "t_est");
+        const py::array t_gt = FloatArrayArg(t_gt_arg, "t_gt");
         const ArrayView e = ViewFloatArray(t_est, "t_est", "(B,3)");
         const ArrayView g = ViewFloatArray(t_gt, "t_gt", "(B,3)");
         if (t_est.ndim() != 2 || t_est.shape(1) != 3)
@@ -236,29 +273,29 @@ void BindMetrics(py::module_& m) {
 
   m.def(
       "auc",
-      [](const py::array& errors, double max_threshold, const std::string& kind) {
+      [](const py::object& errors, double max_threshold, const std::string& kind) {
         CheckMaxThreshold(max_threshold);
         const AucKind k = AucKindFrom(kind);
-        const Distances d(errors, "errors");
+        const Distances d(errors, "errors", true);
         py::gil_scoped_release release;
         return Auc(d.span(), max_threshold, k);
       },
       py::arg("errors"), py::arg("max_threshold") = kDefaultMaxThreshold,
       py::arg("kind") = "toolbox",
       "Area under the accuracy-threshold curve as a fraction in [0, 1] (tables show x100). kind: "
-      "toolbox (the YCB-Video toolbox's VOCap, the paper's) or exact-area. NaN and inf count as "
-      "failures.");
+      "toolbox (the YCB-Video toolbox's VOCap, the paper's) or exact-area. errors: distances >= 0 "
+      "(any array-like); +inf counts as a failure, a negative or NaN entry raises InputError.");
   m.def(
       "accuracy_curve",
-      [](const py::array& errors, const py::object& thresholds, double max_threshold, int count) {
-        const Distances d(errors, "errors");
+      [](const py::object& errors, const py::object& thresholds, double max_threshold, int count) {
+        const Distances d(errors, "errors", true);
         std::vector<double> t;
         if (thresholds.is_none()) {
           CheckMaxThreshold(max_threshold);
           if (count < 2) throw InputError(fmt::format("count = {}: must be >= 2", count));
           t = LinearThresholds(max_threshold, count);
         } else {
-          const Distances given(thresholds.cast<py::array>(), "thresholds");
+          const Distances given(thresholds, "thresholds", false);
           t.assign(given.span().begin(), given.span().end());
           for (size_t i = 1; i < t.size(); ++i) {
             if (!(t[i - 1] <= t[i])) throw InputError("thresholds: expected ascending values");

@@ -111,8 +111,8 @@ def test_shapes_dtypes_and_names_raise_input_errors(batch):
         models.adds("cube", r_est[:, :2], t_est, r_gt, t_gt)
     with pytest.raises(posebench.InputError, match=r"t_gt: .*\(B,3\) with B = 16"):
         models.adds("cube", r_est, t_est, r_gt, t_gt[:4])
-    with pytest.raises(posebench.InputError, match=r"t_est: expected a float32 or float64 array of shape \(B,3\), got dtype int64"):
-        models.adds("cube", r_est, t_est.astype(np.int64), r_gt, t_gt)
+    with pytest.raises(TypeError, match=r"t_est: expected an array of numbers .*dtype <U1"):
+        models.adds("cube", r_est, np.full(t_est.shape, "a"), r_gt, t_gt)
     with pytest.raises(posebench.InputError, match=r"unknown model 'cubes'.*cube"):
         models.adds("cubes", r_est, t_est, r_gt, t_gt)
     with pytest.raises(posebench.InputError, match=r"K: expected an array of shape \(3,3\)"):
@@ -126,7 +126,7 @@ def test_shapes_dtypes_and_names_raise_input_errors(batch):
 
 
 def test_auc_and_accuracy_curve_follow_the_toolbox():
-    d = np.array([0.01, 0.03, 0.02, np.inf, 0.2, np.nan, 0.1])
+    d = np.array([0.01, 0.03, 0.02, np.inf, 0.2, np.inf, 0.1])
     finite = np.sort(d[np.isfinite(d) & (d <= 0.1)])
     n, m = len(d), len(finite)
     # The toolbox's VOCap in closed form (metrics/auc.h): the largest finite distance never counts.
@@ -202,3 +202,18 @@ def test_import_maps_no_opencv_library():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
+
+
+def test_auc_refuses_negative_and_nan_distances():
+    # auc([-0.01, 0.02]) was 1.05, outside [0, 1]; NaN was silently a failure.
+    with pytest.raises(posebench.InputError, match=r"^errors\[0\] = -0.01: expected a distance >= 0"):
+        posebench.auc(np.array([-0.01, 0.02]))
+    with pytest.raises(posebench.InputError, match=r"^errors\[2\] = nan: expected a distance >= 0"):
+        posebench.auc([0.01, 0.02, np.nan], kind="exact-area")
+    with pytest.raises(posebench.InputError, match=r"^errors\[1\] = -inf"):
+        posebench.accuracy_curve(np.array([0.01, -np.inf], dtype=np.float32))
+    # +inf is a failure, as evaluate counts it; every AUC stays in [0, 1].
+    assert posebench.auc([np.inf, 0.0]) == pytest.approx(0.5)
+    rng = np.random.default_rng(5)
+    for kind in ("toolbox", "exact-area"):
+        assert 0.0 <= posebench.auc(rng.uniform(0, 0.2, size=50), kind=kind) <= 1.0

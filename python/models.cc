@@ -9,6 +9,7 @@
 #include "core/text.h"
 #include "loaders/models/point_set.h"
 #include "python/arrays.h"
+#include "python/inputs.h"
 
 namespace py = pybind11;
 
@@ -48,10 +49,9 @@ std::shared_ptr<Models> Models::FromDir(const std::string& root) {
 std::shared_ptr<Models> Models::FromPoints(const py::dict& points) {
   std::map<std::string, std::vector<Eigen::Vector3d>> sets;
   for (const auto& [key, value] : points) {
-    const std::string name = py::str(key).cast<std::string>();
+    const std::string name = StringArg(key, "points (a key)");
     const std::string what = fmt::format("points['{}']", name);
-    const py::array array = py::array::ensure(value);
-    if (!array) throw InputError(what + ": expected an array of shape (N,3)");
+    const py::array array = FloatArrayArg(value, what);
     const ArrayView view = ViewFloatArray(array, what, "(N,3)");
     if (array.ndim() != 2 || array.shape(1) != 3 || array.shape(0) == 0) {
       throw InputError(what + ": expected an array of shape (N,3) with N >= 1");

@@ -1,6 +1,9 @@
 // posebench.evaluate, load_results and gate: the CLI's evaluation (eval/run_evaluation.h) and
 // gate (gate/gate.h) over Python objects. Results cross as the results file's JSON
 // (docs/results-format.md), converted generically, so every field flows through.
+#include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -8,16 +11,21 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/stl.h>
 
 #include "core/error.h"
+#include "core/object_classes.h"
 #include "eval/results.h"
 #include "eval/run_evaluation.h"
+#include "eval/summary.h"
 #include "gate/gate.h"
 #include "gate/gate_config.h"
 #include "gate/gate_report.h"
 #include "loaders/open_dataset.h"
+#include "metrics/symmetry.h"
 #include "python/bindings.h"
+#include "python/inputs.h"
 
 namespace py = pybind11;
 
@@ -52,51 +60,119 @@ std::vector<std::string> MethodTexts(const py::handle& methods) {
   std::vector<std::string> texts;
   if (py::isinstance<py::dict>(methods)) {
     for (const auto& [name, spec] : methods.cast<py::dict>()) {
-      texts.push_back(py::str(name).cast<std::string>() + "=" + py::str(spec).cast<std::string>());
+      texts.push_back(StringArg(name, "methods") + "=" + StringArg(spec, "methods"));
     }
-  } else if (py::isinstance<py::str>(methods)) {
-    texts.push_back(methods.cast<std::string>());
   } else {
-    for (const py::handle spec : methods) texts.push_back(py::str(spec).cast<std::string>());
+    texts = StringListArg(methods, "methods");
   }
   if (texts.empty()) throw InputError("methods: expected at least one {name: 'FORMAT:PATH'}");
   return texts;
 }
 
-py::object Evaluate(const std::string& dataset, const py::object& methods,
-                    const std::string& frames, const std::string& layout,
-                    const std::string& symmetric, double max_threshold, const std::string& auc,
-                    bool by_scene, const std::string& duplicates,
-                    const std::string& invalid_estimates, bool allow_missing, bool nearest_rotation,
-                    int threads) {
+// The Python names of the options and flags the library's messages name.
+const std::vector<std::pair<std::string, std::string>>& EvaluateNames() {
+  static const std::vector<std::pair<std::string, std::string>> names = {
+      {"EvaluateOptions.summary.max_threshold", "max_threshold"},
+      {"EvaluateOptions.threads", "threads"},
+      {"EvaluateOptions.summary.bootstrap.resamples", "bootstrap"},
+      {"EvaluateOptions.summary.bootstrap.block_frames", "bootstrap_block"},
+      {"EvaluateOptions.summary.bootstrap.confidence", "confidence"},
+      {"--dataset", "dataset"},
+      {"--layout", "layout"},
+      {"--frames", "frames"},
+      {"--method", "methods"},
+      {"--symmetric", "symmetric"},
+      {"--duplicates", "duplicates"},
+      {"--max-threshold", "max_threshold"},
+      {"--bootstrap-unit", "bootstrap_unit"},
+      {"--bootstrap-block", "bootstrap_block"},
+      {"--bootstrap-seed", "bootstrap_seed"},
+      {"--bootstrap", "bootstrap"},
+      {"--confidence", "confidence"},
+      {"--allow-missing", "allow_missing"},
+      {"--threads", "threads"}};
+  return names;
+}
+
+struct EvaluateArgs {
+  std::string frames, layout, symmetric;
+  double max_threshold = 0.1;
+  std::string auc;
+  bool by_scene = false;
+  std::string duplicates, invalid_estimates;
+  bool allow_missing = false, nearest_rotation = false;
+  int threads = 0;
+  int bootstrap = 1000;
+  std::string bootstrap_unit;
+  int bootstrap_block = kDefaultBlockFrames;
+  double confidence = 0.95;
+  py::int_ bootstrap_seed;
+};
+
+EvaluateRequest RequestFrom(const std::string& dataset, const py::object& methods,
+                            const EvaluateArgs& a) {
   EvaluateRequest request;
   request.dataset = dataset;
-  request.layout = layout;
-  request.frames = frames;
+  request.layout = a.layout;
+  request.frames = a.frames;
   request.methods = MethodTexts(methods);
-  request.symmetric = symmetric;
-  request.options.summary.max_threshold = max_threshold;
-  const std::optional<AucKind> kind = ParseAucKind(auc);
-  if (!kind) throw InputError("auc: expected toolbox or exact-area, got '" + auc + "'");
+  request.symmetric = a.symmetric;
+  request.options.summary.max_threshold = a.max_threshold;
+  const std::optional<AucKind> kind = ParseAucKind(a.auc);
+  if (!kind) throw InputError("auc: expected toolbox or exact-area, got '" + a.auc + "'");
   request.options.summary.auc_kind = *kind;
-  request.options.summary.by_scene = by_scene;
-  request.options.duplicate_policy = ParseDuplicatePolicy(duplicates);
-  if (invalid_estimates != "count" && invalid_estimates != "error") {
-    throw InputError("invalid_estimates: expected count or error, got '" + invalid_estimates + "'");
+  request.options.summary.by_scene = a.by_scene;
+  request.duplicates = a.duplicates;
+  request.options.duplicate_policy = ParseDuplicatePolicy(a.duplicates);
+  if (a.invalid_estimates != "count" && a.invalid_estimates != "error") {
+    throw InputError("invalid_estimates: expected count or error, got '" + a.invalid_estimates +
+                     "'");
   }
-  request.options.invalid_is_error = invalid_estimates == "error";
-  request.options.allow_missing = allow_missing;
-  request.options.threads = threads;
-  request.rotations = nearest_rotation ? RotationMode::kNearestRotation : RotationMode::kAsStored;
+  request.invalid_estimates = a.invalid_estimates;
+  request.options.invalid_is_error = a.invalid_estimates == "error";
+  request.options.allow_missing = a.allow_missing;
+  request.options.threads = ThreadsArg(a.threads);
+  request.rotations = a.nearest_rotation ? RotationMode::kNearestRotation : RotationMode::kAsStored;
+  BootstrapOptions& boot = request.options.summary.bootstrap;
+  boot.resamples = a.bootstrap;
+  const std::optional<BootstrapUnit> unit = ParseBootstrapUnit(a.bootstrap_unit);
+  if (!unit) {
+    throw InputError(fmt::format(
+        "bootstrap_unit: expected block, sequence, frame or instance, got '{}'", a.bootstrap_unit));
+  }
+  boot.unit = *unit;
+  boot.block_frames = a.bootstrap_block;
+  boot.confidence = a.confidence;
+  if (a.bootstrap_seed < py::int_(0) ||
+      a.bootstrap_seed > py::int_(std::numeric_limits<uint64_t>::max())) {
+    throw InputError(fmt::format("bootstrap_seed = {}: expected an integer in [0, 2**64)",
+                                 py::repr(a.bootstrap_seed).cast<std::string>()));
+  }
+  boot.seed = a.bootstrap_seed.cast<uint64_t>();
+  // The options' rules (EvaluateOptions::Check, BootstrapOptions::Check) under the Python names,
+  // before any file is read.
+  std::string error;
+  if (!request.options.Check(&error)) throw InputError(WithPythonNames(error, EvaluateNames()));
+  return request;
+}
+
+py::object Evaluate(const py::object& dataset_arg, const py::object& methods,
+                    const EvaluateArgs& args) {
+  const std::string dataset = StringArg(dataset_arg, "dataset");
+  EvaluateRequest request = RequestFrom(dataset, methods, args);
   std::string call = fmt::format("posebench.evaluate(dataset='{}', methods=[", dataset);
   for (size_t i = 0; i < request.methods.size(); ++i) {
     call += fmt::format("{}'{}'", i ? ", " : "", request.methods[i]);
   }
-  call += fmt::format("], frames='{}')", frames);
+  call += fmt::format("], frames='{}')", args.frames);
   ResultsFile results;
-  {
+  try {
     py::gil_scoped_release release;
     results = RunEvaluation(request);
+  } catch (const InputError& e) {
+    throw InputError(WithPythonNames(e.what(), EvaluateNames()));
+  } catch (const UsageError& e) {
+    throw InputError(WithPythonNames(e.what(), EvaluateNames()));
   }
   results.provenance.command_line = "python: " + call;
   return ResultsToPython(results);
@@ -117,26 +193,206 @@ GateOptions GateOptionsFrom(const py::object& config, const GateOverrides& overr
   return options;
 }
 
-template <typename T>
-std::optional<T> Optional(const py::object& value) {
+std::optional<std::vector<std::string>> OptionalStrings(const py::object& value,
+                                                        const std::string& name) {
   if (value.is_none()) return std::nullopt;
-  return value.cast<T>();
+  return StringListArg(value, name);
+}
+
+std::optional<double> OptionalNumber(const py::object& value, const std::string& name) {
+  if (value.is_none()) return std::nullopt;
+  if (py::isinstance<py::bool_>(value) ||
+      !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) ||
+        py::hasattr(value, "__float__"))) {
+    throw py::type_error(
+        fmt::format("{}: expected a number or None, got {}", name,
+                    py::str(value.get_type().attr("__name__")).cast<std::string>()));
+  }
+  return py::float_(value).cast<double>();
+}
+
+// compare_paired: the methods of one or more results (dicts or paths), by name.
+struct PairedInputs {
+  std::vector<ResultsFile> files;
+  std::vector<std::string> sources;
+};
+
+PairedInputs PairedInputsFrom(const py::object& results) {
+  PairedInputs in;
+  std::vector<py::handle> items;
+  if (py::isinstance<py::dict>(results) || py::isinstance<py::str>(results) ||
+      py::hasattr(results, "__fspath__")) {
+    items.push_back(results);
+  } else if (py::isinstance<py::iterable>(results)) {
+    for (const py::handle item : results) items.push_back(item);
+  } else {
+    throw py::type_error("results: expected a results dict, a path, or a list of them");
+  }
+  if (items.empty()) throw InputError("results: expected at least one results dict or path");
+  for (size_t i = 0; i < items.size(); ++i) {
+    std::string source;
+    const std::string what = items.size() == 1 ? "results" : fmt::format("results[{}]", i);
+    in.files.push_back(ResultsFrom(items[i], what, &source));
+    in.sources.push_back(source);
+  }
+  return in;
+}
+
+// The method `name` (parameter `param`) in the inputs: file index and result.
+std::pair<size_t, const MethodResult*> FindPairedMethod(const PairedInputs& in,
+                                                        const std::string& name,
+                                                        const std::string& param) {
+  std::vector<std::string> names;
+  std::optional<std::pair<size_t, const MethodResult*>> found;
+  for (size_t f = 0; f < in.files.size(); ++f) {
+    for (const MethodResult& m : in.files[f].methods) {
+      names.push_back(m.name);
+      if (m.name != name) continue;
+      if (found) {
+        throw InputError(
+            fmt::format("{}: method '{}' is in {} and in {} (rename one: 'PATH:OLD=NEW')", param,
+                        name, in.sources[found->first], in.sources[f]));
+      }
+      found = std::make_pair(f, &m);
+    }
+  }
+  if (!found) {
+    throw InputError(fmt::format("{}: unknown method '{}' (the results hold: {})", param, name,
+                                 fmt::join(names, ", ")));
+  }
+  if (found->second->instances.empty()) {
+    throw InputError(in.sources[found->first], fmt::format("method '{}': instances", name),
+                     "per-instance records, which the paired bootstrap resamples (this file "
+                     "has none: trimmed?)");
+  }
+  return *found;
+}
+
+// posebench compare --paired A,B as data: ComparePaired (eval/summary.h) under the files'
+// bootstrap settings (PairedBootstrapSettings), as BuildPairedTable runs it.
+py::dict ComparePairedToPython(const py::object& results, const std::string& a,
+                               const std::string& b, const py::object& metrics,
+                               const py::object& symmetric) {
+  if (a == b) {
+    throw InputError(fmt::format("a, b: expected two different methods, got '{}' twice", a));
+  }
+  const PairedInputs in = PairedInputsFrom(results);
+  const auto [fa, ma] = FindPairedMethod(in, a, "a");
+  const auto [fb, mb] = FindPairedMethod(in, b, "b");
+  std::optional<std::vector<SummaryMetric>> chosen;
+  if (!metrics.is_none()) {
+    chosen = ParseGateMetricList(StringListArg(metrics, "metrics"), "metrics");
+  }
+  SummaryOptions options = in.files[fa].options;
+  if (!symmetric.is_none()) {
+    options.symmetric = ParseSymmetricSet(StringArg(symmetric, "symmetric"), ObjectClasses::Ycbv());
+  } else {
+    options.symmetric = in.files.front().options.symmetric;
+  }
+  options.bootstrap =
+      PairedBootstrapSettings(in.files[fb], in.files[fa], in.sources[fb], in.sources[fa]);
+  std::vector<PairedRowComparison> rows;
+  Summary summary_a;
+  Summary summary_b;
+  {
+    py::gil_scoped_release release;
+    rows = ComparePaired(ma->instances, mb->instances, options, in.sources[fb]);
+    // The two methods' own values under the same symmetric set (the table's A and B columns).
+    SummaryOptions plain = options;
+    plain.bootstrap.resamples = 0;
+    plain.by_scene = false;
+    summary_a = Summarize(ma->instances, plain);
+    summary_b = Summarize(mb->instances, plain);
+  }
+  const BootstrapOptions& boot = options.bootstrap;
+  py::dict settings;
+  settings["resamples"] = boot.resamples;
+  settings["unit"] = BootstrapUnitName(boot.unit);
+  settings["block_frames"] = boot.block_frames;
+  settings["seed"] = boot.seed;
+  settings["confidence"] = boot.confidence;
+  py::dict out_rows;
+  for (const PairedRowComparison& row : rows) {
+    py::dict values;
+    for (const auto& entry : row.metrics) {
+      const SummaryMetric metric = entry.first;
+      const PairedResult& p = entry.second;
+      if (chosen && std::find(chosen->begin(), chosen->end(), metric) == chosen->end()) continue;
+      py::dict v;
+      const auto value_of = [&](const Summary& s) -> py::object {
+        const auto it = s.rows.find(row.object);
+        if (it == s.rows.end()) return py::none();
+        const std::optional<double> x = SummaryMetricValue(it->second, metric);
+        return x ? py::object(py::float_(*x)) : py::object(py::none());
+      };
+      v["a"] = value_of(summary_a);
+      v["b"] = value_of(summary_b);
+      v["diff"] = p.delta;
+      v["ci_low"] = p.ci.lo;
+      v["ci_high"] = p.ci.hi;
+      v["p_value"] = p.p_value;
+      v["significant"] = p.ci.lo > 0.0 || p.ci.hi < 0.0;
+      values[SummaryMetricName(metric)] = v;
+    }
+    py::dict r;
+    r["n"] = row.n;
+    r["units"] = row.units;
+    r["metrics"] = values;
+    out_rows[py::str(row.object)] = r;
+  }
+  py::dict out;
+  out["a"] = a;
+  out["b"] = b;
+  out["bootstrap"] = settings;
+  out["rows"] = out_rows;
+  return out;
 }
 
 }  // namespace
 
 void BindResults(py::module_& m) {
-  m.def("evaluate", &Evaluate, py::arg("dataset"), py::arg("methods"), py::kw_only(),
-        py::arg("frames") = "keyframes", py::arg("layout") = "auto",
-        py::arg("symmetric") = "densefusion", py::arg("max_threshold") = 0.1,
-        py::arg("auc") = "toolbox", py::arg("by_scene") = false,
-        py::arg("duplicates") = "highest-score", py::arg("invalid_estimates") = "count",
-        py::arg("allow_missing") = false, py::arg("nearest_rotation") = false,
-        py::arg("threads") = 0,
-        "posebench evaluate from Python: methods {NAME: 'FORMAT:PATH[:OPTION]'} (or a list of "
-        "'NAME=FORMAT:PATH[:OPTION]'), the other arguments as evaluate's options "
-        "(docs/evaluate.md). Returns the results file's content (docs/results-format.md) as "
-        "dicts and lists; infinite errors are None.");
+  m.def(
+      "evaluate",
+      [](const py::object& dataset, const py::object& methods, const std::string& frames,
+         const std::string& layout, const std::string& symmetric, double max_threshold,
+         const std::string& auc, bool by_scene, const std::string& duplicates,
+         const std::string& invalid_estimates, bool allow_missing, bool nearest_rotation,
+         int threads, int bootstrap, const std::string& bootstrap_unit, int bootstrap_block,
+         double confidence, const py::int_& bootstrap_seed) {
+        EvaluateArgs args;
+        args.frames = frames;
+        args.layout = layout;
+        args.symmetric = symmetric;
+        args.max_threshold = max_threshold;
+        args.auc = auc;
+        args.by_scene = by_scene;
+        args.duplicates = duplicates;
+        args.invalid_estimates = invalid_estimates;
+        args.allow_missing = allow_missing;
+        args.nearest_rotation = nearest_rotation;
+        args.threads = threads;
+        args.bootstrap = bootstrap;
+        args.bootstrap_unit = bootstrap_unit;
+        args.bootstrap_block = bootstrap_block;
+        args.confidence = confidence;
+        args.bootstrap_seed = bootstrap_seed;
+        return Evaluate(dataset, methods, args);
+      },
+      py::arg("dataset"), py::arg("methods"), py::kw_only(), py::arg("frames") = "keyframes",
+      py::arg("layout") = "auto", py::arg("symmetric") = "densefusion",
+      py::arg("max_threshold") = 0.1, py::arg("auc") = "toolbox", py::arg("by_scene") = false,
+      py::arg("duplicates") = "highest-score", py::arg("invalid_estimates") = "count",
+      py::arg("allow_missing") = false, py::arg("nearest_rotation") = false, py::arg("threads") = 0,
+      py::arg("bootstrap") = 1000, py::arg("bootstrap_unit") = "block",
+      py::arg("bootstrap_block") = kDefaultBlockFrames, py::arg("confidence") = 0.95,
+      py::arg("bootstrap_seed") = 1,
+      "posebench evaluate from Python: methods {NAME: 'FORMAT:PATH[:OPTION]'} (or a list of "
+      "'NAME=FORMAT:PATH[:OPTION]'), the other arguments as evaluate's options "
+      "(docs/evaluate.md); bootstrap (resamples, 0: no intervals), bootstrap_unit (block, "
+      "sequence, frame, instance), bootstrap_block (frames), confidence, bootstrap_seed as "
+      "--bootstrap, --bootstrap-unit, --bootstrap-block, --confidence, --bootstrap-seed "
+      "(docs/statistics.md). Returns the results file's content (docs/results-format.md) as "
+      "dicts and lists; infinite errors are None.");
   m.def(
       "load_results",
       [](const std::string& path) {
@@ -155,20 +411,27 @@ void BindResults(py::module_& m) {
          const py::object& warn_near_limit) {
         using Strings = std::vector<std::string>;
         GateOverrides o;
-        if (!metrics.is_none()) o.metrics = ParseGateMetricList(metrics.cast<Strings>(), "metrics");
-        o.methods = Optional<Strings>(methods);
-        o.objects = Optional<Strings>(objects);
-        o.max_drop = Optional<double>(max_drop);
-        o.per_object_max_drop = Optional<double>(per_object_max_drop);
-        o.warn_improvement = Optional<double>(warn_improvement);
-        o.warn_near_limit = Optional<double>(warn_near_limit);
-        o.floors = Optional<Strings>(floors).value_or(Strings{});
+        if (!metrics.is_none()) {
+          o.metrics = ParseGateMetricList(StringListArg(metrics, "metrics"), "metrics");
+        }
+        o.methods = OptionalStrings(methods, "methods");
+        o.objects = OptionalStrings(objects, "objects");
+        o.max_drop = OptionalNumber(max_drop, "max_drop");
+        o.per_object_max_drop = OptionalNumber(per_object_max_drop, "per_object_max_drop");
+        o.warn_improvement = OptionalNumber(warn_improvement, "warn_improvement");
+        o.warn_near_limit = OptionalNumber(warn_near_limit, "warn_near_limit");
+        o.floors = OptionalStrings(floors, "floors").value_or(Strings{});
         o.exact = exact;
         o.allow_count_change = allow_count_change;
         o.allow_symmetric_change = allow_symmetric_change;
         o.require_significance = require_significance;
         o.min_detectable = min_detectable;
-        const GateOptions options = GateOptionsFrom(config, o);
+        GateOptions options;
+        try {
+          options = GateOptionsFrom(config, o);
+        } catch (const UsageError& e) {
+          throw InputError(WithPythonNames(e.what(), {{"--floor", "floors"}}));
+        }
         std::string baseline_source;
         std::string current_source;
         const ResultsFile b = ResultsFrom(baseline, "baseline", &baseline_source);
@@ -199,6 +462,15 @@ void BindResults(py::module_& m) {
       "or paths; config a gate config path or dict; the others as the CLI's flags (limits in "
       "points). Returns the verdict (schema posebench.gate/1) plus 'passed' (bool) and "
       "'failing' (the failing checks).");
+  m.def("compare_paired", &ComparePairedToPython, py::arg("results"), py::arg("a"), py::arg("b"),
+        py::kw_only(), py::arg("metrics") = py::none(), py::arg("symmetric") = py::none(),
+        "posebench compare --paired A,B from Python (docs/statistics.md): method a minus method b "
+        "per object and ALL with the paired bootstrap interval and p-value, resampling the same "
+        "units for both under the results' bootstrap settings. results: a results dict or path, "
+        "or a list of them, holding both methods with their instances; metrics: a name or list "
+        "(default all); symmetric: re-score ADD(-S) with this preset or list. Returns {a, b, "
+        "bootstrap, rows: {object: {n, units, metrics: {name: {a, b, diff, ci_low, ci_high, "
+        "p_value, significant}}}}}; values in the results' units (AUCs x100, shares fractions).");
 }
 
 }  // namespace posebench::python

@@ -16,6 +16,7 @@
 #include "loaders/open_dataset.h"
 #include "python/bindings.h"
 #include "python/estimate_arrays.h"
+#include "python/inputs.h"
 #include "synth/synth.h"
 
 namespace py = pybind11;
@@ -91,7 +92,7 @@ void BindVision(py::module_& m) {
         options.num_scenes = scenes;
         options.frames_per_scene = frames;
         options.keyframe_step = keyframe_step;
-        options.threads = threads;
+        options.threads = ThreadsArg(threads);
         synth::SynthSummary summary;
         {
           py::gil_scoped_release release;
