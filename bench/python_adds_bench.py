@@ -6,7 +6,10 @@ degrees and about 1 cm off) against posebench._bench_adds_cpp, a plain C++ loop 
 poses converted to C++ beforehand (ModelIndex::MeanNearestDistance per pose, as evaluate runs
 it). Both run on one thread and are timed in thread CPU time (time.thread_time and
 CLOCK_THREAD_CPUTIME_ID), interleaved; the fastest of --repeats runs counts. The ratio is the cost of the
-binding: argument checks, reading the numpy arrays in place, the result array.
+binding: argument checks, reading the numpy arrays in place, the result array. It also times the
+same estimates as float32 rotation matrices (a PyTorch model's output), as given and cast to
+float64, against the float32 quaternions: such matrices take the slower exact search for rotations
+as stored (docs/python.md, "Cost").
 
 usage: PYTHONPATH=build/python python3 bench/python_adds_bench.py [--models DIR] [--obj NAME]
        [--batch B] [--repeats R]
@@ -82,13 +85,22 @@ def main():
 
     # Interleaved (C++, then Python, R times), fastest of each: a busy machine slows both alike.
     q32, t32 = quat_mul(q_est, q_gt).astype(np.float32), t_est.astype(np.float32)
-    cpp = py = py32 = float("inf")
+    # What a PyTorch model outputs: float32 rotation matrices, orthonormal only to float32
+    # precision (R^T R - I about 1e-7), so ADD-S takes the exact search for rotations as stored;
+    # casting them to float64 keeps the same values, hence the same path.
+    m32 = quat_to_matrix(quat_mul(q_est, q_gt)).astype(np.float32)
+    m32_as64 = m32.astype(np.float64)
+    off = np.abs(np.einsum("bji,bjk->bik", m32_as64, m32_as64) - np.eye(3)).max()
+    cpp = py = py32 = pym32 = pym64 = float("inf")
     for _ in range(args.repeats):
         seconds, cpp_sum = posebench._bench_adds_cpp(models, args.obj, r_est, t_est, r_gt, t_gt, 1)
         cpp = min(cpp, seconds)
         seconds, errors = best_of(1, lambda: models.adds(args.obj, r_est, t_est, r_gt, t_gt))
         py = min(py, seconds)
         py32 = min(py32, best_of(1, lambda: models.adds(args.obj, q32, t32, r_gt, t_gt))[0])
+        pym32 = min(pym32, best_of(1, lambda: models.adds(args.obj, m32, t32, r_gt, t_gt))[0])
+        pym64 = min(pym64,
+                    best_of(1, lambda: models.adds(args.obj, m32_as64, t32, r_gt, t_gt))[0])
     assert abs(errors.sum() - cpp_sum) <= 1e-9 * abs(cpp_sum), "not the same work"
     calls = min(n, 2000)
     single, _ = best_of(1, lambda: [models.adds(args.obj, r_est[i:i + 1], t_est[i:i + 1],
@@ -102,6 +114,10 @@ def main():
           f"  ratio {py / cpp:.3f}")
     print(f"Models.adds float32 q_wxyz, t     {py32 * 1e3:9.2f} ms  {py32 / n * 1e6:7.3f} us/pose"
           f"  ratio {py32 / cpp:.3f}")
+    print(f"Models.adds float32 (B,3,3), t    {pym32 * 1e3:9.2f} ms  {pym32 / n * 1e6:7.3f} us/pose"
+          f"  ratio {pym32 / cpp:.3f}  vs q_wxyz {pym32 / py32:.2f}x  (max |R^T R - I| {off:.1e})")
+    print(f"  the same cast to float64         {pym64 * 1e3:9.2f} ms  {pym64 / n * 1e6:7.3f} us/pose"
+          f"  ratio {pym64 / cpp:.3f}  vs q_wxyz {pym64 / py32:.2f}x")
     print(f"{calls} calls of Models.adds, B = 1 {single * 1e3:9.2f} ms  "
           f"{single / calls * 1e6:7.3f} us/pose  ratio {single / calls / (cpp / n):.3f}")
 
