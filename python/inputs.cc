@@ -40,10 +40,11 @@ py::array FloatArrayArg(const py::handle& value, const std::string& name) {
                     "got {} ({})",
                     name, TypeName(value), e.what()));
   }
-  const char kind = array.dtype().kind();
-  if (kind == 'f' && (array.dtype().itemsize() == 4 || array.dtype().itemsize() == 8)) {
+  if (array.dtype().is(py::dtype::of<float>()) || array.dtype().is(py::dtype::of<double>())) {
     return array;
   }
+  // Other floats (float16, longdouble, another byte order), integers and bools: as float64.
+  const char kind = array.dtype().kind();
   if (kind == 'f' || kind == 'i' || kind == 'u' || kind == 'b') {
     return numpy.attr("asarray")(array, py::arg("dtype") = numpy.attr("float64"));
   }

@@ -14,8 +14,8 @@
 namespace posebench::python {
 
 // A float32 or float64 array as given (read in place), else numpy.asarray(value) with integer and
-// bool dtypes (and float16, longdouble) converted to float64. TypeError naming `name` for what
-// numpy cannot make an array of numbers (strings, objects, complex).
+// bool dtypes (and float16, longdouble, a non-native byte order) converted to float64. TypeError
+// naming `name` for what numpy cannot make an array of numbers (strings, objects, complex).
 pybind11::array FloatArrayArg(const pybind11::handle& value, const std::string& name);
 
 // One str (or bytes, UTF-8) as a list of one; else an iterable of str or bytes. TypeError naming

@@ -102,3 +102,13 @@ def test_evaluate_errors_name_the_python_parameters(synth_dataset, tmp_path):
     with pytest.raises(posebench.InputError, match="^methods") as error:
         posebench.evaluate(root, ["no-equals-sign"])
     assert "--method" not in str(error.value)
+
+
+def test_other_float_dtypes_are_converted(cube):
+    q = np.array([[1.0, 0.0, 0.0, 0.0]])
+    t = np.array([[0.0, 0.0, 1.0]])
+    t2 = np.array([[0.0, 0.0, 2.0]])
+    for dtype in (">f8", "<f2", np.longdouble, np.uint8, bool):
+        got = cube.add("cube", q.astype(dtype), t.astype(dtype), q, t2)
+        np.testing.assert_allclose(got, [1.0], err_msg=str(dtype))
+    assert "cube" in cube and b"cube" in cube
