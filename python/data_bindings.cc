@@ -17,6 +17,7 @@
 #include "loaders/open_dataset.h"
 #include "python/bindings.h"
 #include "python/estimate_arrays.h"
+#include "python/inputs.h"
 #include "python/models.h"
 
 namespace py = pybind11;
@@ -103,8 +104,11 @@ class PyDataset {
 
 void BindData(py::module_& m) {
   py::class_<PyDataset>(m, "Dataset", "A dataset: YCB-Video or BOP layout (as evaluate reads it).")
-      .def(py::init<const std::string&, const std::string&, bool>(), py::arg("root"), py::kw_only(),
-           py::arg("layout") = "auto", py::arg("nearest_rotation") = false)
+      .def(py::init([](const py::object& root, const std::string& layout, bool nearest_rotation) {
+             return std::make_unique<PyDataset>(StringArg(root, "root"), layout, nearest_rotation);
+           }),
+           py::arg("root"), py::kw_only(), py::arg("layout") = "auto",
+           py::arg("nearest_rotation") = false)
       .def("__repr__",
            [](const PyDataset& d) {
              return fmt::format("<posebench.Dataset '{}' ({} layout, {} classes)>",

@@ -112,3 +112,14 @@ def test_other_float_dtypes_are_converted(cube):
         got = cube.add("cube", q.astype(dtype), t.astype(dtype), q, t2)
         np.testing.assert_allclose(got, [1.0], err_msg=str(dtype))
     assert "cube" in cube and b"cube" in cube
+
+
+def test_paths_as_pathlib(synth_dataset, cli_results):
+    import pathlib
+    root, _ = synth_dataset
+    assert posebench.Dataset(pathlib.Path(root)).root == root
+    assert len(posebench.Models.from_dir(pathlib.Path(root))) == 21
+    path, cli = cli_results
+    assert posebench.load_results(pathlib.Path(path)) == cli
+    with pytest.raises(TypeError, match="^root: expected a str, got int"):
+        posebench.Dataset(3)

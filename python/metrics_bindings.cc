@@ -175,9 +175,12 @@ void BindMetrics(py::module_& m) {
   py::class_<Models, std::shared_ptr<Models>>(m, "Models",
                                               "Object models (point sets in metres, object frame) "
                                               "with their ADD-S index, built once.")
-      .def_static("from_dir", &Models::FromDir, py::arg("root"),
-                  "Every ROOT/<name>/points.xyz (YCB-Video models/; ROOT may also be a dataset "
-                  "root that holds models/).")
+      .def_static(
+          "from_dir",
+          [](const py::object& root) { return Models::FromDir(StringArg(root, "root")); },
+          py::arg("root"),
+          "Every ROOT/<name>/points.xyz (YCB-Video models/; ROOT may also be a dataset "
+          "root that holds models/).")
       .def_static("from_points", &Models::FromPoints, py::arg("points"),
                   "{name: (N,3) float array in metres}.")
       .def("names", &Models::Names)

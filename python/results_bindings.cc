@@ -395,9 +395,9 @@ void BindResults(py::module_& m) {
       "dicts and lists; infinite errors are None.");
   m.def(
       "load_results",
-      [](const std::string& path) {
+      [](const py::object& path) {
         std::string source;
-        return ResultsToPython(ResultsFrom(py::str(path), "path", &source));
+        return ResultsToPython(ResultsFrom(py::str(StringArg(path, "path")), "path", &source));
       },
       py::arg("path"),
       "A results file (PATH, NAME=PATH or PATH:OLD=NEW renames), checked as the CLI reads it.");
