@@ -95,5 +95,32 @@ TEST(RunSettingsTest, WindowAndStepMustBePositive) {
   EXPECT_NE(error.find("step"), std::string::npos);
 }
 
+// Every numeric option of every registered predictor declares its range (issue 28 item 4): a
+// value outside it is a usage error, never a silent change of behaviour.
+TEST(Registry, EveryNumericOptionDeclaresItsRange) {
+  for (const PredictorInfo& p : Predictors()) {
+    for (const OptionSpec& o : p.options) {
+      if (o.type != OptionType::kInt && o.type != OptionType::kDouble) continue;
+      EXPECT_FALSE(OptionRangeText(o).empty()) << p.name << " option " << o.name;
+      if (!o.default_value.empty()) {
+        EXPECT_EQ(CheckOptionValue(o, o.default_value), "")
+            << p.name << " option " << o.name << ": its default is outside its range";
+      }
+    }
+  }
+}
+
+TEST(Registry, AValueOutsideTheRangeIsAUsageErrorNamingIt) {
+  const PredictorInfo& smoother = FindPredictor("temporal_smoother");
+  const OptionSpec* spec = nullptr;
+  for (const OptionSpec& o : smoother.options) {
+    if (o.name == "max_translation_m") spec = &o;
+  }
+  ASSERT_NE(spec, nullptr);
+  EXPECT_EQ(CheckOptionValue(*spec, "-1"), "expected a number in (0, inf)");
+  EXPECT_EQ(CheckOptionValue(*spec, "0"), "expected a number in (0, inf)");
+  EXPECT_EQ(CheckOptionValue(*spec, "0.1"), "");
+}
+
 }  // namespace
 }  // namespace posebench

@@ -108,39 +108,43 @@ class TemporalSmoother : public Predictor {
 }  // namespace
 
 PredictorInfo TemporalSmootherInfo() {
-  return {"temporal_smoother",
-          "fuses a per-frame predictor's estimates of each object over the last L frames",
-          {{"base",
-            OptionType::kPredictor,
-            "",
-            "the per-frame predictor to wrap (base.KEY=VALUE: "
-            "its options)",
-            true,
-            {}},
-           {"motion",
-            OptionType::kChoice,
-            "odometry",
-            "odometry: move past estimates with the dataset's camera poses (-meta.mat "
-            "rotation_translation_matrix); constant-velocity: fit translation and rotation "
-            "linearly in time",
-            false,
-            {"odometry", "constant-velocity"}},
-           {"max_translation_m",
-            OptionType::kDouble,
-            "0.05",
-            "reject a past estimate whose translation is further than this from the current one "
-            "(metres)",
-            false,
-            {}},
+  return {
+      "temporal_smoother",
+      "fuses a per-frame predictor's estimates of each object over the last L frames",
+      {{"base",
+        OptionType::kPredictor,
+        "",
+        "the per-frame predictor to wrap (base.KEY=VALUE: "
+        "its options)",
+        true,
+        {}},
+       {"motion",
+        OptionType::kChoice,
+        "odometry",
+        "odometry: move past estimates with the dataset's camera poses (-meta.mat "
+        "rotation_translation_matrix); constant-velocity: fit translation and rotation "
+        "linearly in time",
+        false,
+        {"odometry", "constant-velocity"}},
+       Ranged({"max_translation_m",
+               OptionType::kDouble,
+               "0.05",
+               "reject a past estimate whose translation is further than this from the current one "
+               "(metres)",
+               false,
+               {}},
+              0.0, std::nullopt, /*min_exclusive=*/true),
+       Ranged(
            {"max_rotation_deg",
             OptionType::kDouble,
             "30",
             "reject a past estimate whose rotation differs from the current one by more (degrees)",
             false,
-            {}}},
-          [](const PredictorContext& c) -> std::unique_ptr<Predictor> {
-            return std::make_unique<TemporalSmoother>(c);
-          }};
+            {}},
+           0.0, 180.0, /*min_exclusive=*/true)},
+      [](const PredictorContext& c) -> std::unique_ptr<Predictor> {
+        return std::make_unique<TemporalSmoother>(c);
+      }};
 }
 
 }  // namespace posebench

@@ -19,7 +19,28 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return list;
 }
 
+bool InRange(const OptionSpec& spec, double v) {
+  if (spec.min && (spec.min_exclusive ? !(v > *spec.min) : !(v >= *spec.min))) return false;
+  return !(spec.max && !(v <= *spec.max));
+}
+
 }  // namespace
+
+OptionSpec Ranged(OptionSpec spec, std::optional<double> min, std::optional<double> max,
+                  bool min_exclusive) {
+  POSEBENCH_CHECK(spec.type == OptionType::kInt || spec.type == OptionType::kDouble);
+  spec.min = min;
+  spec.max = max;
+  spec.min_exclusive = min_exclusive;
+  return spec;
+}
+
+std::string OptionRangeText(const OptionSpec& spec) {
+  if (!spec.min && !spec.max) return "";
+  return fmt::format("{}{}, {}{}", spec.min_exclusive || !spec.min ? "(" : "[",
+                     spec.min ? fmt::format("{:g}", *spec.min) : "-inf",
+                     spec.max ? fmt::format("{:g}", *spec.max) : "inf", spec.max ? "]" : ")");
+}
 
 const char* OptionTypeName(OptionType type) {
   switch (type) {
@@ -109,12 +130,14 @@ std::string CheckOptionValue(const OptionSpec& spec, const std::string& value) {
       if (!v || *v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max()) {
         return "expected an integer";
       }
-      return "";
+      return InRange(spec, static_cast<double>(*v))
+                 ? ""
+                 : "expected an integer in " + OptionRangeText(spec);
     }
     case OptionType::kDouble: {
       const std::optional<double> v = ParseDouble(value);
       if (!v || !std::isfinite(*v)) return "expected a finite number";
-      return "";
+      return InRange(spec, *v) ? "" : "expected a number in " + OptionRangeText(spec);
     }
     case OptionType::kBool:
       return value == "true" || value == "false" ? "" : "expected true or false";

@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,20 @@ struct OptionSpec {
   std::string meaning;        // one line of help
   bool required = false;
   std::vector<std::string> choices;  // kChoice only
+  // kInt and kDouble: the values allowed, [min, max] (or (min, max] with min_exclusive); unset
+  // bounds are open. Every numeric option of the registry declares its range, and `posebench
+  // predictors` shows it.
+  std::optional<double> min = std::nullopt;
+  std::optional<double> max = std::nullopt;
+  bool min_exclusive = false;
 };
+
+// `spec` with the range [min, max] ((min, max] when min_exclusive), for the tables of options:
+// Ranged({"threads", OptionType::kInt, "0", "threads", false, {}}, 0, kMaxThreads).
+OptionSpec Ranged(OptionSpec spec, std::optional<double> min, std::optional<double> max,
+                  bool min_exclusive = false);
+// The range as shown: "[0, 4096]", "(0, inf)", "[1, 100000]"; "" for an option without one.
+std::string OptionRangeText(const OptionSpec& spec);
 
 // Checked option values (every option of the schema: given, or its default), plus the settings
 // NAME.KEY of kPredictor options NAME, kept unchecked for the predictor NAME names.

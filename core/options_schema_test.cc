@@ -81,5 +81,29 @@ TEST(OptionsSchema, ParseSettingsRejectsMalformedAndRepeatedKeys) {
   EXPECT_THROW(ParseSettings({"a=1", "a=2"}), UsageError);
 }
 
+TEST(OptionsSchema, RangesAreCheckedAndShown) {
+  const OptionSpec n = Ranged({"n", OptionType::kInt, "3", "a count", false, {}}, 1, 10);
+  const OptionSpec x =
+      Ranged({"x", OptionType::kDouble, "0.5", "a length", false, {}}, 0.0, std::nullopt, true);
+  const OptionSpec any = {"y", OptionType::kDouble, "1", "anything", false, {}};
+  EXPECT_EQ(OptionRangeText(n), "[1, 10]");
+  EXPECT_EQ(OptionRangeText(x), "(0, inf)");
+  EXPECT_EQ(OptionRangeText(any), "");
+  EXPECT_EQ(CheckOptionValue(n, "1"), "");
+  EXPECT_EQ(CheckOptionValue(n, "10"), "");
+  EXPECT_EQ(CheckOptionValue(n, "11"), "expected an integer in [1, 10]");
+  EXPECT_EQ(CheckOptionValue(n, "0"), "expected an integer in [1, 10]");
+  EXPECT_EQ(CheckOptionValue(x, "0"), "expected a number in (0, inf)");
+  EXPECT_EQ(CheckOptionValue(x, "1e9"), "");
+  EXPECT_EQ(CheckOptionValue(any, "-1e9"), "");
+  try {
+    ParseOptions({n}, {{"n", "0"}}, OptionsContext{"predictor 'p'", "", nullptr});
+    FAIL() << "no UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--set n=0: expected an integer in [1, 10] (int option of predictor 'p')");
+  }
+}
+
 }  // namespace
 }  // namespace posebench

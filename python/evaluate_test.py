@@ -100,3 +100,21 @@ def test_errors_carry_the_cli_messages(synth_dataset, tmp_path):
         posebench.predict(root, "no_such_predictor")
     with pytest.raises(ValueError):
         posebench.Dataset(root).ground_truth("48/1/2")
+
+
+def test_predictor_options_carry_their_ranges_and_out_of_range_is_an_error(synth_dataset):
+    root, specs = synth_dataset
+    smoother = next(p for p in posebench.predictors() if p["name"] == "temporal_smoother")
+    options = {o["name"]: o for o in smoother["options"]}
+    assert options["max_translation_m"]["min"] == 0.0
+    assert options["max_translation_m"]["min_exclusive"] is True
+    assert options["max_translation_m"]["max"] is None
+    assert options["max_rotation_deg"]["max"] == 180.0
+    for p in posebench.predictors():
+        for o in p["options"]:
+            if o["type"] in ("int", "double"):
+                assert o["min"] is not None or o["max"] is not None, (p["name"], o["name"])
+    path = specs["SimPoseCNN"].split(":", 1)[1]
+    with pytest.raises(posebench.InputError, match=r"max_translation_m=-1: expected a number in"):
+        posebench.predict(root, "temporal_smoother",
+                          {"base": "posecnn", "base.path": path, "max_translation_m": "-1"})

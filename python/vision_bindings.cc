@@ -36,6 +36,10 @@ py::list PredictorList() {
       d["required"] = o.required;
       d["meaning"] = o.meaning;
       d["choices"] = o.choices;
+      // The range of a numeric option ([min, max], None where unbounded; min_exclusive: (min, ...).
+      d["min"] = o.min ? py::object(py::float_(*o.min)) : py::object(py::none());
+      d["max"] = o.max ? py::object(py::float_(*o.max)) : py::object(py::none());
+      d["min_exclusive"] = o.min_exclusive;
       options.append(d);
     }
     py::dict d;

@@ -19,6 +19,7 @@ Command PredictorsCommand() {
                   if (o.type == OptionType::kChoice) {
                     type = fmt::format("{}", fmt::join(o.choices, "|"));
                   }
+                  if (!OptionRangeText(o).empty()) type += " in " + OptionRangeText(o);
                   const std::string def =
                       o.required ? "required"
                                  : (o.default_value.empty() ? "default: none"
