@@ -21,9 +21,12 @@ namespace {
 
 class DumpPredictor : public Predictor {
  public:
-  DumpPredictor(std::unique_ptr<ResultDump> dump, bool missing_is_error,
+  DumpPredictor(std::unique_ptr<ResultDump> dump, std::string dump_path, bool missing_is_error,
                 std::map<FrameId, double> seconds)
-      : dump_(std::move(dump)), missing_is_error_(missing_is_error), seconds_(std::move(seconds)) {}
+      : dump_(std::move(dump)),
+        dump_path_(std::move(dump_path)),
+        missing_is_error_(missing_is_error),
+        seconds_(std::move(seconds)) {}
 
   void BeginSequence(const SequenceInfo& /*sequence*/) override {}
 
@@ -32,9 +35,15 @@ class DumpPredictor : public Predictor {
     std::optional<FrameEstimates> read = dump_->ReadIfPresent(frame.id());
     if (!read) {
       if (missing_is_error_) {
+        // The file that would hold it, or the dump itself when no file can (a frame outside
+        // the keyframe list the files are named by), and why (as evaluate says it).
+        const std::string path = dump_->PathFor(frame.id());
+        const std::string reason = dump_->MissingReason(frame.id());
         throw InputError(
-            dump_->PathFor(frame.id()), "",
-            fmt::format("a result for frame {} (or --set missing=none)", frame.id().ToString()));
+            path.empty() ? dump_path_ : path, "",
+            fmt::format("missing a result for frame {}{} (--set missing=none gives "
+                        "such frames no estimates)",
+                        frame.id().ToString(), reason.empty() ? std::string() : ": " + reason));
       }
       return out;
     }
@@ -50,6 +59,7 @@ class DumpPredictor : public Predictor {
 
  private:
   std::unique_ptr<ResultDump> dump_;
+  std::string dump_path_;  // --set path=
   bool missing_is_error_;
   std::map<FrameId, double> seconds_;  // bop: the CSV's time per image (when >= 0)
 };
@@ -129,16 +139,17 @@ std::vector<PredictorInfo> DumpPredictorInfos() {
                      format),
          FormatOptions(format), [format](const PredictorContext& c) -> std::unique_ptr<Predictor> {
            MethodInput input =
-               OpenMethod(ParseMethodSpec(MethodText(format, c.options)), c.dataset);
+               OpenMethod(ParseMethodSpec(MethodText(format, c.options)), c.dataset,
+                          RotationMode::kAsStored, MethodSpecSource::kPredictorSettings);
            std::map<FrameId, double> seconds;
            if (format == "bop") {
              for (const BopCsvRow& row : ReadBopCsv(c.options.GetString("path"))) {
                if (row.time_s >= 0.0) seconds.emplace(row.id, row.time_s);
              }
            }
-           return std::make_unique<DumpPredictor>(std::move(input.dump),
-                                                  c.options.GetString("missing") == "error",
-                                                  std::move(seconds));
+           return std::make_unique<DumpPredictor>(
+               std::move(input.dump), c.options.GetString("path"),
+               c.options.GetString("missing") == "error", std::move(seconds));
          }});
   }
   return infos;

@@ -68,7 +68,12 @@ MethodSpec ParseMethodSpec(const std::string& text) {
   return spec;
 }
 
-MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset, RotationMode rotations) {
+MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset, RotationMode rotations,
+                       MethodSpecSource source) {
+  const bool predictor = source == MethodSpecSource::kPredictorSettings;
+  // The flag the user typed the path with.
+  const std::string path_flag =
+      predictor ? fmt::format("--set path={}", spec.path) : fmt::format("--method {}", spec.name);
   MethodInput input;
   input.name = spec.name;
   input.spec = spec.text;
@@ -77,24 +82,24 @@ MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset, RotationM
   const bool is_file = spec.format == "bop";
   if (spec.format == "poserbpf-log") {
     if (!fs::exists(spec.path, ec)) {
-      throw InputError(spec.path, "",
-                       fmt::format("--method {}: expected an existing PoseRBPF log file or "
-                                   "folder of logs",
-                                   spec.name));
+      throw InputError(
+          spec.path, "",
+          fmt::format("{}: expected an existing PoseRBPF log file or folder of logs", path_flag));
     }
   } else if (is_file ? !fs::is_regular_file(spec.path, ec) : !fs::is_directory(spec.path, ec)) {
     throw InputError(spec.path, "",
-                     fmt::format("--method {}: expected an existing {}", spec.name,
+                     fmt::format("{}: expected an existing {}", path_flag,
                                  is_file ? "CSV file" : "folder of result files"));
   }
   const std::vector<FrameId> keyframes = dataset.KeyframeList();
   const bool needs_keyframes =
       spec.format == "posecnn" || spec.format == "densefusion" || spec.format == "videopose";
   if (needs_keyframes && keyframes.empty()) {
-    throw InputError(dataset.root(), "",
-                     fmt::format("--method {}: format '{}' names files by keyframe index, but "
-                                 "the dataset has no image_sets/keyframe.txt",
-                                 spec.name, spec.format));
+    throw InputError(
+        dataset.root(), "",
+        fmt::format("{}: format '{}' names files by keyframe index, but "
+                    "the dataset has no image_sets/keyframe.txt",
+                    predictor ? "--predictor " + spec.format : path_flag, spec.format));
   }
   const std::string keyframe_list =
       dataset.KeyframeListPath().empty() ? kKeyframeListName : dataset.KeyframeListPath();
@@ -107,9 +112,12 @@ MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset, RotationM
       rois = dataset.root() + "/results_PoseCNN_RSS2018";
       if (!fs::is_directory(rois, ec)) {
         throw UsageError(
-            fmt::format("--method {}: the densefusion format needs the PoseCNN rois "
-                        "folder: add :rois=DIR ({} does not exist)",
-                        spec.text, rois));
+            predictor ? fmt::format("--set rois: the densefusion predictor needs the PoseCNN rois "
+                                    "folder: add --set rois=DIR ({} does not exist)",
+                                    rois)
+                      : fmt::format("--method {}: the densefusion format needs the PoseCNN rois "
+                                    "folder: add :rois=DIR ({} does not exist)",
+                                    spec.text, rois));
       }
     }
     input.dump = OpenDenseFusionDump(spec.path, rois, keyframes, keyframe_list);

@@ -31,8 +31,12 @@ std::vector<std::string> MethodFormats();
 MethodSpec ParseMethodSpec(const std::string& text);
 // Opens the reader of the spec's format against the dataset's keyframe list. A densefusion spec
 // without rois= uses ROOT/results_PoseCNN_RSS2018 when that folder exists. `rotations` applies to
-// formats that store rotation matrices (bop).
+// formats that store rotation matrices (bop). `source` says how the user gave the spec, so that
+// each layer's errors name its own flags: evaluate's `--method NAME=FORMAT:PATH[:OPTION]`, or a
+// dump predictor's `--set path=`, `--set rois=` (predict, ablate).
+enum class MethodSpecSource { kMethodFlag, kPredictorSettings };
 MethodInput OpenMethod(const MethodSpec& spec, const Dataset& dataset,
-                       RotationMode rotations = RotationMode::kAsStored);
+                       RotationMode rotations = RotationMode::kAsStored,
+                       MethodSpecSource source = MethodSpecSource::kMethodFlag);
 
 }  // namespace posebench

@@ -78,6 +78,13 @@ posebench_test(weights_e2e_test
   LABELS e2e)
 add_dependencies(weights_e2e_test posebench)
 
+# What predict says about a dump predictor's inputs (docs/predictors.md).
+posebench_test(predictor_messages_e2e_test
+  SRCS predictor_messages_e2e_test.cc
+  DEPS posebench_testing posebench_synth
+  LABELS e2e)
+add_dependencies(predictor_messages_e2e_test posebench)
+
 # Issue 13: hostile inputs end to end (docs/reliability.md).
 posebench_test(hostile_inputs_e2e_test
   SRCS hostile_inputs_e2e_test.cc
