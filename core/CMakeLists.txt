@@ -10,7 +10,7 @@ if(POSEBENCH_TSAN)
 endif()
 
 posebench_test(core_test
-  SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc cancel_test.cc
+  SRCS frame_test.cc parallel_test.cc rigid3_test.cc object_classes_test.cc text_test.cc atomic_file_test.cc cancel_test.cc progress_test.cc
     json_fields_test.cc options_schema_test.cc
   DEPS posebench_core nlohmann_json::nlohmann_json
   TSAN)
