@@ -19,8 +19,31 @@
 
 namespace posebench {
 
+void CheckFileOutput(const std::string& path, const std::string& flag) {
+  namespace fs = std::filesystem;
+  const std::string where = flag.empty() ? path : fmt::format("{} {}", flag, path);
+  if (path.empty()) {
+    throw UsageError(fmt::format("{}: expected a file name to write, got an empty path",
+                                 flag.empty() ? "output" : flag));
+  }
+  const std::string name = fs::path(path).filename().string();
+  if (name.empty() || name == "." || name == "..") {
+    throw UsageError(
+        fmt::format("{}: expected a file name to write, got a folder (the path ends in '{}')",
+                    where, name.empty() ? "/" : name));
+  }
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw UsageError(
+        fmt::format("{}: expected a file name to write, got an existing folder (name a file in it, "
+                    "e.g. {}/NAME)",
+                    where, path));
+  }
+}
+
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;
+  CheckFileOutput(path);  // before creating any parent folder
   const fs::path target(path);
   std::error_code ec;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);

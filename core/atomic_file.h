@@ -14,7 +14,14 @@ namespace posebench {
 // InputError naming the path) propagates; `path` is untouched. Creates missing parent folders.
 // A SIGKILL leaves at most the temporary "<path>.tmp-<pid>" beside an intact `path`. After
 // Ctrl-C (core/cancel.h) the file is not renamed: Cancelled is thrown, `path` stays as it was.
+// The path is checked first (CheckFileOutput): a folder is refused before anything is created.
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+// The check of every single-file output (--out of predict, evaluate, merge, table, compare,
+// --framerates, --json-out, ...), made by WriteFileAtomically and, before any work, by the
+// commands: UsageError naming `flag` (when not empty) and `path` when `path` is empty, ends in
+// '/' (or "/." or "/.."), or is an existing folder. Creates and changes nothing.
+void CheckFileOutput(const std::string& path, const std::string& flag = "");
 
 // A multi-file output (a folder) replaced in one step. Calls `write` with a fresh staging folder
 // "<path>.tmp-<pid>" beside `path`; when it returns, the staging folder takes the place of

@@ -30,6 +30,37 @@ TEST(AtomicFile, FailedWriteLeavesNoFileAndKeepsOld) {
   EXPECT_EQ(files, 1);
 }
 
+// A folder is never a file output: a path ending in '/' or naming an existing folder is refused
+// before anything is created, naming the flag (issue 28 item 5).
+TEST(AtomicFile, AFolderIsRefusedAndNothingIsCreated) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(testing_support::TestTempDir()) / "atomic_file_folder_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "existing");
+  const std::string trailing = (dir / "run").string() + "/";
+  try {
+    CheckFileOutput(trailing, "--out");
+    FAIL() << "accepted " << trailing;
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--out " + trailing + ": expected a file name"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(WriteFileAtomically(trailing, [](std::ostream& out) { out << "x"; }), UsageError);
+  EXPECT_FALSE(fs::exists(dir / "run"));
+  EXPECT_THROW(WriteFileAtomically((dir / "new" / ".").string(), [](std::ostream&) {}), UsageError);
+  EXPECT_FALSE(fs::exists(dir / "new"));
+  try {
+    CheckFileOutput((dir / "existing").string(), "--framerates");
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("got an existing folder"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(CheckFileOutput("", "--out"), UsageError);
+  CheckFileOutput((dir / "existing" / "file.csv").string(), "--out");  // a file name: fine
+  EXPECT_FALSE(fs::exists(dir / "existing" / "file.csv"));
+}
+
 TEST(AtomicDirectory, ReplacesACompleteFolderAndKeepsTheOldOneOnFailure) {
   namespace fs = std::filesystem;
   const fs::path root = fs::path(posebench::testing_support::TestTempDir()) / "atomic_dir_test";

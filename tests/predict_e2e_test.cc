@@ -221,6 +221,55 @@ TEST_F(PredictE2e, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+// A folder for a file output is refused before any work and nothing is created (item 5), for
+// predict's --out and --framerates and for evaluate, merge, table and compare.
+TEST_F(PredictE2e, AFolderForAFileOutputIsRefusedAndNothingIsCreated) {
+  const std::string run = *dir_ + "/run/";
+  const std::vector<std::string> predict = {
+      "predict", "--dataset", *root_, "--predictor", "posecnn", "--set", "path=" + PoseCnn()};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = predict;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  CliResult r = RunPosebench(with({"--out", run}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--out " + run + ": expected a file name to write, got a folder"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(*dir_ + "/run"));
+  fs::create_directories(*dir_ + "/existing");
+  r = RunPosebench(with({"--out", *dir_ + "/existing"}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("got an existing folder"), std::string::npos) << r.err;
+  r = RunPosebench(with({"--out", *dir_ + "/ok.csv", "--framerates", *dir_ + "/existing"}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--framerates " + *dir_ + "/existing: expected a file name"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(*dir_ + "/ok.csv"));
+  EXPECT_TRUE(fs::is_empty(*dir_ + "/existing"));
+  r = RunPosebench({"evaluate", "--dataset", *root_, "--method", "p=posecnn:" + PoseCnn(), "--out",
+                    *dir_ + "/eval_out/"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--out " + *dir_ + "/eval_out/: expected a file name"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(*dir_ + "/eval_out"));
+  r = RunPosebench({"merge", *dir_ + "/no_such.json", "--out", *dir_ + "/existing"});
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string results = *dir_ + "/for_table.json";
+  ASSERT_EQ(RunPosebench({"evaluate", "--dataset", *root_, "--method", "p=posecnn:" + PoseCnn(),
+                          "--out", results, "--quiet"})
+                .exit_code,
+            0);
+  for (const char* command : {"table", "compare"}) {
+    r = RunPosebench({command, "--results", results, "--out", *dir_ + "/existing"});
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_NE(r.err.find("got an existing folder"), std::string::npos) << command << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(*dir_ + "/existing"));
+}
+
 TEST_F(PredictE2e, PredictorsListsEveryPredictorWithItsOptions) {
   const CliResult r = RunPosebench({"predictors"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -28,6 +28,7 @@ struct CompareArgs {
 };
 
 int RunCompare(const CompareArgs& args) {
+  if (!args.out.empty()) CheckFileOutput(args.out, "--out");
   const TableFormat format = ParseTableFormat(args.format);
   const MethodSet methods =
       MethodSet::Load(MethodSetOptions::FromFlags(args.results, "", args.symmetric));

@@ -170,6 +170,7 @@ Command EvaluateCommand() {
               request->options.progress = *quiet ? nullptr : &std::cerr;
               // Usage errors first, under the flags' names, before any file is read.
               CheckOptions(request->options, EvaluateFlagNames());
+              CheckFileOutput(*out, "--out");
               ResultsFile results = RunEvaluation(*request);
               results.provenance.command_line = CommandLine();
               WriteFileAtomically(*out, [&](std::ostream& os) { WriteResultsJson(results, os); });

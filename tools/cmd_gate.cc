@@ -87,6 +87,7 @@ GateOptions BuildOptions(const GateFlags& f) {
 }
 
 int RunGateCommand(const GateFlags& f) {
+  if (!f.json_out.empty()) CheckFileOutput(f.json_out, "--json-out");
   const GateOptions options = BuildOptions(f);
   const ResultsArg baseline_arg = ParseResultsArg(f.baseline);
   const ResultsArg current_arg = ParseResultsArg(f.current);

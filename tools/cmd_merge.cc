@@ -150,6 +150,8 @@ int RunMerge(const std::vector<std::string>& parts, const std::string& out, bool
                                    KindName(KindOf(p)), parts.front(), KindName(kind)));
     }
   }
+  // A results file or a predict CSV is one file: refuse a folder before reading any part.
+  if (kind != PartKind::kAblateFolder) CheckFileOutput(out, "--out");
   int shards = 0;
   if (kind == PartKind::kResults) {
     const ResultsFile merged = MergeResultFiles(parts);

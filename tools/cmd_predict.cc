@@ -26,6 +26,9 @@ struct PredictArgs {
 };
 
 int RunPredict(const PredictArgs& args) {
+  // Outputs first: a folder given for a file is refused before any work or any file is made.
+  CheckFileOutput(args.out, "--out");
+  if (!args.framerates.empty()) CheckFileOutput(args.framerates, "--framerates");
   RunSettings settings{args.window, args.run.step};
   std::string error;
   if (!settings.Check(&error)) throw UsageError("--" + error);

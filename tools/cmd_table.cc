@@ -49,6 +49,7 @@ void Emit(const std::vector<Table>& tables, const TableArgs& args) {
 }
 
 int RunTable(const TableArgs& args) {
+  if (!args.out.empty()) CheckFileOutput(args.out, "--out");
   const TableFormat format = ParseTableFormat(args.format);  // fail early on a bad format
   (void)format;
   std::optional<ReferenceSpec> reference;
