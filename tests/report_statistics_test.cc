@@ -51,6 +51,16 @@ TEST_F(ReportStatisticsTest, ComparePairedPrintsIntervalsAndP) {
   EXPECT_NE(other.err.find("same ground-truth instances"), std::string::npos) << other.err;
 }
 
+// Without --metric, --paired compares ADD, ADD-S and ADD(-S) (the ablation's and Table 1's
+// metric); the published comparison keeps its two AUCs (issue 28 item 12).
+TEST_F(ReportStatisticsTest, ComparePairedDefaultsIncludeAddOrAdds) {
+  const std::string out =
+      Run({"compare", "--results", results_, "--paired", "alpha,beta", "--format", "csv"});
+  EXPECT_NE(out.find("paired,ALL,,ADD,0,diff,"), std::string::npos) << out;
+  EXPECT_NE(out.find("paired,ALL,,ADD-S,0,diff,"), std::string::npos) << out;
+  EXPECT_NE(out.find("paired,ALL,,ADD(-S),0,diff,"), std::string::npos) << out;
+}
+
 TEST_F(ReportStatisticsTest, TableMarksValuesNotSignificantlyDifferent) {
   const std::string md = Run({"table", "--results", results_, "--methods", "alpha,beta",
                               "--significance", "alpha", "--metric", "add_auc"});

@@ -19,7 +19,7 @@ struct CompareArgs {
   std::string reference = "published";
   std::vector<std::string> mappings;
   std::string method_file;
-  std::string metric = "add_auc,adds_auc";
+  std::string metric;  // empty: kCompareDefaultMetrics, or kPairedDefaultMetrics with --paired
   int min_instances = kDefaultMinInstances;
   std::string symmetric;
   std::string paired;  // "A,B": A minus B with the paired bootstrap instead of the published
@@ -37,7 +37,10 @@ int RunCompare(const CompareArgs& args) {
   MethodMapping mapping;
   if (!args.method_file.empty()) mapping = ReadMethodMappingFile(args.method_file);
   for (auto& pair : ParseMethodMapping(args.mappings)) mapping.push_back(std::move(pair));
-  const std::vector<SummaryMetric> metrics = ParseTableMetrics(args.metric);
+  const std::string metric_list = !args.metric.empty()  ? args.metric
+                                  : args.paired.empty() ? kCompareDefaultMetrics
+                                                        : kPairedDefaultMetrics;
+  const std::vector<SummaryMetric> metrics = ParseTableMetrics(metric_list);
   std::vector<Table> tables;
   if (!args.paired.empty()) {
     const std::vector<std::string> pair = SplitCommaList(args.paired);
@@ -76,7 +79,8 @@ Command CompareCommand() {
             app.add_option("--metric", args->metric,
                            "comma-separated AUC metrics: add_auc, adds_auc, add_or_adds_auc (old "
                            "spellings add, adds, ad-s work)")
-                ->capture_default_str();
+                ->default_str(fmt::format("{} ({} with --paired)", kCompareDefaultMetrics,
+                                          kPairedDefaultMetrics));
             app.add_option("--symmetric", args->symmetric,
                            "re-summarise ADD(-S) with this preset or list of objects");
             AddMinInstancesOption(app, args->min_instances,

@@ -27,6 +27,11 @@ bool HasAddOrAdds(const std::vector<SummaryMetric>& metrics);
 
 inline constexpr int kDefaultMinInstances = 20;
 
+// `compare`'s default --metric: against the published tables, the two AUCs every table prints;
+// with --paired also ADD(-S), the metric the ablation and the paper's Table 1 are built on.
+inline constexpr const char* kCompareDefaultMetrics = "add_auc,adds_auc";
+inline constexpr const char* kPairedDefaultMetrics = "add_auc,adds_auc,add_or_adds_auc";
+
 // --group "Video=NAME,NAME": a named group of methods (measured or published names).
 struct MethodGroup {
   std::string name;
