@@ -28,6 +28,11 @@ FrameInput::FrameInput(FrameId id, Intrinsics intrinsics, std::vector<ObjectBox>
       source_(source),
       declared_(declared) {}
 
+const std::vector<ObjectBox>& FrameInput::boxes() const {
+  POSEBENCH_CHECK_MSG(declared_.boxes, "boxes() not declared in Needs()");
+  return boxes_;
+}
+
 cv::Mat FrameInput::Color() const {
   POSEBENCH_CHECK_MSG(declared_.color && source_ != nullptr, "Color() not declared in Needs()");
   return source_->Color(id_);

@@ -86,6 +86,7 @@ struct PredictorNeeds {
   bool color = false;        // FrameInput::Color()
   bool depth = false;        // FrameInput::DepthMetres()
   bool camera_pose = false;  // FrameInput::CamFromWorld()
+  bool boxes = false;        // FrameInput::boxes(): the run's --boxes (else --boxes gt only)
 };
 
 // Where the lazy inputs come from (the runner's implementation reads the dataset's files).
@@ -107,7 +108,7 @@ class FrameInput {
 
   const FrameId& id() const { return id_; }  // sequence = id().scene, frame = id().frame
   const Intrinsics& intrinsics() const { return intrinsics_; }
-  const std::vector<ObjectBox>& boxes() const { return boxes_; }
+  const std::vector<ObjectBox>& boxes() const;
 
   cv::Mat Color() const;
   cv::Mat DepthMetres() const;

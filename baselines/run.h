@@ -39,6 +39,11 @@ class BoxSource {
   virtual std::vector<ObjectBox> Boxes(const FrameGt& gt) const = 0;
 };
 std::unique_ptr<BoxSource> OpenBoxSource(const std::string& spec, const Dataset& dataset);
+// `--boxes SPEC` other than gt for a predictor that reads no boxes (Needs().boxes false: the dump
+// predictors replay every row of their file, the network predictors take `--set boxes=`) would
+// change nothing: UsageError naming the predictor, before any data is read.
+void CheckBoxesAreRead(const std::string& spec, const std::string& predictor,
+                       const PredictorNeeds& needs);
 
 // Every frame's input, loaded once and shared by the runs of `ablate`.
 struct PreparedFrame {

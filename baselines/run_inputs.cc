@@ -175,6 +175,16 @@ std::unique_ptr<BoxSource> OpenBoxSource(const std::string& spec, const Dataset&
   throw UsageError(fmt::format("--boxes '{}': expected gt or posecnn:DIR", spec));
 }
 
+void CheckBoxesAreRead(const std::string& spec, const std::string& predictor,
+                       const PredictorNeeds& needs) {
+  if (spec == "gt" || needs.boxes) return;
+  throw UsageError(fmt::format(
+      "--boxes {}: predictor '{}' reads no boxes, so the option would change nothing (the dump "
+      "predictors replay every row of their file; the network predictors take --set boxes=); "
+      "expected --boxes gt (the default) or a predictor that reads the run's boxes",
+      spec, predictor));
+}
+
 PreparedRun PrepareRun(const Dataset& dataset, const std::vector<SequenceFrames>& schedule,
                        const BoxSource& boxes, const PredictorNeeds& needs,
                        std::ostream* progress) {

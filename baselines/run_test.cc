@@ -93,6 +93,22 @@ TEST_F(RunOnSynth, PoseCnnBoxesAreTheRoisOfTheDump) {
   EXPECT_THROW(OpenBoxSource("detections", *dataset), UsageError);
 }
 
+// --boxes other than gt is refused for a predictor that reads no boxes, naming it (item 6).
+TEST(CheckBoxesAreRead, RefusedForAPredictorThatReadsNoBoxes) {
+  CheckBoxesAreRead("gt", "posecnn", PredictorNeeds{});
+  PredictorNeeds reads;
+  reads.boxes = true;
+  CheckBoxesAreRead("posecnn:DIR", "mine", reads);
+  try {
+    CheckBoxesAreRead("posecnn:DIR", "posecnn", PredictorNeeds{});
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--boxes posecnn:DIR: predictor 'posecnn' reads no boxes"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(WriteBopCsv, InvalidEstimatesRoundTripAsInvalid) {
   PredictionRun run;
   FramePrediction f;

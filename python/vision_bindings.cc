@@ -59,6 +59,7 @@ py::list Predict(const std::string& root, const std::string& predictor,
     py::gil_scoped_release release;
     dataset = OpenDataset(root, layout);
     std::unique_ptr<Predictor> p = CreatePredictor(predictor, settings, *dataset, run);
+    CheckBoxesAreRead(boxes, predictor, p->Needs());
     // The frames as `posebench predict --frames` takes them (docs/predictors.md).
     const std::vector<FrameId> listed = SelectFrames(*dataset, frames);
     const std::vector<SequenceFrames> schedule = ScheduleFrames(listed, run.step, frames);

@@ -270,6 +270,25 @@ TEST_F(PredictE2e, AFolderForAFileOutputIsRefusedAndNothingIsCreated) {
   EXPECT_TRUE(fs::is_empty(*dir_ + "/existing"));
 }
 
+// --boxes posecnn:DIR would change nothing for a dump predictor: refused, naming it (item 6).
+TEST_F(PredictE2e, BoxesAreRefusedForPredictorsThatReadNone) {
+  const std::string out = *dir_ + "/boxes.csv";
+  for (const std::string predictor : {"posecnn", "temporal_smoother"}) {
+    std::vector<std::string> args = {"predict", "--dataset", *root_, "--predictor", predictor};
+    if (predictor == "posecnn") {
+      args.insert(args.end(), {"--set", "path=" + PoseCnn()});
+    } else {
+      args.insert(args.end(), {"--set", "base=posecnn", "--set", "base.path=" + PoseCnn()});
+    }
+    args.insert(args.end(), {"--boxes", "posecnn:" + PoseCnn(), "--out", out});
+    ExpectUsageFailure(args, "predictor '" + predictor + "' reads no boxes", out);
+  }
+  ExpectUsageFailure(
+      {"ablate", "--dataset", *root_, "--predictor", "posecnn", "--set", "path=" + PoseCnn(),
+       "--boxes", "posecnn:" + PoseCnn(), "--lengths", "1,2", "--out", *dir_ + "/boxes_ablate"},
+      "predictor 'posecnn' reads no boxes", *dir_ + "/boxes_ablate");
+}
+
 TEST_F(PredictE2e, PredictorsListsEveryPredictorWithItsOptions) {
   const CliResult r = RunPosebench({"predictors"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -53,6 +53,7 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   // Made once here to check the options and learn the predictor's needs before any work.
   const std::unique_ptr<Predictor> probe =
       CreatePredictor(spec.predictor, spec.settings, *dataset, RunSettings{1, spec.step});
+  CheckBoxesAreRead(args.run.boxes, spec.predictor, probe->Needs());
   const std::vector<FrameId> listed = SelectFrames(*dataset, args.run.frames);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, spec.step, FramesLabel(args.run.frames)), shard, "ablate",

@@ -42,6 +42,7 @@ int RunPredict(const PredictArgs& args) {
   const std::map<std::string, std::string> options = ParseSettings(args.run.settings);
   std::unique_ptr<Predictor> predictor =
       CreatePredictor(args.run.predictor, options, *dataset, settings);
+  CheckBoxesAreRead(args.run.boxes, args.run.predictor, predictor->Needs());
   const std::vector<FrameId> listed = SelectFrames(*dataset, args.run.frames);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames)), shard, "predict",

@@ -23,7 +23,8 @@ void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args) {
                  "predictor option KEY=VALUE (repeatable; base.KEY=VALUE for a wrapped one)");
   app.add_option("--boxes", args.boxes,
                  "objects to estimate: gt (default, ground-truth boxes) or posecnn:DIR (the "
-                 "rois of a PoseCNN dump)");
+                 "rois of a PoseCNN dump); refused for predictors that read no boxes (the dump "
+                 "and network predictors)");
   app.add_option("--frames", args.frames,
                  "keyframes (default: the dataset's image_sets/keyframe.txt), all (every frame "
                  "of those sequences) or a list file of SSSS/FFFFFF lines in time order");
