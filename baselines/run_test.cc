@@ -1,7 +1,10 @@
 // The runner's pieces (baselines/run.h): the frame schedule, the boxes and the CSV.
 #include "baselines/run.h"
 
+#include <filesystem>
 #include <sstream>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
@@ -60,6 +63,30 @@ TEST_F(RunOnSynth, AllFramesAreEveryFrameOfTheSequences) {
   ASSERT_EQ(all.size(), 24u);
   EXPECT_EQ(all.front(), (FrameId{48, 1}));
   EXPECT_EQ(all.back(), (FrameId{49, 12}));
+}
+
+// Sequences that start after 000001 or have gaps keep every present frame, and each gap is
+// reported with its size and place (issue 28 item 7).
+TEST(AllFrames, SequencesStartingLateOrWithGapsKeepEveryPresentFrame) {
+  namespace fs = std::filesystem;
+  const std::string root = testing_support::WriteTestDataset("run_test_late", 2, 12);
+  for (int frame : {1, 2, 3}) fs::remove(fmt::format("{}/data/0048/{:06d}-meta.mat", root, frame));
+  fs::remove(root + "/data/0049/000007-meta.mat");
+  const auto dataset = OpenYcbvDataset(root);
+  std::vector<std::string> notes;
+  const std::vector<FrameId> all = AllFrames(*dataset, &notes);
+  ASSERT_EQ(all.size(), 9u + 11u);
+  EXPECT_EQ(all.front(), (FrameId{48, 4}));
+  EXPECT_EQ(all[8], (FrameId{48, 12}));
+  EXPECT_EQ(all[9], (FrameId{49, 1}));
+  EXPECT_EQ(all.back(), (FrameId{49, 12}));
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0],
+            "sequence 0049: 1 frame missing between 000001 and 000012: 000007 (its 11 present "
+            "frames are used)");
+  std::ostringstream report;
+  EXPECT_EQ(SelectFrames(*dataset, "all", &report).size(), 20u);
+  EXPECT_EQ(report.str(), "--frames all: " + notes[0] + "\n");
 }
 
 TEST_F(RunOnSynth, PoseCnnBoxesAreTheRoisOfTheDump) {

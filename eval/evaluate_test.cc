@@ -34,6 +34,13 @@ class FakeDataset : public Dataset {
   std::vector<FrameId> KeyframeList() const override { return DefaultFrames(); }
   std::string AnnotationPath(const FrameId& id) const override { return "fake/" + id.ToString(); }
   bool HasFrame(const FrameId& id) const override { return frames_.count(id) > 0; }
+  std::vector<int> FrameNumbers(int scene) const override {
+    std::vector<int> numbers;
+    for (const auto& [id, gt] : frames_) {
+      if (id.scene == scene) numbers.push_back(id.frame);
+    }
+    return numbers;
+  }
   FrameGt LoadFrameGt(const FrameId& id) const override { return frames_.at(id); }
   std::vector<Eigen::Vector3d> LoadModelPoints(int) const override { return CubePoints(); }
   std::string ModelPath(int) const override { return "cube"; }

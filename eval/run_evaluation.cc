@@ -52,7 +52,8 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
       request.shard.empty() ? std::nullopt : std::optional(ParseShardSpec(request.shard));
   const std::unique_ptr<Dataset> dataset =
       OpenDataset(request.dataset, request.layout, request.rotations);
-  const std::vector<FrameId> all_frames = SelectFrames(*dataset, request.frames);
+  const std::vector<FrameId> all_frames =
+      SelectFrames(*dataset, request.frames, request.options.progress);  // gaps of --frames all
   // --shard: this shard's sequences only (an empty shard is a valid empty partial).
   const ShardFrames part = shard ? SelectShard(all_frames, *shard) : ShardFrames{};
   const std::vector<FrameId>& frames = shard ? part.frames : all_frames;

@@ -54,7 +54,8 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   const std::unique_ptr<Predictor> probe =
       CreatePredictor(spec.predictor, spec.settings, *dataset, RunSettings{1, spec.step});
   CheckBoxesAreRead(args.run.boxes, spec.predictor, probe->Needs());
-  const std::vector<FrameId> listed = SelectFrames(*dataset, args.run.frames);
+  const std::vector<FrameId> listed =
+      SelectFrames(*dataset, args.run.frames, args.run.quiet ? nullptr : &std::cerr);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, spec.step, FramesLabel(args.run.frames)), shard, "ablate",
       PredictorRunJson(args.run, {{"lengths", args.lengths},

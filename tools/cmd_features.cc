@@ -45,7 +45,8 @@ int RunFeatures(const FeaturesArgs& args) {
   options.threads = args.threads;
   const std::unique_ptr<Dataset> dataset = OpenDataset(args.dataset, "ycbv");
   features::FeatureExtractor extractor(args.backbone, options);
-  const std::vector<FrameId> listed = SelectFrames(*dataset, args.frames);
+  const std::vector<FrameId> listed =
+      SelectFrames(*dataset, args.frames, args.quiet ? nullptr : &std::cerr);
   const std::vector<SequenceFrames> schedule = ScheduleFrames(listed, 1, FramesLabel(args.frames));
   const std::unique_ptr<BoxSource> boxes = OpenBoxSource(args.boxes, *dataset);
   const std::string box_source = args.boxes.rfind("posecnn:", 0) == 0 ? "posecnn" : args.boxes;

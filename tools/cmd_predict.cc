@@ -43,7 +43,8 @@ int RunPredict(const PredictArgs& args) {
   std::unique_ptr<Predictor> predictor =
       CreatePredictor(args.run.predictor, options, *dataset, settings);
   CheckBoxesAreRead(args.run.boxes, args.run.predictor, predictor->Needs());
-  const std::vector<FrameId> listed = SelectFrames(*dataset, args.run.frames);
+  const std::vector<FrameId> listed =
+      SelectFrames(*dataset, args.run.frames, args.run.quiet ? nullptr : &std::cerr);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames)), shard, "predict",
       PredictorRunJson(args.run, {{"window", std::to_string(args.window)}}));

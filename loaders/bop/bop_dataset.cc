@@ -333,6 +333,14 @@ bool BopDataset::HasFrame(const FrameId& id) const {
   return scene != nullptr && scene->gt.count(id.frame) > 0;
 }
 
+std::vector<int> BopDataset::FrameNumbers(int scene_id) const {
+  std::vector<int> numbers;
+  const std::shared_ptr<const Scene> scene = GetScene(scene_id);
+  if (scene == nullptr) return numbers;
+  for (const auto& [frame, instances] : scene->gt) numbers.push_back(frame);
+  return numbers;  // std::map: ascending
+}
+
 FrameGt BopDataset::LoadFrameGt(const FrameId& id) const {
   const std::shared_ptr<const Scene> scene = GetScene(id.scene);
   if (scene == nullptr) {

@@ -101,6 +101,7 @@ class BopDataset : public Dataset {
   std::vector<FrameId> KeyframeList() const override { return {}; }
   std::string AnnotationPath(const FrameId& id) const override;  // .../0000SS/scene_gt.json
   bool HasFrame(const FrameId& id) const override;
+  std::vector<int> FrameNumbers(int scene) const override;  // the im_ids of scene_gt.json
   // For a frame of test_targets_bop19.json, only the target instances, as bop_toolkit's
   // eval_calc_scores.py with visib_gt_min = -1 (BOP19): per target object the inst_count most
   // visible ground-truth instances (visib_fract, scene_gt_info.json; ties and unknown

@@ -40,6 +40,9 @@ class Dataset {
   // The file that holds the frame's annotation (for messages), and whether it exists.
   virtual std::string AnnotationPath(const FrameId& id) const = 0;
   virtual bool HasFrame(const FrameId& id) const = 0;
+  // The frame numbers present in sequence `scene` (YCB-Video: data/SSSS/FFFFFF-meta.mat; BOP:
+  // the im_ids of scene_gt.json), ascending; empty when the sequence is absent. `--frames all`.
+  virtual std::vector<int> FrameNumbers(int scene) const = 0;
   // Ground truth of one frame, metres. Throws InputError naming the file and the field.
   virtual FrameGt LoadFrameGt(const FrameId& id) const = 0;
   // HasFrame(id) ? LoadFrameGt(id) : nullopt, which a layout may do with fewer file-system calls

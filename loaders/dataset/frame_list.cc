@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -42,26 +43,76 @@ std::vector<FrameId> ReadFrameList(const std::string& path) {
   return ReadFrameList(in, path);
 }
 
-std::vector<FrameId> AllFrames(const Dataset& dataset) {
-  std::vector<int> scenes;
-  for (const FrameId& id : dataset.DefaultFrames()) {
-    if (scenes.empty() || scenes.back() != id.scene) scenes.push_back(id.scene);
+namespace {
+
+// "sequence 0048: 4 frames missing between 000001 and 000030: 000011-000014, 000020"; empty when
+// the numbers have no gap. At most kShown ranges are listed.
+std::string GapNote(int scene, const std::vector<int>& numbers) {
+  constexpr size_t kShown = 5;
+  std::vector<std::string> ranges;
+  int64_t missing = 0;
+  size_t gaps = 0;
+  for (size_t k = 1; k < numbers.size(); ++k) {
+    const int first = numbers[k - 1] + 1;
+    const int last = numbers[k] - 1;
+    if (first > last) continue;
+    missing += last - first + 1;
+    ++gaps;
+    if (ranges.size() < kShown) {
+      ranges.push_back(first == last ? fmt::format("{:06d}", first)
+                                     : fmt::format("{:06d}-{:06d}", first, last));
+    }
   }
-  std::sort(scenes.begin(), scenes.end());
-  scenes.erase(std::unique(scenes.begin(), scenes.end()), scenes.end());
+  if (missing == 0) return {};
+  std::string where;
+  for (const std::string& r : ranges) where += (where.empty() ? "" : ", ") + r;
+  if (gaps > ranges.size()) where += fmt::format(", ... ({} gaps)", gaps);
+  return fmt::format(
+      "sequence {:04d}: {} frame{} missing between {:06d} and {:06d}: {} (its {} "
+      "present frames are used)",
+      scene, missing, missing == 1 ? "" : "s", numbers.front(), numbers.back(), where,
+      numbers.size());
+}
+
+}  // namespace
+
+std::vector<FrameId> AllFrames(const Dataset& dataset, std::vector<std::string>* notes) {
+  std::map<int, FrameId> first_listed;  // scene -> its first default frame (for messages)
+  for (const FrameId& id : dataset.DefaultFrames()) first_listed.emplace(id.scene, id);
   std::vector<FrameId> out;
-  for (int scene : scenes) {
-    int frame = 0;
-    while (frame <= 1 && !dataset.HasFrame({scene, frame})) ++frame;
-    while (dataset.HasFrame({scene, frame})) out.push_back({scene, frame++});
+  for (const auto& [scene, listed] : first_listed) {
+    const std::vector<int> numbers = dataset.FrameNumbers(scene);
+    if (numbers.empty()) {
+      if (notes != nullptr) {
+        notes->push_back(fmt::format(
+            "sequence {:04d}: no frame present, expected at least its listed frame {} ({})", scene,
+            listed.ToString(), dataset.AnnotationPath(listed)));
+      }
+      continue;
+    }
+    for (int frame : numbers) out.push_back({scene, frame});
+    if (notes != nullptr) {
+      std::string note = GapNote(scene, numbers);
+      if (!note.empty()) notes->push_back(std::move(note));
+    }
   }
   return out;
 }
 
-std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames) {
-  std::vector<FrameId> listed = frames.empty() || frames == "keyframes" ? dataset.DefaultFrames()
-                                : frames == "all"                       ? AllFrames(dataset)
-                                                                        : ReadFrameList(frames);
+std::vector<FrameId> SelectFrames(const Dataset& dataset, const std::string& frames,
+                                  std::ostream* report) {
+  std::vector<FrameId> listed;
+  if (frames.empty() || frames == "keyframes") {
+    listed = dataset.DefaultFrames();
+  } else if (frames == "all") {
+    std::vector<std::string> notes;
+    listed = AllFrames(dataset, &notes);
+    if (report != nullptr) {
+      for (const std::string& note : notes) *report << "--frames all: " << note << "\n";
+    }
+  } else {
+    listed = ReadFrameList(frames);
+  }
   if (listed.empty()) throw InputError(FramesLabel(frames), "", "a non-empty frame list");
   return listed;
 }

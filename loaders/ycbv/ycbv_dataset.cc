@@ -1,6 +1,8 @@
 #include "loaders/ycbv/ycbv_dataset.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -46,6 +48,26 @@ class YcbvDataset : public Dataset {
     return YcbvFramePath(root_, id, "-meta.mat");
   }
   bool HasFrame(const FrameId& id) const override { return IsFile(AnnotationPath(id)); }
+  std::vector<int> FrameNumbers(int scene) const override {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(AnnotationPath({scene, 0})).parent_path();
+    std::vector<int> numbers;
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      // FFFFFF-meta.mat: six digits, as YcbvFramePath names them.
+      constexpr std::string_view kSuffix = "-meta.mat";
+      if (name.size() != 6 + kSuffix.size() || name.compare(6, kSuffix.size(), kSuffix) != 0) {
+        continue;
+      }
+      if (!std::all_of(name.begin(), name.begin() + 6, [](char c) { return c >= '0' && c <= '9'; }))
+        continue;
+      if (!it->is_regular_file(ec)) continue;
+      numbers.push_back(std::stoi(name.substr(0, 6)));
+    }
+    std::sort(numbers.begin(), numbers.end());
+    return numbers;
+  }
 
   FrameGt LoadFrameGt(const FrameId& id) const override {
     MatFile file = MatFile::Open(AnnotationPath(id));
