@@ -50,6 +50,19 @@ TEST(TemporalFusion, ConstantVelocityTrackIsReproduced) {
   EXPECT_GT(Diff(FuseStatic({11.0, at(11.0)}, past, kLoose), at(11.0)), 1e-3);
 }
 
+// L = 2 is L = 1 under constant velocity, by construction (docs/predictors.md): the line through
+// one past estimate and the current one passes through the current one, whatever the past pose.
+TEST(TemporalFusion, ConstantVelocityWithOnePastEstimateIsTheCurrentEstimate) {
+  const Rigid3 current{Rot(0.4, {1, 0, 2}), {0.2, 0.1, 0.7}};
+  const Rigid3 then{Rot(0.42, {1, 0.05, 2}), {0.21, 0.09, 0.72}};
+  EXPECT_LT(Diff(FuseConstantVelocity({5.0, current}, {{4.0, then}}, kLoose), current), 1e-12);
+  // Two past estimates off the line through them and the current one do move it.
+  const Rigid3 before{Rot(0.41, {1, 0, 2}), {0.25, 0.1, 0.7}};
+  EXPECT_GT(
+      Diff(FuseConstantVelocity({5.0, current}, {{3.0, before}, {4.0, then}}, kLoose), current),
+      1e-4);
+}
+
 TEST(TemporalFusion, NoisyStaticEstimatesAverage) {
   const Rigid3 truth{Rot(1.1, {0, 0, 1}), {0, 0, 1}};
   std::vector<TimedPose> past;

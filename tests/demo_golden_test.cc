@@ -26,6 +26,16 @@ TEST(DemoGolden, DemoMatchesTheGoldenResultsExactly) {
     EXPECT_TRUE(fs::exists(fs::path(out) / file)) << file;
   }
   EXPECT_NE(demo.out.find("| **ALL** |"), std::string::npos) << demo.out;
+  // The closing message lists what heads/ holds: the weights and feature dumps are removed, and
+  // the message says so instead of listing them (issue 28 item 9).
+  for (const char* file :
+       {"heads/table3.md", "heads/framerates.json", "heads/convgru_estimates.csv",
+        "heads/convgru_frames.txt", "heads/videopose_transformer_framerates.json"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / file)) << file;
+  }
+  EXPECT_FALSE(fs::exists(fs::path(out) / "heads/convgru_features"));
+  EXPECT_EQ(demo.out.find("framerates.json, dumps"), std::string::npos) << demo.out;
+  EXPECT_NE(demo.out.find("feature dumps are removed"), std::string::npos) << demo.out;
   const CliResult gate = RunPosebench(
       {"gate", "--baseline", POSEBENCH_DEMO_GOLDEN, "--current", out + "/results.json", "--exact"});
   EXPECT_EQ(gate.exit_code, 0) << gate.out << gate.err

@@ -178,7 +178,9 @@ int RunDemo(const DemoArgs& args) {
       "                    ablation.json, framerates.json, estimates_L*.csv (docs/predictors.md)\n"
       "  heads/            videopose_transformer and convgru at the paper's sizes, random "
       "weights:\n"
-      "                    table3.md (frame rates beside the control), framerates.json, dumps\n",
+      "                    table3.md (frame rates beside the control), framerates.json and, per\n"
+      "                    head, *_estimates.csv, *_frames.txt, *_framerates.json (the weights\n"
+      "                    and feature dumps are removed after the run)\n",
       seconds, args.out);
   return 0;
 }
