@@ -68,8 +68,8 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
   results.provenance.frames = request.frames.empty() ? "keyframes" : request.frames;
   results.rotations = request.rotations;
   if (shard) {
-    results.provenance.shard =
-        MakeShardRecord(*shard, "evaluate", EvaluateRunJson(results), all_frames, part);
+    results.provenance.shard = MakeShardRecord(*shard, "evaluate", EvaluateRunJson(results),
+                                               all_frames, part, IdentifyDataset(*dataset));
   }
   return results;
 }

@@ -1,6 +1,7 @@
 #include "eval/shard.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <limits>
 #include <set>
 
@@ -15,6 +16,7 @@
 #include "core/text.h"
 #include "eval/results.h"
 #include "eval/sha256.h"
+#include "loaders/dataset/dataset.h"
 
 namespace posebench {
 namespace {
@@ -54,7 +56,59 @@ std::string FirstDifference(const json& a, const json& b, const std::string& pat
   return path;
 }
 
+// `text` with each occurrence of `root` that is a whole path prefix (after the start, ':' or '=',
+// before the end, '/' or ':') written "$DATASET".
+std::string WithDatasetPrefix(const std::string& text, const std::string& root) {
+  if (root.empty()) return text;
+  std::string out;
+  size_t from = 0;
+  for (size_t at = text.find(root); at != std::string::npos; at = text.find(root, at + 1)) {
+    const size_t end = at + root.size();
+    const bool starts = at == 0 || text[at - 1] == ':' || text[at - 1] == '=';
+    const bool ends = end == text.size() || text[end] == '/' || text[end] == ':';
+    if (!starts || !ends || at < from) continue;
+    out += text.substr(from, at - from) + "$DATASET";
+    from = end;
+  }
+  return out + text.substr(from);
+}
+
+void RelativizePaths(json& value, const std::vector<std::string>& roots) {
+  if (value.is_string()) {
+    std::string text = value.get<std::string>();
+    for (const std::string& root : roots) text = WithDatasetPrefix(text, root);
+    value = text;
+  } else if (value.is_object() || value.is_array()) {
+    for (auto& item : value) RelativizePaths(item, roots);
+  }
+}
+
+// The root as given and its absolute, normal form, without trailing '/', longest first.
+std::vector<std::string> RootForms(const std::string& root) {
+  namespace fs = std::filesystem;
+  auto trimmed = [](std::string text) {
+    while (text.size() > 1 && text.back() == '/') text.pop_back();
+    return text;
+  };
+  std::vector<std::string> forms = {trimmed(fs::absolute(root).lexically_normal().string()),
+                                    trimmed(root)};
+  if (forms[1] == forms[0] || forms[1].empty()) forms.pop_back();
+  return forms;
+}
+
 }  // namespace
+
+DatasetIdentity IdentifyDataset(const Dataset& dataset) {
+  DatasetIdentity identity;
+  identity.root = dataset.root();
+  for (int k = 1; k <= dataset.classes().size(); ++k) {
+    const std::string path = dataset.ModelPath(k);
+    std::error_code ec;
+    identity.model_sha256[dataset.classes().Name(k)] =
+        std::filesystem::is_regular_file(path, ec) ? Sha256HexOfFile(path) : "absent";
+  }
+  return identity;
+}
 
 ShardSpec ParseShardSpec(const std::string& text) {
   const std::string rule = fmt::format(
@@ -108,8 +162,15 @@ std::string FrameOrderSha256(const std::vector<FrameId>& frames) {
 
 ShardRecord MakeShardRecord(const ShardSpec& spec, const std::string& command,
                             const std::string& run_json, const std::vector<FrameId>& all_frames,
-                            const ShardFrames& part) {
+                            const ShardFrames& part, const DatasetIdentity& dataset) {
   json run = json::parse(run_json);
+  std::string dataset_path = dataset.root;
+  if (run.contains("dataset") && run["dataset"].is_string()) {
+    if (dataset_path.empty()) dataset_path = run["dataset"].get<std::string>();
+    run.erase("dataset");  // information only: the content below is what must match
+  }
+  if (!dataset_path.empty()) RelativizePaths(run, RootForms(dataset_path));
+  if (!dataset.model_sha256.empty()) run["models_sha256"] = dataset.model_sha256;
   run["command"] = command;
   run["frame_count"] = static_cast<int64_t>(all_frames.size());
   run["frame_list_sha256"] = FrameListSha256(all_frames);
@@ -120,6 +181,7 @@ ShardRecord MakeShardRecord(const ShardSpec& spec, const std::string& command,
   r.command = command;
   r.run = DumpJson(run);  // nlohmann::json keeps keys sorted: canonical
   r.run_fingerprint = Sha256HexOfString(r.run);
+  r.dataset_path = dataset_path;
   r.sequences = part.sequences;
   r.frames = part.frames;
   r.positions = part.positions;
@@ -133,6 +195,7 @@ std::string ShardRecordToJson(const ShardRecord& record) {
   j["command"] = record.command;
   j["run_fingerprint"] = record.run_fingerprint;
   j["run"] = nlohmann::ordered_json::parse(record.run);
+  if (!record.dataset_path.empty()) j["dataset_path"] = record.dataset_path;
   j["sequences"] = record.sequences;
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
   for (const FrameId& id : record.frames) frames.push_back(id.ToString());
@@ -177,6 +240,7 @@ ShardRecord ParseShardRecord(const std::string& json_text, const std::string& so
     reader.Fail(path("run_fingerprint"),
                 "expected the SHA-256 of the run record (the file was edited)");
   }
+  if (j.contains("dataset_path")) r.dataset_path = reader.String(j, field, "dataset_path");
   const json& sequences = reader.Array(j, field, "sequences");
   for (size_t i = 0; i < sequences.size(); ++i) {
     r.sequences.push_back(static_cast<int>(

@@ -40,6 +40,18 @@ ShardFrames SelectShard(const std::vector<FrameId>& frames, const ShardSpec& sha
 // eval/results.h sorts them first; this one keeps the order, which merge must restore).
 std::string FrameOrderSha256(const std::vector<FrameId>& frames);
 
+class Dataset;
+
+// The dataset as shards compare it: by content, not by path, so that shards run on node-local
+// copies (`ycbv` on one machine, `/scratch/x/ycbv` on another) merge. The path is recorded for
+// information only; the frame list's digests are in every run record already.
+struct DatasetIdentity {
+  std::string root;                                 // as the run was given it
+  std::map<std::string, std::string> model_sha256;  // class name -> SHA-256 of its model file
+};
+// SHA-256 of each class's model file (Dataset::ModelPath; "absent" when it does not exist).
+DatasetIdentity IdentifyDataset(const Dataset& dataset);
+
 // What a partial records as provenance.shard (docs/sweeps.md#partial-outputs).
 struct ShardRecord {
   int index = 0;  // 1-based
@@ -50,16 +62,21 @@ struct ShardRecord {
   // list's count and digests, posebench version. Shards of one run have equal `run`.
   std::string run;
   std::string run_fingerprint;     // SHA-256 of `run`
+  std::string dataset_path;        // the dataset's path on the shard's machine: information only
   std::vector<int> sequences;      // this shard's sequences, ascending
   std::vector<FrameId> frames;     // this shard's frames, in the run's order
   std::vector<int64_t> positions;  // their positions in the run's full frame list
 };
 
 // `run_json`: a JSON object of the run's settings (any key order); MakeShardRecord adds the full
-// list's frame_count, frame_list_sha256 and frame_order_sha256, then canonicalises and hashes.
+// list's frame_count, frame_list_sha256 and frame_order_sha256 and the models' SHA-256
+// (`models_sha256`), then canonicalises and hashes. Its "dataset" path moves out of the run to
+// `dataset_path`, and every other path under the dataset root (a method spec
+// "posecnn:ROOT/results_PoseCNN_RSS2018", a --set path=ROOT/...) is written "$DATASET/..." in
+// the run, so that copies at other paths give the same fingerprint; other paths stay as given.
 ShardRecord MakeShardRecord(const ShardSpec& spec, const std::string& command,
                             const std::string& run_json, const std::vector<FrameId>& all_frames,
-                            const ShardFrames& part);
+                            const ShardFrames& part, const DatasetIdentity& dataset = {});
 
 // JSON text of the record (positions as [start, length] runs) and back. ParseShardRecord throws
 // InputError naming `source` and `field` ("provenance.shard.index").

@@ -3,6 +3,7 @@
 // apart from provenance.created, provenance.command_line and the added provenance.merged_from
 // (and, for CSVs, the measured `time` column); merge refuses shards that do not make one run.
 #include <filesystem>
+#include <fstream>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -38,13 +39,16 @@ class ShardE2e : public ::testing::Test {
     delete root_;
   }
   static std::vector<std::string> Evaluate(const std::string& out) {
+    return EvaluateOn(*root_, out);
+  }
+  static std::vector<std::string> EvaluateOn(const std::string& root, const std::string& out) {
     return {"evaluate",
             "--dataset",
-            *root_,
+            root,
             "--method",
-            "PoseCNN=posecnn:" + *root_ + "/results_PoseCNN_RSS2018",
+            "PoseCNN=posecnn:" + root + "/results_PoseCNN_RSS2018",
             "--method",
-            "VideoPose=videopose:" + *root_ + "/results_VideoPose",
+            "VideoPose=videopose:" + root + "/results_VideoPose",
             "--by",
             "scene",
             "--threads",
@@ -155,6 +159,47 @@ TEST_F(ShardE2e, MergeRefusesShardsThatDoNotMakeOneRunAndTakesEmptyShards) {
   EXPECT_EQ(empty["provenance"]["frame_count"], 0);
   EXPECT_EQ(empty["provenance"]["shard"]["frames"].size(), 0u);
   EXPECT_EQ(empty["methods"][0]["instances"].size(), 0u);
+}
+
+// Node-local copies: shards run on two copies of the dataset at different paths (the dumps
+// inside them) merge into the whole run's file; a copy whose content differs (one model file
+// changed) is another dataset and is refused, naming the field (issue 28 item 11).
+TEST_F(ShardE2e, ShardsOfCopiesAtDifferentPathsMergeAndADifferentDatasetIsRefused) {
+  const std::string copy = *dir_ + "/node2/scratch/ds";
+  const std::string changed = *dir_ + "/node3/ds";
+  fs::create_directories(fs::path(copy).parent_path());
+  fs::create_directories(fs::path(changed).parent_path());
+  fs::copy(*root_, copy, fs::copy_options::recursive);
+  fs::copy(*root_, changed, fs::copy_options::recursive);
+  {
+    std::ofstream model(changed + "/models/002_master_chef_can/points.xyz", std::ios::app);
+    model << "0.001 0.002 0.003\n";
+  }
+  const std::string whole = *dir_ + "/copies_whole.json";
+  ASSERT_EQ(RunPosebench(Evaluate(whole)).exit_code, 0);
+  const std::string part1 = *dir_ + "/copies_1.json";
+  const std::string part2 = *dir_ + "/copies_2.json";
+  const std::string part2_changed = *dir_ + "/copies_2_changed.json";
+  ASSERT_EQ(RunPosebench(With(EvaluateOn(*root_, part1), {"--shard", "1/2"})).exit_code, 0);
+  ASSERT_EQ(RunPosebench(With(EvaluateOn(copy, part2), {"--shard", "2/2"})).exit_code, 0);
+  ASSERT_EQ(RunPosebench(With(EvaluateOn(changed, part2_changed), {"--shard", "2/2"})).exit_code,
+            0);
+  const auto shard2 = nlohmann::json::parse(ReadFile(part2))["provenance"]["shard"];
+  EXPECT_EQ(shard2["dataset_path"], copy);  // recorded, for information only
+  EXPECT_FALSE(shard2["run"].contains("dataset"));
+  EXPECT_EQ(shard2["run"]["methods"][0]["spec"],
+            "PoseCNN=posecnn:$DATASET/results_PoseCNN_RSS2018");
+  EXPECT_EQ(shard2["run"]["models_sha256"].size(), 21u);
+  const std::string merged = *dir_ + "/copies_merged.json";
+  CliResult r = RunPosebench({"merge", part1, part2, "--out", merged});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectSameApartFromProvenance(merged, whole);
+  const std::string refused = *dir_ + "/copies_refused.json";
+  r = RunPosebench({"merge", part1, part2_changed, "--out", refused});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a shard of another run than " + part1), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("field 'models_sha256.002_master_chef_can'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(refused));
 }
 
 TEST_F(ShardE2e, FourShardPredictAndAblateMergeToTheUnshardedOutputs) {

@@ -61,7 +61,8 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
       PredictorRunJson(args.run, {{"lengths", args.lengths},
                                   {"name", args.name},
                                   {"published", args.published},
-                                  {"symmetric", args.symmetric}}));
+                                  {"symmetric", args.symmetric}}),
+      *dataset);
   const std::vector<SequenceFrames>& schedule = sharded.schedule;
   std::vector<FrameId> frames;
   for (const SequenceFrames& s : schedule)

@@ -47,7 +47,7 @@ int RunPredict(const PredictArgs& args) {
       SelectFrames(*dataset, args.run.frames, args.run.quiet ? nullptr : &std::cerr);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames)), shard, "predict",
-      PredictorRunJson(args.run, {{"window", std::to_string(args.window)}}));
+      PredictorRunJson(args.run, {{"window", std::to_string(args.window)}}), *dataset);
   const std::vector<SequenceFrames>& schedule = sharded.schedule;
   std::ostream* progress = args.run.quiet ? nullptr : &std::cerr;
   const std::unique_ptr<BoxSource> boxes = OpenBoxSource(args.run.boxes, *dataset);

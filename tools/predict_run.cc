@@ -57,7 +57,7 @@ std::optional<ShardSpec> ParseShardArg(const std::string& text) {
 
 ShardedSchedule ShardSchedule(const std::vector<SequenceFrames>& schedule,
                               const std::optional<ShardSpec>& shard, const std::string& command,
-                              const std::string& run_json) {
+                              const std::string& run_json, const Dataset& dataset) {
   ShardedSchedule out;
   if (!shard) {
     out.schedule = schedule;
@@ -71,7 +71,7 @@ ShardedSchedule ShardSchedule(const std::vector<SequenceFrames>& schedule,
       out.schedule.push_back(s);
     }
   }
-  out.record = MakeShardRecord(*shard, command, run_json, all, part);
+  out.record = MakeShardRecord(*shard, command, run_json, all, part, IdentifyDataset(dataset));
   return out;
 }
 

@@ -38,14 +38,15 @@ void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args);
 std::string PredictorRunJson(const PredictorRunArgs& args,
                              const std::map<std::string, std::string>& extra);
 // The shard's whole sequences of `schedule` and its record; without --shard the whole schedule
-// and no record. A shard without sequences is a valid empty part.
+// and no record. A shard without sequences is a valid empty part. The record identifies the
+// dataset by content (IdentifyDataset, eval/shard.h), not by path.
 struct ShardedSchedule {
   std::vector<SequenceFrames> schedule;
   std::optional<ShardRecord> record;
 };
 ShardedSchedule ShardSchedule(const std::vector<SequenceFrames>& schedule,
                               const std::optional<ShardSpec>& shard, const std::string& command,
-                              const std::string& run_json);
+                              const std::string& run_json, const Dataset& dataset);
 std::optional<ShardSpec> ParseShardArg(const std::string& text);
 // Writes the sidecar (posebench.shard/1) of a partial at `path`; without a record removes a
 // stale one, so that a whole run's output is never taken for a partial.
