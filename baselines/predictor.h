@@ -78,7 +78,7 @@ struct ObjectBox {
   double score = 1.0;  // detection score (1 for gt boxes)
 };
 
-// What a predictor reads beyond the frame id, intrinsics and boxes. The runner checks up front
+// What a predictor reads beyond the frame id and intrinsics. The runner checks up front
 // that the dataset can provide it (e.g. camera poses need the YCB-Video layout and
 // `rotation_translation_matrix` in every -meta.mat) and fails with an InputError before any
 // output otherwise. Reading an input not declared here is a broken invariant (POSEBENCH_CHECK).
