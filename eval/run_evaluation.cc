@@ -52,7 +52,8 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
       request.shard.empty() ? std::nullopt : std::optional(ParseShardSpec(request.shard));
   const std::unique_ptr<Dataset> dataset =
       OpenDataset(request.dataset, request.layout, request.rotations);
-  const std::vector<FrameId> all_frames = SelectFrames(*dataset, request.frames);
+  const std::vector<FrameId> all_frames =
+      SelectFrames(*dataset, request.frames, request.options.progress);  // gaps of --frames all
   // --shard: this shard's sequences only (an empty shard is a valid empty partial).
   const ShardFrames part = shard ? SelectShard(all_frames, *shard) : ShardFrames{};
   const std::vector<FrameId>& frames = shard ? part.frames : all_frames;
@@ -67,8 +68,8 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
   results.provenance.frames = request.frames.empty() ? "keyframes" : request.frames;
   results.rotations = request.rotations;
   if (shard) {
-    results.provenance.shard =
-        MakeShardRecord(*shard, "evaluate", EvaluateRunJson(results), all_frames, part);
+    results.provenance.shard = MakeShardRecord(*shard, "evaluate", EvaluateRunJson(results),
+                                               all_frames, part, IdentifyDataset(*dataset));
   }
   return results;
 }

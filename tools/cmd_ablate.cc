@@ -53,13 +53,16 @@ int RunAblate(const AblateArgs& args, std::ostream& out) {
   // Made once here to check the options and learn the predictor's needs before any work.
   const std::unique_ptr<Predictor> probe =
       CreatePredictor(spec.predictor, spec.settings, *dataset, RunSettings{1, spec.step});
-  const std::vector<FrameId> listed = SelectFrames(*dataset, args.run.frames);
+  CheckBoxesAreRead(args.run.boxes, spec.predictor, probe->Needs());
+  const std::vector<FrameId> listed =
+      SelectFrames(*dataset, args.run.frames, args.run.quiet ? nullptr : &std::cerr);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, spec.step, FramesLabel(args.run.frames)), shard, "ablate",
       PredictorRunJson(args.run, {{"lengths", args.lengths},
                                   {"name", args.name},
                                   {"published", args.published},
-                                  {"symmetric", args.symmetric}}));
+                                  {"symmetric", args.symmetric}}),
+      *dataset);
   const std::vector<SequenceFrames>& schedule = sharded.schedule;
   std::vector<FrameId> frames;
   for (const SequenceFrames& s : schedule)

@@ -26,6 +26,9 @@ struct PredictArgs {
 };
 
 int RunPredict(const PredictArgs& args) {
+  // Outputs first: a folder given for a file is refused before any work or any file is made.
+  CheckFileOutput(args.out, "--out");
+  if (!args.framerates.empty()) CheckFileOutput(args.framerates, "--framerates");
   RunSettings settings{args.window, args.run.step};
   std::string error;
   if (!settings.Check(&error)) throw UsageError("--" + error);
@@ -39,10 +42,12 @@ int RunPredict(const PredictArgs& args) {
   const std::map<std::string, std::string> options = ParseSettings(args.run.settings);
   std::unique_ptr<Predictor> predictor =
       CreatePredictor(args.run.predictor, options, *dataset, settings);
-  const std::vector<FrameId> listed = SelectFrames(*dataset, args.run.frames);
+  CheckBoxesAreRead(args.run.boxes, args.run.predictor, predictor->Needs());
+  const std::vector<FrameId> listed =
+      SelectFrames(*dataset, args.run.frames, args.run.quiet ? nullptr : &std::cerr);
   const ShardedSchedule sharded = ShardSchedule(
       ScheduleFrames(listed, settings.step, FramesLabel(args.run.frames)), shard, "predict",
-      PredictorRunJson(args.run, {{"window", std::to_string(args.window)}}));
+      PredictorRunJson(args.run, {{"window", std::to_string(args.window)}}), *dataset);
   const std::vector<SequenceFrames>& schedule = sharded.schedule;
   std::ostream* progress = args.run.quiet ? nullptr : &std::cerr;
   const std::unique_ptr<BoxSource> boxes = OpenBoxSource(args.run.boxes, *dataset);

@@ -23,7 +23,8 @@ void AddPredictorRunOptions(CLI::App& app, PredictorRunArgs& args) {
                  "predictor option KEY=VALUE (repeatable; base.KEY=VALUE for a wrapped one)");
   app.add_option("--boxes", args.boxes,
                  "objects to estimate: gt (default, ground-truth boxes) or posecnn:DIR (the "
-                 "rois of a PoseCNN dump)");
+                 "rois of a PoseCNN dump); refused for predictors that read no boxes (the dump "
+                 "and network predictors)");
   app.add_option("--frames", args.frames,
                  "keyframes (default: the dataset's image_sets/keyframe.txt), all (every frame "
                  "of those sequences) or a list file of SSSS/FFFFFF lines in time order");
@@ -56,7 +57,7 @@ std::optional<ShardSpec> ParseShardArg(const std::string& text) {
 
 ShardedSchedule ShardSchedule(const std::vector<SequenceFrames>& schedule,
                               const std::optional<ShardSpec>& shard, const std::string& command,
-                              const std::string& run_json) {
+                              const std::string& run_json, const Dataset& dataset) {
   ShardedSchedule out;
   if (!shard) {
     out.schedule = schedule;
@@ -70,7 +71,7 @@ ShardedSchedule ShardSchedule(const std::vector<SequenceFrames>& schedule,
       out.schedule.push_back(s);
     }
   }
-  out.record = MakeShardRecord(*shard, command, run_json, all, part);
+  out.record = MakeShardRecord(*shard, command, run_json, all, part, IdentifyDataset(dataset));
   return out;
 }
 
