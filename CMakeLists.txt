@@ -68,8 +68,17 @@ posebench_write_architecture_links()
 # docs/architecture.md's module table against the targets and their links (e2e: the Release tree
 # only, the one that builds every target, the Python module included).
 if(POSEBENCH_BUILD_TESTS)
+  # Targets the doc lists that this build leaves out by choice (the Python module without
+  # Python): their rows are not checked.
+  set(posebench_absent_optional "")
+  foreach(optional posebench_python posebench_python_vision)
+    if(NOT TARGET ${optional})
+      list(APPEND posebench_absent_optional ${optional})
+    endif()
+  endforeach()
   add_test(NAME architecture_test
-    COMMAND ${CMAKE_COMMAND} -DLINKS=${PROJECT_BINARY_DIR}/architecture_links.txt
+    COMMAND ${CMAKE_COMMAND} "-DOPTIONAL_ABSENT=${posebench_absent_optional}"
+      -DLINKS=${PROJECT_BINARY_DIR}/architecture_links.txt
       -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md
       -P ${PROJECT_SOURCE_DIR}/tests/architecture/check_architecture.cmake)
   set_tests_properties(architecture_test PROPERTIES LABELS e2e)

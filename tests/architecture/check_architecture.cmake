@@ -1,9 +1,11 @@
 # The module picture of docs/architecture.md against the CMake targets (CTest: architecture_test).
-#   cmake -DLINKS=<build>/architecture_links.txt -DDOC=docs/architecture.md -P check_architecture.cmake
+#   cmake -DLINKS=<build>/architecture_links.txt -DDOC=docs/architecture.md [-DOPTIONAL_ABSENT=t;u]
+#     -P check_architecture.cmake
 # fails, naming the target and the link, when a target links something the doc's table does not
 # list for it, when the doc lists a link the target does not have, or when a target is missing
-# from the table or the table names a target that does not exist. With -DPRINT=ON it prints the
-# table rows the targets give (to paste into the doc; the "what" column is kept from the doc).
+# from the table or the table names a target that does not exist (but the optional targets
+# this build leaves out, OPTIONAL_ABSENT: the Python module when Python is off). With -DPRINT=ON
+# it prints the table rows the targets give (to paste into the doc; the "what" column is kept).
 cmake_minimum_required(VERSION 3.25)  # IN_LIST and the other policies of the project
 if(NOT LINKS OR NOT DOC)
   message(FATAL_ERROR "usage: cmake -DLINKS=FILE -DDOC=FILE [-DPRINT=ON] -P check_architecture.cmake")
@@ -90,7 +92,7 @@ foreach(target IN LISTS targets)
   endforeach()
 endforeach()
 foreach(target IN LISTS documented)
-  if(NOT target IN_LIST targets)
+  if(NOT target IN_LIST targets AND NOT target IN_LIST OPTIONAL_ABSENT)
     string(APPEND errors "\n  the table names ${target}, which is not a target of this build")
   endif()
 endforeach()
