@@ -5,3 +5,7 @@ posebench_library(posebench_reports_figure
   DEPS posebench_reports_tables posebench_eval posebench_loaders posebench_loaders_images
     posebench_core posebench_opencv fmt::fmt)
 posebench_install_library(posebench_reports_figure reports_figure)
+
+posebench_test(reports_figure_test
+  SRCS visualize_test.cc
+  DEPS posebench_reports_figure)

@@ -4,3 +4,7 @@ posebench_library(posebench_reports_html
   DEPS posebench_reports_figure posebench_reports_plots posebench_reports_tables posebench_core
     fmt::fmt)
 posebench_install_library(posebench_reports_html reports_html)
+
+posebench_test(reports_html_test
+  SRCS html_report_test.cc
+  DEPS posebench_reports_html)
