@@ -71,6 +71,13 @@ posebench_test(net_predictor_e2e_test
 add_dependencies(net_predictor_e2e_test posebench)
 add_subdirectory(fuzz)
 
+# The command tables of posebench and posebench-vision agree with `posebench help`.
+posebench_test(commands_e2e_test
+  SRCS commands_e2e_test.cc
+  DEPS posebench_testing
+  LABELS e2e)
+add_dependencies(commands_e2e_test posebench)
+
 # posebench weights (docs/feature-dump.md): the heads tried from the CLI alone.
 posebench_test(weights_e2e_test
   SRCS weights_e2e_test.cc

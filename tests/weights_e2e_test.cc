@@ -119,6 +119,13 @@ TEST_F(WeightsE2e, BadSizesAndFoldersAreUsageErrorsThatWriteNothing) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(Path("refused.safetensors"))) << c.message;
   }
+  // --out naming a folder is refused, and the dumps are not written either.
+  const CliResult folder =
+      RunPosebench({"weights", "--head", "convgru", "--out", Path("") + "/", "--features-for",
+                    Path("dataset"), "--features-out", Path("never")});
+  EXPECT_EQ(folder.exit_code, 2) << folder.err;
+  EXPECT_NE(folder.err.find("--out"), std::string::npos) << folder.err;
+  EXPECT_FALSE(fs::exists(Path("never")));
   // A folder that is not a previous output is not replaced, and no weights are written.
   testing_support::WriteText(Path("mine/notes.txt"), "keep me");
   const CliResult r = RunPosebench({"weights", "--head", "videopose_transformer", "--out",

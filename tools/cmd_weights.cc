@@ -67,6 +67,7 @@ std::vector<int64_t> ParseHidden(const std::string& text) {
 }
 
 int RunWeights(WeightsArgs& args) {
+  CheckFileOutput(args.out, "--out");
   const bool transformer = args.head == "videopose_transformer";
   if (args.kind == "pose-encoding" && !transformer) {
     throw UsageError(

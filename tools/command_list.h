@@ -1,8 +1,10 @@
-// Every command of the CLI, in the order of `posebench help`, with its one-line summary and the
-// binary that runs it. The commands that link no OpenCV (`vision` false) are in `posebench`
-// itself; the others are in `posebench-vision`, which links OpenCV (images, the ONNX backbones,
-// PNG plots, the figure) and the predictors, and which `posebench` runs in its own place (execv:
-// the same process id, arguments and environment) when one of them is asked for. So `posebench
+// Every command of the CLI, in the order of `posebench help`, with its one-line summary. The
+// commands that link no OpenCV are in `posebench` itself (its table in tools/main.cc and
+// POSEBENCH_LIGHT_COMMANDS in tools/CMakeLists.txt); the others are in `posebench-vision`,
+// which links OpenCV (images, the ONNX backbones, PNG plots, the figure) and the predictors, and
+// which `posebench` runs in its own place (execv: the same process id, arguments and
+// environment) when a listed command is not in its own table (tests/commands_e2e_test.cc runs
+// every listed command through it). So `posebench
 // --version`, `evaluate`, `table`, `compare`, `gate`, `verify` and `weights` start without
 // loading OpenCV (docs/performance.md, "Start-up"); docs/architecture.md has the picture.
 #pragma once
@@ -15,7 +17,6 @@ namespace posebench::cli {
 struct CommandListing {
   const char* name;
   const char* summary;
-  bool vision;  // run by posebench-vision
 };
 
 const std::vector<CommandListing>& CommandListings();
