@@ -35,15 +35,10 @@ class DumpPredictor : public Predictor {
     std::optional<FrameEstimates> read = dump_->ReadIfPresent(frame.id());
     if (!read) {
       if (missing_is_error_) {
-        // The file that would hold it, or the dump itself when no file can (a frame outside
-        // the keyframe list the files are named by), and why (as evaluate says it).
-        const std::string path = dump_->PathFor(frame.id());
-        const std::string reason = dump_->MissingReason(frame.id());
-        throw InputError(
-            path.empty() ? dump_path_ : path, "",
-            fmt::format("missing a result for frame {}{} (--set missing=none gives "
-                        "such frames no estimates)",
-                        frame.id().ToString(), reason.empty() ? std::string() : ": " + reason));
+        // As evaluate says it: the file (or the dump) and why.
+        throw MissingResultError(*dump_, frame.id(), dump_path_,
+                                 "missing a result for frame " + frame.id().ToString(),
+                                 "--set missing=none gives such frames no estimates");
       }
       return out;
     }

@@ -104,13 +104,10 @@ MethodResult EvaluateMethod(const Dataset& dataset, const std::vector<FrameId>& 
     const std::optional<FrameEstimates> estimates = method.dump->ReadIfPresent(id);
     if (!estimates) {
       if (!options.allow_missing) {
-        const std::string path = method.dump->PathFor(id);
-        const std::string reason = method.dump->MissingReason(id);
-        throw InputError(path.empty() ? method.spec : path, "",
-                         fmt::format("method '{}' has no result for frame {}{} (--allow-missing "
-                                     "counts its instances as misses)",
-                                     method.name, id.ToString(),
-                                     reason.empty() ? std::string() : ": " + reason));
+        throw MissingResultError(
+            *method.dump, id, method.spec,
+            fmt::format("method '{}' has no result for frame {}", method.name, id.ToString()),
+            "--allow-missing counts its instances as misses");
       }
       events.missing_frames = 1;
     }

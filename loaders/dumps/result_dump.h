@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "core/frame.h"
 #include "core/object_classes.h"
 
@@ -35,6 +36,19 @@ class ResultDump {
     return Read(id);
   }
 };
+
+// The error for a frame `dump` has no result for, as evaluation and the dump predictors raise it:
+// naming the file that would hold it (or `fallback`, the dump itself, when no file can: a frame
+// outside the keyframe list the files are named by), `statement` ("method 'X' has no result for
+// frame F"), the dump's reason when it has one, and `hint` (what the user can do).
+inline InputError MissingResultError(const ResultDump& dump, const FrameId& id,
+                                     const std::string& fallback, const std::string& statement,
+                                     const std::string& hint) {
+  const std::string path = dump.PathFor(id);
+  const std::string reason = dump.MissingReason(id);
+  return InputError(path.empty() ? fallback : path, "",
+                    statement + (reason.empty() ? "" : ": " + reason) + " (" + hint + ")");
+}
 
 // The readers of dumps named by keyframe index take the keyframe list and, for messages, the file
 // it was read from (`keyframe_list`, default kKeyframeListName).
