@@ -118,8 +118,8 @@ double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
 
 // Reference for the camera-frame ADD-S (rotation as stored), computed plainly as the toolbox
 // does: mean over p of min_q ||(R_g p + t_g) - (R_e q + t_e)||, O(n^2), with Eigen's formulas
-// for each distance and the per-point minima summed in order; MeanNearestDistance(gt, est)
-// gives its bits for a rotation not orthonormal to rounding.
+// for each distance and the sum of the per-point minima in MeanNearestDistanceBruteForce's
+// order; MeanNearestDistance(gt, est) gives its bits for a rotation not orthonormal to rounding.
 double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> points,
                                            const Rigid3& cam_from_model_gt,
                                            const Rigid3& cam_from_model_est);

@@ -457,23 +457,22 @@ double ModelIndex::MeanNearestDistance(const Rigid3& cam_from_model_gt,
     std::vector<double>& roots = ThreadScratch().certified;
     roots.resize(n);
     tree.NearestCertified(composed, rho, mu, cam, roots.data());
-    // The uncertified queries searched exactly; summed in order, as the brute force sums (a
-    // sum in eight lanes would save about 4 % here but change the last bits of results).
-    double sum = 0.0;
+    // The uncertified queries searched exactly; summed as the brute force sums.
     for (size_t i = 0; i < n; ++i) {
       if (roots[i] < 0.0) {
         const Eigen::Vector3d& p = points_[i];
         roots[i] = std::sqrt(search_camera(p, gt.rotation * p + gt.translation));
       }
-      sum += roots[i];
     }
-    return sum / static_cast<double>(n);
+    return SumInEightLanes(roots.data(), n) / static_cast<double>(n);
   }
-  double sum = 0.0;
-  for (const Eigen::Vector3d& p : points_) {
-    sum += std::sqrt(search_camera(p, gt.rotation * p + gt.translation));
+  std::vector<double>& roots = ThreadScratch().certified;
+  roots.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = points_[i];
+    roots[i] = std::sqrt(search_camera(p, gt.rotation * p + gt.translation));
   }
-  return sum / static_cast<double>(n);
+  return SumInEightLanes(roots.data(), n) / static_cast<double>(n);
 }
 
 double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> points,
@@ -484,14 +483,16 @@ double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> poin
   for (const Eigen::Vector3d& q : points) {
     moved.push_back(cam_from_model_est.rotation * q + cam_from_model_est.translation);
   }
-  double sum = 0.0;
+  std::vector<double> roots;
+  roots.reserve(points.size());
   for (const Eigen::Vector3d& p : points) {
     const Eigen::Vector3d g = cam_from_model_gt.rotation * p + cam_from_model_gt.translation;
     double best = std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3d& m : moved) best = std::min(best, (g - m).squaredNorm());
-    sum += std::sqrt(best);
+    roots.push_back(std::sqrt(best));
   }
-  return sum / static_cast<double>(points.size());
+  // Summed as MeanNearestDistanceBruteForce sums (SumInEightLanes).
+  return SumInEightLanes(roots.data(), roots.size()) / static_cast<double>(points.size());
 }
 
 double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
