@@ -1,6 +1,6 @@
 posebench_library(posebench_metrics
-  SRCS auc.cc bop_errors.cc depth_render.cc diameter.cc model_index.cc model_index_queries.cc
-    model_index_kernels.cc pose_errors.cc symmetry.cc vsd.cc
+  SRCS auc.cc bop_errors.cc depth_render.cc diameter.cc model_index.cc model_index_certified.cc
+    model_index_queries.cc model_index_kernels.cc pose_errors.cc symmetry.cc vsd.cc
   DEPS posebench_core)
 # No fused multiply-add contraction anywhere in the module, whatever CMAKE_CXX_FLAGS say
 # (-march=native enables FMA): the kernels of every path, the brute-force references and the

@@ -1,5 +1,6 @@
 // The index's build: options, the kernels' choice, the tree (Tree::Build) and its flat arrays.
-// Its queries are in model_index_queries.cc; the tree itself in model_index_tree.h.
+// Its queries are in model_index_queries.cc and model_index_certified.cc; the tree itself in
+// model_index_tree.h.
 #include "metrics/model_index.h"
 
 #include <algorithm>

@@ -1,6 +1,7 @@
 // A model's points with an exact nearest-neighbour index (a KD-tree), built once in the model
 // frame (never per pose). The tree is private to metrics/ (model_index_tree.h; built in
-// model_index.cc, queried in model_index_queries.cc), like Open3D's KDTreeFlann hides its
+// model_index.cc, queried in model_index_queries.cc and, for rotations as stored,
+// model_index_certified.cc), like Open3D's KDTreeFlann hides its
 // library; docs/performance.md ("ADD-S engine") explains its design and measured speed.
 //
 // Thread safety: construction is not thread-safe; all const queries are (they only read the

@@ -81,7 +81,7 @@ void FlatPass(const FlatTree& tree, const double r[12], const FlatScratch& scrat
 // header describes them), then K::camera_roots for the leaf's queries.
 template <typename K>
 void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const double r[12],
-                    const FlatScratch& scratch, double rho, double mu, uint64_t tag,
+                    const FlatScratch& scratch, double wa, double wb, uint64_t tag,
                     const double cam[24], double* roots) {
   const uint32_t stride = tree.stride;
   double* q0 = scratch.queries;
@@ -106,13 +106,13 @@ void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const doubl
     // The seeds (each query's own point) give the first thresholds; the point itself is found
     // again by the scans (its leaf box is nearer than its threshold).
     K::move_leaf(x0, x1, x2, begin, m, r, q0, q1, q2, w, lo, hi);
-    K::init_thresholds(m, rho, mu, w, b1, b2);
+    K::init_thresholds(m, wa, wb, w, b1, b2);
     const double c[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     const uint32_t first =
         K::leaf_distances(tree.lo0, tree.lo1, tree.lo2, tree.hi0, tree.hi1, tree.hi2,
                           tree.padded, lo, hi, c, scratch.dist2, scratch.keys);
     double bound = K::scan_second(x0, x1, x2, positions, tree.start[first], tree.start[first + 1],
-                                  q0, q1, q2, nullptr, m, b1, b2, w, rho, mu, tag);
+                                  q0, q1, q2, nullptr, m, b1, b2, w, wa, wb, tag);
     const uint32_t num =
         K::select_leaves(scratch.dist2, scratch.keys, tree.padded, bound, scratch.selected);
     K::sort_keys(scratch.selected, num, scratch.sorted);
@@ -127,7 +127,7 @@ void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const doubl
       if (count == 0) continue;
       const double scanned = K::scan_second(x0, x1, x2, positions, tree.start[l],
                                             tree.start[l + 1], s0, s1, s2, active, count, b1, b2,
-                                            w, rho, mu, tag);
+                                            w, wa, wb, tag);
       bound = others > scanned ? others : scanned;
     }
     K::camera_roots(x0, x1, x2, begin, m, b1, b2, w, tag, cam, tree.original, roots);

@@ -189,7 +189,7 @@ void ScatterRootsPortable(const double* best, uint32_t m, const uint32_t* index,
 double ScanSecondPortable(const double* x0, const double* x1, const double* x2,
                           const uint64_t* positions, uint32_t begin, uint32_t end, const double* c0,
                           const double* c1, const double* c2, const uint32_t* active,
-                          uint32_t count, double* b1, double* b2, double* w, double rho, double mu,
+                          uint32_t count, double* b1, double* b2, double* w, double wa, double wb,
                           uint64_t tag) {
   double largest = 0.0;
   for (uint32_t i = 0; i < count; ++i) {
@@ -205,10 +205,9 @@ double ScanSecondPortable(const double* x0, const double* x1, const double* x2,
       second = std::min(second, std::max(first, d));
       first = std::min(first, d);
     }
-    const double radius = rho * std::sqrt(first) + mu;
     b1[a] = first;
     b2[a] = second;
-    w[a] = std::min(w[a], radius * radius);
+    w[a] = std::min(w[a], wa * first + wb);
     largest = std::max(largest, w[a]);
   }
   return largest;

@@ -139,8 +139,11 @@ using FlatPassFn = void (*)(const FlatTree& tree, const double r[12], const Flat
 // stored"). It searches in the model frame like the kernels above, but a query k keeps, as
 // tagged squared distances, its nearest b1[k] and its second nearest b2[k] (+inf while none),
 // and a threshold
-//   w[k] = min(W(seed), W(b1[k])),  W(b) = (rho sqrt(b) + mu)^2,
-// seed = the squared distance to its own point: a point whose squared distance is at least w[k]
+//   w[k] = min(W(seed), W(b1[k])),  W(b) = wa b + wb,
+// seed = the squared distance to its own point, and W, a line without a square root, bounding
+// the caller's widened squared radius (rho sqrt(b) + mu)^2 from above for every b >= 0 even as
+// rounded (every version may round it its own way: it is only a bound; the caller chooses wa, wb:
+// model_index_certified.cc): a point whose squared distance is at least w[k]
 // cannot be nearer than b1's point in the camera frame, so a leaf is scanned for a query only
 // when its box is closer than w[k] (FilterFn with w for best). At the end b2[k] >= w[k]
 // certifies that b1's point is the only candidate; otherwise the caller searches that query
@@ -148,7 +151,7 @@ using FlatPassFn = void (*)(const FlatTree& tree, const double r[12], const Flat
 // these distances need not match any other path, only their bounds) with its low mantissa bits,
 // `tag` (a mask 2^k - 1 covering every leaf position), replaced by the point's leaf position:
 // distinct points never tie, the bits of b1 name its point, and the value moves by less than
-// (tag + 1) 2^-52 relative, which rho allows for.
+// (tag + 1) 2^-52 relative, which the caller's rho allows for.
 //
 // ScanSecond: for i < count, the query (c0[i], c1[i], c2[i]) against the points [begin, end)
 // (positions[j] = j, readable up to end + 7) updates b1, b2 and w at active[i] (the arrays of
@@ -160,7 +163,7 @@ using ScanSecondFn = double (*)(const double* x0, const double* x1, const double
                                 const uint64_t* positions, uint32_t begin, uint32_t end,
                                 const double* c0, const double* c1, const double* c2,
                                 const uint32_t* active, uint32_t count, double* b1, double* b2,
-                                double* w, double rho, double mu, uint64_t tag);
+                                double* w, double wa, double wb, uint64_t tag);
 // The flat pass of the certified search: as FlatPassFn with r = R_e^-1 composed with the ground
 // truth, scratch.queries holding 10 stride doubles, and for each point p of the model, by its
 // index i in points(): where b2 >= w, roots[i] = its camera-frame distance to the certified
@@ -170,8 +173,8 @@ using ScanSecondFn = double (*)(const double* x0, const double* x1, const double
 // fused multiply-add), so its bits; elsewhere roots[i] = -1. cam = (R_g, t_g, R_e, t_e), each
 // rotation row-major.
 using FlatPassSecondFn = void (*)(const FlatTree& tree, const uint64_t* positions,
-                                  const double r[12], const FlatScratch& scratch, double rho,
-                                  double mu, uint64_t tag, const double cam[24], double* roots);
+                                  const double r[12], const FlatScratch& scratch, double wa,
+                                  double wb, uint64_t tag, const double cam[24], double* roots);
 
 struct Kernels {
   const char* name;  // "avx512", "avx2", "sse2" or "scalar"

@@ -6,7 +6,7 @@
 //
 // Per pair: d = d0 d0 + d1 d1 + d2 d2 with fused multiply-adds, tagged with the point's position
 // (its low bits replaced), then b2 = min(b2, max(b1, d)) and b1 = min(b1, d): the two smallest
-// of the tagged distances seen (all distinct). After the leaf, w = min(w, (rho sqrt(b1) + mu)^2).
+// of the tagged distances seen (all distinct). After the leaf, w = min(w, wa b1 + wb).
 
 // The smallest of the four lanes (exact; never NaN here).
 inline double SmallestOfFour(__m256d v) {
@@ -20,7 +20,7 @@ inline double SmallestOfFour(__m256d v) {
                                                     const double* c0, const double* c1,
                                                     const double* c2, const uint32_t* active,
                                                     uint32_t count, double* b1, double* b2,
-                                                    double* w, double rho, double mu,
+                                                    double* w, double wa, double wb,
                                                     uint64_t tag) {
   const __m256d keep = _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<int64_t>(~tag)));
   const __m256d inf = _mm256_set1_pd(__builtin_inf());
@@ -61,13 +61,10 @@ inline double SmallestOfFour(__m256d v) {
       second = _mm256_min_pd(second, _mm256_max_pd(first, tagged));
       first = _mm256_min_pd(first, tagged);
     }
-    const __m256d radius =
-        _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(rho), _mm256_sqrt_pd(first)),
-                      _mm256_set1_pd(mu));
     alignas(32) double gb1[4], gb2[4], gw[4];
     _mm256_store_pd(gb1, first);
     _mm256_store_pd(gb2, second);
-    _mm256_store_pd(gw, _mm256_mul_pd(radius, radius));
+    _mm256_store_pd(gw, _mm256_fmadd_pd(_mm256_set1_pd(wa), first, _mm256_set1_pd(wb)));
     for (uint32_t l = 0; l < lanes; ++l) {
       const uint32_t a = active == nullptr ? i + l : active[i + l];
       b1[a] = gb1[l];
@@ -111,8 +108,8 @@ inline double SmallestOfFour(__m256d v) {
     s = larger < s ? larger : s;
     b1[a] = f;
     b2[a] = s;
-    const double radius = rho * _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(f))) + mu;
-    w[a] = radius * radius < w[a] ? radius * radius : w[a];
+    const double threshold = wa * f + wb;
+    w[a] = threshold < w[a] ? threshold : w[a];
     largest = w[a] > largest ? w[a] : largest;
   }
   return largest;
@@ -167,20 +164,19 @@ inline double SmallestOfFour(__m256d v) {
 }
 
 // The first thresholds of a leaf's m queries (FlatPassSecondFn), four a lane: w[k] =
-// (rho sqrt(w[k]) + mu)^2 from the seed in w[k], b1[k] = b2[k] = +inf, for k < m; the padding
+// wa w[k] + wb from the seed in w[k], b1[k] = b2[k] = +inf, for k < m; the padding
 // entries up to m rounded up to 4 keep w = 0 (FilterFn). Returns the largest w.
-[[gnu::always_inline]] inline double InitThresholdsAvx2(uint32_t m, double rho, double mu,
+[[gnu::always_inline]] inline double InitThresholdsAvx2(uint32_t m, double wa, double wb,
                                                         double* w, double* b1, double* b2) {
   const __m256d inf = _mm256_set1_pd(__builtin_inf());
-  const __m256d vrho = _mm256_set1_pd(rho), vmu = _mm256_set1_pd(mu);
+  const __m256d vwa = _mm256_set1_pd(wa), vwb = _mm256_set1_pd(wb);
   const __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
   __m256d largest = _mm256_setzero_pd();
   for (uint32_t k = 0; k < m; k += 4) {
     const __m256d valid = _mm256_cmp_pd(_mm256_add_pd(_mm256_set1_pd(static_cast<double>(k)), lane),
                                         _mm256_set1_pd(static_cast<double>(m)), _CMP_LT_OQ);
-    const __m256d radius =
-        _mm256_add_pd(_mm256_mul_pd(vrho, _mm256_sqrt_pd(_mm256_loadu_pd(w + k))), vmu);
-    const __m256d threshold = _mm256_and_pd(_mm256_mul_pd(radius, radius), valid);
+    const __m256d threshold =
+        _mm256_and_pd(_mm256_fmadd_pd(vwa, _mm256_loadu_pd(w + k), vwb), valid);
     _mm256_storeu_pd(w + k, threshold);
     _mm256_storeu_pd(b1 + k, inf);
     _mm256_storeu_pd(b2 + k, inf);

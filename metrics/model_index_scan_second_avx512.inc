@@ -8,10 +8,10 @@
 [[gnu::always_inline]] inline double ScanSecondAvx512(
     const double* x0, const double* x1, const double* x2, const uint64_t* positions, uint32_t begin,
     uint32_t end, const double* c0, const double* c1, const double* c2, const uint32_t* active,
-    uint32_t count, double* b1, double* b2, double* w, double rho, double mu, uint64_t tag) {
+    uint32_t count, double* b1, double* b2, double* w, double wa, double wb, uint64_t tag) {
   const __m512i keep = _mm512_set1_epi64(static_cast<int64_t>(~tag));
   const __m512d inf = _mm512_set1_pd(__builtin_inf());
-  const __m512d vrho = _mm512_set1_pd(rho), vmu = _mm512_set1_pd(mu);
+  const __m512d vwa = _mm512_set1_pd(wa), vwb = _mm512_set1_pd(wb);
   // (d & keep) | position: truth table 0xEA for (A & B) | C.
   const auto tagged = [&](__m512d d, __m512i position) {
     return _mm512_castsi512_pd(
@@ -44,8 +44,7 @@
       second = _mm512_min_pd(second, _mm512_max_pd(first, d));
       first = _mm512_min_pd(first, d);
     }
-    const __m512d radius = _mm512_add_pd(_mm512_mul_pd(vrho, _mm512_sqrt_pd(first)), vmu);
-    __m512d threshold = _mm512_mul_pd(radius, radius);
+    __m512d threshold = _mm512_fmadd_pd(vwa, first, vwb);
     if (active == nullptr) {
       threshold = _mm512_min_pd(_mm512_mask_loadu_pd(inf, tail, w + i), threshold);
       _mm512_mask_storeu_pd(b1 + i, tail, first);
@@ -93,8 +92,8 @@
     s = larger < s ? larger : s;
     b1[a] = f;
     b2[a] = s;
-    const double radius = rho * _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(f))) + mu;
-    w[a] = radius * radius < w[a] ? radius * radius : w[a];
+    const double threshold = wa * f + wb;
+    w[a] = threshold < w[a] ? threshold : w[a];
     largest = w[a] > largest ? w[a] : largest;
   }
   return largest;

@@ -1,6 +1,7 @@
 // Internal to metrics/: the KD-tree behind ModelIndex (metrics/model_index.h), shared by its
 // build (model_index.cc: Create, Tree::Build) and its queries (model_index_queries.cc: the
-// walks, the nearest-neighbour searches, ADD-S and the point errors). Included by no other
+// nearest-neighbour search, the model-frame ADD-S and the point errors; model_index_certified.cc:
+// the camera-frame ADD-S; the walks they share in model_index_search.h). Included by no other
 // module: the tree stays hidden behind ModelIndex.
 #pragma once
 
@@ -71,7 +72,8 @@ struct ModelIndex::Tree {
   uint32_t Build(const std::vector<Eigen::Vector3d>& points, std::vector<uint32_t>& order,
                  uint32_t begin, uint32_t end, int leaf_size, int depth);
 
-  // The searches (model_index_queries.cc).
+  // The searches (the walks in model_index_search.h, Search in model_index_queries.cc, the rest
+  // in model_index_certified.cc).
   template <typename VisitLeaf>
   void Walk(double q0, double q1, double q2, const double& bound, VisitLeaf&& visit_leaf) const;
   template <typename VisitLeaf>
@@ -85,7 +87,7 @@ struct ModelIndex::Tree {
   // point i of points() moved by r (row-major R, then t), roots[i] = its camera-frame distance
   // (cam = R_g, t_g, R_e, t_e) to the only point that can be its nearest, or -1 when that is
   // not certified.
-  void NearestCertified(const double r[12], double rho, double mu, const double cam[24],
+  void NearestCertified(const double r[12], double wa, double wb, const double cam[24],
                         double* roots) const;
   // The relative change of a squared distance by its tag: below 2^-52 (tag + 1).
   double TagError() const;
