@@ -77,8 +77,12 @@ void FlatPass(const FlatTree& tree, const double r[12], const FlatScratch& scrat
 }
 
 // The flat pass of the certified search (FlatPassSecondFn): the same leaves in the same order as
-// FlatPass, each query's threshold w in place of its best (K::scan_second keeps b1, b2 and w; the
-// header describes them), then K::camera_roots for the leaf's queries.
+// FlatPass, each query's threshold W(b1) = wa b1 + wb in place of its best (K::scan_second keeps
+// b1 and b2, the header describes them; no w array: K::filter_second computes the thresholds
+// from b1), then K::camera_roots for the leaf's queries. The first leaf is scanned for every
+// query (b1 = +inf before it); the seeds (each query's own point) are not kept: after the first
+// leaf, W(b1) is at most about W(seed) whenever that leaf holds the own point, as it does near
+// the ground truth, and a poor bound far from it.
 template <typename K>
 void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const double r[12],
                     const FlatScratch& scratch, double wa, double wb, uint64_t tag,
@@ -87,12 +91,11 @@ void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const doubl
   double* q0 = scratch.queries;
   double* q1 = q0 + stride;
   double* q2 = q1 + stride;
-  double* w = q2 + stride;
-  double* s0 = w + stride;
+  double* seed = q2 + stride;  // move_leaf's output, not used
+  double* s0 = seed + stride;
   double* s1 = s0 + stride;
   double* s2 = s1 + stride;
-  double* sw = s2 + stride;
-  double* b1 = sw + stride;
+  double* b1 = s2 + stride;
   double* b2 = b1 + stride;
   uint32_t* active = scratch.active;
   const double* x0 = tree.x0;
@@ -103,16 +106,14 @@ void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const doubl
     const uint32_t m = tree.start[query_leaf + 1] - begin;
     const uint32_t m4 = (m + 3) & ~uint32_t{3};
     double lo[3], hi[3];
-    // The seeds (each query's own point) give the first thresholds; the point itself is found
-    // again by the scans (its leaf box is nearer than its threshold).
-    K::move_leaf(x0, x1, x2, begin, m, r, q0, q1, q2, w, lo, hi);
-    K::init_thresholds(m, wa, wb, w, b1, b2);
+    K::move_leaf(x0, x1, x2, begin, m, r, q0, q1, q2, seed, lo, hi);
+    for (uint32_t k = 0; k < m4; ++k) b1[k] = b2[k] = __builtin_inf();
     const double c[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     const uint32_t first =
         K::leaf_distances(tree.lo0, tree.lo1, tree.lo2, tree.hi0, tree.hi1, tree.hi2,
                           tree.padded, lo, hi, c, scratch.dist2, scratch.keys);
     double bound = K::scan_second(x0, x1, x2, positions, tree.start[first], tree.start[first + 1],
-                                  q0, q1, q2, nullptr, m, b1, b2, w, wa, wb, tag);
+                                  q0, q1, q2, nullptr, m, b1, b2, nullptr, wa, wb, tag);
     const uint32_t num =
         K::select_leaves(scratch.dist2, scratch.keys, tree.padded, bound, scratch.selected);
     K::sort_keys(scratch.selected, num, scratch.sorted);
@@ -123,13 +124,13 @@ void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const doubl
       const double leaf_hi[3] = {tree.hi0[l], tree.hi1[l], tree.hi2[l]};
       double others = 0.0;
       const uint32_t count =
-          K::filter(leaf_lo, leaf_hi, q0, q1, q2, w, m4, s0, s1, s2, sw, active, &others);
+          K::filter_second(leaf_lo, leaf_hi, q0, q1, q2, b1, wa, wb, m, s0, s1, s2, active, &others);
       if (count == 0) continue;
       const double scanned = K::scan_second(x0, x1, x2, positions, tree.start[l],
                                             tree.start[l + 1], s0, s1, s2, active, count, b1, b2,
-                                            w, wa, wb, tag);
+                                            nullptr, wa, wb, tag);
       bound = others > scanned ? others : scanned;
     }
-    K::camera_roots(x0, x1, x2, begin, m, b1, b2, w, tag, cam, tree.original, roots);
+    K::camera_roots(x0, x1, x2, begin, m, b1, b2, wa, wb, tag, cam, tree.original, roots);
   }
 }

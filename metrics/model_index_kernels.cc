@@ -207,8 +207,12 @@ double ScanSecondPortable(const double* x0, const double* x1, const double* x2,
     }
     b1[a] = first;
     b2[a] = second;
-    w[a] = std::min(w[a], wa * first + wb);
-    largest = std::max(largest, w[a]);
+    double threshold = wa * first + wb;
+    if (w != nullptr) {
+      threshold = std::min(w[a], threshold);
+      w[a] = threshold;
+    }
+    largest = std::max(largest, threshold);
   }
   return largest;
 }

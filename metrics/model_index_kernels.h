@@ -157,8 +157,9 @@ using FlatPassFn = void (*)(const FlatTree& tree, const double r[12], const Flat
 // (positions[j] = j, readable up to end + 7) updates b1, b2 and w at active[i] (the arrays of
 // the leaf's queries; c0, c1, c2 and active hold count entries and are readable up to count
 // rounded up to 4, the entries past count unspecified: a version must not store for them; active =
-// nullptr: query i is entry i, read and stored in place). Returns the largest new w over the count
-// queries.
+// nullptr: query i is entry i, read and stored in place). w = nullptr: no w kept (the flat pass,
+// whose filter computes W(b1[k]) from b1); then the result is the largest W(b1) instead. Returns
+// the largest new w over the count queries.
 using ScanSecondFn = double (*)(const double* x0, const double* x1, const double* x2,
                                 const uint64_t* positions, uint32_t begin, uint32_t end,
                                 const double* c0, const double* c1, const double* c2,

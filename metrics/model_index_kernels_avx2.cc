@@ -64,9 +64,12 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
                        _mm256_mul_pd(d2, d2));
 }
 
-[[gnu::always_inline]] inline uint32_t FilterAvx2(const double lo[3], const double hi[3],
+// FilterFn with the queries' bests (or thresholds) from threshold(k), four at k, and sbest
+// stored unless it is nullptr (FilterAvx2 and the certified search's FilterSecondAvx2).
+template <typename Threshold>
+[[gnu::always_inline]] inline uint32_t FilterWith(const double lo[3], const double hi[3],
                                                   const double* q0, const double* q1,
-                                                  const double* q2, const double* best, uint32_t m,
+                                                  const double* q2, Threshold threshold, uint32_t m,
                                                   double* s0, double* s1, double* s2, double* sbest,
                                                   uint32_t* active, double* others_max) {
   const __m256d zero = _mm256_setzero_pd();
@@ -84,7 +87,7 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
     const __m256d x2 = _mm256_loadu_pd(q2 + k);
     // The point as a box of its own: max(0, lo - x, x - hi) per dimension, as for two boxes.
     const __m256d lower = BoxBoxDist2(lo0, lo1, lo2, hi0, hi1, hi2, x0, x1, x2, x0, x1, x2);
-    const __m256d b = _mm256_loadu_pd(best + k);
+    const __m256d b = threshold(k);
     const __m256d in = _mm256_cmp_pd(lower, b, _CMP_LT_OQ);
     others_v = _mm256_max_pd(others_v, _mm256_andnot_pd(in, b));
     masks[k / 4] = _mm256_movemask_pd(in);
@@ -107,13 +110,42 @@ inline __m256d BoxBoxDist2(__m256d lo0, __m256d lo1, __m256d lo2, __m256d hi0, _
     _mm256_storeu_pd(s0 + count, compact(_mm256_loadu_pd(q0 + k)));
     _mm256_storeu_pd(s1 + count, compact(_mm256_loadu_pd(q1 + k)));
     _mm256_storeu_pd(s2 + count, compact(_mm256_loadu_pd(q2 + k)));
-    _mm256_storeu_pd(sbest + count, compact(_mm256_loadu_pd(best + k)));
+    if (sbest != nullptr) _mm256_storeu_pd(sbest + count, compact(threshold(k)));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(active + count),
                      _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)),
                                    _mm_load_si128(reinterpret_cast<const __m128i*>(kLanes[mask]))));
     count += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
   return count;
+}
+
+[[gnu::always_inline]] inline uint32_t FilterAvx2(const double lo[3], const double hi[3],
+                                                  const double* q0, const double* q1,
+                                                  const double* q2, const double* best, uint32_t m,
+                                                  double* s0, double* s1, double* s2, double* sbest,
+                                                  uint32_t* active, double* others_max) {
+  return FilterWith(
+      lo, hi, q0, q1, q2, [&](uint32_t k) { return _mm256_loadu_pd(best + k); }, m, s0, s1, s2,
+      sbest, active, others_max);
+}
+
+// The certified search's filter (FlatPassSecond): FilterFn for the m queries (any count) with
+// the thresholds W(b1[k]) = wa b1[k] + wb, 0 past m; no thresholds stored.
+[[gnu::always_inline]] inline uint32_t FilterSecondAvx2(const double lo[3], const double hi[3],
+                                                        const double* q0, const double* q1,
+                                                        const double* q2, const double* b1,
+                                                        double wa, double wb, uint32_t m,
+                                                        double* s0, double* s1, double* s2,
+                                                        uint32_t* active, double* others_max) {
+  const __m256d vwa = _mm256_set1_pd(wa), vwb = _mm256_set1_pd(wb);
+  const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+  const auto threshold = [&](uint32_t k) {
+    const __m256d valid = _mm256_castsi256_pd(
+        _mm256_cmpgt_epi64(_mm256_set1_epi64x(static_cast<int64_t>(m) - k), lane));
+    return _mm256_and_pd(_mm256_fmadd_pd(vwa, _mm256_loadu_pd(b1 + k), vwb), valid);
+  };
+  return FilterWith(lo, hi, q0, q1, q2, threshold, (m + 3) & ~uint32_t{3}, s0, s1, s2, nullptr,
+                    active, others_max);
 }
 
 [[gnu::always_inline]] inline double ScanLeafAvx2(const double* x0, const double* x1,
@@ -373,10 +405,10 @@ struct Avx2Ops {
   static constexpr auto scan_leaf = &ScanLeafAvx2;
   static constexpr auto sort_keys = &SortKeysAvx2;
   static constexpr auto filter = &FilterAvx2;
+  static constexpr auto filter_second = &FilterSecondAvx2;
   static constexpr auto scatter_roots = &ScatterRootsAvx2;
   static constexpr auto scan_second = &ScanSecondAvx2;
   static constexpr auto camera_roots = &CameraRootsAvx2;
-  static constexpr auto init_thresholds = &InitThresholdsAvx2;
 };
 
 #include "metrics/model_index_flat_pass.inc"

@@ -42,12 +42,15 @@ inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, _
                        _mm512_mul_pd(d2, d2));
 }
 
-[[gnu::always_inline]] inline uint32_t FilterAvx512(const double lo[3], const double hi[3],
-                                                    const double* q0, const double* q1,
-                                                    const double* q2, const double* best,
-                                                    uint32_t m, double* s0, double* s1, double* s2,
-                                                    double* sbest, uint32_t* active,
-                                                    double* others_max) {
+// FilterFn with the queries' bests (or thresholds) from threshold(k, tail), the eight at k with
+// the lanes of `tail`, and sbest stored unless it is nullptr (FilterAvx512 and the certified
+// search's FilterSecondAvx512).
+template <typename Threshold>
+[[gnu::always_inline]] inline uint32_t FilterWith(const double lo[3], const double hi[3],
+                                                  const double* q0, const double* q1,
+                                                  const double* q2, Threshold threshold, uint32_t m,
+                                                  double* s0, double* s1, double* s2, double* sbest,
+                                                  uint32_t* active, double* others_max) {
   const __m512d lo0 = _mm512_set1_pd(lo[0]), hi0 = _mm512_set1_pd(hi[0]);
   const __m512d lo1 = _mm512_set1_pd(lo[1]), hi1 = _mm512_set1_pd(hi[1]);
   const __m512d lo2 = _mm512_set1_pd(lo[2]), hi2 = _mm512_set1_pd(hi[2]);
@@ -65,7 +68,7 @@ inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, _
     const __m512d x2 = _mm512_maskz_loadu_pd(tail, q2 + k);
     // The point as a box of its own, as in the AVX2 filter. Lanes past m load best 0: never kept.
     const __m512d lower = BoxBoxDist2(lo0, lo1, lo2, hi0, hi1, hi2, x0, x1, x2, x0, x1, x2);
-    const __m512d b = _mm512_maskz_loadu_pd(tail, best + k);
+    const __m512d b = threshold(k, tail);
     const __mmask8 in = _mm512_cmp_pd_mask(lower, b, _CMP_LT_OQ);
     others_v = _mm512_max_pd(others_v, _mm512_maskz_mov_pd(static_cast<__mmask8>(~in), b));
     masks[k / 8] = in;
@@ -84,13 +87,44 @@ inline __m512d BoxBoxDist2(__m512d lo0, __m512d lo1, __m512d lo2, __m512d hi0, _
     compact(q0, s0);
     compact(q1, s1);
     compact(q2, s2);
-    compact(best, sbest);
+    if (sbest != nullptr) {
+      _mm512_mask_storeu_pd(sbest + count, store,
+                            _mm512_maskz_compress_pd(in, threshold(k, TailMask(k, m))));
+    }
     const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane);
     _mm256_mask_storeu_epi32(active + count, store, _mm256_maskz_compress_epi32(in, index));
     count += static_cast<uint32_t>(kept);
   }
   *others_max = _mm512_reduce_max_pd(others_v);
   return count;
+}
+
+[[gnu::always_inline]] inline uint32_t FilterAvx512(const double lo[3], const double hi[3],
+                                                    const double* q0, const double* q1,
+                                                    const double* q2, const double* best,
+                                                    uint32_t m, double* s0, double* s1, double* s2,
+                                                    double* sbest, uint32_t* active,
+                                                    double* others_max) {
+  const auto threshold = [&](uint32_t k, __mmask8 tail) {
+    return _mm512_maskz_loadu_pd(tail, best + k);
+  };
+  return FilterWith(lo, hi, q0, q1, q2, threshold, m, s0, s1, s2, sbest, active, others_max);
+}
+
+// The certified search's filter (FlatPassSecond): FilterFn for the m queries (any count) with
+// the thresholds W(b1[k]) = wa b1[k] + wb, 0 past m; no thresholds stored.
+[[gnu::always_inline]] inline uint32_t FilterSecondAvx512(const double lo[3], const double hi[3],
+                                                          const double* q0, const double* q1,
+                                                          const double* q2, const double* b1,
+                                                          double wa, double wb, uint32_t m,
+                                                          double* s0, double* s1, double* s2,
+                                                          uint32_t* active, double* others_max) {
+  const __m512d vwa = _mm512_set1_pd(wa), vwb = _mm512_set1_pd(wb);
+  const auto threshold = [&](uint32_t k, __mmask8 tail) {
+    return _mm512_maskz_mov_pd(tail,
+                               _mm512_fmadd_pd(vwa, _mm512_maskz_loadu_pd(tail, b1 + k), vwb));
+  };
+  return FilterWith(lo, hi, q0, q1, q2, threshold, m, s0, s1, s2, nullptr, active, others_max);
 }
 
 [[gnu::always_inline]] inline double ScanLeafAvx512(const double* x0, const double* x1,
@@ -342,7 +376,6 @@ void ScatterRootsAvx512(const double* best, uint32_t m, const uint32_t* index, d
   }
 }
 
-#include "metrics/model_index_scan_second.inc"  // InitThresholdsAvx2
 #include "metrics/model_index_scan_second_avx512.inc"
 
 // The kernels the flat pass runs, inlined into it.
@@ -353,10 +386,10 @@ struct Avx512Ops {
   static constexpr auto scan_leaf = &ScanLeafAvx512;
   static constexpr auto sort_keys = &SortKeysAvx512;
   static constexpr auto filter = &FilterAvx512;
+  static constexpr auto filter_second = &FilterSecondAvx512;
   static constexpr auto scatter_roots = &ScatterRootsAvx512;
   static constexpr auto scan_second = &ScanSecondAvx512;
   static constexpr auto camera_roots = &CameraRootsAvx512;
-  static constexpr auto init_thresholds = &InitThresholdsAvx2;
 };
 
 #include "metrics/model_index_flat_pass.inc"

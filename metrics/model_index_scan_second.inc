@@ -1,12 +1,12 @@
 // ScanSecondFn (metrics/model_index_kernels.h) with AVX2 intrinsics, and the last step of
-// FlatPassSecondFn. Not a header: model_index_kernels_avx2.cc and model_index_kernels_avx512.cc
-// (compiled with AVX2 as well; it takes only CameraRootsAvx2) include it inside their anonymous
-// namespaces (the header says why nothing is shared between translation units). Plain C++ and
+// FlatPassSecondFn. Not a header: model_index_kernels_avx2.cc includes it inside its anonymous
+// namespace (the header says why nothing is shared between translation units). Plain C++ and
 // intrinsics only.
 //
 // Per pair: d = d0 d0 + d1 d1 + d2 d2 with fused multiply-adds, tagged with the point's position
 // (its low bits replaced), then b2 = min(b2, max(b1, d)) and b1 = min(b1, d): the two smallest
-// of the tagged distances seen (all distinct). After the leaf, w = min(w, wa b1 + wb).
+// of the tagged distances seen (all distinct). After the leaf, w = min(w, wa b1 + wb)
+// (w = nullptr: no w kept; the thresholds are wa b1 + wb).
 
 // The smallest of the four lanes (exact; never NaN here).
 inline double SmallestOfFour(__m256d v) {
@@ -69,8 +69,12 @@ inline double SmallestOfFour(__m256d v) {
       const uint32_t a = active == nullptr ? i + l : active[i + l];
       b1[a] = gb1[l];
       b2[a] = gb2[l];
-      w[a] = gw[l] < w[a] ? gw[l] : w[a];
-      largest = w[a] > largest ? w[a] : largest;
+      double threshold = gw[l];
+      if (w != nullptr) {
+        threshold = threshold < w[a] ? threshold : w[a];
+        w[a] = threshold;
+      }
+      largest = threshold > largest ? threshold : largest;
     }
   }
   const uint32_t full_end = begin + (points & ~uint32_t{3});
@@ -108,15 +112,18 @@ inline double SmallestOfFour(__m256d v) {
     s = larger < s ? larger : s;
     b1[a] = f;
     b2[a] = s;
-    const double threshold = wa * f + wb;
-    w[a] = threshold < w[a] ? threshold : w[a];
-    largest = w[a] > largest ? w[a] : largest;
+    double threshold = wa * f + wb;
+    if (w != nullptr) {
+      threshold = threshold < w[a] ? threshold : w[a];
+      w[a] = threshold;
+    }
+    largest = threshold > largest ? threshold : largest;
   }
   return largest;
 }
 
 // The certified queries' camera-frame distances (FlatPassSecondFn's last step), four a lane: for
-// k < m, where b2[k] >= w[k], with p = x[begin + k] and q = x[j], j = the position in b1[k]'s tag,
+// k < m, where b2[k] >= W(b1[k]) = wa b1[k] + wb (FlatPassSecond's thresholds), with p = x[begin + k] and q = x[j], j = the position in b1[k]'s tag,
 //   roots[original[begin + k]] = sqrt((d0 d0 + d1 d1) + d2 d2), d = (G p) - (E q),
 // G p and E q in the operations of Eigen's Matrix3d * Vector3d + Vector3d in this build (rows 0
 // and 1 left to right, row 2 as a0 + (a1 + a2), then + t; as PointErrorsFn), no fused
@@ -125,7 +132,7 @@ inline double SmallestOfFour(__m256d v) {
 [[gnu::always_inline]] inline void CameraRootsAvx2(const double* x0, const double* x1,
                                                    const double* x2, uint32_t begin, uint32_t m,
                                                    const double* b1, const double* b2,
-                                                   const double* w, uint64_t tag,
+                                                   double wa, double wb, uint64_t tag,
                                                    const double cam[24], const uint32_t* original,
                                                    double* roots) {
   const auto moved = [&](const double* r, __m256d x, __m256d y, __m256d z, int row) {
@@ -141,11 +148,13 @@ inline double SmallestOfFour(__m256d v) {
     const uint32_t lanes = m - k < 4 ? m - k : 4;
     // Lanes past m and uncertified ones read their own point (x is readable up to 3 past the
     // last leaf); b1, b2, w are readable up to m rounded up to 4.
-    const __m256d certified = _mm256_cmp_pd(_mm256_loadu_pd(b2 + k), _mm256_loadu_pd(w + k),
-                                            _CMP_GE_OQ);
+    const __m256d first = _mm256_loadu_pd(b1 + k);
+    const __m256d certified = _mm256_cmp_pd(
+        _mm256_loadu_pd(b2 + k),
+        _mm256_fmadd_pd(_mm256_set1_pd(wa), first, _mm256_set1_pd(wb)), _CMP_GE_OQ);
     const __m256i own = _mm256_add_epi64(_mm256_set1_epi64x(static_cast<int64_t>(begin + k)),
                                          _mm256_setr_epi64x(0, 1, 2, 3));
-    const __m256i named = _mm256_and_si256(_mm256_castpd_si256(_mm256_loadu_pd(b1 + k)), tag_v);
+    const __m256i named = _mm256_and_si256(_mm256_castpd_si256(first), tag_v);
     const __m256i j = _mm256_castpd_si256(_mm256_blendv_pd(
         _mm256_castsi256_pd(own), _mm256_castsi256_pd(named), certified));
     const __m256d p0 = _mm256_loadu_pd(x0 + begin + k), p1 = _mm256_loadu_pd(x1 + begin + k);
@@ -161,30 +170,4 @@ inline double SmallestOfFour(__m256d v) {
     _mm256_store_pd(out, _mm256_blendv_pd(_mm256_set1_pd(-1.0), root, certified));
     for (uint32_t l = 0; l < lanes; ++l) roots[original[begin + k + l]] = out[l];
   }
-}
-
-// The first thresholds of a leaf's m queries (FlatPassSecondFn), four a lane: w[k] =
-// wa w[k] + wb from the seed in w[k], b1[k] = b2[k] = +inf, for k < m; the padding
-// entries up to m rounded up to 4 keep w = 0 (FilterFn). Returns the largest w.
-[[gnu::always_inline]] inline double InitThresholdsAvx2(uint32_t m, double wa, double wb,
-                                                        double* w, double* b1, double* b2) {
-  const __m256d inf = _mm256_set1_pd(__builtin_inf());
-  const __m256d vwa = _mm256_set1_pd(wa), vwb = _mm256_set1_pd(wb);
-  const __m256d lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
-  __m256d largest = _mm256_setzero_pd();
-  for (uint32_t k = 0; k < m; k += 4) {
-    const __m256d valid = _mm256_cmp_pd(_mm256_add_pd(_mm256_set1_pd(static_cast<double>(k)), lane),
-                                        _mm256_set1_pd(static_cast<double>(m)), _CMP_LT_OQ);
-    const __m256d threshold =
-        _mm256_and_pd(_mm256_fmadd_pd(vwa, _mm256_loadu_pd(w + k), vwb), valid);
-    _mm256_storeu_pd(w + k, threshold);
-    _mm256_storeu_pd(b1 + k, inf);
-    _mm256_storeu_pd(b2 + k, inf);
-    largest = _mm256_max_pd(largest, threshold);
-  }
-  alignas(32) double lanes[4];
-  _mm256_store_pd(lanes, largest);
-  double result = lanes[0];
-  for (int i = 1; i < 4; ++i) result = lanes[i] > result ? lanes[i] : result;
-  return result;
 }

@@ -1,6 +1,6 @@
 // The AVX-512 kernels of the certified search (ScanSecondFn and FlatPassSecondFn's last step,
 // metrics/model_index_kernels.h). Not a header: model_index_kernels_avx512.cc includes it inside
-// its anonymous namespace, after its own helpers (TailMask) and model_index_scan_second.inc.
+// its anonymous namespace, after its own helpers (TailMask).
 // Plain C++ and intrinsics only.
 
 // ScanSecondFn with eight queries a lane (the AVX2 version's operations,
@@ -22,6 +22,7 @@
   const bool rest_alone = rest * ((points + 7) / 8 + 4) < points;
   const uint32_t grouped = rest_alone ? count - rest : count;
   double largest = 0.0;
+  __m512d largest_v = _mm512_setzero_pd();
   for (uint32_t i = 0; i < grouped; i += 8) {
     const __mmask8 tail = TailMask(i, grouped);
     const __m512d v0 = _mm512_maskz_loadu_pd(tail, c0 + i);
@@ -46,19 +47,23 @@
     }
     __m512d threshold = _mm512_fmadd_pd(vwa, first, vwb);
     if (active == nullptr) {
-      threshold = _mm512_min_pd(_mm512_mask_loadu_pd(inf, tail, w + i), threshold);
+      if (w != nullptr) {
+        threshold = _mm512_min_pd(_mm512_mask_loadu_pd(inf, tail, w + i), threshold);
+        _mm512_mask_storeu_pd(w + i, tail, threshold);
+      }
       _mm512_mask_storeu_pd(b1 + i, tail, first);
       _mm512_mask_storeu_pd(b2 + i, tail, second);
-      _mm512_mask_storeu_pd(w + i, tail, threshold);
     } else {
-      threshold = _mm512_min_pd(_mm512_mask_i32gather_pd(inf, tail, where, w, 8), threshold);
+      if (w != nullptr) {
+        threshold = _mm512_min_pd(_mm512_mask_i32gather_pd(inf, tail, where, w, 8), threshold);
+        _mm512_mask_i32scatter_pd(w, tail, where, threshold, 8);
+      }
       _mm512_mask_i32scatter_pd(b1, tail, where, first, 8);
       _mm512_mask_i32scatter_pd(b2, tail, where, second, 8);
-      _mm512_mask_i32scatter_pd(w, tail, where, threshold, 8);
     }
-    const double group = _mm512_reduce_max_pd(_mm512_maskz_mov_pd(tail, threshold));
-    largest = group > largest ? group : largest;
+    largest_v = _mm512_max_pd(largest_v, _mm512_maskz_mov_pd(tail, threshold));
   }
+  if (grouped > 0) largest = _mm512_reduce_max_pd(largest_v);
   const uint32_t full_end = begin + (points & ~uint32_t{7});
   const __mmask8 last = TailMask(full_end, end);
   for (uint32_t i = grouped; i < count; ++i) {
@@ -92,9 +97,12 @@
     s = larger < s ? larger : s;
     b1[a] = f;
     b2[a] = s;
-    const double threshold = wa * f + wb;
-    w[a] = threshold < w[a] ? threshold : w[a];
-    largest = w[a] > largest ? w[a] : largest;
+    double threshold = wa * f + wb;
+    if (w != nullptr) {
+      threshold = threshold < w[a] ? threshold : w[a];
+      w[a] = threshold;
+    }
+    largest = threshold > largest ? threshold : largest;
   }
   return largest;
 }
@@ -104,7 +112,7 @@
 [[gnu::always_inline]] inline void CameraRootsAvx512(const double* x0, const double* x1,
                                                      const double* x2, uint32_t begin, uint32_t m,
                                                      const double* b1, const double* b2,
-                                                     const double* w, uint64_t tag,
+                                                     double wa, double wb, uint64_t tag,
                                                      const double cam[24], const uint32_t* original,
                                                      double* roots) {
   const auto moved = [&](const double* r, __m512d x, __m512d y, __m512d z, int row) {
@@ -121,7 +129,8 @@
     const __mmask8 tail = TailMask(k, m);
     const __m512d first = _mm512_maskz_loadu_pd(tail, b1 + k);
     const __mmask8 certified = _mm512_mask_cmp_pd_mask(
-        tail, _mm512_maskz_loadu_pd(tail, b2 + k), _mm512_maskz_loadu_pd(tail, w + k), _CMP_GE_OQ);
+        tail, _mm512_maskz_loadu_pd(tail, b2 + k),
+        _mm512_fmadd_pd(_mm512_set1_pd(wa), first, _mm512_set1_pd(wb)), _CMP_GE_OQ);
     // Uncertified lanes read their own point (any valid position).
     const __m512i own = _mm512_add_epi64(_mm512_set1_epi64(begin + k), lane);
     const __m512i j = _mm512_mask_and_epi64(own, certified, _mm512_castpd_si512(first), tag_v);
