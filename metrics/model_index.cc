@@ -147,6 +147,9 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
   for (const Eigen::Vector3d& p : index->points_) tree.radius = std::max(tree.radius, p.norm());
   tree.positions.resize(size_t{n} + 8);
   for (uint32_t j = 0; j < n + 8; ++j) tree.positions[j] = j;
+  // 16 bits up to 65 536 points (the AVX2 kernels put them in with one blend), else the least
+  // mask covering every position.
+  tree.tag = 0xFFFF;
   while (tree.tag < n - 1) tree.tag = 2 * tree.tag + 1;
   tree.points_per_leaf = options.leaf_size != 0               ? options.leaf_size
                          : n <= kFlatLeaves * kSmallModelLeaf ? kSmallModelLeaf

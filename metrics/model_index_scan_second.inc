@@ -14,15 +14,22 @@ inline double SmallestOfFour(__m256d v) {
   return _mm_cvtsd_f64(_mm_min_sd(half, _mm_unpackhi_pd(half, half)));
 }
 
-[[gnu::always_inline]] inline double ScanSecondAvx2(const double* x0, const double* x1,
-                                                    const double* x2, const uint64_t* positions,
-                                                    uint32_t begin, uint32_t end,
-                                                    const double* c0, const double* c1,
-                                                    const double* c2, const uint32_t* active,
-                                                    uint32_t count, double* b1, double* b2,
-                                                    double* w, double wa, double wb,
-                                                    uint64_t tag) {
+// kLow16: tag = 0xFFFF (model_index_tree.h), the position put in with one 16-bit blend instead of
+// an and and an or (one vector operation a pair less; the same bits).
+template <bool kLow16>
+[[gnu::always_inline]] inline double ScanSecondTagged(
+    const double* x0, const double* x1, const double* x2, const uint64_t* positions, uint32_t begin,
+    uint32_t end, const double* c0, const double* c1, const double* c2, const uint32_t* active,
+    uint32_t count, double* b1, double* b2, double* w, double wa, double wb, uint64_t tag) {
   const __m256d keep = _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<int64_t>(~tag)));
+  // (d & ~tag) | position: positions are below tag + 1.
+  const auto tagged_by = [&](__m256d d, __m256i position) {
+    if constexpr (kLow16) {
+      return _mm256_castsi256_pd(_mm256_blend_epi16(_mm256_castpd_si256(d), position, 0x11));
+    } else {
+      return _mm256_or_pd(_mm256_and_pd(d, keep), _mm256_castsi256_pd(position));
+    }
+  };
   const __m256d inf = _mm256_set1_pd(__builtin_inf());
   // Four queries a lane, every point broadcast against them; the last few (fewer than four)
   // either as one more such group or one at a time against four points a lane, whichever takes
@@ -45,8 +52,8 @@ inline double SmallestOfFour(__m256d v) {
       second = _mm256_loadu_pd(b2 + i);
     } else {
       const __m128i where = _mm_loadu_si128(reinterpret_cast<const __m128i*>(active + i));
-      const __m256d valid = _mm256_castsi256_pd(_mm256_cmpgt_epi64(
-          _mm256_set1_epi64x(lanes), _mm256_setr_epi64x(0, 1, 2, 3)));
+      const __m256d valid = _mm256_castsi256_pd(
+          _mm256_cmpgt_epi64(_mm256_set1_epi64x(lanes), _mm256_setr_epi64x(0, 1, 2, 3)));
       first = _mm256_mask_i32gather_pd(inf, b1, where, valid, 8);
       second = _mm256_mask_i32gather_pd(inf, b2, where, valid, 8);
     }
@@ -55,9 +62,7 @@ inline double SmallestOfFour(__m256d v) {
       const __m256d d1 = _mm256_sub_pd(_mm256_broadcast_sd(x1 + j), v1);
       const __m256d d2 = _mm256_sub_pd(_mm256_broadcast_sd(x2 + j), v2);
       const __m256d d = _mm256_fmadd_pd(d2, d2, _mm256_fmadd_pd(d1, d1, _mm256_mul_pd(d0, d0)));
-      const __m256d tagged = _mm256_or_pd(
-          _mm256_and_pd(d, keep),
-          _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<int64_t>(positions[j]))));
+      const __m256d tagged = tagged_by(d, _mm256_set1_epi64x(static_cast<int64_t>(positions[j])));
       second = _mm256_min_pd(second, _mm256_max_pd(first, tagged));
       first = _mm256_min_pd(first, tagged);
     }
@@ -89,9 +94,8 @@ inline double SmallestOfFour(__m256d v) {
       const __m256d d1 = _mm256_sub_pd(_mm256_loadu_pd(x1 + j), v1);
       const __m256d d2 = _mm256_sub_pd(_mm256_loadu_pd(x2 + j), v2);
       const __m256d d = _mm256_fmadd_pd(d2, d2, _mm256_fmadd_pd(d1, d1, _mm256_mul_pd(d0, d0)));
-      __m256d tagged = _mm256_or_pd(
-          _mm256_and_pd(d, keep),
-          _mm256_castsi256_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(positions + j))));
+      __m256d tagged =
+          tagged_by(d, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(positions + j)));
       tagged = _mm256_blendv_pd(tagged, inf, invalid);
       second = _mm256_min_pd(second, _mm256_max_pd(first, tagged));
       first = _mm256_min_pd(first, tagged);
@@ -122,8 +126,19 @@ inline double SmallestOfFour(__m256d v) {
   return largest;
 }
 
+[[gnu::always_inline]] inline double ScanSecondAvx2(
+    const double* x0, const double* x1, const double* x2, const uint64_t* positions, uint32_t begin,
+    uint32_t end, const double* c0, const double* c1, const double* c2, const uint32_t* active,
+    uint32_t count, double* b1, double* b2, double* w, double wa, double wb, uint64_t tag) {
+  return tag == 0xFFFF ? ScanSecondTagged<true>(x0, x1, x2, positions, begin, end, c0, c1, c2,
+                                                active, count, b1, b2, w, wa, wb, tag)
+                       : ScanSecondTagged<false>(x0, x1, x2, positions, begin, end, c0, c1, c2,
+                                                 active, count, b1, b2, w, wa, wb, tag);
+}
+
 // The certified queries' camera-frame distances (FlatPassSecondFn's last step), four a lane: for
-// k < m, where b2[k] >= W(b1[k]) = wa b1[k] + wb (FlatPassSecond's thresholds), with p = x[begin + k] and q = x[j], j = the position in b1[k]'s tag,
+// k < m, where b2[k] >= W(b1[k]) = wa b1[k] + wb (FlatPassSecond's thresholds), with p = x[begin +
+// k] and q = x[j], j = the position in b1[k]'s tag,
 //   roots[original[begin + k]] = sqrt((d0 d0 + d1 d1) + d2 d2), d = (G p) - (E q),
 // G p and E q in the operations of Eigen's Matrix3d * Vector3d + Vector3d in this build (rows 0
 // and 1 left to right, row 2 as a0 + (a1 + a2), then + t; as PointErrorsFn), no fused
@@ -131,10 +146,9 @@ inline double SmallestOfFour(__m256d v) {
 // roots[...] = -1. cam = G then E, each row-major R then t.
 [[gnu::always_inline]] inline void CameraRootsAvx2(const double* x0, const double* x1,
                                                    const double* x2, uint32_t begin, uint32_t m,
-                                                   const double* b1, const double* b2,
-                                                   double wa, double wb, uint64_t tag,
-                                                   const double cam[24], const uint32_t* original,
-                                                   double* roots) {
+                                                   const double* b1, const double* b2, double wa,
+                                                   double wb, uint64_t tag, const double cam[24],
+                                                   const uint32_t* original, double* roots) {
   const auto moved = [&](const double* r, __m256d x, __m256d y, __m256d z, int row) {
     const __m256d a0 = _mm256_mul_pd(_mm256_set1_pd(r[3 * row]), x);
     const __m256d a1 = _mm256_mul_pd(_mm256_set1_pd(r[3 * row + 1]), y);
@@ -149,14 +163,14 @@ inline double SmallestOfFour(__m256d v) {
     // Lanes past m and uncertified ones read their own point (x is readable up to 3 past the
     // last leaf); b1, b2, w are readable up to m rounded up to 4.
     const __m256d first = _mm256_loadu_pd(b1 + k);
-    const __m256d certified = _mm256_cmp_pd(
-        _mm256_loadu_pd(b2 + k),
-        _mm256_fmadd_pd(_mm256_set1_pd(wa), first, _mm256_set1_pd(wb)), _CMP_GE_OQ);
+    const __m256d certified =
+        _mm256_cmp_pd(_mm256_loadu_pd(b2 + k),
+                      _mm256_fmadd_pd(_mm256_set1_pd(wa), first, _mm256_set1_pd(wb)), _CMP_GE_OQ);
     const __m256i own = _mm256_add_epi64(_mm256_set1_epi64x(static_cast<int64_t>(begin + k)),
                                          _mm256_setr_epi64x(0, 1, 2, 3));
     const __m256i named = _mm256_and_si256(_mm256_castpd_si256(first), tag_v);
-    const __m256i j = _mm256_castpd_si256(_mm256_blendv_pd(
-        _mm256_castsi256_pd(own), _mm256_castsi256_pd(named), certified));
+    const __m256i j = _mm256_castpd_si256(
+        _mm256_blendv_pd(_mm256_castsi256_pd(own), _mm256_castsi256_pd(named), certified));
     const __m256d p0 = _mm256_loadu_pd(x0 + begin + k), p1 = _mm256_loadu_pd(x1 + begin + k);
     const __m256d p2 = _mm256_loadu_pd(x2 + begin + k);
     const __m256d q0 = _mm256_i64gather_pd(x0, j, 8), q1 = _mm256_i64gather_pd(x1, j, 8);

@@ -63,7 +63,8 @@ struct ModelIndex::Tree {
   const model_index_kernels::Kernels* kernels = nullptr;
   double radius = 0.0;  // the largest norm of a point (the model's bounding radius)
   // For the certified search (model_index_kernels.h, ScanSecondFn): positions[j] = j (leaf
-  // order, eight more entries), and the tag mask 2^k - 1, the least covering every position.
+  // order, eight more entries), and the tag mask 2^k - 1: 0xFFFF up to 65 536 points (one 16-bit
+  // blend in the AVX2 kernels), else the least covering every position.
   std::vector<uint64_t> positions;
   uint64_t tag = 1;
   int points_per_leaf = 0;  // ModelIndexOptions.leaf_size, or the one chosen for 0
