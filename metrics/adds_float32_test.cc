@@ -5,7 +5,10 @@
 // real models and on near-ties built so that the model-frame nearest point is not the
 // camera-frame one. Named ModelIndex.* so metrics_test_simd_sse2 and _avx2 run them with the
 // portable and the AVX2 kernels as well (the default runs the widest the CPU has).
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <random>
@@ -18,6 +21,7 @@
 
 #include "loaders/models/point_set.h"
 #include "metrics/model_index.h"
+#include "metrics/model_index_kernels.h"
 #include "tests/support/test_data.h"
 
 namespace posebench {
@@ -163,6 +167,84 @@ TEST(ModelIndex, AddsNearTiesBetweenTwoModelPointsAreExact) {
     for (const auto& index : Indexes(points)) {
       EXPECT_EQ(index->MeanNearestDistance(gt, est), brute)
           << "eps " << eps << " leaf " << index->leaf_size() << " kernels " << index->simd_path();
+    }
+  }
+}
+
+// The certified search's scan (ScanSecondFn) on every kernel set and both tag masks (0xFFFF: the
+// AVX2 kernels' 16-bit blend; 0x1FFFF: their and + or, as for models above 65 536 points), with
+// the state in place and gathered by `active`, with and without a threshold array: b1 names the
+// nearest point in its tag and is its squared distance up to the tag, b2 the second nearest's,
+// w = min(w, wa b1 + wb), and the result is the largest threshold.
+TEST(ModelIndexKernels, ScanSecondKeepsTheTwoNearestTagged) {
+  namespace kernels = model_index_kernels;
+  std::vector<const kernels::Kernels*> sets = {&kernels::PortableKernels()};
+  if (kernels::Avx2Supported()) sets.push_back(&kernels::Avx2Kernels());
+  if (kernels::Avx512Supported()) sets.push_back(&kernels::Avx512Kernels());
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> coord(-0.1, 0.1);
+  const double wa = 1.0 + 1e-6, wb = 1e-12;
+  constexpr uint32_t kBegin = 3, kEnd = 3 + 45;
+  std::vector<double> x0(kEnd + 8), x1(kEnd + 8), x2(kEnd + 8);
+  std::vector<uint64_t> positions(kEnd + 8);
+  for (uint32_t j = 0; j < kEnd + 8; ++j) {
+    x0[j] = coord(rng);
+    x1[j] = coord(rng);
+    x2[j] = coord(rng);
+    positions[j] = j;
+  }
+  for (const uint64_t tag : {uint64_t{0xFFFF}, uint64_t{0x1FFFF}}) {
+    // The relative change of a distance by its tag, doubled for the rounding.
+    const double tag_error = std::ldexp(static_cast<double>(tag) + 1.0, -51);
+    for (uint32_t count = 1; count <= 19; count += 3) {
+      const uint32_t lanes = (count + 3) & ~uint32_t{3};
+      std::vector<double> c0(lanes), c1(lanes), c2(lanes);
+      std::vector<uint32_t> active(lanes);
+      for (uint32_t i = 0; i < lanes; ++i) {
+        c0[i] = coord(rng);
+        c1[i] = coord(rng);
+        c2[i] = coord(rng);
+        active[i] = i < count ? 2 * i + 1 : 0;  // the state of query i at entry 2 i + 1
+      }
+      for (const kernels::Kernels* set : sets) {
+        for (const bool gathered : {false, true}) {
+          for (const bool thresholds : {false, true}) {
+            const size_t size = 2 * lanes + 8;
+            std::vector<double> b1(size, std::numeric_limits<double>::infinity()), b2 = b1;
+            std::vector<double> w(size, 1e-3);  // above some thresholds, below others
+            const double largest = set->scan_second(
+                x0.data(), x1.data(), x2.data(), positions.data(), kBegin, kEnd, c0.data(),
+                c1.data(), c2.data(), gathered ? active.data() : nullptr, count, b1.data(),
+                b2.data(), thresholds ? w.data() : nullptr, wa, wb, tag);
+            double expected_largest = 0.0;
+            for (uint32_t i = 0; i < count; ++i) {
+              const uint32_t a = gathered ? active[i] : i;
+              std::vector<std::pair<double, uint32_t>> d;
+              for (uint32_t j = kBegin; j < kEnd; ++j) {
+                const double e0 = x0[j] - c0[i], e1 = x1[j] - c1[i], e2 = x2[j] - c2[i];
+                d.emplace_back(e0 * e0 + e1 * e1 + e2 * e2, j);
+              }
+              std::sort(d.begin(), d.end());
+              const std::string where = std::string(set->name) + ", tag " + std::to_string(tag) +
+                                        ", " + std::to_string(count) + " queries, query " +
+                                        std::to_string(i) + (gathered ? ", gathered" : "") +
+                                        (thresholds ? ", with w" : "");
+              ASSERT_GT(d[1].first, d[0].first * (1.0 + 1e-6)) << where << ": a near-tie";
+              EXPECT_EQ(std::bit_cast<uint64_t>(b1[a]) & tag, d[0].second) << where;
+              EXPECT_NEAR(b1[a], d[0].first, tag_error * d[0].first) << where;
+              EXPECT_NEAR(b2[a], d[1].first, tag_error * d[1].first) << where;
+              const double threshold = std::min(
+                  thresholds ? 1e-3 : std::numeric_limits<double>::infinity(), wa * b1[a] + wb);
+              if (thresholds) {
+                EXPECT_NEAR(w[a], threshold, 1e-15 * threshold) << where;
+              }
+              expected_largest = std::max(expected_largest, threshold);
+            }
+            EXPECT_NEAR(largest, expected_largest, 1e-15 * expected_largest)
+                << set->name << ", tag " << tag << ", " << count << " queries";
+          }
+        }
+      }
     }
   }
 }
