@@ -186,11 +186,13 @@ TEST(ModelIndexKernels, ScanSecondKeepsTheTwoNearestTagged) {
   const double wa = 1.0 + 1e-6, wb = 1e-12;
   constexpr uint32_t kBegin = 3, kEnd = 3 + 45;
   std::vector<double> x0(kEnd + 8), x1(kEnd + 8), x2(kEnd + 8);
+  std::vector<double> xx(kEnd + 8);
   std::vector<uint64_t> positions(kEnd + 8);
   for (uint32_t j = 0; j < kEnd + 8; ++j) {
     x0[j] = coord(rng);
     x1[j] = coord(rng);
     x2[j] = coord(rng);
+    xx[j] = x0[j] * x0[j] + x1[j] * x1[j] + x2[j] * x2[j];
     positions[j] = j;
   }
   for (const uint64_t tag : {uint64_t{0xFFFF}, uint64_t{0x1FFFF}}) {
@@ -213,9 +215,9 @@ TEST(ModelIndexKernels, ScanSecondKeepsTheTwoNearestTagged) {
             std::vector<double> b1(size, std::numeric_limits<double>::infinity()), b2 = b1;
             std::vector<double> w(size, 1e-3);  // above some thresholds, below others
             const double largest = set->scan_second(
-                x0.data(), x1.data(), x2.data(), positions.data(), kBegin, kEnd, c0.data(),
-                c1.data(), c2.data(), gathered ? active.data() : nullptr, count, b1.data(),
-                b2.data(), thresholds ? w.data() : nullptr, wa, wb, tag);
+                x0.data(), x1.data(), x2.data(), xx.data(), positions.data(), kBegin, kEnd,
+                c0.data(), c1.data(), c2.data(), gathered ? active.data() : nullptr, count,
+                b1.data(), b2.data(), thresholds ? w.data() : nullptr, wa, wb, tag);
             double expected_largest = 0.0;
             for (uint32_t i = 0; i < count; ++i) {
               const uint32_t a = gathered ? active[i] : i;
@@ -231,8 +233,8 @@ TEST(ModelIndexKernels, ScanSecondKeepsTheTwoNearestTagged) {
                                         (thresholds ? ", with w" : "");
               ASSERT_GT(d[1].first, d[0].first * (1.0 + 1e-6)) << where << ": a near-tie";
               EXPECT_EQ(std::bit_cast<uint64_t>(b1[a]) & tag, d[0].second) << where;
-              EXPECT_NEAR(b1[a], d[0].first, tag_error * d[0].first) << where;
-              EXPECT_NEAR(b2[a], d[1].first, tag_error * d[1].first) << where;
+              EXPECT_NEAR(b1[a], d[0].first, tag_error * d[0].first + 1e-15) << where;
+              EXPECT_NEAR(b2[a], d[1].first, tag_error * d[1].first + 1e-15) << where;
               const double threshold = std::min(
                   thresholds ? 1e-3 : std::numeric_limits<double>::infinity(), wa * b1[a] + wb);
               if (thresholds) {

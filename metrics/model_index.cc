@@ -195,6 +195,10 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
     tree.x1[i] = index->points_[order[i]].y();
     tree.x2[i] = index->points_[order[i]].z();
   }
+  tree.xx.assign(size_t{n} + 8, 0.0);
+  for (uint32_t i = 0; i < n; ++i) {
+    tree.xx[i] = tree.x0[i] * tree.x0[i] + tree.x1[i] * tree.x1[i] + tree.x2[i] * tree.x2[i];
+  }
   return index;
 }
 

@@ -93,7 +93,8 @@ void ModelIndex::Tree::NearestCertified(const double r[12], double wa, double wb
         scratch.buffer.data(),     active,
         scratch.leaf_dist2.data(), scratch.leaf_keys.data(),
         scratch.keys.data(),       scratch.sorted.data()};
-    kernels->flat_pass_second(flat, positions.data(), r, flat_scratch, wa, wb, tag, cam, roots);
+    kernels->flat_pass_second(flat, xx.data(), positions.data(), r, flat_scratch, wa, wb, tag, cam,
+                              roots);
     return;
   }
   // The walk, as MeanNearestDistance's: one leaf of queries at a time, each query's threshold w
@@ -125,9 +126,9 @@ void ModelIndex::Tree::NearestCertified(const double r[12], double wa, double wb
       const uint32_t count =
           kernels->filter(leaf.lo, leaf.hi, q0, q1, q2, w, m4, s0, s1, s2, sw, active, &others);
       if (count == 0) return;
-      const double scanned =
-          kernels->scan_second(x0.data(), x1.data(), x2.data(), positions.data(), leaf.begin,
-                               leaf.end, s0, s1, s2, active, count, b1, b2, w, wa, wb, tag);
+      const double scanned = kernels->scan_second(x0.data(), x1.data(), x2.data(), xx.data(),
+                                                  positions.data(), leaf.begin, leaf.end, s0, s1,
+                                                  s2, active, count, b1, b2, w, wa, wb, tag);
       bound = std::max(others, scanned);
     };
     WalkForBox(lo, hi, 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]), bound,
@@ -224,10 +225,17 @@ double ModelIndex::MeanNearestDistance(const Rigid3& cam_from_model_gt,
     // scale: far below the distances, so hardly a query more left uncertified). The factor
     // 1 + 1e-12 covers the rounding of wa, wb and of W itself (every term is non-negative), and
     // the smallest normal double an underflow of mu^2.
+    // The vector kernels compute a squared distance as (|x|^2 + |q|^2) - 2 x.q
+    // (model_index_kernels.h), off by at most 13 u (X^2 + Q^2), u = 2^-53, X = the model's radius,
+    // Q a bound on every query's norm: nu = 2^-47 (X^2 + Q^2) is four times that. A threshold wa b
+    // + wb + (wa + 1) nu then holds for the exact distances: the nearest's is at most b + nu, every
+    // other point's at least its computed one minus nu.
     constexpr double kEps = 1e-7;
     const double wa = rho * rho * (1.0 + kEps) * (1.0 + 1e-12);
-    const double wb =
-        mu * mu * (1.0 + 1.0 / kEps) * (1.0 + 1e-12) + std::numeric_limits<double>::min();
+    const double q_bound = (a.norm() * tree.radius + b.norm()) * (1.0 + 1e-12);
+    const double nu = std::ldexp(tree.radius * tree.radius + q_bound * q_bound, -47);
+    const double wb = (mu * mu * (1.0 + 1.0 / kEps) + (wa + 1.0) * nu) * (1.0 + 1e-12) +
+                      std::numeric_limits<double>::min();
     tree.NearestCertified(composed, wa, wb, cam, roots.data());
     // The uncertified queries searched exactly; summed as the brute force sums.
     for (size_t i = 0; i < n; ++i) {

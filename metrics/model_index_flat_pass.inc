@@ -84,7 +84,8 @@ void FlatPass(const FlatTree& tree, const double r[12], const FlatScratch& scrat
 // leaf, W(b1) is at most about W(seed) whenever that leaf holds the own point, as it does near
 // the ground truth, and a poor bound far from it.
 template <typename K>
-void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const double r[12],
+void FlatPassSecond(const FlatTree& tree, const double* xx, const uint64_t* positions,
+                    const double r[12],
                     const FlatScratch& scratch, double wa, double wb, uint64_t tag,
                     const double cam[24], double* roots) {
   const uint32_t stride = tree.stride;
@@ -112,7 +113,7 @@ void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const doubl
     const uint32_t first =
         K::leaf_distances(tree.lo0, tree.lo1, tree.lo2, tree.hi0, tree.hi1, tree.hi2,
                           tree.padded, lo, hi, c, scratch.dist2, scratch.keys);
-    double bound = K::scan_second(x0, x1, x2, positions, tree.start[first], tree.start[first + 1],
+    double bound = K::scan_second(x0, x1, x2, xx, positions, tree.start[first], tree.start[first + 1],
                                   q0, q1, q2, nullptr, m, b1, b2, nullptr, wa, wb, tag);
     const uint32_t num =
         K::select_leaves(scratch.dist2, scratch.keys, tree.padded, bound, scratch.selected);
@@ -126,7 +127,7 @@ void FlatPassSecond(const FlatTree& tree, const uint64_t* positions, const doubl
       const uint32_t count =
           K::filter_second(leaf_lo, leaf_hi, q0, q1, q2, b1, wa, wb, m, s0, s1, s2, active, &others);
       if (count == 0) continue;
-      const double scanned = K::scan_second(x0, x1, x2, positions, tree.start[l],
+      const double scanned = K::scan_second(x0, x1, x2, xx, positions, tree.start[l],
                                             tree.start[l + 1], s0, s1, s2, active, count, b1, b2,
                                             nullptr, wa, wb, tag);
       bound = others > scanned ? others : scanned;

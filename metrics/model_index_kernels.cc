@@ -186,7 +186,7 @@ void ScatterRootsPortable(const double* best, uint32_t m, const uint32_t* index,
 
 // One query at a time, in scalar code (the certified search is not tuned for SSE2's two lanes);
 // the tagged distance as the vector versions put it (model_index_kernels.h).
-double ScanSecondPortable(const double* x0, const double* x1, const double* x2,
+double ScanSecondPortable(const double* x0, const double* x1, const double* x2, const double*,
                           const uint64_t* positions, uint32_t begin, uint32_t end, const double* c0,
                           const double* c1, const double* c2, const uint32_t* active,
                           uint32_t count, double* b1, double* b2, double* w, double wa, double wb,

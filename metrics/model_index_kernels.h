@@ -147,8 +147,11 @@ using FlatPassFn = void (*)(const FlatTree& tree, const double r[12], const Flat
 // cannot be nearer than b1's point in the camera frame, so a leaf is scanned for a query only
 // when its box is closer than w[k] (FilterFn with w for best). At the end b2[k] >= w[k]
 // certifies that b1's point is the only candidate; otherwise the caller searches that query
-// exactly. A tagged distance is the squared distance (with fused multiply-adds: the bits of
-// these distances need not match any other path, only their bounds) with its low mantissa bits,
+// exactly. A tagged distance is the squared distance (the portable version: (d0 d0 + d1 d1) + d2
+// d2; the vector ones: (|x|^2 + |c|^2) - 2 x.c, xx[j] = |x_j|^2, with fused multiply-adds, four
+// operations a pair, off by at most 13 2^-53 (|x|^2 + |c|^2), which the caller's wb allows for:
+// the bits of these distances need not match any other path, only their bounds) with its low
+// mantissa bits,
 // `tag` (a mask 2^k - 1 covering every leaf position), replaced by the point's leaf position:
 // distinct points never tie, the bits of b1 name its point, and the value moves by less than
 // (tag + 1) 2^-52 relative, which the caller's rho allows for.
@@ -161,8 +164,8 @@ using FlatPassFn = void (*)(const FlatTree& tree, const double r[12], const Flat
 // whose filter computes W(b1[k]) from b1); then the result is the largest W(b1) instead. Returns
 // the largest new w over the count queries.
 using ScanSecondFn = double (*)(const double* x0, const double* x1, const double* x2,
-                                const uint64_t* positions, uint32_t begin, uint32_t end,
-                                const double* c0, const double* c1, const double* c2,
+                                const double* xx, const uint64_t* positions, uint32_t begin,
+                                uint32_t end, const double* c0, const double* c1, const double* c2,
                                 const uint32_t* active, uint32_t count, double* b1, double* b2,
                                 double* w, double wa, double wb, uint64_t tag);
 // The flat pass of the certified search: as FlatPassFn with r = R_e^-1 composed with the ground
@@ -173,7 +176,7 @@ using ScanSecondFn = double (*)(const double* x0, const double* x1, const double
 // a0 + (a1 + a2), then + t, as in PointErrorsFn; the squared norm as (d0 d0 + d1 d1) + d2 d2; no
 // fused multiply-add), so its bits; elsewhere roots[i] = -1. cam = (R_g, t_g, R_e, t_e), each
 // rotation row-major.
-using FlatPassSecondFn = void (*)(const FlatTree& tree, const uint64_t* positions,
+using FlatPassSecondFn = void (*)(const FlatTree& tree, const double* xx, const uint64_t* positions,
                                   const double r[12], const FlatScratch& scratch, double wa,
                                   double wb, uint64_t tag, const double cam[24], double* roots);
 

@@ -18,9 +18,19 @@ inline double SmallestOfFour(__m256d v) {
 // an and and an or (one vector operation a pair less; the same bits).
 template <bool kLow16>
 [[gnu::always_inline]] inline double ScanSecondTagged(
-    const double* x0, const double* x1, const double* x2, const uint64_t* positions, uint32_t begin,
-    uint32_t end, const double* c0, const double* c1, const double* c2, const uint32_t* active,
-    uint32_t count, double* b1, double* b2, double* w, double wa, double wb, uint64_t tag) {
+    const double* x0, const double* x1, const double* x2, const double* xx,
+    const uint64_t* positions, uint32_t begin, uint32_t end, const double* c0, const double* c1,
+    const double* c2, const uint32_t* active, uint32_t count, double* b1, double* b2, double* w,
+    double wa, double wb, uint64_t tag) {
+  // d = (|x|^2 + |c|^2) - 2 x.c: four operations a pair (model_index_kernels.h).
+  const auto expanded = [](__m256d u0, __m256d u1, __m256d u2, __m256d* m0, __m256d* m1,
+                           __m256d* m2) {
+    const __m256d two = _mm256_set1_pd(-2.0);
+    *m0 = _mm256_mul_pd(two, u0);
+    *m1 = _mm256_mul_pd(two, u1);
+    *m2 = _mm256_mul_pd(two, u2);
+    return _mm256_fmadd_pd(u2, u2, _mm256_fmadd_pd(u1, u1, _mm256_mul_pd(u0, u0)));
+  };
   const __m256d keep = _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<int64_t>(~tag)));
   // (d & ~tag) | position: positions are below tag + 1.
   const auto tagged_by = [&](__m256d d, __m256i position) {
@@ -46,6 +56,8 @@ template <bool kLow16>
     // `active` (lanes past the count masked off).
     const __m256d v0 = _mm256_loadu_pd(c0 + i), v1 = _mm256_loadu_pd(c1 + i);
     const __m256d v2 = _mm256_loadu_pd(c2 + i);
+    __m256d m0, m1, m2;
+    const __m256d cc = expanded(v0, v1, v2, &m0, &m1, &m2);
     __m256d first, second;
     if (active == nullptr) {
       first = _mm256_loadu_pd(b1 + i);
@@ -58,10 +70,11 @@ template <bool kLow16>
       second = _mm256_mask_i32gather_pd(inf, b2, where, valid, 8);
     }
     for (uint32_t j = begin; j < end; ++j) {
-      const __m256d d0 = _mm256_sub_pd(_mm256_broadcast_sd(x0 + j), v0);
-      const __m256d d1 = _mm256_sub_pd(_mm256_broadcast_sd(x1 + j), v1);
-      const __m256d d2 = _mm256_sub_pd(_mm256_broadcast_sd(x2 + j), v2);
-      const __m256d d = _mm256_fmadd_pd(d2, d2, _mm256_fmadd_pd(d1, d1, _mm256_mul_pd(d0, d0)));
+      const __m256d d = _mm256_fmadd_pd(
+          _mm256_broadcast_sd(x0 + j), m0,
+          _mm256_fmadd_pd(_mm256_broadcast_sd(x1 + j), m1,
+                          _mm256_fmadd_pd(_mm256_broadcast_sd(x2 + j), m2,
+                                          _mm256_add_pd(_mm256_broadcast_sd(xx + j), cc))));
       const __m256d tagged = tagged_by(d, _mm256_set1_epi64x(static_cast<int64_t>(positions[j])));
       second = _mm256_min_pd(second, _mm256_max_pd(first, tagged));
       first = _mm256_min_pd(first, tagged);
@@ -88,12 +101,15 @@ template <bool kLow16>
   for (uint32_t i = grouped; i < count; ++i) {
     const __m256d v0 = _mm256_set1_pd(c0[i]), v1 = _mm256_set1_pd(c1[i]);
     const __m256d v2 = _mm256_set1_pd(c2[i]);
+    __m256d m0, m1, m2;
+    const __m256d cc = expanded(v0, v1, v2, &m0, &m1, &m2);
     __m256d first = inf, second = inf;
     const auto step = [&](uint32_t j, __m256d invalid) {
-      const __m256d d0 = _mm256_sub_pd(_mm256_loadu_pd(x0 + j), v0);
-      const __m256d d1 = _mm256_sub_pd(_mm256_loadu_pd(x1 + j), v1);
-      const __m256d d2 = _mm256_sub_pd(_mm256_loadu_pd(x2 + j), v2);
-      const __m256d d = _mm256_fmadd_pd(d2, d2, _mm256_fmadd_pd(d1, d1, _mm256_mul_pd(d0, d0)));
+      const __m256d d = _mm256_fmadd_pd(
+          _mm256_loadu_pd(x0 + j), m0,
+          _mm256_fmadd_pd(_mm256_loadu_pd(x1 + j), m1,
+                          _mm256_fmadd_pd(_mm256_loadu_pd(x2 + j), m2,
+                                          _mm256_add_pd(_mm256_loadu_pd(xx + j), cc))));
       __m256d tagged =
           tagged_by(d, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(positions + j)));
       tagged = _mm256_blendv_pd(tagged, inf, invalid);
@@ -127,12 +143,13 @@ template <bool kLow16>
 }
 
 [[gnu::always_inline]] inline double ScanSecondAvx2(
-    const double* x0, const double* x1, const double* x2, const uint64_t* positions, uint32_t begin,
-    uint32_t end, const double* c0, const double* c1, const double* c2, const uint32_t* active,
-    uint32_t count, double* b1, double* b2, double* w, double wa, double wb, uint64_t tag) {
-  return tag == 0xFFFF ? ScanSecondTagged<true>(x0, x1, x2, positions, begin, end, c0, c1, c2,
+    const double* x0, const double* x1, const double* x2, const double* xx,
+    const uint64_t* positions, uint32_t begin, uint32_t end, const double* c0, const double* c1,
+    const double* c2, const uint32_t* active, uint32_t count, double* b1, double* b2, double* w,
+    double wa, double wb, uint64_t tag) {
+  return tag == 0xFFFF ? ScanSecondTagged<true>(x0, x1, x2, xx, positions, begin, end, c0, c1, c2,
                                                 active, count, b1, b2, w, wa, wb, tag)
-                       : ScanSecondTagged<false>(x0, x1, x2, positions, begin, end, c0, c1, c2,
+                       : ScanSecondTagged<false>(x0, x1, x2, xx, positions, begin, end, c0, c1, c2,
                                                  active, count, b1, b2, w, wa, wb, tag);
 }
 

@@ -6,7 +6,8 @@
 // ScanSecondFn with eight queries a lane (the AVX2 version's operations,
 // model_index_scan_second.inc; the tag put in with one ternary-logic operation).
 [[gnu::always_inline]] inline double ScanSecondAvx512(
-    const double* x0, const double* x1, const double* x2, const uint64_t* positions, uint32_t begin,
+    const double* x0, const double* x1, const double* x2, const double* xx,
+    const uint64_t* positions, uint32_t begin,
     uint32_t end, const double* c0, const double* c1, const double* c2, const uint32_t* active,
     uint32_t count, double* b1, double* b2, double* w, double wa, double wb, uint64_t tag) {
   const __m512i keep = _mm512_set1_epi64(static_cast<int64_t>(~tag));
@@ -28,6 +29,11 @@
     const __m512d v0 = _mm512_maskz_loadu_pd(tail, c0 + i);
     const __m512d v1 = _mm512_maskz_loadu_pd(tail, c1 + i);
     const __m512d v2 = _mm512_maskz_loadu_pd(tail, c2 + i);
+    // d = (|x|^2 + |c|^2) - 2 x.c: four operations a pair (header).
+    const __m512d cc = _mm512_fmadd_pd(v2, v2, _mm512_fmadd_pd(v1, v1, _mm512_mul_pd(v0, v0)));
+    const __m512d two = _mm512_set1_pd(-2.0);
+    const __m512d m0 = _mm512_mul_pd(two, v0), m1 = _mm512_mul_pd(two, v1);
+    const __m512d m2 = _mm512_mul_pd(two, v2);
     // The state in place (active = nullptr), else gathered by `active`.
     const __m256i where =
         active == nullptr ? _mm256_setzero_si256() : _mm256_maskz_loadu_epi32(tail, active + i);
@@ -36,12 +42,12 @@
     __m512d second = active == nullptr ? _mm512_mask_loadu_pd(inf, tail, b2 + i)
                                        : _mm512_mask_i32gather_pd(inf, tail, where, b2, 8);
     for (uint32_t j = begin; j < end; ++j) {
-      const __m512d d0 = _mm512_sub_pd(_mm512_set1_pd(x0[j]), v0);
-      const __m512d d1 = _mm512_sub_pd(_mm512_set1_pd(x1[j]), v1);
-      const __m512d d2 = _mm512_sub_pd(_mm512_set1_pd(x2[j]), v2);
-      const __m512d d =
-          tagged(_mm512_fmadd_pd(d2, d2, _mm512_fmadd_pd(d1, d1, _mm512_mul_pd(d0, d0))),
-                 _mm512_set1_epi64(static_cast<int64_t>(positions[j])));
+      const __m512d e = _mm512_fmadd_pd(
+          _mm512_set1_pd(x0[j]), m0,
+          _mm512_fmadd_pd(_mm512_set1_pd(x1[j]), m1,
+                          _mm512_fmadd_pd(_mm512_set1_pd(x2[j]), m2,
+                                          _mm512_add_pd(_mm512_set1_pd(xx[j]), cc))));
+      const __m512d d = tagged(e, _mm512_set1_epi64(static_cast<int64_t>(positions[j])));
       second = _mm512_min_pd(second, _mm512_max_pd(first, d));
       first = _mm512_min_pd(first, d);
     }
@@ -69,15 +75,19 @@
   for (uint32_t i = grouped; i < count; ++i) {
     const __m512d v0 = _mm512_set1_pd(c0[i]), v1 = _mm512_set1_pd(c1[i]);
     const __m512d v2 = _mm512_set1_pd(c2[i]);
+    const __m512d cc = _mm512_fmadd_pd(v2, v2, _mm512_fmadd_pd(v1, v1, _mm512_mul_pd(v0, v0)));
+    const __m512d two = _mm512_set1_pd(-2.0);
+    const __m512d m0 = _mm512_mul_pd(two, v0), m1 = _mm512_mul_pd(two, v1);
+    const __m512d m2 = _mm512_mul_pd(two, v2);
     __m512d first = inf, second = inf;
     const auto step = [&](uint32_t j, __mmask8 valid) {
-      const __m512d d0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x0 + j), v0);
-      const __m512d d1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x1 + j), v1);
-      const __m512d d2 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x2 + j), v2);
-      const __m512d d = _mm512_mask_mov_pd(
-          inf, valid,
-          tagged(_mm512_fmadd_pd(d2, d2, _mm512_fmadd_pd(d1, d1, _mm512_mul_pd(d0, d0))),
-                 _mm512_maskz_loadu_epi64(valid, positions + j)));
+      const __m512d e = _mm512_fmadd_pd(
+          _mm512_maskz_loadu_pd(valid, x0 + j), m0,
+          _mm512_fmadd_pd(_mm512_maskz_loadu_pd(valid, x1 + j), m1,
+                          _mm512_fmadd_pd(_mm512_maskz_loadu_pd(valid, x2 + j), m2,
+                                          _mm512_add_pd(_mm512_maskz_loadu_pd(valid, xx + j), cc))));
+      const __m512d d =
+          _mm512_mask_mov_pd(inf, valid, tagged(e, _mm512_maskz_loadu_epi64(valid, positions + j)));
       second = _mm512_min_pd(second, _mm512_max_pd(first, d));
       first = _mm512_min_pd(first, d);
     };

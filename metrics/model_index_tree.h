@@ -66,6 +66,8 @@ struct ModelIndex::Tree {
   // order, eight more entries), and the tag mask 2^k - 1: 0xFFFF up to 65 536 points (one 16-bit
   // blend in the AVX2 kernels), else the least covering every position.
   std::vector<uint64_t> positions;
+  // |x_j|^2 in leaf order (eight more entries, 0), for the vector kernels' expanded distances.
+  std::vector<double> xx;
   uint64_t tag = 1;
   int points_per_leaf = 0;  // ModelIndexOptions.leaf_size, or the one chosen for 0
 
