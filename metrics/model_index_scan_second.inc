@@ -49,40 +49,42 @@ template <bool kLow16>
   const bool rest_alone = rest * ((points + 3) / 4 + 4) < points;
   const uint32_t grouped = rest_alone ? count - rest : count;
   double largest = 0.0;
-  for (uint32_t i = 0; i < grouped; i += 4) {
-    const uint32_t lanes = grouped - i < 4 ? grouped - i : 4;
-    // The queries loaded as they lie (the arrays are readable up to a multiple of 4 past count;
-    // lanes past it are never stored), their state in place (active = nullptr) or gathered by
-    // `active` (lanes past the count masked off).
-    const __m256d v0 = _mm256_loadu_pd(c0 + i), v1 = _mm256_loadu_pd(c1 + i);
-    const __m256d v2 = _mm256_loadu_pd(c2 + i);
-    __m256d m0, m1, m2;
-    const __m256d cc = expanded(v0, v1, v2, &m0, &m1, &m2);
-    __m256d first, second;
+  // A group of four queries: its expanded coordinates and state. The queries are loaded as they
+  // lie (the arrays are readable up to a multiple of 4 past count; lanes past it are never
+  // stored), their state in place (active = nullptr) or gathered by `active` (lanes past the
+  // count masked off).
+  struct Group {
+    __m256d m0, m1, m2, cc, first, second;
+  };
+  const auto start = [&](uint32_t i, uint32_t lanes) {
+    Group g;
+    g.cc = expanded(_mm256_loadu_pd(c0 + i), _mm256_loadu_pd(c1 + i), _mm256_loadu_pd(c2 + i),
+                    &g.m0, &g.m1, &g.m2);
     if (active == nullptr) {
-      first = _mm256_loadu_pd(b1 + i);
-      second = _mm256_loadu_pd(b2 + i);
+      g.first = _mm256_loadu_pd(b1 + i);
+      g.second = _mm256_loadu_pd(b2 + i);
     } else {
       const __m128i where = _mm_loadu_si128(reinterpret_cast<const __m128i*>(active + i));
       const __m256d valid = _mm256_castsi256_pd(
           _mm256_cmpgt_epi64(_mm256_set1_epi64x(lanes), _mm256_setr_epi64x(0, 1, 2, 3)));
-      first = _mm256_mask_i32gather_pd(inf, b1, where, valid, 8);
-      second = _mm256_mask_i32gather_pd(inf, b2, where, valid, 8);
+      g.first = _mm256_mask_i32gather_pd(inf, b1, where, valid, 8);
+      g.second = _mm256_mask_i32gather_pd(inf, b2, where, valid, 8);
     }
-    for (uint32_t j = begin; j < end; ++j) {
-      const __m256d d = _mm256_fmadd_pd(
-          _mm256_broadcast_sd(x0 + j), m0,
-          _mm256_fmadd_pd(_mm256_broadcast_sd(x1 + j), m1,
-                          _mm256_fmadd_pd(_mm256_broadcast_sd(x2 + j), m2,
-                                          _mm256_add_pd(_mm256_broadcast_sd(xx + j), cc))));
-      const __m256d tagged = tagged_by(d, _mm256_set1_epi64x(static_cast<int64_t>(positions[j])));
-      second = _mm256_min_pd(second, _mm256_max_pd(first, tagged));
-      first = _mm256_min_pd(first, tagged);
-    }
+    return g;
+  };
+  const auto pair = [&](Group& g, __m256d p0, __m256d p1, __m256d p2, __m256d pp,
+                        __m256i position) {
+    const __m256d d = _mm256_fmadd_pd(
+        p0, g.m0, _mm256_fmadd_pd(p1, g.m1, _mm256_fmadd_pd(p2, g.m2, _mm256_add_pd(pp, g.cc))));
+    const __m256d tagged = tagged_by(d, position);
+    g.second = _mm256_min_pd(g.second, _mm256_max_pd(g.first, tagged));
+    g.first = _mm256_min_pd(g.first, tagged);
+  };
+  const auto finish = [&](const Group& g, uint32_t i, uint32_t lanes) {
     alignas(32) double gb1[4], gb2[4], gw[4];
-    _mm256_store_pd(gb1, first);
-    _mm256_store_pd(gb2, second);
-    _mm256_store_pd(gw, _mm256_fmadd_pd(_mm256_set1_pd(wa), first, _mm256_set1_pd(wb)));
+    _mm256_store_pd(gb1, g.first);
+    _mm256_store_pd(gb2, g.second);
+    _mm256_store_pd(gw, _mm256_fmadd_pd(_mm256_set1_pd(wa), g.first, _mm256_set1_pd(wb)));
     for (uint32_t l = 0; l < lanes; ++l) {
       const uint32_t a = active == nullptr ? i + l : active[i + l];
       b1[a] = gb1[l];
@@ -94,6 +96,30 @@ template <bool kLow16>
       }
       largest = threshold > largest ? threshold : largest;
     }
+  };
+  // Eight queries at a time, two groups sharing each point's broadcasts (the scan is bound by
+  // its loads: five a point), then four.
+  uint32_t k = 0;
+  for (; k + 8 <= grouped; k += 8) {
+    Group g = start(k, 4), h = start(k + 4, 4);
+    for (uint32_t j = begin; j < end; ++j) {
+      const __m256d p0 = _mm256_broadcast_sd(x0 + j), p1 = _mm256_broadcast_sd(x1 + j);
+      const __m256d p2 = _mm256_broadcast_sd(x2 + j), pp = _mm256_broadcast_sd(xx + j);
+      const __m256i position = _mm256_set1_epi64x(static_cast<int64_t>(positions[j]));
+      pair(g, p0, p1, p2, pp, position);
+      pair(h, p0, p1, p2, pp, position);
+    }
+    finish(g, k, 4);
+    finish(h, k + 4, 4);
+  }
+  for (; k < grouped; k += 4) {
+    const uint32_t lanes = grouped - k < 4 ? grouped - k : 4;
+    Group g = start(k, lanes);
+    for (uint32_t j = begin; j < end; ++j) {
+      pair(g, _mm256_broadcast_sd(x0 + j), _mm256_broadcast_sd(x1 + j), _mm256_broadcast_sd(x2 + j),
+           _mm256_broadcast_sd(xx + j), _mm256_set1_epi64x(static_cast<int64_t>(positions[j])));
+    }
+    finish(g, k, lanes);
   }
   const uint32_t full_end = begin + (points & ~uint32_t{3});
   const __m256d past = _mm256_castsi256_pd(_mm256_cmpgt_epi64(
