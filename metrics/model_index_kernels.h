@@ -151,29 +151,30 @@ using FlatPassFn = void (*)(const FlatTree& tree, const double r[12], const Flat
 // d2; the vector ones: (|x|^2 + |c|^2) - 2 x.c, xx[j] = |x_j|^2, with fused multiply-adds, four
 // operations a pair, off by at most 13 2^-53 (|x|^2 + |c|^2), which the caller's wb allows for:
 // the bits of these distances need not match any other path, only their bounds) with its low
-// mantissa bits,
-// `tag` (a mask 2^k - 1 covering every leaf position), replaced by the point's leaf position:
+// mantissa bits, `tag` (a mask 2^k - 1 covering every leaf position), replaced by the point's
+// leaf position:
 // distinct points never tie, the bits of b1 name its point, and the value moves by less than
 // (tag + 1) 2^-52 relative, which the caller's rho allows for.
 //
 // ScanSecond: for i < count, the query (c0[i], c1[i], c2[i]) against the points [begin, end)
-// (positions[j] = j, readable up to end + 7) updates b1, b2 and w at active[i] (the arrays of
-// the leaf's queries; c0, c1, c2 and active hold count entries and are readable up to count
-// rounded up to 4, the entries past count unspecified: a version must not store for them; active =
-// nullptr: query i is entry i, read and stored in place). w = nullptr: no w kept (the flat pass,
-// whose filter computes W(b1[k]) from b1); then the result is the largest W(b1) instead. Returns
-// the largest new w over the count queries.
+// (positions[j] = j and xx[j] = |x_j|^2, readable up to end + 7) updates b1, b2 and w at active[i]
+// (the arrays of the leaf's queries; c0, c1, c2 and active hold count entries and are readable up
+// to count rounded up to 4, the entries past count unspecified: a version must not store for them;
+// active = nullptr: query i is entry i, read and stored in place). w = nullptr: no w kept (the flat
+// pass, whose filter computes W(b1[k]) from b1); then the result is the largest W(b1) instead.
+// Returns the largest new w over the count queries.
 using ScanSecondFn = double (*)(const double* x0, const double* x1, const double* x2,
                                 const double* xx, const uint64_t* positions, uint32_t begin,
                                 uint32_t end, const double* c0, const double* c1, const double* c2,
                                 const uint32_t* active, uint32_t count, double* b1, double* b2,
                                 double* w, double wa, double wb, uint64_t tag);
 // The flat pass of the certified search: as FlatPassFn with r = R_e^-1 composed with the ground
-// truth, scratch.queries holding 10 stride doubles, and for each point p of the model, by its
-// index i in points(): where b2 >= w, roots[i] = its camera-frame distance to the certified
-// point q, ||(R_g p + t_g) - (R_e q + t_e)||, in the operations of the Eigen formulas of
-// MeanNearestDistanceCameraBruteForce (rows 0 and 1 of a product left to right, row 2 as
-// a0 + (a1 + a2), then + t, as in PointErrorsFn; the squared norm as (d0 d0 + d1 d1) + d2 d2; no
+// truth, scratch.queries holding 10 stride doubles, xx and positions as for ScanSecondFn, the
+// thresholds W(b1) (no w array: its filter computes them from b1; no seeds), and for each point p
+// of the model, by its index i in points(): where b2 >= W(b1), roots[i] = its camera-frame distance
+// to the certified point q, ||(R_g p + t_g) - (R_e q + t_e)||, in the operations of the Eigen
+// formulas of MeanNearestDistanceCameraBruteForce (rows 0 and 1 of a product left to right, row 2
+// as a0 + (a1 + a2), then + t, as in PointErrorsFn; the squared norm as (d0 d0 + d1 d1) + d2 d2; no
 // fused multiply-add), so its bits; elsewhere roots[i] = -1. cam = (R_g, t_g, R_e, t_e), each
 // rotation row-major.
 using FlatPassSecondFn = void (*)(const FlatTree& tree, const double* xx, const uint64_t* positions,
