@@ -24,7 +24,7 @@ posebench_test(loaders_test
     models/point_set_test.cc models/mesh_test.cc
     ycbv/ycbv_dataset_test.cc ycbv/ycbv_meta_test.cc ycbv/ycbv_camera_pose_test.cc
     images/ycbv_images_test.cc images/bop_images_test.cc
-    bop/bop_dataset_test.cc
+    bop/bop_dataset_test.cc bop/bop_dataset_params_test.cc
     dumps/bop_csv_dump_test.cc dumps/densefusion_dump_test.cc dumps/posecnn_dump_test.cc
     dumps/poserbpf_dump_test.cc dumps/videopose_dump_test.cc
     hostile_inputs_test.cc

@@ -13,10 +13,13 @@
 
 namespace posebench {
 
-// `layout`: "ycbv", "bop" (split "test") or "auto" (bop when ROOT has test/ and no data/,
-// otherwise ycbv). Throws InputError when ROOT is not a folder or does not look like the layout,
-// UsageError for an unknown layout.
+// `layout`: "ycbv", "bop" (the dataset's test split: BopDataset::Open) or "auto" (bop when ROOT
+// has no data/ and has test/ or the test split folder of the BOP dataset it is named as, e.g.
+// tless/test_primesense/; otherwise ycbv). `bop_dataset`: BopOpenOptions::dataset (empty: the
+// folder's name). Throws InputError when ROOT is not a folder or does not look like the layout,
+// UsageError for an unknown layout or BOP dataset name.
 std::unique_ptr<Dataset> OpenDataset(const std::string& root, const std::string& layout = "auto",
-                                     RotationMode rotations = RotationMode::kAsStored);
+                                     RotationMode rotations = RotationMode::kAsStored,
+                                     const std::string& bop_dataset = "");
 
 }  // namespace posebench

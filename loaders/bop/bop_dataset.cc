@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "core/error.h"
 #include "core/json_fields.h"
 #include "core/json_input.h"
+#include "core/object_classes.h"
 #include "core/text.h"
 #include "loaders/bop/bop_json.h"
 #include "loaders/models/mesh.h"
@@ -139,8 +141,10 @@ std::map<int, std::vector<GtInstance>> ReadBopSceneGt(std::istream& in, const st
       const json& obj_id = r.Field(entry, item, "obj_id");
       if (!obj_id.is_number_integer() || obj_id.get<long long>() < 0 ||
           obj_id.get<long long>() > 1'000'000'000 || !classes.IsValidIndex(obj_id.get<int>())) {
-        r.Expected(item + ".obj_id", fmt::format("an obj_id in 1..{} (YCB-Video)", classes.size()),
-                   obj_id);
+        r.Expected(
+            item + ".obj_id",
+            fmt::format("an obj_id in 1..{} (the objects of the models folder)", classes.size()),
+            obj_id);
       }
       const std::vector<double> rotation = r.Numbers(entry, item, "cam_R_m2c", 9);
       const std::vector<double> t = r.Numbers(entry, item, "cam_t_m2c", 3);
@@ -199,17 +203,42 @@ BopDataset::~BopDataset() = default;
 
 std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root, const std::string& split,
                                              RotationMode rotations) {
+  BopOpenOptions options;
+  options.split = split;
+  options.rotations = rotations;
+  return Open(root, options);
+}
+
+std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root,
+                                             const BopOpenOptions& options) {
   std::unique_ptr<BopDataset> dataset(new BopDataset());
   dataset->root_ = root;
+  dataset->rotations_ = options.rotations;
+  const RotationMode rotations = options.rotations;
+  if (!options.dataset.empty()) {
+    dataset->params_ = FindBopDatasetParams(options.dataset);
+    if (!dataset->params_) {
+      throw UsageError("--bop-dataset: " +
+                       UnknownChoiceMessage("BOP dataset", options.dataset, KnownBopDatasets()));
+    }
+    dataset->dataset_name_ = options.dataset;
+  } else {
+    dataset->dataset_name_ = BopDatasetFolderName(root);
+    dataset->params_ = FindBopDatasetParams(dataset->dataset_name_);
+  }
+  std::string split = options.split;
+  if (split.empty()) split = dataset->params_ ? dataset->params_->SplitFolder() : "test";
   dataset->split_ = split;
-  dataset->rotations_ = rotations;
-  dataset->classes_ = ObjectClasses::Ycbv();
   std::error_code ec;
   if (!fs::is_directory(root, ec)) throw InputError(root, "", "expected a BOP dataset folder");
   const fs::path split_dir = fs::path(root) / split;
   if (!fs::is_directory(split_dir, ec)) {
     throw InputError(split_dir.string(), "",
-                     fmt::format("expected the split folder '{}' of a BOP dataset", split));
+                     dataset->params_ && options.split.empty()
+                         ? fmt::format("expected the test split folder '{}' of the BOP dataset {} "
+                                       "(bop_toolkit's dataset_params.py)",
+                                       split, dataset->dataset_name_)
+                         : fmt::format("expected the split folder '{}' of a BOP dataset", split));
   }
   for (const fs::directory_entry& entry : fs::directory_iterator(split_dir, ec)) {
     const std::string name = entry.path().filename().string();
@@ -232,6 +261,8 @@ std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root, const std:
     throw InputError(split_dir.string(), "",
                      "expected scene folders (0000SS/scene_gt.json), found none");
   }
+  // eval_calc_errors.py reads the models of get_model_params(..., model_type="eval"):
+  // models_eval/ (posebench falls back to models/ when a dataset has no models_eval/).
   if (fs::is_directory(fs::path(root) / "models_eval", ec)) {
     dataset->models_dir_ = (fs::path(root) / "models_eval").string();
   } else if (fs::is_directory(fs::path(root) / "models", ec)) {
@@ -246,12 +277,44 @@ std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root, const std:
     if (!in) throw InputError(info_path, "", "cannot open file");
     dataset->model_infos_ = ReadBopModelsInfo(in, info_path, rotations);
   }
-  const std::string targets_path = (fs::path(root) / "test_targets_bop19.json").string();
-  if (split == "test" && fs::is_regular_file(targets_path, ec)) {
+  // The objects: every obj_NNNNNN.ply of the models folder and every models_info.json entry.
+  std::set<int> obj_ids;
+  for (const auto& [obj_id, info] : dataset->model_infos_) obj_ids.insert(obj_id);
+  for (const fs::directory_entry& entry : fs::directory_iterator(dataset->models_dir_, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != 14 || name.rfind("obj_", 0) != 0 || name.substr(10) != ".ply") continue;
+    const std::string digits = name.substr(4, 6);
+    if (!std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(c) != 0; })) {
+      continue;
+    }
+    obj_ids.insert(static_cast<int>(*ParseInt(digits)));
+  }
+  if (ec) throw InputError(dataset->models_dir_, "", "cannot list folder: " + ec.message());
+  obj_ids.erase(0);  // obj_id 0 is no class (class indices are 1-based)
+  if (obj_ids.empty()) {
+    throw InputError(dataset->models_dir_, "",
+                     "expected object models (obj_NNNNNN.ply) or a models_info.json with "
+                     "entries, found neither");
+  }
+  dataset->obj_ids_.assign(obj_ids.begin(), obj_ids.end());
+  dataset->classes_ = BopObjectClasses(dataset->dataset_name_, *obj_ids.rbegin());
+  const std::string targets_path = (fs::path(root) / kBopTargetsFilename).string();
+  const bool test_split = split == "test" || split.rfind("test_", 0) == 0;
+  if (test_split && fs::is_regular_file(targets_path, ec)) {
     dataset->targets_path_ = targets_path;
     dataset->targets_ = ReadBopTargets(targets_path, dataset->scene_ids_, dataset->classes_);
   }
   return dataset;
+}
+
+ObjectClasses BopObjectClasses(const std::string& dataset_name, int max_obj_id) {
+  std::vector<std::string> names;
+  for (int id = 1; id <= max_obj_id; ++id) {
+    names.push_back(dataset_name == "ycbv" && id <= static_cast<int>(kYcbvClassNames.size())
+                        ? std::string(kYcbvClassNames[static_cast<size_t>(id - 1)])
+                        : fmt::format("obj_{:06d}", id));
+  }
+  return ObjectClasses(std::move(names));
 }
 
 std::string BopDataset::SceneDir(int scene_id) const {

@@ -1,4 +1,5 @@
-// The BOP layout of YCB-Video (bop.felk.cvut.cz, bop_toolkit docs/bop_datasets_format.md):
+// The BOP layout of any BOP dataset (bop.felk.cvut.cz, bop_toolkit docs/bop_datasets_format.md;
+// lm, lmo, tless, tudl, icbin, itodd, hb, ycbv, ...: loaders/bop/bop_dataset_params.h):
 //   ROOT/<split>/0000SS/scene_gt.json       per im_id: [{cam_R_m2c (9, row-major), cam_t_m2c
 //                                             (3, mm), obj_id}]
 //   ROOT/<split>/0000SS/scene_camera.json   per im_id: {cam_K (9, row-major), depth_scale}
@@ -7,10 +8,15 @@
 //                                             models_eval/ is absent
 //   ROOT/models_eval/models_info.json       optional: per obj_id {diameter (mm), min_x..size_z,
 //                                             symmetries_discrete, symmetries_continuous}
-//   ROOT/test_targets_bop19.json            optional (split "test" only): [{scene_id, im_id,
-//                                             obj_id, inst_count}], the BOP19 evaluation targets
-// Millimetres become metres here, once, at load. obj_id k is YCB-Video class k
-// (ObjectClasses::Ycbv()); a frame is FrameId{scene_id, im_id}. docs/formats-bop.md.
+//   ROOT/test_targets_bop19.json            optional (test splits only: "test", "test_<type>"):
+//                                             [{scene_id, im_id, obj_id, inst_count}], the BOP19
+//                                             evaluation targets
+// <split> is the dataset's test split folder (dataset_params.py: "test", tless and hb
+// "test_primesense") unless given. Millimetres become metres here, once, at load. The classes
+// are the obj_ids 1..N, N the largest obj_id of the models folder (obj_NNNNNN.ply) and its
+// models_info.json; class k is obj_id k, named as YCB-Video's class k for ycbv and
+// "obj_NNNNNN" for the other datasets. A frame is FrameId{scene_id, im_id}.
+// docs/formats-bop.md.
 //
 // Thread safety: const methods may be called from several threads at once (each scene's JSON
 // is parsed once, on first use, and cached under a mutex).
@@ -27,6 +33,7 @@
 #include <Eigen/Core>
 
 #include "core/rigid3.h"
+#include "loaders/bop/bop_dataset_params.h"
 #include "loaders/dataset/dataset.h"
 
 namespace posebench {
@@ -81,14 +88,25 @@ std::map<int, BopCamera> ReadBopSceneCamera(std::istream& in, const std::string&
 std::map<int, BopModelInfo> ReadBopModelsInfo(std::istream& in, const std::string& source,
                                               RotationMode rotations);
 
+struct BopOpenOptions {
+  // dataset_params.py's name of the dataset (FindBopDatasetParams); empty: the root folder's
+  // name (BopDatasetFolderName), whose parameters are known or not (params()).
+  std::string dataset;
+  // The split folder; empty: the known dataset's test split (BopDatasetParams::SplitFolder),
+  // else "test".
+  std::string split;
+  // Applies to scene_gt.json's cam_R_m2c and models_info's symmetries_discrete.
+  RotationMode rotations = RotationMode::kAsStored;
+};
+
 class BopDataset : public Dataset {
  public:
   // Throws InputError when ROOT/<split> has no scene folder, when neither models_eval/ nor
-  // models/ exists, or when models_info.json is present but malformed. Scene JSON files are
-  // read on first use.
-  // `rotations` applies to scene_gt.json's cam_R_m2c and models_info's symmetries_discrete.
-  static std::unique_ptr<BopDataset> Open(const std::string& root,
-                                          const std::string& split = "test",
+  // models/ exists, when neither holds an obj_NNNNNN.ply nor a models_info.json entry, or when
+  // models_info.json is present but malformed; UsageError when options.dataset is not a name
+  // FindBopDatasetParams knows. Scene JSON files are read on first use.
+  static std::unique_ptr<BopDataset> Open(const std::string& root, const BopOpenOptions& options);
+  static std::unique_ptr<BopDataset> Open(const std::string& root, const std::string& split = "",
                                           RotationMode rotations = RotationMode::kAsStored);
   ~BopDataset() override;
 
@@ -121,7 +139,17 @@ class BopDataset : public Dataset {
   // Per frame of the targets file, inst_count by obj_id; empty when there is no targets file.
   const std::map<FrameId, std::map<int, int>>& targets() const { return targets_; }
 
-  const std::string& split() const { return split_; }
+  const std::string& split() const { return split_; }  // the split folder ("test_primesense")
+  // BopOpenOptions::dataset, else the root folder's name ("tless", or "bop" for a folder of
+  // another name).
+  const std::string& dataset_name() const { return dataset_name_; }
+  // dataset_params.py's parameters of dataset_name(); nullopt when it is not a name bop_toolkit
+  // knows (then the BOP19 evaluation needs --bop-image-width and --bop-vsd-delta, or the
+  // dataset's name through --bop-dataset).
+  const std::optional<BopDatasetParams>& params() const { return params_; }
+  // The obj_ids with a model file (models_dir()/obj_NNNNNN.ply) or a models_info.json entry,
+  // ascending.
+  const std::vector<int>& obj_ids() const { return obj_ids_; }
   const std::string& models_dir() const { return models_dir_; }  // ROOT/models_eval or ROOT/models
   // The scene ids found under ROOT/<split> (folders named by digits only), ascending.
   const std::vector<int>& scene_ids() const { return scene_ids_; }
@@ -141,6 +169,9 @@ class BopDataset : public Dataset {
 
   std::string root_;
   std::string split_;
+  std::string dataset_name_;
+  std::optional<BopDatasetParams> params_;
+  std::vector<int> obj_ids_;
   std::string models_dir_;
   RotationMode rotations_ = RotationMode::kAsStored;
   ObjectClasses classes_;
@@ -155,7 +186,10 @@ class BopDataset : public Dataset {
 
 // Throws InputError when ROOT does not look like the layout (naming what is missing);
 // `rotations` as for OpenYcbvDataset (loaders/ycbv/ycbv_dataset.h).
-std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split = "test",
+std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split = "",
                                         RotationMode rotations = RotationMode::kAsStored);
+// The classes of a BOP dataset whose largest obj_id is `max_obj_id`: YCB-Video's names for
+// obj_ids 1..21 of ycbv, "obj_NNNNNN" (bop_toolkit's model file stem) otherwise.
+ObjectClasses BopObjectClasses(const std::string& dataset_name, int max_obj_id);
 
 }  // namespace posebench

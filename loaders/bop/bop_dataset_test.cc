@@ -62,7 +62,8 @@ class BopDatasetTest : public testing::Test {
                "13": {"diameter": 161.922,
                       "symmetries_continuous": [{"axis": [0, 0, 2], "offset": [0, 0, 10]}]},
                "16": {"diameter": 90.0, "symmetries_discrete": [
-                        [-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 5, 0, 0, 0, 1]]}})");
+                        [-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 5, 0, 0, 0, 1]]},
+               "21": {"diameter": 50.0}})");
   }
   void TearDown() override { fs::remove_all(root_); }
 
@@ -81,8 +82,10 @@ class BopDatasetTest : public testing::Test {
 TEST_F(BopDatasetTest, LoadsMillimetresAsMetres) {
   const std::unique_ptr<Dataset> dataset = OpenBopDataset(root_.string());
   EXPECT_STREQ(dataset->layout(), "bop");
+  // obj_ids 1..21 (the largest of obj_000002.ply and models_info.json's 2, 13, 16, 21), named
+  // as model files: the folder is not named as a BOP dataset.
   EXPECT_EQ(dataset->classes().size(), 21);
-  EXPECT_EQ(dataset->classes().Name(2), "003_cracker_box");
+  EXPECT_EQ(dataset->classes().Name(2), "obj_000002");
   EXPECT_EQ(dataset->DefaultFrames(),
             (std::vector<FrameId>{FrameId{48, 1}, FrameId{48, 7}, FrameId{50, 3}}));
   EXPECT_TRUE(dataset->KeyframeList().empty());

@@ -43,7 +43,8 @@ std::map<FrameId, std::map<int, int>> ReadBopTargets(std::istream& in, const std
     const int obj_id = integer("obj_id", 1);
     const int count = integer("inst_count", 1);
     if (!classes.IsValidIndex(obj_id)) {
-      r.Fail(item + ".obj_id", fmt::format("expected an obj_id in 1..{} (YCB-Video), got {}",
+      r.Fail(item + ".obj_id", fmt::format("expected an obj_id in 1..{} (the objects of the models "
+                                           "folder), got {}",
                                            classes.size(), obj_id));
     }
     if (!std::binary_search(scene_ids.begin(), scene_ids.end(), id.scene)) {

@@ -14,6 +14,7 @@ namespace posebench {
 namespace {
 
 constexpr double kMetresPerMm = 0.001;
+constexpr const char* kHeader = "scene_id,im_id,obj_id,score,R,t,time";
 constexpr std::array<const char*, 7> kColumns = {"scene_id", "im_id", "obj_id", "score",
                                                  "R",        "t",     "time"};
 
@@ -87,24 +88,18 @@ std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
   std::vector<BopCsvRow> rows;
   std::string text;
   int line = 0;
-  bool header = false;
+  bool any_line = false;
   while (ReadLine(in, text, source, line + 1)) {
     ++line;
-    const std::string_view trimmed = Trim(text);
-    if (trimmed.empty()) continue;
-    const std::vector<std::string_view> fields = Split(trimmed, ',');
-    if (!header) {
-      bool ok = fields.size() == kColumns.size();
-      for (size_t c = 0; ok && c < fields.size(); ++c) ok = Trim(fields[c]) == kColumns[c];
-      if (!ok) {
-        throw InputError(source, fmt::format("line {}", line),
-                         fmt::format("expected the header 'scene_id,im_id,obj_id,score,R,t,time', "
-                                     "got '{}'",
-                                     trimmed));
-      }
-      header = true;
+    // inout.load_bop_results: line 1 is skipped when it holds the header, else it is a row.
+    if (line == 1 && text.find(kHeader) != std::string::npos) {
+      any_line = true;
       continue;
     }
+    const std::string_view trimmed = Trim(text);
+    if (trimmed.empty()) continue;  // posebench's leniency: bop_toolkit refuses blank lines
+    any_line = true;
+    const std::vector<std::string_view> fields = Split(trimmed, ',');
     if (fields.size() != kColumns.size()) {
       throw InputError(source, fmt::format("line {}", line),
                        fmt::format("expected 7 comma-separated columns "
@@ -127,10 +122,10 @@ std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
     rows.push_back(std::move(row));
   }
   if (in.bad()) throw InputError(source, "", "cannot read the file (read error)");
-  if (!header) {
+  if (!any_line) {
     throw InputError(source, "",
-                     "expected the header line 'scene_id,im_id,obj_id,score,R,t,time', got an "
-                     "empty file");
+                     "expected rows (after an optional header line "
+                     "'scene_id,im_id,obj_id,score,R,t,time'), got an empty file");
   }
   return rows;
 }

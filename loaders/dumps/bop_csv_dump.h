@@ -1,7 +1,9 @@
 // BOP19 result CSV (bop_toolkit docs/bop_challenge_2019.md, "Format of results"):
 //   scene_id,im_id,obj_id,score,R,t,time
-// one line per estimate after the header line, R 9 numbers row-major and t 3 numbers in mm,
-// both space-separated; time in seconds (-1 when unknown). Millimetres become metres here.
+// one line per estimate, R 9 numbers row-major and t 3 numbers in mm, both separated by white
+// space; time in seconds (-1 when unknown). As bop_toolkit's inout.load_bop_results, the header
+// line is optional: line 1 is skipped when it contains the header, else it is a row. Millimetres
+// become metres here.
 // OpenBopCsvDump (loaders/dumps/result_dump.h) serves these rows per frame. docs/formats-bop.md.
 #pragma once
 
@@ -21,7 +23,8 @@ struct BopCsvRow {
   double time_s = -1.0;
 };
 
-// The header line is required. A rotation that is not one within kRotationTolerance
+// Blank lines are skipped (bop_toolkit refuses them); a file without any line is an error. A
+// rotation that is not one within kRotationTolerance
 // (non-orthonormal, det < 0, NaN) is kept as an invalid estimate (Estimate::pose.defect), not an
 // error; the others are used as stored (bop_toolkit's convention) or, with
 // RotationMode::kNearestRotation, replaced by the nearest rotation. Anything else malformed

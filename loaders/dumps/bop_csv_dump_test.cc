@@ -75,9 +75,42 @@ TEST(BopCsv, BadLinesNameFileLineAndColumn) {
               HasSubstr("res.csv: line 2, column 2 (im_id): expected an integer >= 0"));
   EXPECT_THAT(ErrorOf(h + "48,1,0,1,1 0 0 0 1 0 0 0 1,1 2 3,1\n"),
               HasSubstr("res.csv: line 2, column 3 (obj_id): expected an integer >= 1"));
-  EXPECT_THAT(ErrorOf(kIdentityRow), HasSubstr("res.csv: line 1: expected the header"));
-  EXPECT_THAT(ErrorOf(""), HasSubstr("res.csv: expected the header line"));
+  EXPECT_THAT(ErrorOf(""), HasSubstr("res.csv: expected rows (after an optional header line"));
   EXPECT_THAT(ErrorOf("\n\n"), HasSubstr("got an empty file"));
+  // Only line 1 may be the header (load_bop_results skips it there only); a header with spaces
+  // is no header, and its fields are no numbers.
+  EXPECT_THAT(ErrorOf(std::string(kIdentityRow) + kHeader),
+              HasSubstr("res.csv: line 2, column 1 (scene_id): expected an integer >= 0, got "
+                        "'scene_id'"));
+  EXPECT_THAT(ErrorOf("scene_id, im_id, obj_id, score, R, t, time\n"),
+              HasSubstr("res.csv: line 1, column 1 (scene_id): expected an integer"));
+}
+
+// inout.load_bop_results: line 1 is skipped only when it holds the header, so a CSV without the
+// header line reads the same rows; R and t are split on any white space (str.split()).
+TEST(BopCsv, HeaderLineIsOptional) {
+  const std::string rows =
+      std::string(kIdentityRow) + "49,7,2,0.9,0 -1 0\t1 0 0  0 0 1,1\t2 3,-1\n";
+  std::istringstream with(kHeader + rows), without(rows);
+  const std::vector<BopCsvRow> a = ReadBopCsv(with, "a.csv");
+  const std::vector<BopCsvRow> b = ReadBopCsv(without, "b.csv");
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    EXPECT_EQ(a[i].estimate.class_index, b[i].estimate.class_index);
+    EXPECT_TRUE(a[i].estimate.pose.pose.rotation == b[i].estimate.pose.pose.rotation);
+    EXPECT_TRUE(a[i].estimate.pose.pose.translation == b[i].estimate.pose.pose.translation);
+    EXPECT_EQ(a[i].time_s, b[i].time_s);
+  }
+  EXPECT_EQ(b[0].estimate.origin, "b.csv line 1");
+  EXPECT_EQ(b[1].estimate.origin, "b.csv line 2");
+  EXPECT_DOUBLE_EQ(b[1].estimate.pose.pose.rotation(0, 1), -1.0);
+  EXPECT_DOUBLE_EQ(b[1].estimate.pose.pose.translation.y(), 0.002);
+  EXPECT_DOUBLE_EQ(b[1].time_s, -1.0);
+  // The header alone: no rows.
+  std::istringstream header_only(kHeader);
+  EXPECT_TRUE(ReadBopCsv(header_only, "h.csv").empty());
 }
 
 TEST(BopCsv, MissingFileNamesPath) {

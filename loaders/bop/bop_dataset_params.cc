@@ -1,0 +1,102 @@
+#include "loaders/bop/bop_dataset_params.h"
+
+#include <filesystem>
+
+namespace posebench {
+namespace {
+
+std::vector<int> Range(int first, int end) {  // Python's list(range(first, end))
+  std::vector<int> ids;
+  for (int i = first; i < end; ++i) ids.push_back(i);
+  return ids;
+}
+
+struct SplitType {
+  const char* name;  // "" : the split has no type (split_type None)
+  int width;
+  int height;
+};
+
+struct Entry {
+  const char* name;
+  std::vector<int> obj_ids;
+  std::vector<int> test_scene_ids;
+  std::vector<SplitType> types;  // the first is the default (split_type None)
+  const char* depth_ext;
+};
+
+// dataset_params.py get_model_params obj_ids and get_split_params for split "test".
+const std::vector<Entry>& Entries() {
+  static const std::vector<Entry> kEntries = {
+      {"lm", Range(1, 16), Range(1, 16), {{"", 640, 480}}, ".png"},
+      {"lmo", {1, 5, 6, 8, 9, 10, 11, 12}, {2}, {{"", 640, 480}}, ".png"},
+      // T-LESS: "Use images from the Primesense sensor by default."
+      {"tless",
+       Range(1, 31),
+       Range(1, 21),
+       {{"primesense", 720, 540}, {"kinect", 720, 540}, {"canon", 2560, 1920}},
+       ".png"},
+      {"tudl", Range(1, 4), Range(1, 4), {{"", 640, 480}}, ".png"},
+      {"tyol", Range(1, 22), Range(1, 22), {{"", 640, 480}}, ".png"},
+      {"ruapc", Range(1, 15), Range(1, 15), {{"", 640, 480}}, ".png"},
+      {"icmi", Range(1, 7), Range(1, 7), {{"", 640, 480}}, ".png"},
+      {"icbin", Range(1, 3), Range(1, 4), {{"", 640, 480}}, ".png"},
+      // MVTec ITODD: gray and depth images in TIFF.
+      {"itodd", Range(1, 29), {1}, {{"", 1280, 960}}, ".tif"},
+      // HomebrewedDB, the full dataset ("hb"): Primesense by default.
+      {"hb",
+       Range(1, 34),
+       Range(1, 14),
+       {{"primesense", 640, 480}, {"kinect", 1920, 1080}},
+       ".png"},
+      {"ycbv", Range(1, 22), Range(48, 60), {{"", 640, 480}}, ".png"},
+      {"hope", Range(1, 29), Range(1, 41), {{"", 1920, 1080}}, ".png"},
+  };
+  return kEntries;
+}
+
+}  // namespace
+
+std::string BopDatasetParams::SplitFolder() const {
+  return split_type.empty() ? split : split + "_" + split_type;
+}
+
+std::optional<BopDatasetParams> FindBopDatasetParams(std::string_view name,
+                                                     std::string_view split_type) {
+  for (const Entry& e : Entries()) {
+    if (name != e.name) continue;
+    for (const SplitType& type : e.types) {
+      if (!split_type.empty() && split_type != type.name) continue;
+      BopDatasetParams p;
+      p.name = e.name;
+      p.split = "test";
+      p.split_type = type.name;
+      p.im_width = type.width;
+      p.im_height = type.height;
+      p.obj_ids = e.obj_ids;
+      p.scene_ids = e.test_scene_ids;
+      p.depth_ext = e.depth_ext;
+      return p;
+    }
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+const std::vector<std::string>& KnownBopDatasets() {
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> names;
+    for (const Entry& e : Entries()) names.emplace_back(e.name);
+    return names;
+  }();
+  return kNames;
+}
+
+std::string BopDatasetFolderName(const std::string& root) {
+  const std::filesystem::path path = std::filesystem::path(root).lexically_normal();
+  std::string name = path.filename().string();
+  if (name.empty()) name = path.parent_path().filename().string();
+  return name;
+}
+
+}  // namespace posebench
