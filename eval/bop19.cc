@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "loaders/bop/bop_dataset.h"
+#include "loaders/bop/bop_dataset_params.h"
 #include "loaders/dumps/bop_csv_dump.h"
 
 namespace posebench {
@@ -68,12 +69,9 @@ const Bop19MetricScore* Bop19Scores::Find(const std::string& name) const {
 }
 
 std::optional<double> BopImageWidth(const std::string& dataset_name) {
-  static const std::map<std::string, double> kWidths = {
-      {"lm", 640.0},    {"lmo", 640.0},    {"tless", 720.0}, {"tudl", 640.0},
-      {"icbin", 640.0}, {"itodd", 1280.0}, {"hb", 640.0},    {"ycbv", 640.0}};
-  const auto it = kWidths.find(dataset_name);
-  if (it == kWidths.end()) return std::nullopt;
-  return it->second;
+  const std::optional<BopDatasetParams> params = FindBopDatasetParams(dataset_name);
+  if (!params) return std::nullopt;
+  return params->im_width;
 }
 
 Bop19Inputs LoadBop19Inputs(const BopDataset& dataset, double image_width,

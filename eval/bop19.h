@@ -128,8 +128,8 @@ Bop19Scores ScoreBop19(const Bop19Inputs& inputs, const std::vector<Bop19Estimat
 // has a negative time; InputError when two rows of an image differ by more than 1 ms.
 double Bop19TimePerImage(const std::vector<BopCsvRow>& rows, const std::string& source);
 
-// bop_toolkit dataset_params.py im_size[0] of the test split of the BOP19 core datasets (lm, lmo,
-// tless, tudl, icbin, itodd, hb, ycbv); nullopt for another name.
+// bop_toolkit dataset_params.py im_size[0] of the dataset's test split (its default split type;
+// FindBopDatasetParams, loaders/bop/bop_dataset_params.h); nullopt for another name.
 std::optional<double> BopImageWidth(const std::string& dataset_name);
 
 }  // namespace posebench

@@ -37,7 +37,12 @@ struct MethodEvents {
 // evaluate --metrics bop19 (docs/results-format.md, "BOP19"): the BOP Challenge 2019 errors of
 // the estimates evaluated and the scores; absent otherwise.
 struct Bop19Record {
+  // The BOP dataset's name (BopDataset::dataset_name(): --bop-dataset or the folder's name);
+  // empty in files that predate it. Tables name obj_ids as YCB-Video's objects for "ycbv" (and
+  // ""), as obj_NNNNNN otherwise.
+  std::string dataset;
   double image_width = 640.0;
+  double vsd_delta_mm = 0.0;  // VSD's delta; 0 when VSD was not computed (or before it was kept)
   double max_sym_disc_step = 0.01;
   Bop19Scores scores;
   std::vector<Bop19EstimateErrors> estimates;

@@ -66,19 +66,25 @@ ordered_json Bop19RecordJson(const Bop19Record& record) {
     }
     estimates.push_back(std::move(item));
   }
-  return ordered_json{{"image_width", record.image_width},
-                      {"max_sym_disc_step", record.max_sym_disc_step},
-                      {"images", s.images},
-                      {"average_recall",
-                       s.average_recall ? ordered_json(*s.average_recall) : ordered_json(nullptr)},
-                      {"time_per_image_s", s.time_per_image_s},
-                      {"metrics", std::move(metrics)},
-                      {"estimates", std::move(estimates)}};
+  ordered_json out = ordered_json::object();
+  if (!record.dataset.empty()) out["dataset"] = record.dataset;  // absent: older files stay
+  out["image_width"] = record.image_width;
+  if (record.vsd_delta_mm > 0.0) out["vsd_delta_mm"] = record.vsd_delta_mm;
+  out["max_sym_disc_step"] = record.max_sym_disc_step;
+  out["images"] = s.images;
+  out["average_recall"] =
+      s.average_recall ? ordered_json(*s.average_recall) : ordered_json(nullptr);
+  out["time_per_image_s"] = s.time_per_image_s;
+  out["metrics"] = std::move(metrics);
+  out["estimates"] = std::move(estimates);
+  return out;
 }
 
 Bop19Record ReadBop19Record(const Reader& r, const json& j, const std::string& path) {
   Bop19Record record;
+  if (Reader::Has(j, "dataset")) record.dataset = r.String(j, path, "dataset");
   record.image_width = r.Number(j, path, "image_width");
+  if (Reader::Has(j, "vsd_delta_mm")) record.vsd_delta_mm = r.Number(j, path, "vsd_delta_mm");
   record.max_sym_disc_step = r.Number(j, path, "max_sym_disc_step");
   Bop19Scores& s = record.scores;
   s.images = static_cast<int>(r.Int(j, path, "images"));

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.h"
 #include "core/text.h"
@@ -14,6 +15,7 @@
 #include "eval/method_spec.h"
 #include "eval/shard.h"
 #include "loaders/bop/bop_dataset.h"
+#include "loaders/bop/bop_dataset_params.h"
 #include "loaders/dumps/bop_csv_dump.h"
 #include "loaders/open_dataset.h"
 #include "metrics/vsd.h"
@@ -49,38 +51,50 @@ void AddBop19(const EvaluateRequest& request, const std::vector<MethodSpec>& spe
                     "({} layout)",
                     dataset.root(), dataset.layout()));
   }
-  std::string name = std::filesystem::path(dataset.root()).lexically_normal().filename();
-  if (name.empty()) {
-    name = std::filesystem::path(dataset.root()).lexically_normal().parent_path().filename();
-  }
+  // The dataset's parameters (loaders/bop/bop_dataset_params.h): --bop-dataset, else the
+  // dataset folder's name; --bop-image-width and --bop-vsd-delta override them.
+  const std::string& name = bop->dataset_name();
+  const std::optional<BopDatasetParams>& params = bop->params();
+  const std::string known = fmt::format("{}", fmt::join(KnownBopDatasets(), ", "));
   double width = request.bop_image_width;
-  if (width == 0.0) {
-    const std::optional<double> known = BopImageWidth(name);
-    if (!known) {
-      throw UsageError(fmt::format(
-          "--metrics bop19: unknown BOP dataset '{}' (the dataset folder's name): expected lm, "
-          "lmo, tless, tudl, icbin, itodd, hb or ycbv, or give --bop-image-width",
-          name));
+  if (width == 0.0 && params) width = params->im_width;
+  if (width == 0.0 && !bop->targets().empty()) {
+    // A dataset bop_toolkit does not know: the size of the first target image's files.
+    const FrameId& first = bop->targets().begin()->first;
+    if (const auto size = BopImageSizeFromFiles(bop->root(), bop->split(), first)) {
+      width = size->first;
     }
-    width = *known;
+  }
+  if (width == 0.0) {
+    throw InputError(
+        bop->root(), "",
+        fmt::format("unknown BOP dataset '{}' (the dataset folder's name) and no image of the "
+                    "first target to read the image width from: expected a dataset of "
+                    "bop_toolkit's dataset_params.py ({}), named by --bop-dataset NAME, or "
+                    "--bop-image-width",
+                    name, known));
   }
   double delta = request.bop_vsd_delta;
   if (request.bop_depth && delta == 0.0) {
-    const std::optional<double> known = Bop19VsdDelta(name);
-    if (!known) {
-      throw UsageError(fmt::format(
-          "--metrics bop19: unknown BOP dataset '{}' (the dataset folder's name) for VSD's "
-          "delta: expected lm, lmo, tless, tudl, icbin, itodd, hb, ycbv (and the other names of "
-          "bop_toolkit's vsd_deltas), or give --bop-vsd-delta",
-          name));
+    const std::optional<double> vsd_delta =
+        params ? Bop19VsdDelta(params->name) : std::optional<double>();
+    if (!vsd_delta) {
+      throw InputError(
+          bop->root(), "",
+          fmt::format("unknown BOP dataset '{}' (the dataset folder's name) for VSD's delta: "
+                      "expected a dataset of eval_bop19_pose.py's vsd_deltas ({}), named by "
+                      "--bop-dataset NAME, or --bop-vsd-delta",
+                      name, known));
     }
-    delta = *known;
+    delta = *vsd_delta;
   }
   const Bop19Inputs inputs = LoadBop19Inputs(*bop, width);
   for (size_t i = 0; i < specs.size(); ++i) {
     const std::vector<BopCsvRow> rows = ReadBopCsv(specs[i].path, request.rotations);
     Bop19Record record;
+    record.dataset = name;
     record.image_width = width;
+    if (request.bop_depth) record.vsd_delta_mm = delta;
     record.estimates = ComputeBop19Errors(inputs, rows, request.options.threads);
     // VSD when a depth reader is given: errors["vsd"] (10 values per instance, one per tau) and
     // Bop19Vsd() first in the list (the results file and tables keep the order vsd, mssd, mspd);
@@ -145,7 +159,7 @@ ResultsFile RunEvaluation(const EvaluateRequest& request) {
   const std::optional<ShardSpec> shard =
       request.shard.empty() ? std::nullopt : std::optional(ParseShardSpec(request.shard));
   const std::unique_ptr<Dataset> dataset =
-      OpenDataset(request.dataset, request.layout, request.rotations);
+      OpenDataset(request.dataset, request.layout, request.rotations, request.bop_dataset);
   const std::vector<FrameId> all_frames =
       SelectFrames(*dataset, request.frames, request.options.progress);  // gaps of --frames all
   // --shard: this shard's sequences only (an empty shard is a valid empty partial).

@@ -25,16 +25,19 @@ struct EvaluateRequest {
   // --metrics: metric families beyond ADD/ADD-S; "bop19" scores every method (each of format bop)
   // as bop_toolkit's eval_bop19_pose.py does (eval/bop19.h) into MethodResult::bop19.
   std::vector<std::string> metrics;
-  // --bop-image-width: the image width MSPD is scaled by (x 640 / width); 0: bop_toolkit's
-  // dataset_params.py width of the dataset named by the root folder (BopImageWidth).
+  // --bop-dataset: the BOP dataset's name as bop_toolkit's dataset_params.py knows it (tless,
+  // itodd, ...: its test split folder, image width and VSD delta); empty: the root folder's name.
+  std::string bop_dataset;
+  // --bop-image-width: the image width MSPD is scaled by (x 640 / width); 0: dataset_params.py's
+  // im_size of the dataset (BopDatasetParams), else the width of the first target image's file.
   double bop_image_width = 0.0;
   // With --metrics bop19: the reader of the test images' depth that VSD needs (eval/bop19_vsd.h).
   // Set (posebench-vision's evaluate, the Python module through _posebench_vision): VSD is
   // computed and the BOP AR given. Empty (--bop-without-vsd, vsd=False): no VSD, only AR_MSSD and
   // AR_MSPD, and no BOP AR.
   Bop19DepthSource bop_depth;
-  // --bop-vsd-delta: VSD's delta in mm; 0: bop_toolkit's vsd_deltas of the dataset named by the
-  // root folder (Bop19VsdDelta: 15, itodd 5).
+  // --bop-vsd-delta: VSD's delta in mm; 0: bop_toolkit's vsd_deltas of the dataset
+  // (Bop19VsdDelta: 15, itodd 5).
   double bop_vsd_delta = 0.0;
   EvaluateOptions options;
 };

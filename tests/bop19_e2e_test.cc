@@ -24,9 +24,11 @@ TEST(Bop19E2e, EvaluateTableGate) {
   const std::string dir = FreshDir("bop19_e2e");
   const std::string out = dir + "/r.json";
   const std::string method = "Synth=bop:" + kSynth + "/est_synth-test.csv";
-  const CliResult r = RunPosebench({"evaluate", "--dataset", kSynth, "--method", method,
-                                    "--metrics", "bop19", "--bop-image-width", "640",
-                                    "--bop-without-vsd", "--allow-missing", "--out", out});
+  // The synthetic YCB-Video dataset, in a folder named 'synth': --bop-dataset ycbv gives ycbv's
+  // image width (640) and the YCB-Video names.
+  const CliResult r =
+      RunPosebench({"evaluate", "--dataset", kSynth, "--method", method, "--metrics", "bop19",
+                    "--bop-dataset", "ycbv", "--bop-without-vsd", "--allow-missing", "--out", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("BOP19 Synth"));
   EXPECT_THAT(r.out, HasSubstr("AR n/a (needs AR_VSD)"));
@@ -34,6 +36,8 @@ TEST(Bop19E2e, EvaluateTableGate) {
   const nlohmann::json j = nlohmann::json::parse(in);
   const nlohmann::json& bop = j["methods"][0]["bop19"];
   EXPECT_TRUE(bop["average_recall"].is_null());
+  EXPECT_EQ(bop["dataset"], "ycbv");
+  EXPECT_EQ(bop["image_width"], 640.0);
   const nlohmann::json ref = nlohmann::json::parse(
       std::ifstream(std::string(POSEBENCH_BOP19_DATA) + "/synth_reference.json"));
   EXPECT_NEAR(bop["metrics"]["mssd"]["average_recall"].get<double>(),
@@ -48,6 +52,16 @@ TEST(Bop19E2e, EvaluateTableGate) {
   const CliResult objects = RunPosebench({"table", "--results", out});
   ASSERT_EQ(objects.exit_code, 0) << objects.err;
   EXPECT_THAT(objects.out, HasSubstr("BOP Challenge 2019: Average Recall"));
+  // Without --bop-dataset the folder's name 'synth' is the dataset's: no YCB-Video names.
+  const CliResult plain =
+      RunPosebench({"evaluate", "--dataset", kSynth, "--method", method, "--metrics", "bop19",
+                    "--bop-image-width", "640", "--bop-without-vsd", "--allow-missing", "--out",
+                    dir + "/plain.json"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const CliResult plain_table =
+      RunPosebench({"table", "--results", dir + "/plain.json", "--kind", "bop"});
+  EXPECT_THAT(plain_table.out, HasSubstr("obj_000016"));
+  EXPECT_THAT(plain_table.out, ::testing::Not(HasSubstr("036_wood_block")));
 
   const CliResult gate =
       RunPosebench({"gate", "--baseline", out, "--current", out, "--bop-max-drop", "0.5"});
@@ -63,6 +77,12 @@ TEST(Bop19E2e, UsageErrors) {
                     "--allow-missing", "--out", dir + "/a.json"});
   EXPECT_EQ(width.exit_code, 2);
   EXPECT_THAT(width.err, HasSubstr("unknown BOP dataset 'synth'"));
+  EXPECT_THAT(width.err, HasSubstr("--bop-dataset NAME, or --bop-image-width"));
+  const CliResult unknown =
+      RunPosebench({"evaluate", "--dataset", kSynth, "--method", method, "--metrics", "bop19",
+                    "--bop-dataset", "ycb", "--allow-missing", "--out", dir + "/a2.json"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("--bop-dataset: unknown BOP dataset 'ycb'"));
   const CliResult family = RunPosebench({"evaluate", "--dataset", kSynth, "--method", method,
                                          "--metrics", "bop20", "--out", dir + "/b.json"});
   EXPECT_EQ(family.exit_code, 2);

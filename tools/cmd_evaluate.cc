@@ -225,12 +225,17 @@ Command EvaluateCommand() {
                        "test images' depth (run by posebench-vision, docs/evaluate.md)")
             ->delimiter(',')
             ->check(OneOf({"bop19"}, "metric family"));
+        app.add_option("--bop-dataset", request->bop_dataset,
+                       "the BOP dataset's name as bop_toolkit knows it (lm, lmo, tless, tudl, "
+                       "icbin, itodd, hb, ycbv, ...): its test split folder, image width and VSD "
+                       "delta; default: the dataset folder's name (docs/formats-bop.md)");
         app.add_option("--bop-image-width", request->bop_image_width,
                        "with --metrics bop19: the image width MSPD is scaled by (x 640 / width); "
-                       "default: bop_toolkit's for the dataset folder's name (ycbv 640)");
+                       "default: bop_toolkit's for the dataset (ycbv 640, tless 720, itodd 1280), "
+                       "else the first target image's width");
         app.add_option("--bop-vsd-delta", request->bop_vsd_delta,
                        "with --metrics bop19: VSD's visibility tolerance delta in mm; default: "
-                       "bop_toolkit's for the dataset folder's name (15, itodd 5)");
+                       "bop_toolkit's for the dataset (15, itodd 5)");
         app.add_flag("--bop-without-vsd", *without_vsd,
                      "with --metrics bop19: no VSD (no depth images read): AR_MSSD and AR_MSPD "
                      "only, and no BOP AR");

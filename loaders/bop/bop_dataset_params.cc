@@ -1,6 +1,14 @@
 #include "loaders/bop/bop_dataset_params.h"
 
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
 
 namespace posebench {
 namespace {
@@ -97,6 +105,39 @@ std::string BopDatasetFolderName(const std::string& root) {
   std::string name = path.filename().string();
   if (name.empty()) name = path.parent_path().filename().string();
   return name;
+}
+
+std::optional<std::pair<int, int>> BopImageSizeFromFiles(const std::string& root,
+                                                         const std::string& split,
+                                                         const FrameId& id) {
+  namespace fs = std::filesystem;
+  for (const char* folder : {"depth", "rgb", "gray"}) {
+    const fs::path path = fs::path(root) / split / fmt::format("{:06d}", id.scene) / folder /
+                          fmt::format("{:06d}.png", id.frame);
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) continue;
+    std::ifstream in(path, std::ios::binary);
+    std::array<unsigned char, 24> b{};
+    in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P',  'N',  'G',
+                                                                '\r', '\n', 0x1a, '\n'};
+    if (!in || !std::equal(kSignature.begin(), kSignature.end(), b.begin()) || b[12] != 'I' ||
+        b[13] != 'H' || b[14] != 'D' || b[15] != 'R') {
+      throw InputError(path.string(), "",
+                       "expected a PNG image (signature and IHDR chunk) to read the image size");
+    }
+    const auto be32 = [&](size_t at) {
+      return (static_cast<uint32_t>(b[at]) << 24) | (static_cast<uint32_t>(b[at + 1]) << 16) |
+             (static_cast<uint32_t>(b[at + 2]) << 8) | static_cast<uint32_t>(b[at + 3]);
+    };
+    const uint32_t width = be32(16), height = be32(20);
+    if (width == 0 || height == 0 || width > (1u << 30) || height > (1u << 30)) {
+      throw InputError(path.string(), "IHDR",
+                       fmt::format("expected an image size > 0, got {}x{}", width, height));
+    }
+    return std::make_pair(static_cast<int>(width), static_cast<int>(height));
+  }
+  return std::nullopt;
 }
 
 }  // namespace posebench

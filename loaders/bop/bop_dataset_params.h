@@ -13,7 +13,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
+
+#include "core/frame.h"
 
 namespace posebench {
 
@@ -49,5 +52,13 @@ const std::vector<std::string>& KnownBopDatasets();
 // The name bop_toolkit gives the dataset at `root`: its folder's name ("/data/bop/tless/" ->
 // "tless").
 std::string BopDatasetFolderName(const std::string& root);
+
+// The image size of frame `id` from its files, for a dataset whose name bop_toolkit does not
+// know: the width and height of the PNG header (IHDR) of the first of
+// ROOT/<split>/SSSSSS/{depth,rgb,gray}/IIIIII.png that exists; nullopt when none does.
+// InputError when that file is not a PNG.
+std::optional<std::pair<int, int>> BopImageSizeFromFiles(const std::string& root,
+                                                         const std::string& split,
+                                                         const FrameId& id);
 
 }  // namespace posebench

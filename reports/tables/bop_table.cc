@@ -85,10 +85,18 @@ std::vector<Table> BuildBop19Tables(const MethodSet& methods) {
       for (const auto& [obj_id, ar] : metric.object_average_recall) obj_ids.insert(obj_id);
     }
   }
+  // YCB-Video's names for ycbv (and results files that predate Bop19Record::dataset), the
+  // model files' obj_NNNNNN for the other BOP datasets.
+  bool ycbv_names = true;
+  for (const ReportMethod* m : scored) {
+    const std::string& dataset = m->result.bop19->dataset;
+    ycbv_names = ycbv_names && (dataset.empty() || dataset == "ycbv");
+  }
   const ObjectClasses ycbv = ObjectClasses::Ycbv();
   for (const int obj_id : obj_ids) {
-    objects.rows.push_back(ycbv.IsValidIndex(obj_id) ? ycbv.Name(obj_id)
-                                                     : fmt::format("obj_{:06d}", obj_id));
+    objects.rows.push_back(ycbv_names && ycbv.IsValidIndex(obj_id)
+                               ? ycbv.Name(obj_id)
+                               : fmt::format("obj_{:06d}", obj_id));
   }
   for (const ReportMethod* m : scored) {
     for (const int k : present) {
