@@ -14,6 +14,9 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_output.h"
+#include "core/object_classes.h"
+#include "core/text.h"
+#include "loaders/bop/bop_dataset_params.h"
 #include "metrics/depth_render.h"
 #include "metrics/diameter.h"
 #include "metrics/vsd.h"
@@ -61,12 +64,48 @@ nlohmann::ordered_json RotationJson(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
+int BopLayout::ObjId(int class_index) const {
+  if (class_index < 1 || class_index > static_cast<int>(obj_ids.size())) return 0;
+  return obj_ids[static_cast<size_t>(class_index - 1)];
+}
+
+Intrinsics BopLayout::Camera(const Intrinsics& k) const {
+  return Intrinsics{k.fx, k.fy, k.cx + 0.5 * (width - kImageWidth),
+                    k.cy + 0.5 * (height - kImageHeight)};
+}
+
+BopLayout BopLayout::For(const std::string& dataset) {
+  BopLayout layout;
+  const int classes = static_cast<int>(kYcbvClassNames.size());
+  if (dataset.empty() || dataset == "ycbv") {
+    for (int c = 1; c <= classes; ++c) layout.obj_ids.push_back(c);
+    if (dataset.empty()) return layout;
+  }
+  const std::optional<BopDatasetParams> params = FindBopDatasetParams(dataset);
+  if (!params) {
+    throw UsageError("--bop-dataset: " +
+                     UnknownChoiceMessage("BOP dataset", dataset, KnownBopDatasets()));
+  }
+  layout.dataset = params->name;
+  layout.folder = params->name;
+  layout.split = params->SplitFolder();
+  layout.width = params->im_width;
+  layout.height = params->im_height;
+  if (dataset != "ycbv") {
+    const std::vector<int>& ids = params->obj_ids;
+    for (int c = 1; c <= classes; ++c) {
+      layout.obj_ids.push_back(c <= static_cast<int>(ids.size()) ? ids[ids.size() - c] : 0);
+    }
+  }
+  return layout;
+}
+
 BopFrame WriteBopFrame(const FrameView& view, const std::vector<TriangleMesh>& shapes,
-                       const std::string& root) {
-  const Intrinsics& k = view.intrinsics;
-  const int w = kImageWidth, h = kImageHeight;
+                       const std::string& root, const BopLayout& layout) {
+  const Intrinsics k = layout.Camera(view.intrinsics);
+  const int w = layout.width, h = layout.height;
   thread_local std::unique_ptr<DepthRenderer> scene_r, large_r;
-  if (!scene_r) {
+  if (!scene_r || scene_r->width() != w || scene_r->height() != h) {
     scene_r = std::make_unique<DepthRenderer>(w, h);
     large_r = std::make_unique<DepthRenderer>(3 * w, 3 * h);
   }
@@ -90,8 +129,8 @@ BopFrame WriteBopFrame(const FrameView& view, const std::vector<TriangleMesh>& s
       depth_mm[i] = static_cast<float>(u) * static_cast<float>(kBopDepthScale);
     }
   }
-  WriteDepthPng(png, Join(root, fmt::format("{}/test/{:06d}/depth/{:06d}.png", kBopDir,
-                                            view.id.scene, view.id.frame)));
+  WriteDepthPng(png, Join(root, fmt::format("{}/{}/{:06d}/depth/{:06d}.png", layout.folder,
+                                            layout.split, view.id.scene, view.id.frame)));
 
   BopFrame f;
   f.scene_id = view.id.scene;
@@ -103,14 +142,15 @@ BopFrame WriteBopFrame(const FrameView& view, const std::vector<TriangleMesh>& s
   const DepthImageView test{depth_mm.data(), w, h};
   std::vector<float> crop(static_cast<size_t>(w) * h);
   for (const InstanceView& inst : view.instances) {
+    const int obj_id = layout.ObjId(inst.class_index);
+    if (obj_id == 0) continue;  // not an object of the dataset: clutter in the depth image
     const Rigid3& pose = inst.cam_from_model;
     nlohmann::ordered_json r = nlohmann::ordered_json::array();
     for (int i = 0; i < 3; ++i) {
       for (int c = 0; c < 3; ++c) r.push_back(pose.rotation(i, c));
     }
     const Eigen::Vector3d t = pose.translation * 1000.0;
-    f.gt.push_back(
-        {{"cam_R_m2c", r}, {"cam_t_m2c", {t.x(), t.y(), t.z()}}, {"obj_id", inst.class_index}});
+    f.gt.push_back({{"cam_R_m2c", r}, {"cam_t_m2c", {t.x(), t.y(), t.z()}}, {"obj_id", obj_id}});
     // calc_gt_info.py: the instance alone in an image three times as large, the image in its
     // middle (cx + w, cy + h), so that px_count_all counts what the border truncates too.
     const TriangleMesh& mesh = shapes[inst.class_index - 1];
@@ -155,9 +195,9 @@ BopFrame WriteBopFrame(const FrameView& view, const std::vector<TriangleMesh>& s
                          {"px_count_visib", px_count_visib},
                          {"visib_fract", visib_fract}});
     if (visib_fract >= kBopMinVisibFract &&
-        std::find(f.target_obj_ids.begin(), f.target_obj_ids.end(), inst.class_index) ==
+        std::find(f.target_obj_ids.begin(), f.target_obj_ids.end(), obj_id) ==
             f.target_obj_ids.end()) {
-      f.target_obj_ids.push_back(inst.class_index);
+      f.target_obj_ids.push_back(obj_id);
     }
   }
   return f;
@@ -203,8 +243,8 @@ nlohmann::ordered_json BopModelInfoJson(int class_index,
 }
 
 void WriteBopFiles(const std::vector<BopFrame>& frames, const std::vector<TriangleMesh>& shapes,
-                   const std::string& root) {
-  const std::string bop = Join(root, kBopDir);
+                   const std::string& root, const BopLayout& layout) {
+  const std::string bop = Join(root, layout.folder);
   // Scene files: im_id keys in ascending order (frames of a scene come in frame order).
   std::map<int, std::array<nlohmann::ordered_json, 3>> scenes;
   nlohmann::ordered_json targets = nlohmann::ordered_json::array();
@@ -222,15 +262,20 @@ void WriteBopFiles(const std::vector<BopFrame>& frames, const std::vector<Triang
   const char* names[3] = {"scene_gt.json", "scene_camera.json", "scene_gt_info.json"};
   for (const auto& [scene_id, files] : scenes) {
     for (int i = 0; i < 3; ++i) {
-      WriteFileAtomically(Join(bop, fmt::format("test/{:06d}/{}", scene_id, names[i])),
+      WriteFileAtomically(Join(bop, fmt::format("{}/{:06d}/{}", layout.split, scene_id, names[i])),
                           [&](std::ostream& out) { out << DumpJson(files[i], 1) << "\n"; });
     }
   }
   WriteFileAtomically(Join(bop, "test_targets_bop19.json"),
                       [&](std::ostream& out) { out << DumpJson(targets, 1) << "\n"; });
 
-  nlohmann::ordered_json info;
+  // models_info.json keys in ascending obj_id order, as bop_toolkit writes them.
+  std::map<int, int> class_of;  // obj_id -> class
   for (int c = 1; c <= static_cast<int>(shapes.size()); ++c) {
+    if (layout.ObjId(c) != 0) class_of[layout.ObjId(c)] = c;
+  }
+  nlohmann::ordered_json info;
+  for (const auto& [obj_id, c] : class_of) {
     const TriangleMesh& mesh = shapes[c - 1];
     const std::vector<float> v = VerticesMm(mesh);
     std::vector<Eigen::Vector3d> vertices_mm;
@@ -246,9 +291,9 @@ void WriteBopFiles(const std::vector<BopFrame>& frames, const std::vector<Triang
     for (const Eigen::Vector3i& face : mesh.faces) {
       text += fmt::format("3 {} {} {}\n", face[0], face[1], face[2]);
     }
-    WriteFileAtomically(Join(bop, fmt::format("models/obj_{:06d}.ply", c)),
+    WriteFileAtomically(Join(bop, fmt::format("models/obj_{:06d}.ply", obj_id)),
                         [&](std::ostream& out) { out << text; });
-    info[std::to_string(c)] = BopModelInfoJson(c, vertices_mm);
+    info[std::to_string(obj_id)] = BopModelInfoJson(c, vertices_mm);
   }
   WriteFileAtomically(Join(bop, "models/models_info.json"),
                       [&](std::ostream& out) { out << DumpJson(info, 1) << "\n"; });

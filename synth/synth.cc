@@ -12,7 +12,9 @@
 #include "core/object_classes.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/text.h"
 #include "core/version.h"
+#include "loaders/bop/bop_dataset_params.h"
 #include "loaders/models/mesh.h"
 #include "synth/bop_files.h"
 #include "synth/formats.h"
@@ -84,6 +86,7 @@ nlohmann::ordered_json DescriptionJson(const SynthOptions& o, const SynthSummary
                   {"model_points", o.model_points},
                   {"images", SynthImagesName(o.images)}};
   if (o.bop) j["options"]["bop"] = true;  // absent when false: older files stay the same
+  if (!o.bop_dataset.empty()) j["options"]["bop_dataset"] = o.bop_dataset;
   j["counts"] = {
       {"scenes", s.scenes},
       {"frames", s.frames},
@@ -134,6 +137,13 @@ bool SynthOptions::Check(std::string* error) const {
   if (!CheckRange("video_window", video_window, 1, 1000, error)) return false;
   if (!CheckRange("model_points", model_points, 1, 1000000, error)) return false;
   if (!CheckRange("threads", threads, 0, kMaxThreads, error)) return false;
+  if (!bop_dataset.empty() && !FindBopDatasetParams(bop_dataset)) {
+    if (error) {
+      *error = "SynthOptions::bop_dataset = '" + bop_dataset +
+               "': " + UnknownChoiceMessage("BOP dataset", bop_dataset, KnownBopDatasets());
+    }
+    return false;
+  }
   return true;
 }
 
@@ -224,8 +234,12 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
   }
 
   // The simulated methods, keyframe by keyframe (file names are 0-based keyframe positions).
+  const bool write_bop = options.bop || !options.bop_dataset.empty();
+  const BopLayout bop_layout = BopLayout::For(options.bop_dataset);
+  const bool dataset_csv = !options.bop_dataset.empty() && options.bop_dataset != "ycbv";
   std::vector<std::string> bop_rows(keyframes.size());
-  std::vector<BopFrame> bop_frames(options.bop ? keyframes.size() : 0);
+  std::vector<std::string> dataset_rows(keyframes.size());  // in the dataset's obj_ids
+  std::vector<BopFrame> bop_frames(write_bop ? keyframes.size() : 0);
   {
     Progress bar("synth: methods", static_cast<int64_t>(keyframes.size()), progress);
     ParallelFor(static_cast<int64_t>(keyframes.size()), options.threads, [&](int64_t k) {
@@ -242,6 +256,14 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
       double time_s = 0.0;
       const std::vector<SimEstimate> bop = SimulateBopMethod(view, seed(kTagBop), &time_s);
       bop_rows[k] = BopCsvRows(view.id, bop, time_s);
+      if (dataset_csv) {
+        std::vector<SimEstimate> mapped;
+        for (SimEstimate e : bop) {
+          e.class_index = bop_layout.ObjId(e.class_index);
+          if (e.class_index != 0) mapped.push_back(e);
+        }
+        dataset_rows[k] = BopCsvRows(view.id, mapped, time_s);
+      }
       const int window_size = std::min(options.video_window, key.frame + 1);
       std::vector<FrameView> window;
       std::vector<FrameId> window_ids;
@@ -251,7 +273,7 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
       }
       WriteVideoPose(window_ids, posecnn, SimulateVideoMethod(window, posecnn, seed(kTagVideo)),
                      Join(out_dir, fmt::format("{}/{:04d}.mat", kVideoPoseDir, k)));
-      if (options.bop) bop_frames[k] = WriteBopFrame(view, shapes, out_dir);
+      if (write_bop) bop_frames[k] = WriteBopFrame(view, shapes, out_dir, bop_layout);
       bar.Add();
     });
     bar.Finish();
@@ -262,7 +284,15 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
   });
 
   WriteModels(shapes, options.model_points, out_dir, options.threads);
-  if (options.bop) WriteBopFiles(bop_frames, shapes, out_dir);
+  if (dataset_csv) {
+    WriteFileAtomically(
+        Join(out_dir, fmt::format("results_bop19/simbop_{}-test.csv", options.bop_dataset)),
+        [&](std::ostream& out) {
+          out << kBopCsvHeader;
+          for (const std::string& rows : dataset_rows) out << rows;
+        });
+  }
+  if (write_bop) WriteBopFiles(bop_frames, shapes, out_dir, bop_layout);
   WriteFileAtomically(Join(out_dir, "image_sets/classes.txt"), [&](std::ostream& out) {
     for (std::string_view name : kYcbvClassNames) out << name << "\n";
   });

@@ -34,6 +34,10 @@ struct SynthOptions {
   // Also the keyframes in the BOP layout under bop/ (synth/bop_files.h): depth images,
   // scene_gt(_info).json, models_info.json, test_targets_bop19.json.
   bool bop = false;
+  // `synth --bop-dataset NAME` (implies bop): the BOP files in the layout of that BOP dataset
+  // (lm, lmo, tless, itodd, ...: synth/bop_files.h BopLayout::For) under NAME/ instead of bop/,
+  // and SimBOP's CSV in its obj_ids as results_bop19/simbop_NAME-test.csv. Empty: bop/.
+  std::string bop_dataset;
 
   // False with a message naming the field, its value and the rule when an option is invalid.
   bool Check(std::string* error) const;

@@ -41,6 +41,11 @@ Command SynthCommand() {
         app.add_flag("--bop", args->options.bop,
                      "also write the keyframes in the BOP layout under bop/ (depth images, "
                      "scene_gt_info.json, models_info.json, test_targets_bop19.json)");
+        app.add_option("--bop-dataset", args->options.bop_dataset,
+                       "the BOP files in the layout of this BOP dataset instead (lm, lmo, tless, "
+                       "tudl, icbin, itodd, hb, ycbv, ...; implies --bop): under NAME/, with its "
+                       "test split folder, image size and obj_ids, and SimBOP's CSV "
+                       "results_bop19/simbop_NAME-test.csv (docs/synthetic-dataset.md)");
         AddThreadsOption(app, args->options.threads,
                          "threads (0: all cores); the files do not depend on it");
         return [args] {
@@ -54,7 +59,8 @@ Command SynthCommand() {
                                           .Add("num_scenes", "--scenes")
                                           .Add("frames_per_scene", "--frames")
                                           .Add("keyframe_step", "--keyframe-step")
-                                          .Add("threads", "--threads"));
+                                          .Add("threads", "--threads")
+                                          .Add("bop_dataset", "--bop-dataset"));
           const auto start = std::chrono::steady_clock::now();
           // Written into a staging folder beside --out that replaces it in one step: --out
           // holds the complete old or the complete new dataset, whenever the run stops.
