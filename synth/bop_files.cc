@@ -69,6 +69,13 @@ int BopLayout::ObjId(int class_index) const {
   return obj_ids[static_cast<size_t>(class_index - 1)];
 }
 
+int BopLayout::SceneId(int synth_scene) const {
+  if (scene_ids.empty()) return synth_scene;
+  const int s = synth_scene - first_scene;
+  POSEBENCH_CHECK(s >= 0 && s < static_cast<int>(scene_ids.size()));
+  return scene_ids[static_cast<size_t>(s)];
+}
+
 Intrinsics BopLayout::Camera(const Intrinsics& k) const {
   return Intrinsics{k.fx, k.fy, k.cx + 0.5 * (width - kImageWidth),
                     k.cy + 0.5 * (height - kImageHeight)};
@@ -92,6 +99,7 @@ BopLayout BopLayout::For(const std::string& dataset) {
   layout.width = params->im_width;
   layout.height = params->im_height;
   if (dataset != "ycbv") {
+    layout.scene_ids = params->scene_ids;
     const std::vector<int>& ids = params->obj_ids;
     for (int c = 1; c <= classes; ++c) {
       layout.obj_ids.push_back(c <= static_cast<int>(ids.size()) ? ids[ids.size() - c] : 0);
@@ -129,11 +137,12 @@ BopFrame WriteBopFrame(const FrameView& view, const std::vector<TriangleMesh>& s
       depth_mm[i] = static_cast<float>(u) * static_cast<float>(kBopDepthScale);
     }
   }
+  const int scene_id = layout.SceneId(view.id.scene);
   WriteDepthPng(png, Join(root, fmt::format("{}/{}/{:06d}/depth/{:06d}.png", layout.folder,
-                                            layout.split, view.id.scene, view.id.frame)));
+                                            layout.split, scene_id, view.id.frame)));
 
   BopFrame f;
-  f.scene_id = view.id.scene;
+  f.scene_id = scene_id;
   f.im_id = view.id.frame;
   f.camera = {{"cam_K", {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0}},
               {"depth_scale", kBopDepthScale}};

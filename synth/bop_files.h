@@ -36,6 +36,12 @@ struct BopLayout {
   int width = kImageWidth;       // the images' size (dataset_params.py im_size)
   int height = kImageHeight;
   std::vector<int> obj_ids;  // obj_id of synthetic class c at [c - 1]; 0: left out
+  // The dataset's test scene_ids (dataset_params.py): synthetic scene first_scene + s is scene
+  // scene_ids[s], as eval_calc_scores.py counts the targets of those scenes only. Empty: the
+  // synthetic scene ids (ycbv).
+  std::vector<int> scene_ids;
+  int first_scene = 48;
+  int SceneId(int synth_scene) const;
   // obj_id of class c, 0 when the class is not an object of the dataset (its instances are
   // rendered into the depth images as clutter, and are in no file).
   int ObjId(int class_index) const;

@@ -235,7 +235,8 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
 
   // The simulated methods, keyframe by keyframe (file names are 0-based keyframe positions).
   const bool write_bop = options.bop || !options.bop_dataset.empty();
-  const BopLayout bop_layout = BopLayout::For(options.bop_dataset);
+  BopLayout bop_layout = BopLayout::For(options.bop_dataset);
+  bop_layout.first_scene = options.first_scene;
   const bool dataset_csv = !options.bop_dataset.empty() && options.bop_dataset != "ycbv";
   std::vector<std::string> bop_rows(keyframes.size());
   std::vector<std::string> dataset_rows(keyframes.size());  // in the dataset's obj_ids
@@ -262,7 +263,8 @@ SynthSummary WriteSyntheticDataset(const SynthOptions& options, const std::strin
           e.class_index = bop_layout.ObjId(e.class_index);
           if (e.class_index != 0) mapped.push_back(e);
         }
-        dataset_rows[k] = BopCsvRows(view.id, mapped, time_s);
+        dataset_rows[k] =
+            BopCsvRows(FrameId{bop_layout.SceneId(view.id.scene), view.id.frame}, mapped, time_s);
       }
       const int window_size = std::min(options.video_window, key.frame + 1);
       std::vector<FrameView> window;
