@@ -53,6 +53,18 @@ if(TARGET bop19_vsd_e2e_test)
     POSEBENCH_BOP19_DATA="${PROJECT_SOURCE_DIR}/tests/data/bop19")
 endif()
 
+# evaluate --metrics bop19 on other BOP datasets' layouts (synth --bop-dataset: tless, itodd,
+# lmo) against bop_toolkit's scoring with dataset_params.py (docs/formats-bop.md).
+posebench_test(bop19_datasets_e2e_test
+  SRCS bop19_datasets_e2e_test.cc
+  DEPS posebench_testing nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(bop19_datasets_e2e_test posebench)
+if(TARGET bop19_datasets_e2e_test)
+  target_compile_definitions(bop19_datasets_e2e_test PRIVATE
+    POSEBENCH_BOP19_DATA="${PROJECT_SOURCE_DIR}/tests/data/bop19")
+endif()
+
 # Reports (docs/reports.md): tables, compare, plots and the HTML report, end to end.
 foreach(report_test report_table_test report_plot_test report_browser_test
     report_conventions_test report_statistics_test report_intervals_test)

@@ -137,15 +137,15 @@ void RunSteps(const DemoArgs& args, const fs::path& previous) {
   std::cout << ReadFileToString("table.md") << "\n";
 
   // The BOP Challenge 2019 scores (VSD, MSSD, MSPD, the BOP AR) of the simulated BOP19 CSV on the
-  // dataset's BOP files: ycbv's image width and VSD delta (the folder is named 'bop').
+  // dataset's BOP files: --bop-dataset ycbv (the folder is named 'bop'): ycbv's image width,
+  // VSD delta and YCB-Video names.
   for (const synth::SynthMethod& m : synth::SynthMethods()) {
     if (m.format != "bop") continue;
-    RunSubcommand(
-        EvaluateCommand(),
-        {"--dataset", root + "/bop", "--method",
-         m.name + "=bop:" + (fs::path(root) / m.path).string(), "--metrics", "bop19",
-         "--bop-image-width", "640", "--bop-vsd-delta", "15", "--allow-missing", "--bootstrap", "0",
-         "--quiet", "--threads", std::to_string(args.threads), "--out", "bop19.json"});
+    RunSubcommand(EvaluateCommand(),
+                  {"--dataset", root + "/bop", "--method",
+                   m.name + "=bop:" + (fs::path(root) / m.path).string(), "--metrics", "bop19",
+                   "--bop-dataset", "ycbv", "--allow-missing", "--bootstrap", "0", "--quiet",
+                   "--threads", std::to_string(args.threads), "--out", "bop19.json"});
     RunSubcommand(TableCommand(), {"--results", "bop19.json", "--kind", "bop", "--format", "md",
                                    "--out", "table_bop19.md"});
     std::cout << ReadFileToString("table_bop19.md") << "\n";
