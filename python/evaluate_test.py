@@ -142,6 +142,12 @@ def test_evaluate_bop19():
     with pytest.raises(posebench.InputError, match="unknown BOP dataset 'synth'"):
         posebench.evaluate(root, {"S": "bop:" + os.path.join(root, "est_synth-test.csv")},
                            metrics=["bop19"], allow_missing=True, bootstrap=0)
+    # bop_dataset names the dataset (--bop-dataset): ycbv's width 640.
+    named = posebench.evaluate(root, {"S": "bop:" + os.path.join(root, "est_synth-test.csv")},
+                               metrics=["bop19"], bop_dataset="ycbv", allow_missing=True,
+                               bootstrap=0, vsd=False)["methods"][0]["bop19"]
+    assert named["dataset"] == "ycbv" and named["image_width"] == 640
+    assert named["metrics"]["mspd"]["tp_counts"] == ref["metrics"]["mspd"]["tp_counts"]
     # VSD (the default) renders meshes: this dataset's models are point clouds.
     with pytest.raises(posebench.InputError, match="expected a mesh with faces"):
         posebench.evaluate(root, {"S": "bop:" + os.path.join(root, "est_synth-test.csv")},

@@ -114,6 +114,7 @@ struct EvaluateArgs {
   std::vector<std::string> metrics;  // --metrics (bop19)
   double bop_image_width = 0.0;      // --bop-image-width
   double bop_vsd_delta = 0.0;        // --bop-vsd-delta
+  std::string bop_dataset;           // --bop-dataset
   bool vsd = true;                   // not --bop-without-vsd
 };
 
@@ -142,6 +143,7 @@ EvaluateRequest RequestFrom(const std::string& dataset, const py::object& method
   request.metrics = a.metrics;
   request.bop_image_width = a.bop_image_width;
   request.bop_vsd_delta = a.bop_vsd_delta;
+  request.bop_dataset = a.bop_dataset;
   if (a.vsd && std::find(a.metrics.begin(), a.metrics.end(), "bop19") != a.metrics.end()) {
     // VSD reads depth PNGs through OpenCV: the reader comes from _posebench_vision (imported
     // now, as its other names are on first use), called without the GIL.
@@ -263,8 +265,9 @@ void BindResults(py::module_& m) {
          int threads, int bootstrap, const std::string& bootstrap_unit,
          const py::object& bootstrap_block, int min_units, double confidence,
          const py::int_& bootstrap_seed, const std::vector<std::string>& metrics,
-         double bop_image_width, double bop_vsd_delta, bool vsd) {
+         double bop_image_width, double bop_vsd_delta, bool vsd, const std::string& bop_dataset) {
         EvaluateArgs args;
+        args.bop_dataset = bop_dataset;
         args.metrics = metrics;
         args.bop_image_width = bop_image_width;
         args.bop_vsd_delta = bop_vsd_delta;
@@ -297,7 +300,7 @@ void BindResults(py::module_& m) {
       py::arg("bootstrap_block") = kDefaultBlockFrames, py::arg("min_units") = kDefaultMinUnits,
       py::arg("confidence") = 0.95, py::arg("bootstrap_seed") = 1,
       py::arg("metrics") = std::vector<std::string>{}, py::arg("bop_image_width") = 0.0,
-      py::arg("bop_vsd_delta") = 0.0, py::arg("vsd") = true,
+      py::arg("bop_vsd_delta") = 0.0, py::arg("vsd") = true, py::arg("bop_dataset") = "",
       "posebench evaluate from Python: methods {NAME: 'FORMAT:PATH[:OPTION]'} (or a list of "
       "'NAME=FORMAT:PATH[:OPTION]'), the other arguments as evaluate's options "
       "(docs/evaluate.md); bootstrap (resamples, 0: no intervals), bootstrap_unit (track, "
@@ -305,8 +308,9 @@ void BindResults(py::module_& m) {
       "confidence, bootstrap_seed as --bootstrap, --bootstrap-unit, --bootstrap-block, "
       "--min-units, --confidence, --bootstrap-seed (every row's 'units' says how many units its "
       "interval rests on) "
-      "(docs/statistics.md); metrics=['bop19'], bop_image_width, bop_vsd_delta as --metrics, "
-      "--bop-image-width, --bop-vsd-delta (VSD reads the depth images through "
+      "(docs/statistics.md); metrics=['bop19'], bop_dataset, bop_image_width, bop_vsd_delta as "
+      "--metrics, --bop-dataset, --bop-image-width, --bop-vsd-delta (VSD reads the depth images "
+      "through "
       "_posebench_vision), vsd=False as --bop-without-vsd. Returns the results file's content "
       "(docs/results-format.md) as "
       "dicts and lists; infinite errors are None.");
