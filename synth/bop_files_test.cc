@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/error.h"
 #include "loaders/bop/bop_dataset.h"
 #include "loaders/open_dataset.h"
 #include "metrics/diameter.h"
@@ -186,6 +187,89 @@ TEST(SynthBopTest, OffWritesNothingOfIt) {
   WriteSyntheticDataset(o, dir.path());
   EXPECT_FALSE(fs::exists(dir.path() + "/bop"));
   EXPECT_EQ(ReadJson(dir.path() + "/synth.json")["options"].count("bop"), 0u);
+}
+
+}  // namespace
+}  // namespace posebench::synth
+
+namespace posebench::synth {
+namespace {
+
+// BopLayout::For: dataset_params.py's folder, split, size, scene ids; obj_ids last first.
+TEST(SynthBopLayoutTest, TheDatasetsLayout) {
+  const BopLayout plain = BopLayout::For("");
+  EXPECT_EQ(plain.folder, "bop");
+  EXPECT_EQ(plain.split, "test");
+  EXPECT_EQ(plain.ObjId(21), 21);
+  EXPECT_EQ(plain.SceneId(50), 50);
+  const BopLayout ycbv = BopLayout::For("ycbv");
+  EXPECT_EQ(ycbv.folder, "ycbv");
+  EXPECT_EQ(ycbv.ObjId(7), 7);
+  BopLayout tless = BopLayout::For("tless");
+  EXPECT_EQ(tless.folder, "tless");
+  EXPECT_EQ(tless.split, "test_primesense");
+  EXPECT_EQ(tless.width, 720);
+  EXPECT_EQ(tless.height, 540);
+  EXPECT_EQ(tless.ObjId(1), 30);
+  EXPECT_EQ(tless.ObjId(21), 10);
+  tless.first_scene = 48;
+  EXPECT_EQ(tless.SceneId(48), 1);
+  EXPECT_EQ(tless.SceneId(49), 2);
+  const Intrinsics k = tless.Camera(Intrinsics{1000, 1000, 320, 240});
+  EXPECT_DOUBLE_EQ(k.cx, 360.0);
+  EXPECT_DOUBLE_EQ(k.cy, 270.0);
+  const BopLayout lmo = BopLayout::For("lmo");
+  EXPECT_EQ(lmo.ObjId(1), 12);
+  EXPECT_EQ(lmo.ObjId(7), 5);
+  EXPECT_EQ(lmo.ObjId(8), 1);
+  EXPECT_EQ(lmo.ObjId(9), 0);  // clutter
+  EXPECT_THROW(BopLayout::For("tles"), UsageError);
+  SynthOptions o;
+  o.bop_dataset = "itodd";  // one test scene
+  o.num_scenes = 2;
+  std::string error;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("expected at most 1 with bop_dataset itodd"), std::string::npos) << error;
+  o.bop_dataset = "itod";
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("unknown BOP dataset 'itod'"), std::string::npos) << error;
+}
+
+// The tless layout holds the same instances as bop/, in tless's obj_ids, scenes and camera.
+TEST(SynthBopLayoutTest, TlessFilesMatchTheYcbvLayout) {
+  BopTempDir dir, plain;
+  SynthOptions o = SmallBop();
+  WriteSyntheticDataset(o, plain.path());  // the same scenes in bop/
+  o.bop_dataset = "tless";
+  WriteSyntheticDataset(o, dir.path());
+  EXPECT_FALSE(fs::exists(dir.path() + "/bop"));
+  const std::unique_ptr<BopDataset> ycbv =
+      BopDataset::Open(plain.path() + "/bop", BopOpenOptions{"ycbv", "", RotationMode::kAsStored});
+  const std::unique_ptr<BopDataset> tless = BopDataset::Open(dir.path() + "/tless");
+  EXPECT_EQ(tless->split(), "test_primesense");
+  EXPECT_EQ(tless->scene_ids(), (std::vector<int>{1, 2}));
+  EXPECT_EQ(tless->obj_ids().front(), 10);
+  EXPECT_EQ(tless->obj_ids().back(), 30);
+  const BopLayout layout = BopLayout::For("tless");
+  for (const FrameId& id : ycbv->DefaultFrames()) {
+    const FrameGt a = ycbv->LoadAllFrameGt(id);
+    const FrameGt b = tless->LoadAllFrameGt(FrameId{id.scene - 47, id.frame});
+    ASSERT_EQ(a.instances.size(), b.instances.size());  // 21 classes: none left out
+    for (size_t i = 0; i < a.instances.size(); ++i) {
+      EXPECT_EQ(layout.ObjId(a.instances[i].class_index), b.instances[i].class_index);
+      EXPECT_TRUE(a.instances[i].cam_from_model.translation.isApprox(
+          b.instances[i].cam_from_model.translation));
+    }
+    EXPECT_DOUBLE_EQ(b.intrinsics.cx, a.intrinsics.cx + 40.0);
+    const cv::Mat depth = cv::imread(fmt::format("{}/tless/test_primesense/{:06d}/depth/{:06d}.png",
+                                                 dir.path(), id.scene - 47, id.frame),
+                                     cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(depth.cols, 720);
+    EXPECT_EQ(depth.rows, 540);
+  }
+  EXPECT_TRUE(fs::exists(dir.path() + "/results_bop19/simbop_tless-test.csv"));
+  EXPECT_TRUE(fs::exists(dir.path() + "/tless/models/obj_000030.ply"));
+  EXPECT_FALSE(fs::exists(dir.path() + "/tless/models/obj_000001.ply"));
 }
 
 }  // namespace

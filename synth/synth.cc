@@ -137,12 +137,26 @@ bool SynthOptions::Check(std::string* error) const {
   if (!CheckRange("video_window", video_window, 1, 1000, error)) return false;
   if (!CheckRange("model_points", model_points, 1, 1000000, error)) return false;
   if (!CheckRange("threads", threads, 0, kMaxThreads, error)) return false;
-  if (!bop_dataset.empty() && !FindBopDatasetParams(bop_dataset)) {
-    if (error) {
-      *error = "SynthOptions::bop_dataset = '" + bop_dataset +
-               "': " + UnknownChoiceMessage("BOP dataset", bop_dataset, KnownBopDatasets());
+  if (!bop_dataset.empty()) {
+    const std::optional<BopDatasetParams> params = FindBopDatasetParams(bop_dataset);
+    if (!params) {
+      if (error) {
+        *error = "SynthOptions::bop_dataset = '" + bop_dataset +
+                 "': " + UnknownChoiceMessage("BOP dataset", bop_dataset, KnownBopDatasets());
+      }
+      return false;
     }
-    return false;
+    // Its scenes are the dataset's test scenes (BopLayout::scene_ids).
+    const int most = static_cast<int>(params->scene_ids.size());
+    if (bop_dataset != "ycbv" && num_scenes > most) {
+      if (error) {
+        *error = fmt::format(
+            "SynthOptions::num_scenes = {}: expected at most {} with bop_dataset {} (the test "
+            "scenes of bop_toolkit's dataset_params.py)",
+            num_scenes, most, bop_dataset);
+      }
+      return false;
+    }
   }
   return true;
 }
