@@ -159,5 +159,54 @@ TEST(Bop19DatasetsE2e, OverridesAndUnknownNames) {
   EXPECT_THAT(width.err, HasSubstr("--bop-dataset NAME, or --bop-image-width"));
 }
 
+// bop_toolkit's own check (scripts/eval_bop19_pose.py on the ground truth as results): the
+// ground-truth poses of scene_gt.json submitted as estimates give AR = 1, in tless's and
+// itodd's layouts (their splits, widths, deltas and obj_ids).
+TEST(Bop19DatasetsE2e, GroundTruthAsEstimatesGivesArOne) {
+  const Case cases[] = {{"tless", 2, "test_primesense", 720.0, 15.0},
+                        {"itodd", 1, "test", 1280.0, 5.0}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string dir = FreshDir(std::string("bop19_datasets_gt_") + c.name);
+    const std::string root = dir + "/" + c.name;
+    const CliResult synth =
+        RunPosebench({"synth", "--out", dir, "--scenes", std::to_string(c.scenes), "--frames", "10",
+                      "--bop-dataset", c.name, "--threads", "2"});
+    ASSERT_EQ(synth.exit_code, 0) << synth.err;
+    // No header line: load_bop_results reads such a file too.
+    std::ofstream csv(dir + "/gt_" + c.name + "-test.csv");
+    for (const auto& entry : std::filesystem::directory_iterator(root + "/" + c.split)) {
+      const nlohmann::json gt = ReadJson(entry.path().string() + "/scene_gt.json");
+      const int scene = std::stoi(entry.path().filename().string());
+      for (const auto& [im, instances] : gt.items()) {
+        for (const nlohmann::json& g : instances) {
+          csv << scene << "," << im << "," << g["obj_id"].get<int>() << ",1,";
+          for (int i = 0; i < 9; ++i) {
+            csv << (i ? " " : "") << nlohmann::json(g["cam_R_m2c"][i]).dump();
+          }
+          csv << ",";
+          for (int i = 0; i < 3; ++i) {
+            csv << (i ? " " : "") << nlohmann::json(g["cam_t_m2c"][i]).dump();
+          }
+          csv << ",0.5\n";
+        }
+      }
+    }
+    csv.close();
+    const CliResult r = RunPosebench({"evaluate", "--dataset", root, "--method",
+                                      std::string("GT=bop:") + dir + "/gt_" + c.name + "-test.csv",
+                                      "--metrics", "bop19", "--bootstrap", "0", "--quiet",
+                                      "--threads", "2", "--out", dir + "/r.json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json bop = ReadJson(dir + "/r.json")["methods"][0]["bop19"];
+    EXPECT_EQ(bop["vsd_delta_mm"].get<double>(), c.delta);
+    for (const char* metric : {"vsd", "mssd", "mspd"}) {
+      EXPECT_EQ(bop["metrics"][metric]["average_recall"].get<double>(), 1.0) << metric;
+    }
+    EXPECT_EQ(bop["average_recall"].get<double>(), 1.0);
+    EXPECT_EQ(bop["time_per_image_s"].get<double>(), 0.5);
+  }
+}
+
 }  // namespace
 }  // namespace posebench
