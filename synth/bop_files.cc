@@ -28,9 +28,11 @@ std::string Join(const std::string& root, const std::string& path) {
   return (std::filesystem::path(root) / path).string();
 }
 
-void WriteDepthPng(const cv::Mat& depth, const std::string& path) {
+void WriteDepthPng(const cv::Mat& depth, const std::string& path, const std::string& ext) {
   std::vector<uchar> bytes;
-  if (!cv::imencode(".png", depth, bytes)) throw InputError(path, "", "cannot encode PNG");
+  if (!cv::imencode(ext, depth, bytes)) {
+    throw InputError(path, "", "cannot encode the depth image as " + ext);
+  }
   WriteFileAtomically(path, [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(bytes.data()),
               static_cast<std::streamsize>(bytes.size()));
@@ -98,6 +100,7 @@ BopLayout BopLayout::For(const std::string& dataset) {
   layout.split = params->SplitFolder();
   layout.width = params->im_width;
   layout.height = params->im_height;
+  layout.depth_ext = params->depth_ext;
   if (dataset != "ycbv") {
     layout.scene_ids = params->scene_ids;
     const std::vector<int>& ids = params->obj_ids;
@@ -138,8 +141,10 @@ BopFrame WriteBopFrame(const FrameView& view, const std::vector<TriangleMesh>& s
     }
   }
   const int scene_id = layout.SceneId(view.id.scene);
-  WriteDepthPng(png, Join(root, fmt::format("{}/{}/{:06d}/depth/{:06d}.png", layout.folder,
-                                            layout.split, scene_id, view.id.frame)));
+  WriteDepthPng(png,
+                Join(root, fmt::format("{}/{}/{:06d}/depth/{:06d}{}", layout.folder, layout.split,
+                                       scene_id, view.id.frame, layout.depth_ext)),
+                layout.depth_ext);
 
   BopFrame f;
   f.scene_id = scene_id;

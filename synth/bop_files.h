@@ -30,10 +30,11 @@ inline constexpr double kBopMinVisibFract = 0.1;  // enumerate_test_targets.py's
 
 // Where and how the BOP files are written.
 struct BopLayout {
-  std::string dataset;           // dataset_params.py's name; empty: ycbv's layout in bop/
-  std::string folder = kBopDir;  // the dataset root under DIR: bop/ or NAME/
-  std::string split = "test";    // the test split folder (tless, hb: test_primesense)
-  int width = kImageWidth;       // the images' size (dataset_params.py im_size)
+  std::string dataset;             // dataset_params.py's name; empty: ycbv's layout in bop/
+  std::string folder = kBopDir;    // the dataset root under DIR: bop/ or NAME/
+  std::string split = "test";      // the test split folder (tless, hb: test_primesense)
+  std::string depth_ext = ".png";  // dataset_params.py depth_ext (itodd: .tif, 16-bit)
+  int width = kImageWidth;         // the images' size (dataset_params.py im_size)
   int height = kImageHeight;
   std::vector<int> obj_ids;  // obj_id of synthetic class c at [c - 1]; 0: left out
   // The dataset's test scene_ids (dataset_params.py): synthetic scene first_scene + s is scene

@@ -11,9 +11,16 @@
 namespace posebench {
 
 std::string BopDepthPath(const std::string& root, const std::string& split, const FrameId& id) {
-  return (std::filesystem::path(root) / split / fmt::format("{:06d}", id.scene) / "depth" /
-          fmt::format("{:06d}.png", id.frame))
-      .string();
+  const std::filesystem::path dir =
+      std::filesystem::path(root) / split / fmt::format("{:06d}", id.scene) / "depth";
+  const std::filesystem::path png = dir / fmt::format("{:06d}.png", id.frame);
+  // dataset_params.py's depth_ext: .png, itodd's .tif.
+  const std::filesystem::path tif = dir / fmt::format("{:06d}.tif", id.frame);
+  std::error_code ec;
+  if (!std::filesystem::exists(png, ec) && std::filesystem::is_regular_file(tif, ec)) {
+    return tif.string();
+  }
+  return png.string();
 }
 
 namespace {
@@ -32,10 +39,11 @@ BopDepthImageMm ReadDepth(const std::string& path, double depth_scale, int width
   if (image.empty()) {
     throw InputError(path, "", "cannot decode the depth image (expected a 16-bit PNG)");
   }
-  if (image.depth() != CV_16U || image.channels() != 1) {
+  // inout.load_depth: the image's values as float32, whatever their type (itodd's TIFFs).
+  if ((image.depth() != CV_16U && image.depth() != CV_32F) || image.channels() != 1) {
     throw InputError(path, "",
-                     fmt::format("expected a 16-bit single-channel depth PNG, got {} channel(s) "
-                                 "of OpenCV depth {}",
+                     fmt::format("expected a 16-bit single-channel depth PNG (or a 16-bit or "
+                                 "float32 TIFF), got {} channel(s) of OpenCV depth {}",
                                  image.channels(), image.depth()));
   }
   if ((width > 0 && image.cols != width) || (height > 0 && image.rows != height)) {
@@ -50,9 +58,13 @@ BopDepthImageMm ReadDepth(const std::string& path, double depth_scale, int width
   std::vector<float>& mm = out.mm;
   mm.resize(static_cast<size_t>(image.cols) * image.rows);
   for (int y = 0; y < image.rows; ++y) {
-    const uint16_t* row = image.ptr<uint16_t>(y);
-    for (int x = 0; x < image.cols; ++x) {
-      mm[static_cast<size_t>(y) * image.cols + x] = static_cast<float>(row[x]) * scale;
+    float* out_row = mm.data() + static_cast<size_t>(y) * image.cols;
+    if (image.depth() == CV_16U) {
+      const uint16_t* row = image.ptr<uint16_t>(y);
+      for (int x = 0; x < image.cols; ++x) out_row[x] = static_cast<float>(row[x]) * scale;
+    } else {
+      const float* row = image.ptr<float>(y);
+      for (int x = 0; x < image.cols; ++x) out_row[x] = row[x] * scale;
     }
   }
   return out;

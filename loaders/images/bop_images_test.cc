@@ -43,5 +43,26 @@ TEST(BopImages, ReadsDepthInMillimetresAsBopToolkit) {
                    {eight, "expected a 16-bit single-channel depth PNG"});
 }
 
+// itodd (dataset_params.py depth_ext ".tif"): depth/IIIIII.tif when there is no .png, its
+// values as float32 times depth_scale whether the TIFF holds uint16 or float32.
+TEST(BopImages, ReadsItoddTiffDepth) {
+  const std::string root =
+      (std::filesystem::path(testing_support::TestTempDir()) / "bop_images_tif").string();
+  std::filesystem::remove_all(root);
+  const std::string tif = root + "/test/000001/depth/000003.tif";
+  std::filesystem::create_directories(std::filesystem::path(tif).parent_path());
+  cv::Mat depth(2, 3, CV_16UC1, cv::Scalar(0));
+  depth.at<uint16_t>(1, 2) = 7001;
+  ASSERT_TRUE(cv::imwrite(tif, depth));
+  EXPECT_EQ(BopDepthPath(root, "test", FrameId{1, 3}), tif);
+  EXPECT_EQ(BopDepthPath(root, "test", FrameId{1, 4}), root + "/test/000001/depth/000004.png");
+  const std::vector<float> mm = ReadBopDepthMm(tif, 0.1, 3, 2);
+  EXPECT_EQ(mm[1 * 3 + 2], 7001.0f * 0.1f);
+  cv::Mat real(2, 3, CV_32FC1, cv::Scalar(0.0f));
+  real.at<float>(0, 1) = 700.25f;
+  ASSERT_TRUE(cv::imwrite(tif, real));
+  EXPECT_EQ(ReadBopDepthMm(tif, 1.0)[1], 700.25f);
+}
+
 }  // namespace
 }  // namespace posebench
