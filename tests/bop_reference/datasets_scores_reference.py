@@ -9,7 +9,7 @@ eval_calc_scores.py scores them: normalised by models_info's diameter (mssd) or 
 dp_split["scene_ids"] and dp_model["obj_ids"], for every correct_th of eval_bop19_pose.py (and
 each VSD tau). Writes the tp counts, recalls and ARs to OUT (tests/data/bop19/datasets_reference.json
 holds one entry per dataset; tests/bop19_datasets_e2e_test.cc reads it). Regenerate:
-  for d in tless itodd lmo; do n=2; [ $d = tless ] || n=1
+  for d in tless itodd lmo; do n=2; [ $d = tless ] || n=1  # tless: 2 scenes, the others 1
     build/tools/posebench-vision synth --out /tmp/s_$d --scenes $n --frames 10 --bop-dataset $d
     build/tools/posebench-vision evaluate --dataset /tmp/s_$d/$d \
         --method SimBOP=bop:/tmp/s_$d/results_bop19/simbop_$d-test.csv --metrics bop19 \
