@@ -188,10 +188,16 @@ TEST(EvaluateBopTargetsE2e, TargetsAndModelsInfoSymmetries) {
             "scene_id,im_id,obj_id,score,R,t,time\n"
             "48,1,13,0.9,1 0 0 0 1 0 0 0 1,0 0 701,0.5\n");
   const std::string out = root + "/results.json";
-  const CliResult r =
-      RunPosebench({"evaluate", "--dataset", root, "--method", "E=bop:" + root + "/est.csv",
-                    "--symmetric", "models_info", "--out", out, "--quiet"});
+  const CliResult r = RunPosebench({"evaluate", "--dataset", root, "--bop-dataset", "ycbv",
+                                    "--method", "E=bop:" + root + "/est.csv", "--symmetric",
+                                    "models_info", "--out", out, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The folder is not named ycbv: without --bop-dataset ycbv the objects are obj_NNNNNN.
+  const CliResult plain =
+      RunPosebench({"evaluate", "--dataset", root, "--method", "E=bop:" + root + "/est.csv",
+                    "--symmetric", "models_info", "--out", root + "/plain.json", "--quiet"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(ReadResultsJson(root + "/plain.json").methods[0].instances[0].object, "obj_000013");
   const ResultsFile results = ReadResultsJson(out);
   EXPECT_EQ(results.provenance.frame_count, 1);
   ASSERT_EQ(results.methods[0].instances.size(), 1u);

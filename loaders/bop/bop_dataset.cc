@@ -12,7 +12,6 @@
 #include "core/error.h"
 #include "core/json_fields.h"
 #include "core/json_input.h"
-#include "core/object_classes.h"
 #include "core/text.h"
 #include "loaders/bop/bop_json.h"
 #include "loaders/models/mesh.h"
@@ -280,16 +279,7 @@ std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root,
   // The objects: every obj_NNNNNN.ply of the models folder and every models_info.json entry.
   std::set<int> obj_ids;
   for (const auto& [obj_id, info] : dataset->model_infos_) obj_ids.insert(obj_id);
-  for (const fs::directory_entry& entry : fs::directory_iterator(dataset->models_dir_, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() != 14 || name.rfind("obj_", 0) != 0 || name.substr(10) != ".ply") continue;
-    const std::string digits = name.substr(4, 6);
-    if (!std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(c) != 0; })) {
-      continue;
-    }
-    obj_ids.insert(static_cast<int>(*ParseInt(digits)));
-  }
-  if (ec) throw InputError(dataset->models_dir_, "", "cannot list folder: " + ec.message());
+  for (const int obj_id : BopModelFileObjIds(dataset->models_dir_)) obj_ids.insert(obj_id);
   obj_ids.erase(0);  // obj_id 0 is no class (class indices are 1-based)
   if (obj_ids.empty()) {
     throw InputError(dataset->models_dir_, "",
@@ -305,16 +295,6 @@ std::unique_ptr<BopDataset> BopDataset::Open(const std::string& root,
     dataset->targets_ = ReadBopTargets(targets_path, dataset->scene_ids_, dataset->classes_);
   }
   return dataset;
-}
-
-ObjectClasses BopObjectClasses(const std::string& dataset_name, int max_obj_id) {
-  std::vector<std::string> names;
-  for (int id = 1; id <= max_obj_id; ++id) {
-    names.push_back(dataset_name == "ycbv" && id <= static_cast<int>(kYcbvClassNames.size())
-                        ? std::string(kYcbvClassNames[static_cast<size_t>(id - 1)])
-                        : fmt::format("obj_{:06d}", id));
-  }
-  return ObjectClasses(std::move(names));
 }
 
 std::string BopDataset::SceneDir(int scene_id) const {

@@ -188,8 +188,5 @@ class BopDataset : public Dataset {
 // `rotations` as for OpenYcbvDataset (loaders/ycbv/ycbv_dataset.h).
 std::unique_ptr<Dataset> OpenBopDataset(const std::string& root, const std::string& split = "",
                                         RotationMode rotations = RotationMode::kAsStored);
-// The classes of a BOP dataset whose largest obj_id is `max_obj_id`: YCB-Video's names for
-// obj_ids 1..21 of ycbv, "obj_NNNNNN" (bop_toolkit's model file stem) otherwise.
-ObjectClasses BopObjectClasses(const std::string& dataset_name, int max_obj_id);
 
 }  // namespace posebench

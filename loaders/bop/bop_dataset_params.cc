@@ -107,6 +107,36 @@ std::string BopDatasetFolderName(const std::string& root) {
   return name;
 }
 
+ObjectClasses BopObjectClasses(const std::string& dataset_name, int max_obj_id) {
+  std::vector<std::string> names;
+  for (int id = 1; id <= max_obj_id; ++id) {
+    names.push_back(dataset_name == "ycbv" && id <= static_cast<int>(kYcbvClassNames.size())
+                        ? std::string(kYcbvClassNames[static_cast<size_t>(id - 1)])
+                        : fmt::format("obj_{:06d}", id));
+  }
+  return ObjectClasses(std::move(names));
+}
+
+std::vector<int> BopModelFileObjIds(const std::string& models_dir) {
+  namespace fs = std::filesystem;
+  std::vector<int> ids;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(models_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != 14 || name.rfind("obj_", 0) != 0 || name.substr(10) != ".ply") continue;
+    int id = 0;
+    bool digits = true;
+    for (size_t i = 4; i < 10; ++i) {
+      digits = digits && name[i] >= '0' && name[i] <= '9';
+      id = id * 10 + (name[i] - '0');
+    }
+    if (digits) ids.push_back(id);
+  }
+  if (ec) throw InputError(models_dir, "", "cannot list folder: " + ec.message());
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
 std::optional<std::pair<int, int>> BopImageSizeFromFiles(const std::string& root,
                                                          const std::string& split,
                                                          const FrameId& id) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "core/object_classes.h"
 
 namespace posebench {
 
@@ -52,6 +53,14 @@ const std::vector<std::string>& KnownBopDatasets();
 // The name bop_toolkit gives the dataset at `root`: its folder's name ("/data/bop/tless/" ->
 // "tless").
 std::string BopDatasetFolderName(const std::string& root);
+
+// The classes of a BOP dataset whose largest obj_id is `max_obj_id`: YCB-Video's names for
+// obj_ids 1..21 of ycbv, "obj_NNNNNN" (bop_toolkit's model file stem) otherwise.
+ObjectClasses BopObjectClasses(const std::string& dataset_name, int max_obj_id);
+
+// The obj_ids of the model files models_dir/obj_NNNNNN.ply (six digits), ascending. InputError
+// when the folder cannot be listed.
+std::vector<int> BopModelFileObjIds(const std::string& models_dir);
 
 // The image size of frame `id` from its files, for a dataset whose name bop_toolkit does not
 // know: the width and height of the PNG header (IHDR) of the first of
