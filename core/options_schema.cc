@@ -42,6 +42,18 @@ std::string OptionRangeText(const OptionSpec& spec) {
                      spec.max ? fmt::format("{:g}", *spec.max) : "inf", spec.max ? "]" : ")");
 }
 
+std::string CheckOptionRange(const std::vector<OptionSpec>& schema, const std::string& name,
+                             double value) {
+  for (const OptionSpec& spec : schema) {
+    if (spec.name != name) continue;
+    POSEBENCH_CHECK(spec.min || spec.max);
+    if (InRange(spec, value)) return "";
+    return fmt::format("{}={:g}: expected a number in {}", name, value, OptionRangeText(spec));
+  }
+  POSEBENCH_CHECK(false && "no such option in the schema");
+  return "";
+}
+
 const char* OptionTypeName(OptionType type) {
   switch (type) {
     case OptionType::kString:

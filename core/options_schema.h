@@ -48,6 +48,12 @@ OptionSpec Ranged(OptionSpec spec, std::optional<double> min, std::optional<doub
 // The range as shown: "[0, 4096]", "(0, inf)", "[1, 100000]"; "" for an option without one.
 std::string OptionRangeText(const OptionSpec& spec);
 
+// A value set in code rather than parsed from text (an options struct filled by a library user)
+// against the range `schema` declares for `name`: "" when inside it, else
+// "NAME=VALUE: expected a number in RANGE". POSEBENCH_CHECK when `schema` has no ranged `name`.
+std::string CheckOptionRange(const std::vector<OptionSpec>& schema, const std::string& name,
+                             double value);
+
 // Checked option values (every option of the schema: given, or its default), plus the settings
 // NAME.KEY of kPredictor options NAME, kept unchecked for the predictor NAME names.
 class OptionValues {

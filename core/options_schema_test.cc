@@ -106,5 +106,15 @@ TEST(OptionsSchema, RangesAreCheckedAndShown) {
   }
 }
 
+TEST(OptionsSchema, CheckOptionRangeChecksValuesSetInCode) {
+  const std::vector<OptionSpec> schema = {
+      Ranged({"n", OptionType::kInt, "3", "a count", false, {}}, 1, 10),
+      Ranged({"x", OptionType::kDouble, "0.5", "a length", false, {}}, 0.0, std::nullopt, true)};
+  EXPECT_EQ(CheckOptionRange(schema, "n", 10), "");
+  EXPECT_EQ(CheckOptionRange(schema, "n", 11), "n=11: expected a number in [1, 10]");
+  EXPECT_EQ(CheckOptionRange(schema, "x", 0.0), "x=0: expected a number in (0, inf)");
+  EXPECT_EQ(CheckOptionRange(schema, "x", 0.25), "");
+}
+
 }  // namespace
 }  // namespace posebench

@@ -172,27 +172,19 @@ bool FeatureOptions::Check(std::string* error) const {
     *error = text;
     return false;
   };
-  if (input_size < 1 || input_size > 4096) {
-    return fail(fmt::format("input_size={}: expected a value in [1, 4096]", input_size));
-  }
-  if (roi_size < 1 || roi_size > 1024) {
-    return fail(fmt::format("roi_size={}: expected a value in [1, 1024]", roi_size));
-  }
-  if (spatial_scale < 0.0f) {
-    return fail(
-        fmt::format("spatial_scale={}: expected a value >= 0 (0: automatic)", spatial_scale));
-  }
-  if (sampling_ratio > 64) {
-    return fail(fmt::format("sampling_ratio={}: expected a value <= 64", sampling_ratio));
-  }
-  if (box_padding < 0.0 || box_padding > 10.0) {
-    return fail(fmt::format("box_padding={}: expected a value in [0, 10]", box_padding));
+  // The numeric fields against the ranges of the option table (the one place they are set).
+  const std::pair<const char*, double> ranged[] = {
+      {"input_size", input_size},       {"roi_size", roi_size},
+      {"spatial_scale", spatial_scale}, {"sampling_ratio", sampling_ratio},
+      {"box_padding", box_padding},     {"pixel_scale", pixel_scale},
+      {"depth_scale", depth_scale}};
+  for (const auto& [name, value] : ranged) {
+    const std::string problem = CheckOptionRange(FeatureOptionTable(), name, value);
+    if (!problem.empty()) return fail(problem);
   }
   for (float s : std) {
     if (!(s > 0.0f)) return fail(fmt::format("std={}: expected every value > 0", s));
   }
-  if (!(pixel_scale > 0.0))
-    return fail(fmt::format("pixel_scale={}: expected a value > 0", pixel_scale));
   if (depth && roi == RoiMode::kFeatureMap) {
     return fail("depth=concat: needs roi=crop (PoseCNN's depth decoder is not a backbone input)");
   }

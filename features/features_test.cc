@@ -202,6 +202,27 @@ TEST(FeatureOptions, UnknownKeysSuggestAndValuesAreChecked) {
   EXPECT_FALSE(bad.Check(&error));
 }
 
+TEST(FeatureOptions, CheckUsesTheRangesOfTheOptionTable) {
+  // A struct filled in code is checked against the same ranges `--set` is: depth_scale = 0 and
+  // sampling_ratio = -2 were accepted by a separate list of bounds before.
+  std::string error;
+  FeatureOptions o;
+  o.depth_scale = 0.0;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_EQ(error, "depth_scale=0: expected a number in (0, inf)");
+  o = FeatureOptions{};
+  o.sampling_ratio = -2;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_EQ(error, "sampling_ratio=-2: expected a number in [-1, 64]");
+  o = FeatureOptions{};
+  o.input_size = 4097;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_EQ(error, "input_size=4097: expected a number in [1, 4096]");
+  o = FeatureOptions{};
+  o.box_padding = 10.0;
+  EXPECT_TRUE(o.Check(&error)) << error;
+}
+
 TEST(FeatureOptions, TheTableDefaultsAreTheStructDefaults) {
   std::map<std::string, std::string> defaults;
   for (const OptionSpec& spec : FeatureOptionTable()) defaults[spec.name] = spec.default_value;

@@ -27,6 +27,9 @@ Table BuildSceneTable(const MethodSet& methods, const std::vector<SummaryMetric>
     SummaryOptions options = m.file->options;
     options.symmetric = methods.symmetric();
     options.by_scene = true;
+    // Only the by-scene rows are used, and they carry no intervals: no bootstrap of the file's
+    // object rows (ALL's interval comes from the results file's own summary).
+    options.bootstrap.resamples = 0;
     scenes[i] = Summarize(m.result.instances, options).by_scene;
     for (const auto& [scene, rows] : scenes[i]) all_scenes.insert(scene);
   }
