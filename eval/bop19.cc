@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/object_classes.h"
 #include "core/parallel.h"
 #include "loaders/bop/bop_dataset.h"
 #include "loaders/dumps/bop_csv_dump.h"
@@ -132,6 +133,20 @@ Bop19Inputs LoadBop19Inputs(const BopDataset& dataset, double image_width,
   return inputs;
 }
 
+std::string Bop19ObjectName(int obj_id) {
+  const ObjectClasses& ycbv = ObjectClasses::Ycbv();
+  return ycbv.IsValidIndex(obj_id) ? ycbv.Name(obj_id) : fmt::format("obj_{:06d}", obj_id);
+}
+
+std::optional<Rigid3> Bop19EstimatedPose(const BopCsvRow& row) {
+  if (row.estimate.pose.ok()) return row.estimate.pose.pose;
+  if (row.estimate.pose.defect == PoseDefect::kNotARotation && row.stored.rotation.allFinite() &&
+      row.stored.translation.allFinite()) {
+    return row.stored;
+  }
+  return std::nullopt;
+}
+
 std::vector<Bop19EstimateErrors> ComputeBop19Errors(const Bop19Inputs& inputs,
                                                     const std::vector<BopCsvRow>& rows,
                                                     int threads) {
@@ -177,6 +192,7 @@ std::vector<Bop19EstimateErrors> ComputeBop19Errors(const Bop19Inputs& inputs,
     e.est_id = job.est_id;
     e.score = row.estimate.score;
     e.csv_row = job.row;
+    const std::optional<Rigid3> pose = Bop19EstimatedPose(row);
     std::vector<std::vector<double>>& mssd = e.errors["mssd"];
     std::vector<std::vector<double>>& mspd = e.errors["mspd"];
     for (size_t k = 0; k < image.gt.size(); ++k) {
@@ -184,12 +200,12 @@ std::vector<Bop19EstimateErrors> ComputeBop19Errors(const Bop19Inputs& inputs,
       if (gt.class_index != obj_id) continue;
       e.gt_ids.push_back(static_cast<int>(k));
       e.gt_visib_fracts.push_back(gt.visible_fraction);
-      if (!row.estimate.pose.ok()) {
+      if (!pose) {
         mssd.push_back({kInf});
         mspd.push_back({kInf});
         continue;
       }
-      const Rigid3& est = row.estimate.pose.pose;
+      const Rigid3& est = *pose;
       // eval_calc_errors.py: spheres_overlap = ||t_e - t_g|| < diameter, else MSSD = inf.
       const double center_dist_mm =
           (est.translation - gt.cam_from_model.translation).norm() * kMmPerMetre;

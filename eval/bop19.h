@@ -91,9 +91,18 @@ struct Bop19Inputs {
 Bop19Inputs LoadBop19Inputs(const BopDataset& dataset, double image_width,
                             double max_sym_disc_step = 0.01);
 
+// The estimated pose of a CSV row that the BOP19 errors (MSSD, MSPD, VSD) use. bop_toolkit
+// (inout.load_bop_results, eval_calc_errors.py, pose_error.py) uses R and t as written, checking
+// nothing, so a matrix that is no rotation (non-orthonormal, reflected: Estimate::pose has
+// PoseDefect::kNotARotation, and ADD/ADD-S count it invalid) is used as stored (BopCsvRow::stored);
+// a valid one as Estimate::pose has it (evaluate --nearest-rotation applies). nullopt when a number
+// is not finite: bop_toolkit's errors are then NaN (or inf, the sphere test failing), which no
+// threshold accepts; posebench stores +inf (the same matches and scores). docs/metrics.md.
+std::optional<Rigid3> Bop19EstimatedPose(const BopCsvRow& row);
+
 // The estimates evaluated and their MSSD and MSPD errors (the errors of `extra` metrics are added
 // by their own code, e.g. VSD). Rows of images or objects that are not targets are not evaluated;
-// an invalid pose (Estimate::pose.defect) has +inf errors.
+// the pose is Bop19EstimatedPose's (+inf errors when it has none).
 std::vector<Bop19EstimateErrors> ComputeBop19Errors(const Bop19Inputs& inputs,
                                                     const std::vector<BopCsvRow>& rows,
                                                     int threads = 0);
@@ -127,6 +136,11 @@ Bop19Scores ScoreBop19(const Bop19Inputs& inputs, const std::vector<Bop19Estimat
 // inout.check_consistent_timings + eval_bop19_pose.py: the mean time per image, -1 when any row
 // has a negative time; InputError when two rows of an image differ by more than 1 ms.
 double Bop19TimePerImage(const std::vector<BopCsvRow>& rows, const std::string& source);
+
+// The row name of a BOP object in the BOP tables (`table`) and in `gate`: its YCB-Video class name
+// (BopDataset names obj_id k by the k-th ycbv class, so these are the summary rows' names), else
+// "obj_%06d".
+std::string Bop19ObjectName(int obj_id);
 
 // bop_toolkit dataset_params.py im_size[0] of the test split of the BOP19 core datasets (lm, lmo,
 // tless, tudl, icbin, itodd, hb, ycbv); nullopt for another name.

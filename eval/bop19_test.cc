@@ -58,9 +58,8 @@ BopRun Evaluate(const std::string& root, std::vector<BopCsvRow> rows) {
 // eval_calc_errors.py / eval_calc_scores.py / score.py run by tests/bop_reference on the same
 // dataset and CSV (tests/data/bop19/synth_reference.json): the same estimates evaluated, the same
 // errors (1e-9 relative), the same matches (true positives per threshold), recalls and ARs.
-TEST(Bop19, EqualToBopToolkitOnSyntheticDataset) {
-  const json ref = ReadJson(std::string(POSEBENCH_BOP19_DATA) + "/synth_reference.json");
-  const BopRun run = Evaluate(kSynth, ReadBopCsv(kSynth + "/est_synth-test.csv"));
+// bop_toolkit's "nan" errors (a non-finite R) are +inf here: no threshold accepts either.
+void ExpectEqualToReference(const json& ref, const BopRun& run) {
   ASSERT_EQ(run.rows.size(), ref["rows"].get<size_t>());
 
   std::map<std::tuple<int, int, int, int>, const Bop19EstimateErrors*> ours;
@@ -111,6 +110,37 @@ TEST(Bop19, EqualToBopToolkitOnSyntheticDataset) {
   EXPECT_FALSE(run.scores.average_recall.has_value());  // no VSD: no BOP AR
   EXPECT_NEAR(Bop19TimePerImage(run.rows, "csv"), ref["average_time_per_image"].get<double>(),
               1e-12);
+}
+
+TEST(Bop19, EqualToBopToolkitOnSyntheticDataset) {
+  const json ref = ReadJson(std::string(POSEBENCH_BOP19_DATA) + "/synth_reference.json");
+  ExpectEqualToReference(ref, Evaluate(kSynth, ReadBopCsv(kSynth + "/est_synth-test.csv")));
+}
+
+// Matrices that are no rotation (scaled, reflected, sheared; tests/bop_reference/
+// raw_rotation_reference.py): bop_toolkit uses R as written, so the BOP19 errors do too (ADD and
+// ADD-S still count such a row invalid); a NaN entry gives bop_toolkit NaN errors, +inf here.
+TEST(Bop19, MatricesThatAreNoRotationAsBopToolkitUsesThem) {
+  const json ref = ReadJson(std::string(POSEBENCH_BOP19_DATA) + "/raw_rotation_reference.json");
+  const std::vector<BopCsvRow> rows = ReadBopCsv(kSynth + "/est_rawrot_synth-test.csv");
+  int not_a_rotation = 0;
+  int non_finite = 0;
+  for (const BopCsvRow& row : rows) {
+    if (row.estimate.pose.defect == PoseDefect::kNotARotation) {
+      ++not_a_rotation;
+      ASSERT_TRUE(Bop19EstimatedPose(row).has_value());
+      EXPECT_EQ(Bop19EstimatedPose(row)->rotation, row.stored.rotation);
+    } else if (row.estimate.pose.defect == PoseDefect::kNonFinite) {
+      ++non_finite;
+      EXPECT_FALSE(Bop19EstimatedPose(row).has_value());
+    }
+  }
+  EXPECT_EQ(not_a_rotation, 56);  // 4 of every 6 rows (kinds 0-3 of the harness)
+  EXPECT_EQ(non_finite, 14);
+  const BopRun run = Evaluate(kSynth, rows);
+  ExpectEqualToReference(ref, run);
+  // The scaled rows (within 0.2 % of the ground truth) are matched at every threshold.
+  EXPECT_GT(run.scores.Find("mssd")->tp_counts.front(), 0);
 }
 
 // bop_toolkit's own test (scripts/create_pose_results_file_from_gt.py, eval_bop19_pose_test.py):

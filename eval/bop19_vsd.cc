@@ -72,14 +72,15 @@ void AddBop19VsdErrors(const BopDataset& dataset, const Bop19Inputs& inputs,
       params.diameter = inputs.objects.at(e.obj_id).diameter_mm;
       std::vector<std::vector<double>>& vsd = e.errors["vsd"];
       vsd.clear();
+      const std::optional<Rigid3> pose = Bop19EstimatedPose(row);
       for (const int gt_id : e.gt_ids) {
-        if (!row.estimate.pose.ok()) {
+        if (!pose) {
           vsd.push_back(std::vector<double>(taus.size(), inf));
           continue;
         }
         const GtInstance& gt = image.gt.at(static_cast<size_t>(gt_id));
-        vsd.push_back(calculator.Errors(mesh.vertices, mesh.faces, row.estimate.pose.pose,
-                                        gt.cam_from_model, test_view, image.intrinsics, params));
+        vsd.push_back(calculator.Errors(mesh.vertices, mesh.faces, *pose, gt.cam_from_model,
+                                        test_view, image.intrinsics, params));
       }
     }
   });

@@ -49,8 +49,11 @@ std::string MakeSynthBop(const std::string& name) {
 }
 
 // A BOP19 CSV of the ground-truth poses of every image, each translation moved by
-// `shift(instance) mm` along x and z.
-void WriteGtCsv(const std::string& bop, const std::string& csv, double shift_mm) {
+// `shift(instance) mm` along x and z. With `no_rotations`, every third R is scaled by 1.002 and
+// every third (the next) reflected, R diag(1, 1, -1): matrices that are no rotation, which
+// bop_toolkit renders as written (eval_calc_errors.py passes R to pose_error.vsd unchecked).
+void WriteGtCsv(const std::string& bop, const std::string& csv, double shift_mm,
+                bool no_rotations = false) {
   std::ofstream out(csv);
   out << "scene_id,im_id,obj_id,score,R,t,time\n";
   int k = 0;
@@ -63,6 +66,11 @@ void WriteGtCsv(const std::string& bop, const std::string& csv, double shift_mm)
         std::vector<double> t = inst["cam_t_m2c"].get<std::vector<double>>();
         t[0] += shift_mm * (k % 3);
         t[2] += shift_mm * ((k + 1) % 2);
+        if (no_rotations && k % 3 == 1) {
+          for (double& v : r) v *= 1.002;
+        } else if (no_rotations && k % 3 == 2) {
+          for (const int i : {2, 5, 8}) r[static_cast<size_t>(i)] = -r[static_cast<size_t>(i)];
+        }
         ++k;
         std::string rs, ts;
         for (const double v : r) rs += fmt::format("{}{}", rs.empty() ? "" : " ", v);
@@ -103,7 +111,7 @@ TEST(Bop19VsdE2e, PerturbedErrorsEqualVsdCalculator) {
   const std::string dir = MakeSynthBop("bop19_vsd_perturbed");
   const std::string bop = dir + "/synth/bop";
   const std::string csv = dir + "/moved_bop-test.csv";
-  WriteGtCsv(bop, csv, 6.0);
+  WriteGtCsv(bop, csv, 6.0, /*no_rotations=*/true);
   const CliResult r =
       RunPosebench({"evaluate", "--dataset", bop, "--method", "Moved=bop:" + csv, "--metrics",
                     "bop19", "--bop-image-width", "640", "--bop-vsd-delta", "15", "--allow-missing",
@@ -118,7 +126,9 @@ TEST(Bop19VsdE2e, PerturbedErrorsEqualVsdCalculator) {
                bop19["metrics"]["mspd"]["average_recall"].get<double>()) /
                   3.0,
               1e-15);
-  // Every error recomputed from the files, through VsdCalculator directly.
+  // Every error recomputed from the files, through VsdCalculator directly, with R as written
+  // (a third of the rows scaled, a third reflected: those have VSD errors, not +inf).
+  EXPECT_GT(ReadJson(dir + "/r.json")["methods"][0]["events"]["invalid_estimates"].get<int>(), 0);
   const nlohmann::json info = ReadJson(bop + "/models/models_info.json");
   std::vector<std::vector<std::string>> rows;
   {

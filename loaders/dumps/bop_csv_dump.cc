@@ -121,8 +121,9 @@ std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
     row.time_s = ParseFinite(fields[6], line, 6, source);
     Eigen::Matrix3d rotation;
     rotation << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
-    row.estimate.pose = Rigid3FromMatrix(rotation, Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm,
-                                         kRotationTolerance, rotations);
+    row.stored = Rigid3{rotation, Eigen::Vector3d(t[0], t[1], t[2]) * kMetresPerMm};
+    row.estimate.pose =
+        Rigid3FromMatrix(rotation, row.stored.translation, kRotationTolerance, rotations);
     row.estimate.origin = fmt::format("{} line {}", source, line);
     rows.push_back(std::move(row));
   }

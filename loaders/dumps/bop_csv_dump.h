@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "core/rigid3.h"
 #include "loaders/dumps/result_dump.h"
 
 namespace posebench {
@@ -19,12 +20,15 @@ struct BopCsvRow {
   FrameId id;         // {scene_id, im_id}
   Estimate estimate;  // class_index = obj_id; origin "<source> line N"
   double time_s = -1.0;
+  // R and t exactly as in the file (t in metres), whatever estimate.pose made of them: the BOP19
+  // errors use them raw, as bop_toolkit does (eval/bop19.h Bop19EstimatedPose).
+  Rigid3 stored;
 };
 
 // The header line is required. A rotation that is not one within kRotationTolerance
 // (non-orthonormal, det < 0, NaN) is kept as an invalid estimate (Estimate::pose.defect), not an
-// error; the others are used as stored (bop_toolkit's convention) or, with
-// RotationMode::kNearestRotation, replaced by the nearest rotation. Anything else malformed
+// error (`stored` keeps the numbers); the others are used as stored (bop_toolkit's convention) or,
+// with RotationMode::kNearestRotation, replaced by the nearest rotation. Anything else malformed
 // throws InputError naming `source`, the line and the column, and what was expected.
 std::vector<BopCsvRow> ReadBopCsv(std::istream& in, const std::string& source,
                                   RotationMode rotations = RotationMode::kAsStored);

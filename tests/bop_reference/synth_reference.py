@@ -292,7 +292,8 @@ def score_dataset(bt, root, csv_path, obj_ids, im_width):
                         "scene_id": scene_id, "im_id": e["im_id"], "obj_id": e["obj_id"],
                         "est_id": e["est_id"], "score": e["score"], "mssd": {}, "mspd": {}})
                 entry = [x for x in result["estimates"] if x["scene_id"] == scene_id][i]
-                entry[error_type] = {str(k): (v[0] if math.isfinite(v[0]) else "inf")
+                entry[error_type] = {str(k): (v[0] if math.isfinite(v[0]) else
+                                              "nan" if math.isnan(v[0]) else "inf")
                                      for k, v in e["errors"].items()}
     result["rows"] = len(ests)
     return result
