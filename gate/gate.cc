@@ -9,17 +9,17 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "gate/gate_checks.h"
 #include "gate/gate_conventions.h"
 #include "gate/gate_significance.h"
 
 namespace posebench {
 namespace {
 
+using gate_internal::DropCheck;
+using gate_internal::ExactCheck;
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// A drop passes when drop <= limit * (1 + kRelativeSlack): share limits are compared after the
-// fraction -> percent conversion, whose last-bit rounding must not fail a drop exactly at the
-// limit. A zero limit stays exact (any drop fails).
-constexpr double kRelativeSlack = 1e-9;
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
@@ -137,7 +137,11 @@ class GateRunner {
     const MethodResult& cur = FindMethod(current_, result_.current_source, name);
     const std::vector<std::string> objects =
         options_.objects.empty() ? ObjectNames(base.summary) : options_.objects;
-    for (const std::string& object : objects) {
+    // Only BOP19 ARs gated: the summary rows are not read.
+    const bool summary_gated =
+        options_.exact || std::any_of(options_.metrics.begin(), options_.metrics.end(),
+                                      [](GateMetric m) { return !m.IsBop(); });
+    for (const std::string& object : summary_gated ? objects : std::vector<std::string>{}) {
       checked_objects_.insert(object);
       const SummaryRow& b =
           FindRow(base, result_.baseline_source, object, "it is named by the objects to gate");
@@ -149,14 +153,19 @@ class GateRunner {
       }
       if (b.n != c.n) CountChanged(name, object, b.n, c.n);
       const PairedRowComparison* paired = options_.Paired() ? Paired(base, cur, object) : nullptr;
-      for (SummaryMetric metric : options_.metrics) CheckDrop(name, object, b, c, metric, paired);
+      for (GateMetric metric : options_.metrics) {
+        if (!metric.IsBop()) CheckDrop(name, object, b, c, metric.summary(), paired);
+      }
     }
     if (options_.exact) {
       if (options_.objects.empty()) ExtraRowsFail(base, cur);
       CompareExactMethodTotals(base, cur);
-    } else {
+    } else if (summary_gated) {
       ReportExtraRows(base, cur, objects);
     }
+    gate_internal::AddBop19MethodChecks(base, cur, options_, result_.baseline_source,
+                                        result_.current_source, checked_objects_, result_,
+                                        bop_untested_);
   }
 
   void CountChanged(const std::string& method, const std::string& object, int64_t b, int64_t c) {
@@ -238,62 +247,17 @@ class GateRunner {
  private:
   void CheckDrop(const std::string& method, const std::string& object, const SummaryRow& b,
                  const SummaryRow& c, SummaryMetric metric, const PairedRowComparison* paired) {
-    const double scale = GateUnitsScale(metric);
-    const double b_stored =
-        Finite(StoredMetricValue(b, metric), result_.baseline_source, method, object, metric);
-    const double c_stored =
-        Finite(StoredMetricValue(c, metric), result_.current_source, method, object, metric);
-    GateCheck check;
-    check.method = method;
-    check.object = object;
-    check.quantity = SummaryMetricName(metric);
-    check.unit = scale == 1.0 ? "points" : "percent";
-    check.kind = GateCheckKind::kDrop;
-    check.baseline = b_stored * scale;
-    check.current = c_stored * scale;
-    // Subtract in stored units so the sign is exact (a zero limit fails any drop at all).
-    check.delta = (c_stored - b_stored) * scale;
-    check.limit = options_.DropLimit(object, metric);
-    const double drop = -check.delta;
-    if (drop > check.limit * (1.0 + kRelativeSlack)) {
-      check.verdict = GateVerdict::kFail;
-      check.reason = fmt::format("dropped by {} > limit {}", Points(drop), Points(check.limit));
-    } else if (options_.warn_near_limit > 0.0 && check.limit > 0.0 && drop > 0.0 &&
-               drop >= options_.warn_near_limit * check.limit) {
-      check.verdict = GateVerdict::kWarn;
-      check.reason = fmt::format("dropped by {}, at least {:g}% of limit {}", Points(drop),
-                                 100.0 * options_.warn_near_limit, Points(check.limit));
-    } else if (options_.warn_improvement > 0.0 && check.delta > options_.warn_improvement) {
-      check.verdict = GateVerdict::kWarn;
-      check.reason = fmt::format("improved by {} > {}: consider updating the baseline",
-                                 Points(check.delta), Points(options_.warn_improvement));
-    }
-    if (paired != nullptr) ApplyPaired(*paired, metric, scale, check);
+    GateCheck check = DropCheck(
+        options_, method, object, metric,
+        Finite(StoredMetricValue(b, metric), result_.baseline_source, method, object, metric),
+        Finite(StoredMetricValue(c, metric), result_.current_source, method, object, metric));
+    if (paired != nullptr) ApplyPaired(*paired, metric, GateUnitsScale(metric), check);
     result_.checks.push_back(std::move(check));
   }
 
-  // Exact mode: one check per number; any difference (up or down) of the stored values fails.
-  // `scale` converts stored values to the gate units shown.
   void AddExact(const std::string& method, const std::string& object, const std::string& quantity,
                 const std::string& unit, double b, double c, double scale = 1.0) {
-    GateCheck check;
-    check.method = method;
-    check.object = object;
-    check.quantity = quantity;
-    check.unit = unit;
-    check.kind = GateCheckKind::kExact;
-    check.baseline = b * scale;
-    check.current = c * scale;
-    check.delta = (c - b) * scale;
-    check.limit = 0.0;
-    // NaN (absent) never equals anything.
-    if (!(b == c)) {
-      check.verdict = GateVerdict::kFail;
-      check.reason = std::isnan(b)   ? "not in the baseline"
-                     : std::isnan(c) ? "not in the current file"
-                                     : "differs (exact mode: zero tolerance)";
-    }
-    result_.checks.push_back(std::move(check));
+    result_.checks.push_back(ExactCheck(method, object, quantity, unit, b, c, scale));
   }
 
   void CompareExactRow(const std::string& method, const std::string& object, const SummaryRow& b,
@@ -303,9 +267,8 @@ class GateRunner {
     AddExact(method, object, "misses", "count", d(b.misses), d(c.misses));
     AddExact(method, object, "invalid", "count", d(b.invalid), d(c.invalid));
     for (SummaryMetric metric : GateMetrics()) {
-      const double scale = GateUnitsScale(metric);
-      AddExact(method, object, SummaryMetricName(metric), scale == 1.0 ? "points" : "percent",
-               StoredMetricValue(b, metric), StoredMetricValue(c, metric), scale);
+      AddExact(method, object, SummaryMetricName(metric), GateUnitName(metric),
+               StoredMetricValue(b, metric), StoredMetricValue(c, metric), GateUnitsScale(metric));
     }
   }
 
@@ -379,32 +342,26 @@ class GateRunner {
         floor.method.empty() ? methods : std::vector<std::string>{floor.method};
     for (const std::string& name : floor_methods) {
       const MethodResult& cur = FindMethod(current_, result_.current_source, name);
+      const MethodResult* base = baseline_.FindMethod(name);
+      if (floor.metric.IsBop()) {
+        result_.checks.push_back(
+            gate_internal::Bop19FloorCheck(base, cur, floor, result_.current_source));
+        continue;
+      }
+      const SummaryMetric metric = floor.metric.summary();
       const SummaryRow& c = FindRow(cur, result_.current_source, floor.object, "a floor names it");
-      const double scale = GateUnitsScale(floor.metric);
-      GateCheck check;
-      check.method = name;
-      check.object = floor.object;
-      check.quantity = SummaryMetricName(floor.metric);
-      check.unit = scale == 1.0 ? "points" : "percent";
-      check.kind = GateCheckKind::kFloor;
-      check.current = Finite(StoredMetricValue(c, floor.metric), result_.current_source, name,
-                             floor.object, floor.metric) *
-                      scale;
-      check.baseline = kNaN;
-      if (const MethodResult* base = baseline_.FindMethod(name); base != nullptr) {
+      const double scale = GateUnitsScale(metric);
+      double baseline = kNaN;
+      if (base != nullptr) {
         const auto it = base->summary.rows.find(floor.object);
-        if (it != base->summary.rows.end()) {
-          check.baseline = StoredMetricValue(it->second, floor.metric) * scale;
-        }
+        if (it != base->summary.rows.end())
+          baseline = StoredMetricValue(it->second, metric) * scale;
       }
-      check.delta = check.current - check.baseline;
-      check.limit = floor.min;
-      if (!(check.current >= floor.min)) {
-        check.verdict = GateVerdict::kFail;
-        check.reason =
-            fmt::format("below the floor: {} < {}", Points(check.current), Points(floor.min));
-      }
-      result_.checks.push_back(std::move(check));
+      result_.checks.push_back(gate_internal::FloorCheck(
+          name, floor.object, metric, baseline,
+          Finite(StoredMetricValue(c, metric), result_.current_source, name, floor.object, metric) *
+              scale,
+          floor.min));
     }
   }
 
@@ -417,6 +374,10 @@ class GateRunner {
   std::vector<PairedRowComparison> paired_rows_;
   BootstrapOptions paired_settings_;
   int too_few_rows_ = 0;
+  int bop_untested_ = 0;  // BOP19 drop checks under Paired(): no paired test exists for them
+
+ public:
+  int bop_untested() const { return bop_untested_; }
 };
 
 }  // namespace
@@ -482,9 +443,11 @@ GateResult RunGate(const ResultsFile& baseline, const ResultsFile& current,
   GateRunner runner(baseline, current, options, &result);
   runner.Run();
   runner.ApplySignificance();
-  if (options.bop_max_drop) {
-    AddBop19GateChecks(baseline, current, methods, *options.bop_max_drop, baseline_source,
-                       current_source, result);
+  if (runner.bop_untested() > 0) {
+    result.notes.push_back(fmt::format(
+        "{} BOP19 checks have no significance test (the bop19 record holds no per-instance "
+        "intervals): their drops are judged by the limit alone",
+        runner.bop_untested()));
   }
   return result;
 }

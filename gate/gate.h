@@ -66,15 +66,9 @@ struct GateResult {
 // source name) for unusable input: an unknown results schema (not /2 or /1), a method or object
 // to check that the baseline or the current file lacks, a floor on a missing method or object,
 // a non-finite value, a changed instance count n (unless options.allow_count_change or exact).
+// BOP19 ARs (GateOptions::metrics, bop_max_drop) are checked per method after its summary rows,
+// by the same rules (gate/gate_checks.h AddBop19MethodChecks says what is unusable there).
 // Throws UsageError when options fail GateOptions::Check.
-// The BOP19 checks of RunGate (gate/gate_bop19.cc): per method, each AR of the baseline's bop19
-// record against the current one's, in points (AR x100). InputError naming the file when a
-// checked method has no bop19 record, or the current one lacks a metric the baseline has.
-void AddBop19GateChecks(const ResultsFile& baseline, const ResultsFile& current,
-                        const std::vector<std::string>& methods, double max_drop,
-                        const std::string& baseline_source, const std::string& current_source,
-                        GateResult& result);
-
 GateResult RunGate(const ResultsFile& baseline, const ResultsFile& current,
                    const GateOptions& options, const std::string& baseline_source = "baseline",
                    const std::string& current_source = "current");

@@ -1,6 +1,7 @@
 #include "gate/gate_config.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -29,27 +30,21 @@ double NonNegative(const JsonFieldReader& r, const json& v, const std::string& p
   return v.get<double>();
 }
 
-// The one parse of metric names (eval/summary.h: canonical names and the older spellings add,
-// adds, ad-s, ...), then the gate's subset.
-std::optional<SummaryMetric> ParseGateMetric(std::string_view name) {
-  const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
-  if (!metric || !IsGateMetric(*metric)) return std::nullopt;
-  return metric;
-}
-
-// "add_auc, adds_auc, add_or_adds_auc, add_lt_2cm or adds_lt_2cm".
+// "add_auc, adds_auc, add_or_adds_auc, add_lt_2cm, adds_lt_2cm or one of the BOP19 ARs ar,
+// ar_vsd, ar_mssd, ar_mspd".
 std::string GateMetricNames() {
   std::string names;
-  const std::vector<SummaryMetric>& gated = GateMetrics();
-  for (size_t i = 0; i < gated.size(); ++i) {
-    names += (i == 0 ? "" : i + 1 == gated.size() ? " or " : ", ");
-    names += SummaryMetricName(gated[i]);
+  for (SummaryMetric m : GateMetrics()) names += std::string(SummaryMetricName(m)) + ", ";
+  names += "or a BOP19 AR: ";
+  const std::vector<BopArMetric>& bop = AllBopArMetrics();
+  for (size_t i = 0; i < bop.size(); ++i) {
+    names += (i == 0 ? "" : ", ") + std::string(BopArMetricName(bop[i]));
   }
   return names;
 }
 
-SummaryMetric Metric(const JsonFieldReader& r, const std::string& name, const std::string& path) {
-  const std::optional<SummaryMetric> m = ParseGateMetric(name);
+GateMetric Metric(const JsonFieldReader& r, const std::string& name, const std::string& path) {
+  const std::optional<GateMetric> m = ParseGateMetric(name);
   if (!m) r.Fail(path, fmt::format("unknown metric '{}' (expected {})", name, GateMetricNames()));
   return *m;
 }
@@ -59,6 +54,69 @@ std::string FormatLimit(const char* field, double v) {
 }
 
 }  // namespace
+
+const char* BopArMetricName(BopArMetric metric) {
+  switch (metric) {
+    case BopArMetric::kAr:
+      return "ar";
+    case BopArMetric::kArVsd:
+      return "ar_vsd";
+    case BopArMetric::kArMssd:
+      return "ar_mssd";
+    case BopArMetric::kArMspd:
+      return "ar_mspd";
+  }
+  return "?";
+}
+
+const char* Bop19ScoreName(BopArMetric metric) {
+  switch (metric) {
+    case BopArMetric::kAr:
+      return nullptr;
+    case BopArMetric::kArVsd:
+      return "vsd";
+    case BopArMetric::kArMssd:
+      return "mssd";
+    case BopArMetric::kArMspd:
+      return "mspd";
+  }
+  return nullptr;
+}
+
+const std::vector<BopArMetric>& AllBopArMetrics() {
+  static const std::vector<BopArMetric> all = {BopArMetric::kAr, BopArMetric::kArVsd,
+                                               BopArMetric::kArMssd, BopArMetric::kArMspd};
+  return all;
+}
+
+SummaryMetric GateMetric::summary() const {
+  POSEBENCH_CHECK_MSG(!is_bop_, BopArMetricName(bop_));
+  return summary_;
+}
+
+BopArMetric GateMetric::bop() const {
+  POSEBENCH_CHECK_MSG(is_bop_, SummaryMetricName(summary_));
+  return bop_;
+}
+
+std::string GateMetricName(GateMetric metric) {
+  return metric.IsBop() ? BopArMetricName(metric.bop()) : SummaryMetricName(metric.summary());
+}
+
+// The one parse of summary metric names (eval/summary.h: canonical names and the older
+// spellings add, adds, ad-s, ...), then the gate's subset; or a BOP19 AR.
+std::optional<GateMetric> ParseGateMetric(std::string_view name) {
+  std::string key;
+  for (const char ch : name) {
+    key += ch == '-' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  }
+  for (BopArMetric m : AllBopArMetrics()) {
+    if (key == BopArMetricName(m)) return GateMetric(m);
+  }
+  const std::optional<SummaryMetric> metric = ParseSummaryMetric(name);
+  if (!metric || !IsGateMetric(*metric)) return std::nullopt;
+  return GateMetric(*metric);
+}
 
 const std::vector<SummaryMetric>& GateMetrics() {
   static const std::vector<SummaryMetric> gated = [] {
@@ -85,16 +143,25 @@ bool IsGateMetric(SummaryMetric metric) {
   return false;
 }
 
+bool IsGateMetric(GateMetric metric) { return metric.IsBop() || IsGateMetric(metric.summary()); }
+
 double StoredMetricValue(const SummaryRow& row, SummaryMetric metric) {
   POSEBENCH_CHECK_MSG(IsGateMetric(metric), SummaryMetricName(metric));
   return *SummaryMetricValue(row, metric);
 }
 
-bool DependsOnSymmetricSet(SummaryMetric metric) {
-  return metric == SummaryMetric::kAddOrAddsAuc || metric == SummaryMetric::kAddOrAddsLt01d;
+bool DependsOnSymmetricSet(GateMetric metric) {
+  return !metric.IsBop() && (metric.summary() == SummaryMetric::kAddOrAddsAuc ||
+                             metric.summary() == SummaryMetric::kAddOrAddsLt01d);
 }
 
-double GateUnitsScale(SummaryMetric metric) { return IsAucMetric(metric) ? 1.0 : 100.0; }
+double GateUnitsScale(GateMetric metric) {
+  return !metric.IsBop() && IsAucMetric(metric.summary()) ? 1.0 : 100.0;
+}
+
+const char* GateUnitName(GateMetric metric) {
+  return !metric.IsBop() && !IsAucMetric(metric.summary()) ? "percent" : "points";
+}
 
 bool GateOptions::Check(std::string* error) const {
   auto fail = [error](const std::string& message) {
@@ -102,15 +169,18 @@ bool GateOptions::Check(std::string* error) const {
     return false;
   };
   if (!exact && metrics.empty()) return fail("metrics: expected at least one metric, got none");
-  if (bop_max_drop && !(std::isfinite(*bop_max_drop) && *bop_max_drop >= 0.0)) {
-    return fail(fmt::format("bop_max_drop = {}: expected a finite number >= 0", *bop_max_drop));
+  if (bop_max_drop && !IsNonNegative(*bop_max_drop)) {
+    return fail(FormatLimit("bop_max_drop", *bop_max_drop));
+  }
+  if (bop_per_object_max_drop && !IsNonNegative(*bop_per_object_max_drop)) {
+    return fail(FormatLimit("bop_per_object_max_drop", *bop_per_object_max_drop));
   }
   // The summary metrics a results file may lack (add_or_adds_lt_01d) are not gated.
-  const auto not_gated = [&fail](const std::string& field, SummaryMetric metric) {
-    return fail(fmt::format("{} = {}: expected a gate metric ({})", field,
-                            SummaryMetricName(metric), GateMetricNames()));
+  const auto not_gated = [&fail](const std::string& field, GateMetric metric) {
+    return fail(fmt::format("{} = {}: expected a gate metric ({})", field, GateMetricName(metric),
+                            GateMetricNames()));
   };
-  for (SummaryMetric m : metrics) {
+  for (GateMetric m : metrics) {
     if (!IsGateMetric(m)) return not_gated("metrics", m);
   }
   for (const auto& [metric, limits] : metric_limits) {
@@ -138,7 +208,7 @@ bool GateOptions::Check(std::string* error) const {
     return fail(FormatLimit("per_object_max_drop", per_object_max_drop));
   }
   for (const auto& [metric, limits] : metric_limits) {
-    const std::string name = SummaryMetricName(metric);
+    const std::string name = GateMetricName(metric);
     if (limits.max_drop && !IsNonNegative(*limits.max_drop)) {
       return fail(FormatLimit(("metric_limits." + name + ".max_drop").c_str(), *limits.max_drop));
     }
@@ -154,8 +224,7 @@ bool GateOptions::Check(std::string* error) const {
     for (const auto& [metric, v] : limits.metric_max_drop) {
       if (!IsNonNegative(v)) {
         return fail(FormatLimit(
-            ("object_limits." + object + ".metric_max_drop." + SummaryMetricName(metric)).c_str(),
-            v));
+            ("object_limits." + object + ".metric_max_drop." + GateMetricName(metric)).c_str(), v));
       }
     }
   }
@@ -187,7 +256,7 @@ bool GateOptions::Check(std::string* error) const {
   return true;
 }
 
-double GateOptions::DropLimit(const std::string& object, SummaryMetric metric) const {
+double GateOptions::DropLimit(const std::string& object, GateMetric metric) const {
   const auto o = object_limits.find(object);
   if (o != object_limits.end()) {
     const auto m = o->second.metric_max_drop.find(metric);
@@ -200,6 +269,10 @@ double GateOptions::DropLimit(const std::string& object, SummaryMetric metric) c
     const std::optional<double>& v = all ? ml->second.max_drop : ml->second.per_object_max_drop;
     if (v) return *v;
   }
+  if (metric.IsBop()) {
+    const std::optional<double>& v = all ? bop_max_drop : bop_per_object_max_drop;
+    if (v) return *v;
+  }
   return all ? max_drop : per_object_max_drop;
 }
 
@@ -208,10 +281,26 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
   const JsonFieldReader r(source);
   if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
   r.OnlyFields(root, "",
-               {"schema", "comment", "metrics", "methods", "objects", "max_drop",
-                "per_object_max_drop", "metric_limits", "object_limits", "floors",
-                "warn_improvement", "warn_near_limit", "exact", "allow_count_change",
-                "allow_symmetric_change", "require_significance", "min_detectable", "correction"});
+               {"schema",
+                "comment",
+                "metrics",
+                "methods",
+                "objects",
+                "max_drop",
+                "per_object_max_drop",
+                "bop_max_drop",
+                "bop_per_object_max_drop",
+                "metric_limits",
+                "object_limits",
+                "floors",
+                "warn_improvement",
+                "warn_near_limit",
+                "exact",
+                "allow_count_change",
+                "allow_symmetric_change",
+                "require_significance",
+                "min_detectable",
+                "correction"});
   if (const auto schema = r.OptionalString(root, "", "schema")) {
     if (*schema != kConfigSchema) {
       r.Fail("schema", fmt::format("expected '{}', got '{}'", kConfigSchema, *schema));
@@ -233,11 +322,17 @@ GateOptions ReadGateConfig(std::istream& in, const std::string& source, GateOpti
   if (const json* v = r.Find(root, "", "per_object_max_drop")) {
     options.per_object_max_drop = NonNegative(r, *v, "per_object_max_drop");
   }
+  if (const json* v = r.Find(root, "", "bop_max_drop")) {
+    options.bop_max_drop = NonNegative(r, *v, "bop_max_drop");
+  }
+  if (const json* v = r.Find(root, "", "bop_per_object_max_drop")) {
+    options.bop_per_object_max_drop = NonNegative(r, *v, "bop_per_object_max_drop");
+  }
   if (const json* ml = r.Find(root, "", "metric_limits")) {
     if (!ml->is_object()) r.Expected("metric_limits", "an object keyed by metric name", *ml);
     for (const auto& [name, value] : ml->items()) {
       const std::string path = "metric_limits." + name;
-      const SummaryMetric metric = Metric(r, name, path);
+      const GateMetric metric = Metric(r, name, path);
       r.OnlyFields(value, path, {"max_drop", "per_object_max_drop"});
       MetricLimits& limits = options.metric_limits[metric];
       if (const json* v = r.Find(value, path, "max_drop")) {
@@ -344,7 +439,7 @@ GateFloor ParseFloorSpec(const std::string& spec) {
     lhs = lhs.substr(colon + 1);
     if (floor.object.empty()) throw UsageError(syntax);
   }
-  const std::optional<SummaryMetric> metric = ParseGateMetric(lhs);
+  const std::optional<GateMetric> metric = ParseGateMetric(lhs);
   if (!metric) throw UsageError(syntax + fmt::format(" (unknown metric '{}')", lhs));
   floor.metric = *metric;
   size_t used = 0;
@@ -357,18 +452,19 @@ GateFloor ParseFloorSpec(const std::string& spec) {
   return floor;
 }
 
-std::vector<SummaryMetric> ParseGateMetricList(const std::vector<std::string>& names,
-                                               const std::string& what) {
-  std::vector<SummaryMetric> out;
+std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
+                                            const std::string& what) {
+  std::vector<GateMetric> out;
   for (const std::string& name : names) {
     if (name == "all") {
       out.insert(out.end(), GateMetrics().begin(), GateMetrics().end());
       continue;
     }
-    const std::optional<SummaryMetric> m = ParseGateMetric(name);
+    const std::optional<GateMetric> m = ParseGateMetric(name);
     if (!m) {
       std::vector<std::string> choices;
       for (SummaryMetric g : GateMetrics()) choices.emplace_back(SummaryMetricName(g));
+      for (BopArMetric g : AllBopArMetrics()) choices.emplace_back(BopArMetricName(g));
       choices.emplace_back("all");
       throw UsageError(what + ": " + UnknownChoiceMessage("metric", name, choices) +
                        " (older spellings add, adds, ad-s work; docs/metrics.md)");
@@ -385,6 +481,8 @@ GateOptions ApplyGateOverrides(GateOptions options, const GateOverrides& o) {
   if (o.objects) options.objects = *o.objects;
   if (o.max_drop) options.max_drop = *o.max_drop;
   if (o.per_object_max_drop) options.per_object_max_drop = *o.per_object_max_drop;
+  if (o.bop_max_drop) options.bop_max_drop = *o.bop_max_drop;
+  if (o.bop_per_object_max_drop) options.bop_per_object_max_drop = *o.bop_per_object_max_drop;
   if (o.warn_improvement) options.warn_improvement = *o.warn_improvement;
   if (o.warn_near_limit) options.warn_near_limit = *o.warn_near_limit;
   for (const std::string& spec : o.floors) options.floors.push_back(ParseFloorSpec(spec));

@@ -8,25 +8,61 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "eval/summary.h"
 
 namespace posebench {
 
-// The metrics a gate checks are the summary metrics (SummaryMetric, eval/summary.h: one enum,
-// one name table, one parse) that every results file stores: add_auc, adds_auc, add_or_adds_auc,
-// add_lt_2cm, adds_lt_2cm; not add_or_adds_lt_01d, unknown without the objects' diameters.
-// In a fixed order (the order of the exact mode and of `--metric all`).
+// The BOP19 Average Recalls of a results file (evaluate --metrics bop19, eval/results.h
+// Bop19Record), gated like the summary metrics, in points (AR x100): the BOP AR "ar" (mean of the
+// three), "ar_vsd", "ar_mssd", "ar_mspd". Per object: the object's AR of each metric (the BOP
+// table's per-object rows), and "ar" = the mean of the object's three.
+enum class BopArMetric { kAr, kArVsd, kArMssd, kArMspd };
+const char* BopArMetricName(BopArMetric metric);  // "ar", "ar_vsd", "ar_mssd", "ar_mspd"
+// The bop19 record's metric name ("vsd", "mssd", "mspd"); nullptr for kAr.
+const char* Bop19ScoreName(BopArMetric metric);
+const std::vector<BopArMetric>& AllBopArMetrics();  // ar, ar_vsd, ar_mssd, ar_mspd
+
+// What a gate checks: a summary metric (SummaryMetric, eval/summary.h: one enum, one name table,
+// one parse) or a BOP19 AR. Converts implicitly from either.
+class GateMetric {
+ public:
+  GateMetric(SummaryMetric metric) : summary_(metric) {}  // NOLINT(google-explicit-constructor)
+  GateMetric(BopArMetric metric)                          // NOLINT(google-explicit-constructor)
+      : is_bop_(true), bop_(metric) {}
+  bool IsBop() const { return is_bop_; }
+  SummaryMetric summary() const;  // only when !IsBop()
+  BopArMetric bop() const;        // only when IsBop()
+  friend bool operator==(const GateMetric&, const GateMetric&) = default;
+  friend auto operator<=>(const GateMetric&, const GateMetric&) = default;
+
+ private:
+  bool is_bop_ = false;
+  SummaryMetric summary_ = SummaryMetric::kAddsAuc;
+  BopArMetric bop_ = BopArMetric::kAr;
+};
+std::string GateMetricName(GateMetric metric);
+// The names of --metric, config files and floors: the summary metrics' (and their older
+// spellings), or ar, ar_vsd, ar_mssd, ar_mspd (case-insensitive); nullopt for another name.
+std::optional<GateMetric> ParseGateMetric(std::string_view name);
+
+// The summary metrics a gate checks are those every results file stores: add_auc, adds_auc,
+// add_or_adds_auc, add_lt_2cm, adds_lt_2cm; not add_or_adds_lt_01d, unknown without the objects'
+// diameters. In a fixed order (the order of the exact mode and of `--metric all`).
 const std::vector<SummaryMetric>& GateMetrics();
 bool IsGateMetric(SummaryMetric metric);
+bool IsGateMetric(GateMetric metric);  // every BOP19 AR is one
 // The value of a gate metric as stored in the results file (AUC x100, share as a fraction).
 double StoredMetricValue(const SummaryRow& row, SummaryMetric metric);
 // Whether the metric depends on the symmetric set (the ADD(-S) metrics): such metrics cannot be
-// gated under allow_symmetric_change.
-bool DependsOnSymmetricSet(SummaryMetric metric);
-// Factor from stored units to gate units: 1 for AUCs, 100 for shares.
-double GateUnitsScale(SummaryMetric metric);
+// gated under allow_symmetric_change. The BOP19 ARs do not (models_info.json symmetries).
+bool DependsOnSymmetricSet(GateMetric metric);
+// Factor from stored units to gate units: 1 for AUCs, 100 for shares and BOP19 ARs.
+double GateUnitsScale(GateMetric metric);
+// "points" (AUCs, BOP19 ARs) or "percent" (shares).
+const char* GateUnitName(GateMetric metric);
 
 // Overrides of the drop limits for one metric.
 struct MetricLimits {
@@ -36,26 +72,28 @@ struct MetricLimits {
 
 // Overrides of the drop limit for one object row (any object name, "ALL" included).
 struct ObjectLimits {
-  std::optional<double> max_drop;                   // every metric of this object
-  std::map<SummaryMetric, double> metric_max_drop;  // one metric of this object (wins)
+  std::optional<double> max_drop;                // every metric of this object
+  std::map<GateMetric, double> metric_max_drop;  // one metric of this object (wins)
 };
 
 // An absolute floor: current value >= min, whatever the baseline says.
 struct GateFloor {
   std::string method;  // empty: every checked method
   std::string object = kAllObjects;
-  SummaryMetric metric = SummaryMetric::kAddsAuc;
+  GateMetric metric = SummaryMetric::kAddsAuc;
   double min = 0.0;  // gate units
 };
 
 struct GateOptions {
-  std::vector<SummaryMetric> metrics = {SummaryMetric::kAddsAuc, SummaryMetric::kAddAuc,
-                                        SummaryMetric::kAddOrAddsAuc};
+  // Summary metrics and BOP19 ARs, in check order; a BOP19 AR named here must be in the
+  // baseline's bop19 record (else unusable input).
+  std::vector<GateMetric> metrics = {SummaryMetric::kAddsAuc, SummaryMetric::kAddAuc,
+                                     SummaryMetric::kAddOrAddsAuc};
   std::vector<std::string> methods;  // empty: every method of the baseline
   std::vector<std::string> objects;  // empty: every object row of the baseline (ALL included)
   double max_drop = 0.5;             // allowed drop of the ALL row
   double per_object_max_drop = 2.0;  // allowed drop of each other object row
-  std::map<SummaryMetric, MetricLimits> metric_limits;
+  std::map<GateMetric, MetricLimits> metric_limits;
   std::map<std::string, ObjectLimits> object_limits;
   std::vector<GateFloor> floors;
   // Warnings (never a failure): an improvement above this many points suggests the baseline is
@@ -86,10 +124,11 @@ struct GateOptions {
   // with a paired interval): a drop is significant when its adjusted p-value is below
   // 1 - confidence (docs/statistics.md). Holm-Bonferroni by default.
   PCorrection correction = PCorrection::kHolm;
-  // gate --bop-max-drop: also the BOP19 Average Recalls (evaluate --metrics bop19) of every
-  // checked method, AR_VSD / AR_MSSD / AR_MSPD and the BOP AR where the baseline has them, in
-  // points (AR x100); each may drop by at most this much. Unset: not checked.
+  // The BOP19 ARs: bop_max_drop, when set, also gates every BOP19 AR the baseline's record has
+  // (as if named in `metrics`) and is their allowed drop on the ALL row; bop_per_object_max_drop
+  // their allowed drop on the object rows. Each unset: max_drop / per_object_max_drop.
   std::optional<double> bop_max_drop;
+  std::optional<double> bop_per_object_max_drop;
   bool Paired() const { return require_significance || min_detectable; }
 
   // False with `error` naming the field, its value and the rule, e.g.
@@ -99,8 +138,9 @@ struct GateOptions {
   // The allowed drop (gate units) of `metric` on the `object` row. Most specific wins:
   // object_limits[object].metric_max_drop[metric], object_limits[object].max_drop,
   // metric_limits[metric].(max_drop for ALL | per_object_max_drop otherwise),
+  // for a BOP19 AR bop_max_drop (ALL) / bop_per_object_max_drop (other objects),
   // max_drop (ALL) / per_object_max_drop (other objects).
-  double DropLimit(const std::string& object, SummaryMetric metric) const;
+  double DropLimit(const std::string& object, GateMetric metric) const;
 };
 
 // Reads a gate config (JSON, docs/ci-gates.md) on top of `options`: keys present in the file
@@ -113,21 +153,23 @@ GateOptions ReadGateConfig(const std::string& path, GateOptions options = {});
 // every checked method). Throws UsageError explaining the syntax.
 GateFloor ParseFloorSpec(const std::string& spec);
 
-// Metric names as `--metric` and posebench.gate's `metrics` take them ("all" for every metric;
-// the older spellings add, adds, ad-s too). UsageError beginning with `what` ("--metric") for an
-// unknown name or an empty list.
-std::vector<SummaryMetric> ParseGateMetricList(const std::vector<std::string>& names,
-                                               const std::string& what);
+// Metric names as `--metric` and posebench.gate's `metrics` take them ("all" for every summary
+// metric; the older spellings add, adds, ad-s too; ar, ar_vsd, ar_mssd, ar_mspd for the BOP19
+// ARs). UsageError beginning with `what` ("--metric") for an unknown name or an empty list.
+std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
+                                            const std::string& what);
 
 // Settings given one at a time, over those of a config file (or the defaults): posebench gate's
 // flags and posebench.gate's keyword arguments. What is set replaces the config's value; floors
 // are added to the config's; a flag that is true switches its option on.
 struct GateOverrides {
-  std::optional<std::vector<SummaryMetric>> metrics;
+  std::optional<std::vector<GateMetric>> metrics;
   std::optional<std::vector<std::string>> methods;
   std::optional<std::vector<std::string>> objects;
   std::optional<double> max_drop;
   std::optional<double> per_object_max_drop;
+  std::optional<double> bop_max_drop;
+  std::optional<double> bop_per_object_max_drop;
   std::optional<double> warn_improvement;
   std::optional<double> warn_near_limit;
   std::vector<std::string> floors;  // ParseFloorSpec's syntax

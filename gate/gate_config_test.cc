@@ -37,13 +37,12 @@ TEST(GateConfig, MetricNamesRoundTrip) {
                                         SummaryMetric::kAddOrAddsAuc, SummaryMetric::kAddLt2cm,
                                         SummaryMetric::kAddsLt2cm}));
   for (SummaryMetric m : GateMetrics()) {
-    EXPECT_EQ(ParseGateMetricList({SummaryMetricName(m)}, "--metric"),
-              std::vector<SummaryMetric>{m});
+    EXPECT_EQ(ParseGateMetricList({SummaryMetricName(m)}, "--metric"), std::vector<GateMetric>{m});
   }
   // One parser for every command (eval/summary.h): the older spellings are accepted.
   EXPECT_EQ(ParseGateMetricList({"ADD-S", "ad-s", "adds"}, "--metric"),
-            (std::vector<SummaryMetric>{SummaryMetric::kAddsAuc, SummaryMetric::kAddOrAddsAuc,
-                                        SummaryMetric::kAddsAuc}));
+            (std::vector<GateMetric>{SummaryMetric::kAddsAuc, SummaryMetric::kAddOrAddsAuc,
+                                     SummaryMetric::kAddsAuc}));
   EXPECT_THROW(ParseGateMetricList({"addz"}, "--metric"), UsageError);
   EXPECT_FALSE(IsGateMetric(SummaryMetric::kAddOrAddsLt01d));  // not gated
   EXPECT_THROW(ParseGateMetricList({"add_or_adds_lt_01d"}, "--metric"), UsageError);
@@ -77,7 +76,7 @@ TEST(GateConfig, ReadsEveryKey) {
     "allow_count_change": true
   })");
   EXPECT_EQ(o.metrics,
-            (std::vector<SummaryMetric>{SummaryMetric::kAddsAuc, SummaryMetric::kAddsLt2cm}));
+            (std::vector<GateMetric>{SummaryMetric::kAddsAuc, SummaryMetric::kAddsLt2cm}));
   EXPECT_EQ(o.methods, std::vector<std::string>{"PoseCNN"});
   EXPECT_EQ(o.objects.size(), 2u);
   EXPECT_EQ(o.DropLimit(kAllObjects, SummaryMetric::kAddsAuc), 0.25);

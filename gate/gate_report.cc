@@ -133,7 +133,13 @@ void WriteGateText(const GateResult& result, std::ostream& out, bool verbose) {
   out << fmt::format("posebench gate: baseline {} vs current {}{}\n", result.baseline_source,
                      result.current_source, result.options.exact ? " (exact mode)" : "");
   if (!rows.empty()) {
-    out << "units: AUCs in points (x100), shares (*_lt_2cm) in percent, counts as integers\n";
+    const bool bop =
+        std::any_of(result.checks.begin(), result.checks.end(), [](const GateCheck& c) {
+          const std::optional<GateMetric> m = ParseGateMetric(c.quantity);
+          return m && m->IsBop();
+        });
+    out << "units: AUCs in points (x100), shares (*_lt_2cm) in percent, "
+        << (bop ? "BOP19 ARs in points (x100), " : "") << "counts as integers\n";
     print(header);
     for (const auto& row : rows) print(row);
   }
@@ -172,11 +178,16 @@ void WriteGateJson(const GateResult& result, std::ostream& out) {
   root["baseline"] = result.baseline_source;
   root["current"] = result.current_source;
   ordered_json metrics = ordered_json::array();
-  for (SummaryMetric m : o.metrics) metrics.push_back(SummaryMetricName(m));
+  for (GateMetric m : o.metrics) metrics.push_back(GateMetricName(m));
+  const auto optional = [](const std::optional<double>& v) {
+    return v ? ordered_json(*v) : ordered_json(nullptr);
+  };
   root["settings"] = ordered_json{{"exact", o.exact},
                                   {"metrics", metrics},
                                   {"max_drop", o.max_drop},
                                   {"per_object_max_drop", o.per_object_max_drop},
+                                  {"bop_max_drop", optional(o.bop_max_drop)},
+                                  {"bop_per_object_max_drop", optional(o.bop_per_object_max_drop)},
                                   {"warn_improvement", o.warn_improvement},
                                   {"warn_near_limit", o.warn_near_limit},
                                   {"allow_count_change", o.allow_count_change},

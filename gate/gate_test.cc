@@ -221,7 +221,7 @@ TEST(Gate, IdenticalFilesPassInEveryMode) {
   options.exact = false;
   options.max_drop = 0.0;
   options.per_object_max_drop = 0.0;
-  options.metrics = GateMetrics();
+  options.metrics.assign(GateMetrics().begin(), GateMetrics().end());
   EXPECT_TRUE(RunGate(Sample(), Sample(), options).Passed());
 }
 
@@ -393,7 +393,7 @@ TEST(Gate, RequireSignificanceCorrectsForEveryTestOfTheRun) {
   const ResultsFile base = WithInstances(Spread);
   const ResultsFile cur = WithInstances([](int f) { return Shifted(f) + 0.003; });
   GateOptions options;
-  options.metrics = GateMetrics();
+  options.metrics.assign(GateMetrics().begin(), GateMetrics().end());
   options.max_drop = 0.0;
   options.per_object_max_drop = 0.0;
   options.require_significance = true;

@@ -99,7 +99,16 @@ py::dict ComparePairedToPython(const py::object& results, const std::string& a,
   const auto [fb, mb] = FindPairedMethod(in, b, "b");
   std::optional<std::vector<SummaryMetric>> chosen;
   if (!metrics.is_none()) {
-    chosen = ParseGateMetricList(StringListArg(metrics, "metrics"), "metrics");
+    chosen.emplace();
+    for (const GateMetric m : ParseGateMetricList(StringListArg(metrics, "metrics"), "metrics")) {
+      if (m.IsBop()) {
+        throw InputError(fmt::format(
+            "metrics: {} is a BOP19 AR, which has no per-instance records to pair: expected "
+            "summary metrics (add_auc, adds_auc, add_or_adds_auc, add_lt_2cm, adds_lt_2cm)",
+            GateMetricName(m)));
+      }
+      chosen->push_back(m.summary());
+    }
   }
   SummaryOptions options = in.files[fa].options;
   if (!symmetric.is_none()) {

@@ -323,6 +323,7 @@ void BindResults(py::module_& m) {
       [](const py::object& baseline, const py::object& current, const py::object& config,
          const py::object& metrics, const py::object& methods, const py::object& objects,
          const py::object& max_drop, const py::object& per_object_max_drop,
+         const py::object& bop_max_drop, const py::object& bop_per_object_max_drop,
          const py::object& floors, bool exact, bool allow_count_change, bool allow_symmetric_change,
          bool require_significance, bool min_detectable, const py::object& warn_improvement,
          const py::object& warn_near_limit) {
@@ -335,6 +336,9 @@ void BindResults(py::module_& m) {
         o.objects = OptionalStrings(objects, "objects");
         o.max_drop = OptionalNumber(max_drop, "max_drop");
         o.per_object_max_drop = OptionalNumber(per_object_max_drop, "per_object_max_drop");
+        o.bop_max_drop = OptionalNumber(bop_max_drop, "bop_max_drop");
+        o.bop_per_object_max_drop =
+            OptionalNumber(bop_per_object_max_drop, "bop_per_object_max_drop");
         o.warn_improvement = OptionalNumber(warn_improvement, "warn_improvement");
         o.warn_near_limit = OptionalNumber(warn_near_limit, "warn_near_limit");
         o.floors = OptionalStrings(floors, "floors").value_or(Strings{});
@@ -370,14 +374,17 @@ void BindResults(py::module_& m) {
       py::arg("baseline"), py::arg("current"), py::kw_only(), py::arg("config") = py::none(),
       py::arg("metrics") = py::none(), py::arg("methods") = py::none(),
       py::arg("objects") = py::none(), py::arg("max_drop") = py::none(),
-      py::arg("per_object_max_drop") = py::none(), py::arg("floors") = py::none(),
+      py::arg("per_object_max_drop") = py::none(), py::arg("bop_max_drop") = py::none(),
+      py::arg("bop_per_object_max_drop") = py::none(), py::arg("floors") = py::none(),
       py::arg("exact") = false, py::arg("allow_count_change") = false,
       py::arg("allow_symmetric_change") = false, py::arg("require_significance") = false,
       py::arg("min_detectable") = false, py::arg("warn_improvement") = py::none(),
       py::arg("warn_near_limit") = py::none(),
       "posebench gate from Python (docs/ci-gates.md): baseline and current are results dicts "
       "or paths; config a gate config path or dict; the others as the CLI's flags (limits in "
-      "points). Returns the verdict (schema posebench.gate/1) plus 'passed' (bool) and "
+      "points; metrics may name the BOP19 ARs ar, ar_vsd, ar_mssd, ar_mspd; bop_max_drop and "
+      "bop_per_object_max_drop as --bop-max-drop and --bop-per-object-max-drop). Returns the "
+      "verdict (schema posebench.gate/1) plus 'passed' (bool) and "
       "'failing' (the failing checks).");
 }
 

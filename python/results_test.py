@@ -68,3 +68,59 @@ def test_unusable_results_raise_input_errors(cli_results, tmp_path):
         posebench.gate(cli, cli, max_drop=-1.0)
     with pytest.raises(posebench.InputError, match="metrics: unknown metric 'adds'x"):
         posebench.gate(cli, cli, metrics=["adds'x"])
+
+
+def _with_bop19(results, bowl_mssd=0.68):
+    """results with a bop19 record (evaluate --metrics bop19's) on every method."""
+    out = copy.deepcopy(results)
+
+    def metric(all_ar, bowl):
+        return {"average_recall": all_ar, "thresholds": [0.05], "settings": 1,
+                "recalls": [all_ar], "tp_counts": [3], "targets": 5,
+                "objects": {"1": {"average_recall": 0.7, "targets": 2},
+                            "13": {"average_recall": bowl, "targets": 3}}}
+
+    for m in out["methods"]:
+        m["bop19"] = {"image_width": 640.0, "max_sym_disc_step": 0.01, "images": 2,
+                      "average_recall": None, "time_per_image_s": -1.0,
+                      "metrics": {"mssd": metric(0.7, bowl_mssd), "mspd": metric(0.8, 0.8)},
+                      "estimates": []}
+    return out
+
+
+def test_gate_bop19_keywords_config_and_cli_agree(cli_results, tmp_path):
+    _, cli = cli_results
+    base, worse = _with_bop19(cli), _with_bop19(cli, bowl_mssd=0.65)  # 024_bowl AR_MSSD -3 points
+    base_path, worse_path = tmp_path / "bop_base.json", tmp_path / "bop_worse.json"
+    base_path.write_text(json.dumps(base))
+    worse_path.write_text(json.dumps(worse))
+    # bop_max_drop gates every AR of the baseline, on ALL and per object (024_bowl fails, limit 2).
+    verdict = posebench.gate(base, worse, metrics=["adds_auc"], bop_max_drop=1.0)
+    failing = {(c["object"], c["metric"]) for c in verdict["failing"]}
+    assert ("024_bowl", "ar_mssd") in failing and not verdict["passed"]
+    assert verdict["settings"]["bop_max_drop"] == 1.0
+    assert posebench.gate(base, worse, metrics=["adds_auc"], bop_max_drop=1.0,
+                          bop_per_object_max_drop=3.0)["passed"]
+    # The BOP19 ARs as metrics; config keys; keywords over the config, as flags over --config.
+    config = {"metrics": ["ar_mssd"], "bop_per_object_max_drop": 3.0}
+    assert posebench.gate(base, worse, config=config)["passed"]
+    ours = posebench.gate(str(base_path), str(worse_path), config=config,
+                          bop_per_object_max_drop=2.5)
+    assert not ours["passed"]
+    assert {(c["object"], c["metric"], c["limit"]) for c in ours["failing"]} == {
+        ("024_bowl", "ar_mssd", 2.5)}  # in every method of the file
+    config_path = tmp_path / "gate.json"
+    config_path.write_text(json.dumps(config))
+    cli_run = subprocess.run([posebench_bin(), "gate", "--baseline", str(base_path), "--current",
+                              str(worse_path), "--config", str(config_path),
+                              "--bop-per-object-max-drop", "2.5", "--json", "--quiet"],
+                             capture_output=True, text=True)
+    assert cli_run.returncode == 1, cli_run.stderr
+    assert {k: v for k, v in ours.items() if k not in ("passed", "failing")} == \
+        json.loads(cli_run.stdout)
+    assert not posebench.gate(base, worse, metrics=["adds_auc"],
+                              floors=["024_bowl:ar_mssd>=66"])["passed"]
+    with pytest.raises(posebench.InputError, match="bop_max_drop"):
+        posebench.gate(base, worse, bop_max_drop=-1.0)
+    with pytest.raises(posebench.InputError, match="ar_vsd of object 'ALL': missing"):
+        posebench.gate(base, worse, metrics=["ar_vsd"])

@@ -3,6 +3,7 @@
 // and `gate --bop-max-drop`, and the usage errors of the options.
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -52,6 +53,41 @@ TEST(Bop19E2e, EvaluateTableGate) {
   const CliResult gate =
       RunPosebench({"gate", "--baseline", out, "--current", out, "--bop-max-drop", "0.5"});
   EXPECT_EQ(gate.exit_code, 0) << gate.out << gate.err;
+  // The BOP19 ARs as metrics, per object; floors on them.
+  const CliResult floor =
+      RunPosebench({"gate", "--baseline", out, "--current", out, "--metric", "ar_mssd,ar_mspd",
+                    "--floor", "036_wood_block:ar_mssd=101"});
+  EXPECT_EQ(floor.exit_code, 1) << floor.out << floor.err;
+  EXPECT_THAT(floor.out, HasSubstr("036_wood_block"));
+  EXPECT_THAT(floor.out, HasSubstr("below the floor"));
+
+  // Config keys, and flags over them: the other CSV of the dataset as the current file.
+  const std::string cur = dir + "/cur.json";
+  const CliResult other = RunPosebench({"evaluate", "--dataset", kSynth, "--method",
+                                        "Synth=bop:" + kSynth + "/est_rawrot_synth-test.csv",
+                                        "--metrics", "bop19", "--bop-image-width", "640",
+                                        "--bop-without-vsd", "--allow-missing", "--out", cur});
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  const std::string config = dir + "/gate.json";
+  std::ofstream(config) << R"({"metrics": ["ar_mssd"], "bop_max_drop": 50,
+                              "bop_per_object_max_drop": 0})";
+  for (const bool flag : {false, true}) {
+    std::vector<std::string> args = {"gate",     "--baseline", out,      "--current", cur,
+                                     "--config", config,       "--json", "--quiet"};
+    if (flag) args.insert(args.end(), {"--bop-per-object-max-drop", "100"});
+    const CliResult g = RunPosebench(args);
+    ASSERT_NE(g.exit_code, 2) << g.err;
+    const nlohmann::json verdict = nlohmann::json::parse(g.out);
+    int object_rows = 0;
+    for (const nlohmann::json& c : verdict["checks"]) {
+      // ar_mssd named; bop_max_drop adds every AR of the baseline (ar_mspd: no VSD, no AR).
+      EXPECT_TRUE(c["metric"] == "ar_mssd" || c["metric"] == "ar_mspd") << c.dump();
+      EXPECT_EQ(c["limit"].get<double>(), c["object"] == "ALL" ? 50.0 : flag ? 100.0 : 0.0);
+      object_rows += c["object"] != "ALL";
+    }
+    EXPECT_EQ(object_rows, 8);  // the four objects of the dataset, two ARs each
+    EXPECT_EQ(verdict["settings"]["bop_per_object_max_drop"].get<double>(), flag ? 100.0 : 0.0);
+  }
 }
 
 TEST(Bop19E2e, UsageErrors) {

@@ -32,6 +32,8 @@ struct GateFlags {
   double per_object_max_drop = 0.0;
   double bop_max_drop = 0.0;
   CLI::Option* bop_max_drop_opt = nullptr;
+  double bop_per_object_max_drop = 0.0;
+  CLI::Option* bop_per_object_opt = nullptr;
   double warn_improvement = 0.0;
   double warn_near_limit = 0.0;
   bool exact = false;
@@ -65,6 +67,8 @@ GateOptions BuildOptions(const GateFlags& f) {
   if (f.objects_opt->count() > 0) o.objects = f.objects;
   if (f.max_drop_opt->count() > 0) o.max_drop = f.max_drop;
   if (f.per_object_opt->count() > 0) o.per_object_max_drop = f.per_object_max_drop;
+  if (f.bop_max_drop_opt->count() > 0) o.bop_max_drop = f.bop_max_drop;
+  if (f.bop_per_object_opt->count() > 0) o.bop_per_object_max_drop = f.bop_per_object_max_drop;
   if (f.warn_improvement_opt->count() > 0) o.warn_improvement = f.warn_improvement;
   if (f.warn_near_limit_opt->count() > 0) o.warn_near_limit = f.warn_near_limit;
   o.floors = f.floors;
@@ -75,13 +79,14 @@ GateOptions BuildOptions(const GateFlags& f) {
   o.min_detectable = f.min_detectable;
   if (f.correction_opt->count() > 0) o.correction = ParsePCorrection(f.correction).value();
   options = ApplyGateOverrides(options, o);
-  if (f.bop_max_drop_opt->count() > 0) options.bop_max_drop = f.bop_max_drop;
   // A config file's values are checked (and named) by ReadGateConfig; what fails here came
   // from a flag.
   CheckOptions(options, FlagNames()
                             .Add("metrics", "--metric")
                             .Add("max_drop", "--max-drop")
                             .Add("per_object_max_drop", "--per-object-max-drop")
+                            .Add("bop_max_drop", "--bop-max-drop")
+                            .Add("bop_per_object_max_drop", "--bop-per-object-max-drop")
                             .Add("floors", "--floor")
                             .Add("warn_improvement", "--warn-improvement")
                             .Add("warn_near_limit", "--warn-near-limit")
@@ -123,9 +128,8 @@ Command GateCommand() {
             f->warn_improvement = defaults.warn_improvement;
             f->warn_near_limit = defaults.warn_near_limit;
             std::string default_metrics;
-            for (SummaryMetric m : defaults.metrics) {
-              default_metrics +=
-                  (default_metrics.empty() ? "" : ",") + std::string(SummaryMetricName(m));
+            for (GateMetric m : defaults.metrics) {
+              default_metrics += (default_metrics.empty() ? "" : ",") + GateMetricName(m);
             }
             app.description(
                 "Compare the summaries of two results files (posebench evaluate --out). Exit 0 "
@@ -145,7 +149,8 @@ Command GateCommand() {
                 ->check(CLI::ExistingFile);
             f->metrics_opt = app.add_option("--metric", f->metrics,
                                             "metrics to gate, comma-separated: add_auc, adds_auc, "
-                                            "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all")
+                                            "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all; the "
+                                            "BOP19 ARs ar, ar_vsd, ar_mssd, ar_mspd")
                                  ->delimiter(',')
                                  ->default_str(default_metrics);
             f->max_drop_opt =
@@ -153,8 +158,13 @@ Command GateCommand() {
                     ->capture_default_str();
             f->bop_max_drop_opt = app.add_option(
                 "--bop-max-drop", f->bop_max_drop,
-                "also gate the BOP19 Average Recalls (evaluate --metrics bop19): allowed drop of "
-                "each AR (AR_MSSD, AR_MSPD, AR_VSD, AR), points (AR x100)");
+                "also gate every BOP19 Average Recall the baseline has (evaluate --metrics "
+                "bop19: AR, AR_VSD, AR_MSSD, AR_MSPD, ALL and per object): allowed drop of the "
+                "ALL row, points (AR x100; default --max-drop)");
+            f->bop_per_object_opt =
+                app.add_option("--bop-per-object-max-drop", f->bop_per_object_max_drop,
+                               "allowed drop of each BOP19 AR on an object row, points (default "
+                               "--per-object-max-drop)");
             f->per_object_opt = app.add_option("--per-object-max-drop", f->per_object_max_drop,
                                                "allowed drop of each object row, points")
                                     ->capture_default_str();

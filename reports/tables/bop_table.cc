@@ -3,9 +3,7 @@
 #include <set>
 #include <string>
 
-#include <fmt/format.h>
-
-#include "core/object_classes.h"
+#include "eval/bop19.h"
 #include "reports/tables/tables.h"
 
 namespace posebench {
@@ -85,11 +83,7 @@ std::vector<Table> BuildBop19Tables(const MethodSet& methods) {
       for (const auto& [obj_id, ar] : metric.object_average_recall) obj_ids.insert(obj_id);
     }
   }
-  const ObjectClasses ycbv = ObjectClasses::Ycbv();
-  for (const int obj_id : obj_ids) {
-    objects.rows.push_back(ycbv.IsValidIndex(obj_id) ? ycbv.Name(obj_id)
-                                                     : fmt::format("obj_{:06d}", obj_id));
-  }
+  for (const int obj_id : obj_ids) objects.rows.push_back(Bop19ObjectName(obj_id));
   for (const ReportMethod* m : scored) {
     for (const int k : present) {
       objects.columns.push_back(Column(m->name, kMetricLabels[k]));
