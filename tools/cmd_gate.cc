@@ -135,7 +135,7 @@ Command GateCommand() {
                 "Compare the summaries of two results files (posebench evaluate --out). Exit 0 "
                 "when every check holds, 1 on a regression, 2 on unusable input (files evaluated "
                 "under different conventions included). Limits, floors and deltas are in points: "
-                "AUCs x100, shares (*_lt_2cm) in percent. Precedence: built-in defaults < "
+                "AUCs x100, shares (*_lt_2cm) in percent, BOP19 ARs x100. Precedence: defaults < "
                 "--config file < flags. See docs/ci-gates.md.");
             app.add_option("--baseline", f->baseline,
                            "the reference results file (committed); PATH, NAME=PATH or "
