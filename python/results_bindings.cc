@@ -325,8 +325,8 @@ void BindResults(py::module_& m) {
          const py::object& max_drop, const py::object& per_object_max_drop,
          const py::object& bop_max_drop, const py::object& bop_per_object_max_drop,
          const py::object& floors, bool exact, bool allow_count_change, bool allow_symmetric_change,
-         bool require_significance, bool min_detectable, const py::object& warn_improvement,
-         const py::object& warn_near_limit) {
+         bool require_significance, bool min_detectable, const py::object& correction,
+         const py::object& warn_improvement, const py::object& warn_near_limit) {
         using Strings = std::vector<std::string>;
         GateOverrides o;
         if (!metrics.is_none()) {
@@ -347,6 +347,17 @@ void BindResults(py::module_& m) {
         o.allow_symmetric_change = allow_symmetric_change;
         o.require_significance = require_significance;
         o.min_detectable = min_detectable;
+        if (!correction.is_none()) {
+          if (!py::isinstance<py::str>(correction)) {
+            throw py::type_error("correction: expected a str ('holm', 'bonferroni' or 'none')");
+          }
+          const std::string name = correction.cast<std::string>();
+          o.correction = ParsePCorrection(name);
+          if (!o.correction) {
+            throw py::value_error("correction='" + name +
+                                  "': expected 'holm', 'bonferroni' or 'none'");
+          }
+        }
         GateOptions options;
         try {
           options = GateOptionsFrom(config, o);
@@ -378,8 +389,8 @@ void BindResults(py::module_& m) {
       py::arg("bop_per_object_max_drop") = py::none(), py::arg("floors") = py::none(),
       py::arg("exact") = false, py::arg("allow_count_change") = false,
       py::arg("allow_symmetric_change") = false, py::arg("require_significance") = false,
-      py::arg("min_detectable") = false, py::arg("warn_improvement") = py::none(),
-      py::arg("warn_near_limit") = py::none(),
+      py::arg("min_detectable") = false, py::arg("correction") = py::none(),
+      py::arg("warn_improvement") = py::none(), py::arg("warn_near_limit") = py::none(),
       "posebench gate from Python (docs/ci-gates.md): baseline and current are results dicts "
       "or paths; config a gate config path or dict; the others as the CLI's flags (limits in "
       "points; metrics may name the BOP19 ARs ar, ar_vsd, ar_mssd, ar_mspd; bop_max_drop and "

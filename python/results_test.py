@@ -52,6 +52,22 @@ def test_gate_passes_on_equal_results_and_fails_on_a_drop(cli_results, tmp_path)
                           min_detectable=True)
     assert {k: v for k, v in ours.items() if k not in ("passed", "failing")} == \
         json.loads(cli_run.stdout)
+    # The family-wise correction, as --correction takes it.
+    for name in ("bonferroni", "none"):
+        cli_run = subprocess.run([posebench_bin(), "gate", "--baseline", path, "--current",
+                                  str(worse_path), "--metric", "adds_auc",
+                                  "--require-significance", "--correction", name, "--json",
+                                  "--quiet"], capture_output=True, text=True)
+        assert cli_run.returncode in (0, 1), cli_run.stderr
+        ours = posebench.gate(path, str(worse_path), metrics=["adds_auc"],
+                              require_significance=True, correction=name)
+        assert {k: v for k, v in ours.items() if k not in ("passed", "failing")} == \
+            json.loads(cli_run.stdout)
+        assert ours["settings"]["correction"] == name
+    with pytest.raises(ValueError, match="correction='sidak': expected 'holm'"):
+        posebench.gate(cli, cli, correction="sidak")
+    with pytest.raises(TypeError, match="correction: expected a str"):
+        posebench.gate(cli, cli, correction=1)
 
 
 def test_unusable_results_raise_input_errors(cli_results, tmp_path):
