@@ -3,9 +3,7 @@
 #include <set>
 #include <string>
 
-#include <fmt/format.h>
-
-#include "core/object_classes.h"
+#include "eval/bop19.h"
 #include "reports/tables/tables.h"
 
 namespace posebench {
@@ -87,17 +85,12 @@ std::vector<Table> BuildBop19Tables(const MethodSet& methods) {
   }
   // YCB-Video's names for ycbv (and results files that predate Bop19Record::dataset), the
   // model files' obj_NNNNNN for the other BOP datasets.
-  bool ycbv_names = true;
+  std::string dataset = "ycbv";
   for (const ReportMethod* m : scored) {
-    const std::string& dataset = m->result.bop19->dataset;
-    ycbv_names = ycbv_names && (dataset.empty() || dataset == "ycbv");
+    const std::string& d = m->result.bop19->dataset;
+    if (!d.empty() && d != "ycbv") dataset = d;
   }
-  const ObjectClasses ycbv = ObjectClasses::Ycbv();
-  for (const int obj_id : obj_ids) {
-    objects.rows.push_back(ycbv_names && ycbv.IsValidIndex(obj_id)
-                               ? ycbv.Name(obj_id)
-                               : fmt::format("obj_{:06d}", obj_id));
-  }
+  for (const int obj_id : obj_ids) objects.rows.push_back(Bop19ObjectName(obj_id, dataset));
   for (const ReportMethod* m : scored) {
     for (const int k : present) {
       objects.columns.push_back(Column(m->name, kMetricLabels[k]));
