@@ -32,13 +32,14 @@ const Bop19Record& RecordOf(const MethodResult& m, const std::string& source,
 // The stored value (a fraction) of `metric` on the `object` row (ALL or a Bop19ObjectName);
 // nullopt when the record lacks it. Per object, "ar" is the mean of the object's AR_VSD, AR_MSSD
 // and AR_MSPD, in the order of the BOP AR (eval/bop19.cc ScoreBop19).
-std::optional<double> Value(const Bop19Scores& s, const std::string& object, BopArMetric metric) {
+std::optional<double> Value(const Bop19Record& r, const std::string& object, BopArMetric metric) {
+  const Bop19Scores& s = r.scores;
   if (metric == BopArMetric::kAr) {
     if (object == kAllObjects) return s.average_recall;
     if (!s.average_recall) return std::nullopt;
     double sum = 0.0;
     for (BopArMetric m : {BopArMetric::kArVsd, BopArMetric::kArMssd, BopArMetric::kArMspd}) {
-      const std::optional<double> v = Value(s, object, m);
+      const std::optional<double> v = Value(r, object, m);
       if (!v) return std::nullopt;
       sum += *v;
     }
@@ -48,24 +49,26 @@ std::optional<double> Value(const Bop19Scores& s, const std::string& object, Bop
   if (m == nullptr) return std::nullopt;
   if (object == kAllObjects) return m->average_recall;
   for (const auto& [obj_id, ar] : m->object_average_recall) {
-    if (Bop19ObjectName(obj_id) == object) return ar;
+    if (Bop19ObjectName(obj_id, r.dataset) == object) return ar;
   }
   return std::nullopt;
 }
 
 // The valid instances (targets) of the row: the same for every metric of one evaluation.
-std::optional<int> Targets(const Bop19Scores& s, const std::string& object) {
+std::optional<int> Targets(const Bop19Record& r, const std::string& object) {
+  const Bop19Scores& s = r.scores;
   if (s.metrics.empty()) return std::nullopt;
   const Bop19MetricScore& m = s.metrics.front();
   if (object == kAllObjects) return m.targets;
   for (const auto& [obj_id, n] : m.object_targets) {
-    if (Bop19ObjectName(obj_id) == object) return n;
+    if (Bop19ObjectName(obj_id, r.dataset) == object) return n;
   }
   return std::nullopt;
 }
 
 // ALL, then every object of the record (obj_id order).
-std::vector<std::string> RecordObjects(const Bop19Scores& s) {
+std::vector<std::string> RecordObjects(const Bop19Record& r) {
+  const Bop19Scores& s = r.scores;
   std::vector<std::string> out = {kAllObjects};
   std::vector<int> ids;
   for (const Bop19MetricScore& m : s.metrics) {
@@ -73,7 +76,7 @@ std::vector<std::string> RecordObjects(const Bop19Scores& s) {
   }
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  for (const int id : ids) out.push_back(Bop19ObjectName(id));
+  for (const int id : ids) out.push_back(Bop19ObjectName(id, r.dataset));
   return out;
 }
 
@@ -84,6 +87,14 @@ std::string Where(const std::string& method, const std::string& object, BopArMet
 
 void SameConventions(const Bop19Record& b, const Bop19Record& c, const std::string& method,
                      const std::string& baseline_source, const std::string& current_source) {
+  // Files that predate Bop19Record::dataset were all ycbv.
+  const auto dataset = [](const Bop19Record& r) { return r.dataset.empty() ? "ycbv" : r.dataset; };
+  if (dataset(b) != dataset(c)) {
+    throw InputError(current_source, fmt::format("method '{}': bop19.dataset", method),
+                     fmt::format("expected '{}' as in {}, got '{}': the files score different "
+                                 "BOP datasets",
+                                 dataset(b), baseline_source, dataset(c)));
+  }
   for (const auto& [field, bv, cv] :
        {std::tuple{"image_width", b.image_width, c.image_width},
         std::tuple{"max_sym_disc_step", b.max_sym_disc_step, c.max_sym_disc_step}}) {
@@ -104,10 +115,11 @@ void ExactChecks(const MethodResult& base, const MethodResult& cur, const GateOp
                                        base.bop19 ? 1.0 : kNaN, cur.bop19 ? 1.0 : kNaN));
     return;
   }
-  const Bop19Scores& b = base.bop19->scores;
-  const Bop19Scores& c = cur.bop19->scores;
+  const Bop19Record& b = *base.bop19;
+  const Bop19Record& c = *cur.bop19;
   result.checks.push_back(ExactCheck(base.name, kAllObjects, "bop19_images", "count",
-                                     static_cast<double>(b.images), static_cast<double>(c.images)));
+                                     static_cast<double>(b.scores.images),
+                                     static_cast<double>(c.scores.images)));
   std::vector<std::string> objects = options.objects;
   if (objects.empty()) {
     objects = RecordObjects(b);
@@ -157,18 +169,17 @@ void AddBop19MethodChecks(const MethodResult& base, const MethodResult& cur,
   std::vector<BopArMetric> gated = named;
   if (options.bop_max_drop) {  // every AR the baseline has
     for (BopArMetric m : AllBopArMetrics()) {
-      if (Value(b.scores, kAllObjects, m) &&
-          std::find(gated.begin(), gated.end(), m) == gated.end()) {
+      if (Value(b, kAllObjects, m) && std::find(gated.begin(), gated.end(), m) == gated.end()) {
         gated.push_back(m);
       }
     }
   }
   const std::vector<std::string> objects =
-      options.objects.empty() ? RecordObjects(b.scores) : options.objects;
+      options.objects.empty() ? RecordObjects(b) : options.objects;
   for (const std::string& object : objects) {
     checked_objects.insert(object);
-    const std::optional<int> bt = Targets(b.scores, object);
-    const std::optional<int> ct = Targets(c.scores, object);
+    const std::optional<int> bt = Targets(b, object);
+    const std::optional<int> ct = Targets(c, object);
     if (bt && ct && *bt != *ct) {
       if (!options.allow_count_change) {
         throw InputError(
@@ -185,7 +196,7 @@ void AddBop19MethodChecks(const MethodResult& base, const MethodResult& cur,
           base.name, object, *bt, *ct));
     }
     for (BopArMetric metric : gated) {
-      const std::optional<double> bv = Value(b.scores, object, metric);
+      const std::optional<double> bv = Value(b, object, metric);
       if (!bv) {
         const bool asked = !options.objects.empty() ||
                            std::find(named.begin(), named.end(), metric) != named.end();
@@ -194,7 +205,7 @@ void AddBop19MethodChecks(const MethodResult& base, const MethodResult& cur,
                          fmt::format("missing (it is named by the {} to gate)",
                                      options.objects.empty() ? "metrics" : "objects"));
       }
-      const std::optional<double> cv = Value(c.scores, object, metric);
+      const std::optional<double> cv = Value(c, object, metric);
       if (!cv) {
         throw InputError(current_source, Where(base.name, object, metric),
                          "missing (the baseline has it, so it must be gated)");
@@ -215,14 +226,14 @@ GateCheck Bop19FloorCheck(const MethodResult* base, const MethodResult& cur, con
                           const std::string& current_source) {
   const BopArMetric metric = floor.metric.bop();
   const Bop19Record& c = RecordOf(cur, current_source, "a floor names a BOP19 AR");
-  const std::optional<double> cv = Value(c.scores, floor.object, metric);
+  const std::optional<double> cv = Value(c, floor.object, metric);
   if (!cv) {
     throw InputError(current_source, Where(cur.name, floor.object, metric),
                      "missing (a floor names it)");
   }
   double baseline = kNaN;
   if (base != nullptr && base->bop19) {
-    if (const std::optional<double> bv = Value(base->bop19->scores, floor.object, metric)) {
+    if (const std::optional<double> bv = Value(*base->bop19, floor.object, metric)) {
       baseline = 100.0 * *bv;
     }
   }

@@ -259,6 +259,30 @@ TEST(GateBop19Metrics, UnusableInput) {
   EXPECT_NE(e.find("missing (it is named by the objects to gate)"), std::string::npos) << e;
 }
 
+TEST(GateBop19Metrics, ObjectRowsAreNamedAsTheRecordsDataset) {
+  // A tless record: its obj_ids are obj_NNNNNN rows, as `table` names them, not YCB-Video names.
+  ResultsFile base = WithBop();
+  base.methods.at(0).bop19->dataset = "tless";
+  ResultsFile cur = base;
+  ScoreOf(cur, "mssd").object_average_recall[kBowl] -= 0.03;
+  GateOptions o = BopOnly({BopArMetric::kArMssd});
+  const GateResult r = RunGate(base, cur, o);
+  ASSERT_NE(Find(r, "obj_000013", "ar_mssd"), nullptr);
+  EXPECT_EQ(Find(r, "obj_000013", "ar_mssd")->verdict, GateVerdict::kFail);
+  EXPECT_EQ(Find(r, "024_bowl", "ar_mssd"), nullptr);
+  o.objects = {"obj_000001"};
+  EXPECT_TRUE(RunGate(base, cur, o).Passed());
+  // Files of two datasets are not comparable; a file without the field is ycbv.
+  ResultsFile ycbv = WithBop();
+  ycbv.methods.at(0).bop19->dataset = "ycbv";
+  EXPECT_TRUE(RunGate(WithBop(), ycbv, BopOnly({BopArMetric::kArMssd})).Passed());
+  const std::string e = InputErrorOf(WithBop(), base, BopOnly({BopArMetric::kArMssd}));
+  EXPECT_NE(e.find("cur.json: method 'PoseCNN': bop19.dataset: expected 'ycbv' as in base.json, "
+                   "got 'tless': the files score different BOP datasets"),
+            std::string::npos)
+      << e;
+}
+
 TEST(GateBop19Metrics, ConfigKeysAndPrecedence) {
   std::istringstream in(R"({
     "metrics": ["adds_auc", "ar_vsd"],
