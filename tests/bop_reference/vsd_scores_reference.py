@@ -34,12 +34,14 @@ def load_json(path):
     return {int(k) if k.lstrip("-").isdigit() else k: v for k, v in content.items()}
 
 
-def main(root, results_path, out_path):
-    bt = make_reference.load_bop_toolkit(make_reference.DEFAULT_BOP_TOOLKIT_GIT,
-                                         make_reference.BOP_TOOLKIT_COMMIT)
-    pm, score = bt["pose_matching"], bt["score"]
-    with open(results_path) as f:
-        bop = json.load(f)["methods"][0]["bop19"]
+def ar_vsd(root, estimates, pm=None, score=None):
+    """bop_toolkit's BOP19 VSD recalls of `estimates` (a results file's bop19 "estimates": scene,
+    frame, obj_id, est_id, score, gt_ids, gt_visib_fracts, vsd) on the BOP dataset at `root`;
+    pm, score: bop_toolkit's pose_matching and score modules (default: imported here)."""
+    if pm is None or score is None:
+        bt = make_reference.load_bop_toolkit(make_reference.DEFAULT_BOP_TOOLKIT_GIT,
+                                             make_reference.BOP_TOOLKIT_COMMIT)
+        pm, score = bt["pose_matching"], bt["score"]
     with open(os.path.join(root, "test_targets_bop19.json")) as f:
         targets = json.load(f)
     targets_org = {}
@@ -53,7 +55,7 @@ def main(root, results_path, out_path):
                             load_json(os.path.join(d, "scene_gt_info.json")))
     # eval_calc_errors.py's errors of all taus, in posebench's order (the CSV's, per target).
     errors = {}
-    for e in bop["estimates"]:
+    for e in estimates:
         errors.setdefault(e["scene"], []).append({
             "im_id": e["frame"], "obj_id": e["obj_id"], "est_id": e["est_id"],
             "score": e["score"], "scene_id": e["scene"],
@@ -92,8 +94,15 @@ def main(root, results_path, out_path):
                                                do_print=False)
             recalls.append(s["recall"])
             tps.append(s["tp_count"])
-    ref = {"taus": taus, "thresholds": correct_th, "tp_counts": tps, "recalls": recalls,
-           "targets_count": s["targets_count"], "average_recall": float(np.mean(recalls))}
+    return {"taus": taus, "thresholds": correct_th, "tp_counts": tps, "recalls": recalls,
+            "targets_count": s["targets_count"], "average_recall": float(np.mean(recalls))}
+
+
+def main(root, results_path, out_path):
+    with open(results_path) as f:
+        bop = json.load(f)["methods"][0]["bop19"]
+    ref = ar_vsd(root, bop["estimates"])
+    tps = ref["tp_counts"]
     with open(out_path, "w") as f:
         json.dump(ref, f, indent=1)
         f.write("\n")
