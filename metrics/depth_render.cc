@@ -40,15 +40,27 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
     const Eigen::Vector3d c = cam_from_model * vertices[i];
     // Pixel (x, y) samples the image point (x + 0.5, y + 0.5): shifted by half a pixel, the
     // samples are the integer points. iz = 1/z, 0 marks a vertex at z <= 0.
+    // The integer samples a vertex's coordinates round to, clamped to [-1, width] and
+    // [-1, height]: a triangle's sample bounds are then integer minima and maxima (ceil and
+    // floor commute with them), clipped to the image as the doubles were. A projection that is
+    // not finite marks the vertex as skipped (its triangles had a NaN area and were skipped).
+    verts_[i] = {0.0, 0.0, 0.0, 0, 0, 0, 0};
     if (c.z() > 0) {
       const Eigen::Vector2d p = intrinsics.Project(c);
-      verts_[i] = {p.x() - 0.5, p.y() - 0.5, 1.0 / c.z()};
-    } else {
-      verts_[i] = {0.0, 0.0, 0.0};
+      const double u = p.x() - 0.5, v = p.y() - 0.5;
+      if (!std::isfinite(u) || !std::isfinite(v)) continue;
+      const double wx = width_, hy = height_;
+      verts_[i] = {u,
+                   v,
+                   1.0 / c.z(),
+                   static_cast<int>(std::clamp(std::ceil(u), -1.0, wx)),
+                   static_cast<int>(std::clamp(std::floor(u), -1.0, wx)),
+                   static_cast<int>(std::clamp(std::ceil(v), -1.0, hy)),
+                   static_cast<int>(std::clamp(std::floor(v), -1.0, hy))};
     }
   }
   const int n_vertices = static_cast<int>(n);
-  const double max_x = width_ - 1, max_y = height_ - 1;
+  const int max_x = width_ - 1, max_y = height_ - 1;
   for (const Eigen::Vector3i& f : faces) {
     POSEBENCH_CHECK(f[0] >= 0 && f[1] >= 0 && f[2] >= 0 && f[0] < n_vertices && f[1] < n_vertices &&
                     f[2] < n_vertices);
@@ -58,16 +70,14 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
     if (!(q0.iz > 0 && q1.iz > 0 && q2.iz > 0)) continue;
     // The integer samples inside the triangle's bounds, clipped to the image; most triangles of
     // a fine mesh hold none or a few.
-    const double fx_lo = std::max(0.0, std::ceil(std::min({q0.u, q1.u, q2.u})));
-    const double fx_hi = std::min(max_x, std::floor(std::max({q0.u, q1.u, q2.u})));
-    if (!(fx_lo <= fx_hi)) continue;
-    const double fy_lo = std::max(0.0, std::ceil(std::min({q0.v, q1.v, q2.v})));
-    const double fy_hi = std::min(max_y, std::floor(std::max({q0.v, q1.v, q2.v})));
-    if (!(fy_lo <= fy_hi)) continue;
+    const int x_lo = std::max(0, std::min({q0.cu, q1.cu, q2.cu}));
+    const int x_hi = std::min(max_x, std::max({q0.fu, q1.fu, q2.fu}));
+    if (x_lo > x_hi) continue;
+    const int y_lo = std::max(0, std::min({q0.cv, q1.cv, q2.cv}));
+    const int y_hi = std::min(max_y, std::max({q0.fv, q1.fv, q2.fv}));
+    if (y_lo > y_hi) continue;
     const double area = (q1.u - q0.u) * (q2.v - q0.v) - (q1.v - q0.v) * (q2.u - q0.u);
     if (!(std::abs(area) >= 1e-12)) continue;  // degenerate (or not finite)
-    const int x_lo = static_cast<int>(fx_lo), x_hi = static_cast<int>(fx_hi);
-    const int y_lo = static_cast<int>(fy_lo), y_hi = static_cast<int>(fy_hi);
     // Barycentric weights as edge functions over the signed area, written as a + b x + e y;
     // 1/z is affine in them (perspective-correct interpolation).
     const double inv_area = 1.0 / area;
@@ -111,15 +121,32 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
       int first = 0, last = 0;
       // The weights at (xa, y), then one step in x at a time.
       double w0 = c0w + b0 * xa, w1 = c1w + b1 * xa;
-      for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
-        const double w2 = 1.0 - w0 - w1;
-        if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
-        const float z = static_cast<float>(depth_scale / (w0 * q0.iz + w1 * q1.iz + w2 * q2.iz));
-        float& d = row[x];
-        d = (d == 0.0f || z < d) ? z : d;
-        if (!any) first = x;
-        any = true;
-        last = x;
+      if (spans) {
+        for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
+          const double w2 = 1.0 - w0 - w1;
+          if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
+          const float z = static_cast<float>(depth_scale / (w0 * q0.iz + w1 * q1.iz + w2 * q2.iz));
+          float& d = row[x];
+          d = (d == 0.0f || z < d) ? z : d;
+          if (!any) first = x;
+          any = true;
+          last = x;
+        }
+      } else {
+        // The same without branches: a narrow triangle's few samples are in or out
+        // unpredictably, and a mispredicted branch costs more than the arithmetic. A sample
+        // with a NaN weight counts as inside, as the test w < kEps above lets it in.
+        for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
+          const double w2 = 1.0 - w0 - w1;
+          const bool inside = !(w0 < kEps) & !(w1 < kEps) & !(w2 < kEps);
+          const double denom = w0 * q0.iz + w1 * q1.iz + w2 * q2.iz;
+          const float z = static_cast<float>(depth_scale / (inside ? denom : 1.0));
+          float& d = row[x];
+          d = (inside & ((d == 0.0f) | (z < d))) ? z : d;
+          first = (inside & !any) ? x : first;
+          last = inside ? x : last;
+          any |= inside;
+        }
       }
       if (any) {
         tx1 = std::min(tx1, first);
