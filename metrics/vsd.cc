@@ -133,6 +133,34 @@ bool OverlappingSphereProjections(double radius, const Eigen::Vector3d& p1,
   return proj_dist < proj_dist_thresh;
 }
 
+bool VsdCalculator::RenderKey::operator==(const RenderKey& o) const {
+  return vertices == o.vertices && vertex_count == o.vertex_count && faces == o.faces &&
+         face_count == o.face_count && pose.rotation == o.pose.rotation &&
+         pose.translation == o.pose.translation && intrinsics.fx == o.intrinsics.fx &&
+         intrinsics.fy == o.intrinsics.fy && intrinsics.cx == o.intrinsics.cx &&
+         intrinsics.cy == o.intrinsics.cy;
+}
+
+void VsdCalculator::Forget() {
+  est_key_.reset();
+  gt_key_.reset();
+}
+
+const PixelRect& VsdCalculator::RenderOrReuse(DepthRenderer& renderer,
+                                              std::optional<RenderKey>& key, const RenderKey& want,
+                                              const std::vector<Eigen::Vector3d>& vertices,
+                                              const std::vector<Eigen::Vector3i>& faces) {
+  if (key && *key == want) {
+    ++reused_;
+    return renderer.bounds();
+  }
+  key.reset();  // a render that throws leaves no key behind
+  const PixelRect& bounds = renderer.Render(vertices, faces, want.pose, want.intrinsics, 1000.0);
+  key = want;
+  ++drawn_;
+  return bounds;
+}
+
 std::vector<double> VsdCalculator::Errors(const std::vector<Eigen::Vector3d>& vertices,
                                           const std::vector<Eigen::Vector3i>& faces,
                                           const Rigid3& est, const Rigid3& gt,
@@ -146,9 +174,12 @@ std::vector<double> VsdCalculator::Errors(const std::vector<Eigen::Vector3d>& ve
   if (!est_ || est_->width() != w || est_->height() != h) {
     est_.emplace(w, h);
     gt_.emplace(w, h);
+    Forget();
   }
-  PixelRect region = est_->Render(vertices, faces, est, intrinsics, 1000.0);
-  region.Add(gt_->Render(vertices, faces, gt, intrinsics, 1000.0));
+  RenderKey want{vertices.data(), vertices.size(), faces.data(), faces.size(), est, intrinsics};
+  PixelRect region = RenderOrReuse(*est_, est_key_, want, vertices, faces);
+  want.pose = gt;
+  region.Add(RenderOrReuse(*gt_, gt_key_, want, vertices, faces));
   if (region.empty()) return std::vector<double>(params.taus.size(), 1.0);
   return VsdErrors(est_->view(), gt_->view(), depth_test_mm, intrinsics, params, region);
 }

@@ -67,18 +67,45 @@ bool OverlappingSphereProjections(double radius, const Eigen::Vector3d& p1,
 // conventions) and VsdErrors. The mesh and the poses in metres (posebench's unit), `depth_test_mm`
 // and the params in millimetres (bop_toolkit's); depths are rendered in millimetres. Keeps two
 // renderers, sized to the test image on first use.
+// Each renderer keeps its image for the next call: a call that passes the same vertex and face
+// vectors (the same objects, by address and size), the same pose (bit for bit) and intrinsics
+// and a test image of the same size as that render reuses it instead of drawing it again (the
+// estimates of one ground truth share its render, an estimate matched to several ground truths
+// its own); the errors are the same either way. Call Forget() after changing a mesh in place.
 class VsdCalculator {
  public:
   std::vector<double> Errors(const std::vector<Eigen::Vector3d>& vertices,
                              const std::vector<Eigen::Vector3i>& faces, const Rigid3& est,
                              const Rigid3& gt, DepthImageView depth_test_mm,
                              const Intrinsics& intrinsics, const VsdParams& params);
-  // The renderers of the last call (their depth images, millimetres).
+  // Renders nothing is reused from.
+  void Forget();
+  // The renderers of the last call that rendered (their depth images, millimetres).
   const DepthRenderer* est_renderer() const { return est_ ? &*est_ : nullptr; }
   const DepthRenderer* gt_renderer() const { return gt_ ? &*gt_ : nullptr; }
+  // How many renders the calls so far drew and reused.
+  int64_t renders_drawn() const { return drawn_; }
+  int64_t renders_reused() const { return reused_; }
+
+  // What a renderer's image shows: that mesh at that pose, seen by those intrinsics.
+  struct RenderKey {
+    const void* vertices = nullptr;
+    size_t vertex_count = 0;
+    const void* faces = nullptr;
+    size_t face_count = 0;
+    Rigid3 pose;
+    Intrinsics intrinsics;
+    bool operator==(const RenderKey& o) const;
+  };
 
  private:
+  const PixelRect& RenderOrReuse(DepthRenderer& renderer, std::optional<RenderKey>& key,
+                                 const RenderKey& want,
+                                 const std::vector<Eigen::Vector3d>& vertices,
+                                 const std::vector<Eigen::Vector3i>& faces);
   std::optional<DepthRenderer> est_, gt_;
+  std::optional<RenderKey> est_key_, gt_key_;
+  int64_t drawn_ = 0, reused_ = 0;
 };
 
 }  // namespace posebench

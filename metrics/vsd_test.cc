@@ -115,5 +115,51 @@ TEST(Vsd, CalculatorRendersBothPoses) {
             std::vector<double>(10, 1.0));  // sphere projections apart: not rendered
 }
 
+TEST(Vsd, CalculatorReusesRendersOfTheSamePose) {
+  // Two estimates of one ground truth, then an estimate against two ground truths: the reused
+  // renders give the errors of a fresh calculator, and a changed mesh after Forget() is drawn.
+  std::vector<Eigen::Vector3d> v = {
+      {-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
+  std::vector<Eigen::Vector3i> f = {{0, 1, 2}, {0, 2, 3}};
+  Rigid3 gt, gt2, est, est2;
+  gt.translation = {0, 0, 1};
+  gt2.translation = {-0.01, 0.01, 1};
+  est.translation = {0.02, 0, 1};
+  est2.translation = {0, 0.03, 1.01};
+  const Intrinsics k{500, 500, 320, 240};
+  std::vector<float> test(640 * 480, 0.0f);
+  VsdParams params;
+  params.diameter = std::sqrt(2.0) * 100;
+  const DepthImageView view{test.data(), 640, 480};
+  const auto fresh = [&](const Rigid3& e, const Rigid3& g) {
+    VsdCalculator c;
+    return c.Errors(v, f, e, g, view, k, params);
+  };
+  VsdCalculator calc;
+  EXPECT_EQ(calc.Errors(v, f, est, gt, view, k, params), fresh(est, gt));
+  EXPECT_EQ(calc.Errors(v, f, est2, gt, view, k, params), fresh(est2, gt));
+  EXPECT_EQ(calc.renders_drawn(), 3);
+  EXPECT_EQ(calc.renders_reused(), 1);  // the ground truth's
+  EXPECT_EQ(calc.Errors(v, f, est2, gt2, view, k, params), fresh(est2, gt2));
+  EXPECT_EQ(calc.renders_reused(), 2);  // the estimate's
+  EXPECT_NE(fresh(est2, gt2), fresh(est2, gt));
+  // Other intrinsics: both drawn again.
+  const Intrinsics k2{520, 500, 320, 240};
+  VsdCalculator c2;
+  const std::vector<double> before = c2.Errors(v, f, est2, gt2, view, k2, params);
+  EXPECT_EQ(calc.Errors(v, f, est2, gt2, view, k2, params), before);
+  EXPECT_EQ(calc.renders_drawn(), 6);
+  // The mesh changed in place (the same vectors): without Forget() the renders are reused (the
+  // documented contract), after it they are drawn.
+  for (Eigen::Vector3d& p : v) p *= 0.5;
+  VsdCalculator c3;
+  const std::vector<double> halved = c3.Errors(v, f, est2, gt2, view, k2, params);
+  EXPECT_NE(halved, before);
+  EXPECT_EQ(c2.Errors(v, f, est2, gt2, view, k2, params), before);
+  calc.Forget();
+  EXPECT_EQ(calc.Errors(v, f, est2, gt2, view, k2, params), halved);
+  EXPECT_EQ(calc.renders_drawn(), 8);
+}
+
 }  // namespace
 }  // namespace posebench
