@@ -82,6 +82,7 @@ void BM_VsdPerEstimate(benchmark::State& state) {
   for (auto _ : state) {
     const VsdItem& it = d.items[i++ % d.items.size()];
     params.diameter = it.diameter_mm;
+    calc.Forget();  // both renders drawn every time (no reuse across iterations)
     benchmark::DoNotOptimize(calc.Errors(it.mesh->vertices, it.mesh->faces, it.est, it.gt,
                                          {d.test_mm.data(), kW, kH}, d.k, params));
   }
@@ -136,6 +137,7 @@ void BM_VsdPerEstimateRealMesh(benchmark::State& state) {
   VsdParams params;
   params.diameter = ModelDiameter(mesh.vertices) * 1000;
   for (auto _ : state) {
+    calc.Forget();  // both renders drawn every time
     benchmark::DoNotOptimize(
         calc.Errors(mesh.vertices, mesh.faces, est, gt, {d.test_mm.data(), kW, kH}, d.k, params));
   }
