@@ -100,8 +100,8 @@ void BM_VsdFullImage(benchmark::State& state) {
     params.diameter = it.diameter_mm;
     est.Render(it.mesh->vertices, it.mesh->faces, it.est, d.k, 1000.0);
     gt.Render(it.mesh->vertices, it.mesh->faces, it.gt, d.k, 1000.0);
-    benchmark::DoNotOptimize(
-        VsdErrors(est.view(), gt.view(), {d.test_mm.data(), kW, kH}, d.k, params));
+    benchmark::DoNotOptimize(VsdErrors(est.view(), gt.view(), {d.test_mm.data(), kW, kH}, d.k,
+                                       params, PixelRect{0, 0, kW - 1, kH - 1}));
   }
   state.SetLabel("reference: 2 renders + errors over all 640x480 pixels (bop_toolkit's way)");
 }

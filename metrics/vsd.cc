@@ -1,6 +1,7 @@
 #include "metrics/vsd.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -25,6 +26,25 @@ bool VisibleBop19(double dist_model, double dist_test, float delta) {
   return (static_cast<float>(dist_model) - static_cast<float>(dist_test) <= delta ||
           dist_test == 0) &&
          dist_model > 0;
+}
+
+// Bounds of the pixels where a or b has a non-zero bit pattern; empty when there is none.
+PixelRect NonZeroBounds(DepthImageView a, DepthImageView b) {
+  PixelRect r;
+  const int w = a.width;
+  for (int y = 0; y < a.height; ++y) {
+    const float* ra = a.data + static_cast<size_t>(y) * w;
+    const float* rb = b.data + static_cast<size_t>(y) * w;
+    uint32_t any = 0;
+    for (int x = 0; x < w; ++x)
+      any |= std::bit_cast<uint32_t>(ra[x]) | std::bit_cast<uint32_t>(rb[x]);
+    if (any == 0) continue;
+    int x1 = 0, x2 = w - 1;
+    while ((std::bit_cast<uint32_t>(ra[x1]) | std::bit_cast<uint32_t>(rb[x1])) == 0) ++x1;
+    while ((std::bit_cast<uint32_t>(ra[x2]) | std::bit_cast<uint32_t>(rb[x2])) == 0) --x2;
+    r.Add(PixelRect{x1, y, x2, y});
+  }
+  return r;
 }
 
 }  // namespace
@@ -56,7 +76,11 @@ std::vector<double> VsdErrors(DepthImageView depth_est, DepthImageView depth_gt,
   POSEBENCH_CHECK(depth_est.width == w && depth_est.height == h && depth_gt.width == w &&
                   depth_gt.height == h);
   if (region.empty()) {
-    region = PixelRect{0, 0, w - 1, h - 1};
+    // Only pixels where a render is non-zero can count: their bounds, found by a pass over the
+    // bits of both images (a zero test a compiler vectorises; -0.0f is kept and then skipped
+    // below like any zero), then the loop over them as for a given region.
+    region = NonZeroBounds(depth_est, depth_gt);
+    if (region.empty()) return std::vector<double>(params.taus.size(), 1.0);  // empty union
   } else {
     region.x1 = std::max(region.x1, 0);
     region.y1 = std::max(region.y1, 0);

@@ -44,7 +44,9 @@ struct VsdParams {
 // estimated and the ground-truth pose, `depth_test` the test image's depth, all of one size
 // (POSEBENCH_CHECK). Returns one error per tau. Only pixels inside `region` are read: pass the
 // union of the bounds of the non-zero pixels of depth_est and depth_gt (outside it both are 0
-// and no pixel counts), or leave it empty to read every pixel.
+// and no pixel counts), or leave it empty: the bounds of the pixels where depth_est or depth_gt is
+// non-zero are then found first (a fast pass over both images), the same errors either way.
+// A region of the whole image reads every pixel, as bop_toolkit's numpy code does.
 std::vector<double> VsdErrors(DepthImageView depth_est, DepthImageView depth_gt,
                               DepthImageView depth_test, const Intrinsics& intrinsics,
                               const VsdParams& params, PixelRect region = {});

@@ -28,6 +28,36 @@ TEST(Vsd, TausAreNumpyArange) {
   EXPECT_FALSE(Bop19VsdDelta("ycb").has_value());
 }
 
+TEST(Vsd, EmptyRegionEqualsTheWholeImage) {
+  // Without a region the bounds of the renders' non-zero pixels are found first: the errors of
+  // every pixel read, on sparse renders (a -0.0f pixel among them), renders touching the image's
+  // borders, and none at all.
+  const PixelRect whole{0, 0, kW - 1, kH - 1};
+  std::vector<float> test(kW * kH, 1000.0f);
+  for (int i = 0; i < kW * kH; i += 3) test[i] = 990.0f + static_cast<float>(i % 7) * 5.0f;
+  VsdParams params;
+  params.diameter = 50;
+  for (int c = 0; c < 4; ++c) {
+    std::vector<float> est(kW * kH, 0.0f), gt(kW * kH, 0.0f);
+    if (c == 0) {
+      est[2 * kW + 3] = 1001.0f;
+      gt[4 * kW + 6] = 1003.0f;
+      est[1 * kW + 5] = -0.0f;
+    } else if (c == 1) {
+      est[0] = 995.0f;
+      gt[kW * kH - 1] = 1010.0f;
+      gt[kW - 1] = 1000.0f;
+    } else if (c == 2) {
+      for (int i = 0; i < kW * kH; i += 5) (i % 2 ? est : gt)[i] = 1000.0f + static_cast<float>(i);
+    }
+    const std::vector<double> full = VsdErrors(View(est), View(gt), View(test), kK, params, whole);
+    EXPECT_EQ(VsdErrors(View(est), View(gt), View(test), kK, params), full) << c;
+    if (c == 3) {
+      EXPECT_EQ(full, std::vector<double>(10, 1.0));
+    }
+  }
+}
+
 TEST(Vsd, EmptyUnionIsOneAndEqualPosesZero) {
   std::vector<float> zero(kW * kH, 0.0f), model(kW * kH, 0.0f), test(kW * kH, 900.0f);
   for (int i = 10; i < 30; ++i) model[i] = 1000.0f;

@@ -167,7 +167,7 @@ def main():
              "only_opengl": 0, "edge_pixels": 0, "max_abs_depth_diff_mm": 0.0,
              "max_rel_depth_diff": 0.0, "depth_diffs": [],
              "inside_over_1mm": 0, "inside_pixels": 0}
-    t_gl = t_pb = 0.0
+    t_gl = t_pb = cpu_gl = cpu_pb = 0.0  # wall; CPU of the whole process (llvmpipe's threads)
     calls = 0
     images_with_diff = 0
     max_err_diff = 0.0
@@ -198,16 +198,18 @@ def main():
                 vsd_gl.append([1.0] * len(taus))
                 continue
             rec = Recorder(ren)
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             err_gl = pose_error.vsd(R_e, t_e, R_g, t_g, depth_im, K, delta, taus, True, diameter,
                                     rec, e["obj_id"], "step")
             t_gl += time.perf_counter() - start
+            cpu_gl += time.process_time() - cpu
             V, F = meshes[e["obj_id"]]
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             d_est = posebench.render_depth(V, F, R_e, t_e.ravel(), K, w, h)
             d_gt = posebench.render_depth(V, F, R_g, t_g.ravel(), K, w, h)
             err_pb = posebench.vsd(d_est, d_gt, depth_im, K, delta, taus, diameter)
             t_pb += time.perf_counter() - start
+            cpu_pb += time.process_time() - cpu
             calls += 1
             n_diff = compare_depth(d_est, rec.depths[0], stats)
             n_diff += compare_depth(d_gt, rec.depths[1], stats)
@@ -250,6 +252,9 @@ def main():
         "ms_per_call_bop_toolkit_vispy": 1000 * t_gl / max(calls, 1),
         "ms_per_call_posebench_python": 1000 * t_pb / max(calls, 1),
         "ratio": t_gl / max(t_pb, 1e-12),
+        "cpu_ms_per_call_bop_toolkit_vispy": 1000 * cpu_gl / max(calls, 1),
+        "cpu_ms_per_call_posebench_python": 1000 * cpu_pb / max(calls, 1),
+        "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", "default (one per CPU)"),
         "ms_per_call_posebench_evaluate": evaluate_ms,
         "evaluate_wall_s_with_vsd": walls[True],
         "evaluate_wall_s_without_vsd": walls[False],
