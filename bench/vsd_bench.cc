@@ -3,8 +3,9 @@
 // renders' bounds) against the same arithmetic over every pixel of the image, as bop_toolkit's
 // numpy code does it (VsdErrors without a region), and the renderer alone, on the synthetic
 // dataset's scenes and on a real YCB-Video mesh (16384 triangles; skipped without the data).
-// bop_toolkit's own pose_error.vsd on the same images is timed by
-// tests/bop_reference/vsd_reference.py (its renderer excluded: it cannot run here).
+// bop_toolkit's own pose_error.vsd is timed by tests/bop_reference/vsd_reference.py (its renders
+// handed in) and, with its renderer_vispy, by tests/bop_reference/vsd_renderer_compare.py (not a
+// Google Benchmark: Python and OpenGL; docs/performance.md, "VSD").
 #include <benchmark/benchmark.h>
 
 #include <random>
