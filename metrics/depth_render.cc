@@ -43,7 +43,8 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
     // The integer samples a vertex's coordinates round to, clamped to [-1, width] and
     // [-1, height]: a triangle's sample bounds are then integer minima and maxima (ceil and
     // floor commute with them), clipped to the image as the doubles were. A projection that is
-    // not finite marks the vertex as skipped (its triangles had a NaN area and were skipped).
+    // not finite (z > 0 so small that x / z overflows) marks the vertex as skipped, like one at
+    // z <= 0 (its triangles' weights would be NaN).
     verts_[i] = {0.0, 0.0, 0.0, 0, 0, 0, 0};
     if (c.z() > 0) {
       const Eigen::Vector2d p = intrinsics.Project(c);

@@ -9,8 +9,9 @@
 //   0 where no triangle covers the pixel;
 // - no back-face culling (bop_toolkit keeps it disabled), nearest surface wins (depth test);
 // - near and far planes at the extremes of the model's bounding box in z: nothing of a model
-//   in front of the camera is clipped. Triangles with a vertex at z <= 0 are skipped here (the
-//   OpenGL projection is degenerate for a model reaching behind the camera).
+//   in front of the camera is clipped. Triangles with a vertex at z <= 0 (or whose projection is
+//   not finite) are skipped here (the OpenGL projection is degenerate for a model reaching
+//   behind the camera).
 // Where this can differ from the GPU: the GPU transforms vertices in float32, this code in
 // double (depth differs in the last float bits), and a pixel centre exactly on a silhouette edge
 // may be covered here (edges are inclusive) and not by OpenGL's top-left rule, or the reverse
