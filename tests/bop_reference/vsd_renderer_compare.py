@@ -139,14 +139,12 @@ def main():
 
     scenes, depth_cache = {}, {}
     first = bop["estimates"][0]
-    cam0 = None
     for e in bop["estimates"]:
         if e["scene"] not in scenes:
             d = os.path.join(args.root, "test", "{:06d}".format(e["scene"]))
             scenes[e["scene"]] = (vsd_scores_reference.load_json(os.path.join(d, "scene_gt.json")),
                                   vsd_scores_reference.load_json(
                                       os.path.join(d, "scene_camera.json")))
-    cam0 = scenes[first["scene"]][1][first["frame"]]
     depth0 = inout.load_depth(os.path.join(args.root, "test", "{:06d}".format(first["scene"]),
                                            "depth", "{:06d}.png".format(first["frame"])))
     h, w = depth0.shape
@@ -185,7 +183,6 @@ def main():
             depth_cache[key] = inout.load_depth(p) * scene_camera[e["frame"]]["depth_scale"]
         depth_im = depth_cache[key]
         K = np.array(scene_camera[e["frame"]]["cam_K"]).reshape(3, 3)
-        fx, fy, cx, cy = K[0, 0], K[1, 1], K[0, 2], K[1, 2]
         R_e, t_e = row["R"], row["t"]
         diameter = models_info[e["obj_id"]]["diameter"]
         vsd_gl = []
