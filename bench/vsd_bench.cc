@@ -146,6 +146,42 @@ void BM_VsdPerEstimateRealMesh(benchmark::State& state) {
 }
 BENCHMARK(BM_VsdPerEstimateRealMesh)->Unit(benchmark::kMicrosecond);
 
+// Back faces skipped on a closed surface (ClosedSurfaceOrientation, the same images) against all
+// faces drawn, on a closed real mesh (002_master_chef_can, 16384 triangles; skipped without the
+// data): Arg 1 culls, Arg 0 is the reference.
+void BM_VsdPerEstimateRealClosedMesh(benchmark::State& state) {
+  const auto dir = testing_support::RealYcbvDir();
+  if (!dir) {
+    state.SkipWithError("real data absent: set POSEBENCH_DATA (default ../shared/data)");
+    return;
+  }
+  static const TriangleMesh mesh = LoadMesh(*dir + "/models/002_master_chef_can/textured.obj");
+  static const int orientation = ClosedSurfaceOrientation(mesh.vertices, mesh.faces);
+  if (orientation == 0) {
+    state.SkipWithError("002_master_chef_can is not a closed surface");
+    return;
+  }
+  const VsdData& d = SynthData();
+  Rigid3 gt;
+  gt.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  gt.translation = Eigen::Vector3d(0.02, -0.03, 0.8);
+  Rigid3 est = gt;
+  est.rotation = est.rotation *
+                 Eigen::AngleAxisd(0.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  est.translation += Eigen::Vector3d(0.01, 0.0, 0.01);
+  VsdCalculator calc;
+  VsdParams params;
+  params.diameter = ModelDiameter(mesh.vertices) * 1000;
+  const int closed = state.range(0) ? orientation : 0;
+  for (auto _ : state) {
+    calc.Forget();
+    benchmark::DoNotOptimize(calc.Errors(mesh.vertices, mesh.faces, est, gt,
+                                         {d.test_mm.data(), kW, kH}, d.k, params, closed));
+  }
+  state.SetLabel(state.range(0) ? "back faces skipped" : "reference: every face drawn");
+}
+BENCHMARK(BM_VsdPerEstimateRealClosedMesh)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace posebench::bench
 

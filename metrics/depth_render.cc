@@ -12,12 +12,58 @@ DepthRenderer::DepthRenderer(int width, int height) : width_(width), height_(hei
   depth_.assign(static_cast<size_t>(width) * height, 0.0f);
 }
 
+int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
+                             const std::vector<Eigen::Vector3i>& faces) {
+  if (faces.empty()) return 0;
+  const int n = static_cast<int>(vertices.size());
+  // Vertices at the same position are one (a mesh split at texture seams is still closed): the
+  // canonical id of each is the first index of its position in lexicographic order.
+  std::vector<int> order(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
+  const auto less = [&](int a, int b) {
+    const Eigen::Vector3d &p = vertices[static_cast<size_t>(a)],
+                          &q = vertices[static_cast<size_t>(b)];
+    return p.x() != q.x() ? p.x() < q.x() : p.y() != q.y() ? p.y() < q.y() : p.z() < q.z();
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<int> id(static_cast<size_t>(n));
+  for (size_t k = 0; k < order.size(); ++k) {
+    const bool same = k > 0 && vertices[static_cast<size_t>(order[k])] ==
+                                   vertices[static_cast<size_t>(order[k - 1])];
+    id[static_cast<size_t>(order[k])] = same ? id[static_cast<size_t>(order[k - 1])] : order[k];
+  }
+  std::vector<uint64_t> edges;
+  edges.reserve(3 * faces.size());
+  double volume6 = 0.0;
+  for (const Eigen::Vector3i& f : faces) {
+    for (int k = 0; k < 3; ++k) {
+      if (f[k] < 0 || f[k] >= n) return 0;
+    }
+    const int a = id[static_cast<size_t>(f[0])], b = id[static_cast<size_t>(f[1])],
+              c = id[static_cast<size_t>(f[2])];
+    if (a == b || b == c || a == c) return 0;
+    const int g[3] = {a, b, c};
+    for (int k = 0; k < 3; ++k) {
+      edges.push_back(static_cast<uint64_t>(g[k]) << 32 | static_cast<uint32_t>(g[(k + 1) % 3]));
+    }
+    volume6 += vertices[f[0]].dot(vertices[f[1]].cross(vertices[f[2]]));
+  }
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return 0;  // used twice
+  for (const uint64_t e : edges) {
+    const uint64_t reverse = (e & 0xffffffffu) << 32 | e >> 32;
+    if (!std::binary_search(edges.begin(), edges.end(), reverse)) return 0;  // an open edge
+  }
+  if (!(std::abs(volume6) > 0)) return 0;
+  return volume6 > 0 ? 1 : -1;
+}
+
 const PixelRect& DepthRenderer::Render(const std::vector<Eigen::Vector3d>& vertices,
                                        const std::vector<Eigen::Vector3i>& faces,
                                        const Rigid3& cam_from_model, const Intrinsics& intrinsics,
-                                       double depth_scale) {
+                                       double depth_scale, int closed_surface) {
   Clear();
-  return Draw(vertices, faces, cam_from_model, intrinsics, depth_scale);
+  return Draw(vertices, faces, cam_from_model, intrinsics, depth_scale, closed_surface);
 }
 
 const PixelRect& DepthRenderer::Clear() {
@@ -33,9 +79,10 @@ const PixelRect& DepthRenderer::Clear() {
 const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertices,
                                      const std::vector<Eigen::Vector3i>& faces,
                                      const Rigid3& cam_from_model, const Intrinsics& intrinsics,
-                                     double depth_scale) {
+                                     double depth_scale, int closed_surface) {
   const size_t n = vertices.size();
   verts_.resize(n);
+  bool all_in_front = true;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d c = cam_from_model * vertices[i];
     // Pixel (x, y) samples the image point (x + 0.5, y + 0.5): shifted by half a pixel, the
@@ -46,10 +93,14 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
     // not finite (z > 0 so small that x / z overflows) marks the vertex as skipped, like one at
     // z <= 0 (its triangles' weights would be NaN).
     verts_[i] = {0.0, 0.0, 0.0, 0, 0, 0, 0};
+    all_in_front = all_in_front && c.z() > 0;
     if (c.z() > 0) {
       const Eigen::Vector2d p = intrinsics.Project(c);
       const double u = p.x() - 0.5, v = p.y() - 0.5;
-      if (!std::isfinite(u) || !std::isfinite(v)) continue;
+      if (!std::isfinite(u) || !std::isfinite(v)) {
+        all_in_front = false;
+        continue;
+      }
       const double wx = width_, hy = height_;
       verts_[i] = {u,
                    v,
@@ -61,6 +112,13 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
     }
   }
   const int n_vertices = static_cast<int>(n);
+  // Back faces skipped (see Render): with fx, fy > 0 the projection keeps a triangle's
+  // orientation, and one counter-clockwise seen from outside (closed_surface +1) has a negative
+  // signed area in image coordinates (y down) when it faces the camera.
+  const double back_sign = (closed_surface == 1 || closed_surface == -1) && all_in_front &&
+                                   intrinsics.fx > 0 && intrinsics.fy > 0
+                               ? static_cast<double>(closed_surface)
+                               : 0.0;
   const int max_x = width_ - 1, max_y = height_ - 1;
   for (const Eigen::Vector3i& f : faces) {
     POSEBENCH_CHECK(f[0] >= 0 && f[1] >= 0 && f[2] >= 0 && f[0] < n_vertices && f[1] < n_vertices &&
@@ -79,6 +137,7 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
     if (y_lo > y_hi) continue;
     const double area = (q1.u - q0.u) * (q2.v - q0.v) - (q1.v - q0.v) * (q2.u - q0.u);
     if (!(std::abs(area) >= 1e-12)) continue;  // degenerate (or not finite)
+    if (back_sign * area > 0) continue;        // facing away, on a closed surface
     // Barycentric weights as edge functions over the signed area, written as a + b x + e y;
     // 1/z is affine in them (perspective-correct interpolation).
     const double inv_area = 1.0 / area;

@@ -58,6 +58,15 @@ struct DepthImageView {
   float at(int x, int y) const { return data[static_cast<size_t>(y) * width + x]; }
 };
 
+// Whether a mesh is a closed, consistently oriented surface, for DepthRenderer's back-face
+// skipping: +1 when every edge (between vertex positions: vertices at one position count as one,
+// as at a mesh's texture seams) is used by exactly two faces, once in each direction, and the
+// signed volume is positive (faces counter-clockwise seen from outside); -1 the same with a
+// negative volume (faces oriented inward); 0 otherwise (an open or non-manifold mesh, a face
+// with a repeated or out-of-range index, a zero volume). O(F log F): compute it once per mesh.
+int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
+                             const std::vector<Eigen::Vector3i>& faces);
+
 class DepthRenderer {
  public:
   DepthRenderer(int width, int height);
@@ -71,15 +80,23 @@ class DepthRenderer {
   // (1000 renders millimetres, bop_toolkit's unit, from a mesh and pose in metres), rounded to
   // float. Returns the bounds of the non-zero pixels. Face indices must be in range
   // (POSEBENCH_CHECK).
+  // `closed_surface`: ClosedSurfaceOrientation(vertices, faces) (computed once per mesh by the
+  // caller), or 0. When it is +1 or -1, every vertex is in front of the camera (z > 0, a finite
+  // projection) and fx, fy > 0, the triangles facing away from the camera are skipped: on a
+  // closed, consistently oriented surface seen from outside, a ray meets a front face before any
+  // back face, so the image is the same (a back face nearest could only tie a front face at a
+  // shared silhouette edge, within float rounding). Otherwise every triangle is drawn.
   const PixelRect& Render(const std::vector<Eigen::Vector3d>& vertices,
                           const std::vector<Eigen::Vector3i>& faces, const Rigid3& cam_from_model,
-                          const Intrinsics& intrinsics, double depth_scale = 1.0);
+                          const Intrinsics& intrinsics, double depth_scale = 1.0,
+                          int closed_surface = 0);
   // Scenes of several meshes: Clear() empties the image, each Draw() adds a mesh with the depth
   // test (Render is Clear then Draw); both return the bounds of all non-zero pixels so far.
   const PixelRect& Clear();
   const PixelRect& Draw(const std::vector<Eigen::Vector3d>& vertices,
                         const std::vector<Eigen::Vector3i>& faces, const Rigid3& cam_from_model,
-                        const Intrinsics& intrinsics, double depth_scale = 1.0);
+                        const Intrinsics& intrinsics, double depth_scale = 1.0,
+                        int closed_surface = 0);
 
   const std::vector<float>& depth() const { return depth_; }
   DepthImageView view() const { return {depth_.data(), width_, height_}; }

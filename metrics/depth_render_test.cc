@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <string>
@@ -182,6 +183,86 @@ TEST(DepthRenderer, EqualsRayTriangleReferenceOnRealModels) {
     ExpectEqualsRayCast(mesh, RandomPose(rng, 0.8), kYcbvCamera2, name, &single, &several);
   }
   EXPECT_GT(several, 80000);
+}
+
+TEST(DepthRenderer, ClosedSurfaceOrientation) {
+  TriangleMesh torus = Torus(0.05, 0.02, 24, 12);
+  const int o = ClosedSurfaceOrientation(torus.vertices, torus.faces);
+  EXPECT_NE(o, 0);
+  TriangleMesh flipped = torus;
+  for (Eigen::Vector3i& f : flipped.faces) std::swap(f[1], f[2]);
+  EXPECT_EQ(ClosedSurfaceOrientation(flipped.vertices, flipped.faces), -o);
+  TriangleMesh open = torus;
+  open.faces.pop_back();
+  EXPECT_EQ(ClosedSurfaceOrientation(open.vertices, open.faces), 0);
+  TriangleMesh mixed = torus;
+  std::swap(mixed.faces[5][1], mixed.faces[5][2]);  // one face against its neighbours
+  EXPECT_EQ(ClosedSurfaceOrientation(mixed.vertices, mixed.faces), 0);
+  TriangleMesh doubled = torus;
+  doubled.faces.push_back(torus.faces[0]);
+  EXPECT_EQ(ClosedSurfaceOrientation(doubled.vertices, doubled.faces), 0);
+  TriangleMesh repeated = torus;
+  repeated.faces[0][1] = repeated.faces[0][0];
+  EXPECT_EQ(ClosedSurfaceOrientation(repeated.vertices, repeated.faces), 0);
+  EXPECT_EQ(ClosedSurfaceOrientation(torus.vertices, {}), 0);
+}
+
+// Skipping back faces of a closed surface leaves the image as it was, bit for bit; the opposite
+// orientation (skipping the front faces) changes it, so the skipping happens.
+void ExpectCullingKeepsTheImage(const TriangleMesh& mesh, const Rigid3& pose, const Intrinsics& k,
+                                const std::string& what) {
+  const int o = ClosedSurfaceOrientation(mesh.vertices, mesh.faces);
+  ASSERT_NE(o, 0) << what;
+  DepthRenderer all(kW, kH), culled(kW, kH), wrong(kW, kH);
+  const PixelRect b_all = all.Render(mesh.vertices, mesh.faces, pose, k, 1000.0);
+  const PixelRect b_culled = culled.Render(mesh.vertices, mesh.faces, pose, k, 1000.0, o);
+  wrong.Render(mesh.vertices, mesh.faces, pose, k, 1000.0, -o);
+  int differ = 0;
+  for (size_t i = 0; i < all.depth().size(); ++i) differ += all.depth()[i] != culled.depth()[i];
+  EXPECT_EQ(differ, 0) << what;
+  EXPECT_TRUE(b_all.x1 == b_culled.x1 && b_all.x2 == b_culled.x2 && b_all.y1 == b_culled.y1 &&
+              b_all.y2 == b_culled.y2)
+      << what;
+  EXPECT_NE(all.depth(), wrong.depth()) << what;
+}
+
+TEST(DepthRenderer, SkippingBackFacesOfAClosedSurfaceKeepsTheImage) {
+  const TriangleMesh torus = Torus(0.05, 0.02, 48, 24);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 8; ++trial) {
+    ExpectCullingKeepsTheImage(torus, RandomPose(rng, 0.3 + 0.1 * trial), kYcbvCamera1,
+                               "torus trial " + std::to_string(trial));
+  }
+  // Part of the torus behind the camera: its triangles there are skipped, the surface drawn is
+  // open, and nothing is culled (the same image as without, even told the wrong orientation).
+  Rigid3 straddle = RandomPose(rng, 0.0);
+  straddle.translation.z() = 0.01;
+  const int o = ClosedSurfaceOrientation(torus.vertices, torus.faces);
+  DepthRenderer all(kW, kH), culled(kW, kH);
+  all.Render(torus.vertices, torus.faces, straddle, kYcbvCamera1, 1000.0);
+  culled.Render(torus.vertices, torus.faces, straddle, kYcbvCamera1, 1000.0, -o);
+  EXPECT_EQ(all.depth(), culled.depth());
+}
+
+TEST(DepthRenderer, SkippingBackFacesOfRealClosedModelsKeepsTheImage) {
+  const auto dir = testing_support::RealYcbvDir();
+  if (!dir) GTEST_SKIP() << "real data absent: set POSEBENCH_DATA (default ../shared/data)";
+  std::mt19937 rng(9);
+  int closed = 0;
+  for (int c = 1; c <= 21; ++c) {
+    const std::string name(kYcbvClassNames[static_cast<size_t>(c - 1)]);
+    MeshLoadOptions options;
+    options.join_identical_vertices = false;
+    const TriangleMesh mesh = LoadMesh(*dir + "/models/" + name + "/textured.obj", options);
+    if (ClosedSurfaceOrientation(mesh.vertices, mesh.faces) == 0) continue;
+    ++closed;
+    for (int trial = 0; trial < 2; ++trial) {
+      ExpectCullingKeepsTheImage(mesh, RandomPose(rng, 0.5 + 0.3 * trial), kYcbvCamera2,
+                                 name + " trial " + std::to_string(trial));
+    }
+  }
+  EXPECT_GE(closed, 1);
+  std::cout << closed << " of the 21 ycbv meshes are closed surfaces\n";
 }
 
 // bop_toolkit's convention: pixel (x, y) samples the image point (x + 0.5, y + 0.5), not (x, y).

@@ -162,7 +162,7 @@ bool VsdCalculator::RenderKey::operator==(const RenderKey& o) const {
          face_count == o.face_count && pose.rotation == o.pose.rotation &&
          pose.translation == o.pose.translation && intrinsics.fx == o.intrinsics.fx &&
          intrinsics.fy == o.intrinsics.fy && intrinsics.cx == o.intrinsics.cx &&
-         intrinsics.cy == o.intrinsics.cy;
+         intrinsics.cy == o.intrinsics.cy && closed_surface == o.closed_surface;
 }
 
 void VsdCalculator::Forget() {
@@ -179,7 +179,8 @@ const PixelRect& VsdCalculator::RenderOrReuse(DepthRenderer& renderer,
     return renderer.bounds();
   }
   key.reset();  // a render that throws leaves no key behind
-  const PixelRect& bounds = renderer.Render(vertices, faces, want.pose, want.intrinsics, 1000.0);
+  const PixelRect& bounds =
+      renderer.Render(vertices, faces, want.pose, want.intrinsics, 1000.0, want.closed_surface);
   key = want;
   ++drawn_;
   return bounds;
@@ -189,7 +190,8 @@ std::vector<double> VsdCalculator::Errors(const std::vector<Eigen::Vector3d>& ve
                                           const std::vector<Eigen::Vector3i>& faces,
                                           const Rigid3& est, const Rigid3& gt,
                                           DepthImageView depth_test_mm,
-                                          const Intrinsics& intrinsics, const VsdParams& params) {
+                                          const Intrinsics& intrinsics, const VsdParams& params,
+                                          int closed_surface) {
   if (!OverlappingSphereProjections(0.5 * params.diameter, est.translation * 1000.0,
                                     gt.translation * 1000.0)) {
     return std::vector<double>(params.taus.size(), 1.0);
@@ -200,7 +202,8 @@ std::vector<double> VsdCalculator::Errors(const std::vector<Eigen::Vector3d>& ve
     gt_.emplace(w, h);
     Forget();
   }
-  RenderKey want{vertices.data(), vertices.size(), faces.data(), faces.size(), est, intrinsics};
+  RenderKey want{vertices.data(), vertices.size(), faces.data(), faces.size(), est,
+                 intrinsics,      closed_surface};
   PixelRect region = RenderOrReuse(*est_, est_key_, want, vertices, faces);
   want.pose = gt;
   region.Add(RenderOrReuse(*gt_, gt_key_, want, vertices, faces));

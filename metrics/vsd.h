@@ -76,10 +76,13 @@ bool OverlappingSphereProjections(double radius, const Eigen::Vector3d& p1,
 // its own); the errors are the same either way. Call Forget() after changing a mesh in place.
 class VsdCalculator {
  public:
+  // `closed_surface`: ClosedSurfaceOrientation(vertices, faces), computed once per mesh, lets
+  // the renders skip back faces (DepthRenderer::Render; the same images); 0 draws every face.
   std::vector<double> Errors(const std::vector<Eigen::Vector3d>& vertices,
                              const std::vector<Eigen::Vector3i>& faces, const Rigid3& est,
                              const Rigid3& gt, DepthImageView depth_test_mm,
-                             const Intrinsics& intrinsics, const VsdParams& params);
+                             const Intrinsics& intrinsics, const VsdParams& params,
+                             int closed_surface = 0);
   // Renders nothing is reused from.
   void Forget();
   // The renderers of the last call that rendered (their depth images, millimetres).
@@ -97,6 +100,7 @@ class VsdCalculator {
     size_t face_count = 0;
     Rigid3 pose;
     Intrinsics intrinsics;
+    int closed_surface = 0;
     bool operator==(const RenderKey& o) const;
   };
 

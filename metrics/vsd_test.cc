@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 namespace posebench {
 namespace {
@@ -189,6 +190,39 @@ TEST(Vsd, CalculatorReusesRendersOfTheSamePose) {
   calc.Forget();
   EXPECT_EQ(calc.Errors(v, f, est2, gt2, view, k2, params), halved);
   EXPECT_EQ(calc.renders_drawn(), 8);
+}
+
+TEST(Vsd, CalculatorSkippingBackFacesGivesTheSameErrors) {
+  // A closed cube 10 cm wide at 1 m, turned; the estimate turned and shifted further.
+  const double h = 0.05;
+  const std::vector<Eigen::Vector3d> v = {{-h, -h, -h}, {h, -h, -h}, {h, h, -h}, {-h, h, -h},
+                                          {-h, -h, h},  {h, -h, h},  {h, h, h},  {-h, h, h}};
+  const std::vector<Eigen::Vector3i> f = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7},
+                                          {0, 1, 5}, {0, 5, 4}, {3, 7, 6}, {3, 6, 2},
+                                          {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}};
+  const int o = ClosedSurfaceOrientation(v, f);
+  ASSERT_NE(o, 0);
+  Rigid3 gt, est;
+  gt.rotation = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  gt.translation = {0, 0, 1};
+  est.rotation = Eigen::AngleAxisd(0.9, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  est.translation = {0.02, -0.01, 1.03};
+  const Intrinsics k{500, 500, 320, 240};
+  std::vector<float> test(640 * 480, 0.0f);
+  for (size_t i = 0; i < test.size(); i += 2) test[i] = 1000.0f;
+  VsdParams params;
+  params.diameter = std::sqrt(3.0) * 100;
+  const DepthImageView view{test.data(), 640, 480};
+  VsdCalculator all, culled, wrong;
+  const std::vector<double> e = all.Errors(v, f, est, gt, view, k, params);
+  EXPECT_GT(e[0], 0.0);
+  EXPECT_LT(e[9], 1.0);
+  EXPECT_EQ(culled.Errors(v, f, est, gt, view, k, params, o), e);
+  EXPECT_EQ(culled.est_renderer()->depth(), all.est_renderer()->depth());
+  EXPECT_EQ(culled.gt_renderer()->depth(), all.gt_renderer()->depth());
+  // Told the opposite orientation, the renders keep the far faces: other images.
+  wrong.Errors(v, f, est, gt, view, k, params, -o);
+  EXPECT_NE(wrong.gt_renderer()->depth(), all.gt_renderer()->depth());
 }
 
 }  // namespace
