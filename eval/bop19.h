@@ -137,13 +137,14 @@ Bop19Scores ScoreBop19(const Bop19Inputs& inputs, const std::vector<Bop19Estimat
 // has a negative time; InputError when two rows of an image differ by more than 1 ms.
 double Bop19TimePerImage(const std::vector<BopCsvRow>& rows, const std::string& source);
 
-// The row name of a BOP object in the BOP tables (`table`) and in `gate`: its YCB-Video class name
-// (BopDataset names obj_id k by the k-th ycbv class, so these are the summary rows' names), else
-// "obj_%06d".
-std::string Bop19ObjectName(int obj_id);
+// The row name of a BOP object in the BOP tables (`table`) and in `gate`: for ycbv (`dataset`
+// "ycbv", or "" as in results files that predate Bop19Record::dataset and in gate) its YCB-Video
+// class name (BopDataset names ycbv's obj_id k by the k-th ycbv class, so these are the summary
+// rows' names), else "obj_%06d" (BopObjectClasses, loaders/bop/bop_dataset_params.h).
+std::string Bop19ObjectName(int obj_id, const std::string& dataset = "");
 
-// bop_toolkit dataset_params.py im_size[0] of the test split of the BOP19 core datasets (lm, lmo,
-// tless, tudl, icbin, itodd, hb, ycbv); nullopt for another name.
+// bop_toolkit dataset_params.py im_size[0] of the dataset's test split (its default split type;
+// FindBopDatasetParams, loaders/bop/bop_dataset_params.h); nullopt for another name.
 std::optional<double> BopImageWidth(const std::string& dataset_name);
 
 }  // namespace posebench

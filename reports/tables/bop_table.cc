@@ -83,7 +83,14 @@ std::vector<Table> BuildBop19Tables(const MethodSet& methods) {
       for (const auto& [obj_id, ar] : metric.object_average_recall) obj_ids.insert(obj_id);
     }
   }
-  for (const int obj_id : obj_ids) objects.rows.push_back(Bop19ObjectName(obj_id));
+  // YCB-Video's names for ycbv (and results files that predate Bop19Record::dataset), the
+  // model files' obj_NNNNNN for the other BOP datasets.
+  std::string dataset = "ycbv";
+  for (const ReportMethod* m : scored) {
+    const std::string& d = m->result.bop19->dataset;
+    if (!d.empty() && d != "ycbv") dataset = d;
+  }
+  for (const int obj_id : obj_ids) objects.rows.push_back(Bop19ObjectName(obj_id, dataset));
   for (const ReportMethod* m : scored) {
     for (const int k : present) {
       objects.columns.push_back(Column(m->name, kMetricLabels[k]));
