@@ -3,8 +3,9 @@
 // renders' bounds) against the same arithmetic over every pixel of the image, as bop_toolkit's
 // numpy code does it (VsdErrors without a region), and the renderer alone, on the synthetic
 // dataset's scenes and on a real YCB-Video mesh (16384 triangles; skipped without the data).
-// bop_toolkit's own pose_error.vsd on the same images is timed by
-// tests/bop_reference/vsd_reference.py (its renderer excluded: it cannot run here).
+// bop_toolkit's own pose_error.vsd is timed by tests/bop_reference/vsd_reference.py (its renders
+// handed in) and, with its renderer_vispy, by tests/bop_reference/vsd_renderer_compare.py (not a
+// Google Benchmark: Python and OpenGL; docs/performance.md, "VSD").
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -82,6 +83,7 @@ void BM_VsdPerEstimate(benchmark::State& state) {
   for (auto _ : state) {
     const VsdItem& it = d.items[i++ % d.items.size()];
     params.diameter = it.diameter_mm;
+    calc.Forget();  // both renders drawn every time (no reuse across iterations)
     benchmark::DoNotOptimize(calc.Errors(it.mesh->vertices, it.mesh->faces, it.est, it.gt,
                                          {d.test_mm.data(), kW, kH}, d.k, params));
   }
@@ -99,8 +101,8 @@ void BM_VsdFullImage(benchmark::State& state) {
     params.diameter = it.diameter_mm;
     est.Render(it.mesh->vertices, it.mesh->faces, it.est, d.k, 1000.0);
     gt.Render(it.mesh->vertices, it.mesh->faces, it.gt, d.k, 1000.0);
-    benchmark::DoNotOptimize(
-        VsdErrors(est.view(), gt.view(), {d.test_mm.data(), kW, kH}, d.k, params));
+    benchmark::DoNotOptimize(VsdErrors(est.view(), gt.view(), {d.test_mm.data(), kW, kH}, d.k,
+                                       params, PixelRect{0, 0, kW - 1, kH - 1}));
   }
   state.SetLabel("reference: 2 renders + errors over all 640x480 pixels (bop_toolkit's way)");
 }
@@ -136,12 +138,49 @@ void BM_VsdPerEstimateRealMesh(benchmark::State& state) {
   VsdParams params;
   params.diameter = ModelDiameter(mesh.vertices) * 1000;
   for (auto _ : state) {
+    calc.Forget();  // both renders drawn every time
     benchmark::DoNotOptimize(
         calc.Errors(mesh.vertices, mesh.faces, est, gt, {d.test_mm.data(), kW, kH}, d.k, params));
   }
   state.SetLabel("006_mustard_bottle textured.obj, 16384 triangles, 0.8 m");
 }
 BENCHMARK(BM_VsdPerEstimateRealMesh)->Unit(benchmark::kMicrosecond);
+
+// Back faces skipped on a closed surface (ClosedSurfaceOrientation, the same images) against all
+// faces drawn, on a closed real mesh (002_master_chef_can, 16384 triangles; skipped without the
+// data): Arg 1 culls, Arg 0 is the reference.
+void BM_VsdPerEstimateRealClosedMesh(benchmark::State& state) {
+  const auto dir = testing_support::RealYcbvDir();
+  if (!dir) {
+    state.SkipWithError("real data absent: set POSEBENCH_DATA (default ../shared/data)");
+    return;
+  }
+  static const TriangleMesh mesh = LoadMesh(*dir + "/models/002_master_chef_can/textured.obj");
+  static const int orientation = ClosedSurfaceOrientation(mesh.vertices, mesh.faces);
+  if (orientation == 0) {
+    state.SkipWithError("002_master_chef_can is not a closed surface");
+    return;
+  }
+  const VsdData& d = SynthData();
+  Rigid3 gt;
+  gt.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  gt.translation = Eigen::Vector3d(0.02, -0.03, 0.8);
+  Rigid3 est = gt;
+  est.rotation = est.rotation *
+                 Eigen::AngleAxisd(0.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  est.translation += Eigen::Vector3d(0.01, 0.0, 0.01);
+  VsdCalculator calc;
+  VsdParams params;
+  params.diameter = ModelDiameter(mesh.vertices) * 1000;
+  const int closed = state.range(0) ? orientation : 0;
+  for (auto _ : state) {
+    calc.Forget();
+    benchmark::DoNotOptimize(calc.Errors(mesh.vertices, mesh.faces, est, gt,
+                                         {d.test_mm.data(), kW, kH}, d.k, params, closed));
+  }
+  state.SetLabel(state.range(0) ? "back faces skipped" : "reference: every face drawn");
+}
+BENCHMARK(BM_VsdPerEstimateRealClosedMesh)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace posebench::bench

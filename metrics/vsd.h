@@ -44,7 +44,9 @@ struct VsdParams {
 // estimated and the ground-truth pose, `depth_test` the test image's depth, all of one size
 // (POSEBENCH_CHECK). Returns one error per tau. Only pixels inside `region` are read: pass the
 // union of the bounds of the non-zero pixels of depth_est and depth_gt (outside it both are 0
-// and no pixel counts), or leave it empty to read every pixel.
+// and no pixel counts), or leave it empty: the bounds of the pixels where depth_est or depth_gt is
+// non-zero are then found first (a fast pass over both images), the same errors either way.
+// A region of the whole image reads every pixel, as bop_toolkit's numpy code does.
 std::vector<double> VsdErrors(DepthImageView depth_est, DepthImageView depth_gt,
                               DepthImageView depth_test, const Intrinsics& intrinsics,
                               const VsdParams& params, PixelRect region = {});
@@ -67,18 +69,49 @@ bool OverlappingSphereProjections(double radius, const Eigen::Vector3d& p1,
 // conventions) and VsdErrors. The mesh and the poses in metres (posebench's unit), `depth_test_mm`
 // and the params in millimetres (bop_toolkit's); depths are rendered in millimetres. Keeps two
 // renderers, sized to the test image on first use.
+// Each renderer keeps its image for the next call: a call that passes the same vertex and face
+// vectors (the same objects, by address and size), the same pose (bit for bit) and intrinsics
+// and a test image of the same size as that render reuses it instead of drawing it again (the
+// estimates of one ground truth share its render, an estimate matched to several ground truths
+// its own); the errors are the same either way. Call Forget() after changing a mesh in place.
 class VsdCalculator {
  public:
+  // `closed_surface`: ClosedSurfaceOrientation(vertices, faces), computed once per mesh, lets
+  // the renders skip back faces (DepthRenderer::Render; the same images); 0 draws every face.
   std::vector<double> Errors(const std::vector<Eigen::Vector3d>& vertices,
                              const std::vector<Eigen::Vector3i>& faces, const Rigid3& est,
                              const Rigid3& gt, DepthImageView depth_test_mm,
-                             const Intrinsics& intrinsics, const VsdParams& params);
-  // The renderers of the last call (their depth images, millimetres).
+                             const Intrinsics& intrinsics, const VsdParams& params,
+                             int closed_surface = 0);
+  // Renders nothing is reused from.
+  void Forget();
+  // The renderers of the last call that rendered (their depth images, millimetres).
   const DepthRenderer* est_renderer() const { return est_ ? &*est_ : nullptr; }
   const DepthRenderer* gt_renderer() const { return gt_ ? &*gt_ : nullptr; }
+  // How many renders the calls so far drew and reused.
+  int64_t renders_drawn() const { return drawn_; }
+  int64_t renders_reused() const { return reused_; }
+
+  // What a renderer's image shows: that mesh at that pose, seen by those intrinsics.
+  struct RenderKey {
+    const void* vertices = nullptr;
+    size_t vertex_count = 0;
+    const void* faces = nullptr;
+    size_t face_count = 0;
+    Rigid3 pose;
+    Intrinsics intrinsics;
+    int closed_surface = 0;
+    bool operator==(const RenderKey& o) const;
+  };
 
  private:
+  const PixelRect& RenderOrReuse(DepthRenderer& renderer, std::optional<RenderKey>& key,
+                                 const RenderKey& want,
+                                 const std::vector<Eigen::Vector3d>& vertices,
+                                 const std::vector<Eigen::Vector3i>& faces);
   std::optional<DepthRenderer> est_, gt_;
+  std::optional<RenderKey> est_key_, gt_key_;
+  int64_t drawn_ = 0, reused_ = 0;
 };
 
 }  // namespace posebench
