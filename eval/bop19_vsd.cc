@@ -28,6 +28,7 @@ void AddBop19VsdErrors(const BopDataset& dataset, const Bop19Inputs& inputs,
   // The meshes of the objects that have estimates (eval_calc_errors.py: ren.add_object of
   // model_tpath, the models_eval PLY), millimetres -> metres as VsdCalculator takes them.
   std::map<int, TriangleMesh> meshes;
+  std::map<int, int> closed_surface;  // ClosedSurfaceOrientation of each mesh, once
   for (const Bop19EstimateErrors& e : estimates) {
     if (meshes.count(e.obj_id)) continue;
     MeshLoadOptions options;
@@ -40,6 +41,7 @@ void AddBop19VsdErrors(const BopDataset& dataset, const Bop19Inputs& inputs,
                        "expected a mesh with faces (VSD renders the model's depth), got a point "
                        "cloud without faces");
     }
+    closed_surface[e.obj_id] = ClosedSurfaceOrientation(mesh.vertices, mesh.faces);
     meshes.emplace(e.obj_id, std::move(mesh));
   }
   std::map<FrameId, size_t> image_index;
@@ -80,7 +82,8 @@ void AddBop19VsdErrors(const BopDataset& dataset, const Bop19Inputs& inputs,
         }
         const GtInstance& gt = image.gt.at(static_cast<size_t>(gt_id));
         vsd.push_back(calculator.Errors(mesh.vertices, mesh.faces, *pose, gt.cam_from_model,
-                                        test_view, image.intrinsics, params));
+                                        test_view, image.intrinsics, params,
+                                        closed_surface.at(e.obj_id)));
       }
     }
   });

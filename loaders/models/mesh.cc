@@ -146,7 +146,15 @@ TriangleMesh LoadMesh(std::istream& in, const std::string& format_hint, const st
   // Assimp reads only bytes checked here (loaders/models/mesh_check.h), in the format they were
   // checked as: the hint names exactly one importer.
   if (DetectMeshFormat(bytes, extension, source) == MeshFormat::kPly) {
-    CheckPly(bytes, source);
+    const size_t body = CheckPly(bytes, source);
+    // Assimp 5.2.5's PLY importer skips one '\n' after an 'end_header' line that ends in a bare
+    // '\n' (not after "\r\n"): binary data whose first byte is 0x0a (a first float whose low
+    // byte is 10) would be read one byte off, silently wrong or aborting in its triangulation.
+    // A '\n' of our own there is the one it skips (loaders/models/mesh_test.cc).
+    if (body != std::string::npos && body >= 2 && bytes[body - 1] == '\n' &&
+        bytes[body - 2] != '\r') {
+      bytes.insert(body, 1, '\n');
+    }
   } else {
     bytes = CheckObj(bytes, source);
   }

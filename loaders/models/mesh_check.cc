@@ -307,7 +307,7 @@ MeshFormat DetectMeshFormat(std::string_view bytes, const std::string& extension
       fmt::format("expected a mesh file named .ply or .obj, got extension '{}'", extension));
 }
 
-void CheckPly(std::string_view bytes, const std::string& source) {
+size_t CheckPly(std::string_view bytes, const std::string& source) {
   const size_t end = bytes.find("end_header");
   if (end == std::string_view::npos || end > kMaxPlyHeaderBytes) {
     throw InputError(source, "", "expected a PLY header ending in 'end_header' in its first 64 kB");
@@ -398,10 +398,12 @@ void CheckPly(std::string_view bytes, const std::string& source) {
     lines.Fail("expected a face property 'list COUNT_TYPE INT_TYPE vertex_indices'");
   }
   if (binary) {
-    CheckPlyBinary(bytes.substr(std::min(lines.offset(), bytes.size())), elements, source);
-  } else {
-    CheckPlyAscii(lines, elements);
+    const size_t body = std::min(lines.offset(), bytes.size());
+    CheckPlyBinary(bytes.substr(body), elements, source);
+    return body;
   }
+  CheckPlyAscii(lines, elements);
+  return std::string_view::npos;
 }
 
 std::string CheckObj(std::string_view bytes, const std::string& source) {

@@ -25,7 +25,9 @@ MeshFormat DetectMeshFormat(std::string_view bytes, const std::string& extension
 // expected, unless `bytes` is a PLY file (format ascii 1.0 or binary_little_endian 1.0) whose
 // elements are `vertex` (with x, y, z) and optionally `face` (a vertex_indices list of 3 to
 // kMaxMeshPolygonCorners indices below the vertex count), with exactly the declared data.
-void CheckPly(std::string_view bytes, const std::string& source);
+// Returns the offset of a binary file's data (the byte after the 'end_header' line), or
+// std::string_view::npos for an ASCII file.
+size_t CheckPly(std::string_view bytes, const std::string& source);
 
 // Throws InputError unless `bytes` is a Wavefront OBJ made of comments and v, vt, vn, f, g, o,
 // s, usemtl and mtllib statements whose numbers parse and whose face indices refer to

@@ -1,5 +1,6 @@
 #include "loaders/models/mesh.h"
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -144,6 +145,41 @@ TEST(Mesh, BinaryPly) {
   EXPECT_TRUE(mesh.vertices[3].isApprox(Eigen::Vector3d(0.0, 0.0, -0.025)));
   ASSERT_EQ(mesh.faces.size(), 1u);
   EXPECT_EQ(mesh.faces[0], Eigen::Vector3i(0, 1, 2));
+}
+
+TEST(Mesh, BinaryPlyWhoseDataStartsWithANewlineByte) {
+  // The first float's low byte is 0x0a ('\n'), right after "end_header\n": assimp 5.2.5 skips
+  // that byte and reads every value one byte off (a real ycbv model, 040_large_marker in
+  // millimetres, aborted in assimp's triangulation). Also after "end_header\r\n", which assimp
+  // does not skip after, and a '\n' as the first two bytes.
+  for (const std::string end : {"end_header\n", "end_header\r\n"}) {
+    for (const uint8_t second : {uint8_t{0x1c}, uint8_t{0x0a}}) {
+      std::string ply =
+          "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+          "property float y\nproperty float z\nelement face 2\n"
+          "property list uchar int vertex_indices\n" +
+          end;
+      float xyz[12] = {-1.78f, -11.132f, -9.207f, 50, 0, 0, 0, 80, 0, 0, 0, -25};
+      uint8_t* first = reinterpret_cast<uint8_t*>(&xyz[0]);
+      first[0] = 0x0a;
+      first[1] = second;
+      ply.append(reinterpret_cast<const char*>(xyz), sizeof(xyz));
+      for (const std::array<int32_t, 3>& face : {std::array<int32_t, 3>{0, 1, 2}, {0, 2, 3}}) {
+        ply += static_cast<char>(3);
+        ply.append(reinterpret_cast<const char*>(face.data()), sizeof(int32_t) * 3);
+      }
+      std::istringstream in(ply);
+      MeshLoadOptions options;
+      options.join_identical_vertices = false;
+      const TriangleMesh mesh = LoadMesh(in, "ply", "obj_000018.ply", options);
+      ASSERT_EQ(mesh.vertices.size(), 4u);
+      EXPECT_EQ(mesh.vertices[0].x(), static_cast<double>(xyz[0]));
+      EXPECT_EQ(mesh.vertices[0].y(), static_cast<double>(xyz[1]));
+      EXPECT_EQ(mesh.vertices[3].z(), -25.0);
+      ASSERT_EQ(mesh.faces.size(), 2u);
+      EXPECT_EQ(mesh.faces[1], Eigen::Vector3i(0, 2, 3));
+    }
+  }
 }
 
 TEST(Mesh, PlyPointCloudWithoutFaces) {
