@@ -34,7 +34,18 @@ int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
   }
   std::vector<uint64_t> edges;
   edges.reserve(3 * faces.size());
-  double volume6 = 0.0;
+  // Connected components of the faces (by their welded corners): each closed component must be
+  // oriented the same way. A component oriented inward inside a mesh whose total volume is
+  // positive (a part appended with its faces turned over) would otherwise lose its front faces.
+  std::vector<int> parent(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) parent[static_cast<size_t>(i)] = i;
+  const auto root = [&](int v) {
+    while (parent[static_cast<size_t>(v)] != v) {
+      parent[static_cast<size_t>(v)] = parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
+      v = parent[static_cast<size_t>(v)];
+    }
+    return v;
+  };
   for (const Eigen::Vector3i& f : faces) {
     for (int k = 0; k < 3; ++k) {
       if (f[k] < 0 || f[k] >= n) return 0;
@@ -46,7 +57,10 @@ int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
     for (int k = 0; k < 3; ++k) {
       edges.push_back(static_cast<uint64_t>(g[k]) << 32 | static_cast<uint32_t>(g[(k + 1) % 3]));
     }
-    volume6 += vertices[f[0]].dot(vertices[f[1]].cross(vertices[f[2]]));
+    for (const int other : {b, c}) {
+      const int ra = root(a), ro = root(other);
+      if (ra != ro) parent[static_cast<size_t>(ro)] = ra;
+    }
   }
   std::sort(edges.begin(), edges.end());
   if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return 0;  // used twice
@@ -54,8 +68,24 @@ int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
     const uint64_t reverse = (e & 0xffffffffu) << 32 | e >> 32;
     if (!std::binary_search(edges.begin(), edges.end(), reverse)) return 0;  // an open edge
   }
-  if (!(std::abs(volume6) > 0)) return 0;
-  return volume6 > 0 ? 1 : -1;
+  // Six times the signed volume of each component.
+  std::vector<double> volume6(static_cast<size_t>(n), 0.0);
+  std::vector<char> has_faces(static_cast<size_t>(n), 0);
+  for (const Eigen::Vector3i& f : faces) {
+    const size_t r = static_cast<size_t>(root(id[static_cast<size_t>(f[0])]));
+    volume6[r] += vertices[f[0]].dot(vertices[f[1]].cross(vertices[f[2]]));
+    has_faces[r] = 1;
+  }
+  int sign = 0;
+  for (int v = 0; v < n; ++v) {
+    if (!has_faces[static_cast<size_t>(v)]) continue;  // not the root of a component with faces
+    const double vol = volume6[static_cast<size_t>(v)];
+    if (!(std::abs(vol) > 0) || !std::isfinite(vol)) return 0;  // flat (or not finite)
+    const int s = vol > 0 ? 1 : -1;
+    if (sign != 0 && s != sign) return 0;  // components oriented both ways
+    sign = s;
+  }
+  return sign;
 }
 
 const PixelRect& DepthRenderer::Render(const std::vector<Eigen::Vector3d>& vertices,
@@ -115,9 +145,14 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
   // Back faces skipped (see Render): with fx, fy > 0 the projection keeps a triangle's
   // orientation, and one counter-clockwise seen from outside (closed_surface +1) has a negative
   // signed area in image coordinates (y down) when it faces the camera.
+  // A matrix that is no rotation (a BOP CSV row used as written, eval/bop19.h) keeps the
+  // surface closed; one with a negative determinant (a reflection) turns its orientation over,
+  // and a singular one flattens it: no skipping then.
+  const double det = cam_from_model.rotation.determinant();
   const double back_sign = (closed_surface == 1 || closed_surface == -1) && all_in_front &&
-                                   intrinsics.fx > 0 && intrinsics.fy > 0
-                               ? static_cast<double>(closed_surface)
+                                   intrinsics.fx > 0 && intrinsics.fy > 0 && det != 0.0 &&
+                                   std::isfinite(det)
+                               ? static_cast<double>(closed_surface) * (det > 0 ? 1.0 : -1.0)
                                : 0.0;
   const int max_x = width_ - 1, max_y = height_ - 1;
   for (const Eigen::Vector3i& f : faces) {

@@ -61,9 +61,11 @@ struct DepthImageView {
 // Whether a mesh is a closed, consistently oriented surface, for DepthRenderer's back-face
 // skipping: +1 when every edge (between vertex positions: vertices at one position count as one,
 // as at a mesh's texture seams) is used by exactly two faces, once in each direction, and the
-// signed volume is positive (faces counter-clockwise seen from outside); -1 the same with a
-// negative volume (faces oriented inward); 0 otherwise (an open or non-manifold mesh, a face
-// with a repeated or out-of-range index, a zero volume). O(F log F): compute it once per mesh.
+// signed volume of every connected component is positive (faces counter-clockwise seen from
+// outside); -1 the same with negative volumes (faces oriented inward); 0 otherwise (an open or
+// non-manifold mesh, a face with a repeated or out-of-range index, a component of zero volume,
+// components oriented both ways, as a part appended turned over or a solid with a cavity).
+// O(F log F): compute it once per mesh.
 int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
                              const std::vector<Eigen::Vector3i>& faces);
 

@@ -205,6 +205,22 @@ TEST(DepthRenderer, ClosedSurfaceOrientation) {
   repeated.faces[0][1] = repeated.faces[0][0];
   EXPECT_EQ(ClosedSurfaceOrientation(repeated.vertices, repeated.faces), 0);
   EXPECT_EQ(ClosedSurfaceOrientation(torus.vertices, {}), 0);
+  // Two closed parts oriented both ways (a small torus turned over, appended apart from the big
+  // one: the total volume is still positive, but the small part's front faces would be
+  // skipped), as synth's power drill had its chuck.
+  TriangleMesh two = torus;
+  const TriangleMesh small = Torus(0.02, 0.008, 24, 12);
+  const int offset = static_cast<int>(two.vertices.size());
+  for (const Eigen::Vector3d& v : small.vertices)
+    two.vertices.push_back(v + Eigen::Vector3d(0.2, 0, 0));
+  for (const Eigen::Vector3i& f : small.faces)
+    two.faces.emplace_back(f[0] + offset, f[2] + offset, f[1] + offset);
+  EXPECT_EQ(ClosedSurfaceOrientation(two.vertices, two.faces), 0);
+  // The same parts oriented alike are closed.
+  for (size_t i = torus.faces.size(); i < two.faces.size(); ++i)
+    std::swap(two.faces[i][1], two.faces[i][2]);
+  EXPECT_EQ(ClosedSurfaceOrientation(two.vertices, two.faces),
+            ClosedSurfaceOrientation(torus.vertices, torus.faces));
 }
 
 // Skipping back faces of a closed surface leaves the image as it was, bit for bit; the opposite
@@ -242,6 +258,30 @@ TEST(DepthRenderer, SkippingBackFacesOfAClosedSurfaceKeepsTheImage) {
   all.Render(torus.vertices, torus.faces, straddle, kYcbvCamera1, 1000.0);
   culled.Render(torus.vertices, torus.faces, straddle, kYcbvCamera1, 1000.0, -o);
   EXPECT_EQ(all.depth(), culled.depth());
+}
+
+TEST(DepthRenderer, SkippingBackFacesUnderMatricesThatAreNoRotation) {
+  // BOP CSV rows are used as written (eval/bop19.h): a reflection turns the surface's orientation
+  // over, a scale or shear with a positive determinant keeps it; the images equal those drawn
+  // without skipping (a reflected pose skipped by the mesh's own orientation lost its front).
+  const TriangleMesh torus = Torus(0.05, 0.02, 48, 24);
+  const int o = ClosedSurfaceOrientation(torus.vertices, torus.faces);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 4; ++trial) {
+    Rigid3 pose = RandomPose(rng, 0.4 + 0.1 * trial);
+    Eigen::Matrix3d shear = Eigen::Matrix3d::Identity();
+    shear(0, 1) = 0.3;
+    for (const Eigen::Matrix3d& m :
+         {Eigen::Matrix3d(pose.rotation * Eigen::Vector3d(1, 1, -1).asDiagonal()),
+          Eigen::Matrix3d(-pose.rotation), Eigen::Matrix3d(1.002 * pose.rotation),
+          Eigen::Matrix3d(pose.rotation * shear)}) {
+      const Rigid3 raw{m, pose.translation};
+      DepthRenderer all(kW, kH), culled(kW, kH);
+      all.Render(torus.vertices, torus.faces, raw, kYcbvCamera1, 1000.0);
+      culled.Render(torus.vertices, torus.faces, raw, kYcbvCamera1, 1000.0, o);
+      EXPECT_EQ(all.depth(), culled.depth()) << "trial " << trial << " det " << m.determinant();
+    }
+  }
 }
 
 TEST(DepthRenderer, SkippingBackFacesOfRealClosedModelsKeepsTheImage) {
