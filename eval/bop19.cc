@@ -9,8 +9,10 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/object_classes.h"
 #include "core/parallel.h"
 #include "loaders/bop/bop_dataset.h"
+#include "loaders/bop/bop_dataset_params.h"
 #include "loaders/dumps/bop_csv_dump.h"
 
 namespace posebench {
@@ -68,12 +70,9 @@ const Bop19MetricScore* Bop19Scores::Find(const std::string& name) const {
 }
 
 std::optional<double> BopImageWidth(const std::string& dataset_name) {
-  static const std::map<std::string, double> kWidths = {
-      {"lm", 640.0},    {"lmo", 640.0},    {"tless", 720.0}, {"tudl", 640.0},
-      {"icbin", 640.0}, {"itodd", 1280.0}, {"hb", 640.0},    {"ycbv", 640.0}};
-  const auto it = kWidths.find(dataset_name);
-  if (it == kWidths.end()) return std::nullopt;
-  return it->second;
+  const std::optional<BopDatasetParams> params = FindBopDatasetParams(dataset_name);
+  if (!params) return std::nullopt;
+  return params->im_width;
 }
 
 Bop19Inputs LoadBop19Inputs(const BopDataset& dataset, double image_width,
@@ -132,6 +131,22 @@ Bop19Inputs LoadBop19Inputs(const BopDataset& dataset, double image_width,
   return inputs;
 }
 
+std::string Bop19ObjectName(int obj_id, const std::string& dataset) {
+  const ObjectClasses& ycbv = ObjectClasses::Ycbv();
+  return (dataset.empty() || dataset == "ycbv") && ycbv.IsValidIndex(obj_id)
+             ? ycbv.Name(obj_id)
+             : fmt::format("obj_{:06d}", obj_id);
+}
+
+std::optional<Rigid3> Bop19EstimatedPose(const BopCsvRow& row) {
+  if (row.estimate.pose.ok()) return row.estimate.pose.pose;
+  if (row.estimate.pose.defect == PoseDefect::kNotARotation && row.stored.rotation.allFinite() &&
+      row.stored.translation.allFinite()) {
+    return row.stored;
+  }
+  return std::nullopt;
+}
+
 std::vector<Bop19EstimateErrors> ComputeBop19Errors(const Bop19Inputs& inputs,
                                                     const std::vector<BopCsvRow>& rows,
                                                     int threads) {
@@ -177,6 +192,7 @@ std::vector<Bop19EstimateErrors> ComputeBop19Errors(const Bop19Inputs& inputs,
     e.est_id = job.est_id;
     e.score = row.estimate.score;
     e.csv_row = job.row;
+    const std::optional<Rigid3> pose = Bop19EstimatedPose(row);
     std::vector<std::vector<double>>& mssd = e.errors["mssd"];
     std::vector<std::vector<double>>& mspd = e.errors["mspd"];
     for (size_t k = 0; k < image.gt.size(); ++k) {
@@ -184,12 +200,12 @@ std::vector<Bop19EstimateErrors> ComputeBop19Errors(const Bop19Inputs& inputs,
       if (gt.class_index != obj_id) continue;
       e.gt_ids.push_back(static_cast<int>(k));
       e.gt_visib_fracts.push_back(gt.visible_fraction);
-      if (!row.estimate.pose.ok()) {
+      if (!pose) {
         mssd.push_back({kInf});
         mspd.push_back({kInf});
         continue;
       }
-      const Rigid3& est = row.estimate.pose.pose;
+      const Rigid3& est = *pose;
       // eval_calc_errors.py: spheres_overlap = ||t_e - t_g|| < diameter, else MSSD = inf.
       const double center_dist_mm =
           (est.translation - gt.cam_from_model.translation).norm() * kMmPerMetre;

@@ -9,8 +9,9 @@
 //   0 where no triangle covers the pixel;
 // - no back-face culling (bop_toolkit keeps it disabled), nearest surface wins (depth test);
 // - near and far planes at the extremes of the model's bounding box in z: nothing of a model
-//   in front of the camera is clipped. Triangles with a vertex at z <= 0 are skipped here (the
-//   OpenGL projection is degenerate for a model reaching behind the camera).
+//   in front of the camera is clipped. Triangles with a vertex at z <= 0 (or whose projection is
+//   not finite) are skipped here (the OpenGL projection is degenerate for a model reaching
+//   behind the camera).
 // Where this can differ from the GPU: the GPU transforms vertices in float32, this code in
 // double (depth differs in the last float bits), and a pixel centre exactly on a silhouette edge
 // may be covered here (edges are inclusive) and not by OpenGL's top-left rule, or the reverse
@@ -57,6 +58,17 @@ struct DepthImageView {
   float at(int x, int y) const { return data[static_cast<size_t>(y) * width + x]; }
 };
 
+// Whether a mesh is a closed, consistently oriented surface, for DepthRenderer's back-face
+// skipping: +1 when every edge (between vertex positions: vertices at one position count as one,
+// as at a mesh's texture seams) is used by exactly two faces, once in each direction, and the
+// signed volume of every connected component is positive (faces counter-clockwise seen from
+// outside); -1 the same with negative volumes (faces oriented inward); 0 otherwise (an open or
+// non-manifold mesh, a face with a repeated or out-of-range index, a component of zero volume,
+// components oriented both ways, as a part appended turned over or a solid with a cavity).
+// O(F log F): compute it once per mesh.
+int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
+                             const std::vector<Eigen::Vector3i>& faces);
+
 class DepthRenderer {
  public:
   DepthRenderer(int width, int height);
@@ -70,15 +82,23 @@ class DepthRenderer {
   // (1000 renders millimetres, bop_toolkit's unit, from a mesh and pose in metres), rounded to
   // float. Returns the bounds of the non-zero pixels. Face indices must be in range
   // (POSEBENCH_CHECK).
+  // `closed_surface`: ClosedSurfaceOrientation(vertices, faces) (computed once per mesh by the
+  // caller), or 0. When it is +1 or -1, every vertex is in front of the camera (z > 0, a finite
+  // projection) and fx, fy > 0, the triangles facing away from the camera are skipped: on a
+  // closed, consistently oriented surface seen from outside, a ray meets a front face before any
+  // back face, so the image is the same (a back face nearest could only tie a front face at a
+  // shared silhouette edge, within float rounding). Otherwise every triangle is drawn.
   const PixelRect& Render(const std::vector<Eigen::Vector3d>& vertices,
                           const std::vector<Eigen::Vector3i>& faces, const Rigid3& cam_from_model,
-                          const Intrinsics& intrinsics, double depth_scale = 1.0);
+                          const Intrinsics& intrinsics, double depth_scale = 1.0,
+                          int closed_surface = 0);
   // Scenes of several meshes: Clear() empties the image, each Draw() adds a mesh with the depth
   // test (Render is Clear then Draw); both return the bounds of all non-zero pixels so far.
   const PixelRect& Clear();
   const PixelRect& Draw(const std::vector<Eigen::Vector3d>& vertices,
                         const std::vector<Eigen::Vector3i>& faces, const Rigid3& cam_from_model,
-                        const Intrinsics& intrinsics, double depth_scale = 1.0);
+                        const Intrinsics& intrinsics, double depth_scale = 1.0,
+                        int closed_surface = 0);
 
   const std::vector<float>& depth() const { return depth_; }
   DepthImageView view() const { return {depth_.data(), width_, height_}; }
@@ -91,8 +111,9 @@ class DepthRenderer {
   std::vector<float> depth_;
   PixelRect bounds_;
   struct Vertex {
-    double u, v;  // image point minus (0.5, 0.5): pixel (x, y) samples (x, y) here
-    double iz;    // 1 / camera z; 0 when z <= 0
+    double u, v;         // image point minus (0.5, 0.5): pixel (x, y) samples (x, y) here
+    double iz;           // 1 / camera z; 0 when z <= 0 (or the projection is not finite)
+    int cu, fu, cv, fv;  // ceil and floor of u and v, clamped to [-1, width] and [-1, height]
   };
   std::vector<Vertex> verts_;  // scratch: the vertices projected
 };

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 namespace posebench {
 namespace {
@@ -26,6 +27,36 @@ TEST(Vsd, TausAreNumpyArange) {
   EXPECT_EQ(Bop19VsdDelta("ycbv"), 15.0);
   EXPECT_EQ(Bop19VsdDelta("itodd"), 5.0);
   EXPECT_FALSE(Bop19VsdDelta("ycb").has_value());
+}
+
+TEST(Vsd, EmptyRegionEqualsTheWholeImage) {
+  // Without a region the bounds of the renders' non-zero pixels are found first: the errors of
+  // every pixel read, on sparse renders (a -0.0f pixel among them), renders touching the image's
+  // borders, and none at all.
+  const PixelRect whole{0, 0, kW - 1, kH - 1};
+  std::vector<float> test(kW * kH, 1000.0f);
+  for (int i = 0; i < kW * kH; i += 3) test[i] = 990.0f + static_cast<float>(i % 7) * 5.0f;
+  VsdParams params;
+  params.diameter = 50;
+  for (int c = 0; c < 4; ++c) {
+    std::vector<float> est(kW * kH, 0.0f), gt(kW * kH, 0.0f);
+    if (c == 0) {
+      est[2 * kW + 3] = 1001.0f;
+      gt[4 * kW + 6] = 1003.0f;
+      est[1 * kW + 5] = -0.0f;
+    } else if (c == 1) {
+      est[0] = 995.0f;
+      gt[kW * kH - 1] = 1010.0f;
+      gt[kW - 1] = 1000.0f;
+    } else if (c == 2) {
+      for (int i = 0; i < kW * kH; i += 5) (i % 2 ? est : gt)[i] = 1000.0f + static_cast<float>(i);
+    }
+    const std::vector<double> full = VsdErrors(View(est), View(gt), View(test), kK, params, whole);
+    EXPECT_EQ(VsdErrors(View(est), View(gt), View(test), kK, params), full) << c;
+    if (c == 3) {
+      EXPECT_EQ(full, std::vector<double>(10, 1.0));
+    }
+  }
 }
 
 TEST(Vsd, EmptyUnionIsOneAndEqualPosesZero) {
@@ -113,6 +144,85 @@ TEST(Vsd, CalculatorRendersBothPoses) {
   EXPECT_NEAR(e[0], 1.0 / 3.0, 1e-12);
   EXPECT_EQ(calc.Errors(v, f, far, gt, {test.data(), 640, 480}, k, params),
             std::vector<double>(10, 1.0));  // sphere projections apart: not rendered
+}
+
+TEST(Vsd, CalculatorReusesRendersOfTheSamePose) {
+  // Two estimates of one ground truth, then an estimate against two ground truths: the reused
+  // renders give the errors of a fresh calculator, and a changed mesh after Forget() is drawn.
+  std::vector<Eigen::Vector3d> v = {
+      {-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
+  std::vector<Eigen::Vector3i> f = {{0, 1, 2}, {0, 2, 3}};
+  Rigid3 gt, gt2, est, est2;
+  gt.translation = {0, 0, 1};
+  gt2.translation = {-0.01, 0.01, 1};
+  est.translation = {0.02, 0, 1};
+  est2.translation = {0, 0.03, 1.01};
+  const Intrinsics k{500, 500, 320, 240};
+  std::vector<float> test(640 * 480, 0.0f);
+  VsdParams params;
+  params.diameter = std::sqrt(2.0) * 100;
+  const DepthImageView view{test.data(), 640, 480};
+  const auto fresh = [&](const Rigid3& e, const Rigid3& g) {
+    VsdCalculator c;
+    return c.Errors(v, f, e, g, view, k, params);
+  };
+  VsdCalculator calc;
+  EXPECT_EQ(calc.Errors(v, f, est, gt, view, k, params), fresh(est, gt));
+  EXPECT_EQ(calc.Errors(v, f, est2, gt, view, k, params), fresh(est2, gt));
+  EXPECT_EQ(calc.renders_drawn(), 3);
+  EXPECT_EQ(calc.renders_reused(), 1);  // the ground truth's
+  EXPECT_EQ(calc.Errors(v, f, est2, gt2, view, k, params), fresh(est2, gt2));
+  EXPECT_EQ(calc.renders_reused(), 2);  // the estimate's
+  EXPECT_NE(fresh(est2, gt2), fresh(est2, gt));
+  // Other intrinsics: both drawn again.
+  const Intrinsics k2{520, 500, 320, 240};
+  VsdCalculator c2;
+  const std::vector<double> before = c2.Errors(v, f, est2, gt2, view, k2, params);
+  EXPECT_EQ(calc.Errors(v, f, est2, gt2, view, k2, params), before);
+  EXPECT_EQ(calc.renders_drawn(), 6);
+  // The mesh changed in place (the same vectors): without Forget() the renders are reused (the
+  // documented contract), after it they are drawn.
+  for (Eigen::Vector3d& p : v) p *= 0.5;
+  VsdCalculator c3;
+  const std::vector<double> halved = c3.Errors(v, f, est2, gt2, view, k2, params);
+  EXPECT_NE(halved, before);
+  EXPECT_EQ(c2.Errors(v, f, est2, gt2, view, k2, params), before);
+  calc.Forget();
+  EXPECT_EQ(calc.Errors(v, f, est2, gt2, view, k2, params), halved);
+  EXPECT_EQ(calc.renders_drawn(), 8);
+}
+
+TEST(Vsd, CalculatorSkippingBackFacesGivesTheSameErrors) {
+  // A closed cube 10 cm wide at 1 m, turned; the estimate turned and shifted further.
+  const double h = 0.05;
+  const std::vector<Eigen::Vector3d> v = {{-h, -h, -h}, {h, -h, -h}, {h, h, -h}, {-h, h, -h},
+                                          {-h, -h, h},  {h, -h, h},  {h, h, h},  {-h, h, h}};
+  const std::vector<Eigen::Vector3i> f = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7},
+                                          {0, 1, 5}, {0, 5, 4}, {3, 7, 6}, {3, 6, 2},
+                                          {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}};
+  const int o = ClosedSurfaceOrientation(v, f);
+  ASSERT_NE(o, 0);
+  Rigid3 gt, est;
+  gt.rotation = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  gt.translation = {0, 0, 1};
+  est.rotation = Eigen::AngleAxisd(0.9, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  est.translation = {0.02, -0.01, 1.03};
+  const Intrinsics k{500, 500, 320, 240};
+  std::vector<float> test(640 * 480, 0.0f);
+  for (size_t i = 0; i < test.size(); i += 2) test[i] = 1000.0f;
+  VsdParams params;
+  params.diameter = std::sqrt(3.0) * 100;
+  const DepthImageView view{test.data(), 640, 480};
+  VsdCalculator all, culled, wrong;
+  const std::vector<double> e = all.Errors(v, f, est, gt, view, k, params);
+  EXPECT_GT(e[0], 0.0);
+  EXPECT_LT(e[9], 1.0);
+  EXPECT_EQ(culled.Errors(v, f, est, gt, view, k, params, o), e);
+  EXPECT_EQ(culled.est_renderer()->depth(), all.est_renderer()->depth());
+  EXPECT_EQ(culled.gt_renderer()->depth(), all.gt_renderer()->depth());
+  // Told the opposite orientation, the renders keep the far faces: other images.
+  wrong.Errors(v, f, est, gt, view, k, params, -o);
+  EXPECT_NE(wrong.gt_renderer()->depth(), all.gt_renderer()->depth());
 }
 
 }  // namespace

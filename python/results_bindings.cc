@@ -114,6 +114,7 @@ struct EvaluateArgs {
   std::vector<std::string> metrics;  // --metrics (bop19)
   double bop_image_width = 0.0;      // --bop-image-width
   double bop_vsd_delta = 0.0;        // --bop-vsd-delta
+  std::string bop_dataset;           // --bop-dataset
   bool vsd = true;                   // not --bop-without-vsd
 };
 
@@ -142,6 +143,7 @@ EvaluateRequest RequestFrom(const std::string& dataset, const py::object& method
   request.metrics = a.metrics;
   request.bop_image_width = a.bop_image_width;
   request.bop_vsd_delta = a.bop_vsd_delta;
+  request.bop_dataset = a.bop_dataset;
   if (a.vsd && std::find(a.metrics.begin(), a.metrics.end(), "bop19") != a.metrics.end()) {
     // VSD reads depth PNGs through OpenCV: the reader comes from _posebench_vision (imported
     // now, as its other names are on first use), called without the GIL.
@@ -263,8 +265,9 @@ void BindResults(py::module_& m) {
          int threads, int bootstrap, const std::string& bootstrap_unit,
          const py::object& bootstrap_block, int min_units, double confidence,
          const py::int_& bootstrap_seed, const std::vector<std::string>& metrics,
-         double bop_image_width, double bop_vsd_delta, bool vsd) {
+         double bop_image_width, double bop_vsd_delta, bool vsd, const std::string& bop_dataset) {
         EvaluateArgs args;
+        args.bop_dataset = bop_dataset;
         args.metrics = metrics;
         args.bop_image_width = bop_image_width;
         args.bop_vsd_delta = bop_vsd_delta;
@@ -297,7 +300,7 @@ void BindResults(py::module_& m) {
       py::arg("bootstrap_block") = kDefaultBlockFrames, py::arg("min_units") = kDefaultMinUnits,
       py::arg("confidence") = 0.95, py::arg("bootstrap_seed") = 1,
       py::arg("metrics") = std::vector<std::string>{}, py::arg("bop_image_width") = 0.0,
-      py::arg("bop_vsd_delta") = 0.0, py::arg("vsd") = true,
+      py::arg("bop_vsd_delta") = 0.0, py::arg("vsd") = true, py::arg("bop_dataset") = "",
       "posebench evaluate from Python: methods {NAME: 'FORMAT:PATH[:OPTION]'} (or a list of "
       "'NAME=FORMAT:PATH[:OPTION]'), the other arguments as evaluate's options "
       "(docs/evaluate.md); bootstrap (resamples, 0: no intervals), bootstrap_unit (track, "
@@ -305,8 +308,9 @@ void BindResults(py::module_& m) {
       "confidence, bootstrap_seed as --bootstrap, --bootstrap-unit, --bootstrap-block, "
       "--min-units, --confidence, --bootstrap-seed (every row's 'units' says how many units its "
       "interval rests on) "
-      "(docs/statistics.md); metrics=['bop19'], bop_image_width, bop_vsd_delta as --metrics, "
-      "--bop-image-width, --bop-vsd-delta (VSD reads the depth images through "
+      "(docs/statistics.md); metrics=['bop19'], bop_dataset, bop_image_width, bop_vsd_delta as "
+      "--metrics, --bop-dataset, --bop-image-width, --bop-vsd-delta (VSD reads the depth images "
+      "through "
       "_posebench_vision), vsd=False as --bop-without-vsd. Returns the results file's content "
       "(docs/results-format.md) as "
       "dicts and lists; infinite errors are None.");
@@ -323,9 +327,10 @@ void BindResults(py::module_& m) {
       [](const py::object& baseline, const py::object& current, const py::object& config,
          const py::object& metrics, const py::object& methods, const py::object& objects,
          const py::object& max_drop, const py::object& per_object_max_drop,
+         const py::object& bop_max_drop, const py::object& bop_per_object_max_drop,
          const py::object& floors, bool exact, bool allow_count_change, bool allow_symmetric_change,
-         bool require_significance, bool min_detectable, const py::object& warn_improvement,
-         const py::object& warn_near_limit) {
+         bool require_significance, bool min_detectable, const py::object& correction,
+         const py::object& warn_improvement, const py::object& warn_near_limit) {
         using Strings = std::vector<std::string>;
         GateOverrides o;
         if (!metrics.is_none()) {
@@ -335,6 +340,9 @@ void BindResults(py::module_& m) {
         o.objects = OptionalStrings(objects, "objects");
         o.max_drop = OptionalNumber(max_drop, "max_drop");
         o.per_object_max_drop = OptionalNumber(per_object_max_drop, "per_object_max_drop");
+        o.bop_max_drop = OptionalNumber(bop_max_drop, "bop_max_drop");
+        o.bop_per_object_max_drop =
+            OptionalNumber(bop_per_object_max_drop, "bop_per_object_max_drop");
         o.warn_improvement = OptionalNumber(warn_improvement, "warn_improvement");
         o.warn_near_limit = OptionalNumber(warn_near_limit, "warn_near_limit");
         o.floors = OptionalStrings(floors, "floors").value_or(Strings{});
@@ -343,6 +351,17 @@ void BindResults(py::module_& m) {
         o.allow_symmetric_change = allow_symmetric_change;
         o.require_significance = require_significance;
         o.min_detectable = min_detectable;
+        if (!correction.is_none()) {
+          if (!py::isinstance<py::str>(correction)) {
+            throw py::type_error("correction: expected a str ('holm', 'bonferroni' or 'none')");
+          }
+          const std::string name = correction.cast<std::string>();
+          o.correction = ParsePCorrection(name);
+          if (!o.correction) {
+            throw py::value_error("correction='" + name +
+                                  "': expected 'holm', 'bonferroni' or 'none'");
+          }
+        }
         GateOptions options;
         try {
           options = GateOptionsFrom(config, o);
@@ -370,14 +389,17 @@ void BindResults(py::module_& m) {
       py::arg("baseline"), py::arg("current"), py::kw_only(), py::arg("config") = py::none(),
       py::arg("metrics") = py::none(), py::arg("methods") = py::none(),
       py::arg("objects") = py::none(), py::arg("max_drop") = py::none(),
-      py::arg("per_object_max_drop") = py::none(), py::arg("floors") = py::none(),
+      py::arg("per_object_max_drop") = py::none(), py::arg("bop_max_drop") = py::none(),
+      py::arg("bop_per_object_max_drop") = py::none(), py::arg("floors") = py::none(),
       py::arg("exact") = false, py::arg("allow_count_change") = false,
       py::arg("allow_symmetric_change") = false, py::arg("require_significance") = false,
-      py::arg("min_detectable") = false, py::arg("warn_improvement") = py::none(),
-      py::arg("warn_near_limit") = py::none(),
+      py::arg("min_detectable") = false, py::arg("correction") = py::none(),
+      py::arg("warn_improvement") = py::none(), py::arg("warn_near_limit") = py::none(),
       "posebench gate from Python (docs/ci-gates.md): baseline and current are results dicts "
       "or paths; config a gate config path or dict; the others as the CLI's flags (limits in "
-      "points). Returns the verdict (schema posebench.gate/1) plus 'passed' (bool) and "
+      "points; metrics may name the BOP19 ARs ar, ar_vsd, ar_mssd, ar_mspd; bop_max_drop and "
+      "bop_per_object_max_drop as --bop-max-drop and --bop-per-object-max-drop). Returns the "
+      "verdict (schema posebench.gate/1) plus 'passed' (bool) and "
       "'failing' (the failing checks).");
 }
 
