@@ -1,5 +1,6 @@
 // The index's build: options, the kernels' choice, the tree (Tree::Build) and its flat arrays.
-// Its queries are in model_index_queries.cc; the tree itself in model_index_tree.h.
+// Its queries are in model_index_queries.cc and model_index_certified.cc; the tree itself in
+// model_index_tree.h.
 #include "metrics/model_index.h"
 
 #include <algorithm>
@@ -146,6 +147,9 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
   for (const Eigen::Vector3d& p : index->points_) tree.radius = std::max(tree.radius, p.norm());
   tree.positions.resize(size_t{n} + 8);
   for (uint32_t j = 0; j < n + 8; ++j) tree.positions[j] = j;
+  // 16 bits up to 65 536 points (the AVX2 kernels put them in with one blend), else the least
+  // mask covering every position.
+  tree.tag = 0xFFFF;
   while (tree.tag < n - 1) tree.tag = 2 * tree.tag + 1;
   tree.points_per_leaf = options.leaf_size != 0               ? options.leaf_size
                          : n <= kFlatLeaves * kSmallModelLeaf ? kSmallModelLeaf
@@ -190,6 +194,10 @@ std::unique_ptr<ModelIndex> ModelIndex::Create(std::vector<Eigen::Vector3d> poin
     tree.x0[i] = index->points_[order[i]].x();
     tree.x1[i] = index->points_[order[i]].y();
     tree.x2[i] = index->points_[order[i]].z();
+  }
+  tree.xx.assign(size_t{n} + 8, 0.0);
+  for (uint32_t i = 0; i < n; ++i) {
+    tree.xx[i] = tree.x0[i] * tree.x0[i] + tree.x1[i] * tree.x1[i] + tree.x2[i] * tree.x2[i];
   }
   return index;
 }

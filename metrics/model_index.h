@@ -1,6 +1,7 @@
 // A model's points with an exact nearest-neighbour index (a KD-tree), built once in the model
 // frame (never per pose). The tree is private to metrics/ (model_index_tree.h; built in
-// model_index.cc, queried in model_index_queries.cc), like Open3D's KDTreeFlann hides its
+// model_index.cc, queried in model_index_queries.cc and, for rotations as stored,
+// model_index_certified.cc), like Open3D's KDTreeFlann hides its
 // library; docs/performance.md ("ADD-S engine") explains its design and measured speed.
 //
 // Thread safety: construction is not thread-safe; all const queries are (they only read the
@@ -118,8 +119,8 @@ double MeanNearestDistanceBruteForce(std::span<const Eigen::Vector3d> points,
 
 // Reference for the camera-frame ADD-S (rotation as stored), computed plainly as the toolbox
 // does: mean over p of min_q ||(R_g p + t_g) - (R_e q + t_e)||, O(n^2), with Eigen's formulas
-// for each distance and the per-point minima summed in order; MeanNearestDistance(gt, est)
-// gives its bits for a rotation not orthonormal to rounding.
+// for each distance and the sum of the per-point minima in MeanNearestDistanceBruteForce's
+// order; MeanNearestDistance(gt, est) gives its bits for a rotation not orthonormal to rounding.
 double MeanNearestDistanceCameraBruteForce(std::span<const Eigen::Vector3d> points,
                                            const Rigid3& cam_from_model_gt,
                                            const Rigid3& cam_from_model_est);

@@ -186,10 +186,10 @@ void ScatterRootsPortable(const double* best, uint32_t m, const uint32_t* index,
 
 // One query at a time, in scalar code (the certified search is not tuned for SSE2's two lanes);
 // the tagged distance as the vector versions put it (model_index_kernels.h).
-double ScanSecondPortable(const double* x0, const double* x1, const double* x2,
+double ScanSecondPortable(const double* x0, const double* x1, const double* x2, const double*,
                           const uint64_t* positions, uint32_t begin, uint32_t end, const double* c0,
                           const double* c1, const double* c2, const uint32_t* active,
-                          uint32_t count, double* b1, double* b2, double* w, double rho, double mu,
+                          uint32_t count, double* b1, double* b2, double* w, double wa, double wb,
                           uint64_t tag) {
   double largest = 0.0;
   for (uint32_t i = 0; i < count; ++i) {
@@ -205,11 +205,14 @@ double ScanSecondPortable(const double* x0, const double* x1, const double* x2,
       second = std::min(second, std::max(first, d));
       first = std::min(first, d);
     }
-    const double radius = rho * std::sqrt(first) + mu;
     b1[a] = first;
     b2[a] = second;
-    w[a] = std::min(w[a], radius * radius);
-    largest = std::max(largest, w[a]);
+    double threshold = wa * first + wb;
+    if (w != nullptr) {
+      threshold = std::min(w[a], threshold);
+      w[a] = threshold;
+    }
+    largest = std::max(largest, threshold);
   }
   return largest;
 }

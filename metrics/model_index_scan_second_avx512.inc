@@ -1,17 +1,18 @@
 // The AVX-512 kernels of the certified search (ScanSecondFn and FlatPassSecondFn's last step,
 // metrics/model_index_kernels.h). Not a header: model_index_kernels_avx512.cc includes it inside
-// its anonymous namespace, after its own helpers (TailMask) and model_index_scan_second.inc.
+// its anonymous namespace, after its own helpers (TailMask).
 // Plain C++ and intrinsics only.
 
 // ScanSecondFn with eight queries a lane (the AVX2 version's operations,
 // model_index_scan_second.inc; the tag put in with one ternary-logic operation).
 [[gnu::always_inline]] inline double ScanSecondAvx512(
-    const double* x0, const double* x1, const double* x2, const uint64_t* positions, uint32_t begin,
+    const double* x0, const double* x1, const double* x2, const double* xx,
+    const uint64_t* positions, uint32_t begin,
     uint32_t end, const double* c0, const double* c1, const double* c2, const uint32_t* active,
-    uint32_t count, double* b1, double* b2, double* w, double rho, double mu, uint64_t tag) {
+    uint32_t count, double* b1, double* b2, double* w, double wa, double wb, uint64_t tag) {
   const __m512i keep = _mm512_set1_epi64(static_cast<int64_t>(~tag));
   const __m512d inf = _mm512_set1_pd(__builtin_inf());
-  const __m512d vrho = _mm512_set1_pd(rho), vmu = _mm512_set1_pd(mu);
+  const __m512d vwa = _mm512_set1_pd(wa), vwb = _mm512_set1_pd(wb);
   // (d & keep) | position: truth table 0xEA for (A & B) | C.
   const auto tagged = [&](__m512d d, __m512i position) {
     return _mm512_castsi512_pd(
@@ -22,11 +23,17 @@
   const bool rest_alone = rest * ((points + 7) / 8 + 4) < points;
   const uint32_t grouped = rest_alone ? count - rest : count;
   double largest = 0.0;
+  __m512d largest_v = _mm512_setzero_pd();
   for (uint32_t i = 0; i < grouped; i += 8) {
     const __mmask8 tail = TailMask(i, grouped);
     const __m512d v0 = _mm512_maskz_loadu_pd(tail, c0 + i);
     const __m512d v1 = _mm512_maskz_loadu_pd(tail, c1 + i);
     const __m512d v2 = _mm512_maskz_loadu_pd(tail, c2 + i);
+    // d = (|x|^2 + |c|^2) - 2 x.c: four operations a pair (header).
+    const __m512d cc = _mm512_fmadd_pd(v2, v2, _mm512_fmadd_pd(v1, v1, _mm512_mul_pd(v0, v0)));
+    const __m512d two = _mm512_set1_pd(-2.0);
+    const __m512d m0 = _mm512_mul_pd(two, v0), m1 = _mm512_mul_pd(two, v1);
+    const __m512d m2 = _mm512_mul_pd(two, v2);
     // The state in place (active = nullptr), else gathered by `active`.
     const __m256i where =
         active == nullptr ? _mm256_setzero_si256() : _mm256_maskz_loadu_epi32(tail, active + i);
@@ -35,45 +42,52 @@
     __m512d second = active == nullptr ? _mm512_mask_loadu_pd(inf, tail, b2 + i)
                                        : _mm512_mask_i32gather_pd(inf, tail, where, b2, 8);
     for (uint32_t j = begin; j < end; ++j) {
-      const __m512d d0 = _mm512_sub_pd(_mm512_set1_pd(x0[j]), v0);
-      const __m512d d1 = _mm512_sub_pd(_mm512_set1_pd(x1[j]), v1);
-      const __m512d d2 = _mm512_sub_pd(_mm512_set1_pd(x2[j]), v2);
-      const __m512d d =
-          tagged(_mm512_fmadd_pd(d2, d2, _mm512_fmadd_pd(d1, d1, _mm512_mul_pd(d0, d0))),
-                 _mm512_set1_epi64(static_cast<int64_t>(positions[j])));
+      const __m512d e = _mm512_fmadd_pd(
+          _mm512_set1_pd(x0[j]), m0,
+          _mm512_fmadd_pd(_mm512_set1_pd(x1[j]), m1,
+                          _mm512_fmadd_pd(_mm512_set1_pd(x2[j]), m2,
+                                          _mm512_add_pd(_mm512_set1_pd(xx[j]), cc))));
+      const __m512d d = tagged(e, _mm512_set1_epi64(static_cast<int64_t>(positions[j])));
       second = _mm512_min_pd(second, _mm512_max_pd(first, d));
       first = _mm512_min_pd(first, d);
     }
-    const __m512d radius = _mm512_add_pd(_mm512_mul_pd(vrho, _mm512_sqrt_pd(first)), vmu);
-    __m512d threshold = _mm512_mul_pd(radius, radius);
+    __m512d threshold = _mm512_fmadd_pd(vwa, first, vwb);
     if (active == nullptr) {
-      threshold = _mm512_min_pd(_mm512_mask_loadu_pd(inf, tail, w + i), threshold);
+      if (w != nullptr) {
+        threshold = _mm512_min_pd(_mm512_mask_loadu_pd(inf, tail, w + i), threshold);
+        _mm512_mask_storeu_pd(w + i, tail, threshold);
+      }
       _mm512_mask_storeu_pd(b1 + i, tail, first);
       _mm512_mask_storeu_pd(b2 + i, tail, second);
-      _mm512_mask_storeu_pd(w + i, tail, threshold);
     } else {
-      threshold = _mm512_min_pd(_mm512_mask_i32gather_pd(inf, tail, where, w, 8), threshold);
+      if (w != nullptr) {
+        threshold = _mm512_min_pd(_mm512_mask_i32gather_pd(inf, tail, where, w, 8), threshold);
+        _mm512_mask_i32scatter_pd(w, tail, where, threshold, 8);
+      }
       _mm512_mask_i32scatter_pd(b1, tail, where, first, 8);
       _mm512_mask_i32scatter_pd(b2, tail, where, second, 8);
-      _mm512_mask_i32scatter_pd(w, tail, where, threshold, 8);
     }
-    const double group = _mm512_reduce_max_pd(_mm512_maskz_mov_pd(tail, threshold));
-    largest = group > largest ? group : largest;
+    largest_v = _mm512_max_pd(largest_v, _mm512_maskz_mov_pd(tail, threshold));
   }
+  if (grouped > 0) largest = _mm512_reduce_max_pd(largest_v);
   const uint32_t full_end = begin + (points & ~uint32_t{7});
   const __mmask8 last = TailMask(full_end, end);
   for (uint32_t i = grouped; i < count; ++i) {
     const __m512d v0 = _mm512_set1_pd(c0[i]), v1 = _mm512_set1_pd(c1[i]);
     const __m512d v2 = _mm512_set1_pd(c2[i]);
+    const __m512d cc = _mm512_fmadd_pd(v2, v2, _mm512_fmadd_pd(v1, v1, _mm512_mul_pd(v0, v0)));
+    const __m512d two = _mm512_set1_pd(-2.0);
+    const __m512d m0 = _mm512_mul_pd(two, v0), m1 = _mm512_mul_pd(two, v1);
+    const __m512d m2 = _mm512_mul_pd(two, v2);
     __m512d first = inf, second = inf;
     const auto step = [&](uint32_t j, __mmask8 valid) {
-      const __m512d d0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x0 + j), v0);
-      const __m512d d1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x1 + j), v1);
-      const __m512d d2 = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, x2 + j), v2);
-      const __m512d d = _mm512_mask_mov_pd(
-          inf, valid,
-          tagged(_mm512_fmadd_pd(d2, d2, _mm512_fmadd_pd(d1, d1, _mm512_mul_pd(d0, d0))),
-                 _mm512_maskz_loadu_epi64(valid, positions + j)));
+      const __m512d e = _mm512_fmadd_pd(
+          _mm512_maskz_loadu_pd(valid, x0 + j), m0,
+          _mm512_fmadd_pd(_mm512_maskz_loadu_pd(valid, x1 + j), m1,
+                          _mm512_fmadd_pd(_mm512_maskz_loadu_pd(valid, x2 + j), m2,
+                                          _mm512_add_pd(_mm512_maskz_loadu_pd(valid, xx + j), cc))));
+      const __m512d d =
+          _mm512_mask_mov_pd(inf, valid, tagged(e, _mm512_maskz_loadu_epi64(valid, positions + j)));
       second = _mm512_min_pd(second, _mm512_max_pd(first, d));
       first = _mm512_min_pd(first, d);
     };
@@ -93,9 +107,12 @@
     s = larger < s ? larger : s;
     b1[a] = f;
     b2[a] = s;
-    const double radius = rho * _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(f))) + mu;
-    w[a] = radius * radius < w[a] ? radius * radius : w[a];
-    largest = w[a] > largest ? w[a] : largest;
+    double threshold = wa * f + wb;
+    if (w != nullptr) {
+      threshold = threshold < w[a] ? threshold : w[a];
+      w[a] = threshold;
+    }
+    largest = threshold > largest ? threshold : largest;
   }
   return largest;
 }
@@ -105,7 +122,7 @@
 [[gnu::always_inline]] inline void CameraRootsAvx512(const double* x0, const double* x1,
                                                      const double* x2, uint32_t begin, uint32_t m,
                                                      const double* b1, const double* b2,
-                                                     const double* w, uint64_t tag,
+                                                     double wa, double wb, uint64_t tag,
                                                      const double cam[24], const uint32_t* original,
                                                      double* roots) {
   const auto moved = [&](const double* r, __m512d x, __m512d y, __m512d z, int row) {
@@ -122,7 +139,8 @@
     const __mmask8 tail = TailMask(k, m);
     const __m512d first = _mm512_maskz_loadu_pd(tail, b1 + k);
     const __mmask8 certified = _mm512_mask_cmp_pd_mask(
-        tail, _mm512_maskz_loadu_pd(tail, b2 + k), _mm512_maskz_loadu_pd(tail, w + k), _CMP_GE_OQ);
+        tail, _mm512_maskz_loadu_pd(tail, b2 + k),
+        _mm512_fmadd_pd(_mm512_set1_pd(wa), first, _mm512_set1_pd(wb)), _CMP_GE_OQ);
     // Uncertified lanes read their own point (any valid position).
     const __m512i own = _mm512_add_epi64(_mm512_set1_epi64(begin + k), lane);
     const __m512i j = _mm512_mask_and_epi64(own, certified, _mm512_castpd_si512(first), tag_v);
