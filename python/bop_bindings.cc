@@ -48,59 +48,85 @@ Rigid3 PoseArg(const py::object& r_obj, const py::object& t_obj) {
   return pose;
 }
 
+struct MeshArrays {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> faces;
+};
+
+MeshArrays MeshArg(const py::object& vertices_obj, const py::object& faces_obj) {
+  const DoubleArray v(vertices_obj);
+  if (v.ndim() != 2 || v.shape(1) != 3 || v.shape(0) < 1) {
+    throw InputError("vertices: expected an array of shape (N,3) with N >= 1");
+  }
+  const py::array_t<int64_t, py::array::c_style | py::array::forcecast> f(faces_obj);
+  if (f.ndim() != 2 || f.shape(1) != 3) {
+    throw InputError("faces: expected an array of shape (M,3) of vertex indices");
+  }
+  MeshArrays mesh;
+  for (py::ssize_t i = 0; i < v.shape(0); ++i) {
+    mesh.vertices.emplace_back(v.at(i, 0), v.at(i, 1), v.at(i, 2));
+  }
+  for (py::ssize_t i = 0; i < f.shape(0); ++i) {
+    Eigen::Vector3i face;
+    for (int c = 0; c < 3; ++c) {
+      const int64_t index = f.at(i, c);
+      if (index < 0 || index >= v.shape(0)) {
+        throw InputError(fmt::format("faces[{}]: expected vertex indices in [0, {}), got {}", i,
+                                     v.shape(0), index));
+      }
+      face[c] = static_cast<int>(index);
+    }
+    mesh.faces.push_back(face);
+  }
+  return mesh;
+}
+
 }  // namespace
 
 void BindBop(py::module_& m) {
   m.def(
+      "closed_surface_orientation",
+      [](const py::object& vertices_obj, const py::object& faces_obj) {
+        const MeshArrays mesh = MeshArg(vertices_obj, faces_obj);
+        py::gil_scoped_release release;
+        return ClosedSurfaceOrientation(mesh.vertices, mesh.faces);
+      },
+      py::arg("vertices"), py::arg("faces"),
+      "+1 or -1 when the mesh is a closed surface, every connected part oriented alike (+1: faces "
+      "counter-clockwise seen from outside), else 0: pass it once computed as render_depth's "
+      "closed_surface to skip the faces turned away (the same image, faster).");
+  m.def(
       "render_depth",
       [](const py::object& vertices_obj, const py::object& faces_obj, const py::object& r,
-         const py::object& t, const py::object& k, int width, int height) {
-        const DoubleArray v(vertices_obj);
-        if (v.ndim() != 2 || v.shape(1) != 3 || v.shape(0) < 1) {
-          throw InputError("vertices: expected an array of shape (N,3) with N >= 1");
-        }
-        const py::array_t<int64_t, py::array::c_style | py::array::forcecast> f(faces_obj);
-        if (f.ndim() != 2 || f.shape(1) != 3) {
-          throw InputError("faces: expected an array of shape (M,3) of vertex indices");
-        }
+         const py::object& t, const py::object& k, int width, int height, int closed_surface) {
+        const MeshArrays mesh = MeshArg(vertices_obj, faces_obj);
         if (width < 1 || height < 1 || width > 16384 || height > 16384) {
           throw InputError(fmt::format(
               "width, height: expected image sizes in [1, 16384], got {} x {}", width, height));
         }
-        std::vector<Eigen::Vector3d> vertices;
-        for (py::ssize_t i = 0; i < v.shape(0); ++i) {
-          vertices.emplace_back(v.at(i, 0), v.at(i, 1), v.at(i, 2));
-        }
-        std::vector<Eigen::Vector3i> faces;
-        for (py::ssize_t i = 0; i < f.shape(0); ++i) {
-          Eigen::Vector3i face;
-          for (int c = 0; c < 3; ++c) {
-            const int64_t index = f.at(i, c);
-            if (index < 0 || index >= v.shape(0)) {
-              throw InputError(fmt::format("faces[{}]: expected vertex indices in [0, {}), got {}",
-                                           i, v.shape(0), index));
-            }
-            face[c] = static_cast<int>(index);
-          }
-          faces.push_back(face);
+        if (closed_surface < -1 || closed_surface > 1) {
+          throw InputError(fmt::format(
+              "closed_surface: expected -1, 0 or 1 (closed_surface_orientation), got {}",
+              closed_surface));
         }
         const Rigid3 pose = PoseArg(r, t);
         const Intrinsics intrinsics = IntrinsicsFrom(k);
         DepthRenderer renderer(width, height);
         {
           py::gil_scoped_release release;
-          renderer.Render(vertices, faces, pose, intrinsics, 1.0);
+          renderer.Render(mesh.vertices, mesh.faces, pose, intrinsics, 1.0, closed_surface);
         }
         FloatImage out({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width)});
         std::copy(renderer.depth().begin(), renderer.depth().end(), out.mutable_data());
         return out;
       },
       py::arg("vertices"), py::arg("faces"), py::arg("R"), py::arg("t"), py::arg("K"),
-      py::arg("width"), py::arg("height"),
+      py::arg("width"), py::arg("height"), py::kw_only(), py::arg("closed_surface") = 0,
       "The depth image (H,W) float32 of a mesh placed by R, t, seen by K, as bop_toolkit's "
       "renderers draw it (pixel (x, y) samples the image point (x + 0.5, y + 0.5); the camera z "
       "of the nearest surface, in the unit of vertices and t; 0 where no surface). vertices (N,3), "
-      "faces (M,3) 0-based.");
+      "faces (M,3) 0-based. closed_surface: closed_surface_orientation(vertices, faces), computed "
+      "once per mesh, skips the faces turned away (0: draw every face).");
   m.def(
       "vsd",
       [](const py::object& depth_est, const py::object& depth_gt, const py::object& depth_test,

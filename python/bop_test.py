@@ -90,3 +90,25 @@ def test_bad_arguments_say_what_was_expected():
     vertices, faces = square()
     with pytest.raises(posebench.InputError, match=r"faces\[1\]: expected vertex indices"):
         posebench.render_depth(vertices, [[0, 1, 2], [0, 2, 9]], np.eye(3), [0, 0, 500], K, 8, 8)
+
+
+def test_closed_surface_orientation_and_skipping_back_faces_keep_the_image():
+    corners, faces = box()
+    orientation = posebench.closed_surface_orientation(corners, faces)
+    assert orientation in (-1, 1)
+    # The box turned over is oriented the other way; an open square is no closed surface.
+    assert posebench.closed_surface_orientation(corners, faces[:, ::-1]) == -orientation
+    assert posebench.closed_surface_orientation(*square()) == 0
+    rotation = np.array([[0.36, 0.48, -0.8], [-0.8, 0.6, 0.0], [0.48, 0.64, 0.6]])
+    drawn = posebench.render_depth(corners, faces, rotation, [10, -5, 600], K, 640, 480)
+    skipped = posebench.render_depth(corners, faces, rotation, [10, -5, 600], K, 640, 480,
+                                     closed_surface=orientation)
+    assert (drawn > 0).sum() > 1000
+    np.testing.assert_array_equal(drawn, skipped)
+    # The wrong orientation skips the front faces: the back of the box shows, farther away.
+    wrong = posebench.render_depth(corners, faces, rotation, [10, -5, 600], K, 640, 480,
+                                   closed_surface=-orientation)
+    assert (wrong > drawn).sum() > 0
+    with pytest.raises(ValueError, match="closed_surface: expected -1, 0 or 1"):
+        posebench.render_depth(corners, faces, rotation, [10, -5, 600], K, 640, 480,
+                               closed_surface=2)
