@@ -12,6 +12,9 @@
 namespace posebench {
 namespace {
 
+using testing_support::Find;
+using testing_support::InputErrorOf;
+
 constexpr int kChefCan = 1;  // ycbv obj_id 1: 002_master_chef_can
 constexpr int kBowl = 13;    // ycbv obj_id 13: 024_bowl
 
@@ -43,24 +46,6 @@ Bop19MetricScore& ScoreOf(ResultsFile& f, const std::string& name) {
     if (m.name == name) return m;
   }
   throw std::logic_error(name);
-}
-
-const GateCheck* Find(const GateResult& r, const std::string& object, const std::string& quantity,
-                      GateCheckKind kind = GateCheckKind::kDrop) {
-  for (const GateCheck& c : r.checks) {
-    if (c.object == object && c.quantity == quantity && c.kind == kind) return &c;
-  }
-  return nullptr;
-}
-
-std::string InputErrorOf(const ResultsFile& base, const ResultsFile& cur,
-                         const GateOptions& options) {
-  try {
-    RunGate(base, cur, options, "base.json", "cur.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
 }
 
 GateOptions BopOnly(std::vector<GateMetric> metrics) {

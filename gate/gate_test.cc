@@ -14,28 +14,12 @@
 namespace posebench {
 namespace {
 
+using testing_support::Find;
+using testing_support::InputErrorOf;
 using testing_support::Sample;
 
 SummaryRow& RowOf(ResultsFile& f, const std::string& object) {
   return f.methods.at(0).summary.rows.at(object);
-}
-
-const GateCheck* Find(const GateResult& r, const std::string& object, const std::string& quantity,
-                      GateCheckKind kind = GateCheckKind::kDrop) {
-  for (const GateCheck& c : r.checks) {
-    if (c.object == object && c.quantity == quantity && c.kind == kind) return &c;
-  }
-  return nullptr;
-}
-
-std::string InputErrorOf(const ResultsFile& base, const ResultsFile& cur,
-                         const GateOptions& options) {
-  try {
-    RunGate(base, cur, options, "base.json", "cur.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
 }
 
 TEST(Gate, SmallChangesPass) {

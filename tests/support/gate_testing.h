@@ -1,9 +1,11 @@
-// In-memory results files for the gate tests.
+// In-memory results files for the gate tests, and the lookups they share.
 #pragma once
 
 #include <string>
 
+#include "core/error.h"
 #include "eval/results.h"
+#include "gate/gate.h"
 
 namespace posebench::testing_support {
 
@@ -36,6 +38,27 @@ inline ResultsFile Sample() {
   m.summary.mean_of_objects = {2, 72.5, 90.0, 81.25};
   f.methods.push_back(m);
   return f;
+}
+
+// The check of `object` and `quantity` of one kind in `r`, or null.
+inline const GateCheck* Find(const GateResult& r, const std::string& object,
+                             const std::string& quantity,
+                             GateCheckKind kind = GateCheckKind::kDrop) {
+  for (const GateCheck& c : r.checks) {
+    if (c.object == object && c.quantity == quantity && c.kind == kind) return &c;
+  }
+  return nullptr;
+}
+
+// The InputError message RunGate throws on base.json and cur.json, or "no InputError".
+inline std::string InputErrorOf(const ResultsFile& base, const ResultsFile& cur,
+                                const GateOptions& options) {
+  try {
+    RunGate(base, cur, options, "base.json", "cur.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
 }
 
 }  // namespace posebench::testing_support
