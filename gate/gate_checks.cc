@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -15,18 +17,26 @@ constexpr double kRelativeSlack = 1e-9;
 
 std::string Points(double v) { return fmt::format("{:.3f}", v); }
 
+// A check of `quantity` (in `unit`) of `object` of `method`, its numbers and verdict to fill in.
+GateCheck NewCheck(const std::string& method, const std::string& object, std::string quantity,
+                   std::string unit, GateCheckKind kind) {
+  GateCheck check;
+  check.method = method;
+  check.object = object;
+  check.quantity = std::move(quantity);
+  check.unit = std::move(unit);
+  check.kind = kind;
+  return check;
+}
+
 }  // namespace
 
 GateCheck DropCheck(const GateOptions& options, const std::string& method,
                     const std::string& object, GateMetric metric, double b_stored,
                     double c_stored) {
   const double scale = GateUnitsScale(metric);
-  GateCheck check;
-  check.method = method;
-  check.object = object;
-  check.quantity = GateMetricName(metric);
-  check.unit = GateUnitName(metric);
-  check.kind = GateCheckKind::kDrop;
+  GateCheck check =
+      NewCheck(method, object, GateMetricName(metric), GateUnitName(metric), GateCheckKind::kDrop);
   check.baseline = b_stored * scale;
   check.current = c_stored * scale;
   // Subtract in stored units so the sign is exact (a zero limit fails any drop at all).
@@ -52,12 +62,7 @@ GateCheck DropCheck(const GateOptions& options, const std::string& method,
 GateCheck ExactCheck(const std::string& method, const std::string& object,
                      const std::string& quantity, const std::string& unit, double b, double c,
                      double scale) {
-  GateCheck check;
-  check.method = method;
-  check.object = object;
-  check.quantity = quantity;
-  check.unit = unit;
-  check.kind = GateCheckKind::kExact;
+  GateCheck check = NewCheck(method, object, quantity, unit, GateCheckKind::kExact);
   check.baseline = b * scale;
   check.current = c * scale;
   check.delta = (c - b) * scale;
@@ -74,12 +79,8 @@ GateCheck ExactCheck(const std::string& method, const std::string& object,
 
 GateCheck FloorCheck(const std::string& method, const std::string& object, GateMetric metric,
                      double baseline, double current, double min) {
-  GateCheck check;
-  check.method = method;
-  check.object = object;
-  check.quantity = GateMetricName(metric);
-  check.unit = GateUnitName(metric);
-  check.kind = GateCheckKind::kFloor;
+  GateCheck check =
+      NewCheck(method, object, GateMetricName(metric), GateUnitName(metric), GateCheckKind::kFloor);
   check.current = current;
   check.baseline = baseline;
   check.delta = check.current - check.baseline;
