@@ -154,104 +154,17 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
                                    std::isfinite(det)
                                ? static_cast<double>(closed_surface) * (det > 0 ? 1.0 : -1.0)
                                : 0.0;
-  const int max_x = width_ - 1, max_y = height_ - 1;
-  for (const Eigen::Vector3i& f : faces) {
-    POSEBENCH_CHECK(f[0] >= 0 && f[1] >= 0 && f[2] >= 0 && f[0] < n_vertices && f[1] < n_vertices &&
-                    f[2] < n_vertices);
-    const Vertex& q0 = verts_[f[0]];
-    const Vertex& q1 = verts_[f[1]];
-    const Vertex& q2 = verts_[f[2]];
-    if (!(q0.iz > 0 && q1.iz > 0 && q2.iz > 0)) continue;
-    // The integer samples inside the triangle's bounds, clipped to the image; most triangles of
-    // a fine mesh hold none or a few.
-    const int x_lo = std::max(0, std::min({q0.cu, q1.cu, q2.cu}));
-    const int x_hi = std::min(max_x, std::max({q0.fu, q1.fu, q2.fu}));
-    if (x_lo > x_hi) continue;
-    const int y_lo = std::max(0, std::min({q0.cv, q1.cv, q2.cv}));
-    const int y_hi = std::min(max_y, std::max({q0.fv, q1.fv, q2.fv}));
-    if (y_lo > y_hi) continue;
-    const double area = (q1.u - q0.u) * (q2.v - q0.v) - (q1.v - q0.v) * (q2.u - q0.u);
-    if (!(std::abs(area) >= 1e-12)) continue;  // degenerate (or not finite)
-    if (back_sign * area > 0) continue;        // facing away, on a closed surface
-    // Barycentric weights as edge functions over the signed area, written as a + b x + e y;
-    // 1/z is affine in them (perspective-correct interpolation).
-    const double inv_area = 1.0 / area;
-    const double a0 = (q1.u * q2.v - q2.u * q1.v) * inv_area;
-    const double b0 = (q1.v - q2.v) * inv_area;
-    const double e0 = (q2.u - q1.u) * inv_area;
-    const double a1 = (q2.u * q0.v - q0.u * q2.v) * inv_area;
-    const double b1 = (q2.v - q0.v) * inv_area;
-    const double e1 = (q0.u - q2.u) * inv_area;
-    constexpr double kEps = -1e-9;  // edges inclusive
-    // Wide triangles: each row's span from the weights (w = c + slope x >= kEps bounds x on one
-    // side), with one pixel of slack; narrow ones test every sample of the bounds.
-    const bool spans = x_hi - x_lo > 3;
-    const double slopes[3] = {b0, b1, -b0 - b1};
-    double inv_slopes[3] = {0, 0, 0};
-    if (spans) {
-      for (int k = 0; k < 3; ++k) inv_slopes[k] = slopes[k] != 0 ? 1.0 / slopes[k] : 0.0;
-    }
-    int tx1 = width_, tx2 = -1, ty1 = height_, ty2 = -1;  // the pixels written, bounds
-    for (int y = y_lo; y <= y_hi; ++y) {
-      const double c0w = a0 + e0 * y, c1w = a1 + e1 * y;
-      int xa = x_lo, xb = x_hi;
-      if (spans) {
-        const double cs[3] = {c0w, c1w, 1.0 - c0w - c1w};
-        double lo = x_lo, hi = x_hi;
-        for (int k = 0; k < 3; ++k) {
-          if (slopes[k] > 0) {
-            lo = std::max(lo, (kEps - cs[k]) * inv_slopes[k]);
-          } else if (slopes[k] < 0) {
-            hi = std::min(hi, (kEps - cs[k]) * inv_slopes[k]);
-          } else if (cs[k] < kEps) {
-            hi = lo - 3;
-          }
-        }
-        if (hi < lo - 2) continue;
-        xa = std::max(x_lo, static_cast<int>(std::floor(lo)) - 1);
-        xb = std::min(x_hi, static_cast<int>(std::ceil(hi)) + 1);
-      }
-      float* row = depth_.data() + static_cast<size_t>(y) * width_;
-      bool any = false;
-      int first = 0, last = 0;
-      // The weights at (xa, y), then one step in x at a time.
-      double w0 = c0w + b0 * xa, w1 = c1w + b1 * xa;
-      if (spans) {
-        for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
-          const double w2 = 1.0 - w0 - w1;
-          if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
-          const float z = static_cast<float>(depth_scale / (w0 * q0.iz + w1 * q1.iz + w2 * q2.iz));
-          float& d = row[x];
-          d = (d == 0.0f || z < d) ? z : d;
-          if (!any) first = x;
-          any = true;
-          last = x;
-        }
-      } else {
-        // The same without branches: a narrow triangle's few samples are in or out
-        // unpredictably, and a mispredicted branch costs more than the arithmetic. A sample
-        // with a NaN weight counts as inside, as the test w < kEps above lets it in.
-        for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
-          const double w2 = 1.0 - w0 - w1;
-          const bool inside = !(w0 < kEps) & !(w1 < kEps) & !(w2 < kEps);
-          const double denom = w0 * q0.iz + w1 * q1.iz + w2 * q2.iz;
-          const float z = static_cast<float>(depth_scale / (inside ? denom : 1.0));
-          float& d = row[x];
-          d = (inside & ((d == 0.0f) | (z < d))) ? z : d;
-          first = (inside & !any) ? x : first;
-          last = inside ? x : last;
-          any |= inside;
-        }
-      }
-      if (any) {
-        tx1 = std::min(tx1, first);
-        tx2 = std::max(tx2, last);
-        ty1 = std::min(ty1, y);
-        ty2 = y;
-      }
-    }
-    if (ty2 >= 0) bounds_.Add(PixelRect{tx1, ty1, tx2, ty2});
-  }
+  // The faces, by the kernel this CPU runs (metrics/depth_render_kernels.h; the same image
+  // whichever).
+  static const depth_render_kernels::DrawFacesFn draw_faces =
+      depth_render_kernels::SelectedDrawFaces();
+  static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(int));
+  int box[4] = {bounds_.x1, bounds_.y1, bounds_.x2, bounds_.y2};
+  const long bad_face =
+      draw_faces(verts_.data(), n_vertices, faces.empty() ? nullptr : faces.front().data(),
+                 faces.size(), back_sign, depth_scale, depth_.data(), width_, height_, box);
+  bounds_ = PixelRect{box[0], box[1], box[2], box[3]};
+  POSEBENCH_CHECK(bad_face < 0);  // a face index out of range
   return bounds_;
 }
 

@@ -25,6 +25,7 @@
 
 #include "core/camera.h"
 #include "core/rigid3.h"
+#include "metrics/depth_render_kernels.h"
 
 namespace posebench {
 
@@ -110,12 +111,7 @@ class DepthRenderer {
   int height_;
   std::vector<float> depth_;
   PixelRect bounds_;
-  struct Vertex {
-    double u, v;         // image point minus (0.5, 0.5): pixel (x, y) samples (x, y) here
-    double iz;           // 1 / camera z; 0 when z <= 0 (or the projection is not finite)
-    int cu, fu, cv, fv;  // ceil and floor of u and v, clamped to [-1, width] and [-1, height]
-  };
-  std::vector<Vertex> verts_;  // scratch: the vertices projected
+  std::vector<depth_render_kernels::ProjectedVertex> verts_;  // scratch: the vertices projected
 };
 
 }  // namespace posebench

@@ -1,0 +1,93 @@
+// The portable version of DepthRenderer's face loop (metrics/depth_render_kernels.h): one
+// sample at a time, and the run-time choice of a version.
+#include "metrics/depth_render_kernels.h"
+
+#include <cstdlib>
+#include <cstring>
+
+namespace posebench::depth_render_kernels {
+namespace {
+
+constexpr double kEps = -1e-9;  // edges inclusive
+
+// A wide triangle's samples are mostly inside its row span: the branch is predictable. A narrow
+// triangle's few samples are in or out unpredictably, and a mispredicted branch costs more than
+// the arithmetic: no branches there. A sample with a NaN weight counts as inside in both.
+bool SampleRow(float* row, int /*width*/, int xa, int xb, double w0, double w1, double b0,
+               double b1, const double iz[3], double depth_scale, bool spans, int* first,
+               int* last) {
+  bool any = false;
+  if (spans) {
+    for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
+      const double w2 = 1.0 - w0 - w1;
+      if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
+      const float z = static_cast<float>(depth_scale / (w0 * iz[0] + w1 * iz[1] + w2 * iz[2]));
+      float& d = row[x];
+      d = (d == 0.0f || z < d) ? z : d;
+      if (!any) *first = x;
+      any = true;
+      *last = x;
+    }
+    return any;
+  }
+  int first_x = 0, last_x = 0;
+  for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
+    const double w2 = 1.0 - w0 - w1;
+    const bool inside = !(w0 < kEps) & !(w1 < kEps) & !(w2 < kEps);
+    const double denom = w0 * iz[0] + w1 * iz[1] + w2 * iz[2];
+    const float z = static_cast<float>(depth_scale / (inside ? denom : 1.0));
+    float& d = row[x];
+    d = (inside & ((d == 0.0f) | (z < d))) ? z : d;
+    first_x = (inside & !any) ? x : first_x;
+    last_x = inside ? x : last_x;
+    any |= inside;
+  }
+  *first = first_x;
+  *last = last_x;
+  return any;
+}
+
+#include "metrics/depth_render_faces.inc"
+
+}  // namespace
+
+long DrawFacesPortable(const ProjectedVertex* verts, int n_vertices, const int* faces,
+                       size_t n_faces, double back_sign, double depth_scale, float* depth,
+                       int width, int height, int bounds[4]) {
+  return DrawFaces(verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width, height,
+                   bounds);
+}
+
+bool HasAvx2() {
+#if defined(POSEBENCH_HAVE_AVX2_KERNELS)
+  static const bool supported = __builtin_cpu_supports("avx2");
+  return supported;
+#else
+  return false;
+#endif
+}
+
+#if !defined(POSEBENCH_HAVE_AVX2_KERNELS)
+long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
+                   double back_sign, double depth_scale, float* depth, int width, int height,
+                   int bounds[4]) {
+  return DrawFacesPortable(verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
+                           height, bounds);
+}
+#endif
+
+DrawFacesFn SelectedDrawFaces(const char** name) {
+  static const bool avx2 = [] {
+    const char* env = std::getenv("POSEBENCH_SIMD");
+    return HasAvx2() && !(env != nullptr && std::strcmp(env, "sse2") == 0);
+  }();
+#if defined(__x86_64__) || defined(_M_X64)
+  constexpr const char* kPortable = "sse2";
+#else
+  constexpr const char* kPortable = "scalar";
+#endif
+  if (name != nullptr) *name = avx2 ? "avx2" : kPortable;
+  return avx2 ? &DrawFacesAvx2 : &DrawFacesPortable;
+}
+
+}  // namespace posebench::depth_render_kernels

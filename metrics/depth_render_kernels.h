@@ -1,0 +1,47 @@
+// Internal to metrics/depth_render.cc: DepthRenderer's loop over the faces, in a portable
+// version (scalar: SSE2 on x86-64) and an AVX2 version (four samples of a row at a time), chosen
+// at run time as the ModelIndex kernels are (metrics/model_index_kernels.h: POSEBENCH_SIMD=sse2
+// forces the portable one).
+//
+// Both versions are one loop, metrics/depth_render_faces.inc, included inside an anonymous
+// namespace by depth_render_kernels.cc and depth_render_kernels_avx2.cc (compiled with -mavx2
+// and -ffp-contract=off), each with its own SampleRow; this header holds plain declarations only
+// (no inline function is shared between the two kinds of translation unit: the linker could keep
+// the AVX2 copy for every caller). Every sample gets the same IEEE operations in the same order in
+// both versions, so the images are equal bit for bit (depth_render_test.cc checks it).
+#pragma once
+
+#include <cstddef>
+
+namespace posebench::depth_render_kernels {
+
+// A vertex projected to the image (depth_render.h, DepthRenderer::Draw).
+struct ProjectedVertex {
+  double u, v;         // image point minus (0.5, 0.5): pixel (x, y) samples (x, y) here
+  double iz;           // 1 / camera z; 0 when z <= 0 (or the projection is not finite)
+  int cu, fu, cv, fv;  // ceil and floor of u and v, clamped to [-1, width] and [-1, height]
+};
+
+// Draws the n_faces faces (three vertex indices each, `faces` holds 3 n_faces ints) into the
+// width x height row-major image `depth` with the depth test, skipping a face whose signed area
+// times back_sign is positive (0: none skipped). bounds = {x1, y1, x2, y2} of the pixels written
+// is widened to hold them (x2 < x1: empty). Returns -1, or the index of the first face with a
+// vertex index outside [0, n_vertices) (the faces before it are drawn).
+using DrawFacesFn = long (*)(const ProjectedVertex* verts, int n_vertices, const int* faces,
+                             size_t n_faces, double back_sign, double depth_scale, float* depth,
+                             int width, int height, int bounds[4]);
+
+long DrawFacesPortable(const ProjectedVertex* verts, int n_vertices, const int* faces,
+                       size_t n_faces, double back_sign, double depth_scale, float* depth,
+                       int width, int height, int bounds[4]);
+// Only call it when HasAvx2(); where the build has no AVX2 version it is the portable one.
+long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
+                   double back_sign, double depth_scale, float* depth, int width, int height,
+                   int bounds[4]);
+// Whether this build has the AVX2 version and this CPU runs it.
+bool HasAvx2();
+// The version DepthRenderer runs: the AVX2 one where HasAvx2(), unless the environment variable
+// POSEBENCH_SIMD is "sse2" (read once); its name ("avx2", "sse2" or "scalar") in *name.
+DrawFacesFn SelectedDrawFaces(const char** name = nullptr);
+
+}  // namespace posebench::depth_render_kernels

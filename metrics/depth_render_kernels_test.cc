@@ -1,0 +1,124 @@
+// The two versions of DepthRenderer's face loop (metrics/depth_render_kernels.h) give the same
+// image and bounds bit for bit, on random triangles of every size, on the image's edges (the
+// AVX2 version's last four samples of a row cross the row's end there), with back faces skipped,
+// with vertices behind the camera, degenerate and non-finite ones.
+#include "metrics/depth_render_kernels.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace posebench::depth_render_kernels {
+namespace {
+
+// As DepthRenderer::Draw projects a vertex: u, v (minus half a pixel), 1/z, the clamped ceil
+// and floor.
+ProjectedVertex Project(double u, double v, double z, int width, int height) {
+  if (!(z > 0)) return {0.0, 0.0, 0.0, 0, 0, 0, 0};
+  const auto clamp = [](double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; };
+  return {u,
+          v,
+          1.0 / z,
+          static_cast<int>(clamp(std::ceil(u), -1.0, width)),
+          static_cast<int>(clamp(std::floor(u), -1.0, width)),
+          static_cast<int>(clamp(std::ceil(v), -1.0, height)),
+          static_cast<int>(clamp(std::floor(v), -1.0, height))};
+}
+
+struct Soup {
+  std::vector<ProjectedVertex> verts;
+  std::vector<int> faces;
+};
+
+// Triangles of a size drawn from a wide range (a fraction of a pixel to most of the image),
+// placed anywhere including across the image's borders, some sharing vertices.
+Soup RandomSoup(uint32_t seed, int width, int height, int n_faces) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Soup s;
+  for (int f = 0; f < n_faces; ++f) {
+    const double size = std::pow(10.0, -0.5 + 2.8 * unit(rng));  // 0.3 .. 200 pixels
+    const double cu = -20 + (width + 40) * unit(rng), cv = -20 + (height + 40) * unit(rng);
+    for (int k = 0; k < 3; ++k) {
+      if (k > 0 && f > 0 && unit(rng) < 0.2) {  // a vertex shared with an earlier face
+        s.faces.push_back(s.faces[static_cast<size_t>(rng() % s.faces.size())]);
+        continue;
+      }
+      const double z = 0.3 + 2 * unit(rng);
+      s.verts.push_back(Project(cu + size * (unit(rng) - 0.5), cv + size * (unit(rng) - 0.5),
+                                unit(rng) < 0.01 ? -z : z, width, height));
+      s.faces.push_back(static_cast<int>(s.verts.size()) - 1);
+    }
+  }
+  return s;
+}
+
+void ExpectSameImages(const Soup& s, int width, int height, double back_sign) {
+  std::vector<float> a(static_cast<size_t>(width) * height, 0.0f), b = a;
+  int box_a[4] = {0, 0, -1, -1}, box_b[4] = {0, 0, -1, -1};
+  const int n = static_cast<int>(s.verts.size());
+  const size_t nf = s.faces.size() / 3;
+  EXPECT_EQ(DrawFacesPortable(s.verts.data(), n, s.faces.data(), nf, back_sign, 1000.0, a.data(),
+                              width, height, box_a),
+            -1);
+  EXPECT_EQ(DrawFacesAvx2(s.verts.data(), n, s.faces.data(), nf, back_sign, 1000.0, b.data(), width,
+                          height, box_b),
+            -1);
+  size_t differ = 0, drawn = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    differ += std::memcmp(&a[i], &b[i], sizeof(float)) != 0;
+    drawn += a[i] != 0.0f;
+  }
+  EXPECT_EQ(differ, 0u) << width << "x" << height << " back_sign " << back_sign;
+  EXPECT_GT(drawn, 0u);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(box_a[k], box_b[k]) << k;
+}
+
+TEST(DepthRenderKernels, VersionsAgreeBitForBitOnRandomTriangles) {
+  if (!HasAvx2()) GTEST_SKIP() << "this CPU has no AVX2: one version only";
+  for (const auto& [w, h] : {std::pair{640, 480}, std::pair{37, 29}, std::pair{5, 3}}) {
+    for (uint32_t seed = 1; seed <= 4; ++seed) {
+      const Soup s = RandomSoup(seed, w, h, 3000);
+      for (const double back_sign : {0.0, 1.0, -1.0}) ExpectSameImages(s, w, h, back_sign);
+    }
+  }
+}
+
+TEST(DepthRenderKernels, VersionsAgreeOnDegenerateAndNonFiniteVertices) {
+  if (!HasAvx2()) GTEST_SKIP() << "this CPU has no AVX2: one version only";
+  const int w = 64, h = 48;
+  Soup s = RandomSoup(7, w, h, 400);
+  const double huge = 1e300, inf = std::numeric_limits<double>::infinity();
+  // A sliver, a triangle with a vertex far outside (weights overflow), one with an infinite
+  // coordinate, one with a repeated vertex.
+  for (const double u : {30.0, 30.000001, huge, -huge, inf}) {
+    s.verts.push_back(Project(10, 10, 1.0, w, h));
+    s.verts.push_back(Project(50, 40, 1.5, w, h));
+    s.verts.push_back(Project(u, 20, 0.8, w, h));
+    for (int k = 3; k >= 1; --k) s.faces.push_back(static_cast<int>(s.verts.size()) - k);
+  }
+  s.faces.insert(s.faces.end(), {0, 0, 1});
+  ExpectSameImages(s, w, h, 0.0);
+}
+
+TEST(DepthRenderKernels, ReportsTheFirstFaceWithAnIndexOutOfRange) {
+  const Soup s = RandomSoup(3, 32, 32, 10);
+  std::vector<int> faces = s.faces;
+  faces[3 * 6 + 1] = static_cast<int>(s.verts.size());
+  std::vector<float> depth(32 * 32, 0.0f);
+  int box[4] = {0, 0, -1, -1};
+  EXPECT_EQ(SelectedDrawFaces()(s.verts.data(), static_cast<int>(s.verts.size()), faces.data(), 10,
+                                0.0, 1.0, depth.data(), 32, 32, box),
+            6);
+  faces[3 * 6 + 1] = -1;
+  EXPECT_EQ(DrawFacesPortable(s.verts.data(), static_cast<int>(s.verts.size()), faces.data(), 10,
+                              0.0, 1.0, depth.data(), 32, 32, box),
+            6);
+}
+
+}  // namespace
+}  // namespace posebench::depth_render_kernels
