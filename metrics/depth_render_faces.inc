@@ -82,13 +82,13 @@ long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, s
       float* row = depth + static_cast<size_t>(y) * static_cast<size_t>(width);
       int first = 0, last = 0;
       // The weights at (xa, y), then one step in x at a time.
-      if (SampleRow(row, width, xa, xb, c0w + b0 * xa, c1w + b1 * xa, b0, b1, iz, depth_scale,
-                    spans, &first, &last)) {
-        tx1 = MinInt(tx1, first);
-        tx2 = MaxInt(tx2, last);
-        ty1 = MinInt(ty1, y);
-        ty2 = y;
-      }
+      const bool any = SampleRow(row, width, xa, xb, c0w + b0 * xa, c1w + b1 * xa, b0, b1, iz,
+                                 depth_scale, spans, &first, &last);
+      // Without branches (whether a row of a small triangle holds a sample is unpredictable).
+      tx1 = any ? MinInt(tx1, first) : tx1;
+      tx2 = any ? MaxInt(tx2, last) : tx2;
+      ty1 = any ? MinInt(ty1, y) : ty1;
+      ty2 = any ? y : ty2;
     }
     if (ty2 >= 0) {
       if (bounds[2] < bounds[0]) {

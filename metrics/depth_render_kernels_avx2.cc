@@ -55,11 +55,12 @@ bool SampleRow(float* row, int width, int xa, int xb, double w0, double w1, doub
       __builtin_memcpy(lanes, &out, sizeof out);
       for (int k = 0; k < n; ++k) at[k] = lanes[k];
     }
-    const int mask = (in[0] & 1) | (in[1] & 2) | (in[2] & 4) | (in[3] & 8);
-    if (mask != 0) {
-      if (first_x < 0) first_x = xs + __builtin_ctz(static_cast<unsigned>(mask));
-      last_x = xs + 31 - __builtin_clz(static_cast<unsigned>(mask));
-    }
+    // Without branches: whether a row's samples are inside is unpredictable.
+    const unsigned mask =
+        static_cast<unsigned>((in[0] & 1) | (in[1] & 2) | (in[2] & 4) | (in[3] & 8));
+    const int lo = xs + __builtin_ctz(mask | 16u), hi = xs + 31 - __builtin_clz(mask | 1u);
+    first_x = (first_x < 0 && mask != 0) ? lo : first_x;
+    last_x = mask != 0 ? hi : last_x;
   }
   *first = first_x;
   *last = last_x;
