@@ -7,7 +7,14 @@
 // sample the previous ones plus b0, b1 (one addition each, in sequence), w2 = 1 - w0 - w1; a
 // sample is inside when no weight is below kEps (a NaN weight counts as inside), and its depth
 // depth_scale / (w0 iz0 + w1 iz1 + w2 iz2), rounded to float, is kept where the pixel is empty
-// (0) or farther. It returns whether a sample was inside, and the first and last such x.
+// (0) or farther. It returns whether a sample was inside, and the first and last such x. And
+//   bool DrawNarrow(float* depth, int width, int x_lo, int x_hi, int y_lo, int y_hi, double a0,
+//                   double b0, double e0, double a1, double b1, double e1, const double iz[3],
+//                   double depth_scale, int written[4]);
+// which may draw a whole triangle at most four samples wide (x_hi - x_lo <= 3; the row y's
+// weights at sample x_lo are a + e y + b x_lo) with the same operations per sample as SampleRow,
+// setting written = {x1, y1, x2, y2} of its samples inside (left as they are when none); it
+// returns false when it did not (the rows are then drawn one by one).
 // The including file also defines kEps (-1e-9: edges inclusive). Plain C++ only (no std::min:
 // see the header).
 
@@ -59,8 +66,12 @@ long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, s
       for (int k = 0; k < 3; ++k) inv_slopes[k] = slopes[k] != 0 ? 1.0 / slopes[k] : 0.0;
     }
     const double iz[3] = {q0.iz, q1.iz, q2.iz};
-    int tx1 = width, tx2 = -1, ty1 = height, ty2 = -1;  // the pixels written, bounds
-    for (int y = y_lo; y <= y_hi; ++y) {
+    int written[4] = {width, height, -1, -1};  // the pixels written, bounds
+    // A narrow triangle whole, where the version can; else (and a wide one) row by row.
+    const bool drawn = !spans && DrawNarrow(depth, width, x_lo, x_hi, y_lo, y_hi, a0, b0, e0, a1,
+                                            b1, e1, iz, depth_scale, written);
+    int &tx1 = written[0], &ty1 = written[1], &tx2 = written[2], &ty2 = written[3];
+    for (int y = drawn ? y_hi + 1 : y_lo; y <= y_hi; ++y) {
       const double c0w = a0 + e0 * y, c1w = a1 + e1 * y;
       int xa = x_lo, xb = x_hi;
       if (spans) {

@@ -47,6 +47,14 @@ bool SampleRow(float* row, int /*width*/, int xa, int xb, double w0, double w1, 
   return any;
 }
 
+// The portable version draws every triangle row by row.
+bool DrawNarrow(float* /*depth*/, int /*width*/, int /*x_lo*/, int /*x_hi*/, int /*y_lo*/,
+                int /*y_hi*/, double /*a0*/, double /*b0*/, double /*e0*/, double /*a1*/,
+                double /*b1*/, double /*e1*/, const double* /*iz*/, double /*depth_scale*/,
+                int* /*written*/) {
+  return false;
+}
+
 #include "metrics/depth_render_faces.inc"
 
 }  // namespace
