@@ -131,14 +131,14 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
         all_in_front = false;
         continue;
       }
-      const double wx = width_, hy = height_;
-      verts_[i] = {u,
-                   v,
-                   1.0 / c.z(),
-                   static_cast<int>(std::clamp(std::ceil(u), -1.0, wx)),
-                   static_cast<int>(std::clamp(std::floor(u), -1.0, wx)),
-                   static_cast<int>(std::clamp(std::ceil(v), -1.0, hy)),
-                   static_cast<int>(std::clamp(std::floor(v), -1.0, hy))};
+      // Clamped first (ceil and floor commute with a clamp to integers), then rounded through
+      // the integer conversion, which truncates: the same integers as std::ceil and std::floor,
+      // without their library calls in an SSE2 build.
+      const double uc = std::clamp(u, -1.0, static_cast<double>(width_));
+      const double vc = std::clamp(v, -1.0, static_cast<double>(height_));
+      const int tu = static_cast<int>(uc), tv = static_cast<int>(vc);
+      verts_[i] = {
+          u, v, 1.0 / c.z(), tu + (tu < uc), tu - (tu > uc), tv + (tv < vc), tv - (tv > vc)};
     }
   }
   const int n_vertices = static_cast<int>(n);

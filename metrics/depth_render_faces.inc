@@ -22,6 +22,16 @@ inline int MinInt(int a, int b) { return a < b ? a : b; }
 inline int MaxInt(int a, int b) { return a > b ? a : b; }
 inline double MinDouble(double a, double b) { return b < a ? b : a; }
 inline double MaxDouble(double a, double b) { return a < b ? b : a; }
+// floor and ceil of a value well inside the int range, through the integer conversion (which
+// truncates): the same integers, without the library call of an SSE2 build.
+inline int FloorSmall(double x) {
+  const int t = static_cast<int>(x);
+  return t - (t > x);
+}
+inline int CeilSmall(double x) {
+  const int t = static_cast<int>(x);
+  return t + (t < x);
+}
 
 long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                double back_sign, double depth_scale, float* depth, int width, int height,
@@ -87,8 +97,9 @@ long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, s
           }
         }
         if (hi < lo - 2) continue;
-        xa = MaxInt(x_lo, static_cast<int>(__builtin_floor(lo)) - 1);
-        xb = MinInt(x_hi, static_cast<int>(__builtin_ceil(hi)) + 1);
+        // Here lo is in [x_lo, x_hi + 2] and hi in [x_lo - 2, x_hi].
+        xa = MaxInt(x_lo, FloorSmall(lo) - 1);
+        xb = MinInt(x_hi, CeilSmall(hi) + 1);
       }
       float* row = depth + static_cast<size_t>(y) * static_cast<size_t>(width);
       int first = 0, last = 0;
