@@ -1,22 +1,7 @@
 // DepthRenderer's loop over the faces (metrics/depth_render_kernels.h), included inside an
-// anonymous namespace by each kernel translation unit after it defines
-//   bool SampleRow(float* row, int width, int xa, int xb, double w0, double w1, double b0,
-//                  double b1, const double iz[3], double depth_scale, bool spans, int* first,
-//                  int* last);
-// the samples x = xa .. xb of one row: sample xa has the barycentric weights w0, w1, each next
-// sample the previous ones plus b0, b1 (one addition each, in sequence), w2 = 1 - w0 - w1; a
-// sample is inside when no weight is below kEps (a NaN weight counts as inside), and its depth
-// depth_scale / (w0 iz0 + w1 iz1 + w2 iz2), rounded to float, is kept where the pixel is empty
-// (0) or farther. It returns whether a sample was inside, and the first and last such x. And
-//   bool DrawNarrow(float* depth, int width, int x_lo, int x_hi, int y_lo, int y_hi, double a0,
-//                   double b0, double e0, double a1, double b1, double e1, const double iz[3],
-//                   double depth_scale, int written[4]);
-// which may draw a whole triangle at most four samples wide (x_hi - x_lo <= 3; the row y's
-// weights at sample x_lo are a + e y + b x_lo) with the same operations per sample as SampleRow,
-// setting written = {x1, y1, x2, y2} of its samples inside (left as they are when none); it
-// returns false when it did not (the rows are then drawn one by one).
-// The including file also defines kEps (-1e-9: edges inclusive). Plain C++ only (no std::min:
-// see the header).
+// anonymous namespace by each kernel translation unit, which defines kEps (-1e-9: edges
+// inclusive) before it and the three functions declared below after it. Plain C++ only (no
+// std::min: see the header).
 
 inline int MinInt(int a, int b) { return a < b ? a : b; }
 inline int MaxInt(int a, int b) { return a > b ? a : b; }
@@ -33,6 +18,60 @@ inline int CeilSmall(double x) {
   return t + (t < x);
 }
 
+// A triangle set up for drawing: the samples of its bounds [x_lo, x_hi] x [y_lo, y_hi] (in the
+// image), its barycentric weights w_k = a_k + b_k x + e_k y (k = 0, 1; w2 = 1 - w0 - w1), the
+// inverse depths of its vertices, and, when wide (spans), the slopes of its weights in x and
+// their inverses (0 for a zero slope).
+struct Triangle {
+  int x_lo, x_hi, y_lo, y_hi;
+  double a0, b0, e0, a1, b1, e1;
+  double iz[3];
+  bool spans;
+  double slopes[3], inv_slopes[3];
+};
+
+// Row y's samples to test, xa .. xb, and its weights at sample xa (c + b xa, c = a + e y);
+// false when the row holds none. A narrow triangle tests its whole bounds; a wide one the span
+// where every weight can reach kEps (w = c + slope x >= kEps bounds x on one side), with one
+// pixel of slack.
+inline bool RowSpan(const Triangle& t, int y, int* xa, int* xb, double* w0, double* w1) {
+  const double c0w = t.a0 + t.e0 * y, c1w = t.a1 + t.e1 * y;
+  *xa = t.x_lo;
+  *xb = t.x_hi;
+  if (t.spans) {
+    const double cs[3] = {c0w, c1w, 1.0 - c0w - c1w};
+    double lo = t.x_lo, hi = t.x_hi;
+    for (int k = 0; k < 3; ++k) {
+      if (t.slopes[k] > 0) {
+        lo = MaxDouble(lo, (kEps - cs[k]) * t.inv_slopes[k]);
+      } else if (t.slopes[k] < 0) {
+        hi = MinDouble(hi, (kEps - cs[k]) * t.inv_slopes[k]);
+      } else if (cs[k] < kEps) {
+        hi = lo - 3;
+      }
+    }
+    if (hi < lo - 2) return false;
+    // Here lo is in [x_lo, x_hi + 2] and hi in [x_lo - 2, x_hi].
+    *xa = MaxInt(t.x_lo, FloorSmall(lo) - 1);
+    *xb = MinInt(t.x_hi, CeilSmall(hi) + 1);
+  }
+  *w0 = c0w + t.b0 * *xa;
+  *w1 = c1w + t.b1 * *xa;
+  return true;
+}
+
+// The samples x = xa .. xb of one row: sample xa has the weights w0, w1 (RowSpan), each next
+// sample the previous ones plus b0, b1 (one addition each, in sequence), w2 = 1 - w0 - w1; a
+// sample is inside when no weight is below kEps (a NaN weight counts as inside), and its depth
+// depth_scale / (w0 iz0 + w1 iz1 + w2 iz2), rounded to float, is kept where the pixel is empty
+// (0) or farther. Returns whether a sample was inside, and the first and last such x.
+bool SampleRow(float* row, int width, int xa, int xb, double w0, double w1, const Triangle& t,
+               double depth_scale, int* first, int* last);
+// May draw the whole triangle, every sample with the operations of RowSpan and SampleRow in
+// their order, widening written = {x1, y1, x2, y2} to the samples inside; false when it did not
+// (then its rows are drawn one by one with SampleRow).
+bool DrawWhole(const Triangle& t, float* depth, int width, double depth_scale, int written[4]);
+
 long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                double back_sign, double depth_scale, float* depth, int width, int height,
                int bounds[4]) {
@@ -47,65 +86,47 @@ long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, s
     const ProjectedVertex& q1 = verts[f[1]];
     const ProjectedVertex& q2 = verts[f[2]];
     if (!(q0.iz > 0 && q1.iz > 0 && q2.iz > 0)) continue;
+    Triangle t;
     // The integer samples inside the triangle's bounds, clipped to the image; most triangles of
     // a fine mesh hold none or a few.
-    const int x_lo = MaxInt(0, MinInt(MinInt(q0.cu, q1.cu), q2.cu));
-    const int x_hi = MinInt(max_x, MaxInt(MaxInt(q0.fu, q1.fu), q2.fu));
-    if (x_lo > x_hi) continue;
-    const int y_lo = MaxInt(0, MinInt(MinInt(q0.cv, q1.cv), q2.cv));
-    const int y_hi = MinInt(max_y, MaxInt(MaxInt(q0.fv, q1.fv), q2.fv));
-    if (y_lo > y_hi) continue;
+    t.x_lo = MaxInt(0, MinInt(MinInt(q0.cu, q1.cu), q2.cu));
+    t.x_hi = MinInt(max_x, MaxInt(MaxInt(q0.fu, q1.fu), q2.fu));
+    if (t.x_lo > t.x_hi) continue;
+    t.y_lo = MaxInt(0, MinInt(MinInt(q0.cv, q1.cv), q2.cv));
+    t.y_hi = MinInt(max_y, MaxInt(MaxInt(q0.fv, q1.fv), q2.fv));
+    if (t.y_lo > t.y_hi) continue;
     const double area = (q1.u - q0.u) * (q2.v - q0.v) - (q1.v - q0.v) * (q2.u - q0.u);
     if (!(__builtin_fabs(area) >= 1e-12)) continue;  // degenerate (or not finite)
     if (back_sign * area > 0) continue;              // facing away, on a closed surface
     // Barycentric weights as edge functions over the signed area, written as a + b x + e y;
     // 1/z is affine in them (perspective-correct interpolation).
     const double inv_area = 1.0 / area;
-    const double a0 = (q1.u * q2.v - q2.u * q1.v) * inv_area;
-    const double b0 = (q1.v - q2.v) * inv_area;
-    const double e0 = (q2.u - q1.u) * inv_area;
-    const double a1 = (q2.u * q0.v - q0.u * q2.v) * inv_area;
-    const double b1 = (q2.v - q0.v) * inv_area;
-    const double e1 = (q0.u - q2.u) * inv_area;
-    // Wide triangles: each row's span from the weights (w = c + slope x >= kEps bounds x on one
-    // side), with one pixel of slack; narrow ones test every sample of the bounds.
-    const bool spans = x_hi - x_lo > 3;
-    const double slopes[3] = {b0, b1, -b0 - b1};
-    double inv_slopes[3] = {0, 0, 0};
-    if (spans) {
-      for (int k = 0; k < 3; ++k) inv_slopes[k] = slopes[k] != 0 ? 1.0 / slopes[k] : 0.0;
+    t.a0 = (q1.u * q2.v - q2.u * q1.v) * inv_area;
+    t.b0 = (q1.v - q2.v) * inv_area;
+    t.e0 = (q2.u - q1.u) * inv_area;
+    t.a1 = (q2.u * q0.v - q0.u * q2.v) * inv_area;
+    t.b1 = (q2.v - q0.v) * inv_area;
+    t.e1 = (q0.u - q2.u) * inv_area;
+    t.iz[0] = q0.iz, t.iz[1] = q1.iz, t.iz[2] = q2.iz;
+    // Wide triangles: each row's span from the weights; narrow ones test every sample of the
+    // bounds.
+    t.spans = t.x_hi - t.x_lo > 3;
+    t.slopes[0] = t.b0, t.slopes[1] = t.b1, t.slopes[2] = -t.b0 - t.b1;
+    t.inv_slopes[0] = t.inv_slopes[1] = t.inv_slopes[2] = 0.0;
+    if (t.spans) {
+      for (int k = 0; k < 3; ++k) t.inv_slopes[k] = t.slopes[k] != 0 ? 1.0 / t.slopes[k] : 0.0;
     }
-    const double iz[3] = {q0.iz, q1.iz, q2.iz};
     int written[4] = {width, height, -1, -1};  // the pixels written, bounds
-    // A narrow triangle whole, where the version can; else (and a wide one) row by row.
-    const bool drawn = !spans && DrawNarrow(depth, width, x_lo, x_hi, y_lo, y_hi, a0, b0, e0, a1,
-                                            b1, e1, iz, depth_scale, written);
     int &tx1 = written[0], &ty1 = written[1], &tx2 = written[2], &ty2 = written[3];
-    for (int y = drawn ? y_hi + 1 : y_lo; y <= y_hi; ++y) {
-      const double c0w = a0 + e0 * y, c1w = a1 + e1 * y;
-      int xa = x_lo, xb = x_hi;
-      if (spans) {
-        const double cs[3] = {c0w, c1w, 1.0 - c0w - c1w};
-        double lo = x_lo, hi = x_hi;
-        for (int k = 0; k < 3; ++k) {
-          if (slopes[k] > 0) {
-            lo = MaxDouble(lo, (kEps - cs[k]) * inv_slopes[k]);
-          } else if (slopes[k] < 0) {
-            hi = MinDouble(hi, (kEps - cs[k]) * inv_slopes[k]);
-          } else if (cs[k] < kEps) {
-            hi = lo - 3;
-          }
-        }
-        if (hi < lo - 2) continue;
-        // Here lo is in [x_lo, x_hi + 2] and hi in [x_lo - 2, x_hi].
-        xa = MaxInt(x_lo, FloorSmall(lo) - 1);
-        xb = MinInt(x_hi, CeilSmall(hi) + 1);
-      }
+    // The whole triangle where the version can; else row by row.
+    const bool drawn = DrawWhole(t, depth, width, depth_scale, written);
+    for (int y = drawn ? t.y_hi + 1 : t.y_lo; y <= t.y_hi; ++y) {
+      int xa, xb;
+      double w0, w1;
+      if (!RowSpan(t, y, &xa, &xb, &w0, &w1)) continue;
       float* row = depth + static_cast<size_t>(y) * static_cast<size_t>(width);
       int first = 0, last = 0;
-      // The weights at (xa, y), then one step in x at a time.
-      const bool any = SampleRow(row, width, xa, xb, c0w + b0 * xa, c1w + b1 * xa, b0, b1, iz,
-                                 depth_scale, spans, &first, &last);
+      const bool any = SampleRow(row, width, xa, xb, w0, w1, t, depth_scale, &first, &last);
       // Without branches (whether a row of a small triangle holds a sample is unpredictable).
       tx1 = any ? MinInt(tx1, first) : tx1;
       tx2 = any ? MaxInt(tx2, last) : tx2;

@@ -10,14 +10,17 @@ namespace {
 
 constexpr double kEps = -1e-9;  // edges inclusive
 
+#include "metrics/depth_render_faces.inc"
+
 // A wide triangle's samples are mostly inside its row span: the branch is predictable. A narrow
 // triangle's few samples are in or out unpredictably, and a mispredicted branch costs more than
 // the arithmetic: no branches there. A sample with a NaN weight counts as inside in both.
-bool SampleRow(float* row, int /*width*/, int xa, int xb, double w0, double w1, double b0,
-               double b1, const double iz[3], double depth_scale, bool spans, int* first,
-               int* last) {
+bool SampleRow(float* row, int /*width*/, int xa, int xb, double w0, double w1, const Triangle& t,
+               double depth_scale, int* first, int* last) {
+  const double b0 = t.b0, b1 = t.b1;
+  const double* iz = t.iz;
   bool any = false;
-  if (spans) {
+  if (t.spans) {
     for (int x = xa; x <= xb; ++x, w0 += b0, w1 += b1) {
       const double w2 = 1.0 - w0 - w1;
       if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
@@ -48,14 +51,10 @@ bool SampleRow(float* row, int /*width*/, int xa, int xb, double w0, double w1, 
 }
 
 // The portable version draws every triangle row by row.
-bool DrawNarrow(float* /*depth*/, int /*width*/, int /*x_lo*/, int /*x_hi*/, int /*y_lo*/,
-                int /*y_hi*/, double /*a0*/, double /*b0*/, double /*e0*/, double /*a1*/,
-                double /*b1*/, double /*e1*/, const double* /*iz*/, double /*depth_scale*/,
-                int* /*written*/) {
+bool DrawWhole(const Triangle& /*t*/, float* /*depth*/, int /*width*/, double /*depth_scale*/,
+               int* /*written*/) {
   return false;
 }
-
-#include "metrics/depth_render_faces.inc"
 
 }  // namespace
 
