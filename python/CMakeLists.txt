@@ -35,7 +35,7 @@ message(STATUS "Python module posebench: built for ${Python3_EXECUTABLE} "
 # imports on the first use of one of those names (module.cc).
 pybind11_add_module(posebench_python MODULE NO_EXTRAS
   module.cc json_bridge.cc inputs.cc arrays.cc models.cc estimate_arrays.cc metrics_bindings.cc
-  bop_bindings.cc
+  bop_bindings.cc renderer_bindings.cc
   results_bindings.cc paired_bindings.cc data_bindings.cc)
 set_target_properties(posebench_python PROPERTIES OUTPUT_NAME posebench
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -18,6 +18,8 @@ void BindPaired(pybind11::module_& m);   // paired_bindings.cc: compare_paired
 void BindData(pybind11::module_& m);     // data_bindings.cc: Dataset
 // bop_bindings.cc: render_depth, vsd (BOP19 VSD on depth images)
 void BindBop(pybind11::module_& m);
+// renderer_bindings.cc: Renderer, vsd_poses (bop_toolkit's renderer and pose_error.vsd)
+void BindRenderer(pybind11::module_& m);
 // vision_bindings.cc: synth, predictors, predict (the extension _posebench_vision)
 void BindVision(pybind11::module_& m);
 

@@ -14,14 +14,16 @@
 #include "metrics/depth_render.h"
 #include "metrics/vsd.h"
 #include "python/bindings.h"
+#include "python/bop_args.h"
 
 namespace py = pybind11;
 
 namespace posebench::python {
 namespace {
 
-using FloatImage = py::array_t<float, py::array::c_style | py::array::forcecast>;
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+}  // namespace
 
 FloatImage DepthArg(const py::object& value, const char* name) {
   FloatImage image(value);
@@ -35,23 +37,19 @@ DepthImageView View(const FloatImage& image) {
   return {image.data(), static_cast<int>(image.shape(1)), static_cast<int>(image.shape(0))};
 }
 
-Rigid3 PoseArg(const py::object& r_obj, const py::object& t_obj) {
+Rigid3 PoseArg(const py::object& r_obj, const py::object& t_obj, const char* r_name,
+               const char* t_name) {
   const DoubleArray r(r_obj);
   const DoubleArray t(t_obj);
   if (r.ndim() != 2 || r.shape(0) != 3 || r.shape(1) != 3) {
-    throw InputError("R: expected a (3,3) rotation matrix");
+    throw InputError(fmt::format("{}: expected a (3,3) rotation matrix", r_name));
   }
-  if (t.size() != 3) throw InputError("t: expected 3 numbers");
+  if (t.size() != 3) throw InputError(fmt::format("{}: expected 3 numbers", t_name));
   Rigid3 pose;
   for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = r.data()[i];
   for (int i = 0; i < 3; ++i) pose.translation[i] = t.data()[i];
   return pose;
 }
-
-struct MeshArrays {
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> faces;
-};
 
 MeshArrays MeshArg(const py::object& vertices_obj, const py::object& faces_obj) {
   const DoubleArray v(vertices_obj);
@@ -81,7 +79,12 @@ MeshArrays MeshArg(const py::object& vertices_obj, const py::object& faces_obj) 
   return mesh;
 }
 
-}  // namespace
+void CheckImageSize(int width, int height) {
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
+    throw InputError(fmt::format("width, height: expected image sizes in [1, 16384], got {} x {}",
+                                 width, height));
+  }
+}
 
 void BindBop(py::module_& m) {
   m.def(
@@ -100,10 +103,7 @@ void BindBop(py::module_& m) {
       [](const py::object& vertices_obj, const py::object& faces_obj, const py::object& r,
          const py::object& t, const py::object& k, int width, int height, int closed_surface) {
         const MeshArrays mesh = MeshArg(vertices_obj, faces_obj);
-        if (width < 1 || height < 1 || width > 16384 || height > 16384) {
-          throw InputError(fmt::format(
-              "width, height: expected image sizes in [1, 16384], got {} x {}", width, height));
-        }
+        CheckImageSize(width, height);
         if (closed_surface < -1 || closed_surface > 1) {
           throw InputError(fmt::format(
               "closed_surface: expected -1, 0 or 1 (closed_surface_orientation), got {}",

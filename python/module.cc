@@ -46,6 +46,7 @@ PYBIND11_MODULE(posebench, m) {
   posebench::python::TranslateErrorsTo(input_error);
   posebench::python::BindMetrics(m);
   posebench::python::BindBop(m);
+  posebench::python::BindRenderer(m);
   posebench::python::BindResults(m);
   posebench::python::BindPaired(m);
   posebench::python::BindData(m);
