@@ -138,11 +138,13 @@ def test_renderer_render_object_equals_render_depth():
     ren.add_object(7, sq_vertices, sq_faces)
     assert ren.closed_surface(1) == posebench.closed_surface_orientation(corners, faces) != 0
     assert ren.closed_surface(7) == 0
+    ren.add_object(3, corners, faces, skip_back_faces=False)
+    assert ren.closed_surface(3) == 0
     # bop_toolkit passes t as a (3,1) array; a pose partly out of the image; one behind it.
     poses = [(TILT, np.array([[10.0], [-5.0], [600.0]])), (TURN, [300.0, 0.0, 500.0]),
              (np.eye(3), [0.0, 0.0, -600.0])]
     first = None
-    for obj_id, (v, f) in ((1, (corners, faces)), (7, (sq_vertices, sq_faces))):
+    for obj_id, (v, f) in ((1, (corners, faces)), (3, (corners, faces)), (7, (sq_vertices, sq_faces))):
         for R, t in poses:
             got = render(ren, obj_id, R, t)
             assert got.shape == (480, 640) and got.dtype == np.float32
@@ -281,14 +283,17 @@ def ycbv_mesh_mm(name):
 
 @pytest.mark.skipif(ycbv_mesh_mm("002_master_chef_can") is None,
                     reason="POSEBENCH_DATA/ycbv/models absent: real-mesh check skipped")
-def test_renderer_and_vsd_poses_on_a_real_ycbv_mesh():
+@pytest.mark.parametrize("skip_back_faces", [True, False])
+def test_renderer_and_vsd_poses_on_a_real_ycbv_mesh(skip_back_faces):
     v, f = ycbv_mesh_mm("002_master_chef_can")
     assert len(f) == 16384
     ren = posebench.Renderer(640, 480)
-    ren.add_object(1, v, f)
-    assert ren.closed_surface(1) == posebench.closed_surface_orientation(v, f)
+    ren.add_object(1, v, f, skip_back_faces=skip_back_faces)
+    cs = ren.closed_surface(1)
+    assert cs == (posebench.closed_surface_orientation(v, f) if skip_back_faces else 0)
+    assert cs != 0 or not skip_back_faces  # the can is a closed surface: back faces skipped
     t_gt = np.array([20.0, -10.0, 800.0])
-    depth_gt = posebench.render_depth(v, f, TILT, t_gt, K, 640, 480)
+    depth_gt = posebench.render_depth(v, f, TILT, t_gt, K, 640, 480, closed_surface=cs)
     np.testing.assert_array_equal(render(ren, 1, TILT, t_gt), depth_gt)
     assert (depth_gt > 0).sum() > 5000
     depth_test = np.where(depth_gt > 0, depth_gt + 2.0, 1600.0).astype(np.float32)
@@ -296,7 +301,7 @@ def test_renderer_and_vsd_poses_on_a_real_ycbv_mesh():
     diameter = 172.0
     for R, shift in ((TILT, [0, 0, 0]), (TILT, [6, -4, 10]), (TURN, [0, 0, 0]), (TURN, [0, 0, 4000])):
         t = t_gt + shift
-        depth_est = posebench.render_depth(v, f, R, t, K, 640, 480)
+        depth_est = posebench.render_depth(v, f, R, t, K, 640, 480, closed_surface=cs)
         np.testing.assert_array_equal(render(ren, 1, R, t), depth_est)
         assert posebench.vsd_poses(R, t, TILT, t_gt, depth_test, K, 15.0, TAUS, True, diameter,
                                    ren, 1) == posebench.vsd(depth_est, depth_gt, depth_test, K,

@@ -48,11 +48,13 @@ class Renderer {
   int64_t renders_reused() const { return reused_; }
 
   // Replaces any model of that id (the renders showing the old one are forgotten).
-  void AddObject(int obj_id, MeshArrays mesh) {
+  // `skip_back_faces`: its ClosedSurfaceOrientation, else 0 (every face drawn).
+  void AddObject(int obj_id, MeshArrays mesh, bool skip_back_faces) {
     auto object = std::make_shared<Object>();
     object->mesh = std::move(mesh);
     py::gil_scoped_release release;
-    object->closed_surface = ClosedSurfaceOrientation(object->mesh.vertices, object->mesh.faces);
+    object->closed_surface =
+        skip_back_faces ? ClosedSurfaceOrientation(object->mesh.vertices, object->mesh.faces) : 0;
     const std::lock_guard<std::mutex> lock(mutex_);
     object->generation = ++generations_;
     objects_[obj_id] = std::move(object);
@@ -71,7 +73,7 @@ class Renderer {
   }
 
   // The depth image of render_depth(vertices, faces, R, t, K, width, height,
-  // closed_surface=closed_surface_orientation(vertices, faces)), copied into `out`.
+  // closed_surface=ClosedSurface(obj_id)), copied into `out`.
   void RenderObject(int obj_id, const Rigid3& pose, const Intrinsics& intrinsics, float* out) {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -193,7 +195,8 @@ void BindRenderer(py::module_& m) {
       .def_property_readonly("height", &Renderer::height)
       .def(
           "add_object",
-          [](Renderer& self, int obj_id, const py::object& model, const py::object& faces) {
+          [](Renderer& self, int obj_id, const py::object& model, const py::object& faces,
+             bool skip_back_faces) {
             if (faces.is_none()) {
               if (py::isinstance<py::array>(model) || py::isinstance<py::list>(model)) {
                 throw InputError(
@@ -206,19 +209,23 @@ void BindRenderer(py::module_& m) {
               }
               const std::string path =
                   py::str(py::module_::import("os").attr("fspath")(model)).cast<std::string>();
-              self.AddObject(obj_id, MeshFromPly(path));
+              self.AddObject(obj_id, MeshFromPly(path), skip_back_faces);
             } else {
-              self.AddObject(obj_id, MeshArg(model, faces));
+              self.AddObject(obj_id, MeshArg(model, faces), skip_back_faces);
             }
           },
-          py::arg("obj_id"), py::arg("model"), py::arg("faces") = py::none(),
+          py::arg("obj_id"), py::arg("model"), py::arg("faces") = py::none(), py::kw_only(),
+          py::arg("skip_back_faces") = true,
           "add_object(obj_id, model_path) reads a PLY model (bop_toolkit's call, its vertices "
           "in the file's unit: mm for BOP) or add_object(obj_id, vertices (N,3), faces (M,3) "
-          "0-based); closed_surface_orientation is computed once here, so that renders of a "
-          "closed mesh skip the faces turned away (the same image). Replaces a model of that id.")
+          "0-based). skip_back_faces: closed_surface_orientation is computed once here, and "
+          "renders of a closed mesh skip the faces turned away, as evaluate does (render_depth's "
+          "image with that closed_surface); False draws every face (render_depth's default). "
+          "Replaces a model of that id.")
       .def("remove_object", &Renderer::RemoveObject, py::arg("obj_id"))
       .def("closed_surface", &Renderer::ClosedSurface, py::arg("obj_id"),
-           "closed_surface_orientation of the model: +1 or -1 (back faces skipped) or 0.")
+           "The closed_surface its renders pass to the rasteriser: closed_surface_orientation of "
+           "the model, +1 or -1 (back faces skipped), or 0 (every face drawn).")
       .def(
           "render_object",
           [](Renderer& self, int obj_id, const py::object& r, const py::object& t, double fx,
@@ -235,8 +242,9 @@ void BindRenderer(py::module_& m) {
           py::arg("obj_id"), py::arg("R"), py::arg("t"), py::arg("fx"), py::arg("fy"),
           py::arg("cx"), py::arg("cy"),
           "{'depth': (H,W) float32}: the camera z of the model placed by R (3,3), t (3 numbers), "
-          "in their unit (bop_toolkit: mm), 0 where no surface; render_depth's image (a new "
-          "array each call).")
+          "in their unit (bop_toolkit: mm), 0 where no surface; render_depth(vertices, faces, R, "
+          "t, K, width, height, closed_surface=closed_surface(obj_id))'s image (a new array each "
+          "call).")
       .def_property_readonly("renders_drawn", &Renderer::renders_drawn,
                              "How many renders the calls so far drew.")
       .def_property_readonly("renders_reused", &Renderer::renders_reused,

@@ -7,9 +7,13 @@ pair that eval_calc_errors.py renders (the bounding-sphere projections overlap),
 - bop_toolkit's path: pose_error.vsd with renderer.create_renderer(w, h, "vispy", mode="depth")
   (eval_calc_errors.py's default renderer_type; the models added with ren.add_object as the
   script adds them), timed whole (its two renders and the formula);
-- posebench's path: posebench.render_depth at both poses and posebench.vsd (the Python module:
-  DepthRenderer and VsdErrors, the code `evaluate --metrics bop19` runs), timed whole;
-- the depth images compared pixel by pixel (silhouettes: pixels covered by one renderer only;
+- posebench's path, like for like: posebench.vsd_poses with a posebench.Renderer (the same
+  arguments as pose_error.vsd; the models added with add_object(obj_id, path) as the script adds
+  them; DepthRenderer and VsdErrors, the code `evaluate --metrics bop19` runs, both renders in
+  C++ and a ground-truth render of the call before reused), timed whole; also, timed apart, the
+  earlier array path (posebench.render_depth at both poses, every face drawn, and posebench.vsd);
+- the depth images compared pixel by pixel (posebench's from Renderer.render_object of a second
+  Renderer, outside the timing) (silhouettes: pixels covered by one renderer only;
   depth where both cover a pixel), the VSD errors of both, and AR_VSD scored by bop_toolkit's
   own matching and recall (vsd_scores_reference.ar_vsd) from each renderer's errors.
 bop_toolkit (https://github.com/thodan/bop_toolkit, MIT licence, Copyright (c) 2019 Tomas Hodan)
@@ -152,9 +156,13 @@ def main():
     gl_renderer = gl.glGetString(gl.GL_RENDERER).decode()
     gl_version = gl.glGetString(gl.GL_VERSION).decode()
     meshes = {}
+    pren = posebench.Renderer(w, h)  # timed: vsd_poses
+    pcmp = posebench.Renderer(w, h)  # the depth images compared, not timed
     for obj_id in obj_ids:
         path = os.path.join(models_dir, "obj_{:06d}.ply".format(obj_id))
         ren.add_object(obj_id, path)
+        pren.add_object(obj_id, path)
+        pcmp.add_object(obj_id, path)
         m = inout.load_ply(path)
         meshes[obj_id] = (np.ascontiguousarray(m["pts"], dtype=np.float64),
                           np.ascontiguousarray(m["faces"], dtype=np.int64))
@@ -166,7 +174,9 @@ def main():
              "max_rel_depth_diff": 0.0, "depth_diffs": [],
              "inside_over_1mm": 0, "inside_pixels": 0}
     t_gl = t_pb = cpu_gl = cpu_pb = 0.0  # wall; CPU of the whole process (llvmpipe's threads)
+    t_arrays = cpu_arrays = 0.0  # the array path: render_depth twice and vsd
     calls = 0
+    vsd_poses_differs = 0  # calls where vsd_poses and the array path's errors differ
     images_with_diff = 0
     max_err_diff = 0.0
     max_err_diff_pb_results = 0.0
@@ -200,14 +210,24 @@ def main():
                                     rec, e["obj_id"], "step")
             t_gl += time.perf_counter() - start
             cpu_gl += time.process_time() - cpu
+            start, cpu = time.perf_counter(), time.process_time()
+            err_pb = posebench.vsd_poses(R_e, t_e, R_g, t_g, depth_im, K, delta, taus, True,
+                                         diameter, pren, e["obj_id"], "step")
+            t_pb += time.perf_counter() - start
+            cpu_pb += time.process_time() - cpu
             V, F = meshes[e["obj_id"]]
             start, cpu = time.perf_counter(), time.process_time()
             d_est = posebench.render_depth(V, F, R_e, t_e.ravel(), K, w, h)
             d_gt = posebench.render_depth(V, F, R_g, t_g.ravel(), K, w, h)
-            err_pb = posebench.vsd(d_est, d_gt, depth_im, K, delta, taus, diameter)
-            t_pb += time.perf_counter() - start
-            cpu_pb += time.process_time() - cpu
+            err_arrays = posebench.vsd(d_est, d_gt, depth_im, K, delta, taus, diameter)
+            t_arrays += time.perf_counter() - start
+            cpu_arrays += time.process_time() - cpu
             calls += 1
+            vsd_poses_differs += err_pb != err_arrays
+            d_est = pcmp.render_object(e["obj_id"], R_e, t_e, K[0, 0], K[1, 1], K[0, 2],
+                                       K[1, 2])["depth"]
+            d_gt = pcmp.render_object(e["obj_id"], R_g, t_g, K[0, 0], K[1, 1], K[0, 2],
+                                      K[1, 2])["depth"]
             n_diff = compare_depth(d_est, rec.depths[0], stats)
             n_diff += compare_depth(d_gt, rec.depths[1], stats)
             images_with_diff += n_diff > 0
@@ -249,8 +269,15 @@ def main():
         "ms_per_call_bop_toolkit_vispy": 1000 * t_gl / max(calls, 1),
         "ms_per_call_posebench_python": 1000 * t_pb / max(calls, 1),
         "ratio": t_gl / max(t_pb, 1e-12),
+        "posebench_python_path": "vsd_poses with a posebench.Renderer",
+        "renders_drawn": pren.renders_drawn,
+        "renders_reused": pren.renders_reused,
+        "ms_per_call_posebench_python_arrays": 1000 * t_arrays / max(calls, 1),
+        "ratio_arrays": t_gl / max(t_arrays, 1e-12),
+        "vsd_calls_where_vsd_poses_differs_from_arrays": vsd_poses_differs,
         "cpu_ms_per_call_bop_toolkit_vispy": 1000 * cpu_gl / max(calls, 1),
         "cpu_ms_per_call_posebench_python": 1000 * cpu_pb / max(calls, 1),
+        "cpu_ms_per_call_posebench_python_arrays": 1000 * cpu_arrays / max(calls, 1),
         "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", "default (one per CPU)"),
         "ms_per_call_posebench_evaluate": evaluate_ms,
         "evaluate_wall_s_with_vsd": walls[True],
