@@ -86,9 +86,11 @@ class DepthRenderer {
   // `closed_surface`: ClosedSurfaceOrientation(vertices, faces) (computed once per mesh by the
   // caller), or 0. When it is +1 or -1, every vertex is in front of the camera (z > 0, a finite
   // projection) and fx, fy > 0, the triangles facing away from the camera are skipped: on a
-  // closed, consistently oriented surface seen from outside, a ray meets a front face before any
-  // back face, so the image is the same (a back face nearest could only tie a front face at a
-  // shared silhouette edge, within float rounding). Otherwise every triangle is drawn.
+  // closed, consistently oriented surface seen from outside that does not intersect itself, a
+  // ray meets a front face before any back face, so the image is the same (a back face nearest
+  // could only tie a front face at a shared silhouette edge, within float rounding). A scanned
+  // mesh can intersect itself slightly: ycbv's 002_master_chef_can changes 8 pixels in 300
+  // renders, by at most 0.061 mm (docs/metrics.md). Otherwise every triangle is drawn.
   const PixelRect& Render(const std::vector<Eigen::Vector3d>& vertices,
                           const std::vector<Eigen::Vector3i>& faces, const Rigid3& cam_from_model,
                           const Intrinsics& intrinsics, double depth_scale = 1.0,

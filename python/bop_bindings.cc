@@ -97,7 +97,8 @@ void BindBop(py::module_& m) {
       py::arg("vertices"), py::arg("faces"),
       "+1 or -1 when the mesh is a closed surface, every connected part oriented alike (+1: faces "
       "counter-clockwise seen from outside), else 0: pass it once computed as render_depth's "
-      "closed_surface to skip the faces turned away (the same image, faster).");
+      "closed_surface to skip the faces turned away (faster; the same image unless the surface "
+      "intersects itself).");
   m.def(
       "render_depth",
       [](const py::object& vertices_obj, const py::object& faces_obj, const py::object& r,
