@@ -3,6 +3,9 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -18,6 +21,31 @@ namespace posebench {
 namespace {
 
 constexpr double kMetresPerMillimetre = 0.001;
+
+// The calculators (each two image-sized renderers) of the images being evaluated: one is taken
+// per image and given back after it, so the threads reuse their buffers instead of allocating
+// two fresh images per image (their page faults were 0.4-0.8 s of system time on the ycbv-sized
+// set). Each starts an image with nothing to reuse (Forget), as a new one would: the results do
+// not depend on which image ran before on which thread.
+class CalculatorPool {
+ public:
+  std::unique_ptr<VsdCalculator> Take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return std::make_unique<VsdCalculator>();
+    std::unique_ptr<VsdCalculator> calculator = std::move(free_.back());
+    free_.pop_back();
+    calculator->Forget();
+    return calculator;
+  }
+  void Give(std::unique_ptr<VsdCalculator> calculator) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(calculator));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<VsdCalculator>> free_;
+};
 
 }  // namespace
 
@@ -53,6 +81,7 @@ void AddBop19VsdErrors(const BopDataset& dataset, const Bop19Inputs& inputs,
   }
   const std::vector<double> taus = Bop19VsdTaus();
   const double inf = std::numeric_limits<double>::infinity();
+  CalculatorPool pool;
   ParallelFor(static_cast<int64_t>(by_image.size()), threads, [&](int64_t i) {
     const std::vector<size_t>& items = by_image[static_cast<size_t>(i)];
     if (items.empty()) return;
@@ -62,7 +91,8 @@ void AddBop19VsdErrors(const BopDataset& dataset, const Bop19Inputs& inputs,
     POSEBENCH_CHECK(test.width > 0 && test.height > 0 &&
                     test.mm.size() == static_cast<size_t>(test.width) * test.height);
     const DepthImageView test_view{test.mm.data(), test.width, test.height};
-    VsdCalculator calculator;
+    std::unique_ptr<VsdCalculator> taken = pool.Take();  // not given back if an image throws
+    VsdCalculator& calculator = *taken;
     for (const size_t j : items) {
       Bop19EstimateErrors& e = estimates[j];
       const BopCsvRow& row = rows.at(static_cast<size_t>(e.csv_row));
@@ -86,6 +116,7 @@ void AddBop19VsdErrors(const BopDataset& dataset, const Bop19Inputs& inputs,
                                         closed_surface.at(e.obj_id)));
       }
     }
+    pool.Give(std::move(taken));
   });
 }
 
