@@ -63,6 +63,14 @@ TEST(GateBop19Metrics, NamesParseAndRoundTrip) {
       ParseGateMetricList({"adds_auc", "ar", "ar_mspd"}, "--metric"),
       (std::vector<GateMetric>{SummaryMetric::kAddsAuc, BopArMetric::kAr, BopArMetric::kArMspd}));
   EXPECT_THROW(ParseGateMetricList({"ar_vds"}, "--metric"), UsageError);
+  // "bop19" names the four ARs, in their order; with "all" the summary metrics before them.
+  EXPECT_EQ(ParseGateMetricList({"bop19"}, "--metric"),
+            (std::vector<GateMetric>{BopArMetric::kAr, BopArMetric::kArVsd, BopArMetric::kArMssd,
+                                     BopArMetric::kArMspd}));
+  const std::vector<GateMetric> both = ParseGateMetricList({"all", "bop19"}, "--metric");
+  ASSERT_EQ(both.size(), GateMetrics().size() + 4);
+  EXPECT_EQ(both.front(), GateMetric(GateMetrics().front()));
+  EXPECT_EQ(both.back(), GateMetric(BopArMetric::kArMspd));
   EXPECT_EQ(GateUnitsScale(BopArMetric::kArMssd), 100.0);
   EXPECT_STREQ(GateUnitName(BopArMetric::kArMssd), "points");
   EXPECT_FALSE(DependsOnSymmetricSet(BopArMetric::kAr));

@@ -456,8 +456,10 @@ std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& name
                                             const std::string& what) {
   std::vector<GateMetric> out;
   for (const std::string& name : names) {
-    if (name == "all") {
-      out.insert(out.end(), GateMetrics().begin(), GateMetrics().end());
+    if (name == "all" || name == "bop19") {  // the five summary metrics; the four BOP19 ARs
+      if (name == "all") out.insert(out.end(), GateMetrics().begin(), GateMetrics().end());
+      if (name == "bop19")
+        out.insert(out.end(), AllBopArMetrics().begin(), AllBopArMetrics().end());
       continue;
     }
     const std::optional<GateMetric> m = ParseGateMetric(name);
@@ -465,7 +467,7 @@ std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& name
       std::vector<std::string> choices;
       for (SummaryMetric g : GateMetrics()) choices.emplace_back(SummaryMetricName(g));
       for (BopArMetric g : AllBopArMetrics()) choices.emplace_back(BopArMetricName(g));
-      choices.emplace_back("all");
+      choices.insert(choices.end(), {"all", "bop19"});
       throw UsageError(what + ": " + UnknownChoiceMessage("metric", name, choices) +
                        " (older spellings add, adds, ad-s work; docs/metrics.md)");
     }

@@ -155,7 +155,8 @@ GateFloor ParseFloorSpec(const std::string& spec);
 
 // Metric names as `--metric` and posebench.gate's `metrics` take them ("all" for every summary
 // metric; the older spellings add, adds, ad-s too; ar, ar_vsd, ar_mssd, ar_mspd for the BOP19
-// ARs). UsageError beginning with `what` ("--metric") for an unknown name or an empty list.
+// ARs, "bop19" for the four). UsageError beginning with `what` ("--metric") for an unknown name or
+// an empty list.
 std::vector<GateMetric> ParseGateMetricList(const std::vector<std::string>& names,
                                             const std::string& what);
 

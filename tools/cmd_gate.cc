@@ -147,12 +147,13 @@ Command GateCommand() {
                 ->required();
             app.add_option("--config", f->config, "gate config JSON (docs/ci-gates.md)")
                 ->check(CLI::ExistingFile);
-            f->metrics_opt = app.add_option("--metric", f->metrics,
-                                            "metrics to gate, comma-separated: add_auc, adds_auc, "
-                                            "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all; the "
-                                            "BOP19 ARs ar, ar_vsd, ar_mssd, ar_mspd")
-                                 ->delimiter(',')
-                                 ->default_str(default_metrics);
+            f->metrics_opt =
+                app.add_option("--metric", f->metrics,
+                               "metrics to gate, comma-separated: add_auc, adds_auc, "
+                               "add_or_adds_auc, add_lt_2cm, adds_lt_2cm, all; the "
+                               "BOP19 ARs ar, ar_vsd, ar_mssd, ar_mspd, bop19 (the four)")
+                    ->delimiter(',')
+                    ->default_str(default_metrics);
             f->max_drop_opt =
                 app.add_option("--max-drop", f->max_drop, "allowed drop of the ALL row, points")
                     ->capture_default_str();
