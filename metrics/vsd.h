@@ -77,7 +77,8 @@ bool OverlappingSphereProjections(double radius, const Eigen::Vector3d& p1,
 class VsdCalculator {
  public:
   // `closed_surface`: ClosedSurfaceOrientation(vertices, faces), computed once per mesh, lets
-  // the renders skip back faces (DepthRenderer::Render; the same images); 0 draws every face.
+  // the renders skip back faces (DepthRenderer::Render; the same images unless the mesh
+  // intersects itself); 0 draws every face.
   std::vector<double> Errors(const std::vector<Eigen::Vector3d>& vertices,
                              const std::vector<Eigen::Vector3i>& faces, const Rigid3& est,
                              const Rigid3& gt, DepthImageView depth_test_mm,

@@ -31,6 +31,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import make_reference  # noqa: E402
+from vsd_scores_reference import load_json, organise_targets, scene_ground_truth  # noqa: E402
 
 
 def load_dataset_params():
@@ -50,12 +51,6 @@ def load_dataset_params():
     return bt
 
 
-def load_json(path):
-    with open(path) as f:
-        content = json.load(f)
-    return {int(k) if k.lstrip("-").isdigit() else k: v for k, v in content.items()}
-
-
 def score_dataset(bt, root, results_path):
     dpm, pm, score = bt["dataset_params"], bt["pose_matching"], bt["score"]
     with open(results_path) as f:
@@ -68,9 +63,7 @@ def score_dataset(bt, root, results_path):
     models_info = load_json(os.path.join(root, "models", "models_info.json"))
     with open(os.path.join(root, "test_targets_bop19.json")) as f:
         targets = json.load(f)
-    targets_org = {}
-    for t in targets:
-        targets_org.setdefault(t["scene_id"], {}).setdefault(t["im_id"], {})[t["obj_id"]] = t
+    targets_org = organise_targets(targets)
     scenes = {}
     for scene_id in targets_org:
         d = os.path.join(dp_split["split_path"], "{:06d}".format(scene_id))
@@ -104,21 +97,8 @@ def score_dataset(bt, root, results_path):
             for th in ths[metric]:
                 matches = []
                 for scene_id, scene_targets in targets_org.items():
-                    scene_gt, scene_gt_info = scenes[scene_id]
-                    gt_curr, info_curr, valid = {}, {}, {}
-                    for im_id, im_targets in scene_targets.items():
-                        im_gt, im_info = scene_gt[im_id], scene_gt_info[im_id]
-                        gt_curr[im_id], info_curr[im_id] = im_gt, im_info
-                        valid[im_id] = [True] * len(im_gt)
-                        order = sorted(range(len(im_gt)), key=lambda g: im_info[g]["visib_fract"],
-                                       reverse=True)
-                        to_add = {o: trg["inst_count"] for o, trg in im_targets.items()}
-                        for g in order:
-                            o = im_gt[g]["obj_id"]
-                            if o in to_add and to_add[o] > 0:
-                                to_add[o] -= 1
-                            else:
-                                valid[im_id][g] = False
+                    gt_curr, info_curr, valid = scene_ground_truth(*scenes[scene_id],
+                                                                   scene_targets)
                     scene_errs = json.loads(json.dumps(errors.get(scene_id, [])))
                     for err in scene_errs:
                         err["errors"] = {int(g): v for g, v in err["errors"].items()}

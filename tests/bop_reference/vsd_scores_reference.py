@@ -34,6 +34,35 @@ def load_json(path):
     return {int(k) if k.lstrip("-").isdigit() else k: v for k, v in content.items()}
 
 
+def organise_targets(targets):
+    """test_targets_bop19.json's entries as {scene_id: {im_id: {obj_id: target}}}
+    (eval_calc_scores.py's targets_org)."""
+    targets_org = {}
+    for t in targets:
+        targets_org.setdefault(t["scene_id"], {}).setdefault(t["im_id"], {})[t["obj_id"]] = t
+    return targets_org
+
+
+def scene_ground_truth(scene_gt, scene_gt_info, scene_targets):
+    """eval_calc_scores.py's per-scene inputs of match_poses_scene: the ground truth and its info
+    of the target images, and which instances are valid: per image, the instances of each target
+    object by decreasing visib_fract, at most the target's inst_count of them."""
+    gt_curr, info_curr, valid = {}, {}, {}
+    for im_id, im_targets in scene_targets.items():
+        im_gt, im_info = scene_gt[im_id], scene_gt_info[im_id]
+        gt_curr[im_id], info_curr[im_id] = im_gt, im_info
+        valid[im_id] = [True] * len(im_gt)
+        order = sorted(range(len(im_gt)), key=lambda g: im_info[g]["visib_fract"], reverse=True)
+        to_add = {o: trg["inst_count"] for o, trg in im_targets.items()}
+        for g in order:
+            o = im_gt[g]["obj_id"]
+            if o in to_add and to_add[o] > 0:
+                to_add[o] -= 1
+            else:
+                valid[im_id][g] = False
+    return gt_curr, info_curr, valid
+
+
 def ar_vsd(root, estimates, pm=None, score=None):
     """bop_toolkit's BOP19 VSD recalls of `estimates` (a results file's bop19 "estimates": scene,
     frame, obj_id, est_id, score, gt_ids, gt_visib_fracts, vsd) on the BOP dataset at `root`;
@@ -44,9 +73,7 @@ def ar_vsd(root, estimates, pm=None, score=None):
         pm, score = bt["pose_matching"], bt["score"]
     with open(os.path.join(root, "test_targets_bop19.json")) as f:
         targets = json.load(f)
-    targets_org = {}
-    for t in targets:
-        targets_org.setdefault(t["scene_id"], {}).setdefault(t["im_id"], {})[t["obj_id"]] = t
+    targets_org = organise_targets(targets)
     obj_ids = sorted({t["obj_id"] for t in targets})
     scenes = {}
     for scene_id in targets_org:
@@ -69,21 +96,7 @@ def ar_vsd(root, estimates, pm=None, score=None):
         for th in correct_th:
             matches = []
             for scene_id, scene_targets in targets_org.items():
-                scene_gt, scene_gt_info = scenes[scene_id]
-                gt_curr, info_curr, valid = {}, {}, {}
-                for im_id, im_targets in scene_targets.items():
-                    gt_curr[im_id], info_curr[im_id] = scene_gt[im_id], scene_gt_info[im_id]
-                    im_gt, im_info = scene_gt[im_id], scene_gt_info[im_id]
-                    valid[im_id] = [True] * len(im_gt)
-                    order = sorted(range(len(im_gt)), key=lambda g: im_info[g]["visib_fract"],
-                                   reverse=True)
-                    to_add = {o: trg["inst_count"] for o, trg in im_targets.items()}
-                    for g in order:
-                        o = im_gt[g]["obj_id"]
-                        if o in to_add and to_add[o] > 0:
-                            to_add[o] -= 1
-                        else:
-                            valid[im_id][g] = False
+                gt_curr, info_curr, valid = scene_ground_truth(*scenes[scene_id], scene_targets)
                 scene_errs = json.loads(json.dumps(errors.get(scene_id, [])))
                 for err in scene_errs:  # the files of tau vsd_tau_id (eval_calc_errors.py)
                     err["errors"] = {int(g): [v[tau_id]] for g, v in err["errors"].items()}
