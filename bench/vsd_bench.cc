@@ -8,6 +8,7 @@
 // Google Benchmark: Python and OpenGL; docs/performance.md, "VSD").
 #include <benchmark/benchmark.h>
 
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -119,28 +120,40 @@ void BM_DepthRenderSynth(benchmark::State& state) {
 }
 BENCHMARK(BM_DepthRenderSynth)->Unit(benchmark::kMicrosecond);
 
-void BM_VsdPerEstimateRealMesh(benchmark::State& state) {
+// A real YCB-Video mesh (16384 triangles) at 0.8 m with an estimate 0.1 rad and ~1.4 cm off,
+// seen by the synthetic frame's camera; nullopt without the real data.
+struct RealMeshCase {
+  TriangleMesh mesh;
+  Rigid3 est, gt;
+  VsdParams params;
+};
+std::optional<RealMeshCase> LoadRealMeshCase(const char* name) {
   const auto dir = testing_support::RealYcbvDir();
-  if (!dir) {
+  if (!dir) return std::nullopt;
+  RealMeshCase c;
+  c.mesh = LoadMesh(*dir + "/models/" + name + "/textured.obj");
+  c.gt.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  c.gt.translation = Eigen::Vector3d(0.02, -0.03, 0.8);
+  c.est = c.gt;
+  c.est.rotation = c.est.rotation *
+                   Eigen::AngleAxisd(0.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  c.est.translation += Eigen::Vector3d(0.01, 0.0, 0.01);
+  c.params.diameter = ModelDiameter(c.mesh.vertices) * 1000;
+  return c;
+}
+
+void BM_VsdPerEstimateRealMesh(benchmark::State& state) {
+  static const std::optional<RealMeshCase> c = LoadRealMeshCase("006_mustard_bottle");
+  if (!c) {
     state.SkipWithError("real data absent: set POSEBENCH_DATA (default ../shared/data)");
     return;
   }
-  static const TriangleMesh mesh = LoadMesh(*dir + "/models/006_mustard_bottle/textured.obj");
   const VsdData& d = SynthData();
-  Rigid3 gt;
-  gt.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  gt.translation = Eigen::Vector3d(0.02, -0.03, 0.8);
-  Rigid3 est = gt;
-  est.rotation = est.rotation *
-                 Eigen::AngleAxisd(0.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
-  est.translation += Eigen::Vector3d(0.01, 0.0, 0.01);
   VsdCalculator calc;
-  VsdParams params;
-  params.diameter = ModelDiameter(mesh.vertices) * 1000;
   for (auto _ : state) {
     calc.Forget();  // both renders drawn every time
-    benchmark::DoNotOptimize(
-        calc.Errors(mesh.vertices, mesh.faces, est, gt, {d.test_mm.data(), kW, kH}, d.k, params));
+    benchmark::DoNotOptimize(calc.Errors(c->mesh.vertices, c->mesh.faces, c->est, c->gt,
+                                         {d.test_mm.data(), kW, kH}, d.k, c->params));
   }
   state.SetLabel("006_mustard_bottle textured.obj, 16384 triangles, 0.8 m");
 }
@@ -150,33 +163,23 @@ BENCHMARK(BM_VsdPerEstimateRealMesh)->Unit(benchmark::kMicrosecond);
 // faces drawn, on a closed real mesh (002_master_chef_can, 16384 triangles; skipped without the
 // data): Arg 1 culls, Arg 0 is the reference.
 void BM_VsdPerEstimateRealClosedMesh(benchmark::State& state) {
-  const auto dir = testing_support::RealYcbvDir();
-  if (!dir) {
+  static const std::optional<RealMeshCase> c = LoadRealMeshCase("002_master_chef_can");
+  if (!c) {
     state.SkipWithError("real data absent: set POSEBENCH_DATA (default ../shared/data)");
     return;
   }
-  static const TriangleMesh mesh = LoadMesh(*dir + "/models/002_master_chef_can/textured.obj");
-  static const int orientation = ClosedSurfaceOrientation(mesh.vertices, mesh.faces);
+  static const int orientation = ClosedSurfaceOrientation(c->mesh.vertices, c->mesh.faces);
   if (orientation == 0) {
     state.SkipWithError("002_master_chef_can is not a closed surface");
     return;
   }
   const VsdData& d = SynthData();
-  Rigid3 gt;
-  gt.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  gt.translation = Eigen::Vector3d(0.02, -0.03, 0.8);
-  Rigid3 est = gt;
-  est.rotation = est.rotation *
-                 Eigen::AngleAxisd(0.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
-  est.translation += Eigen::Vector3d(0.01, 0.0, 0.01);
   VsdCalculator calc;
-  VsdParams params;
-  params.diameter = ModelDiameter(mesh.vertices) * 1000;
   const int closed = state.range(0) ? orientation : 0;
   for (auto _ : state) {
     calc.Forget();
-    benchmark::DoNotOptimize(calc.Errors(mesh.vertices, mesh.faces, est, gt,
-                                         {d.test_mm.data(), kW, kH}, d.k, params, closed));
+    benchmark::DoNotOptimize(calc.Errors(c->mesh.vertices, c->mesh.faces, c->est, c->gt,
+                                         {d.test_mm.data(), kW, kH}, d.k, c->params, closed));
   }
   state.SetLabel(state.range(0) ? "back faces skipped" : "reference: every face drawn");
 }
@@ -185,4 +188,12 @@ BENCHMARK(BM_VsdPerEstimateRealClosedMesh)->Arg(0)->Arg(1)->Unit(benchmark::kMic
 }  // namespace
 }  // namespace posebench::bench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  // Which version of the renderer's face loop ran (metrics/depth_render_kernels.h).
+  benchmark::AddCustomContext("depth_render_kernel", posebench::DepthRenderer::KernelName());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -88,6 +88,12 @@ int ClosedSurfaceOrientation(const std::vector<Eigen::Vector3d>& vertices,
   return sign;
 }
 
+const char* DepthRenderer::KernelName() {
+  const char* name = nullptr;
+  depth_render_kernels::SelectedDrawFaces(&name);
+  return name;
+}
+
 const PixelRect& DepthRenderer::Render(const std::vector<Eigen::Vector3d>& vertices,
                                        const std::vector<Eigen::Vector3i>& faces,
                                        const Rigid3& cam_from_model, const Intrinsics& intrinsics,

@@ -74,6 +74,10 @@ class DepthRenderer {
  public:
   DepthRenderer(int width, int height);
 
+  // The version of the face loop this process runs: "avx2" or "sse2" ("scalar" off x86-64);
+  // POSEBENCH_SIMD=sse2 forces the portable one (metrics/depth_render_kernels.h).
+  static const char* KernelName();
+
   int width() const { return width_; }
   int height() const { return height_; }
 
