@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/cli_runner_testing.h"
+#include "tests/support/json_testing.h"
 
 namespace posebench {
 namespace {
@@ -20,12 +21,8 @@ namespace {
 using ::testing::HasSubstr;
 using testing_support::CliResult;
 using testing_support::FreshDir;
+using testing_support::ReadJsonFile;
 using testing_support::RunPosebench;
-
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 struct Case {
   const char* name;
@@ -64,12 +61,12 @@ nlohmann::json Evaluate(const Case& c, const std::string& dir,
   args.insert(args.end(), extra.begin(), extra.end());
   const CliResult r = RunPosebench(args);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  return ReadJson(dir + "/r.json")["methods"][0]["bop19"];
+  return ReadJsonFile(dir + "/r.json")["methods"][0]["bop19"];
 }
 
 TEST(Bop19DatasetsE2e, ScoresEqualBopToolkitsWithTheDatasetsParameters) {
   const nlohmann::json ref =
-      ReadJson(std::string(POSEBENCH_BOP19_DATA) + "/datasets_reference.json");
+      ReadJsonFile(std::string(POSEBENCH_BOP19_DATA) + "/datasets_reference.json");
   const Case cases[] = {{"tless", 2, "test_primesense", 720.0, 15.0},
                         {"itodd", 1, "test", 1280.0, 5.0},
                         {"lmo", 1, "test", 640.0, 15.0}};
@@ -103,7 +100,7 @@ TEST(Bop19DatasetsE2e, ScoresEqualBopToolkitsWithTheDatasetsParameters) {
 
 TEST(Bop19DatasetsE2e, OverridesAndUnknownNames) {
   const nlohmann::json ref =
-      ReadJson(std::string(POSEBENCH_BOP19_DATA) + "/datasets_reference.json");
+      ReadJsonFile(std::string(POSEBENCH_BOP19_DATA) + "/datasets_reference.json");
   const Case tless{"tless", 2, "test_primesense", 720.0, 15.0};
   const std::string dir = FreshDir("bop19_datasets_overrides");
   // --bop-image-width 640 on tless: MSPD unscaled, other tp counts than bop_toolkit's (the
@@ -123,7 +120,7 @@ TEST(Bop19DatasetsE2e, OverridesAndUnknownNames) {
                                         "--method", method, "--metrics", "bop19", "--allow-missing",
                                         "--bootstrap", "0", "--quiet", "--out", dir + "/n.json"});
   ASSERT_EQ(named.exit_code, 0) << named.err;
-  const nlohmann::json n = ReadJson(dir + "/n.json")["methods"][0]["bop19"];
+  const nlohmann::json n = ReadJsonFile(dir + "/n.json")["methods"][0]["bop19"];
   EXPECT_EQ(n["dataset"], "tless");
   EXPECT_EQ(n["metrics"]["mspd"]["tp_counts"], ref["tless"]["metrics"]["mspd"]["tp_counts"]);
   // Without it the folder is no BOP dataset: its test split folder is not test/.
@@ -139,7 +136,7 @@ TEST(Bop19DatasetsE2e, OverridesAndUnknownNames) {
       {"evaluate", "--dataset", copy, "--method", method, "--metrics", "bop19", "--bop-without-vsd",
        "--allow-missing", "--bootstrap", "0", "--quiet", "--out", dir + "/f.json"});
   ASSERT_EQ(from_files.exit_code, 0) << from_files.err;
-  const nlohmann::json f = ReadJson(dir + "/f.json")["methods"][0]["bop19"];
+  const nlohmann::json f = ReadJsonFile(dir + "/f.json")["methods"][0]["bop19"];
   EXPECT_EQ(f["dataset"], "my_tless");
   EXPECT_EQ(f["image_width"].get<double>(), 720.0);
   EXPECT_EQ(f["metrics"]["mspd"]["tp_counts"], ref["tless"]["metrics"]["mspd"]["tp_counts"]);
@@ -176,7 +173,7 @@ TEST(Bop19DatasetsE2e, GroundTruthAsEstimatesGivesArOne) {
     // No header line: load_bop_results reads such a file too.
     std::ofstream csv(dir + "/gt_" + c.name + "-test.csv");
     for (const auto& entry : std::filesystem::directory_iterator(root + "/" + c.split)) {
-      const nlohmann::json gt = ReadJson(entry.path().string() + "/scene_gt.json");
+      const nlohmann::json gt = ReadJsonFile(entry.path().string() + "/scene_gt.json");
       const int scene = std::stoi(entry.path().filename().string());
       for (const auto& [im, instances] : gt.items()) {
         for (const nlohmann::json& g : instances) {
@@ -198,7 +195,7 @@ TEST(Bop19DatasetsE2e, GroundTruthAsEstimatesGivesArOne) {
                                       "--metrics", "bop19", "--bootstrap", "0", "--quiet",
                                       "--threads", "2", "--out", dir + "/r.json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const nlohmann::json bop = ReadJson(dir + "/r.json")["methods"][0]["bop19"];
+    const nlohmann::json bop = ReadJsonFile(dir + "/r.json")["methods"][0]["bop19"];
     EXPECT_EQ(bop["vsd_delta_mm"].get<double>(), c.delta);
     for (const char* metric : {"vsd", "mssd", "mspd"}) {
       EXPECT_EQ(bop["metrics"][metric]["average_recall"].get<double>(), 1.0) << metric;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/cli_runner_testing.h"
+#include "tests/support/json_testing.h"
 
 namespace posebench {
 namespace {
@@ -17,6 +18,7 @@ namespace {
 using ::testing::HasSubstr;
 using testing_support::CliResult;
 using testing_support::FreshDir;
+using testing_support::ReadJsonFile;
 using testing_support::RunPosebench;
 
 const std::string kSynth = std::string(POSEBENCH_BOP19_DATA) + "/synth";
@@ -33,14 +35,13 @@ TEST(Bop19E2e, EvaluateTableGate) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("BOP19 Synth"));
   EXPECT_THAT(r.out, HasSubstr("AR n/a (needs AR_VSD)"));
-  std::ifstream in(out);
-  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json j = ReadJsonFile(out);
   const nlohmann::json& bop = j["methods"][0]["bop19"];
   EXPECT_TRUE(bop["average_recall"].is_null());
   EXPECT_EQ(bop["dataset"], "ycbv");
   EXPECT_EQ(bop["image_width"], 640.0);
-  const nlohmann::json ref = nlohmann::json::parse(
-      std::ifstream(std::string(POSEBENCH_BOP19_DATA) + "/synth_reference.json"));
+  const nlohmann::json ref =
+      ReadJsonFile(std::string(POSEBENCH_BOP19_DATA) + "/synth_reference.json");
   EXPECT_NEAR(bop["metrics"]["mssd"]["average_recall"].get<double>(),
               ref["metrics"]["mssd"]["average_recall"].get<double>(), 1e-12);
 

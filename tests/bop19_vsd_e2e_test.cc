@@ -25,6 +25,7 @@
 #include "loaders/models/mesh.h"
 #include "metrics/vsd.h"
 #include "tests/support/cli_runner_testing.h"
+#include "tests/support/json_testing.h"
 
 namespace posebench {
 namespace {
@@ -32,12 +33,8 @@ namespace {
 using ::testing::HasSubstr;
 using testing_support::CliResult;
 using testing_support::FreshDir;
+using testing_support::ReadJsonFile;
 using testing_support::RunPosebench;
-
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 // The synthetic dataset's BOP files (two scenes of ten frames: the keyframes 1 and 6).
 std::string MakeSynthBop(const std::string& name) {
@@ -59,7 +56,7 @@ void WriteGtCsv(const std::string& bop, const std::string& csv, double shift_mm,
   int k = 0;
   for (const auto& scene : std::filesystem::directory_iterator(bop + "/test")) {
     const int scene_id = std::stoi(scene.path().filename().string());
-    const nlohmann::json gt = ReadJson(scene.path().string() + "/scene_gt.json");
+    const nlohmann::json gt = ReadJsonFile(scene.path().string() + "/scene_gt.json");
     for (const auto& [im, instances] : gt.items()) {
       for (const nlohmann::json& inst : instances) {
         std::vector<double> r = inst["cam_R_m2c"].get<std::vector<double>>();
@@ -101,7 +98,7 @@ TEST(Bop19VsdE2e, GroundTruthAsEstimatesGivesArOne) {
                     "--allow-missing", "--out", dir + "/r.json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("AR_VSD 1.0000 AR_MSSD 1.0000 AR_MSPD 1.0000 AR 1.0000"));
-  const nlohmann::json bop19 = ReadJson(dir + "/r.json")["methods"][0]["bop19"];
+  const nlohmann::json bop19 = ReadJsonFile(dir + "/r.json")["methods"][0]["bop19"];
   EXPECT_EQ(bop19["average_recall"].get<double>(), 1.0);
   EXPECT_EQ(bop19["metrics"]["vsd"]["average_recall"].get<double>(), 1.0);
   EXPECT_EQ(bop19["metrics"]["vsd"]["settings"].get<int>(), 10);
@@ -117,7 +114,7 @@ TEST(Bop19VsdE2e, PerturbedErrorsEqualVsdCalculator) {
                     "bop19", "--bop-image-width", "640", "--bop-vsd-delta", "15", "--allow-missing",
                     "--threads", "2", "--out", dir + "/r.json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json bop19 = ReadJson(dir + "/r.json")["methods"][0]["bop19"];
+  const nlohmann::json bop19 = ReadJsonFile(dir + "/r.json")["methods"][0]["bop19"];
   const double ar_vsd = bop19["metrics"]["vsd"]["average_recall"].get<double>();
   EXPECT_GT(ar_vsd, 0.0);
   EXPECT_LT(ar_vsd, 1.0);
@@ -128,8 +125,9 @@ TEST(Bop19VsdE2e, PerturbedErrorsEqualVsdCalculator) {
               1e-15);
   // Every error recomputed from the files, through VsdCalculator directly, with R as written
   // (a third of the rows scaled, a third reflected: those have VSD errors, not +inf).
-  EXPECT_GT(ReadJson(dir + "/r.json")["methods"][0]["events"]["invalid_estimates"].get<int>(), 0);
-  const nlohmann::json info = ReadJson(bop + "/models/models_info.json");
+  EXPECT_GT(ReadJsonFile(dir + "/r.json")["methods"][0]["events"]["invalid_estimates"].get<int>(),
+            0);
+  const nlohmann::json info = ReadJsonFile(bop + "/models/models_info.json");
   std::vector<std::vector<std::string>> rows;
   {
     std::ifstream in(csv);
@@ -148,8 +146,9 @@ TEST(Bop19VsdE2e, PerturbedErrorsEqualVsdCalculator) {
     const int scene = e["scene"].get<int>(), frame = e["frame"].get<int>();
     const int obj = e["obj_id"].get<int>();
     const std::string scene_dir = fmt::format("{}/test/{:06d}", bop, scene);
-    const nlohmann::json camera = ReadJson(scene_dir + "/scene_camera.json")[std::to_string(frame)];
-    const nlohmann::json gts = ReadJson(scene_dir + "/scene_gt.json")[std::to_string(frame)];
+    const nlohmann::json camera =
+        ReadJsonFile(scene_dir + "/scene_camera.json")[std::to_string(frame)];
+    const nlohmann::json gts = ReadJsonFile(scene_dir + "/scene_gt.json")[std::to_string(frame)];
     const int w = 640, h = 480;
     const std::vector<float> depth = ReadBopDepthMm(BopDepthPath(bop, "test", {scene, frame}),
                                                     camera["depth_scale"].get<double>(), w, h);
@@ -193,9 +192,9 @@ TEST(Bop19VsdE2e, ScoresEqualBopToolkitsOnSimBop) {
                     "bop19", "--bop-image-width", "640", "--bop-vsd-delta", "15", "--allow-missing",
                     "--bootstrap", "0", "--out", dir + "/r.json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json vsd = ReadJson(dir + "/r.json")["methods"][0]["bop19"]["metrics"]["vsd"];
+  const nlohmann::json vsd = ReadJsonFile(dir + "/r.json")["methods"][0]["bop19"]["metrics"]["vsd"];
   const nlohmann::json ref =
-      ReadJson(std::string(POSEBENCH_BOP19_DATA) + "/synth_vsd_reference.json");
+      ReadJsonFile(std::string(POSEBENCH_BOP19_DATA) + "/synth_vsd_reference.json");
   EXPECT_EQ(vsd["tp_counts"].get<std::vector<int>>(), ref["tp_counts"].get<std::vector<int>>());
   EXPECT_EQ(vsd["recalls"].get<std::vector<double>>(), ref["recalls"].get<std::vector<double>>());
   EXPECT_EQ(vsd["targets"].get<int>(), ref["targets_count"].get<int>());

@@ -3,7 +3,7 @@
 # what it tests (the sanitizer builds build nothing more):
 #   posebench_testing            data locations ($POSEBENCH_DATA, $POSEBENCH_FIXTURES, the
 #                                process's temporary folder), the CLI runner of the end-to-end
-#                                tests, header-only matchers (InputError, MAT bytes, gate inputs);
+#                                tests, header-only matchers (InputError, MAT bytes, gate inputs, JSON files);
 #                                every posebench_test and posebench_bench links it
 #   posebench_testing_reports    results files and golden files of the report tests
 #   posebench_testing_baselines  the synthetic dataset and dumps of the predictor tests
