@@ -123,45 +123,52 @@ TEST(Vsd, OverlappingSphereProjections) {
   EXPECT_FALSE(OverlappingSphereProjections(50, {0, 0, 0}, {0, 0, 1000}));
 }
 
-TEST(Vsd, CalculatorRendersBothPoses) {
-  // A square 10 cm wide at 1 m, the estimate shifted by 2 cm in x.
+// A square 10 cm wide in the model's z = 0 plane (two triangles), seen at 640 x 480 with an
+// empty test image; the VSD parameters with its diameter.
+struct SquareScene {
   std::vector<Eigen::Vector3d> v = {
       {-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
   std::vector<Eigen::Vector3i> f = {{0, 1, 2}, {0, 2, 3}};
+  Intrinsics k{500, 500, 320, 240};
+  std::vector<float> test = std::vector<float>(640 * 480, 0.0f);
+  VsdParams params = [] {
+    VsdParams p;
+    p.diameter = std::sqrt(2.0) * 100;
+    return p;
+  }();
+  DepthImageView view() const { return {test.data(), 640, 480}; }
+};
+
+TEST(Vsd, CalculatorRendersBothPoses) {
+  // The square at 1 m, the estimate shifted by 2 cm in x.
+  const SquareScene s;
   Rigid3 gt, est, far;
   gt.translation = {0, 0, 1};
   est.translation = {0.02, 0, 1};
   far.translation = {0.5, 0, 1};
-  const Intrinsics k{500, 500, 320, 240};
-  std::vector<float> test(640 * 480, 0.0f);
-  VsdParams params;
-  params.diameter = std::sqrt(2.0) * 100;
   VsdCalculator calc;
-  EXPECT_EQ(calc.Errors(v, f, gt, gt, {test.data(), 640, 480}, k, params),
-            std::vector<double>(10, 0.0));
-  const std::vector<double> e = calc.Errors(v, f, est, gt, {test.data(), 640, 480}, k, params);
+  EXPECT_EQ(calc.Errors(s.v, s.f, gt, gt, s.view(), s.k, s.params), std::vector<double>(10, 0.0));
+  const std::vector<double> e = calc.Errors(s.v, s.f, est, gt, s.view(), s.k, s.params);
   // 50 x 50 pixels each, overlapping in 40 x 50: (2500 + 2500 - 2 * 2000) / 3000 = 1/3.
   EXPECT_NEAR(e[0], 1.0 / 3.0, 1e-12);
-  EXPECT_EQ(calc.Errors(v, f, far, gt, {test.data(), 640, 480}, k, params),
+  EXPECT_EQ(calc.Errors(s.v, s.f, far, gt, s.view(), s.k, s.params),
             std::vector<double>(10, 1.0));  // sphere projections apart: not rendered
 }
 
 TEST(Vsd, CalculatorReusesRendersOfTheSamePose) {
   // Two estimates of one ground truth, then an estimate against two ground truths: the reused
   // renders give the errors of a fresh calculator, and a changed mesh after Forget() is drawn.
-  std::vector<Eigen::Vector3d> v = {
-      {-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
-  std::vector<Eigen::Vector3i> f = {{0, 1, 2}, {0, 2, 3}};
+  SquareScene s;
+  std::vector<Eigen::Vector3d>& v = s.v;
+  const std::vector<Eigen::Vector3i>& f = s.f;
+  const Intrinsics& k = s.k;
+  const VsdParams& params = s.params;
+  const DepthImageView view = s.view();
   Rigid3 gt, gt2, est, est2;
   gt.translation = {0, 0, 1};
   gt2.translation = {-0.01, 0.01, 1};
   est.translation = {0.02, 0, 1};
   est2.translation = {0, 0.03, 1.01};
-  const Intrinsics k{500, 500, 320, 240};
-  std::vector<float> test(640 * 480, 0.0f);
-  VsdParams params;
-  params.diameter = std::sqrt(2.0) * 100;
-  const DepthImageView view{test.data(), 640, 480};
   const auto fresh = [&](const Rigid3& e, const Rigid3& g) {
     VsdCalculator c;
     return c.Errors(v, f, e, g, view, k, params);
