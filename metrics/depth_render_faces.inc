@@ -72,14 +72,21 @@ bool SampleRow(float* row, int width, int xa, int xb, double w0, double w1, cons
 // (then its rows are drawn one by one with SampleRow).
 bool DrawWhole(const Triangle& t, float* depth, int width, double depth_scale, int written[4]);
 
+// The loop. `Deferred` (defined by each translation unit after this file) may take a narrow
+// triangle to draw later, out of the faces' order, where the version has shown that the order
+// cannot change the image (Deferred's comment in the AVX2 version); Finish draws what it took and
+// widens bounds.
+template <typename Deferred>
 long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                double back_sign, double depth_scale, float* depth, int width, int height,
                int bounds[4]) {
   const int max_x = width - 1, max_y = height - 1;
+  Deferred deferred(verts, n_vertices, depth_scale, depth, width);
   for (size_t face = 0; face < n_faces; ++face) {
     const int* f = faces + 3 * face;
     if (f[0] < 0 || f[1] < 0 || f[2] < 0 || f[0] >= n_vertices || f[1] >= n_vertices ||
         f[2] >= n_vertices) {
+      deferred.Finish(bounds);  // the faces before it are drawn
       return static_cast<long>(face);
     }
     const ProjectedVertex& q0 = verts[f[0]];
@@ -111,6 +118,7 @@ long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, s
     // Wide triangles: each row's span from the weights; narrow ones test every sample of the
     // bounds.
     t.spans = t.x_hi - t.x_lo > 3;
+    if (deferred.Take(t)) continue;
     t.slopes[0] = t.b0, t.slopes[1] = t.b1, t.slopes[2] = -t.b0 - t.b1;
     t.inv_slopes[0] = t.inv_slopes[1] = t.inv_slopes[2] = 0.0;
     if (t.spans) {
@@ -144,5 +152,6 @@ long DrawFaces(const ProjectedVertex* verts, int n_vertices, const int* faces, s
       }
     }
   }
+  deferred.Finish(bounds);
   return -1;
 }

@@ -56,13 +56,21 @@ bool DrawWhole(const Triangle& /*t*/, float* /*depth*/, int /*width*/, double /*
   return false;
 }
 
+// Takes nothing: the faces are drawn in their order.
+struct InOrder {
+  InOrder(const ProjectedVertex* /*verts*/, int /*n_vertices*/, double /*depth_scale*/,
+          float* /*depth*/, int /*width*/) {}
+  bool Take(const Triangle& /*t*/) { return false; }
+  void Finish(int* /*bounds*/) {}
+};
+
 }  // namespace
 
 long DrawFacesPortable(const ProjectedVertex* verts, int n_vertices, const int* faces,
                        size_t n_faces, double back_sign, double depth_scale, float* depth,
                        int width, int height, int bounds[4]) {
-  return DrawFaces(verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width, height,
-                   bounds);
+  return DrawFaces<InOrder>(verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
+                            height, bounds);
 }
 
 bool HasAvx2() {
