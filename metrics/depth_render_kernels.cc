@@ -69,8 +69,9 @@ struct InOrder {
 long DrawFacesPortable(const ProjectedVertex* verts, int n_vertices, const int* faces,
                        size_t n_faces, double back_sign, double depth_scale, float* depth,
                        int width, int height, int bounds[4]) {
-  return DrawFaces<InOrder>(verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
-                            height, bounds);
+  InOrder in_order(verts, n_vertices, depth_scale, depth, width);
+  return DrawFacesFrom(0, verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
+                       height, bounds, in_order);
 }
 
 bool HasAvx2() {

@@ -268,27 +268,42 @@ class Deferred {
     }
     const double abs_scale = __builtin_fabs(depth_scale);
     on_ = finite && iz_hi <= 1e6 * iz_lo && abs_scale < kInf &&
-          (iz_hi == 0.0 || abs_scale >= 1e-30 * iz_hi);
+          (iz_hi == 0.0 || abs_scale >= 1e-30 * iz_hi) && n_vertices < (1 << 28);
   }
+
+  // Whether the faces can be drawn out of order.
+  bool on() const { return on_; }
 
   bool Take(const Triangle& t) {
     const int nx = t.x_hi - t.x_lo, ny = t.y_hi - t.y_lo;  // columns and rows, minus one
-    if (!on_ || t.spans || ny > 3) return false;
-    Group& g = groups_[4 * ny + nx];
-    const int l = g.n;
-    g.a0[l] = t.a0, g.b0[l] = t.b0, g.e0[l] = t.e0;
-    g.a1[l] = t.a1, g.b1[l] = t.b1, g.e1[l] = t.e1;
-    g.iz0[l] = t.iz[0], g.iz1[l] = t.iz[1], g.iz2[l] = t.iz[2];
-    g.x[l] = t.x_lo, g.y[l] = t.y_lo;
-    if (++g.n == 4) {
-      kDrawGroup[4 * ny + nx](g, V4l{-1, -1, -1, -1}, scale_, depth_, width_, written_);
-      g.n = 0;
-    }
+    if (!on_ || ny > 3 || nx > 7) return false;
+    const double coef[6] = {t.a0, t.b0, t.e0, t.a1, t.b1, t.e1};
+    Push(nx < 4 ? 4 * ny + nx : 16 + 4 * ny + nx - 4, coef, 1, t.iz, 1, t.x_lo, t.y_lo);
     return true;
   }
 
-  void Finish(int bounds[4]) {
-    for (int c = 0; c < 16; ++c) {
+  // A triangle of size class c (4 (rows - 1) + columns - 1, both at most 4) with the weights'
+  // coefficients a0, b0, e0, a1, b1, e1 at coef[0], coef[stride], ... and 1/z at iz[0],
+  // iz[iz_stride], iz[2 iz_stride]; drawn when its group is full.
+  void Push(int c, const double* coef, int stride, const double* iz, int iz_stride, int x_lo,
+            int y_lo) {
+    Group& g = groups_[c];
+    const int l = g.n;
+    g.a0[l] = coef[0], g.b0[l] = coef[stride], g.e0[l] = coef[2 * stride];
+    g.a1[l] = coef[3 * stride], g.b1[l] = coef[4 * stride], g.e1[l] = coef[5 * stride];
+    g.iz0[l] = iz[0], g.iz1[l] = iz[iz_stride], g.iz2[l] = iz[2 * iz_stride];
+    g.x[l] = x_lo, g.y[l] = y_lo;
+    if (++g.n == 4) {
+      kDrawGroup[c](g, V4l{-1, -1, -1, -1}, scale_, depth_, width_, written_);
+      g.n = 0;
+    }
+  }
+
+  void Finish(int bounds[4]) { FinishGroups(bounds); }
+
+ private:
+  void FinishGroups(int bounds[4]) {
+    for (int c = 0; c < kClasses; ++c) {
       Group& g = groups_[c];
       if (g.n == 0) continue;
       // The missing lanes repeat lane 0, masked: they store back what they read.
@@ -300,14 +315,17 @@ class Deferred {
     if (written_[2] < written_[0]) return;
     if (bounds[2] < bounds[0]) {
       for (int k = 0; k < 4; ++k) bounds[k] = written_[k];
-      return;
+    } else {
+      bounds[0] = MinInt(bounds[0], written_[0]);
+      bounds[1] = MinInt(bounds[1], written_[1]);
+      bounds[2] = MaxInt(bounds[2], written_[2]);
+      bounds[3] = MaxInt(bounds[3], written_[3]);
     }
-    bounds[0] = MinInt(bounds[0], written_[0]);
-    bounds[1] = MinInt(bounds[1], written_[1]);
-    bounds[2] = MaxInt(bounds[2], written_[2]);
-    bounds[3] = MaxInt(bounds[3], written_[3]);
+    written_[0] = written_[1] = 1 << 30;
+    written_[2] = written_[3] = -1;
   }
 
+ public:
   // Up to four triangles of one size: their weights' coefficients, 1/z and first sample, lane by
   // lane.
   struct Group {
@@ -323,14 +341,20 @@ class Deferred {
   template <int NX, int NY>
   static void DrawGroup(const Group& g, V4l valid, double depth_scale, float* depth, int width,
                         int written[4]);
-  static const DrawGroupFn kDrawGroup[16];
+  template <int NX, int NY>
+  static void DrawWideGroup(const Group& g, V4l valid, double depth_scale, float* depth, int width,
+                            int written[4]);
+  static constexpr int kClasses = 32;
+  static const DrawGroupFn kDrawGroup[kClasses];
 
   float* depth_;
   int width_;
   double scale_;
   bool on_ = false;
   int written_[4] = {1 << 30, 1 << 30, -1, -1};
-  Group groups_[16];  // by size: 4 (rows - 1) + columns - 1
+  // By size: 4 (rows - 1) + columns - 1 up to four columns, 16 + 4 (rows - 1) + columns - 5 for
+  // five to eight.
+  Group groups_[kClasses];
 };
 
 // The depth test of one pixel at `at` with lane L of the samples' depths z where lane L of `in`
@@ -397,19 +421,101 @@ void Deferred::DrawGroup(const Group& g, V4l valid, double depth_scale, float* d
   }
 }
 
-const Deferred::DrawGroupFn Deferred::kDrawGroup[16] = {
-    &DrawGroup<1, 1>, &DrawGroup<2, 1>, &DrawGroup<3, 1>, &DrawGroup<4, 1>,
-    &DrawGroup<1, 2>, &DrawGroup<2, 2>, &DrawGroup<3, 2>, &DrawGroup<4, 2>,
-    &DrawGroup<1, 3>, &DrawGroup<2, 3>, &DrawGroup<3, 3>, &DrawGroup<4, 3>,
-    &DrawGroup<1, 4>, &DrawGroup<2, 4>, &DrawGroup<3, 4>, &DrawGroup<4, 4>};
+// The samples of four wide triangles (spans) of NX columns (5 to 8) and NY rows, lane l one
+// triangle: each row's span as RowSpan computes it, lane by lane (its first sample, weights and
+// last sample), then the span's samples stepped as SampleRow steps them, masked past its end.
+template <int NX, int NY>
+void Deferred::DrawWideGroup(const Group& g, V4l valid, double depth_scale, float* depth, int width,
+                             int written[4]) {
+  const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale), zero = Splat(0.0);
+  const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
+            iz2 = Load(g.iz2);
+  const V4d slope[3] = {b0, b1, -b0 - b1};
+  V4d inv[3];
+  for (int k = 0; k < 3; ++k) inv[k] = slope[k] != zero ? one / slope[k] : zero;
+  const V4d x_lo = {static_cast<double>(g.x[0]), static_cast<double>(g.x[1]),
+                    static_cast<double>(g.x[2]), static_cast<double>(g.x[3])};
+  const V4d x_hi = x_lo + Splat(NX - 1);
+  const V4d y0 = {static_cast<double>(g.y[0]), static_cast<double>(g.y[1]),
+                  static_cast<double>(g.y[2]), static_cast<double>(g.y[3])};
+  const V4i x_lo_i = {g.x[0], g.x[1], g.x[2], g.x[3]};
+  const V4i x_hi_i = x_lo_i + (NX - 1);
+  float* row0[4];
+  for (int l = 0; l < 4; ++l)
+    row0[l] = depth + static_cast<size_t>(g.y[l]) * static_cast<size_t>(width);
+  V4i rows = {0, 0, 0, 0};                    // lane by lane, bit r: a sample inside in row r
+  V4i first = x_hi_i + 1, last = x_lo_i - 1;  // lane by lane, the samples inside
+  for (int r = 0; r < NY; ++r) {
+    const V4d y = y0 + Splat(r);
+    // RowSpan, lane by lane.
+    const V4d c0w = Load(g.a0) + Load(g.e0) * y, c1w = Load(g.a1) + Load(g.e1) * y;
+    const V4d cs[3] = {c0w, c1w, (one - c0w) - c1w};
+    V4d lo = x_lo, hi = x_hi;
+    for (int k = 0; k < 3; ++k) {
+      const V4d at = (eps - cs[k]) * inv[k];
+      const V4l pos = slope[k] > zero, neg = slope[k] < zero;
+      lo = pos ? (lo < at ? at : lo) : lo;
+      hi = neg ? (at < hi ? at : hi) : hi;
+      hi = (~pos & ~neg & (cs[k] < eps)) ? lo - Splat(3.0) : hi;
+    }
+    const V4l row_ok = ~(hi < lo - Splat(2.0)) & valid;
+    const auto floor4 = [](V4d a) { return (V4d)_mm256_floor_pd((__m256d)a); };
+    const auto ceil4 = [](V4d a) { return (V4d)_mm256_ceil_pd((__m256d)a); };
+    V4d xa = floor4(lo) - one, xb = ceil4(hi) + one;
+    xa = row_ok ? (xa < x_lo ? x_lo : xa) : x_lo;
+    xb = row_ok ? (x_hi < xb ? x_hi : xb) : x_lo - one;
+    V4d w0 = c0w + b0 * xa, w1 = c1w + b1 * xa;
+    const V4i xa_i = __builtin_convertvector(xa, V4i), xb_i = __builtin_convertvector(xb, V4i);
+    const size_t off = static_cast<size_t>(r) * static_cast<size_t>(width);
+    for (int k = 0; k < NX; ++k) {
+      const V4i x = xa_i + k;
+      const V4d w2 = (one - w0) - w1;
+      const V4l in_span = __builtin_convertvector(x <= xb_i, V4l);
+      const V4l inside = ~(w0 < eps) & ~(w1 < eps) & ~(w2 < eps) & in_span;
+      const V4d denom = (w0 * iz0 + w1 * iz1) + w2 * iz2;
+      const __m128 z = (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f);
+      const V4i in = __builtin_convertvector(inside, V4i);
+      // Past the span the lane tests a pixel of its bounds, masked (it stores back what it read).
+      const V4i xc = x < x_hi_i ? x : x_hi_i;
+      LaneTest<0>(row0[0] + off + xc[0], z, (__m128)in);
+      LaneTest<1>(row0[1] + off + xc[1], z, (__m128)in);
+      LaneTest<2>(row0[2] + off + xc[2], z, (__m128)in);
+      LaneTest<3>(row0[3] + off + xc[3], z, (__m128)in);
+      rows |= in & (1 << r);
+      first = in != 0 && x < first ? x : first;
+      last = in != 0 && x > last ? x : last;
+      w0 += b0;
+      w1 += b1;
+    }
+  }
+  for (int l = 0; l < 4; ++l) {
+    const unsigned rl = static_cast<unsigned>(rows[l]);
+    const int y1 = g.y[l] + __builtin_ctz(rl | 16u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
+    written[0] = rl != 0 && first[l] < written[0] ? first[l] : written[0];
+    written[2] = rl != 0 && last[l] > written[2] ? last[l] : written[2];
+    written[1] = rl != 0 && y1 < written[1] ? y1 : written[1];
+    written[3] = rl != 0 && y2 > written[3] ? y2 : written[3];
+  }
+}
+
+const Deferred::DrawGroupFn Deferred::kDrawGroup[kClasses] = {
+    &DrawGroup<1, 1>,     &DrawGroup<2, 1>,     &DrawGroup<3, 1>,     &DrawGroup<4, 1>,
+    &DrawGroup<1, 2>,     &DrawGroup<2, 2>,     &DrawGroup<3, 2>,     &DrawGroup<4, 2>,
+    &DrawGroup<1, 3>,     &DrawGroup<2, 3>,     &DrawGroup<3, 3>,     &DrawGroup<4, 3>,
+    &DrawGroup<1, 4>,     &DrawGroup<2, 4>,     &DrawGroup<3, 4>,     &DrawGroup<4, 4>,
+    &DrawWideGroup<5, 1>, &DrawWideGroup<6, 1>, &DrawWideGroup<7, 1>, &DrawWideGroup<8, 1>,
+    &DrawWideGroup<5, 2>, &DrawWideGroup<6, 2>, &DrawWideGroup<7, 2>, &DrawWideGroup<8, 2>,
+    &DrawWideGroup<5, 3>, &DrawWideGroup<6, 3>, &DrawWideGroup<7, 3>, &DrawWideGroup<8, 3>,
+    &DrawWideGroup<5, 4>, &DrawWideGroup<6, 4>, &DrawWideGroup<7, 4>, &DrawWideGroup<8, 4>};
 
 }  // namespace
 
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
                    int bounds[4]) {
-  return DrawFaces<Deferred>(verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth,
-                             width, height, bounds);
+  Deferred deferred(verts, n_vertices, depth_scale, depth, width);
+  return DrawFacesFrom(0, verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
+                       height, bounds, deferred);
 }
 
 }  // namespace posebench::depth_render_kernels
