@@ -28,6 +28,22 @@ bool VisibleBop19(double dist_model, double dist_test, float delta) {
          dist_model > 0;
 }
 
+// The smallest error e >= 0 before division with e / diameter >= tau, for a tau that is not NaN
+// and a positive, finite diameter: the division rounds monotonically (a larger e never gives a
+// smaller quotient), so for every e >= 0 or NaN, e >= RawThreshold(tau, diameter) exactly when
+// e / diameter >= tau. Found by bisection over the bit patterns of the non-negative doubles,
+// which order as their values (+inf reaches every tau that is not NaN).
+double RawThreshold(double tau, double diameter) {
+  const auto reaches = [&](double e) { return e / diameter >= tau; };
+  if (reaches(0.0)) return 0.0;
+  uint64_t lo = 0, hi = std::bit_cast<uint64_t>(HUGE_VAL);  // lo fails, hi reaches
+  while (hi - lo > 1) {
+    const uint64_t mid = lo + (hi - lo) / 2;
+    (reaches(std::bit_cast<double>(mid)) ? hi : lo) = mid;
+  }
+  return std::bit_cast<double>(hi);
+}
+
 // Bounds of the pixels where a or b has a non-zero bit pattern; empty when there is none.
 PixelRect NonZeroBounds(DepthImageView a, DepthImageView b) {
   PixelRect r;
@@ -91,36 +107,62 @@ std::vector<double> VsdErrors(DepthImageView depth_est, DepthImageView depth_gt,
   std::vector<double> pre_x(static_cast<size_t>(w));
   for (int x = region.x1; x <= region.x2; ++x) pre_x[x] = (x - intrinsics.cx) / intrinsics.fx;
   const float delta = static_cast<float>(params.delta);
-  // Pixel-wise distances |dist_gt - dist_est| (normalised) of the intersection, in pixel order.
-  std::vector<double> dists;
-  int64_t union_count = 0, inter_count = 0;
+  // The cost per tau counts the pixels of the intersection whose error |dist_gt - dist_est|
+  // (over the diameter when normalised) is >= tau. The taus ascending (NaN ones apart: they count
+  // none), an error counts for the first j of them, j the number it reaches (a NaN error: 0), so a
+  // histogram of j gives every count in one pass: the k-th ascending tau costs the errors with
+  // j > k. With a positive, finite diameter each tau is first turned into the smallest error
+  // before division that reaches it (RawThreshold): the same counts without a division per pixel.
+  const size_t nt = params.taus.size();
+  std::vector<size_t> order;  // the taus that are not NaN, ascending
+  for (size_t k = 0; k < nt; ++k) {
+    if (!std::isnan(params.taus[k])) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return params.taus[a] < params.taus[b]; });
+  const bool divide =
+      params.normalized_by_diameter && !(params.diameter > 0 && params.diameter < HUGE_VAL);
+  std::vector<double> thresholds;  // ascending with the taus
+  for (const size_t k : order) {
+    thresholds.push_back(params.normalized_by_diameter && !divide
+                             ? RawThreshold(params.taus[k], params.diameter)
+                             : params.taus[k]);
+  }
+  const size_t nth = thresholds.size();
+  // hist[nth + 1] collects the pixels outside the intersection.
+  std::vector<int64_t> hist(nth + 2, 0);
+  int64_t union_count = 0;
   for (int y = region.y1; y <= region.y2; ++y) {
     const double pre_y = (y - intrinsics.cy) / intrinsics.fy;
     for (int x = region.x1; x <= region.x2; ++x) {
       const float de = depth_est.at(x, y), dg = depth_gt.at(x, y);
       if (de == 0.0f && dg == 0.0f) continue;  // both distances 0: in neither mask
       const double dist_test = DepthToDistance(pre_x[x], pre_y, depth_test.at(x, y));
-      // A zero depth has distance 0 (exactly what the formula gives).
-      const double dist_gt = dg == 0.0f ? 0.0 : DepthToDistance(pre_x[x], pre_y, dg);
-      const double dist_est = de == 0.0f ? 0.0 : DepthToDistance(pre_x[x], pre_y, de);
+      // A zero depth has distance 0, exactly.
+      const double dist_gt = DepthToDistance(pre_x[x], pre_y, dg);
+      const double dist_est = DepthToDistance(pre_x[x], pre_y, de);
       const bool visib_gt = VisibleBop19(dist_gt, dist_test, delta);
       const bool visib_est = VisibleBop19(dist_est, dist_test, delta) || (visib_gt && dist_est > 0);
-      if (visib_gt || visib_est) ++union_count;
-      if (visib_gt && visib_est) {
-        ++inter_count;
-        double e = std::abs(dist_gt - dist_est);
-        if (params.normalized_by_diameter) e /= params.diameter;
-        dists.push_back(e);
-      }
+      union_count += visib_gt || visib_est;
+      double e = std::abs(dist_gt - dist_est);
+      if (divide) e /= params.diameter;
+      size_t j = 0;
+      for (const double t : thresholds) j += e >= t;
+      ++hist[visib_gt && visib_est ? j : nth + 1];
     }
   }
-  std::vector<double> errors;
-  if (union_count == 0) return std::vector<double>(params.taus.size(), 1.0);
+  if (union_count == 0) return std::vector<double>(nt, 1.0);
+  int64_t inter_count = 0;
+  for (size_t j = 0; j <= nth; ++j) inter_count += hist[j];
   const int64_t comp_count = union_count - inter_count;
-  for (double tau : params.taus) {
-    int64_t costs = 0;
-    for (double e : dists) costs += e >= tau ? 1 : 0;
-    errors.push_back(static_cast<double>(costs + comp_count) / static_cast<double>(union_count));
+  std::vector<double> errors(nt);
+  for (size_t k = 0; k < nt; ++k) {
+    errors[k] = static_cast<double>(comp_count) / static_cast<double>(union_count);  // NaN taus
+  }
+  int64_t costs = inter_count - hist[0];  // errors reaching the smallest tau
+  for (size_t i = 0; i < nth; ++i) {
+    errors[order[i]] = static_cast<double>(costs + comp_count) / static_cast<double>(union_count);
+    costs -= hist[i + 1];
   }
   return errors;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -101,6 +102,89 @@ TEST(Vsd, HandComputedMasksAndStepCost) {
   for (size_t i = 4; i < e2.size(); ++i) EXPECT_EQ(e2[i], 20.0 / 30.0) << i;
   // The region argument changes nothing when it holds both renders.
   EXPECT_EQ(VsdErrors(View(est), View(gt), View(test), kK, params, PixelRect{0, 1, 7, 4}), e2);
+}
+
+// pose_error.vsd's step cost written out (a division per pixel, one pass per tau), the reference
+// for VsdErrors' histogram of thresholds.
+std::vector<double> VsdByDivision(const std::vector<float>& est, const std::vector<float>& gt,
+                                  const std::vector<float>& test, const VsdParams& p) {
+  const auto dist = [](int x, int y, float depth) {
+    const double d = depth, a = (x - kK.cx) / kK.fx * d, b = (y - kK.cy) / kK.fy * d;
+    return std::sqrt(a * a + b * b + d * d);
+  };
+  const auto visible = [&](double model, double t) {
+    return (static_cast<float>(model) - static_cast<float>(t) <= static_cast<float>(p.delta) ||
+            t == 0) &&
+           model > 0;
+  };
+  std::vector<double> inter;
+  int64_t union_count = 0;
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const size_t i = static_cast<size_t>(y * kW + x);
+      const double de = dist(x, y, est[i]), dg = dist(x, y, gt[i]), dt = dist(x, y, test[i]);
+      const bool vg = visible(dg, dt), ve = visible(de, dt) || (vg && de > 0);
+      union_count += vg || ve;
+      if (vg && ve)
+        inter.push_back(std::abs(dg - de) / (p.normalized_by_diameter ? p.diameter : 1));
+    }
+  }
+  std::vector<double> e;
+  for (const double tau : p.taus) {
+    if (union_count == 0) {
+      e.push_back(1.0);
+      continue;
+    }
+    int64_t costs = 0;
+    for (const double v : inter) costs += v >= tau;
+    e.push_back(static_cast<double>(costs + union_count - static_cast<int64_t>(inter.size())) /
+                static_cast<double>(union_count));
+  }
+  return e;
+}
+
+TEST(Vsd, CostsCountTheErrorsThatReachEachTauAsTheDivisionDoes) {
+  // VsdErrors counts an error against a threshold found once per tau instead of dividing it by
+  // the diameter: the same counts, here at taus equal to the quotients of the pixels themselves
+  // (the boundaries) and one float step either side, at unsorted, repeated, negative, infinite
+  // and NaN taus, and at diameters that are tiny, huge, zero, negative, infinite or NaN.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<float> est(kW * kH), gt(kW * kH), test(kW * kH);
+    for (size_t i = 0; i < est.size(); ++i) {
+      est[i] = unit(rng) < 0.15 ? 0.0f : static_cast<float>(900 + 200 * unit(rng));
+      gt[i] = unit(rng) < 0.15 ? 0.0f : static_cast<float>(900 + 200 * unit(rng));
+      test[i] = unit(rng) < 0.1 ? 0.0f : static_cast<float>(880 + 200 * unit(rng));
+    }
+    VsdParams p;
+    p.delta = 15 + 60 * unit(rng);
+    const double diameters[] = {1e-300, 1e-3, 0.7,   63.0,     211.3,
+                                1e300,  0.0,  -50.0, HUGE_VAL, std::nan("")};
+    p.diameter = trial < 50 ? std::pow(10.0, -1 + 4 * unit(rng)) : diameters[trial - 50];
+    p.normalized_by_diameter = trial % 7 != 3;
+    // The quotients of the pixels (the reference's own), each as a tau and a step either side.
+    const double d = p.normalized_by_diameter ? p.diameter : 1.0;
+    std::vector<double> quotients;
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        const auto dist = [&](float depth) {
+          const double z = depth, a = (x - kK.cx) / kK.fx * z, b = (y - kK.cy) / kK.fy * z;
+          return std::sqrt(a * a + b * b + z * z);
+        };
+        const size_t i = static_cast<size_t>(y * kW + x);
+        quotients.push_back(std::abs(dist(gt[i]) - dist(est[i])) / d);
+      }
+    }
+    p.taus = {0.3, 0.05, 0.05, 0.0, -1.0, HUGE_VAL, -HUGE_VAL, std::nan("")};
+    for (int k = 0; k < 12; ++k) {
+      const double q = quotients[rng() % quotients.size()];
+      p.taus.insert(p.taus.end(), {q, std::nextafter(q, HUGE_VAL), std::nextafter(q, -HUGE_VAL)});
+    }
+    EXPECT_EQ(VsdErrors(View(est), View(gt), View(test), kK, p, PixelRect{0, 0, kW - 1, kH - 1}),
+              VsdByDivision(est, gt, test, p))
+        << "trial " << trial << " diameter " << p.diameter;
+  }
 }
 
 TEST(Vsd, VisibleMaskBop19) {
