@@ -1,6 +1,6 @@
 posebench_library(posebench_metrics
   SRCS auc.cc bop_errors.cc depth_render.cc depth_render_kernels.cc diameter.cc model_index.cc model_index_certified.cc
-    model_index_queries.cc model_index_kernels.cc pose_errors.cc symmetry.cc vsd.cc
+    model_index_queries.cc model_index_kernels.cc pose_errors.cc symmetry.cc vsd.cc vsd_kernels.cc
   DEPS posebench_core)
 # No fused multiply-add contraction anywhere in the module, whatever CMAKE_CXX_FLAGS say
 # (-march=native enables FMA): the kernels of every path, the brute-force references and the
@@ -15,9 +15,10 @@ set_source_files_properties(model_index_kernels.cc PROPERTIES COMPILE_OPTIONS "-
 # give the same bits as the portable SSE2 kernels.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(posebench_metrics PRIVATE model_index_kernels_avx2.cc
-    model_index_kernels_avx512.cc depth_render_kernels_avx2.cc)
-  set_source_files_properties(depth_render_kernels_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(depth_render_kernels.cc PROPERTIES
+    model_index_kernels_avx512.cc depth_render_kernels_avx2.cc vsd_kernels_avx2.cc)
+  set_source_files_properties(depth_render_kernels_avx2.cc vsd_kernels_avx2.cc PROPERTIES
+    COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(depth_render_kernels.cc vsd_kernels.cc PROPERTIES
     COMPILE_DEFINITIONS "POSEBENCH_HAVE_AVX2_KERNELS")
   set_source_files_properties(model_index_kernels_avx2.cc PROPERTIES
     COMPILE_OPTIONS "-mavx2;-mfma")
@@ -30,7 +31,7 @@ endif()
 posebench_test(metrics_test
   SRCS adds_as_stored_test.cc adds_float32_test.cc auc_test.cc bop_errors_test.cc
     depth_render_test.cc depth_render_kernels_test.cc diameter_test.cc model_index_test.cc pose_errors_test.cc
-    symmetry_test.cc vsd_test.cc
+    symmetry_test.cc vsd_kernels_test.cc vsd_test.cc
   DEPS posebench_metrics posebench_loaders nlohmann_json::nlohmann_json)
 if(TARGET metrics_test)
   target_compile_definitions(metrics_test PRIVATE

@@ -274,29 +274,23 @@ class Deferred {
   // Whether the faces can be drawn out of order.
   bool on() const { return on_; }
 
+  // Takes a triangle at most eight samples wide and eight rows tall, into the group of its size;
+  // a full group is drawn.
   bool Take(const Triangle& t) {
     const int nx = t.x_hi - t.x_lo, ny = t.y_hi - t.y_lo;  // columns and rows, minus one
-    if (!on_ || ny > 3 || nx > 7) return false;
-    const double coef[6] = {t.a0, t.b0, t.e0, t.a1, t.b1, t.e1};
-    Push(nx < 4 ? 4 * ny + nx : 16 + 4 * ny + nx - 4, coef, 1, t.iz, 1, t.x_lo, t.y_lo);
-    return true;
-  }
-
-  // A triangle of size class c (4 (rows - 1) + columns - 1, both at most 4) with the weights'
-  // coefficients a0, b0, e0, a1, b1, e1 at coef[0], coef[stride], ... and 1/z at iz[0],
-  // iz[iz_stride], iz[2 iz_stride]; drawn when its group is full.
-  void Push(int c, const double* coef, int stride, const double* iz, int iz_stride, int x_lo,
-            int y_lo) {
+    if (!on_ || ny > 7 || nx > 7) return false;
+    const int c = 8 * nx + ny;
     Group& g = groups_[c];
     const int l = g.n;
-    g.a0[l] = coef[0], g.b0[l] = coef[stride], g.e0[l] = coef[2 * stride];
-    g.a1[l] = coef[3 * stride], g.b1[l] = coef[4 * stride], g.e1[l] = coef[5 * stride];
-    g.iz0[l] = iz[0], g.iz1[l] = iz[iz_stride], g.iz2[l] = iz[2 * iz_stride];
-    g.x[l] = x_lo, g.y[l] = y_lo;
+    g.a0[l] = t.a0, g.b0[l] = t.b0, g.e0[l] = t.e0;
+    g.a1[l] = t.a1, g.b1[l] = t.b1, g.e1[l] = t.e1;
+    g.iz0[l] = t.iz[0], g.iz1[l] = t.iz[1], g.iz2[l] = t.iz[2];
+    g.x[l] = t.x_lo, g.y[l] = t.y_lo;
     if (++g.n == 4) {
-      kDrawGroup[c](g, V4l{-1, -1, -1, -1}, scale_, depth_, width_, written_);
+      kDrawGroup[nx](g, V4l{-1, -1, -1, -1}, ny + 1, scale_, depth_, width_, written_);
       g.n = 0;
     }
+    return true;
   }
 
   void Finish(int bounds[4]) { FinishGroups(bounds); }
@@ -309,7 +303,7 @@ class Deferred {
       // The missing lanes repeat lane 0, masked: they store back what they read.
       const V4l valid = {-1, g.n > 1 ? -1 : 0, g.n > 2 ? -1 : 0, g.n > 3 ? -1 : 0};
       for (int l = g.n; l < 4; ++l) g.x[l] = g.x[0], g.y[l] = g.y[0];
-      kDrawGroup[c](g, valid, scale_, depth_, width_, written_);
+      kDrawGroup[c / 8](g, valid, c % 8 + 1, scale_, depth_, width_, written_);
       g.n = 0;
     }
     if (written_[2] < written_[0]) return;
@@ -336,25 +330,24 @@ class Deferred {
   };
 
  private:
-  using DrawGroupFn = void (*)(const Group& g, V4l valid, double depth_scale, float* depth,
-                               int width, int written[4]);
-  template <int NX, int NY>
-  static void DrawGroup(const Group& g, V4l valid, double depth_scale, float* depth, int width,
-                        int written[4]);
-  template <int NX, int NY>
-  static void DrawWideGroup(const Group& g, V4l valid, double depth_scale, float* depth, int width,
-                            int written[4]);
-  static constexpr int kClasses = 32;
-  static const DrawGroupFn kDrawGroup[kClasses];
+  // Draws a group of NX columns and `rows` rows (valid: its lanes that hold a triangle).
+  using DrawGroupFn = void (*)(const Group& g, V4l valid, int rows, double depth_scale,
+                               float* depth, int width, int written[4]);
+  template <int NX>
+  static void DrawGroup(const Group& g, V4l valid, int rows, double depth_scale, float* depth,
+                        int width, int written[4]);
+  template <int NX>
+  static void DrawWideGroup(const Group& g, V4l valid, int rows, double depth_scale, float* depth,
+                            int width, int written[4]);
+  static constexpr int kClasses = 64;
+  static const DrawGroupFn kDrawGroup[8];  // by columns - 1
 
   float* depth_;
   int width_;
   double scale_;
   bool on_ = false;
   int written_[4] = {1 << 30, 1 << 30, -1, -1};
-  // By size: 4 (rows - 1) + columns - 1 up to four columns, 16 + 4 (rows - 1) + columns - 5 for
-  // five to eight.
-  Group groups_[kClasses];
+  Group groups_[kClasses];  // by size: 8 (columns - 1) + rows - 1
 };
 
 // The depth test of one pixel at `at` with lane L of the samples' depths z where lane L of `in`
@@ -370,11 +363,11 @@ inline void LaneTest(float* at, __m128 z, __m128 in) {
 
 inline V4d Load(const double* p) { return V4d{p[0], p[1], p[2], p[3]}; }
 
-// The samples of four triangles of NX columns and NY rows, lane l one triangle; each sample's
+// The samples of four triangles of NX columns and rows_n rows, lane l one triangle; each sample's
 // depth test done lane after lane (two triangles can share a pixel).
-template <int NX, int NY>
-void Deferred::DrawGroup(const Group& g, V4l valid, double depth_scale, float* depth, int width,
-                         int written[4]) {
+template <int NX>
+void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_scale, float* depth,
+                         int width, int written[4]) {
   const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale);
   const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
             iz2 = Load(g.iz2);
@@ -389,7 +382,7 @@ void Deferred::DrawGroup(const Group& g, V4l valid, double depth_scale, float* d
             static_cast<size_t>(g.x[l]);
   }
   V4i rows = {0, 0, 0, 0}, cols = {0, 0, 0, 0};  // lane by lane, bit r / k: a sample inside
-  for (int r = 0; r < NY; ++r) {
+  for (int r = 0; r < rows_n; ++r) {
     const V4d y = y0 + Splat(r);
     V4d w0 = (Load(g.a0) + Load(g.e0) * y) + start0;
     V4d w1 = (Load(g.a1) + Load(g.e1) * y) + start1;
@@ -413,7 +406,7 @@ void Deferred::DrawGroup(const Group& g, V4l valid, double depth_scale, float* d
   for (int l = 0; l < 4; ++l) {
     const unsigned rl = static_cast<unsigned>(rows[l]), cl = static_cast<unsigned>(cols[l]);
     const int x1 = g.x[l] + __builtin_ctz(cl | 16u), x2 = g.x[l] + 31 - __builtin_clz(cl | 1u);
-    const int y1 = g.y[l] + __builtin_ctz(rl | 16u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
+    const int y1 = g.y[l] + __builtin_ctz(rl | 256u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
     written[0] = rl != 0 && x1 < written[0] ? x1 : written[0];
     written[2] = rl != 0 && x2 > written[2] ? x2 : written[2];
     written[1] = rl != 0 && y1 < written[1] ? y1 : written[1];
@@ -421,12 +414,12 @@ void Deferred::DrawGroup(const Group& g, V4l valid, double depth_scale, float* d
   }
 }
 
-// The samples of four wide triangles (spans) of NX columns (5 to 8) and NY rows, lane l one
+// The samples of four wide triangles (spans) of NX columns (5 to 8) and rows_n rows, lane l one
 // triangle: each row's span as RowSpan computes it, lane by lane (its first sample, weights and
 // last sample), then the span's samples stepped as SampleRow steps them, masked past its end.
-template <int NX, int NY>
-void Deferred::DrawWideGroup(const Group& g, V4l valid, double depth_scale, float* depth, int width,
-                             int written[4]) {
+template <int NX>
+void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth_scale,
+                             float* depth, int width, int written[4]) {
   const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale), zero = Splat(0.0);
   const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
             iz2 = Load(g.iz2);
@@ -445,7 +438,7 @@ void Deferred::DrawWideGroup(const Group& g, V4l valid, double depth_scale, floa
     row0[l] = depth + static_cast<size_t>(g.y[l]) * static_cast<size_t>(width);
   V4i rows = {0, 0, 0, 0};                    // lane by lane, bit r: a sample inside in row r
   V4i first = x_hi_i + 1, last = x_lo_i - 1;  // lane by lane, the samples inside
-  for (int r = 0; r < NY; ++r) {
+  for (int r = 0; r < rows_n; ++r) {
     const V4d y = y0 + Splat(r);
     // RowSpan, lane by lane.
     const V4d c0w = Load(g.a0) + Load(g.e0) * y, c1w = Load(g.a1) + Load(g.e1) * y;
@@ -490,7 +483,7 @@ void Deferred::DrawWideGroup(const Group& g, V4l valid, double depth_scale, floa
   }
   for (int l = 0; l < 4; ++l) {
     const unsigned rl = static_cast<unsigned>(rows[l]);
-    const int y1 = g.y[l] + __builtin_ctz(rl | 16u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
+    const int y1 = g.y[l] + __builtin_ctz(rl | 256u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
     written[0] = rl != 0 && first[l] < written[0] ? first[l] : written[0];
     written[2] = rl != 0 && last[l] > written[2] ? last[l] : written[2];
     written[1] = rl != 0 && y1 < written[1] ? y1 : written[1];
@@ -498,15 +491,9 @@ void Deferred::DrawWideGroup(const Group& g, V4l valid, double depth_scale, floa
   }
 }
 
-const Deferred::DrawGroupFn Deferred::kDrawGroup[kClasses] = {
-    &DrawGroup<1, 1>,     &DrawGroup<2, 1>,     &DrawGroup<3, 1>,     &DrawGroup<4, 1>,
-    &DrawGroup<1, 2>,     &DrawGroup<2, 2>,     &DrawGroup<3, 2>,     &DrawGroup<4, 2>,
-    &DrawGroup<1, 3>,     &DrawGroup<2, 3>,     &DrawGroup<3, 3>,     &DrawGroup<4, 3>,
-    &DrawGroup<1, 4>,     &DrawGroup<2, 4>,     &DrawGroup<3, 4>,     &DrawGroup<4, 4>,
-    &DrawWideGroup<5, 1>, &DrawWideGroup<6, 1>, &DrawWideGroup<7, 1>, &DrawWideGroup<8, 1>,
-    &DrawWideGroup<5, 2>, &DrawWideGroup<6, 2>, &DrawWideGroup<7, 2>, &DrawWideGroup<8, 2>,
-    &DrawWideGroup<5, 3>, &DrawWideGroup<6, 3>, &DrawWideGroup<7, 3>, &DrawWideGroup<8, 3>,
-    &DrawWideGroup<5, 4>, &DrawWideGroup<6, 4>, &DrawWideGroup<7, 4>, &DrawWideGroup<8, 4>};
+const Deferred::DrawGroupFn Deferred::kDrawGroup[8] = {
+    &DrawGroup<1>,     &DrawGroup<2>,     &DrawGroup<3>,     &DrawGroup<4>,
+    &DrawWideGroup<5>, &DrawWideGroup<6>, &DrawWideGroup<7>, &DrawWideGroup<8>};
 
 }  // namespace
 

@@ -8,25 +8,11 @@
 #include <utility>
 
 #include "core/error.h"
+#include "metrics/vsd_kernels.h"
 
 namespace posebench {
 
 namespace {
-
-// misc.depth_im_to_dist_im_fast at one pixel: pre_x = (x - cx) / fx, pre_y = (y - cy) / fy.
-double DepthToDistance(double pre_x, double pre_y, float depth) {
-  const double d = depth;
-  const double a = pre_x * d, b = pre_y * d;
-  return std::sqrt(a * a + b * b + d * d);
-}
-
-// visibility._estimate_visib_mask, visib_mode "bop19", at one pixel of distances: the
-// difference in float32, as bop_toolkit computes it.
-bool VisibleBop19(double dist_model, double dist_test, float delta) {
-  return (static_cast<float>(dist_model) - static_cast<float>(dist_test) <= delta ||
-          dist_test == 0) &&
-         dist_model > 0;
-}
 
 // The smallest error e >= 0 before division with e / diameter >= tau, for a tau that is not NaN
 // and a positive, finite diameter: the division rounds monotonically (a larger e never gives a
@@ -129,28 +115,20 @@ std::vector<double> VsdErrors(DepthImageView depth_est, DepthImageView depth_gt,
                              : params.taus[k]);
   }
   const size_t nth = thresholds.size();
-  // hist[nth + 1] collects the pixels outside the intersection.
-  std::vector<int64_t> hist(nth + 2, 0);
+  // hist[nth + 1] collects the pixels of the union outside the intersection (nth + 2: scratch).
+  std::vector<int64_t> hist(nth + 3, 0);
   int64_t union_count = 0;
-  for (int y = region.y1; y <= region.y2; ++y) {
-    const double pre_y = (y - intrinsics.cy) / intrinsics.fy;
-    for (int x = region.x1; x <= region.x2; ++x) {
-      const float de = depth_est.at(x, y), dg = depth_gt.at(x, y);
-      if (de == 0.0f && dg == 0.0f) continue;  // both distances 0: in neither mask
-      const double dist_test = DepthToDistance(pre_x[x], pre_y, depth_test.at(x, y));
-      // A zero depth has distance 0, exactly.
-      const double dist_gt = DepthToDistance(pre_x[x], pre_y, dg);
-      const double dist_est = DepthToDistance(pre_x[x], pre_y, de);
-      const bool visib_gt = VisibleBop19(dist_gt, dist_test, delta);
-      const bool visib_est = VisibleBop19(dist_est, dist_test, delta) || (visib_gt && dist_est > 0);
-      union_count += visib_gt || visib_est;
-      double e = std::abs(dist_gt - dist_est);
-      if (divide) e /= params.diameter;
-      size_t j = 0;
-      for (const double t : thresholds) j += e >= t;
-      ++hist[visib_gt && visib_est ? j : nth + 1];
-    }
-  }
+  vsd_kernels::PixelPass pass;
+  pass.est = depth_est.data, pass.gt = depth_gt.data, pass.test = depth_test.data;
+  pass.width = w;
+  pass.x1 = region.x1, pass.y1 = region.y1, pass.x2 = region.x2, pass.y2 = region.y2;
+  pass.pre_x = pre_x.data();
+  pass.cy = intrinsics.cy, pass.fy = intrinsics.fy;
+  pass.delta = delta;
+  pass.thresholds = thresholds.data(), pass.n_thresholds = nth;
+  pass.divide = divide, pass.diameter = params.diameter;
+  static const vsd_kernels::PixelPassFn pixel_pass = vsd_kernels::SelectedPixelPass();
+  pixel_pass(pass, hist.data(), &union_count);
   if (union_count == 0) return std::vector<double>(nt, 1.0);
   int64_t inter_count = 0;
   for (size_t j = 0; j <= nth; ++j) inter_count += hist[j];
@@ -180,8 +158,9 @@ std::vector<uint8_t> VisibleMaskBop19(DepthImageView depth_model, DepthImageView
       if (dm == 0.0f) continue;
       const double pre_x = (x - intrinsics.cx) / intrinsics.fx;
       mask[static_cast<size_t>(y) * w + x] =
-          VisibleBop19(DepthToDistance(pre_x, pre_y, dm),
-                       DepthToDistance(pre_x, pre_y, depth_test.at(x, y)), delta_f)
+          vsd_kernels::VisibleBop19(vsd_kernels::DepthToDistance(pre_x, pre_y, dm),
+                                    vsd_kernels::DepthToDistance(pre_x, pre_y, depth_test.at(x, y)),
+                                    delta_f)
               ? 1
               : 0;
     }
