@@ -118,35 +118,22 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
                                      double depth_scale, int closed_surface) {
   const size_t n = vertices.size();
   verts_.resize(n);
-  bool all_in_front = true;
-  for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d c = cam_from_model * vertices[i];
-    // Pixel (x, y) samples the image point (x + 0.5, y + 0.5): shifted by half a pixel, the
-    // samples are the integer points. iz = 1/z, 0 marks a vertex at z <= 0.
-    // The integer samples a vertex's coordinates round to, clamped to [-1, width] and
-    // [-1, height]: a triangle's sample bounds are then integer minima and maxima (ceil and
-    // floor commute with them), clipped to the image as the doubles were. A projection that is
-    // not finite (z > 0 so small that x / z overflows) marks the vertex as skipped, like one at
-    // z <= 0 (its triangles' weights would be NaN).
-    verts_[i] = {0.0, 0.0, 0.0, 0, 0, 0, 0};
-    all_in_front = all_in_front && c.z() > 0;
-    if (c.z() > 0) {
-      const Eigen::Vector2d p = intrinsics.Project(c);
-      const double u = p.x() - 0.5, v = p.y() - 0.5;
-      if (!std::isfinite(u) || !std::isfinite(v)) {
-        all_in_front = false;
-        continue;
-      }
-      // Clamped first (ceil and floor commute with a clamp to integers), then rounded through
-      // the integer conversion, which truncates: the same integers as std::ceil and std::floor,
-      // without their library calls in an SSE2 build.
-      const double uc = std::clamp(u, -1.0, static_cast<double>(width_));
-      const double vc = std::clamp(v, -1.0, static_cast<double>(height_));
-      const int tu = static_cast<int>(uc), tv = static_cast<int>(vc);
-      verts_[i] = {
-          u, v, 1.0 / c.z(), tu + (tu < uc), tu - (tu > uc), tv + (tv < vc), tv - (tv > vc)};
-    }
+  // Pixel (x, y) samples the image point (x + 0.5, y + 0.5): shifted by half a pixel, the
+  // samples are the integer points. iz = 1/z, 0 marks a vertex at z <= 0.
+  // The integer samples a vertex's coordinates round to, clamped to [-1, width] and
+  // [-1, height]: a triangle's sample bounds are then integer minima and maxima (ceil and
+  // floor commute with them), clipped to the image as the doubles were. A projection that is
+  // not finite (z > 0 so small that x / z overflows) marks the vertex as skipped, like one at
+  // z <= 0 (its triangles' weights would be NaN).
+  static const depth_render_kernels::ProjectFn project = depth_render_kernels::SelectedProject();
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+  double r[9];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r[3 * i + j] = cam_from_model.rotation(i, j);
   }
+  const bool all_in_front = project(vertices.empty() ? nullptr : vertices.front().data(), n, r,
+                                    cam_from_model.translation.data(), intrinsics.fx, intrinsics.fy,
+                                    intrinsics.cx, intrinsics.cy, width_, height_, verts_.data());
   const int n_vertices = static_cast<int>(n);
   // Back faces skipped (see Render): with fx, fy > 0 the projection keeps a triangle's
   // orientation, and one counter-clockwise seen from outside (closed_surface +1) has a negative

@@ -2,6 +2,8 @@
 // sample at a time, and the run-time choice of a version.
 #include "metrics/depth_render_kernels.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -66,6 +68,34 @@ struct InOrder {
 
 }  // namespace
 
+bool ProjectPortable(const double* xyz, size_t n, const double r[9], const double t[3], double fx,
+                     double fy, double cx, double cy, int width, int height, ProjectedVertex* out) {
+  bool all_in_front = true;
+  for (size_t i = 0; i < n; ++i) {
+    const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+    const double cam_x = ((r[0] * x + r[1] * y) + r[2] * z) + t[0];
+    const double cam_y = ((r[3] * x + r[4] * y) + r[5] * z) + t[1];
+    const double cam_z = (r[6] * x + (r[7] * y + r[8] * z)) + t[2];
+    out[i] = {0.0, 0.0, 0.0, 0, 0, 0, 0};
+    all_in_front = all_in_front && cam_z > 0;
+    if (!(cam_z > 0)) continue;
+    // Intrinsics::Project, shifted by half a pixel.
+    const double u = (fx * cam_x / cam_z + cx) - 0.5, v = (fy * cam_y / cam_z + cy) - 0.5;
+    if (!std::isfinite(u) || !std::isfinite(v)) {
+      all_in_front = false;
+      continue;
+    }
+    // Clamped first (ceil and floor commute with a clamp to integers), then rounded through
+    // the integer conversion, which truncates: the same integers as std::ceil and std::floor,
+    // without their library calls in an SSE2 build.
+    const double uc = std::clamp(u, -1.0, static_cast<double>(width));
+    const double vc = std::clamp(v, -1.0, static_cast<double>(height));
+    const int tu = static_cast<int>(uc), tv = static_cast<int>(vc);
+    out[i] = {u, v, 1.0 / cam_z, tu + (tu < uc), tu - (tu > uc), tv + (tv < vc), tv - (tv > vc)};
+  }
+  return all_in_front;
+}
+
 long DrawFacesPortable(const ProjectedVertex* verts, int n_vertices, const int* faces,
                        size_t n_faces, double back_sign, double depth_scale, float* depth,
                        int width, int height, int bounds[4]) {
@@ -84,6 +114,11 @@ bool HasAvx2() {
 }
 
 #if !defined(POSEBENCH_HAVE_AVX2_KERNELS)
+bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[3], double fx,
+                 double fy, double cx, double cy, int width, int height, ProjectedVertex* out) {
+  return ProjectPortable(xyz, n, r, t, fx, fy, cx, cy, width, height, out);
+}
+
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
                    int bounds[4]) {
@@ -91,6 +126,12 @@ long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* face
                            height, bounds);
 }
 #endif
+
+ProjectFn SelectedProject() {
+  const char* name = nullptr;
+  SelectedDrawFaces(&name);
+  return std::strcmp(name, "avx2") == 0 ? &ProjectAvx2 : &ProjectPortable;
+}
 
 DrawFacesFn SelectedDrawFaces(const char** name) {
   static const bool avx2 = [] {

@@ -22,6 +22,23 @@ struct ProjectedVertex {
   int cu, fu, cv, fv;  // ceil and floor of u and v, clamped to [-1, width] and [-1, height]
 };
 
+// Projects n vertices (model frame, x y z each: 3 n doubles) by the rotation r (row-major) and
+// translation t and the intrinsics into out, as DepthRenderer::Draw describes (a vertex at
+// z <= 0 or with a projection that is not finite is all zeros); returns whether every vertex is
+// in front of the camera with a finite projection. The camera point is computed as Eigen
+// computes Rigid3 * x in a default (SSE2) build: x and y as ((r0 x + r1 y) + r2 z) + t, z as
+// (r6 x + (r7 y + r8 z)) + t, so the images are those of the code before this function.
+using ProjectFn = bool (*)(const double* xyz, size_t n, const double r[9], const double t[3],
+                           double fx, double fy, double cx, double cy, int width, int height,
+                           ProjectedVertex* out);
+bool ProjectPortable(const double* xyz, size_t n, const double r[9], const double t[3], double fx,
+                     double fy, double cx, double cy, int width, int height, ProjectedVertex* out);
+// Only call it when HasAvx2(); where the build has no AVX2 version it is the portable one.
+bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[3], double fx,
+                 double fy, double cx, double cy, int width, int height, ProjectedVertex* out);
+// The version DepthRenderer runs, chosen with SelectedDrawFaces'.
+ProjectFn SelectedProject();
+
 // Draws the n_faces faces (three vertex indices each, `faces` holds 3 n_faces ints) into the
 // width x height row-major image `depth` with the depth test, skipping a face whose signed area
 // times back_sign is positive (0: none skipped). bounds = {x1, y1, x2, y2} of the pixels written

@@ -497,6 +497,70 @@ const Deferred::DrawGroupFn Deferred::kDrawGroup[8] = {
 
 }  // namespace
 
+bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[3], double fx,
+                 double fy, double cx, double cy, int width, int height, ProjectedVertex* out) {
+  const auto splat = [](double x) { return _mm256_set1_pd(x); };
+  const __m256d r0 = splat(r[0]), r1 = splat(r[1]), r2 = splat(r[2]), r3 = splat(r[3]),
+                r4 = splat(r[4]), r5 = splat(r[5]), r6 = splat(r[6]), r7 = splat(r[7]),
+                r8 = splat(r[8]), t0 = splat(t[0]), t1 = splat(t[1]), t2 = splat(t[2]);
+  const __m256d vfx = splat(fx), vfy = splat(fy), vcx = splat(cx), vcy = splat(cy);
+  const __m256d half = splat(0.5), zero = _mm256_setzero_pd(), one = splat(1.0);
+  const __m256d lo = splat(-1.0), hi_u = splat(width), hi_v = splat(height);
+  const __m256d inf = splat(kInf), sign = splat(-0.0), minus_one = splat(-1.0);
+  const __m128i by_vertex = _mm_setr_epi32(0, 3, 6, 9);
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const auto gather = [&](const double* base) {
+    return _mm256_mask_i32gather_pd(zero, base, by_vertex, all, 8);
+  };
+  const auto mul = [](__m256d a, __m256d b) { return _mm256_mul_pd(a, b); };
+  const auto add = [](__m256d a, __m256d b) { return _mm256_add_pd(a, b); };
+  // A 64-bit lane mask as 32-bit lanes: -1.0's bits where set convert to -1, 0 elsewhere.
+  const auto mask32 = [&](__m256d m) { return _mm256_cvtpd_epi32(_mm256_and_pd(m, minus_one)); };
+  bool all_in_front = true;
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const double* p = xyz + 3 * i;
+    const __m256d x = gather(p), y = gather(p + 1), z = gather(p + 2);
+    const __m256d cam_x = add(add(add(mul(r0, x), mul(r1, y)), mul(r2, z)), t0);
+    const __m256d cam_y = add(add(add(mul(r3, x), mul(r4, y)), mul(r5, z)), t1);
+    const __m256d cam_z = add(add(mul(r6, x), add(mul(r7, y), mul(r8, z))), t2);
+    const __m256d front = _mm256_cmp_pd(cam_z, zero, _CMP_GT_OQ);
+    const __m256d u = _mm256_sub_pd(add(_mm256_div_pd(mul(vfx, cam_x), cam_z), vcx), half);
+    const __m256d v = _mm256_sub_pd(add(_mm256_div_pd(mul(vfy, cam_y), cam_z), vcy), half);
+    const __m256d finite = _mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, u), inf, _CMP_LT_OQ),
+                                         _mm256_cmp_pd(_mm256_andnot_pd(sign, v), inf, _CMP_LT_OQ));
+    const __m256d ok = _mm256_and_pd(front, finite);
+    all_in_front = all_in_front && _mm256_movemask_pd(ok) == 0xf;
+    // std::clamp of a finite value, then the integer conversion's ceil and floor.
+    const __m256d uc = _mm256_min_pd(_mm256_max_pd(u, lo), hi_u);
+    const __m256d vc = _mm256_min_pd(_mm256_max_pd(v, lo), hi_v);
+    const __m128i tu = _mm256_cvttpd_epi32(uc), tv = _mm256_cvttpd_epi32(vc);
+    const __m256d tud = _mm256_cvtepi32_pd(tu), tvd = _mm256_cvtepi32_pd(tv);
+    const __m128i ok32 = mask32(ok);
+    const __m128i cu = _mm_sub_epi32(tu, mask32(_mm256_cmp_pd(tud, uc, _CMP_LT_OQ)));
+    const __m128i fu = _mm_add_epi32(tu, mask32(_mm256_cmp_pd(tud, uc, _CMP_GT_OQ)));
+    const __m128i cv = _mm_sub_epi32(tv, mask32(_mm256_cmp_pd(tvd, vc, _CMP_LT_OQ)));
+    const __m128i fv = _mm_add_epi32(tv, mask32(_mm256_cmp_pd(tvd, vc, _CMP_GT_OQ)));
+    // A vertex behind the camera or with a projection that is not finite: all zeros.
+    alignas(32) double us[4], vs[4], izs[4];
+    alignas(16) int cus[4], fus[4], cvs[4], fvs[4];
+    _mm256_store_pd(us, _mm256_and_pd(u, ok));
+    _mm256_store_pd(vs, _mm256_and_pd(v, ok));
+    _mm256_store_pd(izs, _mm256_and_pd(_mm256_div_pd(one, cam_z), ok));
+    _mm_store_si128(reinterpret_cast<__m128i*>(cus), _mm_and_si128(cu, ok32));
+    _mm_store_si128(reinterpret_cast<__m128i*>(fus), _mm_and_si128(fu, ok32));
+    _mm_store_si128(reinterpret_cast<__m128i*>(cvs), _mm_and_si128(cv, ok32));
+    _mm_store_si128(reinterpret_cast<__m128i*>(fvs), _mm_and_si128(fv, ok32));
+    for (int l = 0; l < 4; ++l) out[i + l] = {us[l], vs[l], izs[l], cus[l], fus[l], cvs[l], fvs[l]};
+  }
+  if (i < n) {
+    all_in_front =
+        ProjectPortable(xyz + 3 * i, n - i, r, t, fx, fy, cx, cy, width, height, out + i) &&
+        all_in_front;
+  }
+  return all_in_front;
+}
+
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
                    int bounds[4]) {

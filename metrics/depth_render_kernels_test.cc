@@ -105,6 +105,33 @@ TEST(DepthRenderKernels, VersionsAgreeOnDegenerateAndNonFiniteVertices) {
   ExpectSameImages(s, w, h, 0.0);
 }
 
+TEST(DepthRenderKernels, ProjectionsAgreeBitForBit) {
+  // Vertices in front, behind and on the camera plane, far outside the image (clamped bounds)
+  // and so close to it that the projection overflows; counts that leave a tail of 1 to 3.
+  if (!HasAvx2()) GTEST_SKIP() << "this CPU has no AVX2: one version only";
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double r[9] = {0.36, -0.48, 0.8, 0.8, 0.6, 0.0, -0.48, 0.64, 0.6};
+  const double t[3] = {0.01, -0.02, 0.7};
+  for (const size_t n : {size_t{1}, size_t{4}, size_t{7}, size_t{1001}}) {
+    std::vector<double> xyz(3 * n);
+    for (size_t i = 0; i < xyz.size(); ++i) xyz[i] = 0.3 * unit(rng);
+    if (n > 4) {
+      xyz[2] = -1.9;                               // behind the camera (camera z below 0)
+      xyz[5] = -0.7 / 0.6, xyz[3] = xyz[4] = 0.0;  // camera z about 0: the projection overflows
+      xyz[6] = 1e6;                                // far outside the image
+    }
+    std::vector<ProjectedVertex> a(n), b(n);
+    const bool front_a =
+        ProjectPortable(xyz.data(), n, r, t, 600, 610, 320, 240, 640, 480, a.data());
+    const bool front_b = ProjectAvx2(xyz.data(), n, r, t, 600, 610, 320, 240, 640, 480, b.data());
+    EXPECT_EQ(front_a, front_b) << n;
+    for (size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(std::memcmp(&a[i], &b[i], sizeof(ProjectedVertex)), 0) << n << " vertex " << i;
+    }
+  }
+}
+
 TEST(DepthRenderKernels, ReportsTheFirstFaceWithAnIndexOutOfRange) {
   const Soup s = RandomSoup(3, 32, 32, 10);
   std::vector<int> faces = s.faces;
