@@ -10,6 +10,8 @@
 // computes every sample of the span and masks.
 #include <immintrin.h>
 
+#include <cstddef>
+
 #include "metrics/depth_render_kernels.h"
 
 namespace posebench::depth_render_kernels {
@@ -561,12 +563,93 @@ bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[
   return all_in_front;
 }
 
+namespace {
+
+static_assert(sizeof(ProjectedVertex) == 5 * sizeof(double) && offsetof(ProjectedVertex, v) == 8 &&
+              offsetof(ProjectedVertex, iz) == 16);
+
+// Faces face .. face + 3 set up at once, lane by lane with DrawFacesFrom's operations (the bounds
+// as doubles: the ceiling of the smallest u is the smallest of the ceilings, and so on; only
+// while deferred.on(), every vertex a face can use being finite), each then taken or drawn as
+// DrawFacesFrom does; false (nothing drawn) when one of them has a vertex index out of range.
+bool SetUpFour(size_t face, const ProjectedVertex* verts, int n_vertices, const int* faces,
+               double back_sign, double depth_scale, float* depth, int width, int height,
+               int bounds[4], Deferred& deferred) {
+  const int* f = faces + 3 * face;
+  // The twelve indices in range: none above n_vertices - 1 as unsigned (a negative one wraps).
+  const __m128i last = _mm_set1_epi32(n_vertices - 1);
+  __m128i in_range = _mm_set1_epi32(-1);
+  for (int k = 0; k < 3; ++k) {
+    const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(f + 4 * k));
+    in_range = _mm_and_si128(in_range, _mm_cmpeq_epi32(_mm_min_epu32(i, last), i));
+  }
+  if (_mm_movemask_epi8(in_range) != 0xffff) return false;
+  // Vertex k of the four faces: each vertex's u, v, 1/z (and 8 bytes of its bounds) in one load,
+  // then a 4 x 4 transpose to u, v, 1/z lane by face.
+  V4d u[3], v[3], z[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto row = [&](int l) {
+      return _mm256_loadu_pd(reinterpret_cast<const double*>(verts + f[3 * l + k]));
+    };
+    const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    u[k] = (V4d)_mm256_permute2f128_pd(t0, t2, 0x20);
+    v[k] = (V4d)_mm256_permute2f128_pd(t1, t3, 0x20);
+    z[k] = (V4d)_mm256_permute2f128_pd(t0, t2, 0x31);
+  }
+  const V4d u0 = u[0], u1 = u[1], u2 = u[2], v0 = v[0], v1 = v[1], v2 = v[2];
+  const V4d z0 = z[0], z1 = z[1], z2 = z[2];
+  const auto vmin = [](V4d a, V4d b) { return (V4d)_mm256_min_pd((__m256d)a, (__m256d)b); };
+  const auto vmax = [](V4d a, V4d b) { return (V4d)_mm256_max_pd((__m256d)a, (__m256d)b); };
+  const V4d zero = Splat(0.0);
+  const V4d x_lo = vmax(zero, (V4d)_mm256_ceil_pd((__m256d)vmin(vmin(u0, u1), u2)));
+  const V4d x_hi = vmin(Splat(width - 1), (V4d)_mm256_floor_pd((__m256d)vmax(vmax(u0, u1), u2)));
+  const V4d y_lo = vmax(zero, (V4d)_mm256_ceil_pd((__m256d)vmin(vmin(v0, v1), v2)));
+  const V4d y_hi = vmin(Splat(height - 1), (V4d)_mm256_floor_pd((__m256d)vmax(vmax(v0, v1), v2)));
+  const V4d area = (u1 - u0) * (v2 - v0) - (v1 - v0) * (u2 - u0);
+  const V4d abs_area = (V4d)_mm256_andnot_pd(_mm256_set1_pd(-0.0), (__m256d)area);
+  const V4l drawn = (z0 > zero) & (z1 > zero) & (z2 > zero) & (x_lo <= x_hi) & (y_lo <= y_hi) &
+                    (abs_area >= Splat(1e-12)) & ~(Splat(back_sign) * area > zero);
+  unsigned mask = static_cast<unsigned>(_mm256_movemask_pd((__m256d)drawn));
+  if (mask == 0) return true;
+  const V4d inv_area = Splat(1.0) / area;
+  const V4d a0 = (u1 * v2 - u2 * v1) * inv_area, b0 = (v1 - v2) * inv_area,
+            e0 = (u2 - u1) * inv_area;
+  const V4d a1 = (u2 * v0 - u0 * v2) * inv_area, b1 = (v2 - v0) * inv_area,
+            e1 = (u0 - u2) * inv_area;
+  const V4i xl = __builtin_convertvector(x_lo, V4i), xh = __builtin_convertvector(x_hi, V4i),
+            yl = __builtin_convertvector(y_lo, V4i), yh = __builtin_convertvector(y_hi, V4i);
+  while (mask != 0) {
+    const int l = __builtin_ctz(mask);
+    mask &= mask - 1;
+    Triangle t;
+    t.x_lo = xl[l], t.x_hi = xh[l], t.y_lo = yl[l], t.y_hi = yh[l];
+    t.a0 = a0[l], t.b0 = b0[l], t.e0 = e0[l], t.a1 = a1[l], t.b1 = b1[l], t.e1 = e1[l];
+    t.iz[0] = z0[l], t.iz[1] = z1[l], t.iz[2] = z2[l];
+    t.spans = t.x_hi - t.x_lo > 3;
+    if (!deferred.Take(t)) DrawTriangle(t, depth, width, depth_scale, bounds);
+  }
+  return true;
+}
+
+}  // namespace
+
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
                    int bounds[4]) {
   Deferred deferred(verts, n_vertices, depth_scale, depth, width);
-  return DrawFacesFrom(0, verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
-                       height, bounds, deferred);
+  size_t face = 0;
+  if (deferred.on()) {
+    for (; face + 4 <= n_faces; face += 4) {
+      if (!SetUpFour(face, verts, n_vertices, faces, back_sign, depth_scale, depth, width, height,
+                     bounds, deferred)) {
+        break;  // an index out of range: DrawFacesFrom finds and returns it
+      }
+    }
+  }
+  return DrawFacesFrom(face, verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth,
+                       width, height, bounds, deferred);
 }
 
 }  // namespace posebench::depth_render_kernels
