@@ -1,5 +1,6 @@
-// Internal to metrics/depth_render.cc: DepthRenderer's loop over the faces, in a portable
-// version (scalar: SSE2 on x86-64) and an AVX2 version (four samples of a row at a time), chosen
+// Internal to metrics/depth_render.cc: DepthRenderer's projection and loop over the faces, in a
+// portable version (scalar: SSE2 on x86-64, the faces in their order) and an AVX2 version (four
+// vertices, faces or samples at a time; small triangles in groups out of order), chosen
 // at run time as the ModelIndex kernels are (metrics/model_index_kernels.h: POSEBENCH_SIMD=sse2
 // forces the portable one).
 //
@@ -8,7 +9,9 @@
 // and -ffp-contract=off), each with its own SampleRow; this header holds plain declarations only
 // (no inline function is shared between the two kinds of translation unit: the linker could keep
 // the AVX2 copy for every caller). Every sample gets the same IEEE operations in the same order in
-// both versions, so the images are equal bit for bit (depth_render_test.cc checks it).
+// both versions, and the AVX2 one draws out of order only where the order cannot change a pixel
+// (depth_render_groups_avx2.inc), so the images are equal bit for bit
+// (depth_render_kernels_test.cc and depth_render_test.cc check it).
 #pragma once
 
 #include <cstddef>

@@ -1,0 +1,269 @@
+// Included by metrics/depth_render_kernels_avx2.cc only, inside its anonymous namespace after
+// the per-triangle paths (DrawWhole): the groups of the AVX2 face loop, triangles at most eight
+// samples wide and eight rows tall drawn four at a time, one per lane, out of the faces' order.
+// Compiled with the AVX2 translation unit's flags (intrinsics, GCC's generic vectors and plain
+// C++ only).
+
+// Triangles at most eight samples wide and eight rows tall, in groups of four of one size (one
+// triangle per lane), out of the faces' order.
+//
+// Why the order cannot matter: the depth test keeps, at each pixel, the smallest depth drawn
+// there (an empty pixel, 0, takes any), which does not depend on the order in which the depths
+// come, as long as no depth drawn is 0 or NaN (a 0 would empty the pixel again, a NaN would stick
+// or be skipped by order). The bounds are the samples inside, in any order. The constructor
+// takes the triangles only when every vertex a face can use (1/z > 0) has |u|, |v| <= 1e8 and a
+// finite 1/z within a factor 1e6 of every other, and |depth_scale| is finite and not tiny: then
+// |area| >= 1e-12 keeps every weight finite, an inside sample's weights are in [-1e-9, 1 + 1e-8]
+// (they sum to 1), so its denominator is at least a quarter of the smallest 1/z, and its depth is
+// finite and far from 0 (or +-inf, which orders as a depth). Otherwise every face is drawn in
+// order, as the portable version draws it.
+//
+// Each sample gets the operations of the portable version: its row's weights at the row's first
+// sample ((a + e y) + b x_lo for a narrow triangle, at most four samples wide; from RowSpan's span
+// for a wide one), then stepped in sequence, w2 = (1 - w0) - w1, the denominator and one
+// division, so a pixel receives the same depths as in order and keeps the same smallest one.
+class Deferred {
+ public:
+  Deferred(const ProjectedVertex* verts, int n_vertices, double depth_scale, float* depth,
+           int width)
+      : depth_(depth), width_(width), scale_(depth_scale) {
+    double max_uv = 0.0, iz_lo = kInf, iz_hi = 0.0;
+    bool finite = true;
+    for (int i = 0; i < n_vertices; ++i) {
+      const ProjectedVertex& q = verts[i];
+      if (!(q.iz > 0)) continue;  // no face draws with it
+      const double au = __builtin_fabs(q.u), av = __builtin_fabs(q.v);
+      finite = finite & (au <= 1e8) & (av <= 1e8) & (q.iz < kInf);
+      max_uv = au > max_uv ? au : max_uv;
+      max_uv = av > max_uv ? av : max_uv;
+      iz_lo = q.iz < iz_lo ? q.iz : iz_lo;
+      iz_hi = q.iz > iz_hi ? q.iz : iz_hi;
+    }
+    const double abs_scale = __builtin_fabs(depth_scale);
+    on_ = finite && iz_hi <= 1e6 * iz_lo && abs_scale < kInf &&
+          (iz_hi == 0.0 || abs_scale >= 1e-30 * iz_hi) && n_vertices < (1 << 28);
+  }
+
+  // Whether the faces can be drawn out of order.
+  bool on() const { return on_; }
+
+  // Takes a triangle at most eight samples wide and eight rows tall, into the group of its size;
+  // a full group is drawn.
+  bool Take(const Triangle& t) {
+    const int nx = t.x_hi - t.x_lo, ny = t.y_hi - t.y_lo;  // columns and rows, minus one
+    if (!on_ || ny > 7 || nx > 7) return false;
+    const int c = 8 * nx + ny;
+    Group& g = groups_[c];
+    const int l = g.n;
+    g.a0[l] = t.a0, g.b0[l] = t.b0, g.e0[l] = t.e0;
+    g.a1[l] = t.a1, g.b1[l] = t.b1, g.e1[l] = t.e1;
+    g.iz0[l] = t.iz[0], g.iz1[l] = t.iz[1], g.iz2[l] = t.iz[2];
+    g.x[l] = t.x_lo, g.y[l] = t.y_lo;
+    if (++g.n == 4) {
+      kDrawGroup[nx](g, V4l{-1, -1, -1, -1}, ny + 1, scale_, depth_, width_, written_);
+      g.n = 0;
+    }
+    return true;
+  }
+
+  void Finish(int bounds[4]) { FinishGroups(bounds); }
+
+ private:
+  void FinishGroups(int bounds[4]) {
+    for (int c = 0; c < kClasses; ++c) {
+      Group& g = groups_[c];
+      if (g.n == 0) continue;
+      // The missing lanes repeat lane 0, masked: they store back what they read.
+      const V4l valid = {-1, g.n > 1 ? -1 : 0, g.n > 2 ? -1 : 0, g.n > 3 ? -1 : 0};
+      for (int l = g.n; l < 4; ++l) g.x[l] = g.x[0], g.y[l] = g.y[0];
+      kDrawGroup[c / 8](g, valid, c % 8 + 1, scale_, depth_, width_, written_);
+      g.n = 0;
+    }
+    if (written_[2] < written_[0]) return;
+    if (bounds[2] < bounds[0]) {
+      for (int k = 0; k < 4; ++k) bounds[k] = written_[k];
+    } else {
+      bounds[0] = MinInt(bounds[0], written_[0]);
+      bounds[1] = MinInt(bounds[1], written_[1]);
+      bounds[2] = MaxInt(bounds[2], written_[2]);
+      bounds[3] = MaxInt(bounds[3], written_[3]);
+    }
+    written_[0] = written_[1] = 1 << 30;
+    written_[2] = written_[3] = -1;
+  }
+
+ public:
+  // Up to four triangles of one size: their weights' coefficients, 1/z and first sample, lane by
+  // lane.
+  struct Group {
+    alignas(32) double a0[4] = {}, b0[4] = {}, e0[4] = {}, a1[4] = {}, b1[4] = {}, e1[4] = {},
+                       iz0[4] = {}, iz1[4] = {}, iz2[4] = {};
+    int x[4] = {}, y[4] = {};
+    int n = 0;
+  };
+
+ private:
+  // Draws a group of NX columns and `rows` rows (valid: its lanes that hold a triangle).
+  using DrawGroupFn = void (*)(const Group& g, V4l valid, int rows, double depth_scale,
+                               float* depth, int width, int written[4]);
+  template <int NX>
+  static void DrawGroup(const Group& g, V4l valid, int rows, double depth_scale, float* depth,
+                        int width, int written[4]);
+  template <int NX>
+  static void DrawWideGroup(const Group& g, V4l valid, int rows, double depth_scale, float* depth,
+                            int width, int written[4]);
+  static constexpr int kClasses = 64;
+  static const DrawGroupFn kDrawGroup[8];  // by columns - 1
+
+  float* depth_;
+  int width_;
+  double scale_;
+  bool on_ = false;
+  int written_[4] = {1 << 30, 1 << 30, -1, -1};
+  Group groups_[kClasses];  // by size: 8 (columns - 1) + rows - 1
+};
+
+// The depth test of one pixel at `at` with lane L of the samples' depths z where lane L of `in`
+// (without branches: whether a sample is inside is unpredictable).
+template <int L>
+inline void LaneTest(float* at, __m128 z, __m128 in) {
+  const __m128 zl = _mm_shuffle_ps(z, z, L), il = _mm_shuffle_ps(in, in, L);
+  const __m128 d = _mm_load_ss(at);
+  const __m128 take =
+      _mm_and_ps(il, _mm_or_ps(_mm_cmpeq_ss(d, _mm_setzero_ps()), _mm_cmplt_ss(zl, d)));
+  _mm_store_ss(at, _mm_blendv_ps(d, zl, take));
+}
+
+inline V4d Load(const double* p) { return V4d{p[0], p[1], p[2], p[3]}; }
+
+// The samples of four triangles of NX columns and rows_n rows, lane l one triangle; each sample's
+// depth test done lane after lane (two triangles can share a pixel).
+template <int NX>
+void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_scale, float* depth,
+                         int width, int written[4]) {
+  const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale);
+  const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
+            iz2 = Load(g.iz2);
+  const V4d x = {static_cast<double>(g.x[0]), static_cast<double>(g.x[1]),
+                 static_cast<double>(g.x[2]), static_cast<double>(g.x[3])};
+  const V4d y0 = {static_cast<double>(g.y[0]), static_cast<double>(g.y[1]),
+                  static_cast<double>(g.y[2]), static_cast<double>(g.y[3])};
+  const V4d start0 = b0 * x, start1 = b1 * x;
+  float* at[4];
+  for (int l = 0; l < 4; ++l) {
+    at[l] = depth + static_cast<size_t>(g.y[l]) * static_cast<size_t>(width) +
+            static_cast<size_t>(g.x[l]);
+  }
+  V4i rows = {0, 0, 0, 0}, cols = {0, 0, 0, 0};  // lane by lane, bit r / k: a sample inside
+  for (int r = 0; r < rows_n; ++r) {
+    const V4d y = y0 + Splat(r);
+    V4d w0 = (Load(g.a0) + Load(g.e0) * y) + start0;
+    V4d w1 = (Load(g.a1) + Load(g.e1) * y) + start1;
+    for (int k = 0; k < NX; ++k) {
+      const V4d w2 = (one - w0) - w1;
+      const V4l inside = ~(w0 < eps) & ~(w1 < eps) & ~(w2 < eps) & valid;
+      const V4d denom = (w0 * iz0 + w1 * iz1) + w2 * iz2;
+      const __m128 z = (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f);
+      const V4i in = __builtin_convertvector(inside, V4i);
+      const size_t off = static_cast<size_t>(r) * static_cast<size_t>(width) + k;
+      LaneTest<0>(at[0] + off, z, (__m128)in);
+      LaneTest<1>(at[1] + off, z, (__m128)in);
+      LaneTest<2>(at[2] + off, z, (__m128)in);
+      LaneTest<3>(at[3] + off, z, (__m128)in);
+      rows |= in & (1 << r);
+      cols |= in & (1 << k);
+      w0 += b0;
+      w1 += b1;
+    }
+  }
+  for (int l = 0; l < 4; ++l) {
+    const unsigned rl = static_cast<unsigned>(rows[l]), cl = static_cast<unsigned>(cols[l]);
+    const int x1 = g.x[l] + __builtin_ctz(cl | 16u), x2 = g.x[l] + 31 - __builtin_clz(cl | 1u);
+    const int y1 = g.y[l] + __builtin_ctz(rl | 256u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
+    written[0] = rl != 0 && x1 < written[0] ? x1 : written[0];
+    written[2] = rl != 0 && x2 > written[2] ? x2 : written[2];
+    written[1] = rl != 0 && y1 < written[1] ? y1 : written[1];
+    written[3] = rl != 0 && y2 > written[3] ? y2 : written[3];
+  }
+}
+
+// The samples of four wide triangles (spans) of NX columns (5 to 8) and rows_n rows, lane l one
+// triangle: each row's span as RowSpan computes it, lane by lane (its first sample, weights and
+// last sample), then the span's samples stepped as SampleRow steps them, masked past its end.
+template <int NX>
+void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth_scale,
+                             float* depth, int width, int written[4]) {
+  const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale), zero = Splat(0.0);
+  const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
+            iz2 = Load(g.iz2);
+  const V4d slope[3] = {b0, b1, -b0 - b1};
+  V4d inv[3];
+  for (int k = 0; k < 3; ++k) inv[k] = slope[k] != zero ? one / slope[k] : zero;
+  const V4d x_lo = {static_cast<double>(g.x[0]), static_cast<double>(g.x[1]),
+                    static_cast<double>(g.x[2]), static_cast<double>(g.x[3])};
+  const V4d x_hi = x_lo + Splat(NX - 1);
+  const V4d y0 = {static_cast<double>(g.y[0]), static_cast<double>(g.y[1]),
+                  static_cast<double>(g.y[2]), static_cast<double>(g.y[3])};
+  const V4i x_lo_i = {g.x[0], g.x[1], g.x[2], g.x[3]};
+  const V4i x_hi_i = x_lo_i + (NX - 1);
+  float* row0[4];
+  for (int l = 0; l < 4; ++l)
+    row0[l] = depth + static_cast<size_t>(g.y[l]) * static_cast<size_t>(width);
+  V4i rows = {0, 0, 0, 0};                    // lane by lane, bit r: a sample inside in row r
+  V4i first = x_hi_i + 1, last = x_lo_i - 1;  // lane by lane, the samples inside
+  for (int r = 0; r < rows_n; ++r) {
+    const V4d y = y0 + Splat(r);
+    // RowSpan, lane by lane.
+    const V4d c0w = Load(g.a0) + Load(g.e0) * y, c1w = Load(g.a1) + Load(g.e1) * y;
+    const V4d cs[3] = {c0w, c1w, (one - c0w) - c1w};
+    V4d lo = x_lo, hi = x_hi;
+    for (int k = 0; k < 3; ++k) {
+      const V4d at = (eps - cs[k]) * inv[k];
+      const V4l pos = slope[k] > zero, neg = slope[k] < zero;
+      lo = pos ? (lo < at ? at : lo) : lo;
+      hi = neg ? (at < hi ? at : hi) : hi;
+      hi = (~pos & ~neg & (cs[k] < eps)) ? lo - Splat(3.0) : hi;
+    }
+    const V4l row_ok = ~(hi < lo - Splat(2.0)) & valid;
+    const auto floor4 = [](V4d a) { return (V4d)_mm256_floor_pd((__m256d)a); };
+    const auto ceil4 = [](V4d a) { return (V4d)_mm256_ceil_pd((__m256d)a); };
+    V4d xa = floor4(lo) - one, xb = ceil4(hi) + one;
+    xa = row_ok ? (xa < x_lo ? x_lo : xa) : x_lo;
+    xb = row_ok ? (x_hi < xb ? x_hi : xb) : x_lo - one;
+    V4d w0 = c0w + b0 * xa, w1 = c1w + b1 * xa;
+    const V4i xa_i = __builtin_convertvector(xa, V4i), xb_i = __builtin_convertvector(xb, V4i);
+    const size_t off = static_cast<size_t>(r) * static_cast<size_t>(width);
+    for (int k = 0; k < NX; ++k) {
+      const V4i x = xa_i + k;
+      const V4d w2 = (one - w0) - w1;
+      const V4l in_span = __builtin_convertvector(x <= xb_i, V4l);
+      const V4l inside = ~(w0 < eps) & ~(w1 < eps) & ~(w2 < eps) & in_span;
+      const V4d denom = (w0 * iz0 + w1 * iz1) + w2 * iz2;
+      const __m128 z = (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f);
+      const V4i in = __builtin_convertvector(inside, V4i);
+      // Past the span the lane tests a pixel of its bounds, masked (it stores back what it read).
+      const V4i xc = x < x_hi_i ? x : x_hi_i;
+      LaneTest<0>(row0[0] + off + xc[0], z, (__m128)in);
+      LaneTest<1>(row0[1] + off + xc[1], z, (__m128)in);
+      LaneTest<2>(row0[2] + off + xc[2], z, (__m128)in);
+      LaneTest<3>(row0[3] + off + xc[3], z, (__m128)in);
+      rows |= in & (1 << r);
+      first = in != 0 && x < first ? x : first;
+      last = in != 0 && x > last ? x : last;
+      w0 += b0;
+      w1 += b1;
+    }
+  }
+  for (int l = 0; l < 4; ++l) {
+    const unsigned rl = static_cast<unsigned>(rows[l]);
+    const int y1 = g.y[l] + __builtin_ctz(rl | 256u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
+    written[0] = rl != 0 && first[l] < written[0] ? first[l] : written[0];
+    written[2] = rl != 0 && last[l] > written[2] ? last[l] : written[2];
+    written[1] = rl != 0 && y1 < written[1] ? y1 : written[1];
+    written[3] = rl != 0 && y2 > written[3] ? y2 : written[3];
+  }
+}
+
+const Deferred::DrawGroupFn Deferred::kDrawGroup[8] = {
+    &DrawGroup<1>,     &DrawGroup<2>,     &DrawGroup<3>,     &DrawGroup<4>,
+    &DrawWideGroup<5>, &DrawWideGroup<6>, &DrawWideGroup<7>, &DrawWideGroup<8>};
