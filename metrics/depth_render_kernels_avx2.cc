@@ -242,6 +242,12 @@ inline __attribute__((always_inline)) bool DrawWhole(const Triangle& t, float* d
 
 }  // namespace
 
+// ProjectedVertex as five doubles: u, v, iz, then (cu, fu) and (cv, fv) as 8 bytes each.
+static_assert(sizeof(ProjectedVertex) == 5 * sizeof(double) && offsetof(ProjectedVertex, v) == 8 &&
+              offsetof(ProjectedVertex, iz) == 16 && offsetof(ProjectedVertex, cu) == 24 &&
+              offsetof(ProjectedVertex, fu) == 28 && offsetof(ProjectedVertex, cv) == 32 &&
+              offsetof(ProjectedVertex, fv) == 36);
+
 bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[3], double fx,
                  double fy, double cx, double cy, int width, int height, ProjectedVertex* out) {
   const auto splat = [](double x) { return _mm256_set1_pd(x); };
@@ -252,11 +258,6 @@ bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[
   const __m256d half = splat(0.5), zero = _mm256_setzero_pd(), one = splat(1.0);
   const __m256d lo = splat(-1.0), hi_u = splat(width), hi_v = splat(height);
   const __m256d inf = splat(kInf), sign = splat(-0.0), minus_one = splat(-1.0);
-  const __m128i by_vertex = _mm_setr_epi32(0, 3, 6, 9);
-  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  const auto gather = [&](const double* base) {
-    return _mm256_mask_i32gather_pd(zero, base, by_vertex, all, 8);
-  };
   const auto mul = [](__m256d a, __m256d b) { return _mm256_mul_pd(a, b); };
   const auto add = [](__m256d a, __m256d b) { return _mm256_add_pd(a, b); };
   // A 64-bit lane mask as 32-bit lanes: -1.0's bits where set convert to -1, 0 elsewhere.
@@ -264,8 +265,16 @@ bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[
   bool all_in_front = true;
   size_t i = 0;
   for (; i + 4 <= n; i += 4) {
+    // Four vertices' x y z (12 doubles) to x, y and z lane by vertex.
     const double* p = xyz + 3 * i;
-    const __m256d x = gather(p), y = gather(p + 1), z = gather(p + 2);
+    const auto pair = [&](int a, int b) {
+      return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + a)), _mm_loadu_pd(p + b),
+                                  1);
+    };
+    const __m256d m03 = pair(0, 6), m14 = pair(2, 8), m25 = pair(4, 10);  // x0 y0 x2 y2, ...
+    const __m256d x = _mm256_shuffle_pd(m03, m14, 0b1010);
+    const __m256d y = _mm256_shuffle_pd(m03, m25, 0b0101);
+    const __m256d z = _mm256_shuffle_pd(m14, m25, 0b1010);
     const __m256d cam_x = add(add(add(mul(r0, x), mul(r1, y)), mul(r2, z)), t0);
     const __m256d cam_y = add(add(add(mul(r3, x), mul(r4, y)), mul(r5, z)), t1);
     const __m256d cam_z = add(add(mul(r6, x), add(mul(r7, y), mul(r8, z))), t2);
@@ -286,17 +295,27 @@ bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[
     const __m128i fu = _mm_add_epi32(tu, mask32(_mm256_cmp_pd(tud, uc, _CMP_GT_OQ)));
     const __m128i cv = _mm_sub_epi32(tv, mask32(_mm256_cmp_pd(tvd, vc, _CMP_LT_OQ)));
     const __m128i fv = _mm_add_epi32(tv, mask32(_mm256_cmp_pd(tvd, vc, _CMP_GT_OQ)));
-    // A vertex behind the camera or with a projection that is not finite: all zeros.
-    alignas(32) double us[4], vs[4], izs[4];
-    alignas(16) int cus[4], fus[4], cvs[4], fvs[4];
-    _mm256_store_pd(us, _mm256_and_pd(u, ok));
-    _mm256_store_pd(vs, _mm256_and_pd(v, ok));
-    _mm256_store_pd(izs, _mm256_and_pd(_mm256_div_pd(one, cam_z), ok));
-    _mm_store_si128(reinterpret_cast<__m128i*>(cus), _mm_and_si128(cu, ok32));
-    _mm_store_si128(reinterpret_cast<__m128i*>(fus), _mm_and_si128(fu, ok32));
-    _mm_store_si128(reinterpret_cast<__m128i*>(cvs), _mm_and_si128(cv, ok32));
-    _mm_store_si128(reinterpret_cast<__m128i*>(fvs), _mm_and_si128(fv, ok32));
-    for (int l = 0; l < 4; ++l) out[i + l] = {us[l], vs[l], izs[l], cus[l], fus[l], cvs[l], fvs[l]};
+    // A vertex behind the camera or with a projection that is not finite: all zeros. The four
+    // ProjectedVertex {u, v, iz, cu, fu, cv, fv} written as a 4 x 4 transpose of u, v, iz and
+    // (cu, fu) (32 bytes each), then (cv, fv).
+    const __m256d um = _mm256_and_pd(u, ok), vm = _mm256_and_pd(v, ok);
+    const __m256d izm = _mm256_and_pd(_mm256_div_pd(one, cam_z), ok);
+    const __m128i cum = _mm_and_si128(cu, ok32), fum = _mm_and_si128(fu, ok32);
+    const __m128i cvm = _mm_and_si128(cv, ok32), fvm = _mm_and_si128(fv, ok32);
+    const __m256d cf_u = _mm256_castsi256_pd(
+        _mm256_setr_m128i(_mm_unpacklo_epi32(cum, fum), _mm_unpackhi_epi32(cum, fum)));
+    const __m128i cf_v01 = _mm_unpacklo_epi32(cvm, fvm), cf_v23 = _mm_unpackhi_epi32(cvm, fvm);
+    const __m256d s0 = _mm256_unpacklo_pd(um, vm), s1 = _mm256_unpackhi_pd(um, vm);
+    const __m256d s2 = _mm256_unpacklo_pd(izm, cf_u), s3 = _mm256_unpackhi_pd(izm, cf_u);
+    double* o = reinterpret_cast<double*>(out + i);
+    _mm256_storeu_pd(o, _mm256_permute2f128_pd(s0, s2, 0x20));
+    _mm256_storeu_pd(o + 5, _mm256_permute2f128_pd(s1, s3, 0x20));
+    _mm256_storeu_pd(o + 10, _mm256_permute2f128_pd(s0, s2, 0x31));
+    _mm256_storeu_pd(o + 15, _mm256_permute2f128_pd(s1, s3, 0x31));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(o + 4), cf_v01);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(o + 9), _mm_srli_si128(cf_v01, 8));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(o + 14), cf_v23);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(o + 19), _mm_srli_si128(cf_v23, 8));
   }
   if (i < n) {
     all_in_front =
@@ -307,9 +326,6 @@ bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[
 }
 
 namespace {
-
-static_assert(sizeof(ProjectedVertex) == 5 * sizeof(double) && offsetof(ProjectedVertex, v) == 8 &&
-              offsetof(ProjectedVertex, iz) == 16);
 
 // Faces face .. face + 3 set up at once, lane by lane with DrawFacesFrom's operations (the bounds
 // as doubles: the ceiling of the smallest u is the smallest of the ceilings, and so on; only
