@@ -27,15 +27,42 @@ class Deferred {
   Deferred(const ProjectedVertex* verts, int n_vertices, double depth_scale, float* depth,
            int width)
       : depth_(depth), width_(width), scale_(depth_scale) {
-    double max_uv = 0.0, iz_lo = kInf, iz_hi = 0.0;
-    bool finite = true;
-    for (int i = 0; i < n_vertices; ++i) {
+    // Over the vertices a face can use (1/z > 0): all |u|, |v| <= 1e8 (false for NaN) and 1/z
+    // finite, and the smallest and largest 1/z; four vertices at a time (u, v, 1/z by a 4 x 4
+    // transpose of their first 32 bytes).
+    const __m256d limit = _mm256_set1_pd(1e8), inf = _mm256_set1_pd(kInf),
+                  zero = _mm256_setzero_pd();
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    __m256d bad = zero, lo = inf, hi = zero;
+    int i = 0;
+    for (; i + 4 <= n_vertices; i += 4) {
+      const double* q = reinterpret_cast<const double*>(verts + i);
+      const __m256d r0 = _mm256_loadu_pd(q), r1 = _mm256_loadu_pd(q + 5);
+      const __m256d r2 = _mm256_loadu_pd(q + 10), r3 = _mm256_loadu_pd(q + 15);
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+      const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+      const __m256d u = _mm256_permute2f128_pd(t0, t2, 0x20),
+                    v = _mm256_permute2f128_pd(t1, t3, 0x20);
+      const __m256d iz = _mm256_permute2f128_pd(t0, t2, 0x31);
+      const __m256d used = _mm256_cmp_pd(iz, zero, _CMP_GT_OQ);
+      const __m256d ok =
+          _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, u), limit, _CMP_LE_OQ),
+                                      _mm256_cmp_pd(_mm256_andnot_pd(sign, v), limit, _CMP_LE_OQ)),
+                        _mm256_cmp_pd(iz, inf, _CMP_LT_OQ));
+      bad = _mm256_or_pd(bad, _mm256_andnot_pd(ok, used));
+      lo = _mm256_min_pd(lo, _mm256_blendv_pd(inf, iz, used));
+      hi = _mm256_max_pd(hi, _mm256_blendv_pd(zero, iz, used));
+    }
+    alignas(32) double los[4], his[4];
+    _mm256_store_pd(los, lo);
+    _mm256_store_pd(his, hi);
+    bool finite = _mm256_movemask_pd(bad) == 0;
+    double iz_lo = MinDouble(MinDouble(los[0], los[1]), MinDouble(los[2], los[3]));
+    double iz_hi = MaxDouble(MaxDouble(his[0], his[1]), MaxDouble(his[2], his[3]));
+    for (; i < n_vertices; ++i) {
       const ProjectedVertex& q = verts[i];
       if (!(q.iz > 0)) continue;  // no face draws with it
-      const double au = __builtin_fabs(q.u), av = __builtin_fabs(q.v);
-      finite = finite & (au <= 1e8) & (av <= 1e8) & (q.iz < kInf);
-      max_uv = au > max_uv ? au : max_uv;
-      max_uv = av > max_uv ? av : max_uv;
+      finite = finite & (__builtin_fabs(q.u) <= 1e8) & (__builtin_fabs(q.v) <= 1e8) & (q.iz < kInf);
       iz_lo = q.iz < iz_lo ? q.iz : iz_lo;
       iz_hi = q.iz > iz_hi ? q.iz : iz_hi;
     }
