@@ -79,18 +79,24 @@ class Deferred {
   bool Take(const Triangle& t) {
     const int nx = t.x_hi - t.x_lo, ny = t.y_hi - t.y_lo;  // columns and rows, minus one
     if (!on_ || ny > 7 || nx > 7) return false;
-    const int c = 8 * nx + ny;
-    Group& g = groups_[c];
+    Push(nx, ny, t.a0, t.b0, t.e0, t.a1, t.b1, t.e1, t.iz[0], t.iz[1], t.iz[2], t.x_lo, t.y_lo);
+    return true;
+  }
+
+  // A triangle of nx + 1 columns and ny + 1 rows (both at most 8) with those weights'
+  // coefficients, 1/z and first sample, into the group of its size (Take's, without a Triangle).
+  void Push(int nx, int ny, double a0, double b0, double e0, double a1, double b1, double e1,
+            double iz0, double iz1, double iz2, int x_lo, int y_lo) {
+    Group& g = groups_[8 * nx + ny];
     const int l = g.n;
-    g.a0[l] = t.a0, g.b0[l] = t.b0, g.e0[l] = t.e0;
-    g.a1[l] = t.a1, g.b1[l] = t.b1, g.e1[l] = t.e1;
-    g.iz0[l] = t.iz[0], g.iz1[l] = t.iz[1], g.iz2[l] = t.iz[2];
-    g.x[l] = t.x_lo, g.y[l] = t.y_lo;
+    g.a0[l] = a0, g.b0[l] = b0, g.e0[l] = e0;
+    g.a1[l] = a1, g.b1[l] = b1, g.e1[l] = e1;
+    g.iz0[l] = iz0, g.iz1[l] = iz1, g.iz2[l] = iz2;
+    g.x[l] = x_lo, g.y[l] = y_lo;
     if (++g.n == 4) {
       kDrawGroup[nx](g, V4l{-1, -1, -1, -1}, ny + 1, scale_, depth_, width_, written_);
       g.n = 0;
     }
-    return true;
   }
 
   void Finish(int bounds[4]) { FinishGroups(bounds); }

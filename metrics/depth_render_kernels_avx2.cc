@@ -382,12 +382,18 @@ bool SetUpFour(size_t face, const ProjectedVertex* verts, int n_vertices, const 
   while (mask != 0) {
     const int l = __builtin_ctz(mask);
     mask &= mask - 1;
+    const int nx = xh[l] - xl[l], ny = yh[l] - yl[l];
+    if (nx <= 7 && ny <= 7) {
+      deferred.Push(nx, ny, a0[l], b0[l], e0[l], a1[l], b1[l], e1[l], z0[l], z1[l], z2[l], xl[l],
+                    yl[l]);
+      continue;
+    }
     Triangle t;
     t.x_lo = xl[l], t.x_hi = xh[l], t.y_lo = yl[l], t.y_hi = yh[l];
     t.a0 = a0[l], t.b0 = b0[l], t.e0 = e0[l], t.a1 = a1[l], t.b1 = b1[l], t.e1 = e1[l];
     t.iz[0] = z0[l], t.iz[1] = z1[l], t.iz[2] = z2[l];
     t.spans = t.x_hi - t.x_lo > 3;
-    if (!deferred.Take(t)) DrawTriangle(t, depth, width, depth_scale, bounds);
+    DrawTriangle(t, depth, width, depth_scale, bounds);
   }
   return true;
 }
