@@ -105,6 +105,29 @@ TEST(DepthRenderKernels, VersionsAgreeOnDegenerateAndNonFiniteVertices) {
   ExpectSameImages(s, w, h, 0.0);
 }
 
+TEST(DepthRenderKernels, VersionsAgreeOnStackedTriangles) {
+  // Triangles of one size starting at the same sample, at different depths and in random order
+  // (a mesh's adjacent faces do this): the AVX2 version's groups must not test one pixel in two
+  // lanes of one vector, and a group drawn before it is full must keep its lanes apart.
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int w = 24, h = 16;
+  Soup s;
+  for (int f = 0; f < 400; ++f) {
+    const double x0 = 3 + 4 * static_cast<int>(rng() % 4), y0 = 2 + 3 * static_cast<int>(rng() % 3);
+    const double size = 1.2 + 2.5 * static_cast<int>(rng() % 3);
+    const double z = 0.5 + unit(rng);
+    const bool flip = rng() % 2 == 0;
+    s.verts.push_back(Project(x0 - 0.1, y0 - 0.1, z, w, h));
+    s.verts.push_back(Project(x0 + size, y0 + (flip ? size : 0.2), z + 0.1 * unit(rng), w, h));
+    s.verts.push_back(Project(x0 + (flip ? 0.2 : size), y0 + size, z, w, h));
+    const int last = static_cast<int>(s.verts.size()) - 1;
+    const bool wind = rng() % 2 == 0;  // both orientations, for the back-face skipping
+    s.faces.insert(s.faces.end(), {last - 2, wind ? last - 1 : last, wind ? last : last - 1});
+  }
+  for (const double back_sign : {0.0, 1.0, -1.0}) ExpectSameImages(s, w, h, back_sign);
+}
+
 TEST(DepthRenderKernels, ProjectionsAgreeBitForBit) {
   // Vertices in front, behind and on the camera plane, far outside the image (clamped bounds)
   // and so close to it that the projection overflows; counts that leave a tail of 1 to 3.
