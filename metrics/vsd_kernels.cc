@@ -1,7 +1,6 @@
 #include "metrics/vsd_kernels.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 
 #include "metrics/depth_render_kernels.h"
@@ -53,17 +52,10 @@ void PixelPassAvx2(const PixelPass& p, int64_t* hist, int64_t* union_count) {
 #endif
 
 PixelPassFn SelectedPixelPass(const char** name) {
-  static const bool avx2 = [] {
-    const char* env = std::getenv("POSEBENCH_SIMD");
-    return depth_render_kernels::HasAvx2() && !(env != nullptr && std::strcmp(env, "sse2") == 0);
-  }();
-#if defined(__x86_64__) || defined(_M_X64)
-  constexpr const char* kPortable = "sse2";
-#else
-  constexpr const char* kPortable = "scalar";
-#endif
-  if (name != nullptr) *name = avx2 ? "avx2" : kPortable;
-  return avx2 ? &PixelPassAvx2 : &PixelPassPortable;
+  const char* chosen = nullptr;
+  depth_render_kernels::SelectedDrawFaces(&chosen);  // the renderer's choice (POSEBENCH_SIMD)
+  if (name != nullptr) *name = chosen;
+  return std::strcmp(chosen, "avx2") == 0 ? &PixelPassAvx2 : &PixelPassPortable;
 }
 
 }  // namespace posebench::vsd_kernels
