@@ -8,11 +8,11 @@ set(POSEBENCH_FUZZ_TARGET_NAMES
   mat_any mat_meta mat_posecnn mat_densefusion mat_videopose mat_poserbpf
   points_xyz box_txt frame_list classes_txt bop_csv mesh
   bop_scene_gt bop_scene_camera bop_models_info bop_targets
-  results_json gate_config safetensors)
+  results_json gate_config safetensors depth_render)
 
 posebench_library(posebench_fuzz_targets
   SRCS targets.cc
-  DEPS posebench_loaders posebench_eval posebench_gate posebench_nets)
+  DEPS posebench_loaders posebench_eval posebench_gate posebench_nets posebench_metrics)
 
 posebench_test(fuzz_regressions_test
   SRCS regressions_test.cc

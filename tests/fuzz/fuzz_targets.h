@@ -1,5 +1,6 @@
 // The fuzz targets (docs/reliability.md, "Fuzzing"): one per parser of user files, each feeding
-// the bytes to the parser's stream or bytes overload exactly as a command would read a file.
+// the bytes to the parser's stream or bytes overload exactly as a command would read a file, and
+// depth_render, which compares the depth renderer's two versions on triangles from the bytes.
 //
 // A target returns normally when the parser accepts the input or refuses it with
 // posebench::InputError (the expected outcome for bad data); anything else (another exception,

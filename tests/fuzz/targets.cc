@@ -1,6 +1,8 @@
 // The fuzz targets (tests/fuzz/fuzz_targets.h). Each one reads the bytes the way the command
 // that reads such a file does, through the parser's stream or bytes overload, then touches what
 // a command would use next (so that a parser that accepts garbage cannot hide it).
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -20,6 +22,7 @@
 #include "loaders/models/point_set.h"
 #include "loaders/ycbv/box_file.h"
 #include "loaders/ycbv/ycbv_meta.h"
+#include "metrics/depth_render_kernels.h"
 #include "nets/safetensors.h"
 #include "tests/fuzz/fuzz_targets.h"
 
@@ -177,6 +180,69 @@ void Safetensors(std::string_view bytes) {
   }
 }
 
+// Not a parser: the renderer's two versions (metrics/depth_render_kernels.h) on vertices and
+// faces read from the bytes must project the same vertices, draw the same image and bounds and
+// report the same first bad face, without a crash; the AVX2 version's drawing out of the faces'
+// order rests on bounds of its vertices (depth_render_groups_avx2.inc) that this looks for a
+// counterexample to. Bytes: width, height, back-face sign and depth scale, a vertex count, each
+// vertex from 4 bytes (a mode and u, v, z on a grid a little larger than the image; mode 250 and
+// up: 24 bytes of raw doubles), then the faces, 3 bytes each (255: an index out of range).
+void DepthRender(std::string_view bytes) {
+  namespace k = depth_render_kernels;
+  if (bytes.size() < 4) return;
+  size_t pos = 0;
+  const auto next = [&]() -> uint8_t {
+    return pos < bytes.size() ? static_cast<uint8_t>(bytes[pos++]) : uint8_t{0};
+  };
+  const int width = 1 + next() % 40, height = 1 + next() % 30;
+  const uint8_t mode = next();
+  static constexpr double kScales[] = {1000.0, 1.0, 1e-3, -1.0, 1e30, 1e-300, 0.0, 1e300};
+  const double back_sign = static_cast<double>(mode % 3) - 1.0;
+  const double depth_scale = kScales[(mode / 3) % 8];
+  const size_t n = 1 + next() % 64;
+  std::vector<double> xyz;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t m = next();
+    if (m >= 250 && pos + 24 <= bytes.size()) {
+      double raw[3];
+      std::memcpy(raw, bytes.data() + pos, sizeof(raw));
+      pos += sizeof(raw);
+      xyz.insert(xyz.end(), raw, raw + 3);
+      continue;
+    }
+    const double u = -6 + next() * (width + 12) / 255.0, v = -6 + next() * (height + 12) / 255.0;
+    const double z = m % 16 == 0 ? -0.5 : 0.2 + next() / 32.0;
+    xyz.insert(xyz.end(), {(u + 0.5) * z, (v + 0.5) * z, z});
+  }
+  const double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, t[3] = {0, 0, 0};
+  std::vector<k::ProjectedVertex> verts(n), verts_avx2(n);
+  const bool front =
+      k::ProjectPortable(xyz.data(), n, r, t, 1, 1, 0, 0, width, height, verts.data());
+  if (k::HasAvx2()) {
+    const bool front_avx2 =
+        k::ProjectAvx2(xyz.data(), n, r, t, 1, 1, 0, 0, width, height, verts_avx2.data());
+    POSEBENCH_CHECK(front == front_avx2 &&
+                    std::memcmp(verts.data(), verts_avx2.data(), n * sizeof(verts[0])) == 0);
+  }
+  std::vector<int> faces;
+  while (pos < bytes.size()) {
+    const uint8_t b = next();
+    faces.push_back(b == 255 ? static_cast<int>(n) : static_cast<int>(b % n));
+  }
+  const size_t n_faces = faces.size() / 3;
+  const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+  std::vector<float> image(pixels, 0.0f), image_avx2(pixels, 0.0f);
+  int box[4] = {0, 0, -1, -1}, box_avx2[4] = {0, 0, -1, -1};
+  const long bad = k::DrawFacesPortable(verts.data(), static_cast<int>(n), faces.data(), n_faces,
+                                        back_sign, depth_scale, image.data(), width, height, box);
+  if (!k::HasAvx2()) return;
+  const long bad_avx2 =
+      k::DrawFacesAvx2(verts.data(), static_cast<int>(n), faces.data(), n_faces, back_sign,
+                       depth_scale, image_avx2.data(), width, height, box_avx2);
+  POSEBENCH_CHECK(bad == bad_avx2 && std::memcmp(box, box_avx2, sizeof(box)) == 0 &&
+                  std::memcmp(image.data(), image_avx2.data(), pixels * sizeof(float)) == 0);
+}
+
 constexpr Target kTargets[] = {
     {"mat_any", "MatFile (the MAT v5 reader): every variable", MatAny},
     {"mat_meta", "ReadYcbvMeta, FrameGtFromYcbvMeta, ReadYcbvCamFromWorld", MatMeta},
@@ -197,6 +263,7 @@ constexpr Target kTargets[] = {
     {"results_json", "ReadResultsJson, WriteResultsJson", ResultsJson},
     {"gate_config", "ReadGateConfig", GateConfig},
     {"safetensors", "SafetensorsFile::Parse and typed reads", Safetensors},
+    {"depth_render", "DepthRenderer's two versions agree (not a parser)", DepthRender},
 };
 
 }  // namespace
