@@ -15,8 +15,12 @@
 // finite 1/z within a factor 1e6 of every other, and |depth_scale| is finite and not tiny: then
 // |area| >= 1e-12 keeps every weight finite, an inside sample's weights are in [-1e-9, 1 + 1e-8]
 // (they sum to 1), so its denominator is at least a quarter of the smallest 1/z, and its depth is
-// finite and far from 0 (or +-inf, which orders as a depth). Otherwise every face is drawn in
-// order, as the portable version draws it.
+// finite and far from 0. Otherwise every face is drawn in order, as the portable version draws it.
+// With |depth_scale| <= 1e37 times the smallest 1/z also required, every depth is finite (at most
+// 4e37), so while the faces are drawn an empty pixel is +inf (the pixels the vertices' extent can
+// reach, 0 to +inf before, +inf to 0 after; on only when none of them holds -0 or +inf already),
+// and a lane's depth test is a minimum (+inf where the sample is outside; a NaN pixel keeps its
+// NaN), the same as "take it where the pixel is 0 or farther".
 //
 // Each sample gets the operations of the portable version: its row's weights at the row's first
 // sample ((a + e y) + b x_lo for a narrow triangle, at most four samples wide; from RowSpan's span
@@ -25,7 +29,7 @@
 class Deferred {
  public:
   Deferred(const ProjectedVertex* verts, int n_vertices, double depth_scale, float* depth,
-           int width)
+           int width, int height)
       : depth_(depth), width_(width), scale_(depth_scale) {
     // Over the vertices a face can use (1/z > 0): all |u|, |v| <= 1e8 (false for NaN) and 1/z
     // finite, and the smallest and largest 1/z; four vertices at a time (u, v, 1/z by a 4 x 4
@@ -34,6 +38,7 @@ class Deferred {
                   zero = _mm256_setzero_pd();
     const __m256d sign = _mm256_set1_pd(-0.0);
     __m256d bad = zero, lo = inf, hi = zero;
+    __m256d u_lo = inf, u_hi = _mm256_set1_pd(-kInf), v_lo = inf, v_hi = u_hi;
     int i = 0;
     for (; i + 4 <= n_vertices; i += 4) {
       const double* q = reinterpret_cast<const double*>(verts + i);
@@ -52,10 +57,23 @@ class Deferred {
       bad = _mm256_or_pd(bad, _mm256_andnot_pd(ok, used));
       lo = _mm256_min_pd(lo, _mm256_blendv_pd(inf, iz, used));
       hi = _mm256_max_pd(hi, _mm256_blendv_pd(zero, iz, used));
+      u_lo = _mm256_min_pd(u_lo, _mm256_blendv_pd(inf, u, used));
+      u_hi = _mm256_max_pd(u_hi, _mm256_blendv_pd(-inf, u, used));
+      v_lo = _mm256_min_pd(v_lo, _mm256_blendv_pd(inf, v, used));
+      v_hi = _mm256_max_pd(v_hi, _mm256_blendv_pd(-inf, v, used));
     }
-    alignas(32) double los[4], his[4];
+    alignas(32) double los[4], his[4], ext[4][4];
     _mm256_store_pd(los, lo);
     _mm256_store_pd(his, hi);
+    _mm256_store_pd(ext[0], u_lo);
+    _mm256_store_pd(ext[1], u_hi);
+    _mm256_store_pd(ext[2], v_lo);
+    _mm256_store_pd(ext[3], v_hi);
+    double box[4] = {kInf, -kInf, kInf, -kInf};  // the smallest and largest u, then v, of them
+    for (int l = 0; l < 4; ++l) {
+      box[0] = MinDouble(box[0], ext[0][l]), box[1] = MaxDouble(box[1], ext[1][l]);
+      box[2] = MinDouble(box[2], ext[2][l]), box[3] = MaxDouble(box[3], ext[3][l]);
+    }
     bool finite = _mm256_movemask_pd(bad) == 0;
     double iz_lo = MinDouble(MinDouble(los[0], los[1]), MinDouble(los[2], los[3]));
     double iz_hi = MaxDouble(MaxDouble(his[0], his[1]), MaxDouble(his[2], his[3]));
@@ -65,10 +83,29 @@ class Deferred {
       finite = finite & (__builtin_fabs(q.u) <= 1e8) & (__builtin_fabs(q.v) <= 1e8) & (q.iz < kInf);
       iz_lo = q.iz < iz_lo ? q.iz : iz_lo;
       iz_hi = q.iz > iz_hi ? q.iz : iz_hi;
+      box[0] = MinDouble(box[0], q.u), box[1] = MaxDouble(box[1], q.u);
+      box[2] = MinDouble(box[2], q.v), box[3] = MaxDouble(box[3], q.v);
     }
     const double abs_scale = __builtin_fabs(depth_scale);
-    on_ = finite && iz_hi <= 1e6 * iz_lo && abs_scale < kInf &&
+    on_ = finite && iz_hi <= 1e6 * iz_lo && abs_scale <= 1e37 * iz_lo &&
           (iz_hi == 0.0 || abs_scale >= 1e-30 * iz_hi) && n_vertices < (1 << 28);
+    if (!on_ || !(box[0] <= box[1]) || !(box[2] <= box[3])) return;
+    // The pixels any face can write: the samples within the used vertices' extent, in the image.
+    rect_[0] = MaxInt(0, static_cast<int>(__builtin_ceil(box[0])));
+    rect_[1] = MaxInt(0, static_cast<int>(__builtin_ceil(box[2])));
+    rect_[2] = MinInt(width - 1, static_cast<int>(__builtin_floor(box[1])));
+    rect_[3] = MinInt(height - 1, static_cast<int>(__builtin_floor(box[3])));
+    // An empty pixel is +inf while the faces are drawn (the depth test is then a minimum): the
+    // image there must hold no -0 (empty, but ordered below a depth) and no +inf (it would come
+    // back empty).
+    if (ForRect([](__m256i bits) {
+          return _mm256_or_si256(_mm256_cmpeq_epi32(bits, _mm256_set1_epi32(kMinusZeroBits)),
+                                 _mm256_cmpeq_epi32(bits, _mm256_set1_epi32(kInfBits)));
+        })) {
+      on_ = false;
+      return;
+    }
+    Swap(0, kInfBits);
   }
 
   // Whether the faces can be drawn out of order.
@@ -99,9 +136,51 @@ class Deferred {
     }
   }
 
-  void Finish(int bounds[4]) { FinishGroups(bounds); }
+  // Draws the groups not yet full, widens bounds by the pixels written, and empties the empty
+  // pixels again (+inf back to 0).
+  void Finish(int bounds[4]) {
+    FinishGroups(bounds);
+    if (on_) Swap(kInfBits, 0);
+  }
 
  private:
+  static constexpr int kInfBits = 0x7f800000, kMinusZeroBits = static_cast<int>(0x80000000u);
+
+  // Whether `test` (8 pixels' bits to a mask of 32-bit lanes) holds for a pixel of rect_.
+  template <typename Test>
+  bool ForRect(Test test) const {
+    __m256i any = _mm256_setzero_si256();
+    for (int y = rect_[1]; y <= rect_[3]; ++y) {
+      const float* row = depth_ + static_cast<size_t>(y) * static_cast<size_t>(width_);
+      int x = rect_[0];
+      for (; x + 8 <= rect_[2] + 1; x += 8) {
+        any = _mm256_or_si256(any,
+                              test(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + x))));
+      }
+      for (; x <= rect_[2]; ++x) {
+        any = _mm256_or_si256(any, test(_mm256_set1_epi32(__builtin_bit_cast(int, row[x]))));
+      }
+    }
+    return _mm256_movemask_epi8(any) != 0;
+  }
+
+  // The pixels of rect_ whose bits are `from` set to `to`.
+  void Swap(int from, int to) {
+    const __m256i f = _mm256_set1_epi32(from), t = _mm256_set1_epi32(to);
+    for (int y = rect_[1]; y <= rect_[3]; ++y) {
+      float* row = depth_ + static_cast<size_t>(y) * static_cast<size_t>(width_);
+      int x = rect_[0];
+      for (; x + 8 <= rect_[2] + 1; x += 8) {
+        __m256i* at = reinterpret_cast<__m256i*>(row + x);
+        const __m256i bits = _mm256_loadu_si256(at);
+        _mm256_storeu_si256(at, _mm256_blendv_epi8(bits, t, _mm256_cmpeq_epi32(bits, f)));
+      }
+      for (; x <= rect_[2]; ++x) {
+        if (__builtin_bit_cast(int, row[x]) == from) row[x] = __builtin_bit_cast(float, to);
+      }
+    }
+  }
+
   void FinishGroups(int bounds[4]) {
     for (int c = 0; c < kClasses; ++c) {
       Group& g = groups_[c];
@@ -152,19 +231,17 @@ class Deferred {
   int width_;
   double scale_;
   bool on_ = false;
+  int rect_[4] = {0, 0, -1, -1};  // x1, y1, x2, y2: the pixels empty as +inf while on_
   int written_[4] = {1 << 30, 1 << 30, -1, -1};
   Group groups_[kClasses];  // by size: 8 (columns - 1) + rows - 1
 };
 
-// The depth test of one pixel at `at` with lane L of the samples' depths z where lane L of `in`
-// (without branches: whether a sample is inside is unpredictable).
+// The depth test of one pixel at `at` with lane L of the samples' depths z (+inf where outside):
+// the smaller of the two, the pixel's where it is NaN (an empty pixel is +inf here).
 template <int L>
-inline void LaneTest(float* at, __m128 z, __m128 in) {
-  const __m128 zl = _mm_shuffle_ps(z, z, L), il = _mm_shuffle_ps(in, in, L);
-  const __m128 d = _mm_load_ss(at);
-  const __m128 take =
-      _mm_and_ps(il, _mm_or_ps(_mm_cmpeq_ss(d, _mm_setzero_ps()), _mm_cmplt_ss(zl, d)));
-  _mm_store_ss(at, _mm_blendv_ps(d, zl, take));
+inline void LaneTest(float* at, __m128 z) {
+  const __m128 zl = L == 0 ? z : _mm_shuffle_ps(z, z, L);
+  _mm_store_ss(at, _mm_min_ss(zl, _mm_load_ss(at)));
 }
 
 inline V4d Load(const double* p) { return V4d{p[0], p[1], p[2], p[3]}; }
@@ -175,6 +252,7 @@ template <int NX>
 void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_scale, float* depth,
                          int width, int written[4]) {
   const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale);
+  const __m128 inf = _mm_set1_ps(__builtin_inff());
   const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
             iz2 = Load(g.iz2);
   const V4d x = {static_cast<double>(g.x[0]), static_cast<double>(g.x[1]),
@@ -196,13 +274,14 @@ void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_sca
       const V4d w2 = (one - w0) - w1;
       const V4l inside = ~(w0 < eps) & ~(w1 < eps) & ~(w2 < eps) & valid;
       const V4d denom = (w0 * iz0 + w1 * iz1) + w2 * iz2;
-      const __m128 z = (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f);
       const V4i in = __builtin_convertvector(inside, V4i);
+      const __m128 z = _mm_blendv_ps(
+          inf, (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f), (__m128)in);
       const size_t off = static_cast<size_t>(r) * static_cast<size_t>(width) + k;
-      LaneTest<0>(at[0] + off, z, (__m128)in);
-      LaneTest<1>(at[1] + off, z, (__m128)in);
-      LaneTest<2>(at[2] + off, z, (__m128)in);
-      LaneTest<3>(at[3] + off, z, (__m128)in);
+      LaneTest<0>(at[0] + off, z);
+      LaneTest<1>(at[1] + off, z);
+      LaneTest<2>(at[2] + off, z);
+      LaneTest<3>(at[3] + off, z);
       rows |= in & (1 << r);
       cols |= in & (1 << k);
       w0 += b0;
@@ -227,6 +306,7 @@ template <int NX>
 void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth_scale,
                              float* depth, int width, int written[4]) {
   const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale), zero = Splat(0.0);
+  const __m128 inf = _mm_set1_ps(__builtin_inff());
   const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
             iz2 = Load(g.iz2);
   const V4d slope[3] = {b0, b1, -b0 - b1};
@@ -272,14 +352,16 @@ void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth
       const V4l in_span = __builtin_convertvector(x <= xb_i, V4l);
       const V4l inside = ~(w0 < eps) & ~(w1 < eps) & ~(w2 < eps) & in_span;
       const V4d denom = (w0 * iz0 + w1 * iz1) + w2 * iz2;
-      const __m128 z = (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f);
       const V4i in = __builtin_convertvector(inside, V4i);
-      // Past the span the lane tests a pixel of its bounds, masked (it stores back what it read).
+      const __m128 z = _mm_blendv_ps(
+          inf, (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f), (__m128)in);
+      // Past the span the lane tests a pixel of its bounds with +inf (it stores back what it
+      // read).
       const V4i xc = x < x_hi_i ? x : x_hi_i;
-      LaneTest<0>(row0[0] + off + xc[0], z, (__m128)in);
-      LaneTest<1>(row0[1] + off + xc[1], z, (__m128)in);
-      LaneTest<2>(row0[2] + off + xc[2], z, (__m128)in);
-      LaneTest<3>(row0[3] + off + xc[3], z, (__m128)in);
+      LaneTest<0>(row0[0] + off + xc[0], z);
+      LaneTest<1>(row0[1] + off + xc[1], z);
+      LaneTest<2>(row0[2] + off + xc[2], z);
+      LaneTest<3>(row0[3] + off + xc[3], z);
       rows |= in & (1 << r);
       first = in != 0 && x < first ? x : first;
       last = in != 0 && x > last ? x : last;

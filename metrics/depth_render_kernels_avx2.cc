@@ -403,7 +403,7 @@ bool SetUpFour(size_t face, const ProjectedVertex* verts, int n_vertices, const 
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
                    int bounds[4]) {
-  Deferred deferred(verts, n_vertices, depth_scale, depth, width);
+  Deferred deferred(verts, n_vertices, depth_scale, depth, width, height);
   size_t face = 0;
   if (deferred.on()) {
     for (; face + 4 <= n_faces; face += 4) {

@@ -34,14 +34,14 @@ struct Soup {
   std::vector<int> faces;
 };
 
-// Triangles of a size drawn from a wide range (a fraction of a pixel to most of the image),
-// placed anywhere including across the image's borders, some sharing vertices.
-Soup RandomSoup(uint32_t seed, int width, int height, int n_faces) {
+// Triangles of a size drawn from a wide range (a fraction of a pixel to most of the image, or to
+// max_size pixels), placed anywhere including across the image's borders, some sharing vertices.
+Soup RandomSoup(uint32_t seed, int width, int height, int n_faces, double max_size = 200.0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Soup s;
   for (int f = 0; f < n_faces; ++f) {
-    const double size = std::pow(10.0, -0.5 + 2.8 * unit(rng));  // 0.3 .. 200 pixels
+    const double size = std::pow(10.0, -0.5 + (std::log10(max_size) + 0.5) * unit(rng));
     const double cu = -20 + (width + 40) * unit(rng), cv = -20 + (height + 40) * unit(rng);
     for (int k = 0; k < 3; ++k) {
       if (k > 0 && f > 0 && unit(rng) < 0.2) {  // a vertex shared with an earlier face
@@ -57,8 +57,11 @@ Soup RandomSoup(uint32_t seed, int width, int height, int n_faces) {
   return s;
 }
 
-void ExpectSameImages(const Soup& s, int width, int height, double back_sign) {
-  std::vector<float> a(static_cast<size_t>(width) * height, 0.0f), b = a;
+void ExpectSameImages(const Soup& s, int width, int height, double back_sign,
+                      const std::vector<float>& before = {}) {
+  std::vector<float> a =
+      before.empty() ? std::vector<float>(static_cast<size_t>(width) * height) : before;
+  std::vector<float> b = a;
   int box_a[4] = {0, 0, -1, -1}, box_b[4] = {0, 0, -1, -1};
   const int n = static_cast<int>(s.verts.size());
   const size_t nf = s.faces.size() / 3;
@@ -71,7 +74,7 @@ void ExpectSameImages(const Soup& s, int width, int height, double back_sign) {
   size_t differ = 0, drawn = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     differ += std::memcmp(&a[i], &b[i], sizeof(float)) != 0;
-    drawn += a[i] != 0.0f;
+    drawn += a[i] != 0.0f && (before.empty() || std::memcmp(&a[i], &before[i], 4) != 0);
   }
   EXPECT_EQ(differ, 0u) << width << "x" << height << " back_sign " << back_sign;
   EXPECT_GT(drawn, 0u);
@@ -126,6 +129,31 @@ TEST(DepthRenderKernels, VersionsAgreeOnStackedTriangles) {
     s.faces.insert(s.faces.end(), {last - 2, wind ? last - 1 : last, wind ? last : last - 1});
   }
   for (const double back_sign : {0.0, 1.0, -1.0}) ExpectSameImages(s, w, h, back_sign);
+}
+
+TEST(DepthRenderKernels, VersionsAgreeOnImagesThatHoldDepthsAlready) {
+  // Draw adds to the image: depths there already, and values a cleared image never holds. The
+  // AVX2 version keeps an empty pixel as +inf while it draws out of order, so -0 (empty, yet
+  // below every depth), +inf (it would come back empty), NaN and negative values must come out
+  // as the portable version leaves them.
+  if (!HasAvx2()) GTEST_SKIP() << "this CPU has no AVX2: one version only";
+  const int w = 97, h = 61;
+  // Small triangles (drawn out of order) only, and triangles of every size.
+  const Soup small = RandomSoup(21, w, h, 1500, 8.0), mixed = RandomSoup(22, w, h, 1500);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const float special : {0.0f, -0.0f, inf, -inf, nan, -700.0f}) {
+    std::mt19937 rng(5);
+    std::vector<float> before(static_cast<size_t>(w) * h, 0.0f);
+    for (float& d : before) {
+      const auto r = rng() % 100;
+      d = r < 15 ? 300.0f + static_cast<float>(rng() % 3000) : r < 18 ? special : 0.0f;
+    }
+    for (const double back_sign : {0.0, 1.0}) {
+      ExpectSameImages(small, w, h, back_sign, before);
+      ExpectSameImages(mixed, w, h, back_sign, before);
+    }
+  }
 }
 
 TEST(DepthRenderKernels, ProjectionsAgreeBitForBit) {
