@@ -252,7 +252,6 @@ template <int NX>
 void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_scale, float* depth,
                          int width, int written[4]) {
   const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale);
-  const __m128 inf = _mm_set1_ps(__builtin_inff());
   const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
             iz2 = Load(g.iz2);
   const V4d x = {static_cast<double>(g.x[0]), static_cast<double>(g.x[1]),
@@ -265,31 +264,35 @@ void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_sca
     at[l] = depth + static_cast<size_t>(g.y[l]) * static_cast<size_t>(width) +
             static_cast<size_t>(g.x[l]);
   }
-  V4i rows = {0, 0, 0, 0}, cols = {0, 0, 0, 0};  // lane by lane, bit r / k: a sample inside
+  // Lane by lane, bit r / k: a sample inside in row r / column k.
+  V4l rows = {0, 0, 0, 0}, cols = {0, 0, 0, 0};
+  const V4d inf_d = Splat(kInf);
   for (int r = 0; r < rows_n; ++r) {
     const V4d y = y0 + Splat(r);
     V4d w0 = (Load(g.a0) + Load(g.e0) * y) + start0;
     V4d w1 = (Load(g.a1) + Load(g.e1) * y) + start1;
+    V4l row_any = {0, 0, 0, 0};
     for (int k = 0; k < NX; ++k) {
       const V4d w2 = (one - w0) - w1;
       const V4l inside = ~(w0 < eps) & ~(w1 < eps) & ~(w2 < eps) & valid;
       const V4d denom = (w0 * iz0 + w1 * iz1) + w2 * iz2;
-      const V4i in = __builtin_convertvector(inside, V4i);
-      const __m128 z = _mm_blendv_ps(
-          inf, (__m128) __builtin_convertvector(scale / (inside ? denom : one), V4f), (__m128)in);
+      // +inf where outside (as a double, then rounded: +inf).
+      const V4d zd = inside ? scale / (inside ? denom : one) : inf_d;
+      const __m128 z = (__m128) __builtin_convertvector(zd, V4f);
       const size_t off = static_cast<size_t>(r) * static_cast<size_t>(width) + k;
       LaneTest<0>(at[0] + off, z);
       LaneTest<1>(at[1] + off, z);
       LaneTest<2>(at[2] + off, z);
       LaneTest<3>(at[3] + off, z);
-      rows |= in & (1 << r);
-      cols |= in & (1 << k);
+      row_any |= inside;
+      cols |= inside & (1ll << k);
       w0 += b0;
       w1 += b1;
     }
+    rows |= row_any & (1ll << r);
   }
   for (int l = 0; l < 4; ++l) {
-    const unsigned rl = static_cast<unsigned>(rows[l]), cl = static_cast<unsigned>(cols[l]);
+    const auto rl = static_cast<unsigned>(rows[l]), cl = static_cast<unsigned>(cols[l]);
     const int x1 = g.x[l] + __builtin_ctz(cl | 16u), x2 = g.x[l] + 31 - __builtin_clz(cl | 1u);
     const int y1 = g.y[l] + __builtin_ctz(rl | 256u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
     written[0] = rl != 0 && x1 < written[0] ? x1 : written[0];
