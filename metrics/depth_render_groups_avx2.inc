@@ -31,6 +31,11 @@ class Deferred {
   Deferred(const ProjectedVertex* verts, int n_vertices, double depth_scale, float* depth,
            int width, int height)
       : depth_(depth), width_(width), scale_(depth_scale) {
+    for (int c = 0; c < kClasses; ++c) {
+      filling_[c] = c, waiting_[c] = -1;
+      pool_[c].n = 0;
+    }
+    for (int i = kPool - 1; i >= kClasses; --i) free_[n_free_++] = i;
     // Over the vertices a face can use (1/z > 0): all |u|, |v| <= 1e8 (false for NaN) and 1/z
     // finite, and the smallest and largest 1/z; four vertices at a time (u, v, 1/z by a 4 x 4
     // transpose of their first 32 bytes).
@@ -122,22 +127,27 @@ class Deferred {
 
   // A triangle of nx + 1 columns and ny + 1 rows (both at most 8) with those weights'
   // coefficients, 1/z and first sample, into the group of its size (Take's, without a Triangle).
+  // A full group waits with the others of its size; when the pool has no free group left, all
+  // waiting groups are drawn, size by size (Drain).
   void Push(int nx, int ny, double a0, double b0, double e0, double a1, double b1, double e1,
             double iz0, double iz1, double iz2, int x_lo, int y_lo) {
-    Group& g = groups_[8 * nx + ny];
+    const int c = 8 * nx + ny;
+    Group& g = pool_[filling_[c]];
     const int l = g.n;
     g.a0[l] = a0, g.b0[l] = b0, g.e0[l] = e0;
     g.a1[l] = a1, g.b1[l] = b1, g.e1[l] = e1;
     g.iz0[l] = iz0, g.iz1[l] = iz1, g.iz2[l] = iz2;
     g.x[l] = x_lo, g.y[l] = y_lo;
-    if (++g.n == 4) {
-      kDrawGroup[nx](g, V4l{-1, -1, -1, -1}, ny + 1, scale_, depth_, width_, written_);
-      g.n = 0;
+    g.n = l + 1;
+    if (g.n == 4) {
+      g.next = waiting_[c];
+      waiting_[c] = filling_[c];
+      if (n_free_ == 0) Drain();
+      filling_[c] = free_[--n_free_];
+      pool_[filling_[c]].n = 0;
     }
   }
 
-  // Draws the groups not yet full, widens bounds by the pixels written, and empties the empty
-  // pixels again (+inf back to 0).
   void Finish(int bounds[4]) {
     FinishGroups(bounds);
     if (on_) Swap(kInfBits, 0);
@@ -181,13 +191,32 @@ class Deferred {
     }
   }
 
-  void FinishGroups(int bounds[4]) {
+  // Draws the full groups waiting, size by size (so each size's drawing function and row count
+  // repeat, and the groups' values were stored long before), and frees them.
+  void Drain() {
     for (int c = 0; c < kClasses; ++c) {
-      Group& g = groups_[c];
+      const DrawGroupFn draw = kDrawGroup[c / 8];
+      for (int i = waiting_[c]; i >= 0; i = pool_[i].next) {
+        draw(pool_[i], V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
+        free_[n_free_++] = i;
+      }
+      waiting_[c] = -1;
+    }
+  }
+
+  void FinishGroups(int bounds[4]) {
+    Drain();
+    for (int c = 0; c < kClasses; ++c) {
+      Group& g = pool_[filling_[c]];
       if (g.n == 0) continue;
       // The missing lanes repeat lane 0, masked: they store back what they read.
       const V4l valid = {-1, g.n > 1 ? -1 : 0, g.n > 2 ? -1 : 0, g.n > 3 ? -1 : 0};
-      for (int l = g.n; l < 4; ++l) g.x[l] = g.x[0], g.y[l] = g.y[0];
+      for (int l = g.n; l < 4; ++l) {
+        g.a0[l] = g.a0[0], g.b0[l] = g.b0[0], g.e0[l] = g.e0[0];
+        g.a1[l] = g.a1[0], g.b1[l] = g.b1[0], g.e1[l] = g.e1[0];
+        g.iz0[l] = g.iz0[0], g.iz1[l] = g.iz1[0], g.iz2[l] = g.iz2[0];
+        g.x[l] = g.x[0], g.y[l] = g.y[0];
+      }
       kDrawGroup[c / 8](g, valid, c % 8 + 1, scale_, depth_, width_, written_);
       g.n = 0;
     }
@@ -207,11 +236,12 @@ class Deferred {
  public:
   // Up to four triangles of one size: their weights' coefficients, 1/z and first sample, lane by
   // lane.
+  // (Not initialised: a lane is read only once written; n is set when the group is handed out.)
   struct Group {
-    alignas(32) double a0[4] = {}, b0[4] = {}, e0[4] = {}, a1[4] = {}, b1[4] = {}, e1[4] = {},
-                       iz0[4] = {}, iz1[4] = {}, iz2[4] = {};
-    int x[4] = {}, y[4] = {};
-    int n = 0;
+    alignas(32) double a0[4], b0[4], e0[4], a1[4], b1[4], e1[4], iz0[4], iz1[4], iz2[4];
+    int x[4], y[4];
+    int n;
+    int next;  // the next full group waiting with this one's size, or -1
   };
 
  private:
@@ -233,7 +263,11 @@ class Deferred {
   bool on_ = false;
   int rect_[4] = {0, 0, -1, -1};  // x1, y1, x2, y2: the pixels empty as +inf while on_
   int written_[4] = {1 << 30, 1 << 30, -1, -1};
-  Group groups_[kClasses];  // by size: 8 (columns - 1) + rows - 1
+  // The groups: one filling per size (by size: 8 (columns - 1) + rows - 1), the full ones
+  // waiting per size (linked by Group::next), the free ones.
+  static constexpr int kPool = 2 * kClasses;
+  Group pool_[kPool];
+  int filling_[kClasses], waiting_[kClasses], free_[kPool], n_free_ = 0;
 };
 
 // The depth test of one pixel at `at` with lane L of the samples' depths z (+inf where outside):
@@ -242,6 +276,15 @@ template <int L>
 inline void LaneTest(float* at, __m128 z) {
   const __m128 zl = L == 0 ? z : _mm_shuffle_ps(z, z, L);
   _mm_store_ss(at, _mm_min_ss(zl, _mm_load_ss(at)));
+}
+
+// Widens written = {x1, y1, x2, y2} by the pixels x1 .. x2, y1 .. y2 where `any` (selects, not
+// branches: whether a lane's triangle held a sample is unpredictable).
+inline void WidenBy(int written[4], bool any, int x1, int y1, int x2, int y2) {
+  written[0] = MinInt(written[0], any ? x1 : 1 << 30);
+  written[1] = MinInt(written[1], any ? y1 : 1 << 30);
+  written[2] = MaxInt(written[2], any ? x2 : -1);
+  written[3] = MaxInt(written[3], any ? y2 : -1);
 }
 
 inline V4d Load(const double* p) { return V4d{p[0], p[1], p[2], p[3]}; }
@@ -264,41 +307,51 @@ void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_sca
     at[l] = depth + static_cast<size_t>(g.y[l]) * static_cast<size_t>(width) +
             static_cast<size_t>(g.x[l]);
   }
+  // Intrinsics (a generic vector's `m ? a : b` compares m with 0 again): `out` is all ones where
+  // a sample is outside (a weight below kEps, or a lane without a triangle), the complement of
+  // DrawNarrow's `inside`.
+  const __m256d invalid = _mm256_castsi256_pd(~(__m256i)valid);
+  const __m256d inf = _mm256_set1_pd(kInf);
   // Lane by lane, bit r / k: a sample inside in row r / column k.
-  V4l rows = {0, 0, 0, 0}, cols = {0, 0, 0, 0};
-  const V4d inf_d = Splat(kInf);
+  __m256d rows = _mm256_setzero_pd(), cols = _mm256_setzero_pd();
   for (int r = 0; r < rows_n; ++r) {
     const V4d y = y0 + Splat(r);
     V4d w0 = (Load(g.a0) + Load(g.e0) * y) + start0;
     V4d w1 = (Load(g.a1) + Load(g.e1) * y) + start1;
-    V4l row_any = {0, 0, 0, 0};
+    __m256d row_out = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
     for (int k = 0; k < NX; ++k) {
       const V4d w2 = (one - w0) - w1;
-      const V4l inside = ~(w0 < eps) & ~(w1 < eps) & ~(w2 < eps) & valid;
+      const __m256d out =
+          _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd((__m256d)w0, (__m256d)eps, _CMP_LT_OQ),
+                                    _mm256_cmp_pd((__m256d)w1, (__m256d)eps, _CMP_LT_OQ)),
+                       _mm256_or_pd(_mm256_cmp_pd((__m256d)w2, (__m256d)eps, _CMP_LT_OQ), invalid));
       const V4d denom = (w0 * iz0 + w1 * iz1) + w2 * iz2;
       // +inf where outside (as a double, then rounded: +inf).
-      const V4d zd = inside ? scale / (inside ? denom : one) : inf_d;
-      const __m128 z = (__m128) __builtin_convertvector(zd, V4f);
+      const __m256d q =
+          _mm256_div_pd((__m256d)scale, _mm256_blendv_pd((__m256d)denom, (__m256d)one, out));
+      const __m128 z = _mm256_cvtpd_ps(_mm256_blendv_pd(q, inf, out));
       const size_t off = static_cast<size_t>(r) * static_cast<size_t>(width) + k;
       LaneTest<0>(at[0] + off, z);
       LaneTest<1>(at[1] + off, z);
       LaneTest<2>(at[2] + off, z);
       LaneTest<3>(at[3] + off, z);
-      row_any |= inside;
-      cols |= inside & (1ll << k);
+      row_out = _mm256_and_pd(row_out, out);
+      cols = _mm256_or_pd(cols,
+                          _mm256_andnot_pd(out, _mm256_castsi256_pd(_mm256_set1_epi64x(1ll << k))));
       w0 += b0;
       w1 += b1;
     }
-    rows |= row_any & (1ll << r);
+    rows = _mm256_or_pd(
+        rows, _mm256_andnot_pd(row_out, _mm256_castsi256_pd(_mm256_set1_epi64x(1ll << r))));
   }
+  alignas(32) long long rows_l[4], cols_l[4];
+  _mm256_store_pd(reinterpret_cast<double*>(rows_l), rows);
+  _mm256_store_pd(reinterpret_cast<double*>(cols_l), cols);
   for (int l = 0; l < 4; ++l) {
-    const auto rl = static_cast<unsigned>(rows[l]), cl = static_cast<unsigned>(cols[l]);
+    const auto rl = static_cast<unsigned>(rows_l[l]), cl = static_cast<unsigned>(cols_l[l]);
     const int x1 = g.x[l] + __builtin_ctz(cl | 16u), x2 = g.x[l] + 31 - __builtin_clz(cl | 1u);
     const int y1 = g.y[l] + __builtin_ctz(rl | 256u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
-    written[0] = rl != 0 && x1 < written[0] ? x1 : written[0];
-    written[2] = rl != 0 && x2 > written[2] ? x2 : written[2];
-    written[1] = rl != 0 && y1 < written[1] ? y1 : written[1];
-    written[3] = rl != 0 && y2 > written[3] ? y2 : written[3];
+    WidenBy(written, rl != 0, x1, y1, x2, y2);
   }
 }
 
@@ -375,10 +428,7 @@ void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth
   for (int l = 0; l < 4; ++l) {
     const unsigned rl = static_cast<unsigned>(rows[l]);
     const int y1 = g.y[l] + __builtin_ctz(rl | 256u), y2 = g.y[l] + 31 - __builtin_clz(rl | 1u);
-    written[0] = rl != 0 && first[l] < written[0] ? first[l] : written[0];
-    written[2] = rl != 0 && last[l] > written[2] ? last[l] : written[2];
-    written[1] = rl != 0 && y1 < written[1] ? y1 : written[1];
-    written[3] = rl != 0 && y2 > written[3] ? y2 : written[3];
+    WidenBy(written, rl != 0, first[l], y1, last[l], y2);
   }
 }
 
