@@ -16,6 +16,19 @@ void PixelPassAvx2(const PixelPass& p, int64_t* hist, int64_t* union_count) {
   const __m256i outside = _mm256_set1_epi64x(nth + 1), scratch = _mm256_set1_epi64x(nth + 2);
   const __m256d diameter = _mm256_set1_pd(p.diameter);
   int64_t union_n = 0;
+  // One histogram per lane (summed at the end), so that four pixels of one bucket do not wait on
+  // each other's increments; the callers' histogram itself where the buckets do not fit.
+  constexpr size_t kLocal = 64;
+  const size_t n_buckets = p.n_thresholds + 3;
+  int64_t local[4][kLocal];
+  const bool split = n_buckets <= kLocal;
+  int64_t* h[4] = {hist, hist, hist, hist};
+  if (split) {
+    for (int l = 0; l < 4; ++l) {
+      for (size_t k = 0; k < n_buckets; ++k) local[l][k] = 0;
+      h[l] = local[l];
+    }
+  }
   for (int y = p.y1; y <= p.y2; ++y) {
     const double pre_y_s = (y - p.cy) / p.fy;
     const __m256d pre_y = _mm256_set1_pd(pre_y_s);
@@ -64,10 +77,10 @@ void PixelPassAvx2(const PixelPass& p, int64_t* hist, int64_t* union_count) {
           _mm256_blendv_pd(_mm256_castsi256_pd(bucket), _mm256_castsi256_pd(scratch), empty));
       alignas(32) int64_t b[4];
       _mm256_store_si256(reinterpret_cast<__m256i*>(b), bucket);
-      ++hist[b[0]];
-      ++hist[b[1]];
-      ++hist[b[2]];
-      ++hist[b[3]];
+      ++h[0][b[0]];
+      ++h[1][b[1]];
+      ++h[2][b[2]];
+      ++h[3][b[3]];
     }
     if (x <= p.x2) {  // the row's last one to three pixels
       PixelPass tail = p;
@@ -75,6 +88,10 @@ void PixelPassAvx2(const PixelPass& p, int64_t* hist, int64_t* union_count) {
       tail.y1 = tail.y2 = y;
       PixelPassPortable(tail, hist, &union_n);
     }
+  }
+  if (split) {
+    for (size_t k = 0; k < n_buckets; ++k)
+      hist[k] += (local[0][k] + local[1][k]) + (local[2][k] + local[3][k]);
   }
   *union_count += union_n;
 }

@@ -102,6 +102,9 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--bop-git", default=make_reference.DEFAULT_BOP_TOOLKIT_GIT)
     ap.add_argument("--out", default=None, help="write the summary JSON here")
+    ap.add_argument("--block", type=int, default=32,
+                    help="time each path over this many pairs at a time (see below); 1: each "
+                         "pair's bop_toolkit call, then its posebench call")
     ap.add_argument("--evaluate-runs", type=int, default=5,
                     help="also time BUILD/tools/posebench evaluate --metrics bop19 --threads 1 "
                          "on ROOT and CSV this many times with VSD and without "
@@ -182,62 +185,83 @@ def main():
     max_err_diff_pb_results = 0.0
     errors_changed = 0
     est_gl = []  # the estimates with bop_toolkit's renderer's errors
+    # The pairs eval_calc_errors.py renders, in the results' order; the others get 1 per tau.
+    pairs = []
     for e in bop["estimates"]:
         row = rows[e["csv_row"]]
         scene_gt, scene_camera = scenes[e["scene"]]
-        key = (e["scene"], e["frame"])
-        if key not in depth_cache:
-            depth_cache.clear()
-            p = os.path.join(args.root, "test", "{:06d}".format(e["scene"]), "depth",
-                             "{:06d}.png".format(e["frame"]))
-            depth_cache[key] = inout.load_depth(p) * scene_camera[e["frame"]]["depth_scale"]
-        depth_im = depth_cache[key]
-        K = np.array(scene_camera[e["frame"]]["cam_K"]).reshape(3, 3)
-        R_e, t_e = row["R"], row["t"]
-        diameter = models_info[e["obj_id"]]["diameter"]
         vsd_gl = []
+        est_gl.append(dict(e, vsd=vsd_gl))
         for i, gt_id in enumerate(e["gt_ids"]):
             gt = scene_gt[e["frame"]][gt_id]
-            R_g = np.array(gt["cam_R_m2c"]).reshape(3, 3)
-            t_g = np.array(gt["cam_t_m2c"]).reshape(3, 1)
-            if not misc.overlapping_sphere_projections(0.5 * diameter, t_e.squeeze(),
-                                                       t_g.squeeze()):
-                vsd_gl.append([1.0] * len(taus))
-                continue
-            rec = Recorder(ren)
+            pair = {"R_e": row["R"], "t_e": row["t"], "R_g": np.array(gt["cam_R_m2c"]).reshape(3, 3),
+                    "t_g": np.array(gt["cam_t_m2c"]).reshape(3, 1),
+                    "frame": (e["scene"], e["frame"], scene_camera[e["frame"]]["depth_scale"]),
+                    "K": np.array(scene_camera[e["frame"]]["cam_K"]).reshape(3, 3),
+                    "diameter": models_info[e["obj_id"]]["diameter"], "obj_id": e["obj_id"],
+                    "pb_result": e["vsd"][i], "out": vsd_gl, "slot": len(vsd_gl)}
+            vsd_gl.append([1.0] * len(taus))
+            if misc.overlapping_sphere_projections(0.5 * pair["diameter"], pair["t_e"].squeeze(),
+                                                   pair["t_g"].squeeze()):
+                pairs.append(pair)
+
+    # Each path timed over a block of --block pairs, then the next path over the same block: a
+    # path's calls follow each other as in its own evaluation, and the paths alternate every
+    # block, so both see the same phase of the machine. --block 1: each pair's calls back to back
+    # (bop_toolkit's, then posebench's right after llvmpipe's renders).
+    for b0 in range(0, len(pairs), args.block):
+        block = pairs[b0:b0 + args.block]
+        for q in block:  # the depth images (each read once: the pairs come frame by frame)
+            key = q["frame"]
+            if key not in depth_cache:
+                depth_cache.clear()
+                p = os.path.join(args.root, "test", "{:06d}".format(key[0]), "depth",
+                                 "{:06d}.png".format(key[1]))
+                depth_cache[key] = inout.load_depth(p) * key[2]
+            q["depth"] = depth_cache[key]
+        for q in block:
+            q["rec"] = Recorder(ren)
             start, cpu = time.perf_counter(), time.process_time()
-            err_gl = pose_error.vsd(R_e, t_e, R_g, t_g, depth_im, K, delta, taus, True, diameter,
-                                    rec, e["obj_id"], "step")
+            q["err_gl"] = pose_error.vsd(q["R_e"], q["t_e"], q["R_g"], q["t_g"], q["depth"], q["K"],
+                                         delta, taus, True, q["diameter"], q["rec"], q["obj_id"],
+                                         "step")
             t_gl += time.perf_counter() - start
             cpu_gl += time.process_time() - cpu
+        for q in block:
             start, cpu = time.perf_counter(), time.process_time()
-            err_pb = posebench.vsd_poses(R_e, t_e, R_g, t_g, depth_im, K, delta, taus, True,
-                                         diameter, pren, e["obj_id"], "step")
+            q["err_pb"] = posebench.vsd_poses(q["R_e"], q["t_e"], q["R_g"], q["t_g"], q["depth"],
+                                              q["K"], delta, taus, True, q["diameter"], pren,
+                                              q["obj_id"], "step")
             t_pb += time.perf_counter() - start
             cpu_pb += time.process_time() - cpu
-            V, F = meshes[e["obj_id"]]
+        for q in block:
+            V, F = meshes[q["obj_id"]]
             start, cpu = time.perf_counter(), time.process_time()
-            d_est = posebench.render_depth(V, F, R_e, t_e.ravel(), K, w, h)
-            d_gt = posebench.render_depth(V, F, R_g, t_g.ravel(), K, w, h)
-            err_arrays = posebench.vsd(d_est, d_gt, depth_im, K, delta, taus, diameter)
+            d_est = posebench.render_depth(V, F, q["R_e"], q["t_e"].ravel(), q["K"], w, h)
+            d_gt = posebench.render_depth(V, F, q["R_g"], q["t_g"].ravel(), q["K"], w, h)
+            q["err_arrays"] = posebench.vsd(d_est, d_gt, q["depth"], q["K"], delta, taus,
+                                            q["diameter"])
             t_arrays += time.perf_counter() - start
             cpu_arrays += time.process_time() - cpu
+        for q in block:
+            K = q["K"]
             calls += 1
-            vsd_poses_differs += err_pb != err_arrays
-            d_est = pcmp.render_object(e["obj_id"], R_e, t_e, K[0, 0], K[1, 1], K[0, 2],
-                                       K[1, 2])["depth"]
-            d_gt = pcmp.render_object(e["obj_id"], R_g, t_g, K[0, 0], K[1, 1], K[0, 2],
-                                      K[1, 2])["depth"]
-            n_diff = compare_depth(d_est, rec.depths[0], stats)
-            n_diff += compare_depth(d_gt, rec.depths[1], stats)
+            vsd_poses_differs += q["err_pb"] != q["err_arrays"]
+            d_est = pcmp.render_object(q["obj_id"], q["R_e"], q["t_e"], K[0, 0], K[1, 1],
+                                       K[0, 2], K[1, 2])["depth"]
+            d_gt = pcmp.render_object(q["obj_id"], q["R_g"], q["t_g"], K[0, 0], K[1, 1],
+                                      K[0, 2], K[1, 2])["depth"]
+            n_diff = compare_depth(d_est, q["rec"].depths[0], stats)
+            n_diff += compare_depth(d_gt, q["rec"].depths[1], stats)
             images_with_diff += n_diff > 0
+            err_gl, err_pb = q["err_gl"], q["err_pb"]
             diff = max(abs(a - b) for a, b in zip(err_gl, err_pb))
             max_err_diff = max(max_err_diff, diff)
             errors_changed += diff > 0
             max_err_diff_pb_results = max(max_err_diff_pb_results, max(
-                abs(a - b) for a, b in zip(err_pb, e["vsd"][i])))
-            vsd_gl.append([float(v) for v in err_gl])
-        est_gl.append(dict(e, vsd=vsd_gl))
+                abs(a - b) for a, b in zip(err_pb, q["pb_result"])))
+            q["out"][q["slot"]] = [float(v) for v in err_gl]
+            del q["rec"], q["depth"]  # the depth images
 
     # posebench's own path (VsdCalculator in evaluate: errors over the renders' bounds, the depth
     # PNGs read), per VSD call: the best difference of the evaluations with and without VSD.
@@ -279,6 +303,7 @@ def main():
         "cpu_ms_per_call_posebench_python": 1000 * cpu_pb / max(calls, 1),
         "cpu_ms_per_call_posebench_python_arrays": 1000 * cpu_arrays / max(calls, 1),
         "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", "default (one per CPU)"),
+        "block": args.block,
         "ms_per_call_posebench_evaluate": evaluate_ms,
         "evaluate_wall_s_with_vsd": walls[True],
         "evaluate_wall_s_without_vsd": walls[False],
