@@ -32,10 +32,9 @@ class Deferred {
            int width, int height)
       : depth_(depth), width_(width), scale_(depth_scale) {
     for (int c = 0; c < kClasses; ++c) {
-      filling_[c] = c, waiting_[c] = -1;
-      pool_[c].n = 0;
+      filling_[c] = &pool_[c], waiting_[c] = nullptr, n_[c] = 0;
     }
-    for (int i = kPool - 1; i >= kClasses; --i) free_[n_free_++] = i;
+    for (int i = kPool - 1; i >= kClasses; --i) free_[n_free_++] = &pool_[i];
     // Over the vertices a face can use (1/z > 0): all |u|, |v| <= 1e8 (false for NaN) and 1/z
     // finite, and the smallest and largest 1/z; four vertices at a time (u, v, 1/z by a 4 x 4
     // transpose of their first 32 bytes).
@@ -132,19 +131,19 @@ class Deferred {
   void Push(int nx, int ny, double a0, double b0, double e0, double a1, double b1, double e1,
             double iz0, double iz1, double iz2, int x_lo, int y_lo) {
     const int c = 8 * nx + ny;
-    Group& g = pool_[filling_[c]];
-    const int l = g.n;
+    Group& g = *filling_[c];
+    const int l = n_[c];  // loaded beside the group's address, not from it
     g.a0[l] = a0, g.b0[l] = b0, g.e0[l] = e0;
     g.a1[l] = a1, g.b1[l] = b1, g.e1[l] = e1;
     g.iz0[l] = iz0, g.iz1[l] = iz1, g.iz2[l] = iz2;
     g.x[l] = x_lo, g.y[l] = y_lo;
-    g.n = l + 1;
-    if (g.n == 4) {
+    n_[c] = l + 1;
+    if (l == 3) {
       g.next = waiting_[c];
-      waiting_[c] = filling_[c];
+      waiting_[c] = &g;
       if (n_free_ == 0) Drain();
       filling_[c] = free_[--n_free_];
-      pool_[filling_[c]].n = 0;
+      n_[c] = 0;
     }
   }
 
@@ -196,29 +195,30 @@ class Deferred {
   void Drain() {
     for (int c = 0; c < kClasses; ++c) {
       const DrawGroupFn draw = kDrawGroup[c / 8];
-      for (int i = waiting_[c]; i >= 0; i = pool_[i].next) {
-        draw(pool_[i], V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
-        free_[n_free_++] = i;
+      for (Group* g = waiting_[c]; g != nullptr; g = g->next) {
+        draw(*g, V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
+        free_[n_free_++] = g;
       }
-      waiting_[c] = -1;
+      waiting_[c] = nullptr;
     }
   }
 
   void FinishGroups(int bounds[4]) {
     Drain();
     for (int c = 0; c < kClasses; ++c) {
-      Group& g = pool_[filling_[c]];
-      if (g.n == 0) continue;
+      Group& g = *filling_[c];
+      const int n = n_[c];
+      if (n == 0) continue;
       // The missing lanes repeat lane 0, masked: they store back what they read.
-      const V4l valid = {-1, g.n > 1 ? -1 : 0, g.n > 2 ? -1 : 0, g.n > 3 ? -1 : 0};
-      for (int l = g.n; l < 4; ++l) {
+      const V4l valid = {-1, n > 1 ? -1 : 0, n > 2 ? -1 : 0, n > 3 ? -1 : 0};
+      for (int l = n; l < 4; ++l) {
         g.a0[l] = g.a0[0], g.b0[l] = g.b0[0], g.e0[l] = g.e0[0];
         g.a1[l] = g.a1[0], g.b1[l] = g.b1[0], g.e1[l] = g.e1[0];
         g.iz0[l] = g.iz0[0], g.iz1[l] = g.iz1[0], g.iz2[l] = g.iz2[0];
         g.x[l] = g.x[0], g.y[l] = g.y[0];
       }
       kDrawGroup[c / 8](g, valid, c % 8 + 1, scale_, depth_, width_, written_);
-      g.n = 0;
+      n_[c] = 0;
     }
     if (written_[2] < written_[0]) return;
     if (bounds[2] < bounds[0]) {
@@ -236,12 +236,11 @@ class Deferred {
  public:
   // Up to four triangles of one size: their weights' coefficients, 1/z and first sample, lane by
   // lane.
-  // (Not initialised: a lane is read only once written; n is set when the group is handed out.)
+  // (Not initialised: a lane is read only once written.)
   struct Group {
     alignas(32) double a0[4], b0[4], e0[4], a1[4], b1[4], e1[4], iz0[4], iz1[4], iz2[4];
     int x[4], y[4];
-    int n;
-    int next;  // the next full group waiting with this one's size, or -1
+    Group* next;  // the next full group waiting with this one's size, or null
   };
 
  private:
@@ -267,7 +266,11 @@ class Deferred {
   // waiting per size (linked by Group::next), the free ones.
   static constexpr int kPool = 2 * kClasses;
   Group pool_[kPool];
-  int filling_[kClasses], waiting_[kClasses], free_[kPool], n_free_ = 0;
+  Group* filling_[kClasses];  // and its lanes taken, n_
+  int n_[kClasses];
+  Group* waiting_[kClasses];
+  Group* free_[kPool];
+  int n_free_ = 0;
 };
 
 // The depth test of one pixel at `at` with lane L of the samples' depths z (+inf where outside):
