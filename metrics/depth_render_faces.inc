@@ -47,7 +47,7 @@ inline bool RowSpan(const Triangle& t, int y, int* xa, int* xb, double* w0, doub
       } else if (t.slopes[k] < 0) {
         hi = MinDouble(hi, (kEps - cs[k]) * t.inv_slopes[k]);
       } else if (cs[k] < kEps) {
-        hi = lo - 3;
+        hi = -__builtin_inf();  // no sample of the row (lo - 3 would equal lo past 2^53)
       }
     }
     if (hi < lo - 2) return false;

@@ -394,7 +394,7 @@ void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth
       const V4l pos = slope[k] > zero, neg = slope[k] < zero;
       lo = pos ? (lo < at ? at : lo) : lo;
       hi = neg ? (at < hi ? at : hi) : hi;
-      hi = (~pos & ~neg & (cs[k] < eps)) ? lo - Splat(3.0) : hi;
+      hi = (~pos & ~neg & (cs[k] < eps)) ? Splat(-kInf) : hi;  // RowSpan's "no sample"
     }
     const V4l row_ok = ~(hi < lo - Splat(2.0)) & valid;
     const auto floor4 = [](V4d a) { return (V4d)_mm256_floor_pd((__m256d)a); };

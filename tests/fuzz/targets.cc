@@ -3,6 +3,7 @@
 // a command would use next (so that a parser that accepts garbage cannot hide it).
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -186,7 +187,9 @@ void Safetensors(std::string_view bytes) {
 // order rests on bounds of its vertices (depth_render_groups_avx2.inc) that this looks for a
 // counterexample to. Bytes: width, height, back-face sign and depth scale, a vertex count, each
 // vertex from 4 bytes (a mode and u, v, z on a grid a little larger than the image; mode 250 and
-// up: 24 bytes of raw doubles), then the faces, 3 bytes each (255: an index out of range).
+// up: 24 bytes of raw doubles), then the faces, 3 bytes each (255: an index out of range). The
+// mode byte also picks what the image holds before (mode / 24: cleared, or a quarter of its
+// pixels a depth, -0, +inf, NaN, -inf, a negative value, or a mix).
 void DepthRender(std::string_view bytes) {
   namespace k = depth_render_kernels;
   if (bytes.size() < 4) return;
@@ -231,7 +234,21 @@ void DepthRender(std::string_view bytes) {
   }
   const size_t n_faces = faces.size() / 3;
   const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
-  std::vector<float> image(pixels, 0.0f), image_avx2(pixels, 0.0f);
+  // The image the faces are drawn into (Draw adds to it): cleared, or holding depths and values a
+  // cleared image never holds, which the AVX2 version's +inf for an empty pixel must respect.
+  std::vector<float> image(pixels, 0.0f);
+  const int fill = mode / 24;  // 0 .. 10
+  if (fill >= 3) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float specials[] = {0.0f, 1.5f,  -0.0f, inf, std::numeric_limits<float>::quiet_NaN(),
+                              -inf, -3.0f, 0.0f};
+    for (size_t i = 0; i < pixels; ++i) {
+      const uint32_t h = static_cast<uint32_t>(i * 2654435761u + static_cast<uint32_t>(mode));
+      if ((h >> 28) >= 4) continue;  // a quarter of the pixels
+      image[i] = fill <= 7 ? specials[fill - 2] : specials[(h >> 8) % 8];
+    }
+  }
+  std::vector<float> image_avx2 = image;
   int box[4] = {0, 0, -1, -1}, box_avx2[4] = {0, 0, -1, -1};
   const long bad = k::DrawFacesPortable(verts.data(), static_cast<int>(n), faces.data(), n_faces,
                                         back_sign, depth_scale, image.data(), width, height, box);
