@@ -167,7 +167,7 @@ long DrawFacesFrom(size_t first, const ProjectedVertex* verts, int n_vertices, c
     if (!SetUpBounds(q0, q1, q2, max_x, max_y, &t, &area)) continue;
     if (back_sign * area > 0) continue;  // facing away, on a closed surface
     SetUpWeights(q0, q1, q2, area, &t);
-    if (deferred.Take(t)) continue;
+    if (deferred.Take(t, face)) continue;
     DrawTriangle(t, depth, width, depth_scale, bounds);
   }
   deferred.Finish(bounds);

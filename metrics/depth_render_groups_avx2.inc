@@ -28,9 +28,9 @@
 // division, so a pixel receives the same depths as in order and keeps the same smallest one.
 class Deferred {
  public:
-  Deferred(const ProjectedVertex* verts, int n_vertices, double depth_scale, float* depth,
-           int width, int height)
-      : depth_(depth), width_(width), scale_(depth_scale) {
+  Deferred(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
+           double depth_scale, float* depth, int width, int height)
+      : verts_(verts), faces_(faces), depth_(depth), width_(width), scale_(depth_scale) {
     for (int c = 0; c < kClasses; ++c) {
       filling_[c] = &pool_[c], waiting_[c] = nullptr, n_[c] = 0;
     }
@@ -92,7 +92,8 @@ class Deferred {
     }
     const double abs_scale = __builtin_fabs(depth_scale);
     on_ = finite && iz_hi <= 1e6 * iz_lo && abs_scale <= 1e37 * iz_lo &&
-          (iz_hi == 0.0 || abs_scale >= 1e-30 * iz_hi) && n_vertices < (1 << 28);
+          (iz_hi == 0.0 || abs_scale >= 1e-30 * iz_hi) && n_vertices < (1 << 28) &&
+          n_faces < (size_t{1} << 31);
     if (!on_ || !(box[0] <= box[1]) || !(box[2] <= box[3])) return;
     // The pixels any face can write: the samples within the used vertices' extent, in the image.
     rect_[0] = MaxInt(0, static_cast<int>(__builtin_ceil(box[0])));
@@ -115,28 +116,24 @@ class Deferred {
   // Whether the faces can be drawn out of order.
   bool on() const { return on_; }
 
-  // Takes a triangle at most eight samples wide and eight rows tall, into the group of its size;
-  // a full group is drawn.
-  bool Take(const Triangle& t) {
+  // Takes face `face`, set up as t, when at most eight samples wide and eight rows tall, into the
+  // group of its size.
+  bool Take(const Triangle& t, size_t face) {
     const int nx = t.x_hi - t.x_lo, ny = t.y_hi - t.y_lo;  // columns and rows, minus one
     if (!on_ || ny > 7 || nx > 7) return false;
-    Push(nx, ny, t.a0, t.b0, t.e0, t.a1, t.b1, t.e1, t.iz[0], t.iz[1], t.iz[2], t.x_lo, t.y_lo);
+    Push(nx, ny, static_cast<int>(face));
     return true;
   }
 
-  // A triangle of nx + 1 columns and ny + 1 rows (both at most 8) with those weights'
-  // coefficients, 1/z and first sample, into the group of its size (Take's, without a Triangle).
-  // A full group waits with the others of its size; when the pool has no free group left, all
-  // waiting groups are drawn, size by size (Drain).
-  void Push(int nx, int ny, double a0, double b0, double e0, double a1, double b1, double e1,
-            double iz0, double iz1, double iz2, int x_lo, int y_lo) {
+  // Face `face`, a triangle of nx + 1 columns and ny + 1 rows (both at most 8), into the group of
+  // its size (only its index: its weights are computed when the group is drawn). A full group
+  // waits with the others of its size; when the pool has no free group left, all waiting groups
+  // are drawn, size by size (Drain).
+  void Push(int nx, int ny, int face) {
     const int c = 8 * nx + ny;
     Group& g = *filling_[c];
     const int l = n_[c];  // loaded beside the group's address, not from it
-    g.a0[l] = a0, g.b0[l] = b0, g.e0[l] = e0;
-    g.a1[l] = a1, g.b1[l] = b1, g.e1[l] = e1;
-    g.iz0[l] = iz0, g.iz1[l] = iz1, g.iz2[l] = iz2;
-    g.x[l] = x_lo, g.y[l] = y_lo;
+    g.face[l] = face;
     n_[c] = l + 1;
     if (l == 3) {
       g.next = waiting_[c];
@@ -196,7 +193,7 @@ class Deferred {
     for (int c = 0; c < kClasses; ++c) {
       const DrawGroupFn draw = kDrawGroup[c / 8];
       for (Group* g = waiting_[c]; g != nullptr; g = g->next) {
-        draw(*g, V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
+        draw(SetUp(*g), V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
         free_[n_free_++] = g;
       }
       waiting_[c] = nullptr;
@@ -211,13 +208,8 @@ class Deferred {
       if (n == 0) continue;
       // The missing lanes repeat lane 0, masked: they store back what they read.
       const V4l valid = {-1, n > 1 ? -1 : 0, n > 2 ? -1 : 0, n > 3 ? -1 : 0};
-      for (int l = n; l < 4; ++l) {
-        g.a0[l] = g.a0[0], g.b0[l] = g.b0[0], g.e0[l] = g.e0[0];
-        g.a1[l] = g.a1[0], g.b1[l] = g.b1[0], g.e1[l] = g.e1[0];
-        g.iz0[l] = g.iz0[0], g.iz1[l] = g.iz1[0], g.iz2[l] = g.iz2[0];
-        g.x[l] = g.x[0], g.y[l] = g.y[0];
-      }
-      kDrawGroup[c / 8](g, valid, c % 8 + 1, scale_, depth_, width_, written_);
+      for (int l = n; l < 4; ++l) g.face[l] = g.face[0];
+      kDrawGroup[c / 8](SetUp(g), valid, c % 8 + 1, scale_, depth_, width_, written_);
       n_[c] = 0;
     }
     if (written_[2] < written_[0]) return;
@@ -234,28 +226,40 @@ class Deferred {
   }
 
  public:
-  // Up to four triangles of one size: their weights' coefficients, 1/z and first sample, lane by
-  // lane.
-  // (Not initialised: a lane is read only once written.)
+  // Up to four faces of one size, by index (not initialised: a lane is read only once written).
   struct Group {
-    alignas(32) double a0[4], b0[4], e0[4], a1[4], b1[4], e1[4], iz0[4], iz1[4], iz2[4];
-    int x[4], y[4];
+    int face[4];
     Group* next;  // the next full group waiting with this one's size, or null
   };
 
+  // A group's faces set up as SetUpFour sets them up (the same vertices, the same operations).
+  Lanes4 SetUp(const Group& g) const {
+    const int* const f[4] = {
+        faces_ + 3 * static_cast<size_t>(g.face[0]), faces_ + 3 * static_cast<size_t>(g.face[1]),
+        faces_ + 3 * static_cast<size_t>(g.face[2]), faces_ + 3 * static_cast<size_t>(g.face[3])};
+    const Four q = LoadFour(verts_, f);
+    Lanes4 w;
+    Weights(q, Area(q), &w);
+    w.x = __builtin_convertvector(FirstColumn(q), V4i);
+    w.y = __builtin_convertvector(FirstRow(q), V4i);
+    return w;
+  }
+
  private:
   // Draws a group of NX columns and `rows` rows (valid: its lanes that hold a triangle).
-  using DrawGroupFn = void (*)(const Group& g, V4l valid, int rows, double depth_scale,
+  using DrawGroupFn = void (*)(const Lanes4& g, V4l valid, int rows, double depth_scale,
                                float* depth, int width, int written[4]);
   template <int NX>
-  static void DrawGroup(const Group& g, V4l valid, int rows, double depth_scale, float* depth,
+  static void DrawGroup(const Lanes4& g, V4l valid, int rows, double depth_scale, float* depth,
                         int width, int written[4]);
   template <int NX>
-  static void DrawWideGroup(const Group& g, V4l valid, int rows, double depth_scale, float* depth,
+  static void DrawWideGroup(const Lanes4& g, V4l valid, int rows, double depth_scale, float* depth,
                             int width, int written[4]);
   static constexpr int kClasses = 64;
   static const DrawGroupFn kDrawGroup[8];  // by columns - 1
 
+  const ProjectedVertex* verts_;
+  const int* faces_;
   float* depth_;
   int width_;
   double scale_;
@@ -290,16 +294,13 @@ inline void WidenBy(int written[4], bool any, int x1, int y1, int x2, int y2) {
   written[3] = MaxInt(written[3], any ? y2 : -1);
 }
 
-inline V4d Load(const double* p) { return V4d{p[0], p[1], p[2], p[3]}; }
-
 // The samples of four triangles of NX columns and rows_n rows, lane l one triangle; each sample's
 // depth test done lane after lane (two triangles can share a pixel).
 template <int NX>
-void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_scale, float* depth,
+void Deferred::DrawGroup(const Lanes4& g, V4l valid, int rows_n, double depth_scale, float* depth,
                          int width, int written[4]) {
   const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale);
-  const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
-            iz2 = Load(g.iz2);
+  const V4d b0 = g.b0, b1 = g.b1, iz0 = g.iz0, iz1 = g.iz1, iz2 = g.iz2;
   const V4d x = {static_cast<double>(g.x[0]), static_cast<double>(g.x[1]),
                  static_cast<double>(g.x[2]), static_cast<double>(g.x[3])};
   const V4d y0 = {static_cast<double>(g.y[0]), static_cast<double>(g.y[1]),
@@ -319,8 +320,8 @@ void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_sca
   __m256d rows = _mm256_setzero_pd(), cols = _mm256_setzero_pd();
   for (int r = 0; r < rows_n; ++r) {
     const V4d y = y0 + Splat(r);
-    V4d w0 = (Load(g.a0) + Load(g.e0) * y) + start0;
-    V4d w1 = (Load(g.a1) + Load(g.e1) * y) + start1;
+    V4d w0 = (g.a0 + g.e0 * y) + start0;
+    V4d w1 = (g.a1 + g.e1 * y) + start1;
     __m256d row_out = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
     for (int k = 0; k < NX; ++k) {
       const V4d w2 = (one - w0) - w1;
@@ -362,12 +363,11 @@ void Deferred::DrawGroup(const Group& g, V4l valid, int rows_n, double depth_sca
 // triangle: each row's span as RowSpan computes it, lane by lane (its first sample, weights and
 // last sample), then the span's samples stepped as SampleRow steps them, masked past its end.
 template <int NX>
-void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth_scale,
+void Deferred::DrawWideGroup(const Lanes4& g, V4l valid, int rows_n, double depth_scale,
                              float* depth, int width, int written[4]) {
   const V4d eps = Splat(kEps), one = Splat(1.0), scale = Splat(depth_scale), zero = Splat(0.0);
   const __m128 inf = _mm_set1_ps(__builtin_inff());
-  const V4d b0 = Load(g.b0), b1 = Load(g.b1), iz0 = Load(g.iz0), iz1 = Load(g.iz1),
-            iz2 = Load(g.iz2);
+  const V4d b0 = g.b0, b1 = g.b1, iz0 = g.iz0, iz1 = g.iz1, iz2 = g.iz2;
   const V4d slope[3] = {b0, b1, -b0 - b1};
   V4d inv[3];
   for (int k = 0; k < 3; ++k) inv[k] = slope[k] != zero ? one / slope[k] : zero;
@@ -386,7 +386,7 @@ void Deferred::DrawWideGroup(const Group& g, V4l valid, int rows_n, double depth
   for (int r = 0; r < rows_n; ++r) {
     const V4d y = y0 + Splat(r);
     // RowSpan, lane by lane.
-    const V4d c0w = Load(g.a0) + Load(g.e0) * y, c1w = Load(g.a1) + Load(g.e1) * y;
+    const V4d c0w = g.a0 + g.e0 * y, c1w = g.a1 + g.e1 * y;
     const V4d cs[3] = {c0w, c1w, (one - c0w) - c1w};
     V4d lo = x_lo, hi = x_hi;
     for (int k = 0; k < 3; ++k) {

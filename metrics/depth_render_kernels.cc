@@ -62,7 +62,7 @@ bool DrawWhole(const Triangle& /*t*/, float* /*depth*/, int /*width*/, double /*
 struct InOrder {
   InOrder(const ProjectedVertex* /*verts*/, int /*n_vertices*/, double /*depth_scale*/,
           float* /*depth*/, int /*width*/) {}
-  bool Take(const Triangle& /*t*/) { return false; }
+  bool Take(const Triangle& /*t*/, size_t /*face*/) { return false; }
   void Finish(int* /*bounds*/) {}
 };
 

@@ -238,6 +238,58 @@ inline __attribute__((always_inline)) bool DrawWhole(const Triangle& t, float* d
                  : DrawNarrow(t, depth, width, depth_scale, written);
 }
 
+// Four faces' vertices, lane by face: u, v and 1/z of vertex k of face l (f[l]: its three
+// indices), each vertex's first 32 bytes in one load and a 4 x 4 transpose.
+struct Four {
+  V4d u[3], v[3], z[3];
+};
+inline Four LoadFour(const ProjectedVertex* verts, const int* const f[4]) {
+  Four q;
+  for (int k = 0; k < 3; ++k) {
+    const auto row = [&](int l) {
+      return _mm256_loadu_pd(reinterpret_cast<const double*>(verts + f[l][k]));
+    };
+    const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    q.u[k] = (V4d)_mm256_permute2f128_pd(t0, t2, 0x20);
+    q.v[k] = (V4d)_mm256_permute2f128_pd(t1, t3, 0x20);
+    q.z[k] = (V4d)_mm256_permute2f128_pd(t0, t2, 0x31);
+  }
+  return q;
+}
+
+inline V4d VMin(V4d a, V4d b) { return (V4d)_mm256_min_pd((__m256d)a, (__m256d)b); }
+inline V4d VMax(V4d a, V4d b) { return (V4d)_mm256_max_pd((__m256d)a, (__m256d)b); }
+
+// SetUpBounds' signed area, lane by face.
+inline V4d Area(const Four& q) {
+  return (q.u[1] - q.u[0]) * (q.v[2] - q.v[0]) - (q.v[1] - q.v[0]) * (q.u[2] - q.u[0]);
+}
+// The first column and row of the faces' bounds in the image (SetUpBounds' x_lo, y_lo, as
+// doubles: the ceiling of the smallest u is the smallest of the ceilings).
+inline V4d FirstColumn(const Four& q) {
+  return VMax(Splat(0.0), (V4d)_mm256_ceil_pd((__m256d)VMin(VMin(q.u[0], q.u[1]), q.u[2])));
+}
+inline V4d FirstRow(const Four& q) {
+  return VMax(Splat(0.0), (V4d)_mm256_ceil_pd((__m256d)VMin(VMin(q.v[0], q.v[1]), q.v[2])));
+}
+
+// Four set-up triangles, lane by triangle: SetUpWeights' coefficients and 1/z, the first sample.
+struct Lanes4 {
+  V4d a0, b0, e0, a1, b1, e1, iz0, iz1, iz2;
+  V4i x, y;
+};
+inline void Weights(const Four& q, V4d area, Lanes4* w) {
+  const V4d inv_area = Splat(1.0) / area;
+  const V4d u0 = q.u[0], u1 = q.u[1], u2 = q.u[2], v0 = q.v[0], v1 = q.v[1], v2 = q.v[2];
+  w->a0 = (u1 * v2 - u2 * v1) * inv_area, w->b0 = (v1 - v2) * inv_area;
+  w->e0 = (u2 - u1) * inv_area;
+  w->a1 = (u2 * v0 - u0 * v2) * inv_area, w->b1 = (v2 - v0) * inv_area;
+  w->e1 = (u0 - u2) * inv_area;
+  w->iz0 = q.z[0], w->iz1 = q.z[1], w->iz2 = q.z[2];
+}
+
 #include "metrics/depth_render_groups_avx2.inc"
 
 }  // namespace
@@ -345,53 +397,42 @@ bool SetUpFour(size_t face, const ProjectedVertex* verts, int n_vertices, const 
   if (_mm_movemask_epi8(in_range) != 0xffff) return false;
   // Vertex k of the four faces: each vertex's u, v, 1/z (and 8 bytes of its bounds) in one load,
   // then a 4 x 4 transpose to u, v, 1/z lane by face.
-  V4d u[3], v[3], z[3];
-  for (int k = 0; k < 3; ++k) {
-    const auto row = [&](int l) {
-      return _mm256_loadu_pd(reinterpret_cast<const double*>(verts + f[3 * l + k]));
-    };
-    const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    u[k] = (V4d)_mm256_permute2f128_pd(t0, t2, 0x20);
-    v[k] = (V4d)_mm256_permute2f128_pd(t1, t3, 0x20);
-    z[k] = (V4d)_mm256_permute2f128_pd(t0, t2, 0x31);
-  }
-  const V4d u0 = u[0], u1 = u[1], u2 = u[2], v0 = v[0], v1 = v[1], v2 = v[2];
-  const V4d z0 = z[0], z1 = z[1], z2 = z[2];
-  const auto vmin = [](V4d a, V4d b) { return (V4d)_mm256_min_pd((__m256d)a, (__m256d)b); };
-  const auto vmax = [](V4d a, V4d b) { return (V4d)_mm256_max_pd((__m256d)a, (__m256d)b); };
+  const int* const fl[4] = {f, f + 3, f + 6, f + 9};
+  const Four q = LoadFour(verts, fl);
   const V4d zero = Splat(0.0);
-  const V4d x_lo = vmax(zero, (V4d)_mm256_ceil_pd((__m256d)vmin(vmin(u0, u1), u2)));
-  const V4d x_hi = vmin(Splat(width - 1), (V4d)_mm256_floor_pd((__m256d)vmax(vmax(u0, u1), u2)));
-  const V4d y_lo = vmax(zero, (V4d)_mm256_ceil_pd((__m256d)vmin(vmin(v0, v1), v2)));
-  const V4d y_hi = vmin(Splat(height - 1), (V4d)_mm256_floor_pd((__m256d)vmax(vmax(v0, v1), v2)));
-  const V4d area = (u1 - u0) * (v2 - v0) - (v1 - v0) * (u2 - u0);
+  const V4d x_lo = FirstColumn(q), y_lo = FirstRow(q);
+  const V4d x_hi =
+      VMin(Splat(width - 1), (V4d)_mm256_floor_pd((__m256d)VMax(VMax(q.u[0], q.u[1]), q.u[2])));
+  const V4d y_hi =
+      VMin(Splat(height - 1), (V4d)_mm256_floor_pd((__m256d)VMax(VMax(q.v[0], q.v[1]), q.v[2])));
+  const V4d area = Area(q);
   const V4d abs_area = (V4d)_mm256_andnot_pd(_mm256_set1_pd(-0.0), (__m256d)area);
-  const V4l drawn = (z0 > zero) & (z1 > zero) & (z2 > zero) & (x_lo <= x_hi) & (y_lo <= y_hi) &
-                    (abs_area >= Splat(1e-12)) & ~(Splat(back_sign) * area > zero);
-  unsigned mask = static_cast<unsigned>(_mm256_movemask_pd((__m256d)drawn));
+  const V4l drawn = (q.z[0] > zero) & (q.z[1] > zero) & (q.z[2] > zero) & (x_lo <= x_hi) &
+                    (y_lo <= y_hi) & (abs_area >= Splat(1e-12)) & ~(Splat(back_sign) * area > zero);
+  const unsigned mask = static_cast<unsigned>(_mm256_movemask_pd((__m256d)drawn));
   if (mask == 0) return true;
-  const V4d inv_area = Splat(1.0) / area;
-  const V4d a0 = (u1 * v2 - u2 * v1) * inv_area, b0 = (v1 - v2) * inv_area,
-            e0 = (u2 - u1) * inv_area;
-  const V4d a1 = (u2 * v0 - u0 * v2) * inv_area, b1 = (v2 - v0) * inv_area,
-            e1 = (u0 - u2) * inv_area;
   const V4i xl = __builtin_convertvector(x_lo, V4i), xh = __builtin_convertvector(x_hi, V4i),
             yl = __builtin_convertvector(y_lo, V4i), yh = __builtin_convertvector(y_hi, V4i);
-  while (mask != 0) {
-    const int l = __builtin_ctz(mask);
-    mask &= mask - 1;
-    const int nx = xh[l] - xl[l], ny = yh[l] - yl[l];
-    if (nx <= 7 && ny <= 7) {
-      deferred.Push(nx, ny, a0[l], b0[l], e0[l], a1[l], b1[l], e1[l], z0[l], z1[l], z2[l], xl[l],
-                    yl[l]);
-      continue;
-    }
+  const V4i nx = xh - xl, ny = yh - yl;
+  const unsigned small =
+      mask & static_cast<unsigned>(_mm_movemask_ps((__m128)((nx <= 7) & (ny <= 7))));
+  // The small ones go to the groups by face (their weights are computed again when drawn, from
+  // the same vertices by the same operations); the others are drawn now.
+  for (unsigned m = small; m != 0; m &= m - 1) {
+    const int l = __builtin_ctz(m);
+    deferred.Push(nx[l], ny[l], static_cast<int>(face) + l);
+  }
+  unsigned large = mask & ~small;
+  if (large == 0) return true;
+  Lanes4 w;
+  Weights(q, area, &w);
+  while (large != 0) {
+    const int l = __builtin_ctz(large);
+    large &= large - 1;
     Triangle t;
     t.x_lo = xl[l], t.x_hi = xh[l], t.y_lo = yl[l], t.y_hi = yh[l];
-    t.a0 = a0[l], t.b0 = b0[l], t.e0 = e0[l], t.a1 = a1[l], t.b1 = b1[l], t.e1 = e1[l];
-    t.iz[0] = z0[l], t.iz[1] = z1[l], t.iz[2] = z2[l];
+    t.a0 = w.a0[l], t.b0 = w.b0[l], t.e0 = w.e0[l], t.a1 = w.a1[l], t.b1 = w.b1[l], t.e1 = w.e1[l];
+    t.iz[0] = w.iz0[l], t.iz[1] = w.iz1[l], t.iz[2] = w.iz2[l];
     t.spans = t.x_hi - t.x_lo > 3;
     DrawTriangle(t, depth, width, depth_scale, bounds);
   }
@@ -403,7 +444,7 @@ bool SetUpFour(size_t face, const ProjectedVertex* verts, int n_vertices, const 
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
                    int bounds[4]) {
-  Deferred deferred(verts, n_vertices, depth_scale, depth, width, height);
+  Deferred deferred(verts, n_vertices, faces, n_faces, depth_scale, depth, width, height);
   size_t face = 0;
   if (deferred.on()) {
     for (; face + 4 <= n_faces; face += 4) {
