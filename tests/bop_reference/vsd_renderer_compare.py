@@ -12,6 +12,11 @@ pair that eval_calc_errors.py renders (the bounding-sphere projections overlap),
   them; DepthRenderer and VsdErrors, the code `evaluate --metrics bop19` runs, both renders in
   C++ and a ground-truth render of the call before reused), timed whole; also, timed apart, the
   earlier array path (posebench.render_depth at both poses, every face drawn, and posebench.vsd);
+- the timing: each path over a block of --block pairs (32), then the next path over the same
+  block, so that a path's calls follow each other as in its own evaluation (each slows the one
+  timed right after it when they alternate call by call) while the paths still alternate every
+  block, in the same phase of the machine; --block 1: each pair's bop_toolkit call, then its
+  posebench call (the timing before 2026-12-24 15:30 UTC);
 - the depth images compared pixel by pixel (posebench's from Renderer.render_object of a second
   Renderer, outside the timing) (silhouettes: pixels covered by one renderer only;
   depth where both cover a pixel), the VSD errors of both, and AR_VSD scored by bop_toolkit's
@@ -30,7 +35,8 @@ renderer is then llvmpipe, Mesa's OpenGL on the CPU (printed). Usage:
       --bop-image-width 640 --bop-vsd-delta 15 --allow-missing --bootstrap 0 --threads 1 \
       --out /tmp/s/r.json
   /usr/bin/python3 tests/bop_reference/vsd_renderer_compare.py /tmp/s/bop \
-      /tmp/s/results_bop19/simbop_ycbv-test.csv /tmp/s/r.json [--build build] [--out OUT.json]
+      /tmp/s/results_bop19/simbop_ycbv-test.csv /tmp/s/r.json [--build build] [--out OUT.json] \
+      [--block N] [--evaluate-runs N]
 """
 
 import argparse
