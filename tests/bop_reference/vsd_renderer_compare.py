@@ -13,9 +13,9 @@ pair that eval_calc_errors.py renders (the bounding-sphere projections overlap),
   C++ and a ground-truth render of the call before reused), timed whole; also, timed apart, the
   earlier array path (posebench.render_depth at both poses, every face drawn, and posebench.vsd);
 - the timing: each path over a block of --block pairs (32), then the next path over the same
-  block, so that a path's calls follow each other as in its own evaluation (each slows the one
-  timed right after it when they alternate call by call) while the paths still alternate every
-  block, in the same phase of the machine; --block 1: each pair's bop_toolkit call, then its
+  block, so that a path's calls follow each other as in its own evaluation (posebench's calls
+  are slower right after llvmpipe's renders) while the paths still alternate every block, in the
+  same phase of the machine; --block 1: each pair's bop_toolkit call, then its
   posebench call (the timing before 2026-12-24 15:30 UTC);
 - the depth images compared pixel by pixel (posebench's from Renderer.render_object of a second
   Renderer, outside the timing) (silhouettes: pixels covered by one renderer only;
