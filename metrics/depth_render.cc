@@ -153,9 +153,11 @@ const PixelRect& DepthRenderer::Draw(const std::vector<Eigen::Vector3d>& vertice
       depth_render_kernels::SelectedDrawFaces();
   static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(int));
   int box[4] = {bounds_.x1, bounds_.y1, bounds_.x2, bounds_.y2};
-  const long bad_face =
-      draw_faces(verts_.data(), n_vertices, faces.empty() ? nullptr : faces.front().data(),
-                 faces.size(), back_sign, depth_scale, depth_.data(), width_, height_, box);
+  // Every pixel written is within bounds_ (Clear zeroes them): with empty bounds the image holds
+  // +0 only.
+  const long bad_face = draw_faces(
+      verts_.data(), n_vertices, faces.empty() ? nullptr : faces.front().data(), faces.size(),
+      back_sign, depth_scale, depth_.data(), width_, height_, box, bounds_.empty());
   bounds_ = PixelRect{box[0], box[1], box[2], box[3]};
   POSEBENCH_CHECK(bad_face < 0);  // a face index out of range
   return bounds_;

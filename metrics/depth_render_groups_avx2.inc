@@ -29,12 +29,9 @@
 class Deferred {
  public:
   Deferred(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
-           double depth_scale, float* depth, int width, int height)
+           double depth_scale, float* depth, int width, int height, bool all_zero)
       : verts_(verts), faces_(faces), depth_(depth), width_(width), scale_(depth_scale) {
-    for (int c = 0; c < kClasses; ++c) {
-      filling_[c] = &pool_[c], waiting_[c] = nullptr, n_[c] = 0;
-    }
-    for (int i = kPool - 1; i >= kClasses; --i) free_[n_free_++] = &pool_[i];
+    for (int c = 0; c <= kClasses; ++c) n_[c] = 0;
     // Over the vertices a face can use (1/z > 0): all |u|, |v| <= 1e8 (false for NaN) and 1/z
     // finite, and the smallest and largest 1/z; four vertices at a time (u, v, 1/z by a 4 x 4
     // transpose of their first 32 bytes).
@@ -102,7 +99,11 @@ class Deferred {
     rect_[3] = MinInt(height - 1, static_cast<int>(__builtin_floor(box[3])));
     // An empty pixel is +inf while the faces are drawn (the depth test is then a minimum): the
     // image there must hold no -0 (empty, but ordered below a depth) and no +inf (it would come
-    // back empty).
+    // back empty). A cleared image holds +0 only: filled, not read.
+    if (all_zero) {
+      Fill(kInfBits);
+      return;
+    }
     if (ForRect([](__m256i bits) {
           return _mm256_or_si256(_mm256_cmpeq_epi32(bits, _mm256_set1_epi32(kMinusZeroBits)),
                                  _mm256_cmpeq_epi32(bits, _mm256_set1_epi32(kInfBits)));
@@ -117,30 +118,39 @@ class Deferred {
   bool on() const { return on_; }
 
   // Takes face `face`, set up as t, when at most eight samples wide and eight rows tall, into the
-  // group of its size.
+  // buffer of its size.
   bool Take(const Triangle& t, size_t face) {
     const int nx = t.x_hi - t.x_lo, ny = t.y_hi - t.y_lo;  // columns and rows, minus one
     if (!on_ || ny > 7 || nx > 7) return false;
-    Push(nx, ny, static_cast<int>(face));
+    const int c = 8 * nx + ny;
+    const int n = n_[c];
+    faces_of_[c][n] = static_cast<int>(face);
+    n_[c] = n + 1;
+    if (n + 1 > kCapacity - 4) DrawSize(c);
     return true;
   }
 
-  // Face `face`, a triangle of nx + 1 columns and ny + 1 rows (both at most 8), into the group of
-  // its size (only its index: its weights are computed when the group is drawn). A full group
-  // waits with the others of its size; when the pool has no free group left, all waiting groups
-  // are drawn, size by size (Drain).
-  void Push(int nx, int ny, int face) {
-    const int c = 8 * nx + ny;
-    Group& g = *filling_[c];
-    const int l = n_[c];  // loaded beside the group's address, not from it
-    g.face[l] = face;
-    n_[c] = l + 1;
-    if (l == 3) {
-      g.next = waiting_[c];
-      waiting_[c] = &g;
-      if (n_free_ == 0) Drain();
-      filling_[c] = free_[--n_free_];
-      n_[c] = 0;
+  // Faces face .. face + 3 into the buffers of their sizes, size[l] for face + l: 8 (columns - 1)
+  // + rows - 1 for a triangle at most eight samples wide and eight rows tall, kClasses for one not
+  // taken (a scratch buffer, emptied again). Only its index is kept: its weights are computed when
+  // its size is drawn. No branch per face (whether a lane's face is taken, and of which size, is
+  // unpredictable): a size is drawn when its buffer has no room left for four more (DrawSize),
+  // so each size's drawing function and row count repeat call after call, and the faces' indices
+  // were stored long before they are read.
+  void TakeFour(const int size[4], int face) {
+    bool full = false;
+    for (int l = 0; l < 4; ++l) {
+      const int c = size[l];
+      const int n = n_[c];
+      faces_of_[c][n] = face + l;
+      n_[c] = n + 1;
+      full |= n + 1 > kCapacity - 4;
+    }
+    n_[kClasses] = 0;
+    if (full) {
+      for (int l = 0; l < 4; ++l) {
+        if (n_[size[l]] > kCapacity - 4) DrawSize(size[l]);
+      }
     }
   }
 
@@ -170,6 +180,19 @@ class Deferred {
     return _mm256_movemask_epi8(any) != 0;
   }
 
+  // Every pixel of rect_ set to the bits `to`.
+  void Fill(int to) {
+    const __m256i t = _mm256_set1_epi32(to);
+    for (int y = rect_[1]; y <= rect_[3]; ++y) {
+      float* row = depth_ + static_cast<size_t>(y) * static_cast<size_t>(width_);
+      int x = rect_[0];
+      for (; x + 8 <= rect_[2] + 1; x += 8) {
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row + x), t);
+      }
+      for (; x <= rect_[2]; ++x) row[x] = __builtin_bit_cast(float, to);
+    }
+  }
+
   // The pixels of rect_ whose bits are `from` set to `to`.
   void Swap(int from, int to) {
     const __m256i f = _mm256_set1_epi32(from), t = _mm256_set1_epi32(to);
@@ -187,29 +210,30 @@ class Deferred {
     }
   }
 
-  // Draws the full groups waiting, size by size (so each size's drawing function and row count
-  // repeat, and the groups' values were stored long before), and frees them.
-  void Drain() {
-    for (int c = 0; c < kClasses; ++c) {
-      const DrawGroupFn draw = kDrawGroup[c / 8];
-      for (Group* g = waiting_[c]; g != nullptr; g = g->next) {
-        draw(SetUp(*g), V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
-        free_[n_free_++] = g;
-      }
-      waiting_[c] = nullptr;
+  // Draws the faces of size c in groups of four; the one to three left over (the buffer's end
+  // without a group) go back to its start.
+  void DrawSize(int c) {
+    const DrawGroupFn draw = kDrawGroup[c / 8];
+    const int n = n_[c], groups = n / 4;
+    int* f = faces_of_[c];
+    for (int g = 0; g < groups; ++g) {
+      draw(SetUp(f + 4 * g), V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
     }
+    for (int l = 0; l < n - 4 * groups; ++l) f[l] = f[4 * groups + l];
+    n_[c] = n - 4 * groups;
   }
 
   void FinishGroups(int bounds[4]) {
-    Drain();
     for (int c = 0; c < kClasses; ++c) {
-      Group& g = *filling_[c];
+      if (n_[c] == 0) continue;
+      DrawSize(c);
       const int n = n_[c];
       if (n == 0) continue;
       // The missing lanes repeat lane 0, masked: they store back what they read.
+      int* f = faces_of_[c];
       const V4l valid = {-1, n > 1 ? -1 : 0, n > 2 ? -1 : 0, n > 3 ? -1 : 0};
-      for (int l = n; l < 4; ++l) g.face[l] = g.face[0];
-      kDrawGroup[c / 8](SetUp(g), valid, c % 8 + 1, scale_, depth_, width_, written_);
+      for (int l = n; l < 4; ++l) f[l] = f[0];
+      kDrawGroup[c / 8](SetUp(f), valid, c % 8 + 1, scale_, depth_, width_, written_);
       n_[c] = 0;
     }
     if (written_[2] < written_[0]) return;
@@ -226,17 +250,12 @@ class Deferred {
   }
 
  public:
-  // Up to four faces of one size, by index (not initialised: a lane is read only once written).
-  struct Group {
-    int face[4];
-    Group* next;  // the next full group waiting with this one's size, or null
-  };
-
-  // A group's faces set up as SetUpFour sets them up (the same vertices, the same operations).
-  Lanes4 SetUp(const Group& g) const {
+  // Four faces (f: their indices) set up as SetUpFour sets them up (the same vertices, the same
+  // operations).
+  Lanes4 SetUp(const int* face) const {
     const int* const f[4] = {
-        faces_ + 3 * static_cast<size_t>(g.face[0]), faces_ + 3 * static_cast<size_t>(g.face[1]),
-        faces_ + 3 * static_cast<size_t>(g.face[2]), faces_ + 3 * static_cast<size_t>(g.face[3])};
+        faces_ + 3 * static_cast<size_t>(face[0]), faces_ + 3 * static_cast<size_t>(face[1]),
+        faces_ + 3 * static_cast<size_t>(face[2]), faces_ + 3 * static_cast<size_t>(face[3])};
     const Four q = LoadFour(verts_, f);
     Lanes4 w;
     Weights(q, Area(q), &w);
@@ -244,6 +263,7 @@ class Deferred {
     w.y = __builtin_convertvector(FirstRow(q), V4i);
     return w;
   }
+  static constexpr int kClasses = 64;  // the sizes: 8 (columns - 1) + rows - 1
 
  private:
   // Draws a group of NX columns and `rows` rows (valid: its lanes that hold a triangle).
@@ -255,7 +275,6 @@ class Deferred {
   template <int NX>
   static void DrawWideGroup(const Lanes4& g, V4l valid, int rows, double depth_scale, float* depth,
                             int width, int written[4]);
-  static constexpr int kClasses = 64;
   static const DrawGroupFn kDrawGroup[8];  // by columns - 1
 
   const ProjectedVertex* verts_;
@@ -266,15 +285,10 @@ class Deferred {
   bool on_ = false;
   int rect_[4] = {0, 0, -1, -1};  // x1, y1, x2, y2: the pixels empty as +inf while on_
   int written_[4] = {1 << 30, 1 << 30, -1, -1};
-  // The groups: one filling per size (by size: 8 (columns - 1) + rows - 1), the full ones
-  // waiting per size (linked by Group::next), the free ones.
-  static constexpr int kPool = 2 * kClasses;
-  Group pool_[kPool];
-  Group* filling_[kClasses];  // and its lanes taken, n_
-  int n_[kClasses];
-  Group* waiting_[kClasses];
-  Group* free_[kPool];
-  int n_free_ = 0;
+  // The faces taken, by size (the last row: a scratch for the lanes not taken), and how many.
+  static constexpr int kCapacity = 64;
+  int faces_of_[kClasses + 1][kCapacity];
+  int n_[kClasses + 1];
 };
 
 // The depth test of one pixel at `at` with lane L of the samples' depths z (+inf where outside):

@@ -98,7 +98,7 @@ bool ProjectPortable(const double* xyz, size_t n, const double r[9], const doubl
 
 long DrawFacesPortable(const ProjectedVertex* verts, int n_vertices, const int* faces,
                        size_t n_faces, double back_sign, double depth_scale, float* depth,
-                       int width, int height, int bounds[4]) {
+                       int width, int height, int bounds[4], bool /*all_zero*/) {
   InOrder in_order(verts, n_vertices, depth_scale, depth, width);
   return DrawFacesFrom(0, verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
                        height, bounds, in_order);
@@ -121,9 +121,9 @@ bool ProjectAvx2(const double* xyz, size_t n, const double r[9], const double t[
 
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
-                   int bounds[4]) {
+                   int bounds[4], bool all_zero) {
   return DrawFacesPortable(verts, n_vertices, faces, n_faces, back_sign, depth_scale, depth, width,
-                           height, bounds);
+                           height, bounds, all_zero);
 }
 #endif
 

@@ -45,19 +45,21 @@ ProjectFn SelectedProject();
 // Draws the n_faces faces (three vertex indices each, `faces` holds 3 n_faces ints) into the
 // width x height row-major image `depth` with the depth test, skipping a face whose signed area
 // times back_sign is positive (0: none skipped). bounds = {x1, y1, x2, y2} of the pixels written
-// is widened to hold them (x2 < x1: empty). Returns -1, or the index of the first face with a
-// vertex index outside [0, n_vertices) (the faces before it are drawn).
+// is widened to hold them (x2 < x1: empty). `all_zero`: every pixel of `depth` holds +0.0f (a
+// cleared image; the AVX2 version then need not read the image before drawing out of order);
+// false promises nothing. Returns -1, or the index of the first face with a vertex index outside
+// [0, n_vertices) (the faces before it are drawn).
 using DrawFacesFn = long (*)(const ProjectedVertex* verts, int n_vertices, const int* faces,
                              size_t n_faces, double back_sign, double depth_scale, float* depth,
-                             int width, int height, int bounds[4]);
+                             int width, int height, int bounds[4], bool all_zero);
 
 long DrawFacesPortable(const ProjectedVertex* verts, int n_vertices, const int* faces,
                        size_t n_faces, double back_sign, double depth_scale, float* depth,
-                       int width, int height, int bounds[4]);
+                       int width, int height, int bounds[4], bool all_zero);
 // Only call it when HasAvx2(); where the build has no AVX2 version it is the portable one.
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
-                   int bounds[4]);
+                   int bounds[4], bool all_zero);
 // Whether this build has the AVX2 version and this CPU runs it.
 bool HasAvx2();
 // The version DepthRenderer runs: the AVX2 one where HasAvx2(), unless the environment variable

@@ -414,14 +414,13 @@ bool SetUpFour(size_t face, const ProjectedVertex* verts, int n_vertices, const 
   const V4i xl = __builtin_convertvector(x_lo, V4i), xh = __builtin_convertvector(x_hi, V4i),
             yl = __builtin_convertvector(y_lo, V4i), yh = __builtin_convertvector(y_hi, V4i);
   const V4i nx = xh - xl, ny = yh - yl;
-  const unsigned small =
-      mask & static_cast<unsigned>(_mm_movemask_ps((__m128)((nx <= 7) & (ny <= 7))));
-  // The small ones go to the groups by face (their weights are computed again when drawn, from
-  // the same vertices by the same operations); the others are drawn now.
-  for (unsigned m = small; m != 0; m &= m - 1) {
-    const int l = __builtin_ctz(m);
-    deferred.Push(nx[l], ny[l], static_cast<int>(face) + l);
-  }
+  const V4i small_lanes = (nx <= 7) & (ny <= 7) & __builtin_convertvector(drawn, V4i);
+  const unsigned small = static_cast<unsigned>(_mm_movemask_ps((__m128)small_lanes));
+  // The small ones go to the buffers of their sizes by face (their weights are computed again
+  // when drawn, from the same vertices by the same operations); the others are drawn now.
+  alignas(16) int size[4];
+  *reinterpret_cast<V4i*>(size) = small_lanes ? nx * 8 + ny : V4i{} + Deferred::kClasses;
+  deferred.TakeFour(size, static_cast<int>(face));
   unsigned large = mask & ~small;
   if (large == 0) return true;
   Lanes4 w;
@@ -443,8 +442,8 @@ bool SetUpFour(size_t face, const ProjectedVertex* verts, int n_vertices, const 
 
 long DrawFacesAvx2(const ProjectedVertex* verts, int n_vertices, const int* faces, size_t n_faces,
                    double back_sign, double depth_scale, float* depth, int width, int height,
-                   int bounds[4]) {
-  Deferred deferred(verts, n_vertices, faces, n_faces, depth_scale, depth, width, height);
+                   int bounds[4], bool all_zero) {
+  Deferred deferred(verts, n_vertices, faces, n_faces, depth_scale, depth, width, height, all_zero);
   size_t face = 0;
   if (deferred.on()) {
     for (; face + 4 <= n_faces; face += 4) {

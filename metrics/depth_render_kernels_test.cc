@@ -66,10 +66,10 @@ void ExpectSameImages(const Soup& s, int width, int height, double back_sign,
   const int n = static_cast<int>(s.verts.size());
   const size_t nf = s.faces.size() / 3;
   EXPECT_EQ(DrawFacesPortable(s.verts.data(), n, s.faces.data(), nf, back_sign, 1000.0, a.data(),
-                              width, height, box_a),
+                              width, height, box_a, false),
             -1);
   EXPECT_EQ(DrawFacesAvx2(s.verts.data(), n, s.faces.data(), nf, back_sign, 1000.0, b.data(), width,
-                          height, box_b),
+                          height, box_b, before.empty()),
             -1);
   size_t differ = 0, drawn = 0;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -190,11 +190,11 @@ TEST(DepthRenderKernels, ReportsTheFirstFaceWithAnIndexOutOfRange) {
   std::vector<float> depth(32 * 32, 0.0f);
   int box[4] = {0, 0, -1, -1};
   EXPECT_EQ(SelectedDrawFaces()(s.verts.data(), static_cast<int>(s.verts.size()), faces.data(), 10,
-                                0.0, 1.0, depth.data(), 32, 32, box),
+                                0.0, 1.0, depth.data(), 32, 32, box, false),
             6);
   faces[3 * 6 + 1] = -1;
   EXPECT_EQ(DrawFacesPortable(s.verts.data(), static_cast<int>(s.verts.size()), faces.data(), 10,
-                              0.0, 1.0, depth.data(), 32, 32, box),
+                              0.0, 1.0, depth.data(), 32, 32, box, false),
             6);
 }
 

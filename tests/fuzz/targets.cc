@@ -250,12 +250,16 @@ void DepthRender(std::string_view bytes) {
   }
   std::vector<float> image_avx2 = image;
   int box[4] = {0, 0, -1, -1}, box_avx2[4] = {0, 0, -1, -1};
-  const long bad = k::DrawFacesPortable(verts.data(), static_cast<int>(n), faces.data(), n_faces,
-                                        back_sign, depth_scale, image.data(), width, height, box);
+  // A cleared image is said to be one (all_zero) in half the modes: the AVX2 version then fills
+  // it without reading it first.
+  const bool all_zero = fill < 3 && (mode & 1) != 0;
+  const long bad =
+      k::DrawFacesPortable(verts.data(), static_cast<int>(n), faces.data(), n_faces, back_sign,
+                           depth_scale, image.data(), width, height, box, all_zero);
   if (!k::HasAvx2()) return;
   const long bad_avx2 =
       k::DrawFacesAvx2(verts.data(), static_cast<int>(n), faces.data(), n_faces, back_sign,
-                       depth_scale, image_avx2.data(), width, height, box_avx2);
+                       depth_scale, image_avx2.data(), width, height, box_avx2, all_zero);
   POSEBENCH_CHECK(bad == bad_avx2 && std::memcmp(box, box_avx2, sizeof(box)) == 0 &&
                   std::memcmp(image.data(), image_avx2.data(), pixels * sizeof(float)) == 0);
 }
