@@ -216,8 +216,13 @@ class Deferred {
     const DrawGroupFn draw = kDrawGroup[c / 8];
     const int n = n_[c], groups = n / 4;
     int* f = faces_of_[c];
+    // Each group set up one ahead of its drawing (its loads of faces and vertices, which can
+    // miss the first-level cache, overlap the group before it).
+    Lanes4 w[2];
+    if (groups > 0) w[0] = SetUp(f);
     for (int g = 0; g < groups; ++g) {
-      draw(SetUp(f + 4 * g), V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
+      if (g + 1 < groups) w[(g + 1) & 1] = SetUp(f + 4 * (g + 1));
+      draw(w[g & 1], V4l{-1, -1, -1, -1}, c % 8 + 1, scale_, depth_, width_, written_);
     }
     for (int l = 0; l < n - 4 * groups; ++l) f[l] = f[4 * groups + l];
     n_[c] = n - 4 * groups;
