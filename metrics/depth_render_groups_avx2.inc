@@ -5,7 +5,9 @@
 // C++ only).
 
 // Triangles at most eight samples wide and eight rows tall, in groups of four of one size (one
-// triangle per lane), out of the faces' order.
+// triangle per lane), out of the faces' order: each waits, by index, in the buffer of its size
+// (64 faces; TakeFour takes a face loop's four without a branch per face), and a size is drawn,
+// group after group, when its buffer is full (DrawSize) and at the end (Finish).
 //
 // Why the order cannot matter: the depth test keeps, at each pixel, the smallest depth drawn
 // there (an empty pixel, 0, takes any), which does not depend on the order in which the depths
