@@ -89,6 +89,12 @@ TEST(DepthRenderKernels, VersionsAgreeBitForBitOnRandomTriangles) {
       for (const double back_sign : {0.0, 1.0, -1.0}) ExpectSameImages(s, w, h, back_sign);
     }
   }
+  // Small triangles only, face counts that are not multiples of four: the last one to three
+  // faces are taken one by one after the four-at-a-time loop.
+  for (uint32_t seed = 1; seed <= 150; ++seed) {
+    const Soup s = RandomSoup(100 + seed, 64, 48, 100 + static_cast<int>(seed % 3) + 1, 8.0);
+    ExpectSameImages(s, 64, 48, 0.0);
+  }
 }
 
 TEST(DepthRenderKernels, VersionsAgreeOnDegenerateAndNonFiniteVertices) {
